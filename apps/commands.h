@@ -1,0 +1,12 @@
+// The subcommands of the odocal binary. Each parses its own flags and returns
+// the process exit status (apps/exit_codes.h).
+#ifndef ODOCAL_APPS_COMMANDS_H_
+#define ODOCAL_APPS_COMMANDS_H_
+
+namespace odocal::apps {
+
+int RunSimulate(int argc, char** argv);
+
+}  // namespace odocal::apps
+
+#endif  // ODOCAL_APPS_COMMANDS_H_

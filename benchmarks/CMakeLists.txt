@@ -1,0 +1,4 @@
+add_executable(odometry_benchmark odometry_benchmark.cc)
+target_include_directories(odometry_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(odometry_benchmark PRIVATE odocal benchmark::benchmark)
+odocal_set_warnings(odometry_benchmark)

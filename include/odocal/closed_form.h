@@ -1,0 +1,74 @@
+// Closed-form calibration from UMBmark return errors: Borenstein & Feng's
+// UMBmark and the coupled equations of the seed paper (CONVENTIONS §4-5).
+//
+// Units & frames: metres, radians. Return errors are eps = p_measured -
+// p_odometry (true final position minus the final position the odometry
+// computes with the NOMINAL parameters), in each run's frame (x forward,
+// y left, start heading +x).
+#ifndef ODOCAL_CLOSED_FORM_H_
+#define ODOCAL_CLOSED_FORM_H_
+
+#include <string>
+#include <vector>
+
+#include "odocal/dataset.h"
+#include "odocal/types.h"
+
+namespace odocal {
+
+// The return error of one run.
+struct RunReturnError {
+  std::string id;
+  Direction direction = Direction::kNone;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+// Per-run return errors and their centres of gravity per direction.
+struct ReturnErrors {
+  std::vector<RunReturnError> runs;
+  int num_cw = 0;
+  int num_ccw = 0;
+  double x_cw_m = 0.0, y_cw_m = 0.0;    // Mean over CW runs.
+  double x_ccw_m = 0.0, y_ccw_m = 0.0;  // Mean over CCW runs.
+};
+
+// Computes the return errors of every UMBmark run of 'dataset' (each needs a
+// measured end). Returns false when a run has no end or no CW or no CCW run
+// exists.
+bool ComputeReturnErrors(const Dataset& dataset, ReturnErrors* errors,
+                         std::string* error);
+
+enum class ClosedFormMethod {
+  kUmbmark,     // UMBmark, x form (what Borenstein and OptiOdom report).
+  kUmbmarkY,    // UMBmark, y form.
+  kUmbmarkXy,   // Mean of the x and y forms' alpha and beta.
+  kCoupled,     // Coupled equations (paper Eq. 1), x form.
+  kCoupledY,    // Coupled equations (paper Eq. 2), y form.
+  kCoupledXy,   // Mean of the coupled x and y forms' alpha and beta.
+};
+// "umbmark", "umbmark_y", "umbmark_xy", "coupled", "coupled_y", "coupled_xy".
+const char* ClosedFormMethodName(ClosedFormMethod method);
+bool ParseClosedFormMethod(const std::string& name, ClosedFormMethod* method);
+// All six, in the order above.
+std::vector<ClosedFormMethod> AllClosedFormMethods();
+
+struct ClosedFormEstimate {
+  double alpha_rad = 0.0;  // Under-turn per 90-degree turn.
+  double beta_rad = 0.0;   // Heading change over one straight side.
+  double radius_m = 0.0;   // Curvature radius of a straight; inf if beta = 0.
+  double e_b = 1.0;
+  double e_d = 1.0;
+  RobotParams corrected;   // b = E_b b_n; diameters from E_d (avg model).
+};
+
+// Estimates E_b and E_d with 'method' from return errors of squares of side
+// 'side_m' driven with 'nominal'. Returns false (never NaN) on degenerate
+// input: no CW or no CCW runs, |alpha| >= pi/2, or R <= b_n/2.
+bool EstimateClosedForm(ClosedFormMethod method, const ReturnErrors& errors,
+                        double side_m, const RobotParams& nominal,
+                        ClosedFormEstimate* estimate, std::string* error);
+
+}  // namespace odocal
+
+#endif  // ODOCAL_CLOSED_FORM_H_

@@ -1,0 +1,93 @@
+// A calibration dataset: the robot, the experiment and its runs, as loaded
+// from an odocal dataset directory (dataset.yaml, CONTRACT) or an OptiOdom
+// recording directory.
+//
+// Units & frames: SI units. Every pose is in its run's frame: the robot's
+// pose at the start of the run (0, 0, 0), x forward, y left, yaw CCW
+// positive. Encoder counts are cumulative and count up when the wheel drives
+// the robot forward.
+#ifndef ODOCAL_DATASET_H_
+#define ODOCAL_DATASET_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "odocal/types.h"
+
+namespace odocal {
+
+// One row of an encoder log: cumulative counts at time t_s.
+struct EncoderSample {
+  double t_s = 0.0;
+  int64_t left_ticks = 0;
+  int64_t right_ticks = 0;
+};
+
+// One row of a ground-truth trajectory: the base pose in the run frame.
+struct TrajectorySample {
+  double t_s = 0.0;
+  Pose2 T_o_b;
+};
+
+struct DatasetRun {
+  std::string id;
+  Direction direction = Direction::kNone;  // kCw / kCcw for UMBmark runs.
+  // Cumulative counts. For a UMBmark run without a log these are the
+  // commanded counts of the square (CONVENTIONS §7) and 'encoders_commanded'
+  // is true.
+  std::vector<EncoderSample> encoders;
+  bool encoders_commanded = false;
+  // Measured final pose in the run frame.
+  bool has_end = false;
+  bool has_end_yaw = false;
+  Pose2 end;
+  // Ground-truth trajectory (trajectory experiments; OptiOdom recordings).
+  std::vector<TrajectorySample> ground_truth;
+};
+
+enum class ExperimentType { kUmbmark, kTrajectories };
+const char* ExperimentTypeName(ExperimentType type);  // "umbmark", ...
+
+// Standard deviations of the end-pose measurement; <= 0 means unknown.
+struct MeasurementNoise {
+  double position_std_m = 0.0;
+  double yaw_std_rad = 0.0;
+};
+
+struct Dataset {
+  std::string name;
+  std::string source_path;  // Directory it was loaded from.
+  std::string format;       // "odocal/1" or "optiodom".
+  RobotParams robot;        // Nominal parameters.
+  int counter_bits = 0;     // 0: counters do not wrap.
+  ExperimentType type = ExperimentType::kUmbmark;
+  double side_m = 0.0;      // UMBmark square side.
+  // Commanded speed and sample period, used only to generate the commanded
+  // counts of runs without encoder logs.
+  double speed_mps = 0.2;
+  double dt_s = 0.1;
+  bool has_measurement = false;
+  MeasurementNoise measurement;
+  std::vector<DatasetRun> runs;
+  // Known systematic errors (simulated data): reported, never used.
+  bool has_truth = false;
+  ErrorParams truth;
+  DiameterModel truth_model = DiameterModel::kAvg;
+};
+
+// Loads and validates a dataset directory: an odocal dataset (dataset.yaml)
+// or an OptiOdom recording (<id>_metadata.csv + <id>_run-NN.csv), detected
+// automatically. On failure returns false and sets 'error' to one line that
+// names the file, the line or key, and what is wrong.
+bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
+
+// Writes 'dataset' as an odocal dataset directory: dataset.yaml and one
+// <run id>.csv per run with a (non-commanded) encoder log. Files are written
+// to temporaries and renamed. Creates 'dir' if needed.
+bool WriteDataset(const Dataset& dataset, const std::string& dir,
+                  std::string* error);
+
+}  // namespace odocal
+
+#endif  // ODOCAL_DATASET_H_

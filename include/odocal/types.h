@@ -1,0 +1,77 @@
+// Plain value types shared by every part of odocal.
+//
+// Units & frames: SI units (m, rad, s). Poses are in a run's frame: the
+// robot's pose at the start of the run, x forward, y left, yaw
+// counter-clockwise positive (REP-103). Encoder counts are cumulative int64
+// counts that increase when the wheel drives the robot forward.
+#ifndef ODOCAL_TYPES_H_
+#define ODOCAL_TYPES_H_
+
+#include <cstdint>
+#include <string>
+
+namespace odocal {
+
+// Layout of the systematic-error parameter block (a double[kNumErrorParams]).
+enum ErrorParamIndex {
+  kWheelbaseRatio = 0,  // E_b = b_actual / b_nominal.
+  kDiameterRatio = 1,   // E_d = D_R / D_L (actual diameters).
+  kScale = 2,           // E_s = D_a,actual / D_a,nominal (mean wheel scale).
+  kNumErrorParams = 3,
+};
+
+// A planar pose T_a_b: position of b in a (metres) and heading (radians).
+struct Pose2 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+// The kinematic parameters of a differential-drive robot.
+struct RobotParams {
+  double wheel_diameter_left_m = 0.150;
+  double wheel_diameter_right_m = 0.150;
+  double wheelbase_m = 0.385;
+  // Counts per wheel revolution (gear ratio x encoder counts; may be
+  // fractional, e.g. 43.7 x 64 = 2796.8).
+  double counts_per_rev = 10000.0;
+
+  // D_a = (D_L + D_R) / 2.
+  double MeanDiameterM() const {
+    return 0.5 * (wheel_diameter_left_m + wheel_diameter_right_m);
+  }
+  // True when every field is finite and positive; otherwise fills 'error'
+  // (may be null) with the first offending field.
+  bool IsValid(std::string* error) const;
+};
+
+// The systematic errors of a robot relative to its nominal parameters.
+struct ErrorParams {
+  double e_b = 1.0;  // b_actual / b_nominal.
+  double e_d = 1.0;  // D_R / D_L.
+  double e_s = 1.0;  // D_a,actual / D_a,nominal.
+};
+
+// How E_d is split between the two wheels (CONVENTIONS §3).
+enum class DiameterModel {
+  kAvg,    // The mean diameter is right (Borenstein's, the default).
+  kLeft,   // D_L = D_L,n, D_R = E_d D_L,n.
+  kRight,  // D_R = D_R,n, D_L = D_R,n / E_d.
+};
+
+// Parses "avg", "left", "right". Returns false on anything else.
+bool ParseDiameterModel(const std::string& name, DiameterModel* model);
+const char* DiameterModelName(DiameterModel model);
+
+// The actual robot that 'errors' describe for a nominal robot: b = E_b b_n and
+// the diameters from E_d (and E_s, which scales both) under 'model'.
+RobotParams ApplyErrors(const RobotParams& nominal, const ErrorParams& errors,
+                        DiameterModel model = DiameterModel::kAvg);
+
+// Square direction of a UMBmark run; kNone for general trajectories.
+enum class Direction { kNone, kCw, kCcw };
+const char* DirectionName(Direction direction);  // "cw", "ccw", "none".
+
+}  // namespace odocal
+
+#endif  // ODOCAL_TYPES_H_

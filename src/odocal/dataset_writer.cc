@@ -1,0 +1,130 @@
+// WriteDataset: the odocal dataset format of CONTRACT (dataset.yaml + CSVs).
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "odocal/dataset.h"
+#include "odocal/internal/atomic_file.h"
+
+namespace odocal {
+namespace {
+
+using internal::FormatDouble;
+
+std::string EncoderCsv(const std::vector<EncoderSample>& log) {
+  std::ostringstream csv;
+  csv << "t_s,left_ticks,right_ticks\n";
+  for (const EncoderSample& sample : log) {
+    csv << FormatDouble(sample.t_s) << ',' << sample.left_ticks << ','
+        << sample.right_ticks << '\n';
+  }
+  return csv.str();
+}
+
+std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
+  std::ostringstream csv;
+  csv << "t_s,x_m,y_m,yaw_rad\n";
+  for (const TrajectorySample& sample : trajectory) {
+    csv << FormatDouble(sample.t_s) << ',' << FormatDouble(sample.T_o_b.x_m)
+        << ',' << FormatDouble(sample.T_o_b.y_m) << ','
+        << FormatDouble(sample.T_o_b.yaw_rad) << '\n';
+  }
+  return csv.str();
+}
+
+}  // namespace
+
+const char* ExperimentTypeName(ExperimentType type) {
+  return type == ExperimentType::kUmbmark ? "umbmark" : "trajectories";
+}
+
+bool WriteDataset(const Dataset& dataset, const std::string& dir,
+                  std::string* error) {
+  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
+    *error = dir + ": cannot create directory: " + std::strerror(errno);
+    return false;
+  }
+  const RobotParams& robot = dataset.robot;
+  std::ostringstream yaml;
+  yaml << "format: odocal/1\n";
+  yaml << "name: \"" << dataset.name << "\"\n";
+  yaml << "robot:\n";
+  yaml << "  counts_per_rev: " << FormatDouble(robot.counts_per_rev) << "\n";
+  if (robot.wheel_diameter_left_m == robot.wheel_diameter_right_m) {
+    yaml << "  wheel_diameter_m: " << FormatDouble(robot.wheel_diameter_left_m)
+         << "\n";
+  } else {
+    yaml << "  wheel_diameter_left_m: "
+         << FormatDouble(robot.wheel_diameter_left_m) << "\n";
+    yaml << "  wheel_diameter_right_m: "
+         << FormatDouble(robot.wheel_diameter_right_m) << "\n";
+  }
+  yaml << "  wheelbase_m: " << FormatDouble(robot.wheelbase_m) << "\n";
+  if (dataset.counter_bits > 0) {
+    yaml << "  counter_bits: " << dataset.counter_bits << "\n";
+  }
+  yaml << "experiment:\n";
+  yaml << "  type: " << ExperimentTypeName(dataset.type) << "\n";
+  if (dataset.type == ExperimentType::kUmbmark) {
+    yaml << "  side_m: " << FormatDouble(dataset.side_m) << "\n";
+    yaml << "  speed_mps: " << FormatDouble(dataset.speed_mps) << "\n";
+    yaml << "  dt_s: " << FormatDouble(dataset.dt_s) << "\n";
+  }
+  if (dataset.has_measurement) {
+    yaml << "measurement:\n";
+    if (dataset.measurement.position_std_m > 0.0) {
+      yaml << "  position_std_m: "
+           << FormatDouble(dataset.measurement.position_std_m) << "\n";
+    }
+    if (dataset.measurement.yaw_std_rad > 0.0) {
+      yaml << "  yaw_std_rad: " << FormatDouble(dataset.measurement.yaw_std_rad)
+           << "\n";
+    }
+  }
+  yaml << "runs:\n";
+  for (const DatasetRun& run : dataset.runs) {
+    yaml << "  - id: \"" << run.id << "\"\n";
+    if (run.direction != Direction::kNone) {
+      yaml << "    direction: " << DirectionName(run.direction) << "\n";
+    }
+    if (!run.encoders_commanded && !run.encoders.empty()) {
+      const std::string file = run.id + ".csv";
+      yaml << "    encoders: \"" << file << "\"\n";
+      if (!internal::WriteFileAtomically(dir + "/" + file,
+                                         EncoderCsv(run.encoders), error)) {
+        return false;
+      }
+    }
+    if (!run.ground_truth.empty()) {
+      const std::string file = run.id + "-gt.csv";
+      yaml << "    ground_truth: \"" << file << "\"\n";
+      if (!internal::WriteFileAtomically(
+              dir + "/" + file, TrajectoryCsv(run.ground_truth), error)) {
+        return false;
+      }
+    }
+    if (run.has_end) {
+      yaml << "    end: {x_m: " << FormatDouble(run.end.x_m)
+           << ", y_m: " << FormatDouble(run.end.y_m);
+      if (run.has_end_yaw) {
+        yaml << ", yaw_rad: " << FormatDouble(run.end.yaw_rad);
+      }
+      yaml << "}\n";
+    }
+  }
+  if (dataset.has_truth) {
+    yaml << "truth: {E_b: " << FormatDouble(dataset.truth.e_b)
+         << ", E_d: " << FormatDouble(dataset.truth.e_d);
+    if (dataset.truth.e_s != 1.0) {
+      yaml << ", E_s: " << FormatDouble(dataset.truth.e_s);
+    }
+    yaml << ", diameter_model: " << DiameterModelName(dataset.truth_model)
+         << "}\n";
+  }
+  return internal::WriteFileAtomically(dir + "/dataset.yaml", yaml.str(),
+                                       error);
+}
+
+}  // namespace odocal

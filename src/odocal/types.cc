@@ -1,0 +1,88 @@
+#include "odocal/types.h"
+
+#include <cmath>
+
+namespace odocal {
+
+bool RobotParams::IsValid(std::string* error) const {
+  const struct {
+    const char* name;
+    double value;
+  } fields[] = {{"wheel_diameter_left_m", wheel_diameter_left_m},
+                {"wheel_diameter_right_m", wheel_diameter_right_m},
+                {"wheelbase_m", wheelbase_m},
+                {"counts_per_rev", counts_per_rev}};
+  for (const auto& field : fields) {
+    if (!std::isfinite(field.value) || field.value <= 0.0) {
+      if (error != nullptr) {
+        *error = std::string(field.name) + ": must be a positive finite number";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ParseDiameterModel(const std::string& name, DiameterModel* model) {
+  if (name == "avg") {
+    *model = DiameterModel::kAvg;
+  } else if (name == "left") {
+    *model = DiameterModel::kLeft;
+  } else if (name == "right") {
+    *model = DiameterModel::kRight;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* DiameterModelName(DiameterModel model) {
+  switch (model) {
+    case DiameterModel::kAvg:
+      return "avg";
+    case DiameterModel::kLeft:
+      return "left";
+    case DiameterModel::kRight:
+      return "right";
+  }
+  return "avg";
+}
+
+RobotParams ApplyErrors(const RobotParams& nominal, const ErrorParams& errors,
+                        DiameterModel model) {
+  RobotParams actual = nominal;
+  actual.wheelbase_m = errors.e_b * nominal.wheelbase_m;
+  switch (model) {
+    case DiameterModel::kAvg: {
+      const double d_a = nominal.MeanDiameterM();
+      actual.wheel_diameter_left_m = 2.0 * d_a / (errors.e_d + 1.0);
+      actual.wheel_diameter_right_m = 2.0 * d_a / (1.0 / errors.e_d + 1.0);
+      break;
+    }
+    case DiameterModel::kLeft:
+      actual.wheel_diameter_left_m = nominal.wheel_diameter_left_m;
+      actual.wheel_diameter_right_m = errors.e_d * nominal.wheel_diameter_left_m;
+      break;
+    case DiameterModel::kRight:
+      actual.wheel_diameter_right_m = nominal.wheel_diameter_right_m;
+      actual.wheel_diameter_left_m = nominal.wheel_diameter_right_m / errors.e_d;
+      break;
+  }
+  actual.wheel_diameter_left_m *= errors.e_s;
+  actual.wheel_diameter_right_m *= errors.e_s;
+  return actual;
+}
+
+const char* DirectionName(Direction direction) {
+  switch (direction) {
+    case Direction::kCw:
+      return "cw";
+    case Direction::kCcw:
+      return "ccw";
+    case Direction::kNone:
+      return "none";
+  }
+  return "none";
+}
+
+}  // namespace odocal

@@ -1,0 +1,153 @@
+#include "odocal/internal/diff_drive_kinematics.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "ceres/ceres.h"
+#include "ceres/gradient_checker.h"
+#include "gtest/gtest.h"
+
+namespace odocal::internal {
+namespace {
+
+// Sums of a few hundred double operations: a few ulps of metres.
+constexpr double kExactTolerance_m = 1e-12;
+constexpr double kExactTolerance_rad = 1e-12;
+
+TEST(StepExactArc, EqualArcsDriveStraightAlongTheHeading) {
+  Pose2T<double> pose;
+  pose.yaw_rad = 0.3;
+  StepExactArc(0.5, 0.5, 0.4, &pose);
+  EXPECT_NEAR(pose.x_m, 0.5 * std::cos(0.3), kExactTolerance_m);
+  EXPECT_NEAR(pose.y_m, 0.5 * std::sin(0.3), kExactTolerance_m);
+  EXPECT_NEAR(pose.yaw_rad, 0.3, kExactTolerance_rad);
+}
+
+TEST(StepExactArc, OppositeArcsTurnInPlaceRightWheelForwardIsLeftTurn) {
+  Pose2T<double> pose;
+  StepExactArc(-0.1, 0.1, 0.4, &pose);  // dtheta = 0.2 / 0.4.
+  EXPECT_NEAR(pose.x_m, 0.0, kExactTolerance_m);
+  EXPECT_NEAR(pose.y_m, 0.0, kExactTolerance_m);
+  EXPECT_NEAR(pose.yaw_rad, 0.5, kExactTolerance_rad);
+}
+
+TEST(IntegrateIncrements, ConstantRatioFollowsTheAnalyticCircle) {
+  // d_R / d_L constant: a circle of radius R = (b/2)(d_R + d_L)/(d_R - d_L)
+  // centred at (0, R). After turning theta the pose is
+  // (R sin theta, R (1 - cos theta), theta).
+  const double wheelbase_m = 0.4;
+  const double left = 90.0, right = 110.0;  // Counts per sample.
+  const WheelScales<double> scales{1e-3, 1e-3, wheelbase_m};
+  const double radius_m = 0.5 * wheelbase_m * (right + left) / (right - left);
+  const double dtheta_rad = (right - left) * 1e-3 / wheelbase_m;
+  for (int n : {1, 7, 100, 314}) {
+    const std::vector<CountIncrement> increments(n, {left, right});
+    const Pose2T<double> pose = IntegrateIncrements(increments, scales);
+    const double theta = n * dtheta_rad;
+    EXPECT_NEAR(pose.x_m, radius_m * std::sin(theta), 1e-11) << n;
+    EXPECT_NEAR(pose.y_m, radius_m * (1.0 - std::cos(theta)), 1e-11) << n;
+    EXPECT_NEAR(pose.yaw_rad, theta, 1e-11) << n;
+  }
+  // One full turn comes back to the start.
+  const int full_turn = 40;
+  const WheelScales<double> closing{2.0 * M_PI * wheelbase_m /
+                                        (full_turn * (right - left)),
+                                    2.0 * M_PI * wheelbase_m /
+                                        (full_turn * (right - left)),
+                                    wheelbase_m};
+  const Pose2T<double> pose = IntegrateIncrements(
+      std::vector<CountIncrement>(full_turn, {left, right}), closing);
+  EXPECT_NEAR(pose.x_m, 0.0, 1e-12);
+  EXPECT_NEAR(pose.y_m, 0.0, 1e-12);
+  EXPECT_NEAR(pose.yaw_rad, 2.0 * M_PI, 1e-12);
+}
+
+TEST(Sinc, TaylorBranchIsContinuousInValueAndDerivative) {
+  using Jet = ceres::Jet<double, 1>;
+  const double below = kSincTaylorThreshold * (1.0 - 1e-9);
+  const double above = kSincTaylorThreshold * (1.0 + 1e-9);
+  const Jet f_below = Sinc(Jet(below, 0));
+  const Jet f_above = Sinc(Jet(above, 0));
+  // Exact: sinc'(u) = (u cos u - sin u)/u^2 ~ -u/3.
+  const double u = kSincTaylorThreshold;
+  const double exact_derivative = (u * std::cos(u) - std::sin(u)) / (u * u);
+  EXPECT_NEAR(f_below.a, f_above.a, 1e-15);
+  EXPECT_NEAR(f_below.a, std::sin(u) / u, 1e-15);
+  // The direct form loses digits near 0 (cancellation in u cos u - sin u):
+  // about 1e-16 / u^2 * u = 1e-12 absolute.
+  EXPECT_NEAR(f_above.v[0], exact_derivative, 1e-11);
+  // The series of sinc'(u): -u/3 + u^3/30 - u^5/840.
+  EXPECT_NEAR(f_below.v[0], -below / 3.0 + below * below * below / 30.0, 1e-19);
+  EXPECT_NEAR(Sinc(0.0), 1.0, 0.0);
+  EXPECT_NEAR(Sinc(Jet(0.0, 0)).v[0], 0.0, 0.0);
+}
+
+TEST(StepExactArc, JetValueEqualsDouble) {
+  using Jet = ceres::Jet<double, 3>;
+  Pose2T<double> pose_d;
+  pose_d.yaw_rad = -1.2;
+  Pose2T<Jet> pose_j;
+  pose_j.yaw_rad = Jet(-1.2);
+  for (int i = 0; i < 50; ++i) {
+    const double d_left = 0.01 * i, d_right = 0.013 * i - 0.1;
+    StepExactArc(d_left, d_right, 0.385, &pose_d);
+    StepExactArc(Jet(d_left, 0), Jet(d_right, 1), Jet(0.385, 2), &pose_j);
+  }
+  EXPECT_EQ(pose_j.x_m.a, pose_d.x_m);
+  EXPECT_EQ(pose_j.y_m.a, pose_d.y_m);
+  EXPECT_EQ(pose_j.yaw_rad.a, pose_d.yaw_rad);
+}
+
+// The pose step as a cost function of (d_L, d_R), b and (x, y, yaw).
+struct PoseStepFunctor {
+  template <typename T>
+  bool operator()(const T* const arcs,
+                  const T* const wheelbase,
+                  const T* const start,
+                  T* residuals) const {
+    Pose2T<T> pose;
+    pose.x_m = start[0];
+    pose.y_m = start[1];
+    pose.yaw_rad = start[2];
+    StepExactArc(arcs[0], arcs[1], wheelbase[0], &pose);
+    residuals[0] = pose.x_m;
+    residuals[1] = pose.y_m;
+    residuals[2] = pose.yaw_rad;
+    return true;
+  }
+};
+
+TEST(StepExactArc, AutodiffJacobianMatchesNumericDifferentiation) {
+  std::unique_ptr<ceres::CostFunction> cost(
+      new ceres::AutoDiffCostFunction<PoseStepFunctor, 3 /* pose */,
+                                      2 /* arcs */, 1 /* b */, 3 /* pose */>(
+          new PoseStepFunctor));
+  // Ceres 2.1 takes a typed null manifold vector.
+  std::vector<const ceres::Manifold*>* manifolds = nullptr;
+  // GradientChecker differentiates with Ridders' method; from its default
+  // initial step (1e-2 relative) it misses d/db of 1/b by 1 % here, so start
+  // from a small step.
+  ceres::NumericDiffOptions numeric_options;
+  numeric_options.ridders_relative_initial_step_size = 1e-6;
+  ceres::GradientChecker checker(cost.get(), manifolds, numeric_options);
+  // A curved step, a straight one, and one inside the Taylor branch.
+  const double cases[][6] = {{0.10, 0.13, 0.385, 1.0, -2.0, 0.7},
+                             {0.20, 0.20, 0.385, 0.0, 0.0, -2.5},
+                             {0.20, 0.20 + 1e-6, 0.385, 0.3, 0.1, 3.0}};
+  // Ridders' differences agree to ~1e-9 relative on O(1) entries; in the
+  // Taylor-branch case d/db is ~1e-7 and the differences carry ~3e-13 of
+  // rounding noise (relative 3e-6), so the bound is 1e-5.
+  constexpr double kRelativePrecision = 1e-5;
+  for (const auto& c : cases) {
+    double params[6];
+    std::copy(c, c + 6, params);
+    const double* blocks[] = {params, params + 2, params + 3};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(blocks, kRelativePrecision, &results))
+        << results.error_log;
+  }
+}
+
+}  // namespace
+}  // namespace odocal::internal

@@ -1,0 +1,30 @@
+// Runs the odocal binary from tests and captures what it prints.
+#ifndef ODOCAL_TESTS_TEST_UTIL_CLI_H_
+#define ODOCAL_TESTS_TEST_UTIL_CLI_H_
+
+#include <string>
+
+namespace odocal::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs "odocal <args>" (args is a shell-quoted argument string).
+CliResult RunOdocal(const std::string& args);
+
+// A fresh empty directory under the test temp dir, named after 'tag'.
+std::string MakeTempDir(const std::string& tag);
+
+// The whole content of a file ("" when it cannot be read).
+std::string ReadFile(const std::string& path);
+bool FileExists(const std::string& path);
+
+// Single-quotes 'text' for the shell.
+std::string ShellQuote(const std::string& text);
+
+}  // namespace odocal::testing
+
+#endif  // ODOCAL_TESTS_TEST_UTIL_CLI_H_
