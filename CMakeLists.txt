@@ -21,6 +21,11 @@ if(ODOCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen switches to its own aligned allocator when it sees ASan, but the
+  # (unsanitized) Ceres library allocates with plain malloc: memory would be
+  # freed by the other allocator. glibc malloc is 16-byte aligned on x86_64,
+  # which is all Eigen needs here, so keep Eigen on malloc.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)
