@@ -52,3 +52,26 @@ if(ODOCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
 endif()
+
+# Installation: the library, its public headers, and a CMake package so that
+# other projects can `find_package(odocal)` and link `odocal::odocal`.
+include(CMakePackageConfigHelpers)
+install(TARGETS odocal EXPORT odocalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/odocal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT odocalTargets NAMESPACE odocal::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/odocal)
+configure_package_config_file(cmake/odocalConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/odocalConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/odocal)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/odocalConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/odocalConfig.cmake
+              ${PROJECT_BINARY_DIR}/odocalConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/odocal)
+if(ODOCAL_BUILD_APPS)
+  install(TARGETS odocal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
