@@ -3,6 +3,11 @@ add_executable(odocal_cli
   odocal_main.cc
   flags.cc
   simulate.cc
+  info.cc
+  calibrate.cc
+  batch.cc
+  calibration_flags.cc
+  design_track.cc
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,6 +6,10 @@
 namespace odocal::apps {
 
 int RunSimulate(int argc, char** argv);
+int RunInfo(int argc, char** argv);
+int RunCalibrate(int argc, char** argv);
+int RunBatch(int argc, char** argv);
+int RunDesignTrack(int argc, char** argv);
 
 }  // namespace odocal::apps
 

@@ -2,3 +2,8 @@ add_executable(odometry_benchmark odometry_benchmark.cc)
 target_include_directories(odometry_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(odometry_benchmark PRIVATE odocal benchmark::benchmark)
 odocal_set_warnings(odometry_benchmark)
+
+# Refinement.
+add_executable(refinement_benchmark refinement_benchmark.cc)
+target_link_libraries(refinement_benchmark PRIVATE odocal glog::glog benchmark::benchmark)
+odocal_set_warnings(refinement_benchmark)

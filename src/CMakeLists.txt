@@ -8,8 +8,19 @@ add_library(odocal
   odocal/internal/atomic_file.cc
   # Datasets: loading, validation, writing.
   odocal/dataset_writer.cc
+  odocal/dataset_loader.cc
+  odocal/optiodom_reader.cc
+  odocal/internal/csv.cc
   # Closed forms and calibration.
+  odocal/closed_form.cc
+  odocal/calibration.cc
   # Refinement.
+  odocal/refinement.cc
+  # Fleet: the SVG report.
+  odocal/report.cc
+  # Track design.
+  odocal/track_design.cc
+  odocal/internal/svg_plot.cc
 )
 add_library(odocal::odocal ALIAS odocal)
 target_compile_features(odocal PUBLIC cxx_std_17)

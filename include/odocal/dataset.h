@@ -74,6 +74,9 @@ struct Dataset {
   bool has_truth = false;
   ErrorParams truth;
   DiameterModel truth_model = DiameterModel::kAvg;
+  // Non-fatal findings of the loader (e.g. an unknown top-level key of
+  // dataset.yaml), one line each; apps print them to stderr.
+  std::vector<std::string> warnings;
 };
 
 // Loads and validates a dataset directory: an odocal dataset (dataset.yaml)

@@ -1,0 +1,346 @@
+// odocal design-track: which UMBmark square side calibrates best for a robot
+// and its noise (Monte Carlo per side and method, with the Cramer-Rao bound).
+// See docs/track_design.md.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "apps/flags.h"
+#include "odocal/dataset.h"
+#include "odocal/internal/atomic_file.h"
+#include "odocal/track_design.h"
+
+namespace odocal::apps {
+namespace {
+
+bool ParseSides(const std::string& list,
+                std::vector<double>* sides,
+                std::string* error) {
+  sides->clear();
+  std::stringstream stream(list);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() ||
+        !std::isfinite(value) || !(value > 0.0)) {
+      *error =
+          "--sides_m: expected a comma-separated list of positive "
+          "numbers, got \"" +
+          item + "\" in \"" + list + "\"";
+      return false;
+    }
+    sides->push_back(value);
+  }
+  if (sides->empty()) {
+    *error = "--sides_m: empty list";
+    return false;
+  }
+  return true;
+}
+
+// A progress bar on stderr, drawn only once the study has run for a second.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled)
+      : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+
+  void Update(int done, int total) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start_ < std::chrono::seconds(1)) return;
+    if (shown_ && done != total &&
+        now - last_ < std::chrono::milliseconds(200)) {
+      return;
+    }
+    last_ = now;
+    shown_ = true;
+    constexpr int kWidth = 30;
+    const int filled = total > 0 ? kWidth * done / total : kWidth;
+    const double elapsed_s =
+        std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr,
+                 "\rdesign-track [%s%s] %3d%% %d/%d trials %.0f s",
+                 std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, '.').c_str(),
+                 total > 0 ? 100 * done / total : 100,
+                 done,
+                 total,
+                 elapsed_s);
+    std::fflush(stderr);
+  }
+
+  void Finish() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  const bool enabled_;
+  const std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_;
+  bool shown_ = false;
+};
+
+std::string FormatTable(const DesignResult& result) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line,
+                sizeof(line),
+                "%-8s %-11s %-10s %10s %10s %10s %10s %12s %7s\n",
+                "side_m",
+                "method",
+                "",
+                "E_b_rmse",
+                "E_d_rmse",
+                "E_b_bias",
+                "E_d_bias",
+                "validation_m",
+                "failed");
+  out << line;
+  for (const SideResult& side : result.sides) {
+    std::snprintf(line,
+                  sizeof(line),
+                  "%-8g %-11s %-10s %10.3e %10.3e %10s %10s %12s %7s\n",
+                  side.side_m,
+                  "crlb",
+                  "",
+                  side.crlb.e_b_std,
+                  side.crlb.e_d_std,
+                  "",
+                  "",
+                  "",
+                  "");
+    out << line;
+    for (const MethodStats& stats : side.methods) {
+      if (!stats.HasStats(result.trials)) {
+        std::snprintf(line,
+                      sizeof(line),
+                      "%-8g %-11s %-10s %10s %10s %10s %10s %12s %7d\n",
+                      side.side_m,
+                      stats.method.c_str(),
+                      "",
+                      "-",
+                      "-",
+                      "-",
+                      "-",
+                      "-",
+                      stats.failures);
+      } else {
+        std::snprintf(
+            line,
+            sizeof(line),
+            "%-8g %-11s %-10s %10.3e %10.3e %10.2e %10.2e %12.4f %7d\n",
+            side.side_m,
+            stats.method.c_str(),
+            "",
+            stats.e_b_rmse,
+            stats.e_d_rmse,
+            stats.e_b_bias,
+            stats.e_d_bias,
+            stats.validation_error_m,
+            stats.failures);
+      }
+      out << line;
+    }
+  }
+  std::snprintf(line,
+                sizeof(line),
+                "uncalibrated validation error on the %g m square: %.4f m "
+                "(CW %.4f, CCW %.4f)\n",
+                result.validation_side_m,
+                result.uncalibrated.MeanM(),
+                result.uncalibrated.cw_m,
+                result.uncalibrated.ccw_m);
+  out << line << "recommended side:\n";
+  for (const auto& [method, side_m] : result.recommended) {
+    std::snprintf(line, sizeof(line), "  %-11s %g m\n", method.c_str(), side_m);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int RunDesignTrack(int argc, char** argv) {
+  DesignOptions options;
+  std::string robot_dataset;
+  std::string sides = "0.5,1,2,3,4";
+  std::string diameter_model = "avg";
+  std::string noise = "paper";
+  std::string methods;
+  std::string json_path;
+  std::string report_path;
+  bool show_progress = true;
+  double wheel_diameter_m = options.robot.wheel_diameter_left_m;
+  FlagSet flags(
+      "design-track [flags]",
+      "Monte Carlo study of UMBmark calibration on squares of several sides:\n"
+      "per side the Cramer-Rao bound of (E_b, E_d) and, per method, the RMSE "
+      "and bias of\nE_b and E_d and the error left on a noise-free validation "
+      "square driven with the\ncorrected parameters; recommends per method the "
+      "side with the smallest one.\nSee docs/track_design.md.");
+  flags.AddString("robot",
+                  &robot_dataset,
+                  "take the nominal robot (and its speed_mps, dt_s) from this "
+                  "dataset instead of the robot flags");
+  flags.AddDouble(
+      "wheel_diameter_m", &wheel_diameter_m, "nominal wheel diameter, m");
+  flags.AddDouble(
+      "wheelbase_m", &options.robot.wheelbase_m, "nominal wheelbase, m");
+  flags.AddDouble("counts_per_rev",
+                  &options.robot.counts_per_rev,
+                  "encoder counts per wheel revolution (may be fractional)");
+  flags.AddDouble("speed_mps", &options.speed_mps, "wheel speed, m/s");
+  flags.AddDouble("dt_s", &options.dt_s, "sample period, s");
+  flags.AddString(
+      "sides_m", &sides, "comma-separated square sides to compare, m");
+  flags.AddInt("runs_per_direction",
+               &options.runs_per_direction,
+               "runs per direction (CW and CCW) of each calibration");
+  flags.AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
+  flags.AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
+  flags.AddString("diameter_model",
+                  &diameter_model,
+                  "how the true E_d splits between the wheels: avg|left|right");
+  flags.AddString("noise",
+                  &noise,
+                  "final-position std per axis: paper (Table 1) | "
+                  "linear:STD_PER_M | table:FILE (CSV side_m,std_m)");
+  flags.AddDouble("slip_std",
+                  &options.slip_std,
+                  "std of the per-sample multiplicative wheel slip");
+  flags.AddInt("trials", &options.trials, "Monte Carlo trials per side");
+  flags.AddUint64(
+      "seed", &options.seed, "seed; the output depends on it, never on --jobs");
+  flags.AddString("methods",
+                  &methods,
+                  "comma-separated methods (default: all): umbmark, "
+                  "umbmark_y, umbmark_xy, coupled, coupled_y, coupled_xy, "
+                  "refined");
+  flags.AddDouble("validation_side_m",
+                  &options.validation_side_m,
+                  "side of the noise-free validation square, m");
+  flags.AddInt("jobs", &options.jobs, "worker threads");
+  flags.AddString("json",
+                  &json_path,
+                  "write the result (format odocal-design/1) to this file; "
+                  "'-': to stdout instead of the table");
+  flags.AddString("report",
+                  &report_path,
+                  "write an SVG plot of validation error and RMSE vs side");
+  flags.AddBool("progress",
+                &show_progress,
+                "progress bar on stderr when the study runs longer than 1 s");
+  std::vector<std::string> positionals;
+  switch (flags.Parse(argc, argv, &positionals)) {
+    case FlagSet::ParseResult::kHelp:
+      return kExitOk;
+    case FlagSet::ParseResult::kUsageError:
+      return kExitUsage;
+    case FlagSet::ParseResult::kOk:
+      break;
+  }
+  if (!positionals.empty()) {
+    flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");
+    return kExitUsage;
+  }
+  std::string error;
+  if (!ParseSides(sides, &options.sides_m, &error)) {
+    flags.PrintUsageError(error);
+    return kExitUsage;
+  }
+  if (!ParseDiameterModel(diameter_model, &options.diameter_model)) {
+    flags.PrintUsageError(
+        "--diameter_model: expected avg, left or right, got \"" +
+        diameter_model + "\"");
+    return kExitUsage;
+  }
+  if (flags.WasSet("methods") &&
+      !ParseDesignMethods(methods, &options.methods, &error)) {
+    flags.PrintUsageError("--" + error);
+    return kExitUsage;
+  }
+  if (noise.rfind("table:", 0) == 0) {
+    // A table file that cannot be read or parsed is bad input (exit 3).
+    if (!ParseNoiseModel(noise, &options.noise, &error)) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+  } else if (!ParseNoiseModel(noise, &options.noise, &error)) {
+    flags.PrintUsageError("--" + error);
+    return kExitUsage;
+  }
+  if (!robot_dataset.empty()) {
+    for (const char* robot_flag :
+         {"wheel_diameter_m", "wheelbase_m", "counts_per_rev"}) {
+      if (flags.WasSet(robot_flag)) {
+        flags.PrintUsageError(std::string("--robot and --") + robot_flag +
+                              " exclude each other");
+        return kExitUsage;
+      }
+    }
+    Dataset dataset;
+    if (!LoadDataset(robot_dataset, &dataset, &error)) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+    options.robot = dataset.robot;
+    if (!flags.WasSet("speed_mps")) options.speed_mps = dataset.speed_mps;
+    if (!flags.WasSet("dt_s")) options.dt_s = dataset.dt_s;
+  } else {
+    options.robot.wheel_diameter_left_m = wheel_diameter_m;
+    options.robot.wheel_diameter_right_m = wheel_diameter_m;
+  }
+  if (!options.IsValid(&error)) {
+    flags.PrintUsageError(error);
+    return kExitUsage;
+  }
+
+  ProgressBar bar(show_progress);
+  DesignResult result;
+  const bool ok =
+      DesignTrack(options, &result, &error, [&bar](int done, int total) {
+        bar.Update(done, total);
+      });
+  bar.Finish();
+  if (!ok) {
+    std::cerr << "odocal: design-track: " << error << "\n";
+    return kExitEstimation;
+  }
+  for (const SideResult& side : result.sides) {
+    for (const MethodStats& stats : side.methods) {
+      if (stats.failures > 0) {
+        std::cerr << "odocal: " << stats.method << " failed in "
+                  << stats.failures << " of " << result.trials
+                  << " trials at side " << side.side_m
+                  << " m (first: " << stats.first_failure << ")\n";
+      }
+    }
+  }
+  const std::string json = DesignResultToJson(result, options) + "\n";
+  if (json_path == "-") {
+    std::cout << json;
+  } else {
+    std::cout << FormatTable(result);
+    if (!json_path.empty() &&
+        !internal::WriteFileAtomically(json_path, json, &error)) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+  }
+  if (!report_path.empty() &&
+      !internal::WriteFileAtomically(
+          report_path, DesignReportSvg(result), &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace odocal::apps

@@ -1,0 +1,36 @@
+# libFuzzer targets, built with clang++ (-fsanitize=fuzzer,address,undefined).
+# A separate project because the main build uses g++: the top-level
+# tests/CMakeLists.txt builds it as an ExternalProject when clang++ is found
+# and registers fuzz.* ctest tests. The library sources under test are
+# compiled in here (with coverage instrumentation) rather than linked from the
+# g++-built libodocal, which would give the fuzzer no coverage feedback.
+cmake_minimum_required(VERSION 3.16)
+project(odocal_fuzz LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(glog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+set(ODOCAL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+               -fno-omit-frame-pointer -g -O1)
+
+function(odocal_add_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${ODOCAL_ROOT}/include ${ODOCAL_ROOT}/src)
+  target_compile_options(${name} PRIVATE ${FUZZ_FLAGS} -Wall -Wextra)
+  target_link_options(${name} PRIVATE ${FUZZ_FLAGS})
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp)
+endfunction()
+
+odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/internal/csv.cc)
+odocal_add_fuzzer(manifest_fuzzer manifest_fuzzer.cc
+  ${ODOCAL_ROOT}/src/odocal/dataset_loader.cc
+  ${ODOCAL_ROOT}/src/odocal/optiodom_reader.cc
+  ${ODOCAL_ROOT}/src/odocal/internal/csv.cc
+  ${ODOCAL_ROOT}/src/odocal/internal/atomic_file.cc
+  ${ODOCAL_ROOT}/src/odocal/simulation.cc
+  ${ODOCAL_ROOT}/src/odocal/types.cc)

@@ -1,0 +1,148 @@
+// Nonlinear least-squares refinement of the systematic errors E_b, E_d (and,
+// from trajectories with ground truth, the mean wheel scale E_s) over the full
+// encoder logs (CONVENTIONS §6). See docs/refinement.md.
+//
+// Units & frames: metres, radians. Every pose is in its run's frame (start
+// pose (0, 0, 0), x forward, y left, yaw CCW positive). E_b, E_d, E_s are
+// dimensionless ratios (types.h).
+//
+// Residuals:
+//  - UMBmark runs: the predicted final pose (the run's counts integrated with
+//    the candidate parameters) minus the measured final pose; x, y always,
+//    yaw when measured; whitened by Dataset::measurement (std 1 when unknown,
+//    and the covariance is then scaled by the residual variance).
+//  - Trajectory runs with ground truth: predicted minus measured relative
+//    pose over consecutive segments of the ground truth.
+#ifndef ODOCAL_REFINEMENT_H_
+#define ODOCAL_REFINEMENT_H_
+
+#include <cmath>
+#include <string>
+
+#include "Eigen/Core"
+#include "ceres/types.h"
+#include "odocal/dataset.h"
+#include "odocal/types.h"
+
+namespace odocal {
+
+enum class LossType { kNone, kHuber, kCauchy };
+// "none", "huber", "cauchy".
+const char* LossTypeName(LossType loss);
+bool ParseLossType(const std::string& name, LossType* loss);
+
+enum class StartStrategy {
+  // Solve from the given start only.
+  kGiven,
+  // Also screen a coarse grid over the parameter box and solve from the
+  // best distinct grid minima; keep the lowest cost (docs/refinement.md).
+  kGlobal,
+};
+// "given", "global".
+const char* StartStrategyName(StartStrategy strategy);
+bool ParseStartStrategy(const std::string& name, StartStrategy* strategy);
+
+// The physically plausible box; also the Ceres bounds.
+struct ParameterBox {
+  double e_b_min = 0.8, e_b_max = 1.25;
+  double e_d_min = 0.9, e_d_max = 1.1;
+  double e_s_min = 0.8, e_s_max = 1.25;
+};
+
+// How trajectories with ground truth are cut into segments: a segment ends
+// at the first ground-truth sample where the distance travelled (ground
+// truth) reaches max_distance_m or the absolute turned angle reaches
+// max_turn_rad, whichever comes first (docs/refinement.md for the choice).
+struct SegmentationOptions {
+  double max_distance_m = 1.0;
+  double max_turn_rad = M_PI;
+};
+
+struct RefinementOptions {
+  LossType loss = LossType::kNone;
+  // Scale of the robust loss in metres (position residuals; yaw residuals use
+  // the same number of standard deviations). <= 0: automatic, 1.345 (Huber)
+  // or 2.385 (Cauchy) times the position std: the known measurement std, or
+  // else 1.4826 x the median absolute position residual at the start.
+  double loss_scale_m = 0.0;
+  int max_iterations = 100;  // Per Ceres solve.
+  ParameterBox box;
+  StartStrategy start_strategy = StartStrategy::kGlobal;
+  SegmentationOptions segmentation;
+  // 0: silent. >= 1: per-iteration Ceres logging and one line per solve,
+  // under glog VLOG(1) (visible with --v=1). >= 2: the Ceres full report.
+  int verbosity = 0;
+
+  bool IsValid(std::string* error) const;
+};
+
+// A second local minimum of the cost over the box.
+struct RefinementMinimum {
+  double e_b = 1.0;
+  double e_d = 1.0;
+  double e_s = 1.0;
+  double cost = 0.0;  // Ceres cost: 0.5 * sum of squared (whitened) residuals.
+};
+
+struct RefinementResult {
+  double e_b = 1.0;
+  double e_d = 1.0;
+  double e_s = 1.0;
+  bool estimated_scale = false;  // E_s estimated (trajectories) or held at 1.
+  double e_b_std = 0.0;
+  double e_d_std = 0.0;
+  double e_s_std = 0.0;  // 0 unless estimated_scale.
+  // Covariance of (E_b, E_d) or, with estimated_scale, (E_b, E_d, E_s).
+  Eigen::MatrixXd covariance;
+  RobotParams corrected;  // The nominal robot with e_b, e_d, e_s applied.
+
+  double initial_cost = 0.0;  // At the given start.
+  double final_cost = 0.0;
+  int iterations = 0;  // Of the solve that produced the answer.
+  int num_residuals = 0;
+  int num_residual_blocks = 0;
+  int num_starts = 0;   // Ceres solves run (1 with kGiven).
+  int grid_points = 0;  // Grid evaluations of kGlobal (0: grid skipped).
+  // Residual variance used for the covariance: 1 when the measurement std
+  // is known, else 2 final_cost / (num_residuals - num_parameters).
+  double sigma2 = 1.0;
+  bool noise_estimated = false;
+
+  bool usable = false;
+  std::string reason;  // Why not usable ("" when usable).
+  ceres::TerminationType termination = ceres::FAILURE;
+  std::string message;  // Ceres' message.
+
+  // Two distinct minima whose costs differ by less than the 95 % quantile of
+  // chi-square with as many degrees of freedom as estimated parameters
+  // (in units of sigma2): the data do not tell them apart.
+  bool ambiguous = false;
+  bool has_runner_up = false;
+  RefinementMinimum runner_up;  // Lowest distinct other minimum found.
+
+  bool IsUsable() const { return usable; }
+  std::string BriefReport() const;
+};
+
+// The default start: the umbmark_xy closed form for UMBmark datasets, the
+// nominal robot (1, 1, 1) for trajectory datasets. Returns false when the
+// closed form fails (e.g. no CCW run).
+bool DefaultRefinementStart(const Dataset& dataset,
+                            ErrorParams* start,
+                            std::string* error);
+
+// Refines E_b, E_d (and E_s for trajectories) from 'start'. Returns false and
+// fills 'error' for invalid input (invalid options, no run with a measured
+// end or ground truth, a run without counts). A problem that cannot determine
+// the parameters (only CW or only CCW runs; trajectories without turning;
+// a singular Jacobian) returns true with result->usable == false and the
+// reason.
+bool RefineCalibration(const Dataset& dataset,
+                       const RefinementOptions& options,
+                       const ErrorParams& start,
+                       RefinementResult* result,
+                       std::string* error);
+
+}  // namespace odocal
+
+#endif  // ODOCAL_REFINEMENT_H_
