@@ -5,6 +5,7 @@
 // only when i < next_to_write + window (window = 2 x jobs), so at most
 // 'window' finished results wait for an earlier, slower one: memory does
 // not grow with the number of datasets.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -376,17 +377,21 @@ int RunBatch(int argc, char** argv) {
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  char summary[160];
+  struct rusage usage;
+  const double peak_rss_mb =
+      ::getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss / 1024.0 : 0.0;
+  char summary[200];
   std::snprintf(summary,
                 sizeof(summary),
                 "%zu datasets, %zu ok, %zu failed, %.2f s (%.1f datasets/s, "
-                "%zu jobs)",
+                "%zu jobs, peak RSS %.1f MB)",
                 n,
                 n - failed,
                 failed,
                 elapsed_s,
                 elapsed_s > 0.0 ? static_cast<double>(n) / elapsed_s : 0.0,
-                num_workers);
+                num_workers,
+                peak_rss_mb);
   std::cerr << "odocal batch: " << summary << "; wrote " << jsonl_path << "\n";
   return failed == 0 ? kExitOk : kExitEstimation;
 }

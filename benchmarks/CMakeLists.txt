@@ -7,3 +7,12 @@ odocal_set_warnings(odometry_benchmark)
 add_executable(refinement_benchmark refinement_benchmark.cc)
 target_link_libraries(refinement_benchmark PRIVATE odocal glog::glog benchmark::benchmark)
 odocal_set_warnings(refinement_benchmark)
+
+# Track design.
+add_executable(track_design_benchmark track_design_benchmark.cc)
+target_link_libraries(track_design_benchmark PRIVATE odocal glog::glog benchmark::benchmark)
+odocal_set_warnings(track_design_benchmark)
+add_subdirectory(paper)
+add_executable(refinement_study refinement_study.cc)
+target_link_libraries(refinement_study PRIVATE odocal glog::glog)
+odocal_set_warnings(refinement_study)

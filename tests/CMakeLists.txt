@@ -17,6 +17,30 @@ odocal_add_test(dataset_test dataset_loader_test.cc optiodom_reader_test.cc
                 apps/info_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(dataset_test PRIVATE
   ODOCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+# libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built
+# when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
+# corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
+find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
+set(ODOCAL_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under ctest")
+if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
+  include(ExternalProject)
+  ExternalProject_Add(odocal_fuzzers
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${PROJECT_BINARY_DIR}/fuzz
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${ODOCAL_CLANGXX}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  foreach(fuzzer csv_fuzzer manifest_fuzzer)
+    add_test(NAME fuzz.${fuzzer}
+             COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh
+                     ${PROJECT_BINARY_DIR}/fuzz/${fuzzer}
+                     ${PROJECT_SOURCE_DIR}/fuzz/corpus/${fuzzer}
+                     ${ODOCAL_FUZZ_SECONDS}
+                     ${PROJECT_BINARY_DIR}/fuzz/work/${fuzzer}
+                     ${PROJECT_SOURCE_DIR}/fuzz/${fuzzer}.dict)
+    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
 
 # Closed forms and calibration.
 odocal_add_test(calibration_test closed_form_test.cc calibration_test.cc
@@ -27,9 +51,29 @@ odocal_add_test(calibration_test closed_form_test.cc calibration_test.cc
 odocal_add_test(refinement_test
   refinement_test.cc
   internal/residuals/end_pose_residual_test.cc
-  internal/residuals/relative_pose_residual_test.cc)
+  internal/residuals/relative_pose_residual_test.cc
+  apps/refined_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json)
 
 # Track design.
 odocal_add_test(track_design_test track_design_test.cc
                 apps/design_track_cli_test.cc
                 LIBS nlohmann_json::nlohmann_json)
+
+# Fleet.
+odocal_add_test(fleet_test apps/batch_test.cc apps/report_cli_test.cc
+                report_test.cc
+                LIBS nlohmann_json::nlohmann_json)
+# The installed package: cmake --install into a temporary prefix, build
+# examples/consumer against it, run it on a bundled dataset. Not in the
+# sanitizer build (the consumer is built without the sanitizer flags, which
+# cannot link against the instrumented library).
+if(NOT ODOCAL_SANITIZE)
+  add_test(NAME consumer_against_installed_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:odocal_cli>
+                   ${PROJECT_SOURCE_DIR}/datasets/sim-noisy-2m)
+  set_tests_properties(consumer_against_installed_package PROPERTIES
+                       LABELS "fleet;install" TIMEOUT 900)
+endif()

@@ -16,6 +16,14 @@ namespace {
 
 const std::vector<std::string> kClosedForms = {
     "umbmark", "umbmark_y", "umbmark_xy", "coupled", "coupled_y", "coupled_xy"};
+// The default of a UMBmark dataset: the closed forms, then the refinement.
+const std::vector<std::string> kDefaultMethods = {"umbmark",
+                                                  "umbmark_y",
+                                                  "umbmark_xy",
+                                                  "coupled",
+                                                  "coupled_y",
+                                                  "coupled_xy",
+                                                  "refined"};
 
 Dataset Simulate(double side_m, double e_b, double e_d, int runs = 2) {
   SimulationOptions options;
@@ -72,7 +80,7 @@ TEST(CalibrationOptions, RosMethodMustBeKnownAndAmongTheMethods) {
 }
 
 TEST(SupportedMethods, ClosedFormsNeedBothDirections) {
-  EXPECT_EQ(SupportedMethods(Simulate(1.0, 1.0, 1.0)), kClosedForms);
+  EXPECT_EQ(SupportedMethods(Simulate(1.0, 1.0, 1.0)), kDefaultMethods);
   Dataset only_cw = Simulate(1.0, 1.0, 1.0);
   only_cw.runs.resize(2);  // The two CW runs.
   EXPECT_TRUE(SupportedMethods(only_cw).empty());
@@ -90,7 +98,9 @@ TEST(Calibrate, DefaultRunsEveryClosedFormInReportOrder) {
   std::string error;
   ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
       << error;
-  ASSERT_EQ(result.estimates.size(), kClosedForms.size());
+  ASSERT_EQ(result.estimates.size(), kDefaultMethods.size());
+  EXPECT_EQ(result.estimates.back().method, "refined");
+  EXPECT_TRUE(result.estimates.back().usable);
   for (size_t i = 0; i < kClosedForms.size(); ++i) {
     EXPECT_EQ(result.estimates[i].method, kClosedForms[i]);
     EXPECT_TRUE(result.estimates[i].usable);
@@ -100,7 +110,7 @@ TEST(Calibrate, DefaultRunsEveryClosedFormInReportOrder) {
   EXPECT_EQ(result.num_cw, 2);
   EXPECT_EQ(result.num_ccw, 2);
   EXPECT_EQ(result.num_trajectories, 0);
-  EXPECT_EQ(result.ros_method, "umbmark");
+  EXPECT_EQ(result.ros_method, "refined");
   EXPECT_TRUE(result.has_truth);
   EXPECT_EQ(result.truth.e_b, 1.01);
   // E_b and E_d are near the truth: the second-order bias at L = 1 m is
@@ -111,7 +121,10 @@ TEST(Calibrate, DefaultRunsEveryClosedFormInReportOrder) {
     EXPECT_NEAR(estimate.e_d, 1.005, kSecondOrderBias) << estimate.method;
   }
   EXPECT_NEAR(result.Find("umbmark")->e_b, 1.01, kSecondOrderBias);
-  EXPECT_EQ(result.Find("refined"), nullptr);
+  // The refinement has no model bias: exact without noise (1e-9, as in
+  // refinement_test).
+  ASSERT_NE(result.Find("refined"), nullptr);
+  EXPECT_NEAR(result.Find("refined")->e_b, 1.01, 1e-9);
 }
 
 TEST(Calibrate, RunsOnlyTheRequestedMethodsInTheirOrder) {
@@ -226,7 +239,8 @@ TEST(Calibrate, DegenerateEstimateFailsAndNeverYieldsNan) {
   EXPECT_FALSE(Calibrate(dataset, CalibrationOptions(), &result, &error));
   EXPECT_NE(error.find("umbmark: |alpha|"), std::string::npos) << error;
   // The x forms (and the means, alpha_xy = (5 + ~0)/2) fail; the y forms see
-  // y errors of ~0 and stay usable.
+  // y errors of ~0 and stay usable. The refinement cannot explain ends 20 m
+  // off within the parameter box and says so (not usable).
   for (const MethodEstimate& estimate : result.estimates) {
     SCOPED_TRACE(estimate.method);
     const bool y_form =
@@ -262,7 +276,7 @@ TEST(ResultToJson, FollowsTheContractSchema) {
   EXPECT_EQ(json["run_return_errors"][3]["id"], "ccw-02");
   EXPECT_EQ(json["run_return_errors"][3]["direction"], "ccw");
   EXPECT_EQ(json["e_max_syst_before_m"], result.before->e_max_syst_m);
-  ASSERT_EQ(json["estimates"].size(), kClosedForms.size());
+  ASSERT_EQ(json["estimates"].size(), kDefaultMethods.size());
   for (const std::string& method : kClosedForms) {
     SCOPED_TRACE(method);
     const nlohmann::json& estimate = json["estimates"][method];
@@ -291,7 +305,7 @@ TEST(ResultToJson, FollowsTheContractSchema) {
   EXPECT_EQ(json["truth"]["E_b"], 0.99);
   EXPECT_EQ(json["truth"]["E_d"], 1.01);
   EXPECT_EQ(json["truth"]["diameter_model"], "avg");
-  EXPECT_EQ(json["ros_method"], "umbmark");
+  EXPECT_EQ(json["ros_method"], "refined");
 }
 
 TEST(ResultToJson, InfiniteRadiusIsNullAndOptionalFieldsAppearWhenSet) {

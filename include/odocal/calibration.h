@@ -17,6 +17,7 @@
 
 #include "odocal/closed_form.h"
 #include "odocal/dataset.h"
+#include "odocal/refinement.h"
 #include "odocal/types.h"
 
 namespace odocal {
@@ -42,6 +43,8 @@ struct CalibrationOptions {
   // default ("refined" when estimated, else "umbmark"). When set and
   // 'methods' is not empty it must be one of them.
   std::string ros_method;
+  // Options of the "refined" method (docs/refinement.md).
+  RefinementOptions refinement;
 
   bool IsValid(std::string* error) const;
 };
@@ -92,6 +95,11 @@ struct MethodEstimate {
   // True when the data cannot tell the parameters apart (e.g. a singular
   // problem); 'reason' explains.
   std::optional<bool> ambiguous;
+  // Refinement: the lowest other minimum found (set when one was found).
+  std::optional<RefinementMinimum> runner_up;
+  // Refinement: where the solve started, and the solver's verdict.
+  std::optional<ErrorParams> start;
+  std::string solver_message;
 
   // Borenstein's measure predicted after correction: each UMBmark run's
   // encoder log re-integrated with 'corrected', compared with its measured

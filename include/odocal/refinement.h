@@ -17,6 +17,7 @@
 #define ODOCAL_REFINEMENT_H_
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "Eigen/Core"
@@ -54,8 +55,8 @@ struct ParameterBox {
 // truth) reaches max_distance_m or the absolute turned angle reaches
 // max_turn_rad, whichever comes first (docs/refinement.md for the choice).
 struct SegmentationOptions {
-  double max_distance_m = 1.0;
-  double max_turn_rad = M_PI;
+  double max_distance_m = 4.0;
+  double max_turn_rad = std::numeric_limits<double>::infinity();
 };
 
 struct RefinementOptions {

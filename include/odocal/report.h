@@ -37,7 +37,9 @@ std::string ReportMethod(const CalibrationResult& result,
                          const ReportOptions& options);
 
 // Renders the report of 'result' (computed from 'dataset') as an SVG
-// document of 1200 x 900 px. The panels are <g> elements with the ids
+// document 900 px high with one 400 px column per run group (CW and CCW;
+// trajectory runs) plus one for the legend and the methods table: 1200 px
+// wide for a UMBmark dataset. The panels are <g> elements with the ids
 // "title", "paths-cw", "paths-ccw", "paths-trajectories" (only with
 // trajectory runs), "scatter-cw", "scatter-ccw", "legend" and "methods".
 // Returns false and fills 'error' when the dataset has no run with an

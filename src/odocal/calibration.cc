@@ -123,6 +123,23 @@ Json EstimateToJson(const MethodEstimate& estimate,
   if (estimate.final_cost) json["final_cost"] = Number(*estimate.final_cost);
   if (estimate.iterations) json["iterations"] = *estimate.iterations;
   if (estimate.ambiguous) json["ambiguous"] = *estimate.ambiguous;
+  if (estimate.runner_up) {
+    Json runner_up = Json::object();
+    runner_up["E_b"] = Number(estimate.runner_up->e_b);
+    runner_up["E_d"] = Number(estimate.runner_up->e_d);
+    if (estimate.e_s) runner_up["E_s"] = Number(estimate.runner_up->e_s);
+    runner_up["final_cost"] = Number(estimate.runner_up->cost);
+    json["runner_up"] = runner_up;
+  }
+  if (estimate.start) {
+    Json start = Json::object();
+    start["E_b"] = Number(estimate.start->e_b);
+    start["E_d"] = Number(estimate.start->e_d);
+    json["start"] = start;
+  }
+  if (!estimate.solver_message.empty()) {
+    json["solver_message"] = estimate.solver_message;
+  }
   json["usable"] = estimate.usable;
   if (!estimate.reason.empty()) json["reason"] = estimate.reason;
   if (estimate.after) {
@@ -176,6 +193,44 @@ std::string PadLeft(const std::string& text, size_t width) {
   return std::string(width - text.size(), ' ') + text;
 }
 
+// The "refined" method: RefineCalibration from the default start
+// (umbmark_xy, or nominal when that fails or for trajectories).
+void RefineInto(const Dataset& dataset,
+                const RefinementOptions& options,
+                MethodEstimate* estimate) {
+  ErrorParams start;
+  if (!DefaultRefinementStart(dataset, &start, nullptr)) start = ErrorParams();
+  RefinementResult refined;
+  std::string error;
+  if (!RefineCalibration(dataset, options, start, &refined, &error)) {
+    estimate->usable = false;
+    estimate->reason = error;
+    return;
+  }
+  estimate->start = start;
+  estimate->usable = refined.usable;
+  estimate->reason = refined.reason;
+  estimate->e_b = refined.e_b;
+  estimate->e_d = refined.e_d;
+  if (refined.estimated_scale) estimate->e_s = refined.e_s;
+  estimate->corrected = refined.corrected;
+  estimate->final_cost = refined.final_cost;
+  estimate->iterations = refined.iterations;
+  estimate->ambiguous = refined.ambiguous;
+  estimate->solver_message = refined.message;
+  if (refined.has_runner_up) estimate->runner_up = refined.runner_up;
+  if (refined.usable) {
+    estimate->e_b_std = refined.e_b_std;
+    estimate->e_d_std = refined.e_d_std;
+    if (refined.estimated_scale) estimate->e_s_std = refined.e_s_std;
+    const Eigen::MatrixXd& c = refined.covariance;
+    estimate->covariance.assign(c.rows(), std::vector<double>(c.cols()));
+    for (int i = 0; i < c.rows(); ++i) {
+      for (int j = 0; j < c.cols(); ++j) estimate->covariance[i][j] = c(i, j);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> KnownMethodNames() {
@@ -183,6 +238,7 @@ std::vector<std::string> KnownMethodNames() {
   for (ClosedFormMethod method : AllClosedFormMethods()) {
     names.push_back(ClosedFormMethodName(method));
   }
+  names.push_back("refined");
   return names;
 }
 
@@ -197,6 +253,16 @@ std::vector<std::string> SupportedMethods(const Dataset& dataset) {
   if (ComputeReturnErrors(dataset, &errors, nullptr)) {
     for (ClosedFormMethod method : AllClosedFormMethods()) {
       methods.push_back(ClosedFormMethodName(method));
+    }
+    methods.push_back("refined");
+  } else if (dataset.type == ExperimentType::kTrajectories) {
+    // Trajectories: the refinement is the method (ground-truth segments or
+    // measured ends).
+    for (const DatasetRun& run : dataset.runs) {
+      if (run.ground_truth.size() >= 2 || run.has_end) {
+        methods.push_back("refined");
+        break;
+      }
     }
   }
   return methods;
@@ -341,9 +407,10 @@ bool Calibrate(const Dataset& dataset,
         estimate.corrected = closed_form.corrected;
         estimate.closed_form = closed_form;
       }
+    } else if (name == "refined") {
+      RefineInto(dataset, options.refinement, &estimate);
     } else {
-      // Methods other than the closed forms are dispatched above this
-      // branch. IsValid() admits only known names, so this is not reached.
+      // IsValid() admits only known names, so this is not reached.
       estimate.usable = false;
       estimate.reason = "method not implemented";
     }
@@ -554,13 +621,24 @@ std::string FormatResultTable(const CalibrationResult& result) {
       out << PadLeft(Signed(estimate.e_b - result.truth.e_b), 12)
           << PadLeft(Signed(estimate.e_d - result.truth.e_d), 12);
     }
-    if (estimate.e_s) out << "  E_s = " << Fixed(*estimate.e_s, 8);
     if (estimate.e_b_std && estimate.e_d_std) {
-      out << "  (std E_b " << Signed(*estimate.e_b_std) << ", E_d "
-          << Signed(*estimate.e_d_std) << ")";
+      out << "  E_b +- " << Fixed(*estimate.e_b_std, 8) << ", E_d +- "
+          << Fixed(*estimate.e_d_std, 8);
     }
-    if (estimate.ambiguous && *estimate.ambiguous) out << "  ambiguous";
+    if (estimate.e_s) {
+      out << ", E_s = " << Fixed(*estimate.e_s, 8);
+      if (estimate.e_s_std) out << " +- " << Fixed(*estimate.e_s_std, 8);
+    }
     out << "\n";
+    if (estimate.ambiguous && *estimate.ambiguous && estimate.runner_up) {
+      out << "  WARNING: " << estimate.method
+          << " is ambiguous: a second minimum E_b = "
+          << Fixed(estimate.runner_up->e_b, 8)
+          << ", E_d = " << Fixed(estimate.runner_up->e_d, 8) << " (cost "
+          << ShortestDouble(estimate.runner_up->cost) << " vs "
+          << ShortestDouble(estimate.final_cost.value_or(0.0))
+          << ") explains the data equally well within the noise\n";
+    }
   }
   if (result.has_truth) {
     const RobotParams actual =

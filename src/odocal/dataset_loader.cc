@@ -53,52 +53,6 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Rejects YAML nested deeper than kMaxYamlNesting before yaml-cpp sees it:
-// flow brackets are counted over the whole text, block indicators ("- ",
-// "? ", ": ") per line, outside quotes and comments.
-bool CheckYamlNesting(const std::string& text, int* bad_line) {
-  int flow_depth = 0;
-  int line = 1;
-  int indicators_on_line = 0;
-  char quote = 0;
-  bool comment = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      indicators_on_line = 0;
-      comment = false;
-      if (quote == '\'') quote = 0;  // Keep scanning conservatively.
-      continue;
-    }
-    if (comment) continue;
-    if (quote != 0) {
-      if (c == quote) quote = 0;
-      if (c == '\\' && quote == '"') ++i;
-      continue;
-    }
-    const char next = i + 1 < text.size() ? text[i + 1] : ' ';
-    const bool followed_by_space =
-        next == ' ' || next == '\t' || next == '\n' || next == '\r';
-    if (c == '#') {
-      comment = true;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '[' || c == '{') {
-      ++flow_depth;
-    } else if (c == ']' || c == '}') {
-      if (flow_depth > 0) --flow_depth;
-    } else if ((c == '-' || c == '?' || c == ':') && followed_by_space) {
-      ++indicators_on_line;
-    }
-    if (flow_depth + indicators_on_line > kMaxYamlNesting) {
-      *bad_line = line;
-      return false;
-    }
-  }
-  return true;
-}
-
 // The validating walk over a parsed dataset.yaml.
 class ManifestParser {
  public:
@@ -785,13 +739,8 @@ bool ParseManifest(const std::string& yaml_text,
     *error = manifest_name + ": binary data (NUL byte), expected YAML text";
     return false;
   }
-  int bad_line = 0;
-  if (!CheckYamlNesting(yaml_text, &bad_line)) {
-    *error = manifest_name + ":" + std::to_string(bad_line) +
-             ": YAML nested deeper than " + std::to_string(kMaxYamlNesting) +
-             " levels";
-    return false;
-  }
+  // Deep nesting needs no guard here: yaml-cpp 0.7 limits its recursion
+  // (DepthGuard) and throws a ParserException, reported below.
   try {
     const YAML::Node root = YAML::Load(yaml_text);
     ManifestParser parser(dir, manifest_name, dataset, error);

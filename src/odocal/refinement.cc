@@ -16,8 +16,8 @@
 #include "odocal/internal/count_increments.h"
 #include "odocal/internal/diff_drive_kinematics.h"
 #include "odocal/internal/normalize_angle.h"
-#include "odocal/internal/residuals/end_pose_residual.h"
 #include "odocal/internal/residuals/relative_pose_residual.h"
+#include "odocal/internal/residuals/shared_end_pose_cost_function.h"
 #include "odocal/simulation.h"
 
 namespace odocal {
@@ -37,6 +37,8 @@ constexpr int kMaxGridPointsPerAxis = 128;
 constexpr int kMaxGridStarts = 3;
 // Two converged solutions closer than this (in E_b, E_d, E_s) are one minimum.
 constexpr double kSameMinimum = 1e-6;
+// ... and closer than 0.01 std (Mahalanobis distance) to the answer.
+constexpr double kSameMinimumMahalanobis2 = 1e-4;
 // A trajectory data set must turn at least this much in total to observe E_b.
 constexpr double kMinTotalTurn_rad = 0.5 * M_PI;
 // Reciprocal condition number of J^T J below which the problem is singular.
@@ -98,6 +100,18 @@ int AddLog(std::vector<CountIncrement> increments, Terms* terms) {
   return int(terms->logs.size()) - 1;
 }
 
+bool SameCounts(const std::vector<EncoderSample>& a,
+                const std::vector<EncoderSample>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].left_ticks != b[i].left_ticks ||
+        a[i].right_ticks != b[i].right_ticks) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool IsSorted(const std::vector<EncoderSample>& log) {
   for (size_t i = 1; i < log.size(); ++i) {
     if (!(log[i].t_s > log[i - 1].t_s)) return false;
@@ -150,6 +164,8 @@ bool BuildTerms(const Dataset& dataset,
     if (error != nullptr) *error = message;
     return false;
   };
+  // Logs already converted, to skip converting identical ones again.
+  std::vector<std::pair<const std::vector<EncoderSample>*, int>> raw_logs;
   for (const DatasetRun& run : dataset.runs) {
     const bool trajectory = dataset.type == ExperimentType::kTrajectories &&
                             run.ground_truth.size() >= 2;
@@ -181,9 +197,19 @@ bool BuildTerms(const Dataset& dataset,
       continue;
     }
     EndTerm term;
-    term.log = AddLog(internal::MergeProportionalIncrements(
-                          internal::IncrementsFromLog(*log)),
-                      terms);
+    term.log = -1;
+    for (size_t i = 0; i < raw_logs.size(); ++i) {
+      if (SameCounts(*raw_logs[i].first, *log)) {
+        term.log = raw_logs[i].second;
+        break;
+      }
+    }
+    if (term.log < 0) {
+      term.log = AddLog(internal::MergeProportionalIncrements(
+                            internal::IncrementsFromLog(*log)),
+                        terms);
+      if (log == &run.encoders) raw_logs.push_back({log, term.log});
+    }
     term.measured_T_o_b = run.end;
     term.use_yaw = run.has_end_yaw;
     terms->end_terms.push_back(term);
@@ -367,14 +393,20 @@ void AddResiduals(const Terms& terms,
                   const ParameterBox& box,
                   double* params,
                   ceres::Problem* problem) {
+  // Runs with identical logs share one integration per parameter point.
+  std::vector<std::shared_ptr<const internal::EndPosePrediction>> predictions(
+      terms.logs.size());
   for (const EndTerm& term : terms.end_terms) {
+    if (predictions[term.log] == nullptr) {
+      predictions[term.log] = std::make_shared<internal::EndPosePrediction>(
+          terms.logs[term.log], nominal);
+    }
     problem->AddResidualBlock(
-        internal::EndPoseResidual::Create(terms.logs[term.log],
-                                          nominal,
-                                          term.measured_T_o_b,
-                                          term.use_yaw,
-                                          weights.end_position_std_m,
-                                          weights.end_yaw_std_rad),
+        new internal::SharedEndPoseCostFunction(predictions[term.log],
+                                                term.measured_T_o_b,
+                                                term.use_yaw,
+                                                weights.end_position_std_m,
+                                                weights.end_yaw_std_rad),
         MakeLoss(loss.type, loss.end_scale),
         params);
   }
@@ -602,6 +634,33 @@ std::vector<GridMinimum> ScreenGrid(const Terms& terms,
               return a.cost < b.cost;
             });
   return minima;
+}
+
+// "E_b = 1.25" when the answer sits on a bound of the box (within 1e-9 of
+// the box width), else "".
+std::string ActiveBound(const double* params,
+                        const ParameterBox& box,
+                        bool estimate_scale) {
+  const struct {
+    const char* name;
+    double value, lo, hi;
+  } ranges[] = {{"E_b", params[kWheelbaseRatio], box.e_b_min, box.e_b_max},
+                {"E_d", params[kDiameterRatio], box.e_d_min, box.e_d_max},
+                {"E_s", params[kScale], box.e_s_min, box.e_s_max}};
+  for (int i = 0; i < (estimate_scale ? 3 : 2); ++i) {
+    const auto& r = ranges[i];
+    const double tolerance = 1e-9 * (r.hi - r.lo);
+    if (r.value <= r.lo + tolerance || r.value >= r.hi - tolerance) {
+      char buffer[64];
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    "%s = %.6g",
+                    r.name,
+                    r.value <= r.lo + tolerance ? r.lo : r.hi);
+      return buffer;
+    }
+  }
+  return "";
 }
 
 double Clamp(double value, double lo, double hi) {
@@ -900,6 +959,14 @@ bool RefineCalibration(const Dataset& dataset,
   if (best.termination != ceres::CONVERGENCE) {
     out.usable = false;
     out.reason = "the solver did not converge: " + best.message;
+  } else if (const std::string bound =
+                 ActiveBound(best.params, box, terms.estimate_scale);
+             !bound.empty()) {
+    out.usable = false;
+    out.reason = "the optimum lies on the bound " + bound +
+                 " of the parameter box: plausible parameters do not explain "
+                 "the data (widen the box with --e_b_min ... only if the robot "
+                 "really is that far off)";
   } else if (out.noise_estimated && dof <= 0) {
     out.usable = false;
     out.reason =
@@ -944,15 +1011,51 @@ bool RefineCalibration(const Dataset& dataset,
       out.e_b_std = std::sqrt(out.covariance(0, 0));
       out.e_d_std = std::sqrt(out.covariance(1, 1));
       if (terms.estimate_scale) out.e_s_std = std::sqrt(out.covariance(2, 2));
+      // A 2-sigma interval wider than the whole plausible box: the data do
+      // not determine the parameter.
+      const struct {
+        const char* name;
+        double std, width;
+      } spreads[] = {{"E_b", out.e_b_std, box.e_b_max - box.e_b_min},
+                     {"E_d", out.e_d_std, box.e_d_max - box.e_d_min},
+                     {"E_s", out.e_s_std, box.e_s_max - box.e_s_min}};
+      for (int i = 0; i < num_parameters && out.usable; ++i) {
+        if (4.0 * spreads[i].std > spreads[i].width) {
+          out.usable = false;
+          char buffer[200];
+          std::snprintf(buffer,
+                        sizeof(buffer),
+                        "%s is not determined: its std %.3g is more than a "
+                        "quarter of the parameter box (%.3g wide)",
+                        spreads[i].name,
+                        spreads[i].std,
+                        spreads[i].width);
+          out.reason = buffer;
+        }
+      }
     } else {
       out.usable = false;
       out.reason = "singular problem: ceres::Covariance failed";
     }
   }
 
-  // Ambiguity: the lowest distinct other minimum.
-  if (distinct.size() > 1) {
-    const Minimum& second = distinct[1];
+  // Ambiguity: the lowest other minimum that is distinct also in units of
+  // the uncertainty (a flat valley can stop two solves a few 1e-6 apart).
+  const Minimum* runner_up = nullptr;
+  for (size_t k = 1; k < distinct.size() && runner_up == nullptr; ++k) {
+    if (out.usable) {
+      Eigen::VectorXd d(num_parameters);
+      for (int i = 0; i < num_parameters; ++i) {
+        d(i) = distinct[k].params[i] - best.params[i];
+      }
+      if (d.dot(out.covariance.ldlt().solve(d)) < kSameMinimumMahalanobis2) {
+        continue;
+      }
+    }
+    runner_up = &distinct[k];
+  }
+  if (runner_up != nullptr) {
+    const Minimum& second = *runner_up;
     out.has_runner_up = true;
     out.runner_up = {second.params[kWheelbaseRatio],
                      second.params[kDiameterRatio],

@@ -363,10 +363,8 @@ void DrawScatterPanel(const Group& group,
                       double top_px,
                       bool has_corrected,
                       std::string* svg) {
-  *svg += GroupStart("scatter-" + group.key,
-                     left_px,
-                     top_px,
-                     group.label + " return errors, before and after");
+  *svg += GroupStart(
+      "scatter-" + group.key, left_px, top_px, group.label + " return errors");
   Bounds bounds;
   bounds.Add(0.0, 0.0);
   Point before_cog, after_cog;
@@ -411,16 +409,19 @@ void DrawScatterPanel(const Group& group,
     after_cog = {after_cog.x_m / count, after_cog.y_m / count};
     area.Cross(before_cog, 7.0, kNominalColour, 2.4, svg);
     if (has_corrected) area.Cross(after_cog, 7.0, kCorrectedColour, 2.4, svg);
-    const double text_x = left_px + kPlotLeftPx + 6;
-    const double text_y = top_px + kPlotTopPx + 14;
-    *svg +=
-        "<text x=\"" + Px(text_x) + "\" y=\"" + Px(text_y) +
-        "\" font-size=\"10\" fill=\"" + kNominalColour + "\">before: r_cg = " +
-        Fixed(std::hypot(before_cog.x_m, before_cog.y_m), 4) + " m</text>\n";
+    // Above the plot area, right-aligned beside the panel title, so that
+    // the text never hides a point.
+    const double text_x = left_px + kPlotLeftPx + kPlotPx;
+    const double text_y = top_px + 12;
+    *svg += "<text x=\"" + Px(text_x) + "\" y=\"" + Px(text_y) +
+            "\" font-size=\"10\" text-anchor=\"end\" fill=\"" + kNominalColour +
+            "\">before: r_cg = " +
+            Fixed(std::hypot(before_cog.x_m, before_cog.y_m), 4) +
+            " m</text>\n";
     if (has_corrected) {
       *svg += "<text x=\"" + Px(text_x) + "\" y=\"" + Px(text_y + 13) +
-              "\" font-size=\"10\" fill=\"" + kCorrectedColour +
-              "\">after: r_cg = " +
+              "\" font-size=\"10\" text-anchor=\"end\" fill=\"" +
+              kCorrectedColour + "\">after: r_cg = " +
               Fixed(std::hypot(after_cog.x_m, after_cog.y_m), 4) +
               " m</text>\n";
     }
@@ -444,6 +445,7 @@ void LegendLine(double x,
 }
 
 void DrawLegend(const CalibrationResult& result,
+                const std::string& dataset_path,
                 const std::string& method,
                 double left_px,
                 double top_px,
@@ -485,6 +487,13 @@ void DrawLegend(const CalibrationResult& result,
             Escape(text) + "</text>\n";
     y += 17;
   };
+  if (!dataset_path.empty()) {
+    // Long paths keep their end, which names the dataset.
+    line("source: " +
+         (dataset_path.size() > 52
+              ? "..." + dataset_path.substr(dataset_path.size() - 49)
+              : dataset_path));
+  }
   line("robot: D_L = " + Fixed(result.nominal.wheel_diameter_left_m, 4) +
        " m, D_R = " + Fixed(result.nominal.wheel_diameter_right_m, 4) +
        " m, b = " + Fixed(result.nominal.wheelbase_m, 4) + " m");
@@ -641,9 +650,7 @@ bool RenderCalibrationReportSvg(const Dataset& dataset,
       "<g id=\"title\">\n<text x=\"20\" y=\"32\" font-size=\"20\" "
       "font-weight=\"bold\">odocal calibration report: " +
       Escape(result.dataset_name) + "</text>\n";
-  out += "<text x=\"" + Px(width_px - 20) +
-         "\" y=\"32\" font-size=\"12\" text-anchor=\"end\">" +
-         Escape(dataset.source_path) + "</text>\n</g>\n";
+  out += "</g>\n";
   for (size_t i = 0; i < groups.size(); ++i) {
     const double left_px = kPanelPx * static_cast<double>(i);
     DrawPathsPanel(*groups[i], left_px, kTitlePx, corrected != nullptr, &out);
@@ -651,7 +658,7 @@ bool RenderCalibrationReportSvg(const Dataset& dataset,
         *groups[i], left_px, kTitlePx + kPanelPx, corrected != nullptr, &out);
   }
   const double right_px = kPanelPx * static_cast<double>(groups.size());
-  DrawLegend(result, method, right_px, kTitlePx, &out);
+  DrawLegend(result, dataset.source_path, method, right_px, kTitlePx, &out);
   DrawMethodsTable(result, method, right_px, kTitlePx + kPanelPx, &out);
   out += "<text x=\"20\" y=\"" + Px(height_px - 16) +
          "\" font-size=\"10\" fill=\"#555555\">Positions in metres in each "

@@ -229,13 +229,7 @@ class TrialRunner {
         corrected = estimate.corrected;
       } else {
         CHECK_EQ(methods_[m], kRefined);
-        if (!Refine(dataset,
-                    return_errors,
-                    side_m,
-                    &out.e_b,
-                    &out.e_d,
-                    &corrected,
-                    &out.error)) {
+        if (!Refine(dataset, &out.e_b, &out.e_d, &corrected, &out.error)) {
           continue;
         }
       }
@@ -253,27 +247,19 @@ class TrialRunner {
 
  private:
   bool Refine(const Dataset& dataset,
-              const ReturnErrors& return_errors,
-              double side_m,
               double* e_b,
               double* e_d,
               RobotParams* corrected,
               std::string* error) const {
-    // Start from the umbmark_xy closed form (the least biased one, §8);
-    // the nominal robot when it fails.
+    // What `odocal calibrate --methods=refined` does: the default options
+    // (kGlobal: the given start plus a coarse grid over the parameter box,
+    // which matters on large squares where the closed forms start far from
+    // the truth) from the default start (umbmark_xy), or from the nominal
+    // robot when that closed form fails.
     ErrorParams start;
-    ClosedFormEstimate estimate;
-    if (EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
-                           return_errors,
-                           side_m,
-                           options_.robot,
-                           &estimate,
-                           nullptr)) {
-      start.e_b = estimate.e_b;
-      start.e_d = estimate.e_d;
-    }
-    RefinementOptions refinement;
-    refinement.start_strategy = StartStrategy::kGiven;
+    if (!DefaultRefinementStart(dataset, &start, nullptr))
+      start = ErrorParams();
+    const RefinementOptions refinement;
     RefinementResult result;
     if (!RefineCalibration(dataset, refinement, start, &result, error)) {
       return false;

@@ -78,7 +78,7 @@ TEST(CalibrateCli, PrintsTheTableAndWritesJsonAndRosParams) {
   }
   const nlohmann::json json = nlohmann::json::parse(ReadFile(out + "/r.json"));
   EXPECT_EQ(json["format"], "odocal-result/1");
-  EXPECT_EQ(json["estimates"].size(), 6u);
+  EXPECT_EQ(json["estimates"].size(), 7u);  // Six closed forms + refined.
   EXPECT_EQ(json["truth"]["E_b"], 1.01);
   // At L = 1 m the second-order bias is ~1e-3 (CONVENTIONS §8).
   EXPECT_NEAR(json["estimates"]["umbmark"]["E_b"].get<double>(), 1.01, 2e-3);
@@ -108,7 +108,7 @@ TEST(CalibrateCli, PrintsTheTableAndWritesJsonAndRosParams) {
   EXPECT_EQ(params["wheel_radius"].as<double>(), 0.075);
 }
 
-TEST(CalibrateCli, RosParamsDefaultToUmbmark) {
+TEST(CalibrateCli, RosParamsDefaultToRefined) {
   const std::string dataset =
       SimulateDataset("cal-ros", "--side_m=2 --e_b=0.99 --e_d=1.01");
   const std::string out = MakeTempDir("cal-ros-out");
@@ -121,7 +121,7 @@ TEST(CalibrateCli, RosParamsDefaultToUmbmark) {
   const YAML::Node params = YAML::LoadFile(
       out + "/ros.yaml")["diff_drive_controller"]["ros__parameters"];
   EXPECT_NEAR(params["wheel_separation_multiplier"].as<double>(),
-              json["estimates"]["umbmark"]["E_b"].get<double>(),
+              json["estimates"]["refined"]["E_b"].get<double>(),
               1e-15);
 }
 

@@ -51,11 +51,10 @@ TEST(IntegrateIncrements, ConstantRatioFollowsTheAnalyticCircle) {
   }
   // One full turn comes back to the start.
   const int full_turn = 40;
-  const WheelScales<double> closing{2.0 * M_PI * wheelbase_m /
-                                        (full_turn * (right - left)),
-                                    2.0 * M_PI * wheelbase_m /
-                                        (full_turn * (right - left)),
-                                    wheelbase_m};
+  const WheelScales<double> closing{
+      2.0 * M_PI * wheelbase_m / (full_turn * (right - left)),
+      2.0 * M_PI * wheelbase_m / (full_turn * (right - left)),
+      wheelbase_m};
   const Pose2T<double> pose = IntegrateIncrements(
       std::vector<CountIncrement>(full_turn, {left, right}), closing);
   EXPECT_NEAR(pose.x_m, 0.0, 1e-12);
@@ -120,9 +119,11 @@ struct PoseStepFunctor {
 
 TEST(StepExactArc, AutodiffJacobianMatchesNumericDifferentiation) {
   std::unique_ptr<ceres::CostFunction> cost(
-      new ceres::AutoDiffCostFunction<PoseStepFunctor, 3 /* pose */,
-                                      2 /* arcs */, 1 /* b */, 3 /* pose */>(
-          new PoseStepFunctor));
+      new ceres::AutoDiffCostFunction<PoseStepFunctor,
+                                      3 /* pose */,
+                                      2 /* arcs */,
+                                      1 /* b */,
+                                      3 /* pose */>(new PoseStepFunctor));
   // Ceres 2.1 takes a typed null manifold vector.
   std::vector<const ceres::Manifold*>* manifolds = nullptr;
   // GradientChecker differentiates with Ridders' method; from its default
@@ -146,6 +147,87 @@ TEST(StepExactArc, AutodiffJacobianMatchesNumericDifferentiation) {
     ceres::GradientChecker::ProbeResults results;
     EXPECT_TRUE(checker.Probe(blocks, kRelativePrecision, &results))
         << results.error_log;
+  }
+}
+
+// CONVENTIONS §2 written out directly (heading trigonometry every step): the
+// reference for the rotated-heading integrator.
+template <typename T>
+Pose2T<T> DirectIntegration(const std::vector<CountIncrement>& increments,
+                            const WheelScales<T>& scales) {
+  using std::cos;
+  using std::sin;
+  Pose2T<T> pose;
+  for (const CountIncrement& inc : increments) {
+    const T d_left = scales.left_m_per_count * inc.left;
+    const T d_right = scales.right_m_per_count * inc.right;
+    const T ds = T(0.5) * (d_right + d_left);
+    const T dtheta = (d_right - d_left) / scales.wheelbase_m;
+    const T half = T(0.5) * dtheta;
+    const T sinc =
+        abs(half) < T(1e-4) ? T(1.0) - half * half / T(6.0) : sin(half) / half;
+    pose.x_m += ds * sinc * cos(pose.yaw_rad + half);
+    pose.y_m += ds * sinc * sin(pose.yaw_rad + half);
+    pose.yaw_rad += dtheta;
+  }
+  return pose;
+}
+
+std::vector<CountIncrement> WigglyLog(int n) {
+  std::vector<CountIncrement> increments;
+  for (int i = 0; i < n; ++i) {
+    increments.push_back({400.0 + 90.0 * std::sin(0.013 * i),
+                          400.0 + 90.0 * std::cos(0.007 * i) + (i % 3)});
+  }
+  return increments;
+}
+
+TEST(IntegrateIncrements, RotatedHeadingMatchesTheDirectFormulaOverLongLogs) {
+  // 20000 steps of ~2 cm (400 m, ~40 turns): the rotated (cos, sin) drift by
+  // ~1e-16 per step between resyncs every 256 steps; the direct formula
+  // carries its own ~1e-16 per step. Both sum to < 1e-11 m over 400 m.
+  const auto increments = WigglyLog(20000);
+  const WheelScales<double> scales{4.7e-5, 4.8e-5, 0.385};
+  const Pose2T<double> fast = IntegrateIncrements(increments, scales);
+  const Pose2T<double> direct = DirectIntegration(increments, scales);
+  ASSERT_GT(std::abs(direct.yaw_rad), 10.0);  // It does turn a lot.
+  EXPECT_NEAR(fast.x_m, direct.x_m, 1e-11);
+  EXPECT_NEAR(fast.y_m, direct.y_m, 1e-11);
+  EXPECT_NEAR(fast.yaw_rad, direct.yaw_rad, 1e-11);
+}
+
+TEST(IntegrateIncrements, JetDerivativesMatchTheDirectFormula) {
+  using Jet = ceres::Jet<double, 3>;
+  const auto increments = WigglyLog(2000);
+  const WheelScales<Jet> scales{Jet(4.7e-5, 0), Jet(4.8e-5, 1), Jet(0.385, 2)};
+  const Pose2T<Jet> fast = IntegrateIncrements(increments, scales);
+  const Pose2T<Jet> direct = DirectIntegration(increments, scales);
+  // Derivatives are O(1e3..1e5) (metres per metre-per-count); relative 1e-11.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(fast.x_m.v[k],
+                direct.x_m.v[k],
+                1e-11 * std::abs(direct.x_m.v[k]) + 1e-9);
+    EXPECT_NEAR(fast.y_m.v[k],
+                direct.y_m.v[k],
+                1e-11 * std::abs(direct.y_m.v[k]) + 1e-9);
+    EXPECT_NEAR(fast.yaw_rad.v[k],
+                direct.yaw_rad.v[k],
+                1e-11 * std::abs(direct.yaw_rad.v[k]) + 1e-9);
+  }
+}
+
+TEST(SinCos, JetOverloadEqualsCeresSinAndCos) {
+  using Jet = ceres::Jet<double, 2>;
+  Jet u(0.7, 0);
+  u.v[1] = -2.5;
+  Jet s, c;
+  SinCos(u, &s, &c);
+  const Jet s_ref = ceres::sin(u), c_ref = ceres::cos(u);
+  EXPECT_EQ(s.a, s_ref.a);
+  EXPECT_EQ(c.a, c_ref.a);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_DOUBLE_EQ(s.v[k], s_ref.v[k]);
+    EXPECT_DOUBLE_EQ(c.v[k], c_ref.v[k]);
   }
 }
 

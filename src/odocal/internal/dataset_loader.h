@@ -11,10 +11,8 @@
 
 namespace odocal::internal {
 
-// Largest dataset.yaml read (bytes), and deepest nesting accepted (yaml-cpp
-// recurses once per level, so unbounded nesting could overflow the stack).
+// Largest dataset.yaml read (bytes).
 constexpr size_t kMaxManifestBytes = 1 << 20;
-constexpr int kMaxYamlNesting = 64;
 // Most samples generated for one commanded (log-less) UMBmark run, and for all
 // commanded runs of a dataset together.
 constexpr double kMaxCommandedSamplesPerRun = 1e7;

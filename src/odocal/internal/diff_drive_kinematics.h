@@ -28,16 +28,23 @@ namespace odocal::internal {
 // below u^6/5040 < 2e-28, far under double precision.
 constexpr double kSincTaylorThreshold = 1e-4;
 
-// sinc(u) = sin(u)/u, continuous with its derivative through u = 0.
+// sinc(u) given sin(u): sin(u)/u, or its Taylor series for small |u|, so
+// that it is continuous with its derivative through u = 0.
 template <typename T>
-T Sinc(const T& u) {
+T SincFromSin(const T& u, const T& sin_u) {
   using std::abs;
-  using std::sin;
   if (abs(u) < T(kSincTaylorThreshold)) {
     const T u2 = u * u;
     return T(1.0) - u2 / T(6.0) + u2 * u2 / T(120.0);
   }
-  return sin(u) / u;
+  return sin_u / u;
+}
+
+// sinc(u) = sin(u)/u.
+template <typename T>
+T Sinc(const T& u) {
+  using std::sin;
+  return SincFromSin(u, sin(u));
 }
 
 template <typename T>
@@ -47,20 +54,92 @@ struct Pose2T {
   T yaw_rad = T(0.0);
 };
 
-// Advances 'T_o_b' by the exact arc of the wheel arcs d_left_m, d_right_m.
+// sin and cos of u. For a Jet, the scalar sin and cos are computed once and
+// shared by value and derivative (ceres' sin(Jet) and cos(Jet) would each
+// compute both).
 template <typename T>
-void StepExactArc(const T& d_left_m, const T& d_right_m, const T& wheelbase_m,
-                  Pose2T<T>* T_o_b) {
+void SinCos(const T& u, T* sin_u, T* cos_u) {
   using std::cos;
   using std::sin;
+  *sin_u = sin(u);
+  *cos_u = cos(u);
+}
+
+template <typename T, int N>
+void SinCos(const ceres::Jet<T, N>& u,
+            ceres::Jet<T, N>* sin_u,
+            ceres::Jet<T, N>* cos_u) {
+  using std::cos;
+  using std::sin;
+  const T s = sin(u.a);
+  const T c = cos(u.a);
+  sin_u->a = s;
+  sin_u->v = c * u.v;
+  cos_u->a = c;
+  cos_u->v = -s * u.v;
+}
+
+// A pose together with the cosine and sine of its heading. The step below
+// rotates (cos, sin) by the half-turn twice instead of evaluating the
+// trigonometric functions of the heading, so a step costs one sin/cos pair:
+//   cos(theta + h) = cos(theta) cos(h) - sin(theta) sin(h),  h = dtheta/2
+//   sin(theta + h) = sin(theta) cos(h) + cos(theta) sin(h)
+// Rounding in the rotations drifts by ~1e-16 per step;
+// kArcStateResyncSteps bounds it by recomputing (cos, sin) from the heading.
+template <typename T>
+struct ArcState {
+  Pose2T<T> pose;
+  T cos_yaw = T(1.0);
+  T sin_yaw = T(0.0);
+  int steps_since_resync = 0;
+};
+
+constexpr int kArcStateResyncSteps = 256;
+
+template <typename T>
+ArcState<T> MakeArcState(const Pose2T<T>& pose) {
+  ArcState<T> state;
+  state.pose = pose;
+  SinCos(pose.yaw_rad, &state.sin_yaw, &state.cos_yaw);
+  return state;
+}
+
+// The exact arc of the wheel arcs d_left_m, d_right_m (CONVENTIONS §2):
+//   x += ds sinc(dtheta/2) cos(theta + dtheta/2), same with sin for y.
+template <typename T>
+void StepArcState(const T& d_left_m,
+                  const T& d_right_m,
+                  const T& wheelbase_m,
+                  ArcState<T>* state) {
   const T ds_m = T(0.5) * (d_right_m + d_left_m);
   const T dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
   const T half_rad = T(0.5) * dtheta_rad;
-  const T chord_m = ds_m * Sinc(half_rad);
-  const T mid_yaw_rad = T_o_b->yaw_rad + half_rad;
-  T_o_b->x_m += chord_m * cos(mid_yaw_rad);
-  T_o_b->y_m += chord_m * sin(mid_yaw_rad);
-  T_o_b->yaw_rad += dtheta_rad;
+  T sin_half, cos_half;
+  SinCos(half_rad, &sin_half, &cos_half);
+  const T chord_m = ds_m * SincFromSin(half_rad, sin_half);
+  const T cos_mid = state->cos_yaw * cos_half - state->sin_yaw * sin_half;
+  const T sin_mid = state->sin_yaw * cos_half + state->cos_yaw * sin_half;
+  state->pose.x_m += chord_m * cos_mid;
+  state->pose.y_m += chord_m * sin_mid;
+  state->pose.yaw_rad += dtheta_rad;
+  if (++state->steps_since_resync >= kArcStateResyncSteps) {
+    SinCos(state->pose.yaw_rad, &state->sin_yaw, &state->cos_yaw);
+    state->steps_since_resync = 0;
+  } else {
+    state->cos_yaw = cos_mid * cos_half - sin_mid * sin_half;
+    state->sin_yaw = sin_mid * cos_half + cos_mid * sin_half;
+  }
+}
+
+// Advances 'T_o_b' by the exact arc of the wheel arcs d_left_m, d_right_m.
+template <typename T>
+void StepExactArc(const T& d_left_m,
+                  const T& d_right_m,
+                  const T& wheelbase_m,
+                  Pose2T<T>* T_o_b) {
+  ArcState<T> state = MakeArcState(*T_o_b);
+  StepArcState(d_left_m, d_right_m, wheelbase_m, &state);
+  *T_o_b = state.pose;
 }
 
 // Per-sample encoder count increments of one log (exact integers as double).
@@ -87,7 +166,8 @@ WheelScales<T> WheelScalesOf(const RobotParams& robot) {
 
 // The wheel scales of 'nominal' corrected by the error block
 // errors = [E_b, E_d, E_s] (types.h layout) under the avg diameter model:
-//   D_L = 2 D_a E_s / (E_d + 1),  D_R = 2 D_a E_s E_d / (E_d + 1),  b = E_b b_n.
+//   D_L = 2 D_a E_s / (E_d + 1),  D_R = 2 D_a E_s E_d / (E_d + 1),  b = E_b
+//   b_n.
 template <typename T>
 WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
                                      const T& e_b,
@@ -96,7 +176,8 @@ WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
   const T m_per_count_mean =
       T(M_PI * nominal.MeanDiameterM() / nominal.counts_per_rev) * e_s;
   const T two_over = T(2.0) / (e_d + T(1.0));
-  return {m_per_count_mean * two_over, m_per_count_mean * two_over * e_d,
+  return {m_per_count_mean * two_over,
+          m_per_count_mean * two_over * e_d,
           e_b * T(nominal.wheelbase_m)};
 }
 
@@ -105,12 +186,14 @@ template <typename T>
 Pose2T<T> IntegrateIncrements(const std::vector<CountIncrement>& increments,
                               const WheelScales<T>& scales,
                               Pose2T<T> start = Pose2T<T>()) {
+  ArcState<T> state = MakeArcState(start);
   for (const CountIncrement& inc : increments) {
-    StepExactArc(scales.left_m_per_count * inc.left,
-                 scales.right_m_per_count * inc.right, scales.wheelbase_m,
-                 &start);
+    StepArcState(scales.left_m_per_count * inc.left,
+                 scales.right_m_per_count * inc.right,
+                 scales.wheelbase_m,
+                 &state);
   }
-  return start;
+  return state.pose;
 }
 
 }  // namespace odocal::internal

@@ -77,6 +77,11 @@ Axis MakeAxis(double min_value, double max_value, bool log_axis) {
     const int step = std::max(1, static_cast<int>(std::ceil((hi - lo) / 8.0)));
     for (double e = lo; e <= hi + 1e-9; e += step) {
       axis.ticks.push_back(std::pow(10.0, e));
+      // Few decades: label 2 and 5 times each decade too.
+      if (hi - lo <= 3.0 && e < hi - 1e-9) {
+        axis.ticks.push_back(2.0 * std::pow(10.0, e));
+        axis.ticks.push_back(5.0 * std::pow(10.0, e));
+      }
     }
     return axis;
   }

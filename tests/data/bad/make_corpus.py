@@ -54,8 +54,8 @@ odocal("manifest-not-a-map", "- format: odocal/1\n",
        "dataset.yaml: (top level): expected a map")
 odocal("binary-manifest", "format: odocal/1\n\x00\x01\x02robot:\n",
        "dataset.yaml: binary data")
-odocal("deep-nesting", "format: odocal/1\nname: " + "[" * 200 + "]" * 200 + "\n",
-       "dataset.yaml:2: YAML nested deeper than 64")
+odocal("deep-nesting", "format: odocal/1\nname: " + "[" * 5000 + "]" * 5000 + "\n",
+       "dataset.yaml:", "YAML syntax error")
 odocal("unknown-format", manifest(fmt="format: odocal/2\n"),
        'dataset.yaml: format: unknown format "odocal/2"')
 odocal("missing-format", manifest(fmt=""), "dataset.yaml: format: missing")

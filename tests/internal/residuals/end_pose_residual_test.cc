@@ -8,6 +8,7 @@
 #include "ceres/gradient_checker.h"
 #include "gtest/gtest.h"
 #include "odocal/internal/count_increments.h"
+#include "odocal/internal/residuals/shared_end_pose_cost_function.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
 
@@ -101,9 +102,12 @@ TEST(EndPoseResidual, JacobianMatchesNumericDifferentiation) {
   ceres::NumericDiffOptions numeric_options;
   numeric_options.ridders_relative_initial_step_size = 1e-6;
   ceres::GradientChecker checker(cost.get(), manifolds, numeric_options);
-  // Ridders' extrapolation agrees to ~1e-9 relative on these O(1..1e3)
-  // entries; 1e-7 leaves margin for rounding in the 200-step sums.
-  constexpr double kRelativePrecision = 1e-7;
+  // The checker compares entry by entry. Ridders' differences carry an
+  // absolute rounding noise of ~10 eps |r| / h = 10 * 1e-16 * 60 / 1e-6 ~ 6e-8
+  // (|r| ~ 60 whitened, h ~ 1e-6): on the smallest entry here (d x / d E_b ~
+  // 0.1) that is ~6e-7 relative, so the bound is 2e-6; the large entries
+  // (~1e2..1e3) agree to ~1e-10.
+  constexpr double kRelativePrecision = 2e-6;
   for (const auto& at : {std::vector<double>{0.97, 1.03, 0.99},
                          std::vector<double>{1.2, 0.92, 1.1}}) {
     const double* blocks[] = {at.data()};
@@ -166,6 +170,60 @@ TEST(IncrementsBetween, InterpolatesPartialSamples) {
   ASSERT_EQ(whole.size(), 2u);
   EXPECT_DOUBLE_EQ(whole[0].left, 20.0);
   EXPECT_DOUBLE_EQ(whole[1].right, 60.0);
+}
+
+TEST(SharedEndPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
+  const RobotParams nominal;
+  std::vector<CountIncrement> log;
+  for (int i = 0; i < 300; ++i) {
+    log.push_back({250.0 + (i % 9) * 13.0, 310.0 - (i % 4) * 17.0});
+  }
+  const auto increments = Share(log);
+  auto prediction =
+      std::make_shared<const EndPosePrediction>(increments, nominal);
+  const Pose2 measured[2] = {{1.0, 2.0, 0.3}, {1.1, 1.9, -3.0}};
+  const bool use_yaw[2] = {true, false};
+  std::unique_ptr<ceres::CostFunction> shared[2], twin[2];
+  for (int k = 0; k < 2; ++k) {
+    shared[k] = std::make_unique<SharedEndPoseCostFunction>(
+        prediction, measured[k], use_yaw[k], 0.05, 0.01);
+    twin[k].reset(EndPoseResidual::Create(
+        increments, nominal, measured[k], use_yaw[k], 0.05, 0.01));
+    EXPECT_EQ(shared[k]->num_residuals(), twin[k]->num_residuals());
+  }
+  // Alternate points, with and without Jacobians, so that the memo is both
+  // hit and invalidated.
+  const double points[][3] = {{0.97, 1.03, 0.99},
+                              {0.97, 1.03, 0.99},
+                              {1.1, 0.95, 1.0},
+                              {0.97, 1.03, 0.99}};
+  for (int p = 0; p < 4; ++p) {
+    for (int k = 0; k < 2; ++k) {
+      for (bool with_jacobian : {false, true}) {
+        const double* blocks[] = {points[p]};
+        double r_shared[3], r_twin[3], j_shared[9], j_twin[9];
+        double* jac_shared[] = {j_shared};
+        double* jac_twin[] = {j_twin};
+        ASSERT_TRUE(shared[k]->Evaluate(
+            blocks, r_shared, with_jacobian ? jac_shared : nullptr));
+        ASSERT_TRUE(twin[k]->Evaluate(
+            blocks, r_twin, with_jacobian ? jac_twin : nullptr));
+        // Same template, same operations: equal to the last bit except for
+        // the order of whitening (one rounding): 1e-13 relative.
+        for (int i = 0; i < twin[k]->num_residuals(); ++i) {
+          EXPECT_NEAR(
+              r_shared[i], r_twin[i], 1e-13 * (1 + std::abs(r_twin[i])));
+          if (!with_jacobian) continue;
+          for (int j = 0; j < 3; ++j) {
+            EXPECT_NEAR(j_shared[i * 3 + j],
+                        j_twin[i * 3 + j],
+                        1e-13 * (1 + std::abs(j_twin[i * 3 + j])))
+                << p << k << i << j;
+          }
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
