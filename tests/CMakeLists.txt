@@ -77,3 +77,19 @@ if(NOT ODOCAL_SANITIZE)
   set_tests_properties(consumer_against_installed_package PROPERTIES
                        LABELS "fleet;install" TIMEOUT 900)
 endif()
+
+# Independent cross-check.
+# A pure-Python (stdlib only) second implementation of CONVENTIONS §2-§5, §7
+# checks the odocal binary from the outside (docs/testing.md).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME independent_cross_check
+           COMMAND ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/tests/independent/check_conventions.py
+                   --odocal $<TARGET_FILE:odocal_cli>
+                   --datasets ${PROJECT_SOURCE_DIR}/datasets)
+  set_tests_properties(independent_cross_check PROPERTIES
+                       LABELS "independent" TIMEOUT 120)
+else()
+  message(STATUS "python3 not found: test independent_cross_check not registered")
+endif()
