@@ -242,13 +242,9 @@ int RunBatch(int argc, char** argv) {
                   "k mod n = i, for i in [0, n)");
   AddMethodFlags(&flags, &method_flags);
   std::vector<std::string> datasets;
-  switch (flags.Parse(argc, argv, &datasets)) {
-    case FlagSet::ParseResult::kHelp:
-      return kExitOk;
-    case FlagSet::ParseResult::kUsageError:
-      return kExitUsage;
-    case FlagSet::ParseResult::kOk:
-      break;
+  int exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &datasets, &exit_code)) {
+    return exit_code;
   }
   if (jsonl_path.empty()) {
     flags.PrintUsageError("--jsonl=FILE is required");

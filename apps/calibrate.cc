@@ -55,13 +55,9 @@ int RunCalibrate(int argc, char** argv) {
                   "method whose parameters --ros_params writes (default: "
                   "refined when estimated, else umbmark)");
   std::vector<std::string> positionals;
-  switch (flags.Parse(argc, argv, &positionals)) {
-    case FlagSet::ParseResult::kHelp:
-      return kExitOk;
-    case FlagSet::ParseResult::kUsageError:
-      return kExitUsage;
-    case FlagSet::ParseResult::kOk:
-      break;
+  int exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+    return exit_code;
   }
   if (positionals.empty()) {
     flags.PrintUsageError("a DATASET directory is required");

@@ -238,13 +238,9 @@ int RunDesignTrack(int argc, char** argv) {
                 &show_progress,
                 "progress bar on stderr when the study runs longer than 1 s");
   std::vector<std::string> positionals;
-  switch (flags.Parse(argc, argv, &positionals)) {
-    case FlagSet::ParseResult::kHelp:
-      return kExitOk;
-    case FlagSet::ParseResult::kUsageError:
-      return kExitUsage;
-    case FlagSet::ParseResult::kOk:
-      break;
+  int exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+    return exit_code;
   }
   if (!positionals.empty()) {
     flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");

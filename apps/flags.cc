@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/exit_codes.h"
 #include "odocal/internal/atomic_file.h"
 
 namespace odocal::apps {
@@ -174,6 +175,23 @@ FlagSet::ParseResult FlagSet::Parse(int argc, char** argv,
     flag->set = true;
   }
   return ParseResult::kOk;
+}
+
+bool FlagSet::ParseOrExit(int argc,
+                          char** argv,
+                          std::vector<std::string>* positionals,
+                          int* exit_code) {
+  switch (Parse(argc, argv, positionals)) {
+    case ParseResult::kOk:
+      return true;
+    case ParseResult::kHelp:
+      *exit_code = kExitOk;
+      return false;
+    case ParseResult::kUsageError:
+      break;
+  }
+  *exit_code = kExitUsage;
+  return false;
 }
 
 std::string FlagSet::Help() const {

@@ -35,6 +35,14 @@ class FlagSet {
   ParseResult Parse(int argc, char** argv,
                     std::vector<std::string>* positionals);
 
+  // Parse() for a command's entry point: returns true when the command should
+  // go on; otherwise false with 'exit_code' set (kExitOk after --help,
+  // kExitUsage after a usage error).
+  bool ParseOrExit(int argc,
+                   char** argv,
+                   std::vector<std::string>* positionals,
+                   int* exit_code);
+
   bool WasSet(const std::string& name) const;
   std::string Help() const;
   // Prints "odocal: <message>" and the usage line to stderr.

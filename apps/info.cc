@@ -152,13 +152,9 @@ int RunInfo(int argc, char** argv) {
                 "odometry path length.");
   flags.AddString("json", &json_path, "also write the summary as JSON here");
   std::vector<std::string> positionals;
-  switch (flags.Parse(argc, argv, &positionals)) {
-    case FlagSet::ParseResult::kHelp:
-      return kExitOk;
-    case FlagSet::ParseResult::kUsageError:
-      return kExitUsage;
-    case FlagSet::ParseResult::kOk:
-      break;
+  int exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+    return exit_code;
   }
   if (positionals.size() != 1) {
     flags.PrintUsageError(positionals.empty()

@@ -48,13 +48,9 @@ int RunSimulate(int argc, char** argv) {
                   "is written (0 = exact)");
   flags.AddUint64("seed", &options.seed, "seed of the std::mt19937_64");
   std::vector<std::string> positionals;
-  switch (flags.Parse(argc, argv, &positionals)) {
-    case FlagSet::ParseResult::kHelp:
-      return kExitOk;
-    case FlagSet::ParseResult::kUsageError:
-      return kExitUsage;
-    case FlagSet::ParseResult::kOk:
-      break;
+  int exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+    return exit_code;
   }
   if (!positionals.empty()) {
     flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");
