@@ -40,7 +40,6 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(src)
 if(ODOCAL_BUILD_APPS)
-  find_package(gflags REQUIRED)
   add_subdirectory(apps)
 endif()
 if(ODOCAL_BUILD_TESTS)

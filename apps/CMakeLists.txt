@@ -13,6 +13,6 @@ set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(odocal_cli PRIVATE ${PROJECT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(odocal_cli PRIVATE odocal glog::glog gflags
+target_link_libraries(odocal_cli PRIVATE odocal glog::glog
                       yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal_cli)

@@ -119,6 +119,9 @@ int RunCalibrate(int argc, char** argv) {
   }
   std::cerr << "odocal: loaded " << dataset.runs.size() << " runs from "
             << positionals[0] << "\n";
+  for (const std::string& warning : dataset.warnings) {
+    std::cerr << "odocal: warning: " << warning << "\n";
+  }
 
   CalibrationResult result;
   if (!Calibrate(dataset, options, &result, &error)) {
@@ -139,26 +142,25 @@ int RunCalibrate(int argc, char** argv) {
     if (!warning.empty()) std::cerr << "odocal: warning: " << warning << "\n";
   }
 
-  // Outputs only after every estimate succeeded; each file whole or not at
-  // all.
-  if (!json_path.empty() &&
-      !internal::WriteFileAtomically(
-          json_path, ResultToJson(result) + "\n", &error)) {
-    std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
+  // Outputs only after every estimate succeeded, and all files or none.
+  std::vector<internal::FileContent> outputs;
+  if (!json_path.empty()) {
+    outputs.push_back({json_path, ResultToJson(result) + "\n"});
   }
-  if (!ros_params_path.empty() &&
-      !internal::WriteFileAtomically(ros_params_path, ros_yaml, &error)) {
+  if (!ros_params_path.empty()) outputs.push_back({ros_params_path, ros_yaml});
+  if (!report_path.empty()) {
+    std::string svg;
+    if (!RenderCalibrationReportSvg(dataset, result, &svg, &error)) {
+      std::cerr << "odocal: --report: " << error << "\n";
+      return kExitInput;
+    }
+    outputs.push_back({report_path, std::move(svg)});
+  }
+  if (!internal::WriteFilesAtomically(outputs, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
   if (!report_path.empty()) {
-    std::string svg;
-    if (!RenderCalibrationReportSvg(dataset, result, &svg, &error) ||
-        !internal::WriteFileAtomically(report_path, svg, &error)) {
-      std::cerr << "odocal: --report: " << error << "\n";
-      return kExitInput;
-    }
     std::cerr << "odocal: wrote " << report_path << "\n";
   }
   std::cout << FormatResultTable(result);

@@ -286,6 +286,9 @@ int RunDesignTrack(int argc, char** argv) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;
     }
+    for (const std::string& warning : dataset.warnings) {
+      std::cerr << "odocal: warning: " << warning << "\n";
+    }
     options.robot = dataset.robot;
     if (!flags.WasSet("speed_mps")) options.speed_mps = dataset.speed_mps;
     if (!flags.WasSet("dt_s")) options.dt_s = dataset.dt_s;

@@ -36,30 +36,49 @@ bool ParseInt64(const std::string& text, long long* value) {
 
 FlagSet::FlagSet(std::string usage, std::string description)
     : usage_(std::move(usage)), description_(std::move(description)) {
-  flags_.push_back({"help", "", "show this help", "", true, false,
-                    [](const std::string&) { return true; }});
+  flags_.push_back(
+      {"help", "", "show this help", "", true, false, [](const std::string&) {
+         return true;
+       }});
 }
 
-void FlagSet::AddString(const std::string& name, std::string* value,
+void FlagSet::AddString(const std::string& name,
+                        std::string* value,
                         const std::string& help) {
-  flags_.push_back({name, "STRING", help, *value, false, false,
+  flags_.push_back({name,
+                    "STRING",
+                    help,
+                    *value,
+                    false,
+                    false,
                     [value](const std::string& text) {
                       *value = text;
                       return true;
                     }});
 }
 
-void FlagSet::AddDouble(const std::string& name, double* value,
+void FlagSet::AddDouble(const std::string& name,
+                        double* value,
                         const std::string& help) {
-  flags_.push_back({name, "NUMBER", help, internal::FormatDouble(*value),
-                    false, false, [value](const std::string& text) {
-                      return ParseDouble(text, value);
-                    }});
+  flags_.push_back(
+      {name,
+       "NUMBER",
+       help,
+       internal::FormatDouble(*value),
+       false,
+       false,
+       [value](const std::string& text) { return ParseDouble(text, value); }});
 }
 
-void FlagSet::AddInt(const std::string& name, int* value,
+void FlagSet::AddInt(const std::string& name,
+                     int* value,
                      const std::string& help) {
-  flags_.push_back({name, "INT", help, std::to_string(*value), false, false,
+  flags_.push_back({name,
+                    "INT",
+                    help,
+                    std::to_string(*value),
+                    false,
+                    false,
                     [value](const std::string& text) {
                       long long parsed = 0;
                       if (!ParseInt64(text, &parsed) || parsed < INT32_MIN ||
@@ -71,9 +90,15 @@ void FlagSet::AddInt(const std::string& name, int* value,
                     }});
 }
 
-void FlagSet::AddUint64(const std::string& name, uint64_t* value,
+void FlagSet::AddUint64(const std::string& name,
+                        uint64_t* value,
                         const std::string& help) {
-  flags_.push_back({name, "UINT", help, std::to_string(*value), false, false,
+  flags_.push_back({name,
+                    "UINT",
+                    help,
+                    std::to_string(*value),
+                    false,
+                    false,
                     [value](const std::string& text) {
                       long long parsed = 0;
                       if (!ParseInt64(text, &parsed) || parsed < 0) {
@@ -84,9 +109,15 @@ void FlagSet::AddUint64(const std::string& name, uint64_t* value,
                     }});
 }
 
-void FlagSet::AddBool(const std::string& name, bool* value,
+void FlagSet::AddBool(const std::string& name,
+                      bool* value,
                       const std::string& help) {
-  flags_.push_back({name, "", help, *value ? "true" : "false", true, false,
+  flags_.push_back({name,
+                    "",
+                    help,
+                    *value ? "true" : "false",
+                    true,
+                    false,
                     [value](const std::string& text) {
                       if (text == "true" || text == "1") {
                         *value = true;
@@ -113,7 +144,8 @@ bool FlagSet::WasSet(const std::string& name) const {
   return false;
 }
 
-FlagSet::ParseResult FlagSet::Parse(int argc, char** argv,
+FlagSet::ParseResult FlagSet::Parse(int argc,
+                                    char** argv,
                                     std::vector<std::string>* positionals) {
   bool flags_done = false;
   for (int i = 1; i < argc; ++i) {
@@ -167,9 +199,9 @@ FlagSet::ParseResult FlagSet::Parse(int argc, char** argv,
       }
     }
     if (!flag->assign(value)) {
-      PrintUsageError("--" + name + ": invalid value \"" + value + "\"" +
-                      (flag->type.empty() ? "" : " (expected " + flag->type +
-                                                     ")"));
+      PrintUsageError(
+          "--" + name + ": invalid value \"" + value + "\"" +
+          (flag->type.empty() ? "" : " (expected " + flag->type + ")"));
       return ParseResult::kUsageError;
     }
     flag->set = true;

@@ -20,19 +20,23 @@ class FlagSet {
   // 'usage' is the synopsis after "odocal", e.g. "calibrate DATASET [flags]".
   FlagSet(std::string usage, std::string description);
 
-  void AddString(const std::string& name, std::string* value,
+  void AddString(const std::string& name,
+                 std::string* value,
                  const std::string& help);
-  void AddDouble(const std::string& name, double* value,
+  void AddDouble(const std::string& name,
+                 double* value,
                  const std::string& help);
   void AddInt(const std::string& name, int* value, const std::string& help);
-  void AddUint64(const std::string& name, uint64_t* value,
+  void AddUint64(const std::string& name,
+                 uint64_t* value,
                  const std::string& help);
   void AddBool(const std::string& name, bool* value, const std::string& help);
 
   // Parses argv[1..argc) (argv[0] is the command name). Non-flag arguments
   // are appended to 'positionals'. On kUsageError a one-line message and the
   // usage are printed to stderr; on kHelp the help is printed to stdout.
-  ParseResult Parse(int argc, char** argv,
+  ParseResult Parse(int argc,
+                    char** argv,
                     std::vector<std::string>* positionals);
 
   // Parse() for a command's entry point: returns true when the command should

@@ -177,7 +177,11 @@ int RunInfo(int argc, char** argv) {
   }
   if (!json_path.empty() &&
       !internal::WriteFileAtomically(
-          json_path, ToJson(dataset).dump(2) + "\n", &error)) {
+          json_path,
+          ToJson(dataset).dump(
+              2, ' ', false, nlohmann::json::error_handler_t::replace) +
+              "\n",
+          &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

@@ -10,7 +10,7 @@ add_dependencies(odocal_test_util odocal_cli)
 # Core.
 odocal_add_test(kinematics_test internal/diff_drive_kinematics_test.cc)
 odocal_add_test(simulation_test simulation_test.cc)
-odocal_add_test(cli_test apps/cli_test.cc)
+odocal_add_test(cli_test apps/cli_test.cc apps/output_safety_test.cc)
 
 # Datasets.
 odocal_add_test(dataset_test dataset_loader_test.cc optiodom_reader_test.cc

@@ -137,6 +137,15 @@ struct CalibrationResult {
   const MethodEstimate* Find(const std::string& method) const;
 };
 
+// The "refined" method: RefineCalibration with 'options' from the default
+// start (DefaultRefinementStart: umbmark_xy, or the nominal robot when that
+// fails or for trajectories). Fills the refinement fields of 'estimate'
+// (not 'method' or 'after'); a failed solve leaves usable = false and the
+// reason in 'reason'.
+void RefineInto(const Dataset& dataset,
+                const RefinementOptions& options,
+                MethodEstimate* estimate);
+
 // Runs the methods of 'options' on 'dataset'. Returns false and fills
 // 'error' (one line naming the method and the reason) when the options are
 // invalid, a requested method is not supported by the dataset, or an

@@ -72,10 +72,10 @@ bool ParseNoiseModel(const std::string& spec,
                      std::string* error);
 
 // Every method design-track can run, in report order: the six closed forms
-// (closed_form.h) and, when the library has the refinement, "refined".
+// (closed_form.h) and "refined" -- KnownMethodNames() of calibration.h.
 std::vector<std::string> DesignMethodNames();
-// Parses a comma-separated list of DesignMethodNames(); rejects unknown and
-// repeated names and an empty list.
+// ParseMethodList() of calibration.h with the error prefixed "methods: ":
+// rejects unknown and repeated names and an empty list.
 bool ParseDesignMethods(const std::string& list,
                         std::vector<std::string>* methods,
                         std::string* error);

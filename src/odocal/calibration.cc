@@ -193,8 +193,8 @@ std::string PadLeft(const std::string& text, size_t width) {
   return std::string(width - text.size(), ' ') + text;
 }
 
-// The "refined" method: RefineCalibration from the default start
-// (umbmark_xy, or nominal when that fails or for trajectories).
+}  // namespace
+
 void RefineInto(const Dataset& dataset,
                 const RefinementOptions& options,
                 MethodEstimate* estimate) {
@@ -230,8 +230,6 @@ void RefineInto(const Dataset& dataset,
     }
   }
 }
-
-}  // namespace
 
 std::vector<std::string> KnownMethodNames() {
   std::vector<std::string> names;
@@ -491,7 +489,9 @@ std::string ResultToJson(const CalibrationResult& result) {
     truth["diameter_model"] = DiameterModelName(result.truth_model);
     json["truth"] = truth;
   }
-  return json.dump(2);
+  // Invalid UTF-8 in names or ids is replaced, not thrown on (no exception
+  // crosses the API).
+  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string RosParamsYaml(const CalibrationResult& result,

@@ -1,8 +1,11 @@
 // WriteDataset: the odocal dataset format of CONTRACT (dataset.yaml + CSVs).
 #include <sys/stat.h>
 
+#include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <set>
 #include <sstream>
 
 #include "odocal/dataset.h"
@@ -34,13 +37,52 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
   return csv.str();
 }
 
+// A YAML double-quoted scalar: backslash, quote and control characters
+// escaped, so that any name or id reads back as written.
+std::string YamlQuoted(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      quoted += '\\';
+      quoted += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char escape[8];
+      std::snprintf(escape,
+                    sizeof(escape),
+                    "\\x%02x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
+      quoted += escape;
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "\"";
+}
+
+// The file name stem of a run's CSVs: its id when that is a plain file name
+// ([A-Za-z0-9._-], not starting with '.'), else "run-<index>"; made unique
+// among 'used'.
+std::string FileStem(const std::string& id,
+                     size_t index,
+                     std::set<std::string>* used) {
+  bool plain = !id.empty() && id[0] != '.';
+  for (const char c : id) {
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '.' ||
+                      c == '_' || c == '-');
+  }
+  std::string stem = plain ? id : "run-" + std::to_string(index + 1);
+  while (!used->insert(stem).second) stem += "_";
+  return stem;
+}
+
 }  // namespace
 
 const char* ExperimentTypeName(ExperimentType type) {
   return type == ExperimentType::kUmbmark ? "umbmark" : "trajectories";
 }
 
-bool WriteDataset(const Dataset& dataset, const std::string& dir,
+bool WriteDataset(const Dataset& dataset,
+                  const std::string& dir,
                   std::string* error) {
   if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
     *error = dir + ": cannot create directory: " + std::strerror(errno);
@@ -49,7 +91,7 @@ bool WriteDataset(const Dataset& dataset, const std::string& dir,
   const RobotParams& robot = dataset.robot;
   std::ostringstream yaml;
   yaml << "format: odocal/1\n";
-  yaml << "name: \"" << dataset.name << "\"\n";
+  yaml << "name: " << YamlQuoted(dataset.name) << "\n";
   yaml << "robot:\n";
   yaml << "  counts_per_rev: " << FormatDouble(robot.counts_per_rev) << "\n";
   if (robot.wheel_diameter_left_m == robot.wheel_diameter_right_m) {
@@ -84,22 +126,25 @@ bool WriteDataset(const Dataset& dataset, const std::string& dir,
     }
   }
   yaml << "runs:\n";
-  for (const DatasetRun& run : dataset.runs) {
-    yaml << "  - id: \"" << run.id << "\"\n";
+  std::set<std::string> used_stems;
+  for (size_t index = 0; index < dataset.runs.size(); ++index) {
+    const DatasetRun& run = dataset.runs[index];
+    const std::string stem = FileStem(run.id, index, &used_stems);
+    yaml << "  - id: " << YamlQuoted(run.id) << "\n";
     if (run.direction != Direction::kNone) {
       yaml << "    direction: " << DirectionName(run.direction) << "\n";
     }
     if (!run.encoders_commanded && !run.encoders.empty()) {
-      const std::string file = run.id + ".csv";
-      yaml << "    encoders: \"" << file << "\"\n";
-      if (!internal::WriteFileAtomically(dir + "/" + file,
-                                         EncoderCsv(run.encoders), error)) {
+      const std::string file = stem + ".csv";
+      yaml << "    encoders: " << YamlQuoted(file) << "\n";
+      if (!internal::WriteFileAtomically(
+              dir + "/" + file, EncoderCsv(run.encoders), error)) {
         return false;
       }
     }
     if (!run.ground_truth.empty()) {
-      const std::string file = run.id + "-gt.csv";
-      yaml << "    ground_truth: \"" << file << "\"\n";
+      const std::string file = stem + "-gt.csv";
+      yaml << "    ground_truth: " << YamlQuoted(file) << "\n";
       if (!internal::WriteFileAtomically(
               dir + "/" + file, TrajectoryCsv(run.ground_truth), error)) {
         return false;
@@ -123,8 +168,8 @@ bool WriteDataset(const Dataset& dataset, const std::string& dir,
     yaml << ", diameter_model: " << DiameterModelName(dataset.truth_model)
          << "}\n";
   }
-  return internal::WriteFileAtomically(dir + "/dataset.yaml", yaml.str(),
-                                       error);
+  return internal::WriteFileAtomically(
+      dir + "/dataset.yaml", yaml.str(), error);
 }
 
 }  // namespace odocal

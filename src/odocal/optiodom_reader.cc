@@ -349,7 +349,17 @@ bool LoadOptiOdom(const std::string& dir,
           number <= metadata.num_runs / 2 ? Direction::kCw : Direction::kCcw;
       run.has_end = true;
       run.has_end_yaw = true;
-      run.end = run.ground_truth.back().T_o_b;
+      // The end in the run frame (the first ground-truth pose; OptiOdom
+      // recordings start at the origin, so this is the last pose itself).
+      const Pose2& T_w_b0 = run.ground_truth.front().T_o_b;
+      const Pose2& T_w_b1 = run.ground_truth.back().T_o_b;
+      const double dx_m = T_w_b1.x_m - T_w_b0.x_m;
+      const double dy_m = T_w_b1.y_m - T_w_b0.y_m;
+      const double cos_yaw = std::cos(T_w_b0.yaw_rad);
+      const double sin_yaw = std::sin(T_w_b0.yaw_rad);
+      run.end = {cos_yaw * dx_m + sin_yaw * dy_m,
+                 -sin_yaw * dx_m + cos_yaw * dy_m,
+                 T_w_b1.yaw_rad - T_w_b0.yaw_rad};
       const double area = SignedAreaTimesTwo(run.ground_truth);
       if ((run.direction == Direction::kCw) != (area < 0.0)) {
         *error =

@@ -7,18 +7,19 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "ceres/ceres.h"
 #include "glog/logging.h"
 #include "nlohmann/json.hpp"
+#include "odocal/calibration.h"
 #include "odocal/closed_form.h"
 #include "odocal/dataset.h"
+#include "odocal/internal/count_increments.h"
+#include "odocal/internal/csv.h"
 #include "odocal/internal/diff_drive_kinematics.h"
 #include "odocal/internal/residuals/end_pose_residual.h"
 #include "odocal/internal/svg_plot.h"
@@ -35,91 +36,41 @@ bool Fail(std::string* error, const std::string& message) {
   return false;
 }
 
-std::string Trim(const std::string& text) {
-  const size_t begin = text.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const size_t end = text.find_last_not_of(" \t\r");
-  return text.substr(begin, end - begin + 1);
-}
-
-// Parses the whole of 'text' as a finite double.
-bool ParseFiniteDouble(const std::string& text, double* value) {
-  const std::string trimmed = Trim(text);
-  if (trimmed.empty()) return false;
-  char* end = nullptr;
-  const double parsed = std::strtod(trimmed.c_str(), &end);
-  if (end != trimmed.c_str() + trimmed.size() || !std::isfinite(parsed)) {
-    return false;
-  }
-  *value = parsed;
-  return true;
-}
-
 bool LoadNoiseTable(const std::string& path,
                     std::vector<std::pair<double, double>>* table,
                     std::string* error) {
-  std::ifstream in(path);
-  if (!in) return Fail(error, path + ": cannot open the noise table");
-  std::string line;
-  int line_number = 0;
-  bool have_header = false;
-  table->clear();
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    const std::string where = path + ":" + std::to_string(line_number) + ": ";
-    if (!have_header) {
-      std::string header;
-      for (char c : trimmed) {
-        if (c != ' ' && c != '\t') header += c;
-      }
-      if (header != "side_m,std_m") {
-        return Fail(error,
-                    where + "expected the header \"side_m,std_m\", got \"" +
-                        trimmed + "\"");
-      }
-      have_header = true;
-      continue;
-    }
-    const size_t comma = trimmed.find(',');
-    if (comma == std::string::npos ||
-        trimmed.find(',', comma + 1) != std::string::npos) {
-      return Fail(
-          error,
-          where + "expected two columns side_m,std_m, got \"" + trimmed + "\"");
-    }
+  internal::CsvOptions csv_options;
+  csv_options.skip_comments_and_blank_lines = true;
+  internal::CsvTable csv;
+  if (!internal::ReadCsvFile(path, csv_options, &csv, error) ||
+      !internal::CheckCsvHeader(csv, {"side_m", "std_m"}, error)) {
+    return false;
+  }
+  if (csv.rows.empty()) {
+    return Fail(error,
+                path + ":" + std::to_string(csv.header_line) +
+                    ": the noise table has no rows");
+  }
+  std::vector<std::pair<double, double>> points;
+  for (const internal::CsvRow& row : csv.rows) {
+    const std::string where = internal::CsvLocation(csv, row);
     double side_m = 0.0;
     double std_m = 0.0;
-    if (!ParseFiniteDouble(trimmed.substr(0, comma), &side_m)) {
-      return Fail(error,
-                  where + "side_m: expected a number, got \"" +
-                      Trim(trimmed.substr(0, comma)) + "\"");
-    }
-    if (!ParseFiniteDouble(trimmed.substr(comma + 1), &std_m)) {
-      return Fail(error,
-                  where + "std_m: expected a number, got \"" +
-                      Trim(trimmed.substr(comma + 1)) + "\"");
+    if (!internal::CsvFiniteDouble(csv, row, 0, "side_m", &side_m, error) ||
+        !internal::CsvFiniteDouble(csv, row, 1, "std_m", &std_m, error)) {
+      return false;
     }
     if (!(side_m > 0.0)) return Fail(error, where + "side_m: must be > 0");
     if (!(std_m >= 0.0)) return Fail(error, where + "std_m: must be >= 0");
-    if (!table->empty() && !(side_m > table->back().first)) {
+    if (!points.empty() && !(side_m > points.back().first)) {
       return Fail(error,
                   where +
                       "side_m: must be larger than the previous "
                       "row's (rows sorted by side, no repeats)");
     }
-    table->emplace_back(side_m, std_m);
+    points.emplace_back(side_m, std_m);
   }
-  if (!have_header) {
-    return Fail(error,
-                path +
-                    ": empty noise table (expected the header "
-                    "\"side_m,std_m\" and at least one row)");
-  }
-  if (table->empty()) {
-    return Fail(error, path + ": the noise table has no rows");
-  }
+  *table = std::move(points);
   return true;
 }
 
@@ -139,10 +90,6 @@ uint64_t TrialSeed(uint64_t seed, double side_m, int trial) {
   return Mix64(Mix64(Mix64(seed) ^ side_bits) ^ static_cast<uint64_t>(trial));
 }
 
-bool IsClosedForm(const std::string& method, ClosedFormMethod* closed_form) {
-  return ParseClosedFormMethod(method, closed_form);
-}
-
 // The actual robot in the avg parameterisation of WheelScalesFromErrors.
 ErrorParams AvgParameterisation(const RobotParams& nominal,
                                 const ErrorParams& truth,
@@ -153,17 +100,6 @@ ErrorParams AvgParameterisation(const RobotParams& nominal,
   avg.e_d = actual.wheel_diameter_right_m / actual.wheel_diameter_left_m;
   avg.e_s = actual.MeanDiameterM() / nominal.MeanDiameterM();
   return avg;
-}
-
-std::vector<internal::CountIncrement> Increments(
-    const std::vector<EncoderSample>& log) {
-  std::vector<internal::CountIncrement> increments;
-  increments.reserve(log.size());
-  for (size_t k = 1; k < log.size(); ++k) {
-    increments.push_back({double(log[k].left_ticks - log[k - 1].left_ticks),
-                          double(log[k].right_ticks - log[k - 1].right_ticks)});
-  }
-  return increments;
 }
 
 // What one method gave in one trial.
@@ -214,7 +150,7 @@ class TrialRunner {
       }
       RobotParams corrected;
       ClosedFormMethod closed_form;
-      if (IsClosedForm(methods_[m], &closed_form)) {
+      if (ParseClosedFormMethod(methods_[m], &closed_form)) {
         ClosedFormEstimate estimate;
         if (!EstimateClosedForm(closed_form,
                                 return_errors,
@@ -246,28 +182,22 @@ class TrialRunner {
   }
 
  private:
-  bool Refine(const Dataset& dataset,
-              double* e_b,
-              double* e_d,
-              RobotParams* corrected,
-              std::string* error) const {
-    // What `odocal calibrate --methods=refined` does: the default options
-    // (kGlobal: the given start plus a coarse grid over the parameter box,
-    // which matters on large squares where the closed forms start far from
-    // the truth) from the default start (umbmark_xy), or from the nominal
-    // robot when that closed form fails.
-    ErrorParams start;
-    if (!DefaultRefinementStart(dataset, &start, nullptr))
-      start = ErrorParams();
-    const RefinementOptions refinement;
-    RefinementResult result;
-    if (!RefineCalibration(dataset, refinement, start, &result, error)) {
-      return false;
-    }
-    if (!result.IsUsable()) return Fail(error, "refined: " + result.reason);
-    *e_b = result.e_b;
-    *e_d = result.e_d;
-    *corrected = result.corrected;
+  // What `odocal calibrate --methods=refined` does (RefineInto): the
+  // default options (kGlobal: the given start plus a coarse grid over the
+  // parameter box, which matters on large squares where the closed forms
+  // start far from the truth) from the default start (umbmark_xy), or from
+  // the nominal robot when that closed form fails.
+  static bool Refine(const Dataset& dataset,
+                     double* e_b,
+                     double* e_d,
+                     RobotParams* corrected,
+                     std::string* error) {
+    MethodEstimate estimate;
+    RefineInto(dataset, RefinementOptions(), &estimate);
+    if (!estimate.usable) return Fail(error, "refined: " + estimate.reason);
+    *e_b = estimate.e_b;
+    *e_d = estimate.e_d;
+    *corrected = estimate.corrected;
     return true;
   }
 
@@ -385,7 +315,7 @@ bool ParseNoiseModel(const std::string& spec,
   const std::string table = "table:";
   if (spec.rfind(linear, 0) == 0) {
     double std_per_m = 0.0;
-    if (!ParseFiniteDouble(spec.substr(linear.size()), &std_per_m) ||
+    if (!internal::ParseFiniteDouble(spec.substr(linear.size()), &std_per_m) ||
         std_per_m < 0.0) {
       return Fail(error,
                   "noise: linear:STD_PER_M needs a finite number >= 0, "
@@ -415,41 +345,16 @@ bool ParseNoiseModel(const std::string& spec,
                   spec + "\"");
 }
 
-std::vector<std::string> DesignMethodNames() {
-  std::vector<std::string> names;
-  for (ClosedFormMethod method : AllClosedFormMethods()) {
-    names.push_back(ClosedFormMethodName(method));
-  }
-  names.push_back(kRefined);
-  return names;
-}
+std::vector<std::string> DesignMethodNames() { return KnownMethodNames(); }
 
 bool ParseDesignMethods(const std::string& list,
                         std::vector<std::string>* methods,
                         std::string* error) {
   CHECK(methods != nullptr);
-  const std::vector<std::string> known = DesignMethodNames();
-  std::vector<std::string> out;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    name = Trim(name);
-    if (name.empty())
-      return Fail(error, "methods: empty name in \"" + list + "\"");
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      std::string all;
-      for (const std::string& k : known) all += (all.empty() ? "" : ", ") + k;
-      return Fail(
-          error,
-          "methods: unknown method \"" + name + "\" (known: " + all + ")");
-    }
-    if (std::find(out.begin(), out.end(), name) != out.end()) {
-      return Fail(error, "methods: \"" + name + "\" given twice");
-    }
-    out.push_back(name);
+  std::string list_error;
+  if (!ParseMethodList(list, methods, &list_error)) {
+    return Fail(error, "methods: " + list_error);
   }
-  if (out.empty()) return Fail(error, "methods: empty list");
-  *methods = out;
   return true;
 }
 
@@ -478,10 +383,9 @@ bool DesignOptions::IsValid(std::string* error) const {
     return Fail(error, "slip_std: must be a finite number >= 0");
   }
   if (trials < 1) return Fail(error, "trials: must be >= 1");
-  const std::vector<std::string> known = DesignMethodNames();
   std::set<std::string> unique;
   for (const std::string& method : methods) {
-    if (std::find(known.begin(), known.end(), method) == known.end()) {
+    if (!IsKnownMethod(method)) {
       return Fail(error, "methods: unknown method \"" + method + "\"");
     }
     if (!unique.insert(method).second) {
@@ -540,7 +444,7 @@ bool ComputeCramerRaoBound(const RobotParams& nominal,
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
     auto increments =
         std::make_shared<const std::vector<internal::CountIncrement>>(
-            Increments(CommandedSquareCounts(
+            internal::IncrementsFromLog(CommandedSquareCounts(
                 nominal, side_m, direction, speed_mps, dt_s)));
     std::unique_ptr<ceres::CostFunction> cost(
         internal::EndPoseResidual::Create(increments,
@@ -601,7 +505,7 @@ ValidationError ComputeValidationError(const RobotParams& nominal,
     const std::vector<EncoderSample> log =
         CommandedSquareCounts(controller, side_m, direction, speed_mps, dt_s);
     const internal::Pose2T<double> end =
-        internal::IntegrateIncrements(Increments(log), scales);
+        internal::IntegrateIncrements(internal::IncrementsFromLog(log), scales);
     const double distance_m = std::hypot(end.x_m, end.y_m);
     (direction == Direction::kCw ? out.cw_m : out.ccw_m) = distance_m;
   }
@@ -642,7 +546,7 @@ bool DesignTrack(const DesignOptions& options,
   DesignResult out;
   out.trials = options.trials;
   out.validation_side_m = options.validation_side_m;
-  out.methods = options.methods.empty() ? DesignMethodNames() : options.methods;
+  out.methods = options.methods.empty() ? KnownMethodNames() : options.methods;
   out.uncalibrated = ComputeValidationError(options.robot,
                                             options.errors,
                                             options.diameter_model,
@@ -791,7 +695,9 @@ std::string DesignResultToJson(const DesignResult& result,
     recommended[method] = side_m;
   }
   json["recommended"] = recommended;
-  return json.dump(2);
+  // Invalid UTF-8 in names or ids is replaced, not thrown on (no exception
+  // crosses the API).
+  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string DesignReportSvg(const DesignResult& result) {

@@ -75,6 +75,7 @@ bool ParseCsv(const std::string& content,
               std::string* error) {
   table->file = file;
   table->header.clear();
+  table->header_line = 1;
   table->rows.clear();
   if (content.empty()) {
     *error = Location(file, 1) + "file is empty";
@@ -103,8 +104,9 @@ bool ParseCsv(const std::string& content,
     }
   }
 
-  // Lines, without their "\n" or "\r\n".
+  // Lines, without their "\n" or "\r\n", with their 1-based numbers.
   std::vector<std::string> lines;
+  std::vector<int> line_numbers;
   size_t start = 0;
   while (start < content.size()) {
     size_t end = content.find('\n', start);
@@ -112,7 +114,20 @@ bool ParseCsv(const std::string& content,
     if (end == std::string::npos) end = content.size();
     if (end > start && content[end - 1] == '\r') --end;
     lines.push_back(content.substr(start, end - start));
+    line_numbers.push_back(static_cast<int>(lines.size()));
     start = next;
+  }
+  if (options.skip_comments_and_blank_lines) {
+    size_t kept = 0;
+    for (size_t i = 0; i < lines.size(); ++i) {
+      const std::string trimmed = Trim(lines[i]);
+      if (trimmed.empty() || trimmed[0] == '#') continue;
+      lines[kept] = lines[i];
+      line_numbers[kept] = line_numbers[i];
+      ++kept;
+    }
+    lines.resize(kept);
+    line_numbers.resize(kept);
   }
   // Trailing blank lines are tolerated; blank lines between rows are not.
   size_t num_lines = lines.size();
@@ -127,12 +142,13 @@ bool ParseCsv(const std::string& content,
   std::vector<std::string> names = options.column_names;
   if (options.has_header) {
     table->header = SplitFields(lines[0]);
+    table->header_line = line_numbers[0];
     num_columns = table->header.size();
     names = table->header;
     first_row = 1;
   }
   for (size_t i = first_row; i < num_lines; ++i) {
-    const int line_number = static_cast<int>(i) + 1;
+    const int line_number = line_numbers[i];
     if (Trim(lines[i]).empty()) {
       *error = Location(file, line_number) + "blank line between rows";
       return false;
@@ -202,8 +218,8 @@ bool CheckCsvHeader(const CsvTable& table,
   for (size_t i = 0; i < table.header.size(); ++i) {
     got += (i == 0 ? "" : ",") + table.header[i];
   }
-  *error = Location(table.file, 1) + "header: expected \"" + want + "\", got " +
-           QuoteForMessage(got);
+  *error = Location(table.file, table.header_line) + "header: expected \"" +
+           want + "\", got " + QuoteForMessage(got);
   return false;
 }
 

@@ -6,6 +6,8 @@
 // another control character (binary data), a blank line between rows, a row
 // whose field count differs from the header's (or from 'expected_columns'),
 // and, through the typed parsers below, fields that are not exactly a number.
+// Optionally (CsvOptions::skip_comments_and_blank_lines) '#' comment lines and
+// blank lines are skipped instead.
 #ifndef ODOCAL_INTERNAL_CSV_H_
 #define ODOCAL_INTERNAL_CSV_H_
 
@@ -23,6 +25,7 @@ struct CsvRow {
 struct CsvTable {
   std::string file;                 // The name used in error messages.
   std::vector<std::string> header;  // Empty when read without a header.
+  int header_line = 1;              // 1-based line of the header.
   std::vector<CsvRow> rows;         // Data rows (without the header).
 };
 
@@ -33,6 +36,10 @@ struct CsvOptions {
   int expected_columns = 0;
   // Without a header: the column names used in messages about a short row.
   std::vector<std::string> column_names;
+  // Skip blank lines and lines whose first non-blank character is '#'
+  // anywhere in the file (also before the header) instead of refusing blank
+  // lines between rows; line numbers in messages stay those of the file.
+  bool skip_comments_and_blank_lines = false;
 };
 
 // Splits 'content' (the bytes of the file called 'file') into rows. Returns
