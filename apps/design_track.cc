@@ -12,6 +12,7 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flags.h"
+#include "odocal/calibration.h"
 #include "odocal/dataset.h"
 #include "odocal/internal/atomic_file.h"
 #include "odocal/track_design.h"
@@ -258,8 +259,8 @@ int RunDesignTrack(int argc, char** argv) {
     return kExitUsage;
   }
   if (flags.WasSet("methods") &&
-      !ParseDesignMethods(methods, &options.methods, &error)) {
-    flags.PrintUsageError("--" + error);
+      !ParseMethodList(methods, &options.methods, &error)) {
+    flags.PrintUsageError("--methods: " + error);
     return kExitUsage;
   }
   if (noise.rfind("table:", 0) == 0) {

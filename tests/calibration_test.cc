@@ -164,11 +164,14 @@ TEST(Calibrate, BorensteinMeasureBeforeAndAfterFollowsFirstOrderTheory) {
   const double alpha = 0.5 * M_PI * (1.0 - 1.0 / e_b);
   const double beta = 2.0 * side_m * (e_d - 1.0) / ((e_d + 1.0) * e_b * b_n);
   const double order = std::abs(alpha) + std::abs(beta);
-  // The first-order formula leaves a second-order remainder ~ L order^2; we
-  // allow 10 L order^2.
+  // The first-order formula leaves a second-order remainder ~ L order^2:
+  // tests/independent/closed_form_remainder.py (an independent simulation)
+  // measures at most 1.52 L order^2 over L in {0.2 ... 4} m, E_b, E_d in
+  // {0.99, 0.995, 1.005, 1.01}; we allow twice that.
+  constexpr double kBeforeRemainderFactor = 3.0;
   EXPECT_NEAR(result.before->e_max_syst_m,
               FirstOrderEmax(side_m, alpha, beta),
-              10.0 * side_m * order * order);
+              kBeforeRemainderFactor * side_m * order * order);
   EXPECT_EQ(result.before->cw.x_m, result.return_errors->x_cw_m);
   EXPECT_EQ(result.before->ccw.y_m, result.return_errors->y_ccw_m);
 
@@ -179,7 +182,9 @@ TEST(Calibrate, BorensteinMeasureBeforeAndAfterFollowsFirstOrderTheory) {
     // the return error of the true robot relative to the corrected one,
     // alpha' = (pi/2)(1/E_b^ - 1/E_b) and beta' = beta - beta^, to first
     // order; the remainder is ~ L order (|alpha'| + |beta'|) (cross terms
-    // with the first correction), for which we allow a factor 10.
+    // with the first correction). The same script measures at most 3.33
+    // times that (all six forms, same grid); we allow about twice that.
+    constexpr double kAfterRemainderFactor = 7.0;
     const double alpha_after = 0.5 * M_PI * (1.0 / estimate.e_b - 1.0 / e_b);
     const double beta_believed = 2.0 * side_m * (estimate.e_d - 1.0) /
                                  ((estimate.e_d + 1.0) * estimate.e_b * b_n);
@@ -187,7 +192,7 @@ TEST(Calibrate, BorensteinMeasureBeforeAndAfterFollowsFirstOrderTheory) {
     const double order_after = std::abs(alpha_after) + std::abs(beta_after);
     EXPECT_NEAR(estimate.after->e_max_syst_m,
                 FirstOrderEmax(side_m, alpha_after, beta_after),
-                10.0 * side_m * order * order_after + 1e-9);
+                kAfterRemainderFactor * side_m * order * order_after + 1e-9);
     EXPECT_EQ(
         estimate.after->e_max_syst_m,
         std::max(estimate.after->cw.RadiusM(), estimate.after->ccw.RadiusM()));

@@ -469,10 +469,21 @@ void SimulateErrors(const RoundTripCase& c, ReturnErrors* errors) {
 //   y form:  alpha + 2 alpha^2 + 2.5 beta^2
 //   mean:    alpha + 0.5 alpha^2 + 0.5 beta^2
 // and the coupled term adds pi b_n (x_cw - x_ccw)/(16 L^2) = -(pi b_n/4L)
-// beta_x (first order). What is left is third order: we allow
-// kThirdOrderFactor (|alpha| + |beta|)^3. beta itself is right to first
-// order; we allow a second-order kSecondOrderFactor (|alpha| + |beta|)^2.
-constexpr double kThirdOrderFactor = 10.0;
+// beta_x (first order). Neglected are the third-order terms and, in the x
+// form, a term -(E_d - 1)^2 / 2 independent of L (in-place turns with unequal
+// wheels also move the robot; since E_d - 1 ~ beta b_n / L it rivals
+// 1.5 beta^2 on small squares). We allow c_form (order^3 + (E_d - 1)^2),
+// order = |alpha| + |beta|, with c_form about twice the largest ratio
+// |alpha_form - formula| / (order^3 + (E_d - 1)^2) measured by the
+// independent tests/independent/closed_form_remainder.py over L in
+// {0.2 ... 4} m, E_b, E_d in {0.99, 0.995, 1.005, 1.01} (this test's
+// cases are on that grid): x 1.195, y 0.517, mean 0.839. (Against order^3
+// alone the x form's ratio reaches 24 at L = 0.2 m: the turn term.)
+constexpr double kXFormRemainderFactor = 2.5;
+constexpr double kYFormRemainderFactor = 1.0;
+constexpr double kXyFormRemainderFactor = 1.7;
+// beta is right to first order; the same script measures |beta_form - beta|
+// up to 1.13 order^2 (y form; x 1.07, mean 0.30): we allow 2 order^2.
 constexpr double kSecondOrderFactor = 2.0;
 
 TEST(EstimateClosedForm, RoundTripsFollowTheSecondOrderBiasOfEachForm) {
@@ -486,19 +497,29 @@ TEST(EstimateClosedForm, RoundTripsFollowTheSecondOrderBiasOfEachForm) {
     const TrueAngles truth = TrueAnglesOf(c.e_b, c.e_d, c.side_m, b_n);
     const double a = truth.alpha_rad, be = truth.beta_rad;
     const double order = std::abs(a) + std::abs(be);
-    const double third = kThirdOrderFactor * order * order * order;
+    const double neglected =
+        order * order * order + (c.e_d - 1.0) * (c.e_d - 1.0);
     const double second = kSecondOrderFactor * order * order;
     const double coupled_shift = -M_PI * b_n / (4.0 * c.side_m) * be;
-    // The coupled shift uses the estimated beta_x (second-order error).
-    const double coupled_tol = third + M_PI * b_n / (4.0 * c.side_m) * second;
+    // The coupled shift uses the estimated beta_x (second-order error): the
+    // script measures the coupled remainder at most 0.91 (neglected +
+    // (pi b_n/4L) order^2), below this sum of the x form's and that term.
+    const double coupled_tol = kXFormRemainderFactor * neglected +
+                               M_PI * b_n / (4.0 * c.side_m) * second;
     const struct {
       ClosedFormMethod method;
       double expected_alpha_rad;
       double tolerance_rad;
     } expectations[] = {
-        {ClosedFormMethod::kUmbmark, a - a * a - 1.5 * be * be, third},
-        {ClosedFormMethod::kUmbmarkY, a + 2 * a * a + 2.5 * be * be, third},
-        {ClosedFormMethod::kUmbmarkXy, a + 0.5 * a * a + 0.5 * be * be, third},
+        {ClosedFormMethod::kUmbmark,
+         a - a * a - 1.5 * be * be,
+         kXFormRemainderFactor * neglected},
+        {ClosedFormMethod::kUmbmarkY,
+         a + 2 * a * a + 2.5 * be * be,
+         kYFormRemainderFactor * neglected},
+        {ClosedFormMethod::kUmbmarkXy,
+         a + 0.5 * a * a + 0.5 * be * be,
+         kXyFormRemainderFactor * neglected},
         {ClosedFormMethod::kCoupled,
          a - a * a - 1.5 * be * be + coupled_shift,
          coupled_tol},

@@ -320,6 +320,116 @@ TEST(RefineCalibration, MonteCarloErrorIsOnTheCramerRaoBound) {
   EXPECT_NEAR(rmse_d / std::sqrt(crlb(1, 1)), 1.0, kRelativeTolerance);
 }
 
+// x, y and yaw residuals of every run, integrated independently (odometry.h
+// with the ApplyErrors robot) and whitened by the TRUE stds.
+std::vector<double> IndependentPoseResiduals(const Dataset& dataset,
+                                             double e_b,
+                                             double e_d,
+                                             double position_std_m,
+                                             double yaw_std_rad) {
+  const RobotParams robot = ApplyErrors(dataset.robot, {e_b, e_d, 1.0});
+  std::vector<double> residuals;
+  for (const DatasetRun& run : dataset.runs) {
+    const Pose2 end = IntegrateOdometry(robot, run.encoders);
+    residuals.push_back((end.x_m - run.end.x_m) / position_std_m);
+    residuals.push_back((end.y_m - run.end.y_m) / position_std_m);
+    residuals.push_back(
+        internal::NormalizeAngle(end.yaw_rad - run.end.yaw_rad) / yaw_std_rad);
+  }
+  return residuals;
+}
+
+// Position and yaw are two noise groups: a group whose std the dataset does
+// not give (measurement.yaw_std_rad = 0: unknown) has its variance estimated
+// from its own residuals, the other one keeps its known std. The reported
+// covariance must then be the inverse information with the TRUE stds
+// (central-difference Jacobian at the truth), and the estimator must reach
+// that bound. Yaw is measured ~25x more precisely than position here (one
+// 2 mrad heading error is ~8 mm after a 4 m side, against 50 mm position
+// noise), so ignoring it or pooling it with the position residuals (one
+// shared sigma^2, 1 m treated as 1 rad) is far off.
+TEST(RefineCalibration, UnknownYawStdIsEstimatedAsItsOwnNoiseGroup) {
+  const ErrorParams truth{1.01, 0.995, 1.0};
+  constexpr double kPositionStd_m = 0.05;
+  constexpr double kYawStd_rad = 0.002;
+  constexpr int kTrials = 200;
+  // Mean of the reported variances over 200 trials: each trial's yaw variance
+  // comes from ~10 residuals (relative std sqrt(2/10) = 0.45 on sigma^2, at
+  // most that on the covariance), so the mean has a relative std <= 3.2 %
+  // and its square root <= 1.6 %; 5 % is 3 of those.
+  constexpr double kReportedStdTolerance = 0.05;
+  // RMSE over 200 trials: relative std 1/sqrt(2 * 200) = 5 %; 3 of those (as
+  // MonteCarloErrorIsOnTheCramerRaoBound).
+  constexpr double kRmseTolerance = 0.15;
+  for (const bool position_known : {true, false}) {
+    SCOPED_TRACE(position_known ? "position std known" : "no std known");
+    Eigen::Matrix2d bound = Eigen::Matrix2d::Zero();
+    double sum_b = 0.0, sum_d = 0.0;
+    double sum_var_b = 0.0, sum_var_d = 0.0;
+    for (int trial = 0; trial < kTrials; ++trial) {
+      Dataset dataset = SimulatedSquare(
+          4.0, truth, 5, kPositionStd_m, 3000 + trial, kYawStd_rad);
+      ASSERT_TRUE(dataset.runs.front().has_end_yaw);
+      dataset.measurement.yaw_std_rad = 0.0;  // Unknown.
+      if (!position_known) dataset.measurement.position_std_m = 0.0;
+      if (trial == 0) {
+        // The runs of one direction share their counts: the Jacobian at the
+        // truth does not depend on the noise.
+        constexpr double h = 1e-6;
+        const auto jacobian_column = [&](double db, double dd) {
+          const auto plus = IndependentPoseResiduals(dataset,
+                                                     truth.e_b + db,
+                                                     truth.e_d + dd,
+                                                     kPositionStd_m,
+                                                     kYawStd_rad);
+          const auto minus = IndependentPoseResiduals(dataset,
+                                                      truth.e_b - db,
+                                                      truth.e_d - dd,
+                                                      kPositionStd_m,
+                                                      kYawStd_rad);
+          Eigen::VectorXd column(plus.size());
+          for (size_t i = 0; i < plus.size(); ++i) {
+            column(i) = (plus[i] - minus[i]) / (2 * h);
+          }
+          return column;
+        };
+        const Eigen::VectorXd j_b = jacobian_column(h, 0.0);
+        Eigen::MatrixXd jacobian(j_b.size(), 2);
+        jacobian.col(0) = j_b;
+        jacobian.col(1) = jacobian_column(0.0, h);
+        bound = (jacobian.transpose() * jacobian).inverse();
+      }
+      RefinementOptions options;
+      options.start_strategy = StartStrategy::kGiven;
+      const RefinementResult result =
+          Refine(dataset, ClosedFormStart(dataset), options);
+      ASSERT_TRUE(result.usable) << result.reason;
+      EXPECT_TRUE(result.noise_estimated);
+      sum_b += (result.e_b - truth.e_b) * (result.e_b - truth.e_b);
+      sum_d += (result.e_d - truth.e_d) * (result.e_d - truth.e_d);
+      sum_var_b += result.covariance(0, 0);
+      sum_var_d += result.covariance(1, 1);
+    }
+    const double std_b = std::sqrt(bound(0, 0));
+    const double std_d = std::sqrt(bound(1, 1));
+    const std::string key = position_known ? "position_known" : "none_known";
+    RecordProperty(key + "_reported_over_bound_b",
+                   std::to_string(std::sqrt(sum_var_b / kTrials) / std_b));
+    RecordProperty(key + "_reported_over_bound_d",
+                   std::to_string(std::sqrt(sum_var_d / kTrials) / std_d));
+    RecordProperty(key + "_rmse_over_bound_b",
+                   std::to_string(std::sqrt(sum_b / kTrials) / std_b));
+    RecordProperty(key + "_rmse_over_bound_d",
+                   std::to_string(std::sqrt(sum_d / kTrials) / std_d));
+    EXPECT_NEAR(
+        std::sqrt(sum_var_b / kTrials) / std_b, 1.0, kReportedStdTolerance);
+    EXPECT_NEAR(
+        std::sqrt(sum_var_d / kTrials) / std_d, 1.0, kReportedStdTolerance);
+    EXPECT_NEAR(std::sqrt(sum_b / kTrials) / std_b, 1.0, kRmseTolerance);
+    EXPECT_NEAR(std::sqrt(sum_d / kTrials) / std_d, 1.0, kRmseTolerance);
+  }
+}
+
 }  // namespace
 }  // namespace odocal
 

@@ -363,11 +363,6 @@ TEST(DesignOptions, RejectsInvalidStudies) {
   options = DesignOptions();
   options.jobs = 0;
   EXPECT_FALSE(options.IsValid(&error));
-  std::vector<std::string> methods;
-  EXPECT_TRUE(ParseDesignMethods("refined,umbmark", &methods, &error));
-  EXPECT_EQ(methods, (std::vector<std::string>{"refined", "umbmark"}));
-  EXPECT_FALSE(ParseDesignMethods("umbmark,umbmark", &methods, &error));
-  EXPECT_FALSE(ParseDesignMethods("", &methods, &error));
 }
 
 }  // namespace

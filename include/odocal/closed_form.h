@@ -36,16 +36,26 @@ struct ReturnErrors {
 // Computes the return errors of every UMBmark run of 'dataset' (each needs a
 // measured end). Returns false when a run has no end or no CW or no CCW run
 // exists.
-bool ComputeReturnErrors(const Dataset& dataset, ReturnErrors* errors,
+bool ComputeReturnErrors(const Dataset& dataset,
+                         ReturnErrors* errors,
+                         std::string* error);
+
+// The same with each run's counts (its log, or the commanded square of
+// dataset.robot: RunCounts) integrated by 'odometry_robot' instead of the
+// nominal robot: the residual return errors after a correction (Borenstein's
+// E_max,syst of the corrected robot).
+bool ComputeReturnErrors(const Dataset& dataset,
+                         const RobotParams& odometry_robot,
+                         ReturnErrors* errors,
                          std::string* error);
 
 enum class ClosedFormMethod {
-  kUmbmark,     // UMBmark, x form (what Borenstein and OptiOdom report).
-  kUmbmarkY,    // UMBmark, y form.
-  kUmbmarkXy,   // Mean of the x and y forms' alpha and beta.
-  kCoupled,     // Coupled equations (paper Eq. 1), x form.
-  kCoupledY,    // Coupled equations (paper Eq. 2), y form.
-  kCoupledXy,   // Mean of the coupled x and y forms' alpha and beta.
+  kUmbmark,    // UMBmark, x form (what Borenstein and OptiOdom report).
+  kUmbmarkY,   // UMBmark, y form.
+  kUmbmarkXy,  // Mean of the x and y forms' alpha and beta.
+  kCoupled,    // Coupled equations (paper Eq. 1), x form.
+  kCoupledY,   // Coupled equations (paper Eq. 2), y form.
+  kCoupledXy,  // Mean of the coupled x and y forms' alpha and beta.
 };
 // "umbmark", "umbmark_y", "umbmark_xy", "coupled", "coupled_y", "coupled_xy".
 const char* ClosedFormMethodName(ClosedFormMethod method);
@@ -59,15 +69,18 @@ struct ClosedFormEstimate {
   double radius_m = 0.0;   // Curvature radius of a straight; inf if beta = 0.
   double e_b = 1.0;
   double e_d = 1.0;
-  RobotParams corrected;   // b = E_b b_n; diameters from E_d (avg model).
+  RobotParams corrected;  // b = E_b b_n; diameters from E_d (avg model).
 };
 
 // Estimates E_b and E_d with 'method' from return errors of squares of side
 // 'side_m' driven with 'nominal'. Returns false (never NaN) on degenerate
 // input: no CW or no CCW runs, |alpha| >= pi/2, or R <= b_n/2.
-bool EstimateClosedForm(ClosedFormMethod method, const ReturnErrors& errors,
-                        double side_m, const RobotParams& nominal,
-                        ClosedFormEstimate* estimate, std::string* error);
+bool EstimateClosedForm(ClosedFormMethod method,
+                        const ReturnErrors& errors,
+                        double side_m,
+                        const RobotParams& nominal,
+                        ClosedFormEstimate* estimate,
+                        std::string* error);
 
 }  // namespace odocal
 

@@ -9,8 +9,9 @@
 // Residuals:
 //  - UMBmark runs: the predicted final pose (the run's counts integrated with
 //    the candidate parameters) minus the measured final pose; x, y always,
-//    yaw when measured; whitened by Dataset::measurement (std 1 when unknown,
-//    and the covariance is then scaled by the residual variance).
+//    yaw when measured; whitened by Dataset::measurement. Position and yaw
+//    are separate noise groups: an unknown std is estimated from its own
+//    group's residuals (docs/refinement.md, "Noise groups").
 //  - Trajectory runs with ground truth: predicted minus measured relative
 //    pose over consecutive segments of the ground truth.
 #ifndef ODOCAL_REFINEMENT_H_
@@ -104,10 +105,12 @@ struct RefinementResult {
   int num_residual_blocks = 0;
   int num_starts = 0;   // Ceres solves run (1 with kGiven).
   int grid_points = 0;  // Grid evaluations of kGlobal (0: grid skipped).
-  // Residual variance used for the covariance: 1 when the measurement std
-  // is known, else 2 final_cost / (num_residuals - num_parameters).
+  // Residual variance the covariance is scaled by: 2 final_cost /
+  // (num_residuals - num_parameters) when no noise group has a known std
+  // (then ~1 once several groups are estimated), else 1 (docs/refinement.md,
+  // "Noise groups").
   double sigma2 = 1.0;
-  bool noise_estimated = false;
+  bool noise_estimated = false;  // Some group's std estimated from residuals.
 
   bool usable = false;
   std::string reason;  // Why not usable ("" when usable).

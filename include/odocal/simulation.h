@@ -26,6 +26,18 @@ std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
                                                  double speed_mps,
                                                  double dt_s);
 
+// The cumulative counts of 'run': its encoder log or, for a CW/CCW run
+// without one, the commanded square of the dataset
+// (CommandedSquareCounts(dataset.robot, side_m, direction, speed_mps, dt_s),
+// CONVENTIONS §6/§7), generated into '*storage'. LoadDataset already fills
+// DatasetRun::encoders with those counts, so only a Dataset built in memory
+// needs the generation. Returns nullptr and sets 'error' ("run <id>: ...")
+// when the run has no log and no square can be generated.
+const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
+                                            const DatasetRun& run,
+                                            std::vector<EncoderSample>* storage,
+                                            std::string* error);
+
 struct SimulationOptions {
   RobotParams nominal;  // The paper's robot by default.
   ErrorParams errors;   // True systematic errors (E_s is used too).
@@ -53,7 +65,8 @@ struct SimulationOptions {
 // std::mt19937_64 seeded with 'seed', drawn in this order: per run, per
 // sample, left then right slip (only when slip_std > 0); then x, y (only when
 // endpoint_std_m > 0) and yaw (only when yaw_std_rad > 0) end noise.
-bool SimulateUmbmark(const SimulationOptions& options, Dataset* dataset,
+bool SimulateUmbmark(const SimulationOptions& options,
+                     Dataset* dataset,
                      std::string* error);
 
 }  // namespace odocal

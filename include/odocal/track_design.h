@@ -71,15 +71,6 @@ bool ParseNoiseModel(const std::string& spec,
                      NoiseModel* model,
                      std::string* error);
 
-// Every method design-track can run, in report order: the six closed forms
-// (closed_form.h) and "refined" -- KnownMethodNames() of calibration.h.
-std::vector<std::string> DesignMethodNames();
-// ParseMethodList() of calibration.h with the error prefixed "methods: ":
-// rejects unknown and repeated names and an empty list.
-bool ParseDesignMethods(const std::string& list,
-                        std::vector<std::string>* methods,
-                        std::string* error);
-
 struct DesignOptions {
   RobotParams robot;  // Nominal robot (the paper's by default).
   double speed_mps = 0.2;
@@ -96,7 +87,7 @@ struct DesignOptions {
   double slip_std = 0.0;  // Per-sample multiplicative wheel slip.
   int trials = 400;       // Monte Carlo trials per side.
   uint64_t seed = 1;
-  // Methods to evaluate; empty: DesignMethodNames().
+  // Methods to evaluate; empty: KnownMethodNames() of calibration.h.
   std::vector<std::string> methods;
   double validation_side_m = 4.0;
   int jobs = 1;  // Worker threads; the result does not depend on it.

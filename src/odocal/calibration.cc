@@ -7,8 +7,6 @@
 #include <sstream>
 
 #include "nlohmann/json.hpp"
-#include "odocal/odometry.h"
-#include "odocal/simulation.h"
 
 namespace odocal {
 namespace {
@@ -18,48 +16,6 @@ using Json = nlohmann::ordered_json;
 bool Fail(std::string* error, const std::string& message) {
   if (error != nullptr) *error = message;
   return false;
-}
-
-// The counts of a square run: its log, or the commanded square when it has
-// none (CONTRACT; the loader normally fills these in already).
-std::vector<EncoderSample> SquareRunCounts(const Dataset& dataset,
-                                           const DatasetRun& run) {
-  if (!run.encoders.empty()) return run.encoders;
-  return CommandedSquareCounts(dataset.robot,
-                               dataset.side_m,
-                               run.direction,
-                               dataset.speed_mps,
-                               dataset.dt_s);
-}
-
-// Borenstein's measure of the residual end errors (measured end minus the
-// end 'robot' integrates from each run's counts). Needs CW and CCW runs
-// with ends; ComputeReturnErrors() has checked that.
-SystematicErrorMeasure MeasureSystematicError(const Dataset& dataset,
-                                              const RobotParams& robot) {
-  SystematicErrorMeasure measure;
-  int num_cw = 0, num_ccw = 0;
-  for (const DatasetRun& run : dataset.runs) {
-    if (run.direction != Direction::kCw && run.direction != Direction::kCcw) {
-      continue;
-    }
-    const Pose2 end = IntegrateOdometry(robot, SquareRunCounts(dataset, run));
-    CentreOfGravity* centre =
-        run.direction == Direction::kCw ? &measure.cw : &measure.ccw;
-    centre->x_m += run.end.x_m - end.x_m;
-    centre->y_m += run.end.y_m - end.y_m;
-    ++(run.direction == Direction::kCw ? num_cw : num_ccw);
-  }
-  if (num_cw > 0) {
-    measure.cw.x_m /= num_cw;
-    measure.cw.y_m /= num_cw;
-  }
-  if (num_ccw > 0) {
-    measure.ccw.x_m /= num_ccw;
-    measure.ccw.y_m /= num_ccw;
-  }
-  measure.e_max_syst_m = std::max(measure.cw.RadiusM(), measure.ccw.RadiusM());
-  return measure;
 }
 
 SystematicErrorMeasure MeasureFromReturnErrors(const ReturnErrors& errors) {
@@ -413,7 +369,12 @@ bool Calibrate(const Dataset& dataset,
       estimate.reason = "method not implemented";
     }
     if (estimate.usable && out.return_errors) {
-      estimate.after = MeasureSystematicError(dataset, estimate.corrected);
+      // Borenstein's measure of the residual end errors: measured end minus
+      // the end the corrected robot integrates from each run's counts.
+      ReturnErrors after;
+      if (ComputeReturnErrors(dataset, estimate.corrected, &after, nullptr)) {
+        estimate.after = MeasureFromReturnErrors(after);
+      }
     }
     if (!estimate.usable && first_failure.empty()) {
       first_failure = name + ": " + estimate.reason;

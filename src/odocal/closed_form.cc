@@ -66,10 +66,20 @@ std::string Num(double value) {
 bool ComputeReturnErrors(const Dataset& dataset,
                          ReturnErrors* errors,
                          std::string* error) {
+  return ComputeReturnErrors(dataset, dataset.robot, errors, error);
+}
+
+bool ComputeReturnErrors(const Dataset& dataset,
+                         const RobotParams& odometry_robot,
+                         ReturnErrors* errors,
+                         std::string* error) {
   if (errors == nullptr) return Fail(error, "ComputeReturnErrors: null output");
   std::string robot_error;
   if (!dataset.robot.IsValid(&robot_error)) {
     return Fail(error, "robot: " + robot_error);
+  }
+  if (!odometry_robot.IsValid(&robot_error)) {
+    return Fail(error, "odometry robot: " + robot_error);
   }
   ReturnErrors out;
   double sum_x_cw = 0.0, sum_y_cw = 0.0, sum_x_ccw = 0.0, sum_y_ccw = 0.0;
@@ -80,26 +90,13 @@ bool ComputeReturnErrors(const Dataset& dataset,
     if (!run.has_end) {
       return Fail(error, "run " + run.id + ": no measured end pose");
     }
-    Pose2 odometry_end;
-    if (!run.encoders.empty()) {
-      odometry_end = IntegrateOdometry(dataset.robot, run.encoders);
-    } else {
-      // A run without a log drove the commanded square exactly in encoder
-      // space (CONTRACT, CONVENTIONS §6-7).
-      if (!(dataset.side_m > 0.0) || !(dataset.speed_mps > 0.0) ||
-          !(dataset.dt_s > 0.0)) {
-        return Fail(error,
-                    "run " + run.id +
-                        ": no encoder log, and side_m, speed_mps and dt_s are "
-                        "needed to generate the commanded counts");
-      }
-      odometry_end = IntegrateOdometry(dataset.robot,
-                                       CommandedSquareCounts(dataset.robot,
-                                                             dataset.side_m,
-                                                             run.direction,
-                                                             dataset.speed_mps,
-                                                             dataset.dt_s));
-    }
+    // A run without a log drove the commanded square exactly in encoder
+    // space (CONTRACT, CONVENTIONS §6-7).
+    std::vector<EncoderSample> commanded;
+    const std::vector<EncoderSample>* counts =
+        RunCounts(dataset, run, &commanded, error);
+    if (counts == nullptr) return false;
+    const Pose2 odometry_end = IntegrateOdometry(odometry_robot, *counts);
     RunReturnError run_error;
     run_error.id = run.id;
     run_error.direction = run.direction;

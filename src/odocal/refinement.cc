@@ -49,6 +49,15 @@ constexpr double kInitialSegmentPositionStd_m = 0.01;
 constexpr double kInitialSegmentYawStd_rad = 0.01;
 // Floor of estimated standard deviations (noise-free data).
 constexpr double kMinStd = 1e-12;
+// Variance components (docs/refinement.md, "Noise groups"): passes of
+// re-estimate and re-solve, stopped when no estimated std moves by more than
+// kVarianceComponentTolerance (relative; 0.1 % of a std is far below its own
+// sampling error).
+constexpr int kMaxVarianceComponentPasses = 10;
+constexpr double kVarianceComponentTolerance = 1e-3;
+// A group with less redundancy (residuals minus their share of the
+// parameters) than this cannot estimate its own noise.
+constexpr double kMinGroupRedundancy = 0.5;
 // 95 % quantiles of chi-square with 2 and 3 degrees of freedom.
 constexpr double kChi2Quantile95[4] = {0.0, 3.841, 5.991, 7.815};
 
@@ -74,12 +83,58 @@ struct Terms {
   double total_distance_m = 0.0;  // Ground truth, over all segments.
 };
 
+// Noise groups (docs/refinement.md, "Noise groups"): the residual components
+// that share one standard deviation.
+enum NoiseGroup {
+  kEndPosition = 0,  // x, y of the measured end poses.
+  kEndYaw,           // yaw of the measured end poses.
+  kSegmentPosition,  // x, y of the trajectory segments.
+  kSegmentYaw,       // yaw of the trajectory segments.
+  kNumNoiseGroups
+};
+
+constexpr const char* kNoiseGroupNames[kNumNoiseGroups] = {
+    "end position", "end yaw", "segment position", "segment yaw"};
+
 struct Weights {
   double end_position_std_m = 1.0;
   double end_yaw_std_rad = 1.0;
   double segment_position_std_m = kInitialSegmentPositionStd_m;
   double segment_yaw_std_rad = kInitialSegmentYawStd_rad;
-  bool noise_known = false;  // Every residual whitened by a known std.
+  // Per group: it has residuals / its std is given by the dataset.
+  bool present[kNumNoiseGroups] = {false, false, false, false};
+  bool known[kNumNoiseGroups] = {false, false, false, false};
+  bool noise_known = false;  // Every present group whitened by a known std.
+
+  double* Std(int group) {
+    switch (group) {
+      case kEndPosition:
+        return &end_position_std_m;
+      case kEndYaw:
+        return &end_yaw_std_rad;
+      case kSegmentPosition:
+        return &segment_position_std_m;
+      default:
+        return &segment_yaw_std_rad;
+    }
+  }
+  bool AnyUnknown() const {
+    for (int g = 0; g < kNumNoiseGroups; ++g) {
+      if (present[g] && !known[g]) return true;
+    }
+    return false;
+  }
+  bool AllUnknown() const {
+    for (int g = 0; g < kNumNoiseGroups; ++g) {
+      if (present[g] && known[g]) return false;
+    }
+    return true;
+  }
+  int NumPresent() const {
+    int n = 0;
+    for (int g = 0; g < kNumNoiseGroups; ++g) n += present[g] ? 1 : 0;
+    return n;
+  }
 };
 
 int AddLog(std::vector<CountIncrement> increments, Terms* terms) {
@@ -121,6 +176,7 @@ bool IsSorted(const std::vector<EncoderSample>& log) {
 
 // Cuts one ground-truth trajectory into segments (SegmentationOptions).
 void AddSegments(const DatasetRun& run,
+                 const std::vector<EncoderSample>& counts,
                  const SegmentationOptions& segmentation,
                  Terms* terms) {
   const auto& gt = run.ground_truth;
@@ -135,8 +191,8 @@ void AddSegments(const DatasetRun& run,
     if (distance_m >= segmentation.max_distance_m ||
         turn_rad >= segmentation.max_turn_rad || last) {
       std::vector<CountIncrement> increments =
-          internal::MergeProportionalIncrements(internal::IncrementsBetween(
-              run.encoders, gt[start].t_s, gt[i].t_s));
+          internal::MergeProportionalIncrements(
+              internal::IncrementsBetween(counts, gt[start].t_s, gt[i].t_s));
       if (!increments.empty()) {
         SegmentTerm segment;
         segment.measured_T_b0_b1 =
@@ -173,27 +229,20 @@ bool BuildTerms(const Dataset& dataset,
       if (dataset.type == ExperimentType::kTrajectories) continue;
       return fail("run " + run.id + ": no measured end pose");
     }
+    // A run without a log drove the commanded square (CONVENTIONS §6/§7).
     std::vector<EncoderSample> commanded;
-    const std::vector<EncoderSample>* log = &run.encoders;
-    if (run.encoders.size() < 2) {
-      if (dataset.type == ExperimentType::kUmbmark &&
-          run.direction != Direction::kNone && dataset.side_m > 0.0 &&
-          dataset.speed_mps > 0.0 && dataset.dt_s > 0.0) {
-        commanded = CommandedSquareCounts(dataset.robot,
-                                          dataset.side_m,
-                                          run.direction,
-                                          dataset.speed_mps,
-                                          dataset.dt_s);
-        log = &commanded;
-      } else {
-        return fail("run " + run.id + ": no encoder log");
-      }
+    const std::vector<EncoderSample>* log =
+        RunCounts(dataset, run, &commanded, error);
+    if (log == nullptr) return false;
+    if (log->size() < 2) {
+      return fail("run " + run.id +
+                  ": an encoder log needs at least 2 samples");
     }
     if (!IsSorted(*log)) {
       return fail("run " + run.id + ": encoder times are not increasing");
     }
     if (trajectory) {
-      AddSegments(run, segmentation, terms);
+      AddSegments(run, *log, segmentation, terms);
       continue;
     }
     EndTerm term;
@@ -266,8 +315,14 @@ Weights InitialWeights(const Dataset& dataset, const Terms& terms) {
   if (yaw_known) weights.end_yaw_std_rad = dataset.measurement.yaw_std_rad;
   bool uses_yaw = false;
   for (const EndTerm& term : terms.end_terms) uses_yaw |= term.use_yaw;
-  weights.noise_known =
-      terms.segments.empty() && position_known && (!uses_yaw || yaw_known);
+  weights.present[kEndPosition] = !terms.end_terms.empty();
+  weights.present[kEndYaw] = uses_yaw;
+  weights.present[kSegmentPosition] = !terms.segments.empty();
+  weights.present[kSegmentYaw] = !terms.segments.empty();
+  weights.known[kEndPosition] = position_known;
+  weights.known[kEndYaw] = yaw_known;
+  // The segment noise is the robot's own slip: never given.
+  weights.noise_known = !weights.AnyUnknown();
   return weights;
 }
 
@@ -667,27 +722,88 @@ double Clamp(double value, double lo, double hi) {
   return std::min(hi, std::max(lo, value));
 }
 
-// Re-estimates the segment standard deviations from the residuals at
-// 'params' (variance components, with the degrees-of-freedom correction).
-void ReestimateSegmentWeights(const Terms& terms,
-                              const RobotParams& nominal,
-                              const double* params,
-                              int num_parameters,
-                              Weights* weights) {
-  const RawErrors errors = ComputeRawErrors(terms, nominal, params);
-  double sum_position = 0.0, sum_yaw = 0.0;
-  for (const Pose2& e : errors.segments) {
-    sum_position += e.x_m * e.x_m + e.y_m * e.y_m;
-    sum_yaw += e.yaw_rad * e.yaw_rad;
+// The Jacobian of the whitened residuals (loss applied) at the current
+// values of the problem's parameters, in the tangent space: one row per
+// residual in the order of AddResiduals (end terms x, y[, yaw]; segments x,
+// y, yaw), one column per estimated parameter.
+Eigen::MatrixXd WhitenedJacobian(ceres::Problem* problem) {
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  problem->Evaluate(
+      ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
+      jacobian(row, crs.cols[k]) = crs.values[k];
+    }
   }
-  const double n = double(errors.segments.size());
-  const double m = 3.0 * n;
-  const double dof_correction =
-      m > num_parameters ? m / (m - num_parameters) : 1.0;
-  weights->segment_position_std_m =
-      std::max(kMinStd, std::sqrt(dof_correction * sum_position / (2.0 * n)));
-  weights->segment_yaw_std_rad =
-      std::max(kMinStd, std::sqrt(dof_correction * sum_yaw / n));
+  return jacobian;
+}
+
+// The noise group of every residual row, in the order of AddResiduals.
+std::vector<int> RowGroups(const Terms& terms) {
+  std::vector<int> groups;
+  for (const EndTerm& term : terms.end_terms) {
+    groups.push_back(kEndPosition);
+    groups.push_back(kEndPosition);
+    if (term.use_yaw) groups.push_back(kEndYaw);
+  }
+  for (size_t i = 0; i < terms.segments.size(); ++i) {
+    groups.push_back(kSegmentPosition);
+    groups.push_back(kSegmentPosition);
+    groups.push_back(kSegmentYaw);
+  }
+  return groups;
+}
+
+// One pass of the variance-component estimation (docs/refinement.md, "Noise
+// groups"): every present group whose std is unknown gets
+//   sigma_g^2 = S_g / r_g,
+// S_g the sum of its squared raw residuals at 'params', r_g = m_g - tr(H_gg)
+// its redundancy (m_g residuals; H = A (A^T A)^-1 A^T the hat matrix of the
+// whitened Jacobian A at the current weights; sum over all groups of r_g =
+// m - p). 'problem' must hold the current weights with its parameters at
+// 'params'. Returns the largest relative change of an estimated std; fills
+// redundancy[g] (0 for absent groups). Leaves the weights unchanged when
+// A^T A is singular (reported later) or a group has no redundancy.
+double ReestimateNoiseGroups(const Terms& terms,
+                             const RobotParams& nominal,
+                             const double* params,
+                             ceres::Problem* problem,
+                             Weights* weights,
+                             double* redundancy) {
+  for (int g = 0; g < kNumNoiseGroups; ++g) redundancy[g] = 0.0;
+  const Eigen::MatrixXd a = WhitenedJacobian(problem);
+  const std::vector<int> groups = RowGroups(terms);
+  CHECK_EQ(size_t(a.rows()), groups.size());
+  const Eigen::MatrixXd information = a.transpose() * a;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return 0.0;
+  const Eigen::MatrixXd solved = ldlt.solve(a.transpose());  // p x m.
+  for (size_t row = 0; row < groups.size(); ++row) {
+    redundancy[groups[row]] += 1.0 - a.row(row).dot(solved.col(row));
+  }
+  const RawErrors errors = ComputeRawErrors(terms, nominal, params);
+  double sum[kNumNoiseGroups] = {0.0, 0.0, 0.0, 0.0};
+  for (size_t i = 0; i < errors.end.size(); ++i) {
+    const Pose2& e = errors.end[i];
+    sum[kEndPosition] += e.x_m * e.x_m + e.y_m * e.y_m;
+    if (terms.end_terms[i].use_yaw) sum[kEndYaw] += e.yaw_rad * e.yaw_rad;
+  }
+  for (const Pose2& e : errors.segments) {
+    sum[kSegmentPosition] += e.x_m * e.x_m + e.y_m * e.y_m;
+    sum[kSegmentYaw] += e.yaw_rad * e.yaw_rad;
+  }
+  double change = 0.0;
+  for (int g = 0; g < kNumNoiseGroups; ++g) {
+    if (!weights->present[g] || weights->known[g]) continue;
+    if (!(redundancy[g] > kMinGroupRedundancy)) continue;
+    double* std = weights->Std(g);
+    const double updated = std::max(kMinStd, std::sqrt(sum[g] / redundancy[g]));
+    change = std::max(change, std::abs(updated / *std - 1.0));
+    *std = updated;
+  }
+  return change;
 }
 
 }  // namespace
@@ -871,18 +987,30 @@ bool RefineCalibration(const Dataset& dataset,
   std::vector<Minimum> minima;
   minima.push_back(
       SolveFrom(given, solver, options.verbosity, params, problem.get()));
-  if (!terms.segments.empty()) {
-    // Variance components of the segments (position vs yaw), re-estimated
-    // twice from the residuals and re-solved.
-    for (int pass = 0; pass < 2; ++pass) {
-      ReestimateSegmentWeights(
-          terms, dataset.robot, minima.back().params, num_parameters, &weights);
+  // Variance components: with more than one noise group and an unknown std
+  // the relative weights move the optimum, so the unknown stds are
+  // re-estimated from the residuals and the problem re-solved until they
+  // settle. (One group alone: its scale does not move the optimum, and
+  // sigma2 below scales the covariance.)
+  double redundancy[kNumNoiseGroups] = {0.0, 0.0, 0.0, 0.0};
+  const bool variance_components =
+      weights.AnyUnknown() && weights.NumPresent() > 1;
+  if (variance_components) {
+    for (int pass = 0; pass < kMaxVarianceComponentPasses; ++pass) {
+      const Minimum previous = minima.back();
+      std::copy(previous.params, previous.params + kNumErrorParams, params);
+      const double change = ReestimateNoiseGroups(terms,
+                                                  dataset.robot,
+                                                  previous.params,
+                                                  problem.get(),
+                                                  &weights,
+                                                  redundancy);
       loss =
           ResolveLoss(options, dataset, terms, weights, dataset.robot, given);
       problem = make_problem(loss);
-      const Minimum previous = minima.back();
       minima.back() = SolveFrom(
           previous.params, solver, options.verbosity, params, problem.get());
+      if (change < kVarianceComponentTolerance) break;
     }
   }
   {
@@ -951,8 +1079,33 @@ bool RefineCalibration(const Dataset& dataset,
 
   const int dof = out.num_residuals - num_parameters;
   out.noise_estimated = !weights.noise_known;
-  if (out.noise_estimated) {
+  // Every present group unknown: the common scale of the weights is free and
+  // is the residual variance (~1 after the variance components). A known
+  // group fixes it at 1.
+  if (out.noise_estimated && weights.AllUnknown()) {
     out.sigma2 = dof > 0 ? 2.0 * best.cost / dof : 0.0;
+  }
+  std::string no_redundancy;
+  if (variance_components) {
+    for (int g = 0; g < kNumNoiseGroups; ++g) {
+      if (weights.present[g] && !weights.known[g] &&
+          !(redundancy[g] > kMinGroupRedundancy)) {
+        char buffer[200];
+        std::snprintf(buffer,
+                      sizeof(buffer),
+                      "the %s residuals have redundancy %.3g (< %.3g): their "
+                      "noise cannot be estimated",
+                      kNoiseGroupNames[g],
+                      redundancy[g],
+                      kMinGroupRedundancy);
+        no_redundancy = buffer;
+        if (g == kEndYaw) no_redundancy += "; give measurement.yaw_std_rad";
+        if (g == kEndPosition) {
+          no_redundancy += "; give measurement.position_std_m";
+        }
+        break;
+      }
+    }
   }
 
   out.usable = true;
@@ -972,19 +1125,13 @@ bool RefineCalibration(const Dataset& dataset,
     out.reason =
         "as many residuals as parameters: the noise cannot be estimated; give "
         "measurement.position_std_m";
+  } else if (!no_redundancy.empty()) {
+    out.usable = false;
+    out.reason = no_redundancy;
   }
 
   // Singularity: J^T J in the tangent space at the answer.
-  ceres::CRSMatrix crs;
-  double cost = 0.0;
-  problem->Evaluate(
-      ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs);
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int row = 0; row < crs.num_rows; ++row) {
-    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
-      jacobian(row, crs.cols[k]) = crs.values[k];
-    }
-  }
+  const Eigen::MatrixXd jacobian = WhitenedJacobian(problem.get());
   const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(information);
   const double max_eigen = eigen.eigenvalues().maxCoeff();

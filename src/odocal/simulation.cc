@@ -18,7 +18,8 @@ struct Segment {
   double arc_right_m;
 };
 
-std::vector<Segment> SquareSegments(double side_m, double wheelbase_m,
+std::vector<Segment> SquareSegments(double side_m,
+                                    double wheelbase_m,
                                     Direction direction) {
   const double turn_rad = direction == Direction::kCcw ? M_PI / 2 : -M_PI / 2;
   const double half_turn_arc_m = 0.5 * turn_rad * wheelbase_m;
@@ -78,6 +79,34 @@ std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
   return log;
 }
 
+const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
+                                            const DatasetRun& run,
+                                            std::vector<EncoderSample>* storage,
+                                            std::string* error) {
+  CHECK(storage != nullptr);
+  if (!run.encoders.empty()) return &run.encoders;
+  if (run.direction != Direction::kCw && run.direction != Direction::kCcw) {
+    if (error != nullptr) *error = "run " + run.id + ": no encoder log";
+    return nullptr;
+  }
+  if (!(dataset.side_m > 0.0) || !(dataset.speed_mps > 0.0) ||
+      !(dataset.dt_s > 0.0) || !std::isfinite(dataset.side_m) ||
+      !std::isfinite(dataset.speed_mps) || !std::isfinite(dataset.dt_s)) {
+    if (error != nullptr) {
+      *error = "run " + run.id +
+               ": no encoder log, and side_m, speed_mps and dt_s are needed "
+               "to generate the commanded counts";
+    }
+    return nullptr;
+  }
+  *storage = CommandedSquareCounts(dataset.robot,
+                                   dataset.side_m,
+                                   run.direction,
+                                   dataset.speed_mps,
+                                   dataset.dt_s);
+  return storage;
+}
+
 bool SimulationOptions::IsValid(std::string* error) const {
   if (!nominal.IsValid(error)) return false;
   const auto fail = [error](const std::string& message) {
@@ -121,7 +150,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
   return true;
 }
 
-bool SimulateUmbmark(const SimulationOptions& options, Dataset* dataset,
+bool SimulateUmbmark(const SimulationOptions& options,
+                     Dataset* dataset,
                      std::string* error) {
   CHECK(dataset != nullptr);
   if (!options.IsValid(error)) return false;
@@ -149,8 +179,11 @@ bool SimulateUmbmark(const SimulationOptions& options, Dataset* dataset,
   std::normal_distribution<double> normal(0.0, 1.0);
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
     const std::vector<EncoderSample> log =
-        CommandedSquareCounts(options.nominal, options.side_m, direction,
-                              options.speed_mps, options.dt_s);
+        CommandedSquareCounts(options.nominal,
+                              options.side_m,
+                              direction,
+                              options.speed_mps,
+                              options.dt_s);
     for (int i = 0; i < options.runs_per_direction; ++i) {
       DatasetRun run;
       char id[32];
@@ -168,8 +201,8 @@ bool SimulateUmbmark(const SimulationOptions& options, Dataset* dataset,
           d_left_m *= 1.0 + options.slip_std * normal(rng);
           d_right_m *= 1.0 + options.slip_std * normal(rng);
         }
-        internal::StepExactArc(d_left_m, d_right_m, true_scales.wheelbase_m,
-                               &T_o_b);
+        internal::StepExactArc(
+            d_left_m, d_right_m, true_scales.wheelbase_m, &T_o_b);
       }
       run.has_end = true;
       run.end = {T_o_b.x_m, T_o_b.y_m, internal::NormalizeAngle(T_o_b.yaw_rad)};

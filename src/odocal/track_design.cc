@@ -345,19 +345,6 @@ bool ParseNoiseModel(const std::string& spec,
                   spec + "\"");
 }
 
-std::vector<std::string> DesignMethodNames() { return KnownMethodNames(); }
-
-bool ParseDesignMethods(const std::string& list,
-                        std::vector<std::string>* methods,
-                        std::string* error) {
-  CHECK(methods != nullptr);
-  std::string list_error;
-  if (!ParseMethodList(list, methods, &list_error)) {
-    return Fail(error, "methods: " + list_error);
-  }
-  return true;
-}
-
 bool DesignOptions::IsValid(std::string* error) const {
   std::string robot_error;
   if (!robot.IsValid(&robot_error)) return Fail(error, "robot: " + robot_error);

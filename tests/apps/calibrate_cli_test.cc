@@ -273,11 +273,9 @@ std::map<std::string, Published> ReadPublishedUmbmark(const std::string& path) {
   return rows;
 }
 
+// The OptiOdom recordings and published results are bundled in the repo.
 std::string OptiOdomSquareDir(const std::string& id) {
-  const std::string bundled =
-      std::string(ODOCAL_DATASETS_DIR) + "/optiodom/square/" + id;
-  if (FileExists(bundled + "/" + id + "_metadata.csv")) return bundled;
-  return std::string(ODOCAL_SHARED_DIR) + "/datasets/optiodom/square/" + id;
+  return std::string(ODOCAL_DATASETS_DIR) + "/optiodom/square/" + id;
 }
 
 // The published figures have 6 decimals (a rounding of up to 5e-7 m); the
@@ -285,9 +283,8 @@ std::string OptiOdomSquareDir(const std::string& id) {
 constexpr double kPublishedTolerance_m = 1e-6;
 
 TEST(OptiOdom, UmbmarkReproducesThePublishedCalibratedParameters) {
-  const auto published =
-      ReadPublishedUmbmark(std::string(ODOCAL_SHARED_DIR) +
-                           "/datasets/optiodom/published-results.csv");
+  const auto published = ReadPublishedUmbmark(
+      std::string(ODOCAL_DATASETS_DIR) + "/optiodom/published-results.csv");
   ASSERT_EQ(published.size(), 3u);
   for (const auto& [id, expected] : published) {
     SCOPED_TRACE(id);
