@@ -637,11 +637,11 @@ TEST(RefineCalibrationOptiOdom,
 }
 
 TEST(RefineCalibrationOptiOdom,
-     CalibrationFromCircularAndFreeTransfersToTheSameDaySquare) {
+     CalibrationFromCircularAndFreeBeatsNominalOnEverySquare) {
   // Calibrated on both circular recordings and the free one; evaluated on the
-  // square recorded the same day as circular/231220200121. (On the June 2020
-  // squares it does not beat nominal, and nowhere does it beat UMBmark fitted
-  // to the square itself: docs/refinement.md, "OptiOdom".)
+  // three square recordings (measured 26.8, 32.0, 53.8 mm vs nominal 33.3,
+  // 33.5, 113.9 mm). It does not beat UMBmark fitted to square runs:
+  // docs/refinement.md, "OptiOdom".
   Dataset merged = LoadOptiOdom("circular/231220200121");
   for (const char* name : {"circular/250620202104", "free/020120212354"}) {
     for (DatasetRun run : LoadOptiOdom(name).runs) {
@@ -651,9 +651,13 @@ TEST(RefineCalibrationOptiOdom,
   }
   const RefinementResult result = Refine(merged, ErrorParams());
   ASSERT_TRUE(result.usable) << result.reason;
-  const Dataset square = LoadOptiOdom("square/231220200040");
-  EXPECT_LT(MaxFinalPositionError(square, result.corrected),
-            MaxFinalPositionError(square, square.robot));
+  for (const char* name :
+       {"square/230620202042", "square/230620202317", "square/231220200040"}) {
+    const Dataset square = LoadOptiOdom(name);
+    EXPECT_LT(MaxFinalPositionError(square, result.corrected),
+              MaxFinalPositionError(square, square.robot))
+        << name;
+  }
 }
 
 }  // namespace
