@@ -77,7 +77,7 @@ Item Process(const std::string& path, const CalibrationOptions& options) {
     }
     Item item;
     item.ok = true;
-    item.line = Dump(Json::parse(ResultToJson(result)));
+    item.line = ResultToJson(result, /*indent=*/-1);
     item.warnings = dataset.warnings;
     item.message = "ok";
     if (const MethodEstimate* estimate = result.Find(result.ros_method)) {

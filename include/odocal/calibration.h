@@ -157,8 +157,9 @@ bool Calibrate(const Dataset& dataset,
 
 // The result as one JSON object (CONTRACT, format "odocal-result/1") plus
 // the per-run return errors and Borenstein's E_max,syst before and predicted
-// after correction. No trailing newline.
-std::string ResultToJson(const CalibrationResult& result);
+// after correction. No trailing newline. 'indent' as nlohmann::json::dump:
+// 2 (the default) pretty-prints, -1 gives one line (what batch writes).
+std::string ResultToJson(const CalibrationResult& result, int indent = 2);
 
 // A ros2_control diff_drive_controller parameter file with the corrected
 // parameters of 'method':

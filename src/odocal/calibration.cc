@@ -395,7 +395,7 @@ bool Calibrate(const Dataset& dataset,
   return true;
 }
 
-std::string ResultToJson(const CalibrationResult& result) {
+std::string ResultToJson(const CalibrationResult& result, int indent) {
   Json json = Json::object();
   json["format"] = "odocal-result/1";
   json["dataset"] = result.dataset_name;
@@ -452,7 +452,8 @@ std::string ResultToJson(const CalibrationResult& result) {
   }
   // Invalid UTF-8 in names or ids is replaced, not thrown on (no exception
   // crosses the API).
-  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  return json.dump(
+      indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string RosParamsYaml(const CalibrationResult& result,
