@@ -16,15 +16,20 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"simulate", odocal::apps::RunSimulate,
+    {"simulate",
+     odocal::apps::RunSimulate,
      "simulate UMBmark runs and write a dataset"},
-    {"info", odocal::apps::RunInfo,
+    {"info",
+     odocal::apps::RunInfo,
      "validate a dataset and summarise its runs"},
-    {"calibrate", odocal::apps::RunCalibrate,
+    {"calibrate",
+     odocal::apps::RunCalibrate,
      "estimate E_b and E_d from a dataset and compare the methods"},
-    {"batch", odocal::apps::RunBatch,
+    {"batch",
+     odocal::apps::RunBatch,
      "calibrate many datasets into one JSONL file"},
-    {"design-track", odocal::apps::RunDesignTrack,
+    {"design-track",
+     odocal::apps::RunDesignTrack,
      "choose the UMBmark square side by Monte Carlo and Cramer-Rao bound"},
 };
 

@@ -23,27 +23,34 @@ int RunSimulate(int argc, char** argv) {
   flags.AddString("out", &out_dir, "output dataset directory (required)");
   flags.AddString("name", &options.name, "dataset name");
   flags.AddDouble("side_m", &options.side_m, "square side, m");
-  flags.AddInt("runs_per_direction", &options.runs_per_direction,
+  flags.AddInt("runs_per_direction",
+               &options.runs_per_direction,
                "runs per direction (CW, then CCW)");
   flags.AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
   flags.AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
-  flags.AddDouble("e_s", &options.errors.e_s,
+  flags.AddDouble("e_s",
+                  &options.errors.e_s,
                   "true mean wheel scale E_s = D_a,actual/D_a,nominal");
-  flags.AddString("diameter_model", &diameter_model,
+  flags.AddString("diameter_model",
+                  &diameter_model,
                   "how E_d splits between the wheels: avg|left|right");
-  flags.AddDouble("wheel_diameter_m", &wheel_diameter_m,
-                  "nominal wheel diameter, m");
-  flags.AddDouble("wheelbase_m", &options.nominal.wheelbase_m,
-                  "nominal wheelbase, m");
-  flags.AddDouble("counts_per_rev", &options.nominal.counts_per_rev,
+  flags.AddDouble(
+      "wheel_diameter_m", &wheel_diameter_m, "nominal wheel diameter, m");
+  flags.AddDouble(
+      "wheelbase_m", &options.nominal.wheelbase_m, "nominal wheelbase, m");
+  flags.AddDouble("counts_per_rev",
+                  &options.nominal.counts_per_rev,
                   "encoder counts per wheel revolution (may be fractional)");
   flags.AddDouble("speed_mps", &options.speed_mps, "wheel speed, m/s");
   flags.AddDouble("dt_s", &options.dt_s, "sample period, s");
-  flags.AddDouble("slip_std", &options.slip_std,
+  flags.AddDouble("slip_std",
+                  &options.slip_std,
                   "std of the per-sample multiplicative wheel slip");
-  flags.AddDouble("endpoint_std_m", &options.endpoint_std_m,
+  flags.AddDouble("endpoint_std_m",
+                  &options.endpoint_std_m,
                   "std of the measured end position noise per axis, m");
-  flags.AddDouble("yaw_std_rad", &options.yaw_std_rad,
+  flags.AddDouble("yaw_std_rad",
+                  &options.yaw_std_rad,
                   "std of the measured end yaw noise, rad; given: end yaw "
                   "is written (0 = exact)");
   flags.AddUint64("seed", &options.seed, "seed of the std::mt19937_64");
@@ -61,8 +68,9 @@ int RunSimulate(int argc, char** argv) {
     return kExitUsage;
   }
   if (!ParseDiameterModel(diameter_model, &options.diameter_model)) {
-    flags.PrintUsageError("--diameter_model: expected avg, left or right, got \"" +
-                          diameter_model + "\"");
+    flags.PrintUsageError(
+        "--diameter_model: expected avg, left or right, got \"" +
+        diameter_model + "\"");
     return kExitUsage;
   }
   if (!flags.WasSet("yaw_std_rad")) options.yaw_std_rad = -1.0;
@@ -79,8 +87,8 @@ int RunSimulate(int argc, char** argv) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to "
-            << out_dir << "\n";
+  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to " << out_dir
+            << "\n";
   return kExitOk;
 }
 

@@ -9,9 +9,12 @@ namespace {
 
 void BM_Integrate(benchmark::State& state) {
   const odocal::RobotParams robot;
-  const auto log = odocal::CommandedSquareCounts(
-      robot, static_cast<double>(state.range(0)), odocal::Direction::kCw, 0.2,
-      0.1);
+  const auto log =
+      odocal::CommandedSquareCounts(robot,
+                                    static_cast<double>(state.range(0)),
+                                    odocal::Direction::kCw,
+                                    0.2,
+                                    0.1);
   for (auto _ : state) {
     benchmark::DoNotOptimize(odocal::IntegrateOdometry(robot, log));
   }

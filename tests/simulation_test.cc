@@ -16,8 +16,7 @@ namespace {
 // turn moves each wheel (pi/2)(b/2) = b/(4 D) cpr = 6416.6667 counts.
 TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
   const RobotParams robot;
-  const auto log =
-      CommandedSquareCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
+  const auto log = CommandedSquareCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
   // 4 x (200 straight + ceil(0.30238/0.2/0.1) = 16 turn) samples, plus t=0.
   ASSERT_EQ(log.size(), 865u);
   const double side = 84882.6363156775, turn = 6416.666666666667;
@@ -25,10 +24,10 @@ TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
   int index = 0;
   for (int k = 1; k <= 4; ++k) {
     index += 200;
-    EXPECT_EQ(log[index].left_ticks,
-              std::llround(k * side - (k - 1) * turn)) << k;
-    EXPECT_EQ(log[index].right_ticks,
-              std::llround(k * side + (k - 1) * turn)) << k;
+    EXPECT_EQ(log[index].left_ticks, std::llround(k * side - (k - 1) * turn))
+        << k;
+    EXPECT_EQ(log[index].right_ticks, std::llround(k * side + (k - 1) * turn))
+        << k;
     index += 16;
     EXPECT_EQ(log[index].left_ticks, std::llround(k * side - k * turn)) << k;
     EXPECT_EQ(log[index].right_ticks, std::llround(k * side + k * turn)) << k;
@@ -55,7 +54,8 @@ TEST(CommandedSquareCounts, CwSquareTurnsRightAndCloses) {
     // The CW square lies in y <= 0: after the first straight and turn the
     // robot heads -y.
     const auto poses = OdometryTrajectory(robot, log);
-    const size_t straight = static_cast<size_t>(std::ceil(side_m / 0.02 - 1e-9));
+    const size_t straight =
+        static_cast<size_t>(std::ceil(side_m / 0.02 - 1e-9));
     EXPECT_NEAR(poses[straight].x_m, side_m, 1e-3 * side_m);
     EXPECT_LT(poses[poses.size() / 2].y_m, -0.5 * side_m);
   }
@@ -154,7 +154,8 @@ TEST(SimulateUmbmark, NoiseFreeTruthEqualsTheTrueOdometryOfTheCounts) {
   ASSERT_EQ(dataset.runs.size(), 4u);
   const RobotParams actual = ApplyErrors(options.nominal, options.errors);
   EXPECT_NEAR(actual.wheel_diameter_right_m / actual.wheel_diameter_left_m,
-              1.02, 1e-15);
+              1.02,
+              1e-15);
   EXPECT_NEAR(actual.MeanDiameterM(), 0.150, 1e-15);
   for (const DatasetRun& run : dataset.runs) {
     const Pose2 truth = IntegrateOdometry(actual, run.encoders);

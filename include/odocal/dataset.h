@@ -62,7 +62,7 @@ struct Dataset {
   RobotParams robot;        // Nominal parameters.
   int counter_bits = 0;     // 0: counters do not wrap.
   ExperimentType type = ExperimentType::kUmbmark;
-  double side_m = 0.0;      // UMBmark square side.
+  double side_m = 0.0;  // UMBmark square side.
   // Commanded speed and sample period, used only to generate the commanded
   // counts of runs without encoder logs.
   double speed_mps = 0.2;
@@ -88,7 +88,8 @@ bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
 // Writes 'dataset' as an odocal dataset directory: dataset.yaml and one
 // <run id>.csv per run with a (non-commanded) encoder log. Files are written
 // to temporaries and renamed. Creates 'dir' if needed.
-bool WriteDataset(const Dataset& dataset, const std::string& dir,
+bool WriteDataset(const Dataset& dataset,
+                  const std::string& dir,
                   std::string* error);
 
 }  // namespace odocal

@@ -65,7 +65,8 @@ const char* DiameterModelName(DiameterModel model);
 
 // The actual robot that 'errors' describe for a nominal robot: b = E_b b_n and
 // the diameters from E_d (and E_s, which scales both) under 'model'.
-RobotParams ApplyErrors(const RobotParams& nominal, const ErrorParams& errors,
+RobotParams ApplyErrors(const RobotParams& nominal,
+                        const ErrorParams& errors,
                         DiameterModel model = DiameterModel::kAvg);
 
 // Square direction of a UMBmark run; kNone for general trajectories.

@@ -48,7 +48,8 @@ const char* DiameterModelName(DiameterModel model) {
   return "avg";
 }
 
-RobotParams ApplyErrors(const RobotParams& nominal, const ErrorParams& errors,
+RobotParams ApplyErrors(const RobotParams& nominal,
+                        const ErrorParams& errors,
                         DiameterModel model) {
   RobotParams actual = nominal;
   actual.wheelbase_m = errors.e_b * nominal.wheelbase_m;
@@ -61,11 +62,13 @@ RobotParams ApplyErrors(const RobotParams& nominal, const ErrorParams& errors,
     }
     case DiameterModel::kLeft:
       actual.wheel_diameter_left_m = nominal.wheel_diameter_left_m;
-      actual.wheel_diameter_right_m = errors.e_d * nominal.wheel_diameter_left_m;
+      actual.wheel_diameter_right_m =
+          errors.e_d * nominal.wheel_diameter_left_m;
       break;
     case DiameterModel::kRight:
       actual.wheel_diameter_right_m = nominal.wheel_diameter_right_m;
-      actual.wheel_diameter_left_m = nominal.wheel_diameter_right_m / errors.e_d;
+      actual.wheel_diameter_left_m =
+          nominal.wheel_diameter_right_m / errors.e_d;
       break;
   }
   actual.wheel_diameter_left_m *= errors.e_s;
