@@ -2,12 +2,12 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
 
 #include "apps/exit_codes.h"
-#include "odocal/internal/atomic_file.h"
 
 namespace odocal::apps {
 namespace {
@@ -30,6 +30,14 @@ bool ParseInt64(const std::string& text, long long* value) {
   if (*end != '\0' || errno == ERANGE) return false;
   *value = parsed;
   return true;
+}
+
+// A default value for the help text: the shortest "%.15g" form, which hides
+// binary noise such as 0.80000000000000004.
+std::string ShortNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.15g", value);
+  return buffer;
 }
 
 }  // namespace
@@ -64,7 +72,7 @@ void FlagSet::AddDouble(const std::string& name,
       {name,
        "NUMBER",
        help,
-       internal::FormatDouble(*value),
+       ShortNumber(*value),
        false,
        false,
        [value](const std::string& text) { return ParseDouble(text, value); }});
