@@ -178,7 +178,6 @@ int RunDesignTrack(int argc, char** argv) {
   std::string json_path;
   std::string report_path;
   bool show_progress = true;
-  double wheel_diameter_m = options.robot.wheel_diameter_left_m;
   FlagSet flags(
       "design-track [flags]",
       "Monte Carlo study of UMBmark calibration on squares of several sides:\n"
@@ -190,15 +189,11 @@ int RunDesignTrack(int argc, char** argv) {
                   &robot_dataset,
                   "take the nominal robot (and its speed_mps, dt_s) from this "
                   "dataset instead of the robot flags");
-  flags.AddDouble(
-      "wheel_diameter_m", &wheel_diameter_m, "nominal wheel diameter, m");
-  flags.AddDouble(
-      "wheelbase_m", &options.robot.wheelbase_m, "nominal wheelbase, m");
-  flags.AddDouble("counts_per_rev",
-                  &options.robot.counts_per_rev,
-                  "encoder counts per wheel revolution (may be fractional)");
-  flags.AddDouble("speed_mps", &options.speed_mps, "wheel speed, m/s");
-  flags.AddDouble("dt_s", &options.dt_s, "sample period, s");
+  RobotFlags robot_flags;
+  robot_flags.robot = &options.robot;
+  robot_flags.speed_mps = &options.speed_mps;
+  robot_flags.dt_s = &options.dt_s;
+  AddRobotFlags(&flags, &robot_flags);
   flags.AddString(
       "sides_m", &sides, "comma-separated square sides to compare, m");
   flags.AddInt("runs_per_direction",
@@ -294,8 +289,7 @@ int RunDesignTrack(int argc, char** argv) {
     if (!flags.WasSet("speed_mps")) options.speed_mps = dataset.speed_mps;
     if (!flags.WasSet("dt_s")) options.dt_s = dataset.dt_s;
   } else {
-    options.robot.wheel_diameter_left_m = wheel_diameter_m;
-    options.robot.wheel_diameter_right_m = wheel_diameter_m;
+    robot_flags.ApplyWheelDiameter();
   }
   if (!options.IsValid(&error)) {
     flags.PrintUsageError(error);

@@ -261,4 +261,23 @@ void FlagSet::PrintUsageError(const std::string& message) const {
             << " --help)\n";
 }
 
+void RobotFlags::ApplyWheelDiameter() const {
+  robot->wheel_diameter_left_m = wheel_diameter_m;
+  robot->wheel_diameter_right_m = wheel_diameter_m;
+}
+
+void AddRobotFlags(FlagSet* flags, RobotFlags* robot_flags) {
+  robot_flags->wheel_diameter_m = robot_flags->robot->wheel_diameter_left_m;
+  flags->AddDouble("wheel_diameter_m",
+                   &robot_flags->wheel_diameter_m,
+                   "nominal wheel diameter, m");
+  flags->AddDouble(
+      "wheelbase_m", &robot_flags->robot->wheelbase_m, "nominal wheelbase, m");
+  flags->AddDouble("counts_per_rev",
+                   &robot_flags->robot->counts_per_rev,
+                   "encoder counts per wheel revolution (may be fractional)");
+  flags->AddDouble("speed_mps", robot_flags->speed_mps, "wheel speed, m/s");
+  flags->AddDouble("dt_s", robot_flags->dt_s, "sample period, s");
+}
+
 }  // namespace odocal::apps

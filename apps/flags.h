@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "odocal/types.h"
+
 namespace odocal::apps {
 
 class FlagSet {
@@ -68,6 +70,21 @@ class FlagSet {
   std::string description_;
   std::vector<Flag> flags_;
 };
+
+// The nominal robot and motion flags that simulate and design-track share:
+// --wheel_diameter_m (both wheels; applied by ApplyWheelDiameter after
+// parsing), --wheelbase_m, --counts_per_rev, --speed_mps, --dt_s.
+struct RobotFlags {
+  double wheel_diameter_m = 0.0;
+  RobotParams* robot = nullptr;
+  double* speed_mps = nullptr;
+  double* dt_s = nullptr;
+
+  // Sets both wheel diameters of 'robot' to wheel_diameter_m.
+  void ApplyWheelDiameter() const;
+};
+// Registers the flags on 'flags'; 'robot_flags' must outlive the parsing.
+void AddRobotFlags(FlagSet* flags, RobotFlags* robot_flags);
 
 }  // namespace odocal::apps
 

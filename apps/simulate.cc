@@ -15,7 +15,6 @@ int RunSimulate(int argc, char** argv) {
   SimulationOptions options;
   std::string out_dir;
   std::string diameter_model = "avg";
-  double wheel_diameter_m = options.nominal.wheel_diameter_left_m;
   FlagSet flags("simulate --out=DIR [flags]",
                 "Simulates bidirectional UMBmark squares (CONVENTIONS §4, §7) "
                 "and writes a dataset,\nwith its truth block, that 'odocal "
@@ -34,15 +33,11 @@ int RunSimulate(int argc, char** argv) {
   flags.AddString("diameter_model",
                   &diameter_model,
                   "how E_d splits between the wheels: avg|left|right");
-  flags.AddDouble(
-      "wheel_diameter_m", &wheel_diameter_m, "nominal wheel diameter, m");
-  flags.AddDouble(
-      "wheelbase_m", &options.nominal.wheelbase_m, "nominal wheelbase, m");
-  flags.AddDouble("counts_per_rev",
-                  &options.nominal.counts_per_rev,
-                  "encoder counts per wheel revolution (may be fractional)");
-  flags.AddDouble("speed_mps", &options.speed_mps, "wheel speed, m/s");
-  flags.AddDouble("dt_s", &options.dt_s, "sample period, s");
+  RobotFlags robot_flags;
+  robot_flags.robot = &options.nominal;
+  robot_flags.speed_mps = &options.speed_mps;
+  robot_flags.dt_s = &options.dt_s;
+  AddRobotFlags(&flags, &robot_flags);
   flags.AddDouble("slip_std",
                   &options.slip_std,
                   "std of the per-sample multiplicative wheel slip");
@@ -74,8 +69,7 @@ int RunSimulate(int argc, char** argv) {
     return kExitUsage;
   }
   if (!flags.WasSet("yaw_std_rad")) options.yaw_std_rad = -1.0;
-  options.nominal.wheel_diameter_left_m = wheel_diameter_m;
-  options.nominal.wheel_diameter_right_m = wheel_diameter_m;
+  robot_flags.ApplyWheelDiameter();
 
   std::string error;
   Dataset dataset;

@@ -59,17 +59,24 @@ RefinementResult Refine(
 
 // An independent evaluation of the end-pose least squares: each run's log
 // integrated by the odometry (RobotParams path, odometry.h) with the robot
-// that (E_b, E_d) describe (types.h ApplyErrors), whitened by 'std_m'.
+// that (E_b, E_d) describe (types.h ApplyErrors); x and y whitened by
+// 'std_m', and, when yaw_std_rad > 0, the yaw too.
 std::vector<double> IndependentResiduals(const Dataset& dataset,
                                          double e_b,
                                          double e_d,
-                                         double std_m) {
+                                         double std_m,
+                                         double yaw_std_rad = 0.0) {
   const RobotParams robot = ApplyErrors(dataset.robot, {e_b, e_d, 1.0});
   std::vector<double> residuals;
   for (const DatasetRun& run : dataset.runs) {
     const Pose2 end = IntegrateOdometry(robot, run.encoders);
     residuals.push_back((end.x_m - run.end.x_m) / std_m);
     residuals.push_back((end.y_m - run.end.y_m) / std_m);
+    if (yaw_std_rad > 0.0) {
+      residuals.push_back(
+          internal::NormalizeAngle(end.yaw_rad - run.end.yaw_rad) /
+          yaw_std_rad);
+    }
   }
   return residuals;
 }
@@ -320,25 +327,6 @@ TEST(RefineCalibration, MonteCarloErrorIsOnTheCramerRaoBound) {
   EXPECT_NEAR(rmse_d / std::sqrt(crlb(1, 1)), 1.0, kRelativeTolerance);
 }
 
-// x, y and yaw residuals of every run, integrated independently (odometry.h
-// with the ApplyErrors robot) and whitened by the TRUE stds.
-std::vector<double> IndependentPoseResiduals(const Dataset& dataset,
-                                             double e_b,
-                                             double e_d,
-                                             double position_std_m,
-                                             double yaw_std_rad) {
-  const RobotParams robot = ApplyErrors(dataset.robot, {e_b, e_d, 1.0});
-  std::vector<double> residuals;
-  for (const DatasetRun& run : dataset.runs) {
-    const Pose2 end = IntegrateOdometry(robot, run.encoders);
-    residuals.push_back((end.x_m - run.end.x_m) / position_std_m);
-    residuals.push_back((end.y_m - run.end.y_m) / position_std_m);
-    residuals.push_back(
-        internal::NormalizeAngle(end.yaw_rad - run.end.yaw_rad) / yaw_std_rad);
-  }
-  return residuals;
-}
-
 // Position and yaw are two noise groups: a group whose std the dataset does
 // not give (measurement.yaw_std_rad = 0: unknown) has its variance estimated
 // from its own residuals, the other one keeps its known std. The reported
@@ -377,16 +365,16 @@ TEST(RefineCalibration, UnknownYawStdIsEstimatedAsItsOwnNoiseGroup) {
         // truth does not depend on the noise.
         constexpr double h = 1e-6;
         const auto jacobian_column = [&](double db, double dd) {
-          const auto plus = IndependentPoseResiduals(dataset,
-                                                     truth.e_b + db,
-                                                     truth.e_d + dd,
-                                                     kPositionStd_m,
-                                                     kYawStd_rad);
-          const auto minus = IndependentPoseResiduals(dataset,
-                                                      truth.e_b - db,
-                                                      truth.e_d - dd,
-                                                      kPositionStd_m,
-                                                      kYawStd_rad);
+          const auto plus = IndependentResiduals(dataset,
+                                                 truth.e_b + db,
+                                                 truth.e_d + dd,
+                                                 kPositionStd_m,
+                                                 kYawStd_rad);
+          const auto minus = IndependentResiduals(dataset,
+                                                  truth.e_b - db,
+                                                  truth.e_d - dd,
+                                                  kPositionStd_m,
+                                                  kYawStd_rad);
           Eigen::VectorXd column(plus.size());
           for (size_t i = 0; i < plus.size(); ++i) {
             column(i) = (plus[i] - minus[i]) / (2 * h);
