@@ -11,8 +11,8 @@ add_executable(odocal_cli
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(odocal_cli PRIVATE ${PROJECT_SOURCE_DIR}
-                           ${PROJECT_SOURCE_DIR}/src)
+# Public headers only: the same include path a consumer of the package has.
+target_include_directories(odocal_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(odocal_cli PRIVATE odocal glog::glog
                       yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal_cli)

@@ -11,7 +11,7 @@
 #include "apps/flags.h"
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
-#include "odocal/internal/atomic_file.h"
+#include "odocal/files.h"
 #include "odocal/report.h"
 
 namespace odocal::apps {
@@ -143,7 +143,7 @@ int RunCalibrate(int argc, char** argv) {
   }
 
   // Outputs only after every estimate succeeded, and all files or none.
-  std::vector<internal::FileContent> outputs;
+  std::vector<FileContent> outputs;
   if (!json_path.empty()) {
     outputs.push_back({json_path, ResultToJson(result) + "\n"});
   }
@@ -156,7 +156,7 @@ int RunCalibrate(int argc, char** argv) {
     }
     outputs.push_back({report_path, std::move(svg)});
   }
-  if (!internal::WriteFilesAtomically(outputs, &error)) {
+  if (!WriteFilesAtomically(outputs, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

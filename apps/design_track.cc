@@ -14,7 +14,7 @@
 #include "apps/flags.h"
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
-#include "odocal/internal/atomic_file.h"
+#include "odocal/files.h"
 #include "odocal/track_design.h"
 
 namespace odocal::apps {
@@ -323,13 +323,13 @@ int RunDesignTrack(int argc, char** argv) {
   } else {
     std::cout << FormatTable(result);
     if (!json_path.empty() &&
-        !internal::WriteFileAtomically(json_path, json, &error)) {
+        !WriteFileAtomically(json_path, json, &error)) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;
     }
   }
   if (!report_path.empty() &&
-      !internal::WriteFileAtomically(
+      !WriteFileAtomically(
           report_path, DesignReportSvg(result), &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;

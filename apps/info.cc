@@ -9,7 +9,7 @@
 #include "apps/flags.h"
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
-#include "odocal/internal/atomic_file.h"
+#include "odocal/files.h"
 #include "odocal/odometry.h"
 
 namespace odocal::apps {
@@ -176,7 +176,7 @@ int RunInfo(int argc, char** argv) {
     std::cerr << "odocal: warning: " << warning << "\n";
   }
   if (!json_path.empty() &&
-      !internal::WriteFileAtomically(
+      !WriteFileAtomically(
           json_path,
           ToJson(dataset).dump(
               2, ' ', false, nlohmann::json::error_handler_t::replace) +

@@ -26,11 +26,9 @@ function(odocal_add_fuzzer name)
   target_link_libraries(${name} PRIVATE Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp)
 endfunction()
 
-odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/internal/csv.cc)
-odocal_add_fuzzer(manifest_fuzzer manifest_fuzzer.cc
-  ${ODOCAL_ROOT}/src/odocal/dataset_loader.cc
-  ${ODOCAL_ROOT}/src/odocal/optiodom_reader.cc
-  ${ODOCAL_ROOT}/src/odocal/internal/csv.cc
-  ${ODOCAL_ROOT}/src/odocal/internal/atomic_file.cc
-  ${ODOCAL_ROOT}/src/odocal/simulation.cc
-  ${ODOCAL_ROOT}/src/odocal/types.cc)
+odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/io/csv.cc)
+# The manifest fuzzer links the parts below io and io itself, no more: that
+# it links at all shows io needs nothing above it (docs/architecture.md).
+file(GLOB ODOCAL_IO_SOURCES ${ODOCAL_ROOT}/src/odocal/util/*.cc
+     ${ODOCAL_ROOT}/src/odocal/core/*.cc ${ODOCAL_ROOT}/src/odocal/io/*.cc)
+odocal_add_fuzzer(manifest_fuzzer manifest_fuzzer.cc ${ODOCAL_IO_SOURCES})

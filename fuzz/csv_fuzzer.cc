@@ -1,11 +1,11 @@
-// libFuzzer target: the strict CSV reader (src/odocal/internal/csv.cc) on
+// libFuzzer target: the strict CSV reader (src/odocal/io/csv.cc) on
 // arbitrary bytes, with and without a header, and its typed field parsers on
 // every field it accepts. Must never crash, hang or trip ASan/UBSan.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "odocal/internal/csv.h"
+#include "odocal/io/csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace odocal::internal;

@@ -1,28 +1,11 @@
-# The odocal library. Sources are listed explicitly, grouped by area; each
-# area appends to its own block.
-add_library(odocal
-  # Core: types, kinematics, odometry, simulation.
-  odocal/types.cc
-  odocal/odometry.cc
-  odocal/simulation.cc
-  odocal/internal/atomic_file.cc
-  # Datasets: loading, validation, writing.
-  odocal/dataset_writer.cc
-  odocal/dataset_loader.cc
-  odocal/optiodom_reader.cc
-  odocal/internal/csv.cc
-  # Closed forms and calibration.
-  odocal/closed_form.cc
-  odocal/calibration.cc
-  # Refinement.
-  odocal/refinement.cc
-  # Fleet: the SVG report.
-  odocal/report.cc
-  # Track design.
-  odocal/track_design.cc
-  odocal/internal/svg_plot.cc
-)
+# The odocal library, one folder per part (docs/architecture.md). Each part's
+# CMakeLists.txt adds its sources to the one `odocal` target; the allowed
+# include directions between parts are checked by tests/architecture/.
+add_library(odocal)
 add_library(odocal::odocal ALIAS odocal)
+foreach(part util core io sim closed refine methods design fleet)
+  add_subdirectory(odocal/${part})
+endforeach()
 target_compile_features(odocal PUBLIC cxx_std_17)
 target_include_directories(odocal
   PUBLIC

@@ -8,12 +8,12 @@ target_link_libraries(odocal_test_util PUBLIC odocal GTest::gtest)
 add_dependencies(odocal_test_util odocal_cli)
 
 # Core.
-odocal_add_test(kinematics_test internal/diff_drive_kinematics_test.cc)
-odocal_add_test(simulation_test simulation_test.cc)
+odocal_add_test(kinematics_test core/diff_drive_kinematics_test.cc)
+odocal_add_test(simulation_test sim/simulation_test.cc)
 odocal_add_test(cli_test apps/cli_test.cc apps/output_safety_test.cc)
 
 # Datasets.
-odocal_add_test(dataset_test dataset_loader_test.cc optiodom_reader_test.cc
+odocal_add_test(dataset_test io/dataset_loader_test.cc io/optiodom_reader_test.cc
                 apps/info_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(dataset_test PRIVATE
   ODOCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
@@ -43,26 +43,26 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
 endif()
 
 # Closed forms and calibration.
-odocal_add_test(calibration_test closed_form_test.cc calibration_test.cc
+odocal_add_test(calibration_test closed/closed_form_test.cc fleet/calibration_test.cc
                 apps/calibrate_cli_test.cc
                 LIBS yaml-cpp nlohmann_json::nlohmann_json)
 
 # Refinement.
 odocal_add_test(refinement_test
-  refinement_test.cc
-  internal/residuals/end_pose_residual_test.cc
-  internal/residuals/relative_pose_residual_test.cc
+  refine/refinement_test.cc
+  refine/residuals/end_pose_residual_test.cc
+  refine/residuals/relative_pose_residual_test.cc
   apps/refined_cli_test.cc
   LIBS nlohmann_json::nlohmann_json)
 
 # Track design.
-odocal_add_test(track_design_test track_design_test.cc
+odocal_add_test(track_design_test design/track_design_test.cc
                 apps/design_track_cli_test.cc
                 LIBS nlohmann_json::nlohmann_json)
 
 # Fleet.
 odocal_add_test(fleet_test apps/batch_test.cc apps/report_cli_test.cc
-                report_test.cc
+                fleet/report_test.cc
                 LIBS nlohmann_json::nlohmann_json)
 # The installed package: cmake --install into a temporary prefix, build
 # examples/consumer against it, run it on a bundled dataset. Not in the

@@ -19,8 +19,8 @@
 
 #include "odocal/closed_form.h"
 #include "odocal/dataset.h"
-#include "odocal/internal/atomic_file.h"
-#include "odocal/internal/svg_plot.h"
+#include "odocal/files.h"
+#include "odocal/util/svg_plot.h"
 #include "odocal/simulation.h"
 #include "odocal/track_design.h"
 
@@ -47,7 +47,7 @@ bool Write(const StudyFlags& flags,
            const std::string& name,
            const std::string& content) {
   std::string error;
-  if (!internal::WriteFileAtomically(
+  if (!WriteFileAtomically(
           flags.out_dir + "/" + name, content, &error)) {
     std::cerr << error << "\n";
     return false;
@@ -191,10 +191,10 @@ bool Fig4(const StudyFlags& flags) {
               << " | " << Format("%.3f", std_m / r_cw) << " | "
               << Format("%.3f", std_m / r_ccw) << " |\n";
     json += std::string(side_m > 1.0 ? "," : "") +
-            "{\"side_m\":" + internal::FormatDouble(side_m) +
-            ",\"cw_m\":" + internal::FormatDouble(r_cw) +
-            ",\"ccw_m\":" + internal::FormatDouble(r_ccw) +
-            ",\"std_m\":" + internal::FormatDouble(std_m) + "}";
+            "{\"side_m\":" + FormatDouble(side_m) +
+            ",\"cw_m\":" + FormatDouble(r_cw) +
+            ",\"ccw_m\":" + FormatDouble(r_ccw) +
+            ",\"std_m\":" + FormatDouble(std_m) + "}";
   }
   json += "]}\n";
   const std::vector<SvgPanel> panels = {

@@ -17,19 +17,6 @@
 
 namespace odocal {
 
-// One row of an encoder log: cumulative counts at time t_s.
-struct EncoderSample {
-  double t_s = 0.0;
-  int64_t left_ticks = 0;
-  int64_t right_ticks = 0;
-};
-
-// One row of a ground-truth trajectory: the base pose in the run frame.
-struct TrajectorySample {
-  double t_s = 0.0;
-  Pose2 T_o_b;
-};
-
 struct DatasetRun {
   std::string id;
   Direction direction = Direction::kNone;  // kCw / kCcw for UMBmark runs.
@@ -83,6 +70,18 @@ struct Dataset {
 // or an OptiOdom recording (<id>_metadata.csv + <id>_run-NN.csv), detected
 // automatically. On failure returns false and sets 'error' to one line that
 // names the file, the line or key, and what is wrong.
+// The cumulative counts of 'run': its encoder log or, for a CW/CCW run
+// without one, the commanded square of the dataset
+// (CommandedSquareCounts(dataset.robot, side_m, direction, speed_mps, dt_s),
+// CONVENTIONS §6/§7), generated into '*storage'. LoadDataset already fills
+// DatasetRun::encoders with those counts, so only a Dataset built in memory
+// needs the generation. Returns nullptr and sets 'error' ("run <id>: ...")
+// when the run has no log and no square can be generated.
+const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
+                                            const DatasetRun& run,
+                                            std::vector<EncoderSample>* storage,
+                                            std::string* error);
+
 bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
 
 // Writes 'dataset' as an odocal dataset directory: dataset.yaml and one

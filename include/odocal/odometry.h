@@ -1,4 +1,5 @@
-// Dead-reckoning odometry from cumulative encoder counts (CONVENTIONS §2).
+// Dead-reckoning odometry from cumulative encoder counts (CONVENTIONS §2),
+// and the counts a controller commands for a UMBmark square (§7).
 //
 // Units & frames: metres, radians. Poses T_o_b are in the run frame, starting
 // at (0, 0, 0) at the first sample.
@@ -7,7 +8,6 @@
 
 #include <vector>
 
-#include "odocal/dataset.h"
 #include "odocal/types.h"
 
 namespace odocal {
@@ -24,6 +24,17 @@ std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
 // Path length of the odometry, sum of |ds| over the samples, in metres.
 double OdometryPathLengthM(const RobotParams& robot,
                            const std::vector<EncoderSample>& log);
+
+// The counts a controller with parameters 'controller' commands for one
+// square of side 'side_m' in 'direction' (kCw or kCcw): four straights and
+// four 90-degree turns in place, each segment split into samples dt_s apart
+// at wheel speed speed_mps (CONVENTIONS §7). The first sample is t = 0 with
+// zero counts.
+std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
+                                                 double side_m,
+                                                 Direction direction,
+                                                 double speed_mps,
+                                                 double dt_s);
 
 }  // namespace odocal
 

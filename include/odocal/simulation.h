@@ -11,32 +11,10 @@
 #include <vector>
 
 #include "odocal/dataset.h"
+#include "odocal/odometry.h"  // CommandedSquareCounts.
 #include "odocal/types.h"
 
 namespace odocal {
-
-// The counts a controller with parameters 'controller' commands for one
-// square of side 'side_m' in 'direction' (kCw or kCcw): four straights and
-// four 90-degree turns in place, each segment split into samples dt_s apart
-// at wheel speed speed_mps (CONVENTIONS §7). The first sample is t = 0 with
-// zero counts.
-std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
-                                                 double side_m,
-                                                 Direction direction,
-                                                 double speed_mps,
-                                                 double dt_s);
-
-// The cumulative counts of 'run': its encoder log or, for a CW/CCW run
-// without one, the commanded square of the dataset
-// (CommandedSquareCounts(dataset.robot, side_m, direction, speed_mps, dt_s),
-// CONVENTIONS §6/§7), generated into '*storage'. LoadDataset already fills
-// DatasetRun::encoders with those counts, so only a Dataset built in memory
-// needs the generation. Returns nullptr and sets 'error' ("run <id>: ...")
-// when the run has no log and no square can be generated.
-const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
-                                            const DatasetRun& run,
-                                            std::vector<EncoderSample>* storage,
-                                            std::string* error);
 
 struct SimulationOptions {
   RobotParams nominal;  // The paper's robot by default.

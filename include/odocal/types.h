@@ -27,6 +27,19 @@ struct Pose2 {
   double yaw_rad = 0.0;
 };
 
+// One row of an encoder log: cumulative counts at time t_s.
+struct EncoderSample {
+  double t_s = 0.0;
+  int64_t left_ticks = 0;
+  int64_t right_ticks = 0;
+};
+
+// One row of a ground-truth trajectory: the base pose in the run frame.
+struct TrajectorySample {
+  double t_s = 0.0;
+  Pose2 T_o_b;
+};
+
 // The kinematic parameters of a differential-drive robot.
 struct RobotParams {
   double wheel_diameter_left_m = 0.150;

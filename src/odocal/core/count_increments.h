@@ -1,0 +1,127 @@
+// Per-sample encoder count increments of a log, as the residuals integrate
+// them, and an exact compression of runs of proportional increments.
+//
+// Units & frames: encoder counts (exact integers held as double, fractional
+// only where a segment boundary falls between two samples), seconds.
+//
+// Compression: consecutive samples whose increments are proportional,
+//   l_i * r_j == l_j * r_i   (same sign of travel, or one of them zero),
+// drive the same curvature kappa = (k_R r - k_L l) / (b (k_R r + k_L l) / 2)
+// for ANY wheel scales k_L, k_R and wheelbase b. Two consecutive arcs of the
+// same curvature are one arc of the summed length, so replacing them by their
+// sum changes no integrated pose (up to rounding, ~1e-16 relative). Commanded
+// squares (straights l = r, turns l = -r) compress from hundreds of samples
+// to one increment per segment.
+#ifndef ODOCAL_CORE_COUNT_INCREMENTS_H_
+#define ODOCAL_CORE_COUNT_INCREMENTS_H_
+
+#include <cmath>
+#include <vector>
+
+#include "odocal/dataset.h"
+#include "odocal/core/diff_drive_kinematics.h"
+
+namespace odocal::internal {
+
+// The increments between consecutive samples of 'log' (log.size() - 1 of
+// them; none for fewer than two samples).
+inline std::vector<CountIncrement> IncrementsFromLog(
+    const std::vector<EncoderSample>& log) {
+  std::vector<CountIncrement> increments;
+  if (log.size() < 2) return increments;
+  increments.reserve(log.size() - 1);
+  for (size_t i = 1; i < log.size(); ++i) {
+    increments.push_back({double(log[i].left_ticks - log[i - 1].left_ticks),
+                          double(log[i].right_ticks - log[i - 1].right_ticks)});
+  }
+  return increments;
+}
+
+// True when a and b drive the same curvature for every set of wheel scales:
+// their count vectors are parallel and point the same way, or one of them is
+// zero. Counts are integers below 2^26 per sample in any sane log, so the
+// products are exact in double; larger values fall back to "not mergeable",
+// which is always correct.
+inline bool SameCurvature(const CountIncrement& a, const CountIncrement& b) {
+  constexpr double kExactLimit = 67108864.0;  // 2^26.
+  if (a.left == 0.0 && a.right == 0.0) return true;
+  if (b.left == 0.0 && b.right == 0.0) return true;
+  if (std::abs(a.left) >= kExactLimit || std::abs(a.right) >= kExactLimit ||
+      std::abs(b.left) >= kExactLimit || std::abs(b.right) >= kExactLimit) {
+    return false;
+  }
+  if (a.left != std::floor(a.left) || a.right != std::floor(a.right) ||
+      b.left != std::floor(b.left) || b.right != std::floor(b.right)) {
+    return false;  // Fractional (interpolated) counts: not provably exact.
+  }
+  if (a.left * b.right != a.right * b.left) return false;
+  // Parallel; same direction when the dot product is positive.
+  return a.left * b.left + a.right * b.right > 0.0;
+}
+
+// Replaces every maximal run of same-curvature increments by its sum. The
+// integrated pose is unchanged for every parameter value (see the file
+// comment); zero increments disappear.
+inline std::vector<CountIncrement> MergeProportionalIncrements(
+    const std::vector<CountIncrement>& increments) {
+  std::vector<CountIncrement> merged;
+  for (const CountIncrement& inc : increments) {
+    if (inc.left == 0.0 && inc.right == 0.0) continue;
+    if (!merged.empty() && SameCurvature(merged.back(), inc)) {
+      merged.back().left += inc.left;
+      merged.back().right += inc.right;
+    } else {
+      merged.push_back(inc);
+    }
+  }
+  return merged;
+}
+
+// The cumulative counts of 'log' at time t_s, linear between samples, clamped
+// to the first and last sample. 'log' must be sorted by time and non-empty.
+inline CountIncrement CountsAt(const std::vector<EncoderSample>& log,
+                               double t_s,
+                               size_t* hint) {
+  size_t i = *hint;
+  while (i + 1 < log.size() && log[i + 1].t_s <= t_s) ++i;
+  *hint = i;
+  if (i + 1 >= log.size() || log[i].t_s >= t_s) {
+    return {double(log[i].left_ticks), double(log[i].right_ticks)};
+  }
+  const double f = (t_s - log[i].t_s) / (log[i + 1].t_s - log[i].t_s);
+  return {double(log[i].left_ticks) +
+              f * double(log[i + 1].left_ticks - log[i].left_ticks),
+          double(log[i].right_ticks) +
+              f * double(log[i + 1].right_ticks - log[i].right_ticks)};
+}
+
+// The increments of 'log' between times t0_s < t1_s: the samples strictly
+// inside, plus partial first and last increments when t0_s or t1_s falls
+// between samples (counts interpolated linearly in time, i.e. each wheel turns
+// at a constant rate inside a sample).
+inline std::vector<CountIncrement> IncrementsBetween(
+    const std::vector<EncoderSample>& log, double t0_s, double t1_s) {
+  std::vector<CountIncrement> increments;
+  if (log.size() < 2 || !(t1_s > t0_s)) return increments;
+  size_t hint = 0;
+  CountIncrement previous = CountsAt(log, t0_s, &hint);
+  for (size_t i = hint + 1; i < log.size() && log[i].t_s < t1_s; ++i) {
+    if (log[i].t_s <= t0_s) continue;
+    const CountIncrement counts{double(log[i].left_ticks),
+                                double(log[i].right_ticks)};
+    increments.push_back(
+        {counts.left - previous.left, counts.right - previous.right});
+    previous = counts;
+  }
+  size_t end_hint = hint;
+  const CountIncrement last = CountsAt(log, t1_s, &end_hint);
+  if (last.left != previous.left || last.right != previous.right) {
+    increments.push_back(
+        {last.left - previous.left, last.right - previous.right});
+  }
+  return increments;
+}
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_CORE_COUNT_INCREMENTS_H_

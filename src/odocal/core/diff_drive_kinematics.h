@@ -1,0 +1,201 @@
+// The one differential-drive kinematic model of odocal (CONVENTIONS §2).
+// It serves the simulator, the odometry and every residual, for double and
+// ceres::Jet alike.
+//
+// Units & frames: metres, radians, encoder counts. Poses are T_o_b, the base
+// in the frame of the run's start (x forward, y left, yaw CCW positive).
+//
+//   d_w     = pi D_w dticks_w / cpr               (wheel arc of one sample)
+//   ds      = (d_R + d_L) / 2,   dtheta = (d_R - d_L) / b
+//   x      += ds sinc(dtheta/2) cos(theta + dtheta/2)
+//   y      += ds sinc(dtheta/2) sin(theta + dtheta/2)
+//   theta  += dtheta
+// which is the exact constant-curvature arc (each wheel turns at a constant
+// rate inside a sample).
+#ifndef ODOCAL_CORE_DIFF_DRIVE_KINEMATICS_H_
+#define ODOCAL_CORE_DIFF_DRIVE_KINEMATICS_H_
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "ceres/jet.h"
+#include "odocal/types.h"
+
+namespace odocal::internal {
+
+// Below this |u| sinc(u) uses its Taylor series: the truncation error there is
+// below u^6/5040 < 2e-28, far under double precision.
+constexpr double kSincTaylorThreshold = 1e-4;
+
+// sinc(u) given sin(u): sin(u)/u, or its Taylor series for small |u|, so
+// that it is continuous with its derivative through u = 0.
+template <typename T>
+T SincFromSin(const T& u, const T& sin_u) {
+  using std::abs;
+  if (abs(u) < T(kSincTaylorThreshold)) {
+    const T u2 = u * u;
+    return T(1.0) - u2 / T(6.0) + u2 * u2 / T(120.0);
+  }
+  return sin_u / u;
+}
+
+// sinc(u) = sin(u)/u.
+template <typename T>
+T Sinc(const T& u) {
+  using std::sin;
+  return SincFromSin(u, sin(u));
+}
+
+template <typename T>
+struct Pose2T {
+  T x_m = T(0.0);
+  T y_m = T(0.0);
+  T yaw_rad = T(0.0);
+};
+
+// sin and cos of u. For a Jet, the scalar sin and cos are computed once and
+// shared by value and derivative (ceres' sin(Jet) and cos(Jet) would each
+// compute both).
+template <typename T>
+void SinCos(const T& u, T* sin_u, T* cos_u) {
+  using std::cos;
+  using std::sin;
+  *sin_u = sin(u);
+  *cos_u = cos(u);
+}
+
+template <typename T, int N>
+void SinCos(const ceres::Jet<T, N>& u,
+            ceres::Jet<T, N>* sin_u,
+            ceres::Jet<T, N>* cos_u) {
+  using std::cos;
+  using std::sin;
+  const T s = sin(u.a);
+  const T c = cos(u.a);
+  sin_u->a = s;
+  sin_u->v = c * u.v;
+  cos_u->a = c;
+  cos_u->v = -s * u.v;
+}
+
+// A pose together with the cosine and sine of its heading. The step below
+// rotates (cos, sin) by the half-turn twice instead of evaluating the
+// trigonometric functions of the heading, so a step costs one sin/cos pair:
+//   cos(theta + h) = cos(theta) cos(h) - sin(theta) sin(h),  h = dtheta/2
+//   sin(theta + h) = sin(theta) cos(h) + cos(theta) sin(h)
+// Rounding in the rotations drifts by ~1e-16 per step;
+// kArcStateResyncSteps bounds it by recomputing (cos, sin) from the heading.
+template <typename T>
+struct ArcState {
+  Pose2T<T> pose;
+  T cos_yaw = T(1.0);
+  T sin_yaw = T(0.0);
+  int steps_since_resync = 0;
+};
+
+constexpr int kArcStateResyncSteps = 256;
+
+template <typename T>
+ArcState<T> MakeArcState(const Pose2T<T>& pose) {
+  ArcState<T> state;
+  state.pose = pose;
+  SinCos(pose.yaw_rad, &state.sin_yaw, &state.cos_yaw);
+  return state;
+}
+
+// The exact arc of the wheel arcs d_left_m, d_right_m (CONVENTIONS §2):
+//   x += ds sinc(dtheta/2) cos(theta + dtheta/2), same with sin for y.
+template <typename T>
+void StepArcState(const T& d_left_m,
+                  const T& d_right_m,
+                  const T& wheelbase_m,
+                  ArcState<T>* state) {
+  const T ds_m = T(0.5) * (d_right_m + d_left_m);
+  const T dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
+  const T half_rad = T(0.5) * dtheta_rad;
+  T sin_half, cos_half;
+  SinCos(half_rad, &sin_half, &cos_half);
+  const T chord_m = ds_m * SincFromSin(half_rad, sin_half);
+  const T cos_mid = state->cos_yaw * cos_half - state->sin_yaw * sin_half;
+  const T sin_mid = state->sin_yaw * cos_half + state->cos_yaw * sin_half;
+  state->pose.x_m += chord_m * cos_mid;
+  state->pose.y_m += chord_m * sin_mid;
+  state->pose.yaw_rad += dtheta_rad;
+  if (++state->steps_since_resync >= kArcStateResyncSteps) {
+    SinCos(state->pose.yaw_rad, &state->sin_yaw, &state->cos_yaw);
+    state->steps_since_resync = 0;
+  } else {
+    state->cos_yaw = cos_mid * cos_half - sin_mid * sin_half;
+    state->sin_yaw = sin_mid * cos_half + cos_mid * sin_half;
+  }
+}
+
+// Advances 'T_o_b' by the exact arc of the wheel arcs d_left_m, d_right_m.
+template <typename T>
+void StepExactArc(const T& d_left_m,
+                  const T& d_right_m,
+                  const T& wheelbase_m,
+                  Pose2T<T>* T_o_b) {
+  ArcState<T> state = MakeArcState(*T_o_b);
+  StepArcState(d_left_m, d_right_m, wheelbase_m, &state);
+  *T_o_b = state.pose;
+}
+
+// Per-sample encoder count increments of one log (exact integers as double).
+struct CountIncrement {
+  double left = 0.0;
+  double right = 0.0;
+};
+
+// Wheel scale of a robot: metres of arc per encoder count for each wheel, and
+// the wheelbase.
+template <typename T>
+struct WheelScales {
+  T left_m_per_count;
+  T right_m_per_count;
+  T wheelbase_m;
+};
+
+template <typename T>
+WheelScales<T> WheelScalesOf(const RobotParams& robot) {
+  return {T(M_PI * robot.wheel_diameter_left_m / robot.counts_per_rev),
+          T(M_PI * robot.wheel_diameter_right_m / robot.counts_per_rev),
+          T(robot.wheelbase_m)};
+}
+
+// The wheel scales of 'nominal' corrected by the error block
+// errors = [E_b, E_d, E_s] (types.h layout) under the avg diameter model:
+//   D_L = 2 D_a E_s / (E_d + 1),  D_R = 2 D_a E_s E_d / (E_d + 1),  b = E_b
+//   b_n.
+template <typename T>
+WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
+                                     const T& e_b,
+                                     const T& e_d,
+                                     const T& e_s) {
+  const T m_per_count_mean =
+      T(M_PI * nominal.MeanDiameterM() / nominal.counts_per_rev) * e_s;
+  const T two_over = T(2.0) / (e_d + T(1.0));
+  return {m_per_count_mean * two_over,
+          m_per_count_mean * two_over * e_d,
+          e_b * T(nominal.wheelbase_m)};
+}
+
+// Integrates count increments from 'start' (default: the run frame origin).
+template <typename T>
+Pose2T<T> IntegrateIncrements(const std::vector<CountIncrement>& increments,
+                              const WheelScales<T>& scales,
+                              Pose2T<T> start = Pose2T<T>()) {
+  ArcState<T> state = MakeArcState(start);
+  for (const CountIncrement& inc : increments) {
+    StepArcState(scales.left_m_per_count * inc.left,
+                 scales.right_m_per_count * inc.right,
+                 scales.wheelbase_m,
+                 &state);
+  }
+  return state.pose;
+}
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_CORE_DIFF_DRIVE_KINEMATICS_H_

@@ -1,0 +1,380 @@
+// The OptiOdom recording reader. See io/optiodom_reader.h and
+// docs/datasets.md.
+#include "odocal/io/optiodom_reader.h"
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <vector>
+
+#include "odocal/files.h"
+#include "odocal/io/csv.h"
+
+namespace odocal::internal {
+namespace {
+
+constexpr char kMetadataSuffix[] = "_metadata.csv";
+
+std::vector<std::string> ListDirectory(const std::string& dir) {
+  std::vector<std::string> names;
+  DIR* handle = ::opendir(dir.c_str());
+  if (handle == nullptr) return names;
+  while (const dirent* entry = ::readdir(handle)) {
+    names.emplace_back(entry->d_name);
+  }
+  ::closedir(handle);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string ParentName(const std::string& dir) {
+  const size_t slash = dir.rfind('/');
+  if (slash == std::string::npos || slash == 0) return "";
+  return BaseName(dir.substr(0, slash));
+}
+
+// The parsed <id>_metadata.csv.
+struct Metadata {
+  std::string file;
+  double ngear = 0.0;
+  double enc_res = 0.0;
+  double wheelbase_m = 0.0;
+  double diameter_right_m = 0.0;
+  double diameter_left_m = 0.0;
+  int num_runs = 0;
+  int num_runs_line = 0;
+  bool has_side = false;
+  double side_m = 0.0;  // Square side or circle radius.
+};
+
+bool ReadMetadata(const std::string& path,
+                  Metadata* metadata,
+                  std::string* error) {
+  CsvOptions options;
+  options.has_header = false;
+  CsvTable table;
+  if (!ReadCsvFile(path, options, &table, error)) return false;
+  metadata->file = path;
+  std::map<std::string, const CsvRow*> rows;
+  for (const CsvRow& row : table.rows) {
+    const std::string& key = row.fields[0];
+    if (key.empty()) continue;
+    if (!rows.emplace(key, &row).second) {
+      *error = CsvLocation(table, row) + key + ": duplicate row";
+      return false;
+    }
+  }
+  const auto find = [&](const std::string& key,
+                        int values,
+                        const CsvRow** row) {
+    const auto it = rows.find(key);
+    if (it == rows.end()) {
+      *error = path + ": " + key + ": missing row";
+      return false;
+    }
+    *row = it->second;
+    for (int i = 1; i <= values; ++i) {
+      if (static_cast<int>((*row)->fields.size()) <= i ||
+          (*row)->fields[static_cast<size_t>(i)].empty()) {
+        *error = CsvLocation(table, **row) + key + ": expected " +
+                 std::to_string(values) + (values == 1 ? " value" : " values");
+        return false;
+      }
+    }
+    return true;
+  };
+  const auto positive = [&](const CsvRow& row,
+                            int column,
+                            const std::string& name,
+                            double* value) {
+    if (!CsvFiniteDouble(table, row, column, name, value, error)) return false;
+    if (!(*value > 0.0)) {
+      *error = CsvLocation(table, row) + name + ": must be positive, got " +
+               QuoteForMessage(row.fields[static_cast<size_t>(column)]);
+      return false;
+    }
+    return true;
+  };
+
+  const CsvRow* row = nullptr;
+  if (!find("type", 1, &row)) return false;
+  if (row->fields[1] != "diff") {
+    *error = CsvLocation(table, *row) +
+             "type: expected \"diff\" (differential drive), got " +
+             QuoteForMessage(row->fields[1]);
+    return false;
+  }
+  if (!find("ngear", 1, &row) ||
+      !positive(*row, 1, "ngear", &metadata->ngear) ||
+      !find("encRes", 1, &row) ||
+      !positive(*row, 1, "encRes", &metadata->enc_res) ||
+      !find("Li", 1, &row) ||
+      !positive(*row, 1, "Li", &metadata->wheelbase_m) ||
+      !find("Di", 2, &row) ||
+      !positive(*row, 1, "Di (D_R)", &metadata->diameter_right_m) ||
+      !positive(*row, 2, "Di (D_L)", &metadata->diameter_left_m) ||
+      !find("N", 1, &row)) {
+    return false;
+  }
+  int64_t num_runs = 0;
+  if (!CsvInt64(table, *row, 1, "N", &num_runs, error)) return false;
+  constexpr int64_t kMaxRuns = 999;
+  if (num_runs < 1 || num_runs > kMaxRuns) {
+    *error = CsvLocation(table, *row) + "N: expected 1 to " +
+             std::to_string(kMaxRuns) + " runs, got " +
+             QuoteForMessage(row->fields[1]);
+    return false;
+  }
+  metadata->num_runs = static_cast<int>(num_runs);
+  metadata->num_runs_line = row->line;
+  const auto side = rows.find("L");
+  if (side != rows.end() && side->second->fields.size() > 1 &&
+      !side->second->fields[1].empty()) {
+    if (!positive(*side->second, 1, "L", &metadata->side_m)) return false;
+    metadata->has_side = true;
+  }
+  if (!std::isfinite(metadata->ngear * metadata->enc_res)) {
+    *error = path + ": ngear * encRes: not a finite number";
+    return false;
+  }
+  return true;
+}
+
+// Reads one run file: cumulative counts (right-first increments summed) and
+// the ground truth.
+bool ReadRun(const std::string& path, DatasetRun* run, std::string* error) {
+  CsvOptions options;
+  options.has_header = false;
+  options.expected_columns = 6;
+  options.column_names = {"t_s",
+                          "x_gt_m",
+                          "y_gt_m",
+                          "yaw_gt_rad",
+                          "right_counts_per_cycle",
+                          "left_counts_per_cycle"};
+  CsvTable table;
+  if (!ReadCsvFile(path, options, &table, error)) return false;
+  if (table.rows.size() < 2) {
+    *error = path + ":" + std::to_string(table.rows.size() + 1) +
+             ": t_s: " + std::to_string(table.rows.size()) +
+             " rows, a run needs at least 2";
+    return false;
+  }
+  run->encoders.reserve(table.rows.size());
+  run->ground_truth.reserve(table.rows.size());
+  int64_t left = 0;
+  int64_t right = 0;
+  for (const CsvRow& row : table.rows) {
+    TrajectorySample pose;
+    int64_t right_increment = 0;
+    int64_t left_increment = 0;
+    if (!CsvFiniteDouble(table, row, 0, "t_s", &pose.t_s, error) ||
+        !CsvFiniteDouble(table, row, 1, "x_gt_m", &pose.T_o_b.x_m, error) ||
+        !CsvFiniteDouble(table, row, 2, "y_gt_m", &pose.T_o_b.y_m, error) ||
+        !CsvFiniteDouble(
+            table, row, 3, "yaw_gt_rad", &pose.T_o_b.yaw_rad, error) ||
+        !CsvInt64(
+            table, row, 4, "right_counts_per_cycle", &right_increment, error) ||
+        !CsvInt64(
+            table, row, 5, "left_counts_per_cycle", &left_increment, error)) {
+      return false;
+    }
+    if (!run->ground_truth.empty() &&
+        !(pose.t_s > run->ground_truth.back().t_s)) {
+      *error = CsvLocation(table, row) + "t_s: time does not increase (" +
+               FormatDouble(pose.t_s) + " after " +
+               FormatDouble(run->ground_truth.back().t_s) + ")";
+      return false;
+    }
+    if (__builtin_add_overflow(left, left_increment, &left) ||
+        __builtin_add_overflow(right, right_increment, &right)) {
+      *error = CsvLocation(table, row) +
+               "counts_per_cycle: cumulative count overflows int64";
+      return false;
+    }
+    run->encoders.push_back({pose.t_s, left, right});
+    run->ground_truth.push_back(pose);
+  }
+  return true;
+}
+
+// Twice the signed area enclosed by the ground-truth path (closed back to its
+// start): negative for a clockwise square, positive for a counter-clockwise
+// one. Insensitive to how the recorded yaw is wrapped.
+double SignedAreaTimesTwo(const std::vector<TrajectorySample>& path) {
+  double area = 0.0;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const Pose2& a = path[i].T_o_b;
+    const Pose2& b = path[(i + 1) % path.size()].T_o_b;
+    area += a.x_m * b.y_m - b.x_m * a.y_m;
+  }
+  return area;
+}
+
+}  // namespace
+
+bool FindOptiOdomMetadata(const std::string& dir, std::string* metadata_path) {
+  for (const std::string& name : ListDirectory(dir)) {
+    if (name.size() > sizeof(kMetadataSuffix) - 1 &&
+        EndsWith(name, kMetadataSuffix)) {
+      *metadata_path = dir + "/" + name;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool LoadOptiOdom(const std::string& dir,
+                  Dataset* dataset,
+                  std::string* error) {
+  *dataset = Dataset{};
+  std::vector<std::string> metadata_files;
+  const std::vector<std::string> names = ListDirectory(dir);
+  for (const std::string& name : names) {
+    if (name.size() > sizeof(kMetadataSuffix) - 1 &&
+        EndsWith(name, kMetadataSuffix)) {
+      metadata_files.push_back(name);
+    }
+  }
+  if (metadata_files.empty()) {
+    *error = dir + ": no <id>_metadata.csv (not an OptiOdom recording)";
+    return false;
+  }
+  if (metadata_files.size() > 1) {
+    *error = dir + "/" + metadata_files[1] + ": a second metadata file (also " +
+             metadata_files[0] + "); one recording per directory";
+    return false;
+  }
+  const std::string id = metadata_files[0].substr(
+      0, metadata_files[0].size() - (sizeof(kMetadataSuffix) - 1));
+  Metadata metadata;
+  if (!ReadMetadata(dir + "/" + metadata_files[0], &metadata, error)) {
+    return false;
+  }
+  const std::string n_location = metadata.file + ":" +
+                                 std::to_string(metadata.num_runs_line) +
+                                 ": N = " + std::to_string(metadata.num_runs);
+
+  // Run files: <id>_run-<number>.csv, numbers 1..N, each exactly once.
+  const std::string prefix = id + "_run-";
+  std::map<int, std::string> run_files;
+  for (const std::string& name : names) {
+    if (name.compare(0, prefix.size(), prefix) != 0 ||
+        !EndsWith(name, ".csv")) {
+      continue;
+    }
+    const std::string number =
+        name.substr(prefix.size(), name.size() - prefix.size() - 4);
+    int64_t run_number = 0;
+    if (number.empty() || number.size() > 4 ||
+        number.find_first_not_of("0123456789") != std::string::npos ||
+        !ParseInt64(number, &run_number)) {
+      *error = dir + "/" + name + ": not a run file name (expected " + prefix +
+               "NN.csv)";
+      return false;
+    }
+    if (run_number < 1 || run_number > metadata.num_runs) {
+      *error = dir + "/" + name + ": run " + std::to_string(run_number) +
+               " beyond the recording's runs (" + n_location + ")";
+      return false;
+    }
+    const auto [it, inserted] =
+        run_files.emplace(static_cast<int>(run_number), name);
+    if (!inserted) {
+      *error = dir + "/" + name + ": run " + std::to_string(run_number) +
+               " given twice (also " + it->second + ")";
+      return false;
+    }
+  }
+
+  // Square recordings: under a directory named "square"; elsewhere (except
+  // under "circular" or "free"), when L is given and N is even.
+  const std::string parent = ParentName(dir);
+  bool umbmark = false;
+  if (parent == "square") {
+    umbmark = true;
+  } else if (parent != "circular" && parent != "free") {
+    umbmark = metadata.has_side && metadata.num_runs % 2 == 0;
+  }
+  if (umbmark && !metadata.has_side) {
+    *error = metadata.file + ": L: missing; a square recording needs its side";
+    return false;
+  }
+  if (umbmark && metadata.num_runs % 2 != 0) {
+    *error = n_location +
+             ": a square recording needs an even number of runs "
+             "(first half CW, second half CCW)";
+    return false;
+  }
+
+  dataset->name = id;
+  dataset->source_path = dir;
+  dataset->format = "optiodom";
+  dataset->robot.wheel_diameter_left_m = metadata.diameter_left_m;
+  dataset->robot.wheel_diameter_right_m = metadata.diameter_right_m;
+  dataset->robot.wheelbase_m = metadata.wheelbase_m;
+  dataset->robot.counts_per_rev = metadata.ngear * metadata.enc_res;
+  dataset->type =
+      umbmark ? ExperimentType::kUmbmark : ExperimentType::kTrajectories;
+  dataset->side_m = umbmark ? metadata.side_m : 0.0;
+
+  char run_id[16];
+  for (int number = 1; number <= metadata.num_runs; ++number) {
+    const auto file = run_files.find(number);
+    std::snprintf(run_id, sizeof(run_id), "run-%02d", number);
+    if (file == run_files.end()) {
+      *error = dir + "/" + prefix + std::string(run_id + 4) +
+               ".csv: missing (" + n_location + ")";
+      return false;
+    }
+    DatasetRun run;
+    run.id = run_id;
+    const std::string path = dir + "/" + file->second;
+    if (!ReadRun(path, &run, error)) return false;
+    if (umbmark) {
+      run.direction =
+          number <= metadata.num_runs / 2 ? Direction::kCw : Direction::kCcw;
+      run.has_end = true;
+      run.has_end_yaw = true;
+      // The end in the run frame (the first ground-truth pose; OptiOdom
+      // recordings start at the origin, so this is the last pose itself).
+      const Pose2& T_w_b0 = run.ground_truth.front().T_o_b;
+      const Pose2& T_w_b1 = run.ground_truth.back().T_o_b;
+      const double dx_m = T_w_b1.x_m - T_w_b0.x_m;
+      const double dy_m = T_w_b1.y_m - T_w_b0.y_m;
+      const double cos_yaw = std::cos(T_w_b0.yaw_rad);
+      const double sin_yaw = std::sin(T_w_b0.yaw_rad);
+      run.end = {cos_yaw * dx_m + sin_yaw * dy_m,
+                 -sin_yaw * dx_m + cos_yaw * dy_m,
+                 T_w_b1.yaw_rad - T_w_b0.yaw_rad};
+      const double area = SignedAreaTimesTwo(run.ground_truth);
+      if ((run.direction == Direction::kCw) != (area < 0.0)) {
+        *error =
+            path + ": x_gt_m/y_gt_m: the ground truth goes round " +
+            (area < 0.0 ? "clockwise" : "counter-clockwise") + ", but run " +
+            std::to_string(number) + " of " +
+            std::to_string(metadata.num_runs) + " is in the " +
+            (run.direction == Direction::kCw ? "CW (first" : "CCW (second") +
+            " half) of the square recording";
+        return false;
+      }
+    }
+    dataset->runs.push_back(std::move(run));
+  }
+  return true;
+}
+
+}  // namespace odocal::internal

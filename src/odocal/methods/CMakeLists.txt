@@ -1,0 +1,1 @@
+# The typed list of methods and Estimate(method, ...).

@@ -1,0 +1,1 @@
+target_sources(odocal PRIVATE simulation.cc)

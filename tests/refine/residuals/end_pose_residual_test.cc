@@ -1,0 +1,230 @@
+#include "odocal/refine/residuals/end_pose_residual.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "ceres/ceres.h"
+#include "ceres/gradient_checker.h"
+#include "gtest/gtest.h"
+#include "odocal/core/count_increments.h"
+#include "odocal/refine/residuals/shared_end_pose_cost_function.h"
+#include "odocal/odometry.h"
+#include "odocal/simulation.h"
+
+namespace odocal::internal {
+namespace {
+
+// A few hundred double operations: a few ulps of metres.
+constexpr double kExactTolerance = 1e-12;
+
+std::shared_ptr<const std::vector<CountIncrement>> Share(
+    std::vector<CountIncrement> increments) {
+  return std::make_shared<const std::vector<CountIncrement>>(
+      std::move(increments));
+}
+
+TEST(EndPoseResidual, IsZeroAtTheTrueParameters) {
+  const RobotParams nominal;
+  const ErrorParams truth{0.97, 1.02, 1.01};
+  const auto log =
+      CommandedSquareCounts(nominal, 2.0, Direction::kCcw, 0.2, 0.1);
+  // The measured end: the counts integrated by the odometry with the true
+  // robot (RobotParams path, not the error-parameter path of the residual).
+  const Pose2 end = IntegrateOdometry(ApplyErrors(nominal, truth), log);
+  const Pose2 measured{end.x_m, end.y_m, NormalizeAngle(end.yaw_rad)};
+  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+      Share(IncrementsFromLog(log)), nominal, measured, true, 0.01, 0.002));
+  const double params[3] = {truth.e_b, truth.e_d, truth.e_s};
+  const double* blocks[] = {params};
+  double residuals[3];
+  ASSERT_TRUE(cost->Evaluate(blocks, residuals, nullptr));
+  // Whitened by 1/0.01 and 1/0.002: 1e-12 m becomes 1e-10.
+  EXPECT_NEAR(residuals[0], 0.0, 100 * kExactTolerance);
+  EXPECT_NEAR(residuals[1], 0.0, 100 * kExactTolerance);
+  EXPECT_NEAR(residuals[2], 0.0, 500 * kExactTolerance);
+}
+
+TEST(EndPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
+  // Nominal D = 0.15 m, b = 0.385 m, cpr = 10000. Increments: 1000 counts
+  // straight on both wheels, then -500/+500 (turn in place, left).
+  // With E_b = 1.1, E_d = 1, E_s = 1.2: arc per count k = 1.2 pi 0.15/1e4,
+  // x = 1000 k, y = 0, yaw = 1000 k / (1.1 * 0.385) (d_R - d_L = 1000 k).
+  const RobotParams nominal;
+  const double k = 1.2 * M_PI * 0.15 / 1e4;
+  const double x = 1000 * k;
+  const double yaw = 1000 * k / (1.1 * 0.385);
+  const Pose2 measured{0.5, 0.25, 0.1};
+  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+      Share({{1000, 1000}, {-500, 500}}), nominal, measured, true, 0.5, 0.2));
+  const double params[3] = {1.1, 1.0, 1.2};
+  const double* blocks[] = {params};
+  double residuals[3];
+  ASSERT_TRUE(cost->Evaluate(blocks, residuals, nullptr));
+  EXPECT_NEAR(residuals[0], (x - 0.5) / 0.5, kExactTolerance);
+  EXPECT_NEAR(residuals[1], (0.0 - 0.25) / 0.5, kExactTolerance);
+  EXPECT_NEAR(residuals[2], (yaw - 0.1) / 0.2, kExactTolerance);
+  // Without yaw: two residuals.
+  std::unique_ptr<ceres::CostFunction> no_yaw(EndPoseResidual::Create(
+      Share({{1000, 1000}}), nominal, measured, false, 0.5, 0.2));
+  EXPECT_EQ(no_yaw->num_residuals(), 2);
+}
+
+TEST(EndPoseResidual, YawResidualWrapsAcrossFullTurns) {
+  // A CW square turns -2 pi; a measured yaw of ~0 must give a small residual.
+  const RobotParams nominal;
+  const auto log =
+      CommandedSquareCounts(nominal, 1.0, Direction::kCw, 0.2, 0.1);
+  const Pose2 end = IntegrateOdometry(nominal, log);
+  ASSERT_LT(end.yaw_rad, -6.0);
+  const Pose2 measured{end.x_m, end.y_m, end.yaw_rad + 2 * M_PI + 0.01};
+  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+      Share(IncrementsFromLog(log)), nominal, measured, true, 1.0, 1.0));
+  const double params[3] = {1.0, 1.0, 1.0};
+  const double* blocks[] = {params};
+  double residuals[3];
+  ASSERT_TRUE(cost->Evaluate(blocks, residuals, nullptr));
+  EXPECT_NEAR(residuals[2], -0.01, 1e-9);
+}
+
+TEST(EndPoseResidual, JacobianMatchesNumericDifferentiation) {
+  const RobotParams nominal;
+  // A curved, irregular log: every sample different.
+  std::vector<CountIncrement> increments;
+  for (int i = 0; i < 200; ++i) {
+    increments.push_back({300.0 + (i % 7) * 11.0, 280.0 + (i % 5) * 23.0});
+  }
+  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+      Share(increments), nominal, {1.0, 0.5, 0.3}, true, 0.05, 0.01));
+  std::vector<const ceres::Manifold*>* manifolds = nullptr;  // 2.1: typed null.
+  // Ridders' method from a small initial step (the default 1e-2 relative step
+  // gives 1 % errors on 1/b terms; see the common rules).
+  ceres::NumericDiffOptions numeric_options;
+  numeric_options.ridders_relative_initial_step_size = 1e-6;
+  ceres::GradientChecker checker(cost.get(), manifolds, numeric_options);
+  // The checker compares entry by entry. Ridders' differences carry an
+  // absolute rounding noise of ~10 eps |r| / h = 10 * 1e-16 * 60 / 1e-6 ~ 6e-8
+  // (|r| ~ 60 whitened, h ~ 1e-6): on the smallest entry here (d x / d E_b ~
+  // 0.1) that is ~6e-7 relative, so the bound is 2e-6; the large entries
+  // (~1e2..1e3) agree to ~1e-10.
+  constexpr double kRelativePrecision = 2e-6;
+  for (const auto& at : {std::vector<double>{0.97, 1.03, 0.99},
+                         std::vector<double>{1.2, 0.92, 1.1}}) {
+    const double* blocks[] = {at.data()};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(blocks, kRelativePrecision, &results))
+        << results.error_log;
+  }
+}
+
+TEST(MergeProportionalIncrements, LeavesTheIntegratedPoseUnchanged) {
+  const RobotParams nominal;
+  const auto log =
+      CommandedSquareCounts(nominal, 4.0, Direction::kCw, 0.2, 0.1);
+  const auto increments = IncrementsFromLog(log);
+  const auto merged = MergeProportionalIncrements(increments);
+  // Left and right segment ends are rounded separately (CONVENTIONS §7), so
+  // samples inside a segment differ by a count now and then and only runs of
+  // equal samples merge; what matters is that the pose does not change.
+  EXPECT_EQ(increments.size(), 864u);
+  EXPECT_LT(merged.size(), increments.size() / 4);
+  for (const auto& e : {ErrorParams{1.0, 1.0, 1.0},
+                        ErrorParams{0.96, 1.03, 1.02},
+                        ErrorParams{1.2, 0.9, 0.8}}) {
+    const auto scales = WheelScalesFromErrors(nominal, e.e_b, e.e_d, e.e_s);
+    const auto a = IntegrateIncrements(increments, scales);
+    const auto b = IntegrateIncrements(merged, scales);
+    // 864 vs 8 steps of rounding on a 4 m square: ~1e-14 m.
+    EXPECT_NEAR(a.x_m, b.x_m, kExactTolerance);
+    EXPECT_NEAR(a.y_m, b.y_m, kExactTolerance);
+    EXPECT_NEAR(a.yaw_rad, b.yaw_rad, kExactTolerance);
+  }
+  // Different directions of travel are never merged (a reversal is a cusp).
+  EXPECT_EQ(MergeProportionalIncrements({{10, 20}, {-10, -20}}).size(), 2u);
+  EXPECT_EQ(MergeProportionalIncrements({{10, 20}, {20, 40}, {0, 0}}).size(),
+            1u);
+  EXPECT_EQ(MergeProportionalIncrements({{10, 20}, {20, 41}}).size(), 2u);
+  // Straights and turns in place: one arc each.
+  const auto arcs = MergeProportionalIncrements(
+      {{10, 10}, {20, 20}, {-5, 5}, {-10, 10}, {0, 0}, {3, 4}});
+  ASSERT_EQ(arcs.size(), 3u);
+  EXPECT_EQ(arcs[0].left, 30.0);
+  EXPECT_EQ(arcs[1].right, 15.0);
+  EXPECT_EQ(arcs[2].right, 4.0);
+}
+
+TEST(IncrementsBetween, InterpolatesPartialSamples) {
+  const std::vector<EncoderSample> log = {
+      {0.0, 0, 0}, {1.0, 10, 20}, {2.0, 30, 40}, {3.0, 30, 100}};
+  // [0.5, 2.5]: half of the first sample, the second, half of the third.
+  const auto increments = IncrementsBetween(log, 0.5, 2.5);
+  ASSERT_EQ(increments.size(), 3u);
+  EXPECT_DOUBLE_EQ(increments[0].left, 5.0);
+  EXPECT_DOUBLE_EQ(increments[0].right, 10.0);
+  EXPECT_DOUBLE_EQ(increments[1].left, 20.0);
+  EXPECT_DOUBLE_EQ(increments[1].right, 20.0);
+  EXPECT_DOUBLE_EQ(increments[2].left, 0.0);
+  EXPECT_DOUBLE_EQ(increments[2].right, 30.0);
+  // On sample times exactly: whole samples.
+  const auto whole = IncrementsBetween(log, 1.0, 3.0);
+  ASSERT_EQ(whole.size(), 2u);
+  EXPECT_DOUBLE_EQ(whole[0].left, 20.0);
+  EXPECT_DOUBLE_EQ(whole[1].right, 60.0);
+}
+
+TEST(SharedEndPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
+  const RobotParams nominal;
+  std::vector<CountIncrement> log;
+  for (int i = 0; i < 300; ++i) {
+    log.push_back({250.0 + (i % 9) * 13.0, 310.0 - (i % 4) * 17.0});
+  }
+  const auto increments = Share(log);
+  auto prediction =
+      std::make_shared<const EndPosePrediction>(increments, nominal);
+  const Pose2 measured[2] = {{1.0, 2.0, 0.3}, {1.1, 1.9, -3.0}};
+  const bool use_yaw[2] = {true, false};
+  std::unique_ptr<ceres::CostFunction> shared[2], twin[2];
+  for (int k = 0; k < 2; ++k) {
+    shared[k] = std::make_unique<SharedEndPoseCostFunction>(
+        prediction, measured[k], use_yaw[k], 0.05, 0.01);
+    twin[k].reset(EndPoseResidual::Create(
+        increments, nominal, measured[k], use_yaw[k], 0.05, 0.01));
+    EXPECT_EQ(shared[k]->num_residuals(), twin[k]->num_residuals());
+  }
+  // Alternate points, with and without Jacobians, so that the memo is both
+  // hit and invalidated.
+  const double points[][3] = {{0.97, 1.03, 0.99},
+                              {0.97, 1.03, 0.99},
+                              {1.1, 0.95, 1.0},
+                              {0.97, 1.03, 0.99}};
+  for (int p = 0; p < 4; ++p) {
+    for (int k = 0; k < 2; ++k) {
+      for (bool with_jacobian : {false, true}) {
+        const double* blocks[] = {points[p]};
+        double r_shared[3], r_twin[3], j_shared[9], j_twin[9];
+        double* jac_shared[] = {j_shared};
+        double* jac_twin[] = {j_twin};
+        ASSERT_TRUE(shared[k]->Evaluate(
+            blocks, r_shared, with_jacobian ? jac_shared : nullptr));
+        ASSERT_TRUE(twin[k]->Evaluate(
+            blocks, r_twin, with_jacobian ? jac_twin : nullptr));
+        // Same template, same operations: equal to the last bit except for
+        // the order of whitening (one rounding): 1e-13 relative.
+        for (int i = 0; i < twin[k]->num_residuals(); ++i) {
+          EXPECT_NEAR(
+              r_shared[i], r_twin[i], 1e-13 * (1 + std::abs(r_twin[i])));
+          if (!with_jacobian) continue;
+          for (int j = 0; j < 3; ++j) {
+            EXPECT_NEAR(j_shared[i * 3 + j],
+                        j_twin[i * 3 + j],
+                        1e-13 * (1 + std::abs(j_twin[i * 3 + j])))
+                << p << k << i << j;
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace odocal::internal
