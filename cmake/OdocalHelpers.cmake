@@ -17,6 +17,7 @@ function(odocal_add_test name)
                              ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     ODOCAL_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
+    ODOCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     ODOCAL_BINARY="$<TARGET_FILE:odocal_cli>")
   odocal_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -7,16 +7,18 @@ target_include_directories(odocal_test_util PUBLIC ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(odocal_test_util PUBLIC odocal GTest::gtest)
 add_dependencies(odocal_test_util odocal_cli)
 
-# Core.
-odocal_add_test(kinematics_test core/diff_drive_kinematics_test.cc)
-odocal_add_test(simulation_test sim/simulation_test.cc)
-odocal_add_test(cli_test apps/cli_test.cc apps/output_safety_test.cc)
+# One test executable per part of src/odocal/ (and one for apps/): the
+# tests mirror the source tree file for file (docs/testing.md). A part's
+# tests are every *_test.cc under tests/<part>/.
+foreach(part util core io sim closed refine methods design fleet apps)
+  file(GLOB_RECURSE part_tests CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
+  if(part_tests)
+    odocal_add_test(${part}_test ${part_tests}
+                    LIBS yaml-cpp nlohmann_json::nlohmann_json)
+  endif()
+endforeach()
 
-# Datasets.
-odocal_add_test(dataset_test io/dataset_loader_test.cc io/optiodom_reader_test.cc
-                apps/info_cli_test.cc LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(dataset_test PRIVATE
-  ODOCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 # libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
@@ -42,28 +44,6 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
   endforeach()
 endif()
 
-# Closed forms and calibration.
-odocal_add_test(calibration_test closed/closed_form_test.cc fleet/calibration_test.cc
-                apps/calibrate_cli_test.cc
-                LIBS yaml-cpp nlohmann_json::nlohmann_json)
-
-# Refinement.
-odocal_add_test(refinement_test
-  refine/refinement_test.cc
-  refine/residuals/end_pose_residual_test.cc
-  refine/residuals/relative_pose_residual_test.cc
-  apps/refined_cli_test.cc
-  LIBS nlohmann_json::nlohmann_json)
-
-# Track design.
-odocal_add_test(track_design_test design/track_design_test.cc
-                apps/design_track_cli_test.cc
-                LIBS nlohmann_json::nlohmann_json)
-
-# Fleet.
-odocal_add_test(fleet_test apps/batch_test.cc apps/report_cli_test.cc
-                fleet/report_test.cc
-                LIBS nlohmann_json::nlohmann_json)
 # The installed package: cmake --install into a temporary prefix, build
 # examples/consumer against it, run it on a bundled dataset. Not in the
 # sanitizer build (the consumer is built without the sanitizer flags, which
