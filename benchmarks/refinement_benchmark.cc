@@ -17,6 +17,7 @@
 
 #include "benchmark/benchmark.h"
 #include "glog/logging.h"
+#include "odocal/methods.h"
 #include "odocal/refinement.h"
 #include "odocal/simulation.h"
 

@@ -17,24 +17,11 @@
 
 #include "odocal/closed_form.h"
 #include "odocal/dataset.h"
+#include "odocal/methods.h"
 #include "odocal/refinement.h"
 #include "odocal/types.h"
 
 namespace odocal {
-
-// Every method name `calibrate` knows, in report order.
-std::vector<std::string> KnownMethodNames();
-bool IsKnownMethod(const std::string& name);
-
-// The methods 'dataset' can be calibrated with, in report order: the six
-// closed forms need CW and CCW UMBmark runs with measured ends.
-std::vector<std::string> SupportedMethods(const Dataset& dataset);
-
-// Parses a comma-separated method list ("umbmark,coupled"). Rejects unknown
-// and repeated names and an empty list; fills 'error' with what is wrong.
-bool ParseMethodList(const std::string& list,
-                     std::vector<std::string>* methods,
-                     std::string* error);
 
 struct CalibrationOptions {
   // Methods to run, in this order; empty: SupportedMethods(dataset).
@@ -47,64 +34,6 @@ struct CalibrationOptions {
   RefinementOptions refinement;
 
   bool IsValid(std::string* error) const;
-};
-
-// Centre of gravity of one direction's return errors (or of the residual
-// errors after correction).
-struct CentreOfGravity {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  // r = sqrt(x^2 + y^2).
-  double RadiusM() const;
-};
-
-// Borenstein's measure of systematic odometry error: the larger of the two
-// directions' centre-of-gravity distances, E_max,syst = max(r_cw, r_ccw).
-struct SystematicErrorMeasure {
-  CentreOfGravity cw;
-  CentreOfGravity ccw;
-  double e_max_syst_m = 0.0;
-};
-
-// One method's estimate. Every record carries E_b, E_d and the corrected
-// robot; the other fields are filled only by the methods they belong to.
-struct MethodEstimate {
-  std::string method;  // "umbmark", "coupled_y", ...
-  // False when the method failed; 'reason' says why. Calibrate() returns
-  // false when any requested method is not usable.
-  bool usable = true;
-  std::string reason;
-
-  double e_b = 1.0;
-  double e_d = 1.0;
-  std::optional<double> e_s;  // Only methods that can observe the scale.
-  RobotParams corrected;      // b = E_b b_n; diameters from E_d (avg), E_s.
-
-  // Closed forms: alpha, beta and R of CONVENTIONS §5.
-  std::optional<ClosedFormEstimate> closed_form;
-
-  // Iterative estimators (e.g. a nonlinear refinement): uncertainty and
-  // solver summary.
-  std::optional<double> e_b_std;
-  std::optional<double> e_d_std;
-  std::optional<double> e_s_std;
-  // Row-major covariance of (E_b, E_d[, E_s]); empty when not computed.
-  std::vector<std::vector<double>> covariance;
-  std::optional<double> final_cost;
-  std::optional<int> iterations;
-  // True when the data cannot tell the parameters apart (e.g. a singular
-  // problem); 'reason' explains.
-  std::optional<bool> ambiguous;
-  // Refinement: the lowest other minimum found (set when one was found).
-  std::optional<RefinementMinimum> runner_up;
-  // Refinement: where the solve started, and the solver's verdict.
-  std::optional<ErrorParams> start;
-  std::string solver_message;
-
-  // Borenstein's measure predicted after correction: each UMBmark run's
-  // encoder log re-integrated with 'corrected', compared with its measured
-  // end. Unset when the dataset has no CW and CCW runs.
-  std::optional<SystematicErrorMeasure> after;
 };
 
 struct CalibrationResult {
@@ -136,15 +65,6 @@ struct CalibrationResult {
   // The record of 'method', or null.
   const MethodEstimate* Find(const std::string& method) const;
 };
-
-// The "refined" method: RefineCalibration with 'options' from the default
-// start (DefaultRefinementStart: umbmark_xy, or the nominal robot when that
-// fails or for trajectories). Fills the refinement fields of 'estimate'
-// (not 'method' or 'after'); a failed solve leaves usable = false and the
-// reason in 'reason'.
-void RefineInto(const Dataset& dataset,
-                const RefinementOptions& options,
-                MethodEstimate* estimate);
 
 // Runs the methods of 'options' on 'dataset'. Returns false and fills
 // 'error' (one line naming the method and the reason) when the options are

@@ -49,6 +49,26 @@ bool ComputeReturnErrors(const Dataset& dataset,
                          ReturnErrors* errors,
                          std::string* error);
 
+// Centre of gravity of one direction's return errors (or of the residual
+// errors after correction).
+struct CentreOfGravity {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  // r = sqrt(x^2 + y^2).
+  double RadiusM() const;
+};
+
+// Borenstein's measure of systematic odometry error: the larger of the two
+// directions' centre-of-gravity distances, E_max,syst = max(r_cw, r_ccw).
+struct SystematicErrorMeasure {
+  CentreOfGravity cw;
+  CentreOfGravity ccw;
+  double e_max_syst_m = 0.0;
+};
+
+// The measure of 'errors' (their CW and CCW means).
+SystematicErrorMeasure MeasureFromReturnErrors(const ReturnErrors& errors);
+
 enum class ClosedFormMethod {
   kUmbmark,    // UMBmark, x form (what Borenstein and OptiOdom report).
   kUmbmarkY,   // UMBmark, y form.

@@ -128,13 +128,6 @@ struct RefinementResult {
   std::string BriefReport() const;
 };
 
-// The default start: the umbmark_xy closed form for UMBmark datasets, the
-// nominal robot (1, 1, 1) for trajectory datasets. Returns false when the
-// closed form fails (e.g. no CCW run).
-bool DefaultRefinementStart(const Dataset& dataset,
-                            ErrorParams* start,
-                            std::string* error);
-
 // Refines E_b, E_d (and E_s for trajectories) from 'start'. Returns false and
 // fills 'error' for invalid input (invalid options, no run with a measured
 // end or ground truth, a run without counts). A problem that cannot determine

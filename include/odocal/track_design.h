@@ -87,7 +87,7 @@ struct DesignOptions {
   double slip_std = 0.0;  // Per-sample multiplicative wheel slip.
   int trials = 400;       // Monte Carlo trials per side.
   uint64_t seed = 1;
-  // Methods to evaluate; empty: KnownMethodNames() of calibration.h.
+  // Methods to evaluate; empty: KnownMethodNames() of methods.h.
   std::vector<std::string> methods;
   double validation_side_m = 4.0;
   int jobs = 1;  // Worker threads; the result does not depend on it.

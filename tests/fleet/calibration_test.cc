@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "Eigen/Core"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "odocal/closed_form.h"
@@ -321,12 +322,15 @@ TEST(ResultToJson, InfiniteRadiusIsNullAndOptionalFieldsAppearWhenSet) {
   // A record as an iterative method would fill it.
   MethodEstimate extra;
   extra.method = "umbmark_y";
-  extra.e_b_std = 1e-3;
-  extra.e_d_std = 2e-3;
-  extra.covariance = {{1e-6, 0.0}, {0.0, 4e-6}};
-  extra.final_cost = 0.5;
-  extra.iterations = 7;
-  extra.ambiguous = false;
+  RefinementRecord record;
+  record.result.usable = true;
+  record.result.e_b_std = 1e-3;
+  record.result.e_d_std = 2e-3;
+  record.result.covariance = Eigen::Matrix2d{{1e-6, 0.0}, {0.0, 4e-6}};
+  record.result.final_cost = 0.5;
+  record.result.iterations = 7;
+  record.result.ambiguous = false;
+  extra.refinement = record;
   result.estimates[1] = extra;
   const nlohmann::json json = nlohmann::json::parse(ResultToJson(result));
   EXPECT_TRUE(json["estimates"]["umbmark"]["radius_m"].is_null());
@@ -334,6 +338,7 @@ TEST(ResultToJson, InfiniteRadiusIsNullAndOptionalFieldsAppearWhenSet) {
   EXPECT_EQ(y["E_b_std"], 1e-3);
   EXPECT_EQ(y["covariance"][1][1], 4e-6);
   EXPECT_EQ(y["final_cost"], 0.5);
+  EXPECT_EQ(y["start"]["E_b"], 1.0);
   EXPECT_EQ(y["iterations"], 7);
   EXPECT_EQ(y["ambiguous"], false);
   EXPECT_EQ(y["usable"], true);

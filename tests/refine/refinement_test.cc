@@ -9,8 +9,9 @@
 #include "Eigen/Dense"
 #include "gtest/gtest.h"
 #include "odocal/closed_form.h"
-#include "odocal/dataset.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/dataset.h"
+#include "odocal/methods.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
 

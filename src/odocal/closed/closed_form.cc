@@ -1,5 +1,6 @@
 #include "odocal/closed_form.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -247,6 +248,16 @@ bool EstimateClosedForm(ClosedFormMethod method,
   out.corrected = ApplyErrors(nominal, corrected_errors, DiameterModel::kAvg);
   *estimate = out;
   return true;
+}
+
+double CentreOfGravity::RadiusM() const { return std::hypot(x_m, y_m); }
+
+SystematicErrorMeasure MeasureFromReturnErrors(const ReturnErrors& errors) {
+  SystematicErrorMeasure measure;
+  measure.cw = {errors.x_cw_m, errors.y_cw_m};
+  measure.ccw = {errors.x_ccw_m, errors.y_ccw_m};
+  measure.e_max_syst_m = std::max(measure.cw.RadiusM(), measure.ccw.RadiusM());
+  return measure;
 }
 
 }  // namespace odocal

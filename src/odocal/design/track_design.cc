@@ -15,16 +15,16 @@
 #include "ceres/ceres.h"
 #include "glog/logging.h"
 #include "nlohmann/json.hpp"
-#include "odocal/calibration.h"
 #include "odocal/closed_form.h"
-#include "odocal/dataset.h"
 #include "odocal/core/count_increments.h"
-#include "odocal/io/csv.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/dataset.h"
+#include "odocal/io/csv.h"
+#include "odocal/methods.h"
 #include "odocal/refine/residuals/end_pose_residual.h"
-#include "odocal/util/svg_plot.h"
 #include "odocal/refinement.h"
 #include "odocal/simulation.h"
+#include "odocal/util/svg_plot.h"
 
 namespace odocal {
 namespace {
@@ -117,8 +117,16 @@ struct TrialOutcome {
 
 class TrialRunner {
  public:
-  TrialRunner(const DesignOptions& options, std::vector<std::string> methods)
-      : options_(options), methods_(std::move(methods)) {}
+  // 'methods' are known names (DesignOptions::IsValid).
+  TrialRunner(const DesignOptions& options,
+              const std::vector<std::string>& methods)
+      : options_(options) {
+    for (const std::string& name : methods) {
+      Method method;
+      CHECK(ParseMethod(name, &method)) << name;
+      methods_.push_back(method);
+    }
+  }
 
   TrialOutcome Run(double side_m, int trial) const {
     TrialOutcome outcome;
@@ -137,38 +145,30 @@ class TrialRunner {
     sim.seed = TrialSeed(options_.seed, side_m, trial);
     Dataset dataset;
     std::string error;
-    ReturnErrors return_errors;
-    bool have_return_errors = false;
-    if (SimulateUmbmark(sim, &dataset, &error)) {
-      have_return_errors = ComputeReturnErrors(dataset, &return_errors, &error);
+    if (!SimulateUmbmark(sim, &dataset, &error)) {
+      for (MethodOutcome& out : outcome.methods) out.error = error;
+      return outcome;
     }
+    const MethodInputs inputs = PrepareMethodInputs(dataset);
     for (size_t m = 0; m < methods_.size(); ++m) {
       MethodOutcome& out = outcome.methods[m];
-      if (!have_return_errors) {
-        out.error = error;
+      if (!inputs.return_errors) {
+        out.error = inputs.no_return_errors_reason;
         continue;
       }
-      RobotParams corrected;
-      ClosedFormMethod closed_form;
-      if (ParseClosedFormMethod(methods_[m], &closed_form)) {
-        ClosedFormEstimate estimate;
-        if (!EstimateClosedForm(closed_form,
-                                return_errors,
-                                side_m,
-                                options_.robot,
-                                &estimate,
-                                &out.error)) {
-          continue;
-        }
-        out.e_b = estimate.e_b;
-        out.e_d = estimate.e_d;
-        corrected = estimate.corrected;
-      } else {
-        CHECK_EQ(methods_[m], kRefined);
-        if (!Refine(dataset, &out.e_b, &out.e_d, &corrected, &out.error)) {
-          continue;
-        }
+      // What `odocal calibrate --methods=NAME` does with the default
+      // refinement options (kGlobal: the given start plus a coarse grid over
+      // the parameter box, which matters on large squares where the closed
+      // forms start far from the truth).
+      const MethodEstimate estimate =
+          Estimate(methods_[m], inputs, RefinementOptions());
+      if (!estimate.usable) {
+        out.error = estimate.method + ": " + estimate.reason;
+        continue;
       }
+      out.e_b = estimate.e_b;
+      out.e_d = estimate.e_d;
+      const RobotParams& corrected = estimate.corrected;
       out.ok = true;
       out.validation = ComputeValidationError(options_.robot,
                                               options_.errors,
@@ -182,27 +182,8 @@ class TrialRunner {
   }
 
  private:
-  // What `odocal calibrate --methods=refined` does (RefineInto): the
-  // default options (kGlobal: the given start plus a coarse grid over the
-  // parameter box, which matters on large squares where the closed forms
-  // start far from the truth) from the default start (umbmark_xy), or from
-  // the nominal robot when that closed form fails.
-  static bool Refine(const Dataset& dataset,
-                     double* e_b,
-                     double* e_d,
-                     RobotParams* corrected,
-                     std::string* error) {
-    MethodEstimate estimate;
-    RefineInto(dataset, RefinementOptions(), &estimate);
-    if (!estimate.usable) return Fail(error, "refined: " + estimate.reason);
-    *e_b = estimate.e_b;
-    *e_d = estimate.e_d;
-    *corrected = estimate.corrected;
-    return true;
-  }
-
   const DesignOptions& options_;
-  const std::vector<std::string> methods_;
+  std::vector<Method> methods_;
 };
 
 // Reduces the outcomes of one side, in trial order.

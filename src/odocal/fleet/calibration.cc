@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "glog/logging.h"
 #include "nlohmann/json.hpp"
 
 namespace odocal {
@@ -16,14 +17,6 @@ using Json = nlohmann::ordered_json;
 bool Fail(std::string* error, const std::string& message) {
   if (error != nullptr) *error = message;
   return false;
-}
-
-SystematicErrorMeasure MeasureFromReturnErrors(const ReturnErrors& errors) {
-  SystematicErrorMeasure measure;
-  measure.cw = {errors.x_cw_m, errors.y_cw_m};
-  measure.ccw = {errors.x_ccw_m, errors.y_ccw_m};
-  measure.e_max_syst_m = std::max(measure.cw.RadiusM(), measure.ccw.RadiusM());
-  return measure;
 }
 
 // JSON number, or null when not finite (JSON has no inf/nan).
@@ -47,12 +40,48 @@ Json MeasureToJson(const SystematicErrorMeasure& measure) {
   return json;
 }
 
+// The refinement's fields of an estimate's JSON (CONTRACT).
+void AddRefinementToJson(const RefinementRecord& record, Json* json) {
+  const RefinementResult& r = record.result;
+  if (r.usable) {
+    (*json)["E_b_std"] = Number(r.e_b_std);
+    (*json)["E_d_std"] = Number(r.e_d_std);
+    if (r.estimated_scale) (*json)["E_s_std"] = Number(r.e_s_std);
+    Json rows = Json::array();
+    for (int i = 0; i < r.covariance.rows(); ++i) {
+      Json row = Json::array();
+      for (int j = 0; j < r.covariance.cols(); ++j) {
+        row.push_back(Number(r.covariance(i, j)));
+      }
+      rows.push_back(row);
+    }
+    if (r.covariance.size() > 0) (*json)["covariance"] = rows;
+  }
+  (*json)["final_cost"] = Number(r.final_cost);
+  (*json)["iterations"] = r.iterations;
+  (*json)["ambiguous"] = r.ambiguous;
+  if (r.has_runner_up) {
+    Json runner_up = Json::object();
+    runner_up["E_b"] = Number(r.runner_up.e_b);
+    runner_up["E_d"] = Number(r.runner_up.e_d);
+    if (r.estimated_scale) runner_up["E_s"] = Number(r.runner_up.e_s);
+    runner_up["final_cost"] = Number(r.runner_up.cost);
+    (*json)["runner_up"] = runner_up;
+  }
+  Json start = Json::object();
+  start["E_b"] = Number(record.start.e_b);
+  start["E_d"] = Number(record.start.e_d);
+  (*json)["start"] = start;
+  if (!r.message.empty()) (*json)["solver_message"] = r.message;
+}
+
 Json EstimateToJson(const MethodEstimate& estimate,
                     const CalibrationResult& result) {
   Json json = Json::object();
+  const std::optional<double> e_s = estimate.EstimatedScale();
   json["E_b"] = Number(estimate.e_b);
   json["E_d"] = Number(estimate.e_d);
-  if (estimate.e_s) json["E_s"] = Number(*estimate.e_s);
+  if (e_s) json["E_s"] = Number(*e_s);
   if (estimate.closed_form) {
     json["alpha_rad"] = Number(estimate.closed_form->alpha_rad);
     json["beta_rad"] = Number(estimate.closed_form->beta_rad);
@@ -64,38 +93,7 @@ Json EstimateToJson(const MethodEstimate& estimate,
       Number(estimate.corrected.wheel_diameter_left_m);
   json["wheel_diameter_right_m"] =
       Number(estimate.corrected.wheel_diameter_right_m);
-  if (estimate.e_b_std) json["E_b_std"] = Number(*estimate.e_b_std);
-  if (estimate.e_d_std) json["E_d_std"] = Number(*estimate.e_d_std);
-  if (estimate.e_s_std) json["E_s_std"] = Number(*estimate.e_s_std);
-  if (!estimate.covariance.empty()) {
-    Json rows = Json::array();
-    for (const std::vector<double>& row : estimate.covariance) {
-      Json json_row = Json::array();
-      for (double value : row) json_row.push_back(Number(value));
-      rows.push_back(json_row);
-    }
-    json["covariance"] = rows;
-  }
-  if (estimate.final_cost) json["final_cost"] = Number(*estimate.final_cost);
-  if (estimate.iterations) json["iterations"] = *estimate.iterations;
-  if (estimate.ambiguous) json["ambiguous"] = *estimate.ambiguous;
-  if (estimate.runner_up) {
-    Json runner_up = Json::object();
-    runner_up["E_b"] = Number(estimate.runner_up->e_b);
-    runner_up["E_d"] = Number(estimate.runner_up->e_d);
-    if (estimate.e_s) runner_up["E_s"] = Number(estimate.runner_up->e_s);
-    runner_up["final_cost"] = Number(estimate.runner_up->cost);
-    json["runner_up"] = runner_up;
-  }
-  if (estimate.start) {
-    Json start = Json::object();
-    start["E_b"] = Number(estimate.start->e_b);
-    start["E_d"] = Number(estimate.start->e_d);
-    json["start"] = start;
-  }
-  if (!estimate.solver_message.empty()) {
-    json["solver_message"] = estimate.solver_message;
-  }
+  if (estimate.refinement) AddRefinementToJson(*estimate.refinement, &json);
   json["usable"] = estimate.usable;
   if (!estimate.reason.empty()) json["reason"] = estimate.reason;
   if (estimate.after) {
@@ -106,7 +104,7 @@ Json EstimateToJson(const MethodEstimate& estimate,
     Json error = Json::object();
     error["E_b"] = Number(estimate.e_b - result.truth.e_b);
     error["E_d"] = Number(estimate.e_d - result.truth.e_d);
-    if (estimate.e_s) error["E_s"] = Number(*estimate.e_s - result.truth.e_s);
+    if (e_s) error["E_s"] = Number(*e_s - result.truth.e_s);
     json["error"] = error;
   }
   return json;
@@ -149,110 +147,34 @@ std::string PadLeft(const std::string& text, size_t width) {
   return std::string(width - text.size(), ' ') + text;
 }
 
+// The refinement's std (and E_s) after its table row, or "".
+std::string RefinementTableNote(const RefinementResult& r) {
+  std::ostringstream out;
+  if (r.usable) {
+    out << "  E_b +- " << Fixed(r.e_b_std, 8) << ", E_d +- "
+        << Fixed(r.e_d_std, 8);
+  }
+  if (r.estimated_scale) {
+    out << ", E_s = " << Fixed(r.e_s, 8);
+    if (r.usable) out << " +- " << Fixed(r.e_s_std, 8);
+  }
+  return out.str();
+}
+
+// A warning line when the refinement found a second minimum that explains
+// the data equally well, or "".
+std::string AmbiguityWarning(const std::string& method,
+                             const RefinementResult& r) {
+  if (!r.ambiguous || !r.has_runner_up) return "";
+  return "  WARNING: " + method +
+         " is ambiguous: a second minimum E_b = " + Fixed(r.runner_up.e_b, 8) +
+         ", E_d = " + Fixed(r.runner_up.e_d, 8) + " (cost " +
+         ShortestDouble(r.runner_up.cost) + " vs " +
+         ShortestDouble(r.final_cost) +
+         ") explains the data equally well within the noise\n";
+}
+
 }  // namespace
-
-void RefineInto(const Dataset& dataset,
-                const RefinementOptions& options,
-                MethodEstimate* estimate) {
-  ErrorParams start;
-  if (!DefaultRefinementStart(dataset, &start, nullptr)) start = ErrorParams();
-  RefinementResult refined;
-  std::string error;
-  if (!RefineCalibration(dataset, options, start, &refined, &error)) {
-    estimate->usable = false;
-    estimate->reason = error;
-    return;
-  }
-  estimate->start = start;
-  estimate->usable = refined.usable;
-  estimate->reason = refined.reason;
-  estimate->e_b = refined.e_b;
-  estimate->e_d = refined.e_d;
-  if (refined.estimated_scale) estimate->e_s = refined.e_s;
-  estimate->corrected = refined.corrected;
-  estimate->final_cost = refined.final_cost;
-  estimate->iterations = refined.iterations;
-  estimate->ambiguous = refined.ambiguous;
-  estimate->solver_message = refined.message;
-  if (refined.has_runner_up) estimate->runner_up = refined.runner_up;
-  if (refined.usable) {
-    estimate->e_b_std = refined.e_b_std;
-    estimate->e_d_std = refined.e_d_std;
-    if (refined.estimated_scale) estimate->e_s_std = refined.e_s_std;
-    const Eigen::MatrixXd& c = refined.covariance;
-    estimate->covariance.assign(c.rows(), std::vector<double>(c.cols()));
-    for (int i = 0; i < c.rows(); ++i) {
-      for (int j = 0; j < c.cols(); ++j) estimate->covariance[i][j] = c(i, j);
-    }
-  }
-}
-
-std::vector<std::string> KnownMethodNames() {
-  std::vector<std::string> names;
-  for (ClosedFormMethod method : AllClosedFormMethods()) {
-    names.push_back(ClosedFormMethodName(method));
-  }
-  names.push_back("refined");
-  return names;
-}
-
-bool IsKnownMethod(const std::string& name) {
-  const std::vector<std::string> names = KnownMethodNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-std::vector<std::string> SupportedMethods(const Dataset& dataset) {
-  std::vector<std::string> methods;
-  ReturnErrors errors;
-  if (ComputeReturnErrors(dataset, &errors, nullptr)) {
-    for (ClosedFormMethod method : AllClosedFormMethods()) {
-      methods.push_back(ClosedFormMethodName(method));
-    }
-    methods.push_back("refined");
-  } else if (dataset.type == ExperimentType::kTrajectories) {
-    // Trajectories: the refinement is the method (ground-truth segments or
-    // measured ends).
-    for (const DatasetRun& run : dataset.runs) {
-      if (run.ground_truth.size() >= 2 || run.has_end) {
-        methods.push_back("refined");
-        break;
-      }
-    }
-  }
-  return methods;
-}
-
-bool ParseMethodList(const std::string& list,
-                     std::vector<std::string>* methods,
-                     std::string* error) {
-  std::vector<std::string> parsed;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    // Allow spaces around names ("umbmark, coupled").
-    const size_t begin = name.find_first_not_of(" \t");
-    const size_t end = name.find_last_not_of(" \t");
-    name =
-        begin == std::string::npos ? "" : name.substr(begin, end - begin + 1);
-    if (name.empty())
-      return Fail(error, "empty method name in \"" + list + "\"");
-    if (!IsKnownMethod(name)) {
-      std::string known;
-      for (const std::string& k : KnownMethodNames()) {
-        known += (known.empty() ? "" : ", ") + k;
-      }
-      return Fail(error,
-                  "unknown method \"" + name + "\" (known: " + known + ")");
-    }
-    if (std::find(parsed.begin(), parsed.end(), name) != parsed.end()) {
-      return Fail(error, "method \"" + name + "\" given twice");
-    }
-    parsed.push_back(name);
-  }
-  if (parsed.empty()) return Fail(error, "no method given");
-  *methods = std::move(parsed);
-  return true;
-}
 
 bool CalibrationOptions::IsValid(std::string* error) const {
   for (const std::string& method : methods) {
@@ -273,8 +195,6 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   }
   return true;
 }
-
-double CentreOfGravity::RadiusM() const { return std::hypot(x_m, y_m); }
 
 const MethodEstimate* CalibrationResult::Find(const std::string& method) const {
   for (const MethodEstimate& estimate : estimates) {
@@ -313,11 +233,10 @@ bool Calibrate(const Dataset& dataset,
   out.truth = dataset.truth;
   out.truth_model = dataset.truth_model;
 
-  ReturnErrors return_errors;
-  std::string return_error_message;
-  if (ComputeReturnErrors(dataset, &return_errors, &return_error_message)) {
-    out.before = MeasureFromReturnErrors(return_errors);
-    out.return_errors = std::move(return_errors);
+  const MethodInputs inputs = PrepareMethodInputs(dataset);
+  if (inputs.return_errors) {
+    out.before = MeasureFromReturnErrors(*inputs.return_errors);
+    out.return_errors = inputs.return_errors;
   }
 
   const std::vector<std::string> methods =
@@ -326,48 +245,16 @@ bool Calibrate(const Dataset& dataset,
     *result = std::move(out);
     return Fail(error,
                 "no method can calibrate this dataset: " +
-                    (return_error_message.empty()
+                    (inputs.no_return_errors_reason.empty()
                          ? std::string("it has no UMBmark runs")
-                         : return_error_message));
+                         : inputs.no_return_errors_reason));
   }
 
   std::string first_failure;
   for (const std::string& name : methods) {
-    MethodEstimate estimate;
-    estimate.method = name;
-    estimate.corrected = dataset.robot;
-    ClosedFormMethod method;
-    if (ParseClosedFormMethod(name, &method)) {
-      ClosedFormEstimate closed_form;
-      std::string method_error;
-      if (!out.return_errors) {
-        estimate.usable = false;
-        estimate.reason = return_error_message;
-      } else if (!EstimateClosedForm(method,
-                                     *out.return_errors,
-                                     dataset.side_m,
-                                     dataset.robot,
-                                     &closed_form,
-                                     &method_error)) {
-        estimate.usable = false;
-        // The closed form's message starts with the method's name already.
-        const std::string prefix = name + ": ";
-        estimate.reason = method_error.rfind(prefix, 0) == 0
-                              ? method_error.substr(prefix.size())
-                              : method_error;
-      } else {
-        estimate.e_b = closed_form.e_b;
-        estimate.e_d = closed_form.e_d;
-        estimate.corrected = closed_form.corrected;
-        estimate.closed_form = closed_form;
-      }
-    } else if (name == "refined") {
-      RefineInto(dataset, options.refinement, &estimate);
-    } else {
-      // IsValid() admits only known names, so this is not reached.
-      estimate.usable = false;
-      estimate.reason = "method not implemented";
-    }
+    Method method;
+    CHECK(ParseMethod(name, &method)) << "IsValid() admits known names only";
+    MethodEstimate estimate = Estimate(method, inputs, options.refinement);
     if (estimate.usable && out.return_errors) {
       // Borenstein's measure of the residual end errors: measured end minus
       // the end the corrected robot integrates from each run's counts.
@@ -583,23 +470,12 @@ std::string FormatResultTable(const CalibrationResult& result) {
       out << PadLeft(Signed(estimate.e_b - result.truth.e_b), 12)
           << PadLeft(Signed(estimate.e_d - result.truth.e_d), 12);
     }
-    if (estimate.e_b_std && estimate.e_d_std) {
-      out << "  E_b +- " << Fixed(*estimate.e_b_std, 8) << ", E_d +- "
-          << Fixed(*estimate.e_d_std, 8);
-    }
-    if (estimate.e_s) {
-      out << ", E_s = " << Fixed(*estimate.e_s, 8);
-      if (estimate.e_s_std) out << " +- " << Fixed(*estimate.e_s_std, 8);
+    if (estimate.refinement) {
+      out << RefinementTableNote(estimate.refinement->result);
     }
     out << "\n";
-    if (estimate.ambiguous && *estimate.ambiguous && estimate.runner_up) {
-      out << "  WARNING: " << estimate.method
-          << " is ambiguous: a second minimum E_b = "
-          << Fixed(estimate.runner_up->e_b, 8)
-          << ", E_d = " << Fixed(estimate.runner_up->e_d, 8) << " (cost "
-          << ShortestDouble(estimate.runner_up->cost) << " vs "
-          << ShortestDouble(estimate.final_cost.value_or(0.0))
-          << ") explains the data equally well within the noise\n";
+    if (estimate.refinement) {
+      out << AmbiguityWarning(estimate.method, estimate.refinement->result);
     }
   }
   if (result.has_truth) {

@@ -1,1 +1,1 @@
-# The typed list of methods and Estimate(method, ...).
+target_sources(odocal PRIVATE methods.cc)

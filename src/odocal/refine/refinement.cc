@@ -12,7 +12,6 @@
 #include "Eigen/Dense"
 #include "ceres/ceres.h"
 #include "glog/logging.h"
-#include "odocal/closed_form.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
@@ -895,28 +894,6 @@ std::string RefinementResult::BriefReport() const {
         << runner_up.e_d << " (cost " << runner_up.cost << ")";
   }
   return out.str();
-}
-
-bool DefaultRefinementStart(const Dataset& dataset,
-                            ErrorParams* start,
-                            std::string* error) {
-  CHECK(start != nullptr);
-  *start = ErrorParams();
-  if (dataset.type == ExperimentType::kTrajectories) return true;
-  ReturnErrors errors;
-  if (!ComputeReturnErrors(dataset, &errors, error)) return false;
-  ClosedFormEstimate estimate;
-  if (!EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
-                          errors,
-                          dataset.side_m,
-                          dataset.robot,
-                          &estimate,
-                          error)) {
-    return false;
-  }
-  start->e_b = estimate.e_b;
-  start->e_d = estimate.e_d;
-  return true;
 }
 
 bool RefineCalibration(const Dataset& dataset,

@@ -41,9 +41,9 @@ void RunOrdered(size_t count,
   const size_t num_workers = std::min<size_t>(size_t(jobs), count);
 
   std::mutex mutex;
-  std::condition_variable result_ready;   // Workers -> consumer.
-  std::condition_variable window_moved;   // Consumer -> workers.
-  std::map<size_t, Result> finished;      // Waiting to be consumed.
+  std::condition_variable result_ready;  // Workers -> consumer.
+  std::condition_variable window_moved;  // Consumer -> workers.
+  std::map<size_t, Result> finished;     // Waiting to be consumed.
   size_t next_to_start = 0;
   size_t next_to_consume = 0;
   bool stop = false;
@@ -83,9 +83,8 @@ void RunOrdered(size_t count,
     Result result;
     {
       std::unique_lock<std::mutex> lock(mutex);
-      result_ready.wait(lock, [&] {
-        return stop || finished.count(next_to_consume) > 0;
-      });
+      result_ready.wait(
+          lock, [&] { return stop || finished.count(next_to_consume) > 0; });
       if (stop) break;
       auto it = finished.find(next_to_consume);
       result = std::move(it->second);

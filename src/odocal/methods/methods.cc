@@ -1,0 +1,227 @@
+#include "odocal/methods.h"
+
+#include <algorithm>
+#include <sstream>
+#include <utility>
+
+#include "glog/logging.h"
+
+namespace odocal {
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+// The closed form of 'method', or false for the refinement.
+bool AsClosedForm(Method method, ClosedFormMethod* closed_form) {
+  return ParseClosedFormMethod(MethodName(method), closed_form);
+}
+
+MethodEstimate EstimateClosedFormMethod(ClosedFormMethod method,
+                                        const MethodInputs& inputs,
+                                        MethodEstimate estimate) {
+  if (!inputs.return_errors) {
+    estimate.usable = false;
+    estimate.reason = inputs.no_return_errors_reason;
+    return estimate;
+  }
+  ClosedFormEstimate closed_form;
+  std::string error;
+  if (!EstimateClosedForm(method,
+                          *inputs.return_errors,
+                          inputs.dataset->side_m,
+                          inputs.dataset->robot,
+                          &closed_form,
+                          &error)) {
+    estimate.usable = false;
+    // The closed form's message starts with the method's name already.
+    const std::string prefix = estimate.method + ": ";
+    estimate.reason =
+        error.rfind(prefix, 0) == 0 ? error.substr(prefix.size()) : error;
+    return estimate;
+  }
+  estimate.e_b = closed_form.e_b;
+  estimate.e_d = closed_form.e_d;
+  estimate.corrected = closed_form.corrected;
+  estimate.closed_form = closed_form;
+  return estimate;
+}
+
+MethodEstimate EstimateRefined(const Dataset& dataset,
+                               const RefinementOptions& options,
+                               MethodEstimate estimate) {
+  RefinementRecord record;
+  if (!DefaultRefinementStart(dataset, &record.start, nullptr)) {
+    record.start = ErrorParams();
+  }
+  std::string error;
+  if (!RefineCalibration(
+          dataset, options, record.start, &record.result, &error)) {
+    estimate.usable = false;
+    estimate.reason = error;
+    return estimate;
+  }
+  estimate.usable = record.result.usable;
+  estimate.reason = record.result.reason;
+  estimate.e_b = record.result.e_b;
+  estimate.e_d = record.result.e_d;
+  estimate.corrected = record.result.corrected;
+  estimate.refinement = std::move(record);
+  return estimate;
+}
+
+}  // namespace
+
+std::vector<Method> AllMethods() {
+  return {Method::kUmbmark,
+          Method::kUmbmarkY,
+          Method::kUmbmarkXy,
+          Method::kCoupled,
+          Method::kCoupledY,
+          Method::kCoupledXy,
+          Method::kRefined};
+}
+
+const char* MethodName(Method method) {
+  switch (method) {
+    case Method::kUmbmark:
+      return ClosedFormMethodName(ClosedFormMethod::kUmbmark);
+    case Method::kUmbmarkY:
+      return ClosedFormMethodName(ClosedFormMethod::kUmbmarkY);
+    case Method::kUmbmarkXy:
+      return ClosedFormMethodName(ClosedFormMethod::kUmbmarkXy);
+    case Method::kCoupled:
+      return ClosedFormMethodName(ClosedFormMethod::kCoupled);
+    case Method::kCoupledY:
+      return ClosedFormMethodName(ClosedFormMethod::kCoupledY);
+    case Method::kCoupledXy:
+      return ClosedFormMethodName(ClosedFormMethod::kCoupledXy);
+    case Method::kRefined:
+      return "refined";
+  }
+  return "unknown";
+}
+
+bool ParseMethod(const std::string& name, Method* method) {
+  for (Method m : AllMethods()) {
+    if (name == MethodName(m)) {
+      if (method != nullptr) *method = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> KnownMethodNames() {
+  std::vector<std::string> names;
+  for (Method method : AllMethods()) names.push_back(MethodName(method));
+  return names;
+}
+
+bool IsKnownMethod(const std::string& name) {
+  return ParseMethod(name, nullptr);
+}
+
+std::vector<std::string> SupportedMethods(const Dataset& dataset) {
+  ReturnErrors errors;
+  if (ComputeReturnErrors(dataset, &errors, nullptr)) return KnownMethodNames();
+  if (dataset.type == ExperimentType::kTrajectories) {
+    // Trajectories: the refinement is the method (ground-truth segments or
+    // measured ends).
+    for (const DatasetRun& run : dataset.runs) {
+      if (run.ground_truth.size() >= 2 || run.has_end) return {"refined"};
+    }
+  }
+  return {};
+}
+
+bool ParseMethodList(const std::string& list,
+                     std::vector<std::string>* methods,
+                     std::string* error) {
+  if (methods == nullptr) return Fail(error, "ParseMethodList: null output");
+  std::vector<std::string> parsed;
+  std::stringstream stream(list);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    // Allow spaces around names ("umbmark, coupled").
+    const size_t begin = name.find_first_not_of(" \t");
+    const size_t end = name.find_last_not_of(" \t");
+    name =
+        begin == std::string::npos ? "" : name.substr(begin, end - begin + 1);
+    if (name.empty()) {
+      return Fail(error, "empty method name in \"" + list + "\"");
+    }
+    if (!IsKnownMethod(name)) {
+      std::string known;
+      for (const std::string& k : KnownMethodNames()) {
+        known += (known.empty() ? "" : ", ") + k;
+      }
+      return Fail(error,
+                  "unknown method \"" + name + "\" (known: " + known + ")");
+    }
+    if (std::find(parsed.begin(), parsed.end(), name) != parsed.end()) {
+      return Fail(error, "method \"" + name + "\" given twice");
+    }
+    parsed.push_back(name);
+  }
+  if (parsed.empty()) return Fail(error, "no method given");
+  *methods = std::move(parsed);
+  return true;
+}
+
+std::optional<double> MethodEstimate::EstimatedScale() const {
+  if (!refinement || !refinement->result.estimated_scale) return std::nullopt;
+  return refinement->result.e_s;
+}
+
+MethodInputs PrepareMethodInputs(const Dataset& dataset) {
+  MethodInputs inputs;
+  inputs.dataset = &dataset;
+  ReturnErrors errors;
+  if (ComputeReturnErrors(dataset, &errors, &inputs.no_return_errors_reason)) {
+    inputs.return_errors = std::move(errors);
+    inputs.no_return_errors_reason.clear();
+  }
+  return inputs;
+}
+
+bool DefaultRefinementStart(const Dataset& dataset,
+                            ErrorParams* start,
+                            std::string* error) {
+  if (start == nullptr)
+    return Fail(error, "DefaultRefinementStart: null start");
+  *start = ErrorParams();
+  if (dataset.type == ExperimentType::kTrajectories) return true;
+  ReturnErrors errors;
+  if (!ComputeReturnErrors(dataset, &errors, error)) return false;
+  ClosedFormEstimate estimate;
+  if (!EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
+                          errors,
+                          dataset.side_m,
+                          dataset.robot,
+                          &estimate,
+                          error)) {
+    return false;
+  }
+  start->e_b = estimate.e_b;
+  start->e_d = estimate.e_d;
+  return true;
+}
+
+MethodEstimate Estimate(Method method,
+                        const MethodInputs& inputs,
+                        const RefinementOptions& refinement) {
+  CHECK(inputs.dataset != nullptr) << "Estimate: MethodInputs without dataset";
+  MethodEstimate estimate;
+  estimate.method = MethodName(method);
+  estimate.corrected = inputs.dataset->robot;
+  ClosedFormMethod closed_form;
+  if (AsClosedForm(method, &closed_form)) {
+    return EstimateClosedFormMethod(closed_form, inputs, std::move(estimate));
+  }
+  return EstimateRefined(*inputs.dataset, refinement, std::move(estimate));
+}
+
+}  // namespace odocal
