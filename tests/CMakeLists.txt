@@ -61,8 +61,25 @@ endif()
 # Independent cross-check.
 # A pure-Python (stdlib only) second implementation of CONVENTIONS §2-§5, §7
 # checks the odocal binary from the outside (docs/testing.md).
+# Debian's interpreter, not whichever python3 comes first on PATH.
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
+  # The include directions between the parts (docs/architecture.md), and a
+  # self-test that planted violations are caught.
+  add_test(NAME architecture.include_directions
+           COMMAND ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME architecture.include_directions_self_test
+           COMMAND ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py
+                   --self-test)
+  set_tests_properties(architecture.include_directions
+                       architecture.include_directions_self_test
+                       PROPERTIES LABELS "architecture" TIMEOUT 60)
   add_test(NAME independent_cross_check
            COMMAND ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/tests/independent/check_conventions.py

@@ -11,8 +11,21 @@
 //   std::string ros = odocal::RosParamsYaml(result, result.ros_method, &warn);
 //   odocal::RenderCalibrationReportSvg(dataset, result, &svg, &error);
 //
-// Every function reports expected failures by returning false and filling a
-// std::string* error; no exception crosses the API. See docs/fleet.md.
+// The error contract, the same for every public function of odocal:
+//  1. No exception crosses the API, and no input a user controls (a file, a
+//     dataset, an option, a number) makes odocal crash or abort.
+//  2. Invalid input (an unreadable or malformed file, an option out of its
+//     range, a non-positive radius) returns false and fills 'error' with one
+//     line naming what is wrong (the file and line, the key, the option).
+//  3. Valid input from which a method cannot estimate (only CW runs,
+//     trajectories without turning, a singular problem) is not an error: the
+//     call returns true and the estimate says usable = false and why
+//     ('reason'), so that the other methods' answers are kept.
+//  4. Every 'std::string* error' (and 'warning') may be null.
+//  5. glog CHECK is for programmer errors only: a broken precondition that no
+//     input can cause, such as a null output pointer.
+// tests/architecture/error_contract_test.cc calls every public function with
+// a null 'error' and with degenerate input. See docs/architecture.md.
 //
 // Units & frames: SI units everywhere (m, rad, s). Poses are in a run's
 // frame: the robot's pose at the start of the run, x forward, y left, yaw

@@ -46,7 +46,6 @@ TEST(MethodsTest, ParseMethodListRejectsUnknownRepeatedAndEmpty) {
   EXPECT_FALSE(ParseMethodList("", &methods, nullptr));
   EXPECT_FALSE(ParseMethodList("umbmark,,coupled", &methods, nullptr));
   EXPECT_FALSE(ParseMethodList("magic", &methods, nullptr));
-  EXPECT_FALSE(ParseMethodList("umbmark", nullptr, nullptr));
 }
 
 TEST(MethodsTest, OnlyTheRefinementSupportsATrajectoryDataset) {
@@ -129,7 +128,7 @@ TEST(MethodsTest, DefaultRefinementStartIsUmbmarkXyOrTheNominalRobot) {
   trajectories.type = ExperimentType::kTrajectories;
   ASSERT_TRUE(DefaultRefinementStart(trajectories, &start, nullptr));
   EXPECT_EQ(start.e_b, 1.0);
-  EXPECT_FALSE(DefaultRefinementStart(dataset, nullptr, nullptr));
+  EXPECT_DEATH(DefaultRefinementStart(dataset, nullptr, nullptr), "null start");
 }
 
 }  // namespace

@@ -18,7 +18,7 @@
 #include <cmath>
 #include <vector>
 
-#include "odocal/dataset.h"
+#include "odocal/types.h"
 #include "odocal/core/diff_drive_kinematics.h"
 
 namespace odocal::internal {

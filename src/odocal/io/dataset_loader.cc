@@ -19,7 +19,7 @@
 #include "odocal/files.h"
 #include "odocal/io/csv.h"
 #include "odocal/io/optiodom_reader.h"
-#include "odocal/simulation.h"
+#include "odocal/odometry.h"
 #include "yaml-cpp/yaml.h"
 
 namespace odocal {

@@ -140,7 +140,7 @@ std::vector<std::string> SupportedMethods(const Dataset& dataset) {
 bool ParseMethodList(const std::string& list,
                      std::vector<std::string>* methods,
                      std::string* error) {
-  if (methods == nullptr) return Fail(error, "ParseMethodList: null output");
+  CHECK(methods != nullptr) << "ParseMethodList: null output";
   std::vector<std::string> parsed;
   std::stringstream stream(list);
   std::string name;
@@ -190,8 +190,7 @@ MethodInputs PrepareMethodInputs(const Dataset& dataset) {
 bool DefaultRefinementStart(const Dataset& dataset,
                             ErrorParams* start,
                             std::string* error) {
-  if (start == nullptr)
-    return Fail(error, "DefaultRefinementStart: null start");
+  CHECK(start != nullptr) << "DefaultRefinementStart: null start";
   *start = ErrorParams();
   if (dataset.type == ExperimentType::kTrajectories) return true;
   ReturnErrors errors;
