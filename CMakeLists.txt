@@ -34,6 +34,7 @@ include(OdocalHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -61,6 +62,8 @@ install(TARGETS odocal EXPORT odocalTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/odocal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/odocal/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/odocal)
 install(EXPORT odocalTargets NAMESPACE odocal::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/odocal)
 configure_package_config_file(cmake/odocalConfig.cmake.in

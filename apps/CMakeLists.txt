@@ -8,11 +8,12 @@ add_executable(odocal_cli
   batch.cc
   calibration_flags.cc
   design_track.cc
+  command_flags.cc
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # Public headers only: the same include path a consumer of the package has.
 target_include_directories(odocal_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(odocal_cli PRIVATE odocal glog::glog
+target_link_libraries(odocal_cli PRIVATE odocal glog::glog gflags
                       yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal_cli)

@@ -6,6 +6,7 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "glog/logging.h"
+#include "odocal/version.h"
 
 namespace {
 
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
     return odocal::apps::kExitUsage;
   }
   const std::string name = argv[1];
+  if (name == "--version" || name == "version") {
+    std::cout << "odocal " << odocal::kVersion << "\n";
+    return odocal::apps::kExitOk;
+  }
   if (name == "help" || name == "--help" || name == "-h") {
     PrintHelp(std::cout);
     return odocal::apps::kExitOk;

@@ -7,9 +7,13 @@ foreach(part util core io sim closed refine methods design fleet)
   add_subdirectory(odocal/${part})
 endforeach()
 target_compile_features(odocal PUBLIC cxx_std_17)
+# odocal/version.h, from the project version.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
+               ${PROJECT_BINARY_DIR}/include/odocal/version.h @ONLY)
 target_include_directories(odocal
   PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
     ${PROJECT_SOURCE_DIR}/src)

@@ -47,5 +47,6 @@
 #include "odocal/simulation.h"    // Simulated UMBmark runs.
 #include "odocal/track_design.h"  // Test-track design (Monte Carlo, CRLB).
 #include "odocal/types.h"         // RobotParams, ErrorParams, Pose2, ...
+#include "odocal/version.h"       // kVersion.
 
 #endif  // ODOCAL_ODOCAL_H_
