@@ -9,8 +9,8 @@
 #include "Eigen/Dense"
 #include "gtest/gtest.h"
 #include "odocal/closed_form.h"
-#include "odocal/dataset.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
 
@@ -39,10 +39,23 @@ Dataset SimulatedSquare(double side_m,
   return dataset;
 }
 
+// The umbmark_xy closed form as the start (the CLI's default start for
+// UMBmark datasets).
 ErrorParams ClosedFormStart(const Dataset& dataset) {
   ErrorParams start;
   std::string error;
-  EXPECT_TRUE(DefaultRefinementStart(dataset, &start, &error)) << error;
+  ReturnErrors errors;
+  EXPECT_TRUE(ComputeReturnErrors(dataset, &errors, &error)) << error;
+  ClosedFormEstimate estimate;
+  EXPECT_TRUE(EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
+                                 errors,
+                                 dataset.side_m,
+                                 dataset.robot,
+                                 &estimate,
+                                 &error))
+      << error;
+  start.e_b = estimate.e_b;
+  start.e_d = estimate.e_d;
   return start;
 }
 

@@ -1,5 +1,6 @@
-#include "odocal/refine/residuals/end_pose_residual.h"
+#include "odocal/refine/residuals/segment_pose_residual.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -8,8 +9,8 @@
 #include "ceres/gradient_checker.h"
 #include "gtest/gtest.h"
 #include "odocal/core/count_increments.h"
-#include "odocal/refine/residuals/shared_end_pose_cost_function.h"
 #include "odocal/odometry.h"
+#include "odocal/refine/segment_predictions.h"
 #include "odocal/simulation.h"
 
 namespace odocal::internal {
@@ -24,7 +25,7 @@ std::shared_ptr<const std::vector<CountIncrement>> Share(
       std::move(increments));
 }
 
-TEST(EndPoseResidual, IsZeroAtTheTrueParameters) {
+TEST(SegmentPoseResidual, IsZeroAtTheTrueParameters) {
   const RobotParams nominal;
   const ErrorParams truth{0.97, 1.02, 1.01};
   const auto log =
@@ -33,7 +34,7 @@ TEST(EndPoseResidual, IsZeroAtTheTrueParameters) {
   // robot (RobotParams path, not the error-parameter path of the residual).
   const Pose2 end = IntegrateOdometry(ApplyErrors(nominal, truth), log);
   const Pose2 measured{end.x_m, end.y_m, NormalizeAngle(end.yaw_rad)};
-  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
       Share(IncrementsFromLog(log)), nominal, measured, true, 0.01, 0.002));
   const double params[3] = {truth.e_b, truth.e_d, truth.e_s};
   const double* blocks[] = {params};
@@ -45,7 +46,7 @@ TEST(EndPoseResidual, IsZeroAtTheTrueParameters) {
   EXPECT_NEAR(residuals[2], 0.0, 500 * kExactTolerance);
 }
 
-TEST(EndPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
+TEST(SegmentPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
   // Nominal D = 0.15 m, b = 0.385 m, cpr = 10000. Increments: 1000 counts
   // straight on both wheels, then -500/+500 (turn in place, left).
   // With E_b = 1.1, E_d = 1, E_s = 1.2: arc per count k = 1.2 pi 0.15/1e4,
@@ -55,7 +56,7 @@ TEST(EndPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
   const double x = 1000 * k;
   const double yaw = 1000 * k / (1.1 * 0.385);
   const Pose2 measured{0.5, 0.25, 0.1};
-  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
       Share({{1000, 1000}, {-500, 500}}), nominal, measured, true, 0.5, 0.2));
   const double params[3] = {1.1, 1.0, 1.2};
   const double* blocks[] = {params};
@@ -65,12 +66,12 @@ TEST(EndPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
   EXPECT_NEAR(residuals[1], (0.0 - 0.25) / 0.5, kExactTolerance);
   EXPECT_NEAR(residuals[2], (yaw - 0.1) / 0.2, kExactTolerance);
   // Without yaw: two residuals.
-  std::unique_ptr<ceres::CostFunction> no_yaw(EndPoseResidual::Create(
+  std::unique_ptr<ceres::CostFunction> no_yaw(SegmentPoseResidual::Create(
       Share({{1000, 1000}}), nominal, measured, false, 0.5, 0.2));
   EXPECT_EQ(no_yaw->num_residuals(), 2);
 }
 
-TEST(EndPoseResidual, YawResidualWrapsAcrossFullTurns) {
+TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
   // A CW square turns -2 pi; a measured yaw of ~0 must give a small residual.
   const RobotParams nominal;
   const auto log =
@@ -78,7 +79,7 @@ TEST(EndPoseResidual, YawResidualWrapsAcrossFullTurns) {
   const Pose2 end = IntegrateOdometry(nominal, log);
   ASSERT_LT(end.yaw_rad, -6.0);
   const Pose2 measured{end.x_m, end.y_m, end.yaw_rad + 2 * M_PI + 0.01};
-  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
       Share(IncrementsFromLog(log)), nominal, measured, true, 1.0, 1.0));
   const double params[3] = {1.0, 1.0, 1.0};
   const double* blocks[] = {params};
@@ -87,14 +88,14 @@ TEST(EndPoseResidual, YawResidualWrapsAcrossFullTurns) {
   EXPECT_NEAR(residuals[2], -0.01, 1e-9);
 }
 
-TEST(EndPoseResidual, JacobianMatchesNumericDifferentiation) {
+TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
   const RobotParams nominal;
   // A curved, irregular log: every sample different.
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 200; ++i) {
     increments.push_back({300.0 + (i % 7) * 11.0, 280.0 + (i % 5) * 23.0});
   }
-  std::unique_ptr<ceres::CostFunction> cost(EndPoseResidual::Create(
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
       Share(increments), nominal, {1.0, 0.5, 0.3}, true, 0.05, 0.01));
   std::vector<const ceres::Manifold*>* manifolds = nullptr;  // 2.1: typed null.
   // Ridders' method from a small initial step (the default 1e-2 relative step
@@ -172,34 +173,39 @@ TEST(IncrementsBetween, InterpolatesPartialSamples) {
   EXPECT_DOUBLE_EQ(whole[1].right, 60.0);
 }
 
-TEST(SharedEndPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
+TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
   const RobotParams nominal;
   std::vector<CountIncrement> log;
   for (int i = 0; i < 300; ++i) {
     log.push_back({250.0 + (i % 9) * 13.0, 310.0 - (i % 4) * 17.0});
   }
   const auto increments = Share(log);
-  auto prediction =
-      std::make_shared<const EndPosePrediction>(increments, nominal);
+  double point[3] = {1.0, 1.0, 1.0};
+  SegmentPredictions predictions({increments}, nominal, point);
   const Pose2 measured[2] = {{1.0, 2.0, 0.3}, {1.1, 1.9, -3.0}};
   const bool use_yaw[2] = {true, false};
   std::unique_ptr<ceres::CostFunction> shared[2], twin[2];
   for (int k = 0; k < 2; ++k) {
-    shared[k] = std::make_unique<SharedEndPoseCostFunction>(
-        prediction, measured[k], use_yaw[k], 0.05, 0.01);
-    twin[k].reset(EndPoseResidual::Create(
+    SegmentPoseMeasurement measurement;
+    ASSERT_TRUE(MakeSegmentPoseMeasurement(
+        measured[k], use_yaw[k], 0.05, 0.01, &measurement));
+    shared[k] = std::make_unique<SharedSegmentPoseCostFunction>(
+        predictions.prediction(0), measurement);
+    twin[k].reset(SegmentPoseResidual::Create(
         increments, nominal, measured[k], use_yaw[k], 0.05, 0.01));
     EXPECT_EQ(shared[k]->num_residuals(), twin[k]->num_residuals());
   }
-  // Alternate points, with and without Jacobians, so that the memo is both
-  // hit and invalidated.
+  // Alternate points, with and without Jacobians, as Ceres drives the
+  // callback: PrepareForEvaluation, then every residual block.
   const double points[][3] = {{0.97, 1.03, 0.99},
                               {0.97, 1.03, 0.99},
                               {1.1, 0.95, 1.0},
                               {0.97, 1.03, 0.99}};
   for (int p = 0; p < 4; ++p) {
-    for (int k = 0; k < 2; ++k) {
-      for (bool with_jacobian : {false, true}) {
+    for (bool with_jacobian : {false, true}) {
+      std::copy(points[p], points[p] + 3, point);
+      predictions.PrepareForEvaluation(with_jacobian, /*new_point=*/true);
+      for (int k = 0; k < 2; ++k) {
         const double* blocks[] = {points[p]};
         double r_shared[3], r_twin[3], j_shared[9], j_twin[9];
         double* jac_shared[] = {j_shared};
@@ -208,21 +214,132 @@ TEST(SharedEndPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
             blocks, r_shared, with_jacobian ? jac_shared : nullptr));
         ASSERT_TRUE(twin[k]->Evaluate(
             blocks, r_twin, with_jacobian ? jac_twin : nullptr));
-        // Same template, same operations: equal to the last bit except for
-        // the order of whitening (one rounding): 1e-13 relative.
+        // Same template, same operations: equal to the last bit.
         for (int i = 0; i < twin[k]->num_residuals(); ++i) {
-          EXPECT_NEAR(
-              r_shared[i], r_twin[i], 1e-13 * (1 + std::abs(r_twin[i])));
+          EXPECT_EQ(r_shared[i], r_twin[i]) << p << k << i;
           if (!with_jacobian) continue;
           for (int j = 0; j < 3; ++j) {
-            EXPECT_NEAR(j_shared[i * 3 + j],
-                        j_twin[i * 3 + j],
-                        1e-13 * (1 + std::abs(j_twin[i * 3 + j])))
-                << p << k << i << j;
+            EXPECT_EQ(j_shared[i * 3 + j], j_twin[i * 3 + j]) << p << k << i;
           }
         }
       }
     }
+  }
+}
+
+TEST(SharedSegmentPoseCostFunction, RefusesAJacobianThatWasNotPrepared) {
+  const RobotParams nominal;
+  double point[3] = {1.0, 1.0, 1.0};
+  SegmentPredictions predictions({Share({{100, 120}})}, nominal, point);
+  predictions.PrepareForEvaluation(/*evaluate_jacobians=*/false, true);
+  SegmentPoseMeasurement measurement;
+  ASSERT_TRUE(
+      MakeSegmentPoseMeasurement(Pose2(), true, 0.1, 0.1, &measurement));
+  SharedSegmentPoseCostFunction cost(predictions.prediction(0), measurement);
+  const double* blocks[] = {point};
+  double residuals[3], jacobian[9];
+  double* jacobians[] = {jacobian};
+  EXPECT_TRUE(cost.Evaluate(blocks, residuals, nullptr));
+  EXPECT_FALSE(cost.Evaluate(blocks, residuals, jacobians));
+}
+
+TEST(MakeSegmentPoseMeasurement, RejectsNonPositiveStds) {
+  SegmentPoseMeasurement measurement;
+  EXPECT_FALSE(
+      MakeSegmentPoseMeasurement(Pose2(), false, 0.0, 1.0, &measurement));
+  EXPECT_FALSE(
+      MakeSegmentPoseMeasurement(Pose2(), true, 1.0, -1.0, &measurement));
+  EXPECT_FALSE(
+      MakeSegmentPoseMeasurement(Pose2(), false, 1e-320, 1.0, &measurement));
+  // Without yaw the yaw std is not used.
+  EXPECT_TRUE(
+      MakeSegmentPoseMeasurement(Pose2(), false, 1.0, 0.0, &measurement));
+  EXPECT_EQ(measurement.num_residuals(), 2);
+}
+
+std::vector<EncoderSample> Cumulative(const std::vector<CountIncrement>& incs) {
+  std::vector<EncoderSample> log = {EncoderSample{}};
+  for (const auto& inc : incs) {
+    log.push_back({log.back().t_s + 0.1,
+                   log.back().left_ticks + int64_t(inc.left),
+                   log.back().right_ticks + int64_t(inc.right)});
+  }
+  return log;
+}
+
+TEST(SegmentPoseResidual, IsZeroOnAGroundTruthSegmentAtTheTrueParameters) {
+  const RobotParams nominal;
+  const ErrorParams truth{1.03, 0.98, 0.97};
+  std::vector<CountIncrement> increments;
+  for (int i = 0; i < 100; ++i) increments.push_back({200.0 + i, 260.0 - i});
+  // Ground truth of the whole path from the odometry with the true robot;
+  // the segment [30, 80] is measured between two of its poses.
+  const auto poses =
+      OdometryTrajectory(ApplyErrors(nominal, truth), Cumulative(increments));
+  // T_b0_b1 = T_o_b0^-1 T_o_b1, written out here (terms.h has RelativePose).
+  const Pose2& b0 = poses[30];
+  const Pose2& b1 = poses[80];
+  const double c = std::cos(b0.yaw_rad), s = std::sin(b0.yaw_rad);
+  const Pose2 measured{c * (b1.x_m - b0.x_m) + s * (b1.y_m - b0.y_m),
+                       -s * (b1.x_m - b0.x_m) + c * (b1.y_m - b0.y_m),
+                       NormalizeAngle(b1.yaw_rad - b0.yaw_rad)};
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
+      Share(std::vector<CountIncrement>(increments.begin() + 30,
+                                        increments.begin() + 80)),
+      nominal,
+      measured,
+      /*use_yaw=*/true,
+      0.01,
+      0.01));
+  const double params[3] = {truth.e_b, truth.e_d, truth.e_s};
+  const double* blocks[] = {params};
+  double residuals[3];
+  ASSERT_TRUE(cost->Evaluate(blocks, residuals, nullptr));
+  for (double r : residuals) EXPECT_NEAR(r, 0.0, 100 * kExactTolerance);
+}
+
+TEST(SegmentPoseResidual, GoldenValueOfOneArc) {
+  // One increment (l, r) = (1000, 2000) with E = (1, 1, 1): d_L = 1000 k,
+  // d_R = 2000 k, k = pi 0.15/1e4; ds = 1500 k, dtheta = 1000 k / 0.385;
+  // x = ds sinc(dtheta/2) cos(dtheta/2), y = ... sin(dtheta/2).
+  const RobotParams nominal;
+  const double k = M_PI * 0.15 / 1e4;
+  const double ds = 1500 * k, dtheta = 1000 * k / 0.385;
+  const double chord = ds * std::sin(dtheta / 2) / (dtheta / 2);
+  const double x = chord * std::cos(dtheta / 2),
+               y = chord * std::sin(dtheta / 2);
+  const Pose2 measured{0.1, 0.02, 0.05};
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
+      Share({{1000, 2000}}), nominal, measured, /*use_yaw=*/true, 0.1, 0.5));
+  const double params[3] = {1.0, 1.0, 1.0};
+  const double* blocks[] = {params};
+  double residuals[3];
+  ASSERT_TRUE(cost->Evaluate(blocks, residuals, nullptr));
+  EXPECT_NEAR(residuals[0], (x - 0.1) / 0.1, kExactTolerance);
+  EXPECT_NEAR(residuals[1], (y - 0.02) / 0.1, kExactTolerance);
+  EXPECT_NEAR(residuals[2], (dtheta - 0.05) / 0.5, kExactTolerance);
+}
+
+TEST(SegmentPoseResidual, SegmentJacobianMatchesNumericDifferentiation) {
+  const RobotParams nominal;
+  std::vector<CountIncrement> increments;
+  for (int i = 0; i < 60; ++i) {
+    increments.push_back({400.0 - (i % 3) * 50.0, 300.0 + (i % 4) * 40.0});
+  }
+  std::unique_ptr<ceres::CostFunction> cost(SegmentPoseResidual::Create(
+      Share(increments), nominal, {0.8, 0.3, 0.4}, true, 0.02, 0.01));
+  std::vector<const ceres::Manifold*>* manifolds = nullptr;  // 2.1: typed null.
+  ceres::NumericDiffOptions numeric_options;
+  numeric_options.ridders_relative_initial_step_size = 1e-6;
+  ceres::GradientChecker checker(cost.get(), manifolds, numeric_options);
+  // As for the end pose above: Ridders' differences agree to ~1e-9 relative.
+  constexpr double kRelativePrecision = 1e-7;
+  for (const auto& at : {std::vector<double>{1.0, 1.0, 1.0},
+                         std::vector<double>{0.85, 1.08, 1.15}}) {
+    const double* blocks[] = {at.data()};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(blocks, kRelativePrecision, &results))
+        << results.error_log;
   }
 }
 

@@ -1,0 +1,45 @@
+// Diagnostics of the refinement's answer: whether it is usable (converged,
+// inside the box, noise determined), its covariance and rank test from
+// ceres::Covariance (DENSE_SVD), and whether a second minimum is as good.
+//
+// Units & frames: covariances of the dimensionless (E_b, E_d[, E_s]) in the
+// tangent space of the parameter block; costs in Ceres units
+// (0.5 sum of squared whitened residuals).
+#ifndef ODOCAL_REFINE_COVARIANCE_H_
+#define ODOCAL_REFINE_COVARIANCE_H_
+
+#include <string>
+#include <vector>
+
+#include "odocal/refine/problem.h"
+#include "odocal/refinement.h"
+
+namespace odocal::internal {
+
+// Why 'best' is not usable before its covariance is looked at ("" if it
+// is): not converged, on a bound of the box, or the noise not estimable
+// ('no_redundancy', from NoRedundancyReason).
+std::string UsabilityReason(const Minimum& best,
+                            const ParameterBox& box,
+                            bool estimate_scale,
+                            bool noise_estimated,
+                            int dof,
+                            const std::string& no_redundancy);
+
+// out->covariance (scaled by out->sigma2) and the stds at the problem's
+// current point. Clears out->usable with the reason when Ceres finds the
+// Jacobian rank deficient (reciprocal condition number of J^T J below
+// 1e-12), cannot evaluate it, or a parameter's 2-sigma interval is wider
+// than the box.
+void EstimateCovariance(RefinementState* state,
+                        int num_parameters,
+                        RefinementResult* out);
+
+// out->runner_up and out->ambiguous from the distinct minima (lowest first).
+void FindRunnerUp(const std::vector<Minimum>& distinct,
+                  int num_parameters,
+                  RefinementResult* out);
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_REFINE_COVARIANCE_H_

@@ -1,0 +1,253 @@
+#include "odocal/refine/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "glog/logging.h"
+#include "odocal/refine/residuals/segment_pose_residual.h"
+
+namespace odocal::internal {
+namespace {
+
+// Floor of the automatic loss scale's std (noise-free data).
+constexpr double kMinLossStd_m = 1e-12;
+
+ceres::LossFunction* MakeLoss(LossType type, double scale) {
+  switch (type) {
+    case LossType::kNone:
+      return nullptr;
+    case LossType::kHuber:
+      return new ceres::HuberLoss(scale);
+    case LossType::kCauchy:
+      return new ceres::CauchyLoss(scale);
+  }
+  return nullptr;
+}
+
+SegmentPoseMeasurement Measurement(const Pose2& measured_T_b0_b1,
+                                   bool use_yaw,
+                                   double position_std_m,
+                                   double yaw_std_rad) {
+  SegmentPoseMeasurement measurement;
+  // The stds come from validated options, datasets or re-estimation (floored
+  // at kMinStd): a failure is a programmer error.
+  CHECK(MakeSegmentPoseMeasurement(
+      measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad, &measurement))
+      << "position_std_m " << position_std_m << ", yaw_std_rad " << yaw_std_rad;
+  return measurement;
+}
+
+void SetBounds(const ParameterBox& box,
+               bool estimate_scale,
+               double* params,
+               ceres::Problem* problem) {
+  problem->SetParameterLowerBound(params, kWheelbaseRatio, box.e_b_min);
+  problem->SetParameterUpperBound(params, kWheelbaseRatio, box.e_b_max);
+  problem->SetParameterLowerBound(params, kDiameterRatio, box.e_d_min);
+  problem->SetParameterUpperBound(params, kDiameterRatio, box.e_d_max);
+  if (estimate_scale) {
+    problem->SetParameterLowerBound(params, kScale, box.e_s_min);
+    problem->SetParameterUpperBound(params, kScale, box.e_s_max);
+  } else {
+    // A closed square does not observe the mean wheel scale (CONVENTIONS §3).
+    problem->SetManifold(params,
+                         new ceres::SubsetManifold(kNumErrorParams, {kScale}));
+  }
+}
+
+double Clamp(double value, double lo, double hi) {
+  return std::min(hi, std::max(lo, value));
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  return values[mid];
+}
+
+}  // namespace
+
+RefinementProblem::RefinementProblem(const Terms& terms,
+                                     const Weights& weights,
+                                     const LossSpec& loss,
+                                     const RobotParams& nominal,
+                                     const ParameterBox& box,
+                                     double* params)
+    : predictions_(
+          std::make_unique<SegmentPredictions>(terms.logs, nominal, params)),
+      params_(params) {
+  ceres::Problem::Options options;
+  options.evaluation_callback = predictions_.get();
+  problem_ = std::make_unique<ceres::Problem>(options);
+  for (const EndTerm& term : terms.end_terms) {
+    problem_->AddResidualBlock(new SharedSegmentPoseCostFunction(
+                                   predictions_->prediction(term.log),
+                                   Measurement(term.measured_T_o_b,
+                                               term.use_yaw,
+                                               weights.end_position_std_m,
+                                               weights.end_yaw_std_rad)),
+                               MakeLoss(loss.type, loss.end_scale),
+                               params);
+  }
+  for (const SegmentTerm& term : terms.segments) {
+    problem_->AddResidualBlock(new SharedSegmentPoseCostFunction(
+                                   predictions_->prediction(term.log),
+                                   Measurement(term.measured_T_b0_b1,
+                                               /*use_yaw=*/true,
+                                               weights.segment_position_std_m,
+                                               weights.segment_yaw_std_rad)),
+                               MakeLoss(loss.type, loss.segment_scale),
+                               params);
+  }
+  SetBounds(box, terms.estimate_scale, params, problem_.get());
+  for (int group : RowGroups(terms)) row_stds_.push_back(weights.Std(group));
+}
+
+bool RefinementProblem::EvaluateCost(double* cost) {
+  return problem_->Evaluate(
+      ceres::Problem::EvaluateOptions(), cost, nullptr, nullptr, nullptr);
+}
+
+bool RefinementProblem::EvaluateRawResiduals(std::vector<double>* raw) {
+  ceres::Problem::EvaluateOptions options;
+  options.apply_loss_function = false;
+  double cost = 0.0;
+  if (!problem_->Evaluate(options, &cost, raw, nullptr, nullptr)) return false;
+  CHECK_EQ(raw->size(), row_stds_.size());
+  for (size_t i = 0; i < raw->size(); ++i) (*raw)[i] *= row_stds_[i];
+  return true;
+}
+
+bool RefinementProblem::EvaluateJacobian(Eigen::MatrixXd* jacobian) {
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  if (!problem_->Evaluate(
+          ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs)) {
+    return false;
+  }
+  *jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
+      (*jacobian)(row, crs.cols[k]) = crs.values[k];
+    }
+  }
+  return true;
+}
+
+bool ResolveLoss(const RefinementOptions& options,
+                 const Dataset& dataset,
+                 const Terms& terms,
+                 const Weights& weights,
+                 const double* start,
+                 LossSpec* loss,
+                 std::string* reason) {
+  *loss = LossSpec();
+  loss->type = options.loss;
+  if (options.loss == LossType::kNone) return true;
+  double scale_m = options.loss_scale_m;
+  if (!(scale_m > 0.0)) {
+    // Automatic: a multiple of the position noise (95 % efficiency at the
+    // Gaussian: Huber 1.345 sigma, Cauchy 2.385 sigma).
+    double sigma_m = 0.0;
+    if (dataset.has_measurement && dataset.measurement.position_std_m > 0.0 &&
+        terms.segments.empty()) {
+      sigma_m = dataset.measurement.position_std_m;
+    } else {
+      double params[kNumErrorParams];
+      std::copy(start, start + kNumErrorParams, params);
+      RefinementProblem problem(
+          terms, weights, LossSpec(), dataset.robot, options.box, params);
+      std::vector<double> raw;
+      if (!problem.EvaluateRawResiduals(&raw)) {
+        if (reason != nullptr) {
+          *reason = "the residuals cannot be evaluated at the start";
+        }
+        return false;
+      }
+      const std::vector<int> groups = RowGroups(terms);
+      std::vector<double> abs_errors;
+      for (size_t i = 0; i < raw.size(); ++i) {
+        if (groups[i] == kEndPosition || groups[i] == kSegmentPosition) {
+          abs_errors.push_back(std::abs(raw[i]));
+        }
+      }
+      sigma_m = 1.4826 * Median(abs_errors);
+    }
+    scale_m = (options.loss == LossType::kHuber ? 1.345 : 2.385) *
+              std::max(sigma_m, kMinLossStd_m);
+  }
+  loss->end_scale = scale_m / weights.end_position_std_m;
+  loss->segment_scale = scale_m / weights.segment_position_std_m;
+  return true;
+}
+
+ceres::Solver::Options SolverOptions(const RefinementOptions& options) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  // Tight tolerances: the answer must be the least-squares optimum to ~1e-9
+  // (docs/refinement.md); a few extra iterations of a 2-3 parameter problem
+  // are cheap.
+  solver.function_tolerance = 1e-15;
+  solver.gradient_tolerance = 1e-16;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+  solver.logging_type =
+      options.verbosity >= 1 ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  return solver;
+}
+
+Minimum SolveFrom(const double* start,
+                  const ceres::Solver::Options& solver,
+                  int verbosity,
+                  RefinementProblem* problem) {
+  double* params = problem->params();
+  std::copy(start, start + kNumErrorParams, params);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, problem->problem(), &summary);
+  if (verbosity >= 2) {
+    VLOG(2) << summary.FullReport();
+  } else if (verbosity >= 1) {
+    VLOG(1) << "refinement from (" << start[0] << ", " << start[1] << ", "
+            << start[2] << "): " << summary.BriefReport();
+  }
+  Minimum minimum;
+  std::copy(params, params + kNumErrorParams, minimum.params);
+  minimum.cost = summary.final_cost;
+  minimum.iterations = int(summary.iterations.size()) - 1;
+  minimum.termination = summary.termination_type;
+  minimum.message = summary.message;
+  return minimum;
+}
+
+RefinementState::RefinementState(const Dataset& dataset,
+                                 const RefinementOptions& options,
+                                 const Terms& terms,
+                                 const ErrorParams& start)
+    : dataset(dataset),
+      options(options),
+      terms(terms),
+      solver(SolverOptions(options)),
+      given{Clamp(start.e_b, options.box.e_b_min, options.box.e_b_max),
+            Clamp(start.e_d, options.box.e_d_min, options.box.e_d_max),
+            terms.estimate_scale
+                ? Clamp(start.e_s, options.box.e_s_min, options.box.e_s_max)
+                : start.e_s},
+      weights(InitialWeights(dataset, terms)) {
+  std::copy(given, given + kNumErrorParams, params);
+}
+
+bool RefinementState::Rebuild(std::string* reason) {
+  if (!ResolveLoss(options, dataset, terms, weights, given, &loss, reason)) {
+    return false;
+  }
+  problem.reset();
+  problem = std::make_unique<RefinementProblem>(
+      terms, weights, loss, dataset.robot, options.box, params);
+  return true;
+}
+
+}  // namespace odocal::internal

@@ -1,0 +1,119 @@
+// The Ceres problem of the refinement: one SharedSegmentPoseCostFunction per
+// term over the parameter block [E_b, E_d, E_s], a SegmentPredictions
+// evaluation callback that integrates each log once per point, the robust
+// loss, the box bounds; and every evaluation the refinement needs (cost,
+// raw residuals, Jacobian), through ceres::Problem::Evaluate.
+//
+// Units & frames: residuals as SegmentPoseResidual (whitened: unitless; raw:
+// metres and radians). E_b, E_d, E_s are dimensionless ratios.
+#ifndef ODOCAL_REFINE_PROBLEM_H_
+#define ODOCAL_REFINE_PROBLEM_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Eigen/Core"
+#include "ceres/ceres.h"
+#include "odocal/dataset.h"
+#include "odocal/refine/segment_predictions.h"
+#include "odocal/refine/terms.h"
+#include "odocal/refinement.h"
+#include "odocal/types.h"
+
+namespace odocal::internal {
+
+// The robust loss, already in whitened units: loss scale / position std.
+struct LossSpec {
+  LossType type = LossType::kNone;
+  double end_scale = 1.0;
+  double segment_scale = 1.0;
+};
+
+class RefinementProblem {
+ public:
+  // 'params' is the parameter block the solves move (not owned; it must
+  // outlive this object). E_s is held constant unless terms.estimate_scale.
+  RefinementProblem(const Terms& terms,
+                    const Weights& weights,
+                    const LossSpec& loss,
+                    const RobotParams& nominal,
+                    const ParameterBox& box,
+                    double* params);
+
+  ceres::Problem* problem() { return problem_.get(); }
+  double* params() { return params_; }
+
+  // Evaluations at the current value of params(); false when Ceres cannot
+  // evaluate there (a non-finite residual or Jacobian).
+  // The cost with the loss: 0.5 sum rho(|r_block|^2).
+  bool EvaluateCost(double* cost);
+  // Residuals without loss and whitening (predicted - measured, metres and
+  // radians), rows in the order of RowGroups.
+  bool EvaluateRawResiduals(std::vector<double>* raw);
+  // The Jacobian of the whitened residuals (loss applied) in the tangent
+  // space: one row per residual, one column per estimated parameter.
+  bool EvaluateJacobian(Eigen::MatrixXd* jacobian);
+
+ private:
+  std::unique_ptr<SegmentPredictions> predictions_;  // Outlives problem_.
+  std::unique_ptr<ceres::Problem> problem_;
+  double* const params_;
+  std::vector<double> row_stds_;  // Per residual row: its group's std.
+};
+
+// The robust loss of 'options' at the current weights: the automatic scale
+// is a multiple of the known position std, or else of 1.4826 x the median
+// absolute position residual at 'start'. False and 'reason' when the
+// residuals cannot be evaluated at 'start'.
+bool ResolveLoss(const RefinementOptions& options,
+                 const Dataset& dataset,
+                 const Terms& terms,
+                 const Weights& weights,
+                 const double* start,
+                 LossSpec* loss,
+                 std::string* reason);
+
+ceres::Solver::Options SolverOptions(const RefinementOptions& options);
+
+// What the steps of RefineCalibration share: the inputs, the current
+// weights and loss, and the problem built from them.
+struct RefinementState {
+  RefinementState(const Dataset& dataset,
+                  const RefinementOptions& options,
+                  const Terms& terms,
+                  const ErrorParams& start);
+
+  // Resolves the loss at the current weights and rebuilds the problem; false
+  // and 'reason' when the loss cannot be resolved.
+  bool Rebuild(std::string* reason);
+
+  const Dataset& dataset;
+  const RefinementOptions& options;
+  const Terms& terms;
+  const ceres::Solver::Options solver;
+  double given[kNumErrorParams];   // The start, clamped into the box.
+  double params[kNumErrorParams];  // The block the problem moves.
+  Weights weights;
+  LossSpec loss;
+  std::unique_ptr<RefinementProblem> problem;
+};
+
+// One converged (or not) solve.
+struct Minimum {
+  double params[kNumErrorParams] = {1.0, 1.0, 1.0};
+  double cost = 0.0;
+  int iterations = 0;
+  ceres::TerminationType termination = ceres::FAILURE;
+  std::string message;
+};
+
+// Solves from 'start'; leaves problem->params() at the answer.
+Minimum SolveFrom(const double* start,
+                  const ceres::Solver::Options& solver,
+                  int verbosity,
+                  RefinementProblem* problem);
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_REFINE_PROBLEM_H_
