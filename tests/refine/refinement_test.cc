@@ -661,5 +661,43 @@ TEST(RefineCalibrationOptiOdom,
   }
 }
 
+TEST(RefineCalibration, AFailedEvaluationIsNotUsableAndDoesNotCrash) {
+  // E_b down to 1e-200: the grid reaches wheelbases of ~1e-200 m, whose
+  // headings overflow; Problem::Evaluate fails there.
+  const Dataset dataset = SimulatedSquare(4.0, {0.99, 1.01, 1.0}, 2, 0.01, 3);
+  RefinementOptions options;
+  options.box.e_b_min = 1e-200;
+  RefinementResult result;
+  std::string error;
+  ASSERT_TRUE(RefineCalibration(
+      dataset, options, ClosedFormStart(dataset), &result, &error))
+      << error;
+  // counts_per_rev 1e-150: arcs of ~1e149 m per count, nowhere evaluable.
+  Dataset huge_arcs = dataset;
+  huge_arcs.robot.counts_per_rev = 1e-150;
+  std::string message;
+  if (huge_arcs.robot.IsValid(&message)) {
+    ASSERT_TRUE(RefineCalibration(
+        huge_arcs, RefinementOptions(), ErrorParams(), &result, &error))
+        << error;
+    EXPECT_FALSE(result.usable);
+    EXPECT_FALSE(result.reason.empty());
+  } else {
+    EXPECT_FALSE(RefineCalibration(
+        huge_arcs, RefinementOptions(), ErrorParams(), &result, nullptr));
+  }
+}
+
+TEST(RefineCalibration, ErrorMayBeNull) {
+  Dataset dataset = SimulatedSquare(1.0, {1.0, 1.0, 1.0}, 1, 0.0, 1);
+  RefinementOptions options;
+  options.max_iterations = 0;
+  RefinementResult result;
+  EXPECT_FALSE(
+      RefineCalibration(dataset, options, ErrorParams(), &result, nullptr));
+  EXPECT_FALSE(RefineCalibration(
+      dataset, RefinementOptions(), ErrorParams(), nullptr, nullptr));
+}
+
 }  // namespace
 }  // namespace odocal

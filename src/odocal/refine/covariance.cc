@@ -57,6 +57,10 @@ bool CeresCovariance(RefinementState* state,
   // J^T J has a reciprocal condition number below kMinReciprocalCondition.
   options.min_reciprocal_condition_number = kMinReciprocalCondition;
   options.null_space_rank = 0;
+  // Ceres 2.1's DENSE_SVD covariance ignores a failed Evaluate and
+  // decomposes an empty Jacobian (SIGSEGV): check that it evaluates first.
+  Eigen::MatrixXd jacobian;
+  if (!state->problem->EvaluateJacobian(&jacobian)) return false;
   ceres::Covariance ceres_covariance(options);
   const double* params = state->problem->params();
   Eigen::Matrix<double, kNumErrorParams, kNumErrorParams, Eigen::RowMajor> c;

@@ -39,10 +39,22 @@ double ReestimateNoiseGroups(const Terms& terms,
   Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return 0.0;
   const Eigen::MatrixXd solved = ldlt.solve(a.transpose());  // p x m.
-  double sum[kNumNoiseGroups] = {0.0, 0.0, 0.0, 0.0};
   for (size_t row = 0; row < groups.size(); ++row) {
     redundancy[groups[row]] += 1.0 - a.row(row).dot(solved.col(row));
-    sum[groups[row]] += raw[row] * raw[row];
+  }
+  // S_g, one term (block) at a time: x^2 + y^2, then yaw^2.
+  double sum[kNumNoiseGroups] = {0.0, 0.0, 0.0, 0.0};
+  size_t row = 0;
+  const auto add_block = [&](bool use_yaw, int position_group, int yaw_group) {
+    sum[position_group] += raw[row] * raw[row] + raw[row + 1] * raw[row + 1];
+    if (use_yaw) sum[yaw_group] += raw[row + 2] * raw[row + 2];
+    row += use_yaw ? 3 : 2;
+  };
+  for (const EndTerm& term : terms.end_terms) {
+    add_block(term.use_yaw, kEndPosition, kEndYaw);
+  }
+  for (size_t i = 0; i < terms.segments.size(); ++i) {
+    add_block(true, kSegmentPosition, kSegmentYaw);
   }
   double change = 0.0;
   for (int g = 0; g < kNumNoiseGroups; ++g) {

@@ -81,28 +81,44 @@ RefinementProblem::RefinementProblem(const Terms& terms,
   ceres::Problem::Options options;
   options.evaluation_callback = predictions_.get();
   problem_ = std::make_unique<ceres::Problem>(options);
+  raw_problem_ = std::make_unique<ceres::Problem>(options);
+  const auto add = [&](int log,
+                       const Pose2& measured_T_b0_b1,
+                       bool use_yaw,
+                       double position_std_m,
+                       double yaw_std_rad,
+                       double loss_scale) {
+    const SegmentPrediction* prediction = predictions_->prediction(log);
+    problem_->AddResidualBlock(
+        new SharedSegmentPoseCostFunction(
+            prediction,
+            Measurement(
+                measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad)),
+        MakeLoss(loss.type, loss_scale),
+        params);
+    raw_problem_->AddResidualBlock(
+        new SharedSegmentPoseCostFunction(
+            prediction, Measurement(measured_T_b0_b1, use_yaw, 1.0, 1.0)),
+        nullptr,
+        params);
+  };
   for (const EndTerm& term : terms.end_terms) {
-    problem_->AddResidualBlock(new SharedSegmentPoseCostFunction(
-                                   predictions_->prediction(term.log),
-                                   Measurement(term.measured_T_o_b,
-                                               term.use_yaw,
-                                               weights.end_position_std_m,
-                                               weights.end_yaw_std_rad)),
-                               MakeLoss(loss.type, loss.end_scale),
-                               params);
+    add(term.log,
+        term.measured_T_o_b,
+        term.use_yaw,
+        weights.end_position_std_m,
+        weights.end_yaw_std_rad,
+        loss.end_scale);
   }
   for (const SegmentTerm& term : terms.segments) {
-    problem_->AddResidualBlock(new SharedSegmentPoseCostFunction(
-                                   predictions_->prediction(term.log),
-                                   Measurement(term.measured_T_b0_b1,
-                                               /*use_yaw=*/true,
-                                               weights.segment_position_std_m,
-                                               weights.segment_yaw_std_rad)),
-                               MakeLoss(loss.type, loss.segment_scale),
-                               params);
+    add(term.log,
+        term.measured_T_b0_b1,
+        /*use_yaw=*/true,
+        weights.segment_position_std_m,
+        weights.segment_yaw_std_rad,
+        loss.segment_scale);
   }
   SetBounds(box, terms.estimate_scale, params, problem_.get());
-  for (int group : RowGroups(terms)) row_stds_.push_back(weights.Std(group));
 }
 
 bool RefinementProblem::EvaluateCost(double* cost) {
@@ -111,13 +127,9 @@ bool RefinementProblem::EvaluateCost(double* cost) {
 }
 
 bool RefinementProblem::EvaluateRawResiduals(std::vector<double>* raw) {
-  ceres::Problem::EvaluateOptions options;
-  options.apply_loss_function = false;
   double cost = 0.0;
-  if (!problem_->Evaluate(options, &cost, raw, nullptr, nullptr)) return false;
-  CHECK_EQ(raw->size(), row_stds_.size());
-  for (size_t i = 0; i < raw->size(); ++i) (*raw)[i] *= row_stds_[i];
-  return true;
+  return raw_problem_->Evaluate(
+      ceres::Problem::EvaluateOptions(), &cost, raw, nullptr, nullptr);
 }
 
 bool RefinementProblem::EvaluateJacobian(Eigen::MatrixXd* jacobian) {

@@ -58,8 +58,10 @@ class RefinementProblem {
  private:
   std::unique_ptr<SegmentPredictions> predictions_;  // Outlives problem_.
   std::unique_ptr<ceres::Problem> problem_;
+  // The same residual blocks, unwhitened (unit stds) and without loss: its
+  // residuals are the raw predicted - measured errors, exactly.
+  std::unique_ptr<ceres::Problem> raw_problem_;
   double* const params_;
-  std::vector<double> row_stds_;  // Per residual row: its group's std.
 };
 
 // The robust loss of 'options' at the current weights: the automatic scale

@@ -1,0 +1,100 @@
+#include "odocal/refine/problem.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "odocal/simulation.h"
+
+namespace odocal::internal {
+namespace {
+
+Dataset NoisySquare() {
+  SimulationOptions options;
+  options.errors = {0.98, 1.01, 1.0};
+  options.endpoint_std_m = 0.02;
+  options.seed = 7;
+  Dataset dataset;
+  EXPECT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
+  return dataset;
+}
+
+TEST(RefinementProblem, RawResidualsAreTheWhitenedOnesTimesTheirStd) {
+  const Dataset dataset = NoisySquare();
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  Weights weights = InitialWeights(dataset, terms);
+  weights.end_position_std_m = 0.5;
+  double params[kNumErrorParams] = {0.99, 1.0, 1.0};
+  RefinementProblem problem(
+      terms, weights, LossSpec(), dataset.robot, ParameterBox(), params);
+  std::vector<double> raw, whitened;
+  ASSERT_TRUE(problem.EvaluateRawResiduals(&raw));
+  double cost = 0.0;
+  ASSERT_TRUE(problem.problem()->Evaluate(
+      ceres::Problem::EvaluateOptions(), &cost, &whitened, nullptr, nullptr));
+  ASSERT_EQ(raw.size(), whitened.size());
+  double expected_cost = 0.0;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    EXPECT_NEAR(raw[i] / 0.5, whitened[i], 1e-12 * (1 + std::abs(raw[i])));
+    expected_cost += 0.5 * whitened[i] * whitened[i];
+  }
+  double evaluated_cost = 0.0;
+  ASSERT_TRUE(problem.EvaluateCost(&evaluated_cost));
+  EXPECT_NEAR(evaluated_cost, expected_cost, 1e-12 * expected_cost);
+}
+
+TEST(RefinementProblem, JacobianMatchesCentralDifferencesOfTheCost) {
+  const Dataset dataset = NoisySquare();
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  double params[kNumErrorParams] = {0.99, 1.0, 1.0};
+  RefinementProblem problem(terms,
+                            InitialWeights(dataset, terms),
+                            LossSpec(),
+                            dataset.robot,
+                            ParameterBox(),
+                            params);
+  Eigen::MatrixXd jacobian;
+  ASSERT_TRUE(problem.EvaluateJacobian(&jacobian));
+  ASSERT_EQ(jacobian.cols(), 2);  // E_s held constant: tangent space 2.
+  const double std_m = InitialWeights(dataset, terms).end_position_std_m;
+  const double h = 1e-7;
+  for (int col = 0; col < 2; ++col) {
+    std::vector<double> plus, minus;
+    params[col] += h;
+    ASSERT_TRUE(problem.EvaluateRawResiduals(&plus));
+    params[col] -= 2 * h;
+    ASSERT_TRUE(problem.EvaluateRawResiduals(&minus));
+    params[col] += h;
+    for (size_t row = 0; row < plus.size(); ++row) {
+      // Whitened by the dataset's measured std; central differences with
+      // h = 1e-7: ~1e-7 relative.
+      EXPECT_NEAR(jacobian(row, col),
+                  (plus[row] - minus[row]) / (2 * h * std_m),
+                  1e-5 * (1 + std::abs(jacobian(row, col))));
+    }
+  }
+}
+
+TEST(RefinementProblem, JacobianFailsWhereTheHeadingsOverflow) {
+  const Dataset dataset = NoisySquare();
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  double params[kNumErrorParams] = {1e-200, 1.0, 1.0};
+  ParameterBox box;
+  box.e_b_min = 1e-300;
+  RefinementProblem problem(terms,
+                            InitialWeights(dataset, terms),
+                            LossSpec(),
+                            dataset.robot,
+                            box,
+                            params);
+  // A wheelbase of 1e-200 m: d yaw / d E_b ~ 1e400 overflows.
+  Eigen::MatrixXd jacobian;
+  EXPECT_FALSE(problem.EvaluateJacobian(&jacobian));
+}
+
+}  // namespace
+}  // namespace odocal::internal
