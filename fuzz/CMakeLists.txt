@@ -29,6 +29,6 @@ endfunction()
 odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/io/csv.cc)
 # The manifest fuzzer links the parts below io and io itself, no more: that
 # it links at all shows io needs nothing above it (docs/architecture.md).
-file(GLOB ODOCAL_IO_SOURCES ${ODOCAL_ROOT}/src/odocal/util/*.cc
+file(GLOB ODOCAL_IO_SOURCES CONFIGURE_DEPENDS ${ODOCAL_ROOT}/src/odocal/util/*.cc
      ${ODOCAL_ROOT}/src/odocal/core/*.cc ${ODOCAL_ROOT}/src/odocal/io/*.cc)
 odocal_add_fuzzer(manifest_fuzzer manifest_fuzzer.cc ${ODOCAL_IO_SOURCES})

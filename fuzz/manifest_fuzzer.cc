@@ -11,7 +11,7 @@
 #include <string>
 
 #include "odocal/dataset.h"
-#include "odocal/io/dataset_loader.h"
+#include "odocal/io/manifest_parser.h"
 
 namespace {
 

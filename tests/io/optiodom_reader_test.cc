@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "io/test_files.h"
 #include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "test_util/cli.h"
@@ -17,11 +18,7 @@ namespace odocal {
 namespace {
 
 using ::odocal::testing::MakeTempDir;
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
+using ::odocal::testing::WriteText;
 
 std::string Metadata(const std::string& n,
                      const std::string& l,

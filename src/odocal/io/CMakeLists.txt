@@ -1,1 +1,9 @@
-target_sources(odocal PRIVATE csv.cc dataset_loader.cc dataset_writer.cc optiodom_reader.cc run_counts.cc)
+target_sources(odocal PRIVATE
+  csv.cc
+  dataset_loader.cc
+  dataset_writer.cc
+  manifest_parser.cc
+  optiodom_reader.cc
+  run_counts.cc
+  run_logs.cc
+  yaml_fields.cc)

@@ -1,19 +1,20 @@
-// WriteDataset: the odocal dataset format of CONTRACT (dataset.yaml + CSVs).
-#include <sys/stat.h>
-
+// WriteDataset: the odocal dataset format of CONTRACT (dataset.yaml + CSVs),
+// the YAML written by yaml-cpp's emitter, every file all or nothing
+// (odocal/files.h).
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
+#include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <vector>
 
 #include "odocal/dataset.h"
 #include "odocal/files.h"
+#include "yaml-cpp/yaml.h"
 
 namespace odocal {
 namespace {
-
 
 std::string EncoderCsv(const std::vector<EncoderSample>& log) {
   std::ostringstream csv;
@@ -36,28 +37,6 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
   return csv.str();
 }
 
-// A YAML double-quoted scalar: backslash, quote and control characters
-// escaped, so that any name or id reads back as written.
-std::string YamlQuoted(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      quoted += '\\';
-      quoted += c;
-    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      char escape[8];
-      std::snprintf(escape,
-                    sizeof(escape),
-                    "\\x%02x",
-                    static_cast<unsigned>(static_cast<unsigned char>(c)));
-      quoted += escape;
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "\"";
-}
-
 // The file name stem of a run's CSVs: its id when that is a plain file name
 // ([A-Za-z0-9._-], not starting with '.'), else "run-<index>"; made unique
 // among 'used'.
@@ -74,6 +53,106 @@ std::string FileStem(const std::string& id,
   return stem;
 }
 
+// Emits "key: value".
+template <typename T>
+void Emit(const char* key, const T& value, YAML::Emitter* yaml) {
+  *yaml << YAML::Key << key << YAML::Value << value;
+}
+
+// Emits "key: "text"": names, ids and file names are always quoted, so that
+// any text (e.g. "null", "123") reads back as the same text.
+void EmitText(const char* key, const std::string& text, YAML::Emitter* yaml) {
+  *yaml << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << text;
+}
+
+void EmitRobot(const Dataset& dataset, YAML::Emitter* yaml) {
+  const RobotParams& robot = dataset.robot;
+  *yaml << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
+  Emit("counts_per_rev", robot.counts_per_rev, yaml);
+  if (robot.wheel_diameter_left_m == robot.wheel_diameter_right_m) {
+    Emit("wheel_diameter_m", robot.wheel_diameter_left_m, yaml);
+  } else {
+    Emit("wheel_diameter_left_m", robot.wheel_diameter_left_m, yaml);
+    Emit("wheel_diameter_right_m", robot.wheel_diameter_right_m, yaml);
+  }
+  Emit("wheelbase_m", robot.wheelbase_m, yaml);
+  if (dataset.counter_bits > 0) {
+    Emit("counter_bits", dataset.counter_bits, yaml);
+  }
+  *yaml << YAML::EndMap;
+}
+
+void EmitExperiment(const Dataset& dataset, YAML::Emitter* yaml) {
+  *yaml << YAML::Key << "experiment" << YAML::Value << YAML::BeginMap;
+  Emit("type", ExperimentTypeName(dataset.type), yaml);
+  if (dataset.type == ExperimentType::kUmbmark) {
+    Emit("side_m", dataset.side_m, yaml);
+    Emit("speed_mps", dataset.speed_mps, yaml);
+    Emit("dt_s", dataset.dt_s, yaml);
+  }
+  *yaml << YAML::EndMap;
+}
+
+// Only the positive (known) standard deviations are written.
+void EmitMeasurement(const Dataset& dataset, YAML::Emitter* yaml) {
+  if (!dataset.has_measurement) return;
+  const MeasurementNoise& noise = dataset.measurement;
+  *yaml << YAML::Key << "measurement" << YAML::Value;
+  if (!(noise.position_std_m > 0.0) && !(noise.yaw_std_rad > 0.0)) {
+    *yaml << YAML::Null;  // "measurement:" with nothing known.
+    return;
+  }
+  *yaml << YAML::BeginMap;
+  if (noise.position_std_m > 0.0) {
+    Emit("position_std_m", noise.position_std_m, yaml);
+  }
+  if (noise.yaw_std_rad > 0.0) Emit("yaw_std_rad", noise.yaw_std_rad, yaml);
+  *yaml << YAML::EndMap;
+}
+
+// Emits the run entry and queues its CSV files (inside 'dir') into 'files'.
+void EmitRun(const DatasetRun& run,
+             const std::string& stem,
+             const std::string& dir,
+             YAML::Emitter* yaml,
+             std::vector<FileContent>* files) {
+  *yaml << YAML::BeginMap;
+  EmitText("id", run.id, yaml);
+  if (run.direction != Direction::kNone) {
+    Emit("direction", DirectionName(run.direction), yaml);
+  }
+  if (!run.encoders_commanded && !run.encoders.empty()) {
+    const std::string file = stem + ".csv";
+    EmitText("encoders", file, yaml);
+    files->push_back({(std::filesystem::path(dir) / file).string(),
+                      EncoderCsv(run.encoders)});
+  }
+  if (!run.ground_truth.empty()) {
+    const std::string file = stem + "-gt.csv";
+    EmitText("ground_truth", file, yaml);
+    files->push_back({(std::filesystem::path(dir) / file).string(),
+                      TrajectoryCsv(run.ground_truth)});
+  }
+  if (run.has_end) {
+    *yaml << YAML::Key << "end" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    Emit("x_m", run.end.x_m, yaml);
+    Emit("y_m", run.end.y_m, yaml);
+    if (run.has_end_yaw) Emit("yaw_rad", run.end.yaw_rad, yaml);
+    *yaml << YAML::EndMap;
+  }
+  *yaml << YAML::EndMap;
+}
+
+void EmitTruth(const Dataset& dataset, YAML::Emitter* yaml) {
+  if (!dataset.has_truth) return;
+  *yaml << YAML::Key << "truth" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Emit("E_b", dataset.truth.e_b, yaml);
+  Emit("E_d", dataset.truth.e_d, yaml);
+  if (dataset.truth.e_s != 1.0) Emit("E_s", dataset.truth.e_s, yaml);
+  Emit("diameter_model", DiameterModelName(dataset.truth_model), yaml);
+  *yaml << YAML::EndMap;
+}
+
 }  // namespace
 
 const char* ExperimentTypeName(ExperimentType type) {
@@ -83,92 +162,43 @@ const char* ExperimentTypeName(ExperimentType type) {
 bool WriteDataset(const Dataset& dataset,
                   const std::string& dir,
                   std::string* error) {
-  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
-    *error = dir + ": cannot create directory: " + std::strerror(errno);
+  std::string ignored_error;
+  if (error == nullptr) error = &ignored_error;
+  std::error_code mkdir_error;
+  // An existing 'dir' is fine (what is in it is then overwritten run by run).
+  if (!std::filesystem::create_directory(dir, mkdir_error) && mkdir_error &&
+      mkdir_error != std::errc::file_exists) {
+    *error = dir + ": cannot create directory: " + mkdir_error.message();
     return false;
   }
-  const RobotParams& robot = dataset.robot;
-  std::ostringstream yaml;
-  yaml << "format: odocal/1\n";
-  yaml << "name: " << YamlQuoted(dataset.name) << "\n";
-  yaml << "robot:\n";
-  yaml << "  counts_per_rev: " << FormatDouble(robot.counts_per_rev) << "\n";
-  if (robot.wheel_diameter_left_m == robot.wheel_diameter_right_m) {
-    yaml << "  wheel_diameter_m: " << FormatDouble(robot.wheel_diameter_left_m)
-         << "\n";
-  } else {
-    yaml << "  wheel_diameter_left_m: "
-         << FormatDouble(robot.wheel_diameter_left_m) << "\n";
-    yaml << "  wheel_diameter_right_m: "
-         << FormatDouble(robot.wheel_diameter_right_m) << "\n";
-  }
-  yaml << "  wheelbase_m: " << FormatDouble(robot.wheelbase_m) << "\n";
-  if (dataset.counter_bits > 0) {
-    yaml << "  counter_bits: " << dataset.counter_bits << "\n";
-  }
-  yaml << "experiment:\n";
-  yaml << "  type: " << ExperimentTypeName(dataset.type) << "\n";
-  if (dataset.type == ExperimentType::kUmbmark) {
-    yaml << "  side_m: " << FormatDouble(dataset.side_m) << "\n";
-    yaml << "  speed_mps: " << FormatDouble(dataset.speed_mps) << "\n";
-    yaml << "  dt_s: " << FormatDouble(dataset.dt_s) << "\n";
-  }
-  if (dataset.has_measurement) {
-    yaml << "measurement:\n";
-    if (dataset.measurement.position_std_m > 0.0) {
-      yaml << "  position_std_m: "
-           << FormatDouble(dataset.measurement.position_std_m) << "\n";
-    }
-    if (dataset.measurement.yaw_std_rad > 0.0) {
-      yaml << "  yaw_std_rad: " << FormatDouble(dataset.measurement.yaw_std_rad)
-           << "\n";
-    }
-  }
-  yaml << "runs:\n";
+  YAML::Emitter yaml;
+  // Enough digits that every double reads back bit for bit (%.17g).
+  yaml.SetDoublePrecision(std::numeric_limits<double>::max_digits10);
+  yaml << YAML::BeginMap;
+  Emit("format", "odocal/1", &yaml);
+  EmitText("name", dataset.name, &yaml);
+  EmitRobot(dataset, &yaml);
+  EmitExperiment(dataset, &yaml);
+  EmitMeasurement(dataset, &yaml);
+  std::vector<FileContent> files;
+  yaml << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
   std::set<std::string> used_stems;
   for (size_t index = 0; index < dataset.runs.size(); ++index) {
     const DatasetRun& run = dataset.runs[index];
-    const std::string stem = FileStem(run.id, index, &used_stems);
-    yaml << "  - id: " << YamlQuoted(run.id) << "\n";
-    if (run.direction != Direction::kNone) {
-      yaml << "    direction: " << DirectionName(run.direction) << "\n";
-    }
-    if (!run.encoders_commanded && !run.encoders.empty()) {
-      const std::string file = stem + ".csv";
-      yaml << "    encoders: " << YamlQuoted(file) << "\n";
-      if (!WriteFileAtomically(
-              dir + "/" + file, EncoderCsv(run.encoders), error)) {
-        return false;
-      }
-    }
-    if (!run.ground_truth.empty()) {
-      const std::string file = stem + "-gt.csv";
-      yaml << "    ground_truth: " << YamlQuoted(file) << "\n";
-      if (!WriteFileAtomically(
-              dir + "/" + file, TrajectoryCsv(run.ground_truth), error)) {
-        return false;
-      }
-    }
-    if (run.has_end) {
-      yaml << "    end: {x_m: " << FormatDouble(run.end.x_m)
-           << ", y_m: " << FormatDouble(run.end.y_m);
-      if (run.has_end_yaw) {
-        yaml << ", yaw_rad: " << FormatDouble(run.end.yaw_rad);
-      }
-      yaml << "}\n";
-    }
+    EmitRun(run, FileStem(run.id, index, &used_stems), dir, &yaml, &files);
   }
-  if (dataset.has_truth) {
-    yaml << "truth: {E_b: " << FormatDouble(dataset.truth.e_b)
-         << ", E_d: " << FormatDouble(dataset.truth.e_d);
-    if (dataset.truth.e_s != 1.0) {
-      yaml << ", E_s: " << FormatDouble(dataset.truth.e_s);
-    }
-    yaml << ", diameter_model: " << DiameterModelName(dataset.truth_model)
-         << "}\n";
+  yaml << YAML::EndSeq;
+  EmitTruth(dataset, &yaml);
+  yaml << YAML::EndMap;
+  const std::string manifest =
+      (std::filesystem::path(dir) / "dataset.yaml").string();
+  if (!yaml.good()) {
+    *error = manifest + ": cannot write: " + yaml.GetLastError();
+    return false;
   }
-  return WriteFileAtomically(
-      dir + "/dataset.yaml", yaml.str(), error);
+  // The manifest last, so that it is renamed into place after its CSVs.
+  files.push_back({manifest, std::string(yaml.c_str()) + "\n"});
+  return WriteFilesAtomically(files, error);
 }
 
 }  // namespace odocal

@@ -2,11 +2,10 @@
 // docs/datasets.md.
 #include "odocal/io/optiodom_reader.h"
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <vector>
 
@@ -18,16 +17,23 @@ namespace {
 
 constexpr char kMetadataSuffix[] = "_metadata.csv";
 
+namespace fs = std::filesystem;
+
+// The names of the entries of 'dir', sorted; none when it cannot be read.
 std::vector<std::string> ListDirectory(const std::string& dir) {
   std::vector<std::string> names;
-  DIR* handle = ::opendir(dir.c_str());
-  if (handle == nullptr) return names;
-  while (const dirent* entry = ::readdir(handle)) {
-    names.emplace_back(entry->d_name);
+  std::error_code error;
+  for (fs::directory_iterator it(dir, error), end; !error && it != end;
+       it.increment(error)) {
+    names.push_back(it->path().filename().string());
   }
-  ::closedir(handle);
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// 'name' inside 'dir'.
+std::string InDir(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
 }
 
 bool EndsWith(const std::string& text, const std::string& suffix) {
@@ -35,15 +41,16 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-std::string ParentName(const std::string& dir) {
-  const size_t slash = dir.rfind('/');
-  if (slash == std::string::npos || slash == 0) return "";
-  return BaseName(dir.substr(0, slash));
+// The names out of 'names' of the form <id>_metadata.csv (non-empty id).
+std::vector<std::string> MetadataFiles(const std::vector<std::string>& names) {
+  std::vector<std::string> metadata_files;
+  for (const std::string& name : names) {
+    if (name.size() > sizeof(kMetadataSuffix) - 1 &&
+        EndsWith(name, kMetadataSuffix)) {
+      metadata_files.push_back(name);
+    }
+  }
+  return metadata_files;
 }
 
 // The parsed <id>_metadata.csv.
@@ -60,75 +67,83 @@ struct Metadata {
   double side_m = 0.0;  // Square side or circle radius.
 };
 
-bool ReadMetadata(const std::string& path,
-                  Metadata* metadata,
-                  std::string* error) {
-  CsvOptions options;
-  options.has_header = false;
-  CsvTable table;
-  if (!ReadCsvFile(path, options, &table, error)) return false;
-  metadata->file = path;
-  std::map<std::string, const CsvRow*> rows;
-  for (const CsvRow& row : table.rows) {
-    const std::string& key = row.fields[0];
-    if (key.empty()) continue;
-    if (!rows.emplace(key, &row).second) {
-      *error = CsvLocation(table, row) + key + ": duplicate row";
-      return false;
+// The rows of a metadata file by their first field, and typed reads of them.
+class MetadataRows {
+ public:
+  MetadataRows(const CsvTable* table, std::string* error)
+      : table_(*table), error_(error) {}
+
+  // Indexes the rows; refuses a key given twice.
+  bool Index() {
+    for (const CsvRow& row : table_.rows) {
+      const std::string& key = row.fields[0];
+      if (key.empty()) continue;
+      if (!rows_.emplace(key, &row).second) {
+        *error_ = CsvLocation(table_, row) + key + ": duplicate row";
+        return false;
+      }
     }
+    return true;
   }
-  const auto find = [&](const std::string& key,
-                        int values,
-                        const CsvRow** row) {
-    const auto it = rows.find(key);
-    if (it == rows.end()) {
-      *error = path + ": " + key + ": missing row";
+
+  // The row 'key', which must have 'values' non-empty values after the key.
+  bool Find(const std::string& key, int values, const CsvRow** row) const {
+    const auto it = rows_.find(key);
+    if (it == rows_.end()) {
+      *error_ = table_.file + ": " + key + ": missing row";
       return false;
     }
     *row = it->second;
     for (int i = 1; i <= values; ++i) {
       if (static_cast<int>((*row)->fields.size()) <= i ||
           (*row)->fields[static_cast<size_t>(i)].empty()) {
-        *error = CsvLocation(table, **row) + key + ": expected " +
-                 std::to_string(values) + (values == 1 ? " value" : " values");
+        *error_ = CsvLocation(table_, **row) + key + ": expected " +
+                  std::to_string(values) + (values == 1 ? " value" : " values");
         return false;
       }
     }
     return true;
-  };
-  const auto positive = [&](const CsvRow& row,
-                            int column,
-                            const std::string& name,
-                            double* value) {
-    if (!CsvFiniteDouble(table, row, column, name, value, error)) return false;
+  }
+
+  // The row 'key' when it is given with a non-empty value, else null.
+  const CsvRow* FindOptional(const std::string& key) const {
+    const auto it = rows_.find(key);
+    if (it == rows_.end() || it->second->fields.size() < 2 ||
+        it->second->fields[1].empty()) {
+      return nullptr;
+    }
+    return it->second;
+  }
+
+  // Field 'column' of 'row' as a positive finite number.
+  bool Positive(const CsvRow& row,
+                int column,
+                const std::string& name,
+                double* value) const {
+    if (!CsvFiniteDouble(table_, row, column, name, value, error_)) {
+      return false;
+    }
     if (!(*value > 0.0)) {
-      *error = CsvLocation(table, row) + name + ": must be positive, got " +
-               QuoteForMessage(row.fields[static_cast<size_t>(column)]);
+      *error_ = CsvLocation(table_, row) + name + ": must be positive, got " +
+                QuoteForMessage(row.fields[static_cast<size_t>(column)]);
       return false;
     }
     return true;
-  };
+  }
 
+ private:
+  const CsvTable& table_;
+  std::string* error_;
+  std::map<std::string, const CsvRow*> rows_;
+};
+
+// Reads N, the number of runs (1 to 999).
+bool ReadNumRuns(const CsvTable& table,
+                 const MetadataRows& rows,
+                 Metadata* metadata,
+                 std::string* error) {
   const CsvRow* row = nullptr;
-  if (!find("type", 1, &row)) return false;
-  if (row->fields[1] != "diff") {
-    *error = CsvLocation(table, *row) +
-             "type: expected \"diff\" (differential drive), got " +
-             QuoteForMessage(row->fields[1]);
-    return false;
-  }
-  if (!find("ngear", 1, &row) ||
-      !positive(*row, 1, "ngear", &metadata->ngear) ||
-      !find("encRes", 1, &row) ||
-      !positive(*row, 1, "encRes", &metadata->enc_res) ||
-      !find("Li", 1, &row) ||
-      !positive(*row, 1, "Li", &metadata->wheelbase_m) ||
-      !find("Di", 2, &row) ||
-      !positive(*row, 1, "Di (D_R)", &metadata->diameter_right_m) ||
-      !positive(*row, 2, "Di (D_L)", &metadata->diameter_left_m) ||
-      !find("N", 1, &row)) {
-    return false;
-  }
+  if (!rows.Find("N", 1, &row)) return false;
   int64_t num_runs = 0;
   if (!CsvInt64(table, *row, 1, "N", &num_runs, error)) return false;
   constexpr int64_t kMaxRuns = 999;
@@ -140,10 +155,41 @@ bool ReadMetadata(const std::string& path,
   }
   metadata->num_runs = static_cast<int>(num_runs);
   metadata->num_runs_line = row->line;
-  const auto side = rows.find("L");
-  if (side != rows.end() && side->second->fields.size() > 1 &&
-      !side->second->fields[1].empty()) {
-    if (!positive(*side->second, 1, "L", &metadata->side_m)) return false;
+  return true;
+}
+
+bool ReadMetadata(const std::string& path,
+                  Metadata* metadata,
+                  std::string* error) {
+  CsvOptions options;
+  options.has_header = false;
+  CsvTable table;
+  if (!ReadCsvFile(path, options, &table, error)) return false;
+  metadata->file = path;
+  MetadataRows rows(&table, error);
+  if (!rows.Index()) return false;
+  const CsvRow* row = nullptr;
+  if (!rows.Find("type", 1, &row)) return false;
+  if (row->fields[1] != "diff") {
+    *error = CsvLocation(table, *row) +
+             "type: expected \"diff\" (differential drive), got " +
+             QuoteForMessage(row->fields[1]);
+    return false;
+  }
+  if (!rows.Find("ngear", 1, &row) ||
+      !rows.Positive(*row, 1, "ngear", &metadata->ngear) ||
+      !rows.Find("encRes", 1, &row) ||
+      !rows.Positive(*row, 1, "encRes", &metadata->enc_res) ||
+      !rows.Find("Li", 1, &row) ||
+      !rows.Positive(*row, 1, "Li", &metadata->wheelbase_m) ||
+      !rows.Find("Di", 2, &row) ||
+      !rows.Positive(*row, 1, "Di (D_R)", &metadata->diameter_right_m) ||
+      !rows.Positive(*row, 2, "Di (D_L)", &metadata->diameter_left_m) ||
+      !ReadNumRuns(table, rows, metadata, error)) {
+    return false;
+  }
+  if (const CsvRow* side = rows.FindOptional("L")) {
+    if (!rows.Positive(*side, 1, "L", &metadata->side_m)) return false;
     metadata->has_side = true;
   }
   if (!std::isfinite(metadata->ngear * metadata->enc_res)) {
@@ -224,53 +270,15 @@ double SignedAreaTimesTwo(const std::vector<TrajectorySample>& path) {
   return area;
 }
 
-}  // namespace
-
-bool FindOptiOdomMetadata(const std::string& dir, std::string* metadata_path) {
-  for (const std::string& name : ListDirectory(dir)) {
-    if (name.size() > sizeof(kMetadataSuffix) - 1 &&
-        EndsWith(name, kMetadataSuffix)) {
-      *metadata_path = dir + "/" + name;
-      return true;
-    }
-  }
-  return false;
-}
-
-bool LoadOptiOdom(const std::string& dir,
-                  Dataset* dataset,
+// Finds the run files <id>_run-<number>.csv among 'names': numbers 1..N,
+// each exactly once (missing ones are found by the caller).
+bool FindRunFiles(const std::string& dir,
+                  const std::vector<std::string>& names,
+                  const std::string& prefix,
+                  const Metadata& metadata,
+                  const std::string& n_location,
+                  std::map<int, std::string>* run_files,
                   std::string* error) {
-  *dataset = Dataset{};
-  std::vector<std::string> metadata_files;
-  const std::vector<std::string> names = ListDirectory(dir);
-  for (const std::string& name : names) {
-    if (name.size() > sizeof(kMetadataSuffix) - 1 &&
-        EndsWith(name, kMetadataSuffix)) {
-      metadata_files.push_back(name);
-    }
-  }
-  if (metadata_files.empty()) {
-    *error = dir + ": no <id>_metadata.csv (not an OptiOdom recording)";
-    return false;
-  }
-  if (metadata_files.size() > 1) {
-    *error = dir + "/" + metadata_files[1] + ": a second metadata file (also " +
-             metadata_files[0] + "); one recording per directory";
-    return false;
-  }
-  const std::string id = metadata_files[0].substr(
-      0, metadata_files[0].size() - (sizeof(kMetadataSuffix) - 1));
-  Metadata metadata;
-  if (!ReadMetadata(dir + "/" + metadata_files[0], &metadata, error)) {
-    return false;
-  }
-  const std::string n_location = metadata.file + ":" +
-                                 std::to_string(metadata.num_runs_line) +
-                                 ": N = " + std::to_string(metadata.num_runs);
-
-  // Run files: <id>_run-<number>.csv, numbers 1..N, each exactly once.
-  const std::string prefix = id + "_run-";
-  std::map<int, std::string> run_files;
   for (const std::string& name : names) {
     if (name.compare(0, prefix.size(), prefix) != 0 ||
         !EndsWith(name, ".csv")) {
@@ -282,41 +290,128 @@ bool LoadOptiOdom(const std::string& dir,
     if (number.empty() || number.size() > 4 ||
         number.find_first_not_of("0123456789") != std::string::npos ||
         !ParseInt64(number, &run_number)) {
-      *error = dir + "/" + name + ": not a run file name (expected " + prefix +
+      *error = InDir(dir, name) + ": not a run file name (expected " + prefix +
                "NN.csv)";
       return false;
     }
     if (run_number < 1 || run_number > metadata.num_runs) {
-      *error = dir + "/" + name + ": run " + std::to_string(run_number) +
+      *error = InDir(dir, name) + ": run " + std::to_string(run_number) +
                " beyond the recording's runs (" + n_location + ")";
       return false;
     }
     const auto [it, inserted] =
-        run_files.emplace(static_cast<int>(run_number), name);
+        run_files->emplace(static_cast<int>(run_number), name);
     if (!inserted) {
-      *error = dir + "/" + name + ": run " + std::to_string(run_number) +
+      *error = InDir(dir, name) + ": run " + std::to_string(run_number) +
                " given twice (also " + it->second + ")";
       return false;
     }
   }
+  return true;
+}
 
-  // Square recordings: under a directory named "square"; elsewhere (except
-  // under "circular" or "free"), when L is given and N is even.
-  const std::string parent = ParentName(dir);
-  bool umbmark = false;
+// Square recordings: under a directory named "square"; elsewhere (except
+// under "circular" or "free"), when L is given and N is even.
+bool IsSquareRecording(const std::string& dir,
+                       const Metadata& metadata,
+                       const std::string& n_location,
+                       bool* umbmark,
+                       std::string* error) {
+  const std::string parent = fs::path(dir).parent_path().filename().string();
+  *umbmark = false;
   if (parent == "square") {
-    umbmark = true;
+    *umbmark = true;
   } else if (parent != "circular" && parent != "free") {
-    umbmark = metadata.has_side && metadata.num_runs % 2 == 0;
+    *umbmark = metadata.has_side && metadata.num_runs % 2 == 0;
   }
-  if (umbmark && !metadata.has_side) {
+  if (*umbmark && !metadata.has_side) {
     *error = metadata.file + ": L: missing; a square recording needs its side";
     return false;
   }
-  if (umbmark && metadata.num_runs % 2 != 0) {
+  if (*umbmark && metadata.num_runs % 2 != 0) {
     *error = n_location +
              ": a square recording needs an even number of runs "
              "(first half CW, second half CCW)";
+    return false;
+  }
+  return true;
+}
+
+// Run 'number' of a square recording: its direction (first half CW), its
+// end pose in the run frame, and a check that the ground truth goes round
+// that way.
+bool SetSquareRun(const std::string& path,
+                  int number,
+                  int num_runs,
+                  DatasetRun* run,
+                  std::string* error) {
+  run->direction = number <= num_runs / 2 ? Direction::kCw : Direction::kCcw;
+  run->has_end = true;
+  run->has_end_yaw = true;
+  // The end in the run frame (the first ground-truth pose; OptiOdom
+  // recordings start at the origin, so this is the last pose itself).
+  const Pose2& T_w_b0 = run->ground_truth.front().T_o_b;
+  const Pose2& T_w_b1 = run->ground_truth.back().T_o_b;
+  const double dx_m = T_w_b1.x_m - T_w_b0.x_m;
+  const double dy_m = T_w_b1.y_m - T_w_b0.y_m;
+  const double cos_yaw = std::cos(T_w_b0.yaw_rad);
+  const double sin_yaw = std::sin(T_w_b0.yaw_rad);
+  run->end = {cos_yaw * dx_m + sin_yaw * dy_m,
+              -sin_yaw * dx_m + cos_yaw * dy_m,
+              T_w_b1.yaw_rad - T_w_b0.yaw_rad};
+  const double area = SignedAreaTimesTwo(run->ground_truth);
+  if ((run->direction == Direction::kCw) != (area < 0.0)) {
+    *error = path + ": x_gt_m/y_gt_m: the ground truth goes round " +
+             (area < 0.0 ? "clockwise" : "counter-clockwise") + ", but run " +
+             std::to_string(number) + " of " + std::to_string(num_runs) +
+             " is in the " +
+             (run->direction == Direction::kCw ? "CW (first" : "CCW (second") +
+             " half) of the square recording";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool FindOptiOdomMetadata(const std::string& dir, std::string* metadata_path) {
+  const std::vector<std::string> metadata_files =
+      MetadataFiles(ListDirectory(dir));
+  if (metadata_files.empty()) return false;
+  *metadata_path = InDir(dir, metadata_files[0]);
+  return true;
+}
+
+bool LoadOptiOdom(const std::string& dir,
+                  Dataset* dataset,
+                  std::string* error) {
+  *dataset = Dataset{};
+  const std::vector<std::string> names = ListDirectory(dir);
+  const std::vector<std::string> metadata_files = MetadataFiles(names);
+  if (metadata_files.empty()) {
+    *error = dir + ": no <id>_metadata.csv (not an OptiOdom recording)";
+    return false;
+  }
+  if (metadata_files.size() > 1) {
+    *error = InDir(dir, metadata_files[1]) + ": a second metadata file (also " +
+             metadata_files[0] + "); one recording per directory";
+    return false;
+  }
+  const std::string id = metadata_files[0].substr(
+      0, metadata_files[0].size() - (sizeof(kMetadataSuffix) - 1));
+  Metadata metadata;
+  if (!ReadMetadata(InDir(dir, metadata_files[0]), &metadata, error)) {
+    return false;
+  }
+  const std::string n_location = metadata.file + ":" +
+                                 std::to_string(metadata.num_runs_line) +
+                                 ": N = " + std::to_string(metadata.num_runs);
+  const std::string prefix = id + "_run-";
+  std::map<int, std::string> run_files;
+  bool umbmark = false;
+  if (!FindRunFiles(
+          dir, names, prefix, metadata, n_location, &run_files, error) ||
+      !IsSquareRecording(dir, metadata, n_location, &umbmark, error)) {
     return false;
   }
 
@@ -336,41 +431,17 @@ bool LoadOptiOdom(const std::string& dir,
     const auto file = run_files.find(number);
     std::snprintf(run_id, sizeof(run_id), "run-%02d", number);
     if (file == run_files.end()) {
-      *error = dir + "/" + prefix + std::string(run_id + 4) +
-               ".csv: missing (" + n_location + ")";
+      *error = InDir(dir, prefix + std::string(run_id + 4) + ".csv") +
+               ": missing (" + n_location + ")";
       return false;
     }
     DatasetRun run;
     run.id = run_id;
-    const std::string path = dir + "/" + file->second;
-    if (!ReadRun(path, &run, error)) return false;
-    if (umbmark) {
-      run.direction =
-          number <= metadata.num_runs / 2 ? Direction::kCw : Direction::kCcw;
-      run.has_end = true;
-      run.has_end_yaw = true;
-      // The end in the run frame (the first ground-truth pose; OptiOdom
-      // recordings start at the origin, so this is the last pose itself).
-      const Pose2& T_w_b0 = run.ground_truth.front().T_o_b;
-      const Pose2& T_w_b1 = run.ground_truth.back().T_o_b;
-      const double dx_m = T_w_b1.x_m - T_w_b0.x_m;
-      const double dy_m = T_w_b1.y_m - T_w_b0.y_m;
-      const double cos_yaw = std::cos(T_w_b0.yaw_rad);
-      const double sin_yaw = std::sin(T_w_b0.yaw_rad);
-      run.end = {cos_yaw * dx_m + sin_yaw * dy_m,
-                 -sin_yaw * dx_m + cos_yaw * dy_m,
-                 T_w_b1.yaw_rad - T_w_b0.yaw_rad};
-      const double area = SignedAreaTimesTwo(run.ground_truth);
-      if ((run.direction == Direction::kCw) != (area < 0.0)) {
-        *error =
-            path + ": x_gt_m/y_gt_m: the ground truth goes round " +
-            (area < 0.0 ? "clockwise" : "counter-clockwise") + ", but run " +
-            std::to_string(number) + " of " +
-            std::to_string(metadata.num_runs) + " is in the " +
-            (run.direction == Direction::kCw ? "CW (first" : "CCW (second") +
-            " half) of the square recording";
-        return false;
-      }
+    const std::string path = InDir(dir, file->second);
+    if (!ReadRun(path, &run, error) ||
+        (umbmark &&
+         !SetSquareRun(path, number, metadata.num_runs, &run, error))) {
+      return false;
     }
     dataset->runs.push_back(std::move(run));
   }

@@ -1,0 +1,153 @@
+// Typed YAML field reads; see io/yaml_fields.h.
+#include "odocal/io/yaml_fields.h"
+
+#include <cmath>
+
+#include "odocal/io/csv.h"
+
+namespace odocal::internal {
+
+YamlFieldReader::YamlFieldReader(std::string file,
+                                 std::string* error,
+                                 std::vector<std::string>* warnings)
+    : file_(std::move(file)), error_(error), warnings_(warnings) {}
+
+bool YamlFieldReader::Fail(const std::string& key,
+                           const std::string& what,
+                           const YAML::Node& node) const {
+  *error_ = file_ + ": " + key + ": " + what;
+  const YAML::Mark mark = node.Mark();
+  if (mark.line >= 0)
+    *error_ += " (line " + std::to_string(mark.line + 1) + ")";
+  return false;
+}
+
+std::string YamlFieldReader::Join(const std::string& path,
+                                  const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string YamlFieldReader::Describe(const YAML::Node& node) {
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  if (node.IsNull()) return "nothing";
+  return QuoteForMessage(node.Scalar());
+}
+
+bool YamlFieldReader::CheckKeys(const YAML::Node& map,
+                                const std::string& path,
+                                const std::set<std::string>& allowed,
+                                bool warn_unknown) const {
+  std::set<std::string> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      return Fail(path.empty() ? "(top level)" : path,
+                  "keys must be plain names",
+                  it->first);
+    }
+    const std::string key = it->first.Scalar();
+    if (!seen.insert(key).second) {
+      return Fail(Join(path, key), "duplicate key", it->first);
+    }
+    if (allowed.count(key) == 0) {
+      std::string known;
+      for (const std::string& name : allowed) {
+        known += (known.empty() ? "" : ", ") + name;
+      }
+      if (!warn_unknown) {
+        return Fail(Join(path, key),
+                    "unknown key (expected one of: " + known + ")",
+                    it->first);
+      }
+      warnings_->push_back(file_ + ": " + Join(path, key) +
+                           ": unknown key, ignored");
+    }
+  }
+  return true;
+}
+
+bool YamlFieldReader::GetMap(const YAML::Node& map,
+                             const std::string& path,
+                             const std::string& key,
+                             bool required,
+                             YAML::Node* out,
+                             bool* present) const {
+  const YAML::Node node = map[key];
+  const bool given = node.IsDefined() && !node.IsNull();
+  if (present != nullptr) *present = given;
+  if (!given) {
+    if (required) return Fail(Join(path, key), "missing", map);
+    return true;
+  }
+  if (!node.IsMap()) {
+    return Fail(Join(path, key), "expected a map, got " + Describe(node), node);
+  }
+  *out = node;
+  return true;
+}
+
+bool YamlFieldReader::GetString(const YAML::Node& map,
+                                const std::string& path,
+                                const std::string& key,
+                                bool required,
+                                std::string* value,
+                                bool* present) const {
+  const YAML::Node node = map[key];
+  const bool given = node.IsDefined() && !node.IsNull();
+  if (present != nullptr) *present = given;
+  if (!given) {
+    if (required) return Fail(Join(path, key), "missing", map);
+    return true;
+  }
+  if (!node.IsScalar()) {
+    return Fail(
+        Join(path, key), "expected a text, got " + Describe(node), node);
+  }
+  *value = node.Scalar();
+  if (value->empty()) return Fail(Join(path, key), "empty", node);
+  return true;
+}
+
+bool YamlFieldReader::GetNumber(const YAML::Node& map,
+                                const std::string& path,
+                                const std::string& key,
+                                bool required,
+                                bool positive,
+                                double* value,
+                                bool* present) const {
+  const YAML::Node node = map[key];
+  const bool given = node.IsDefined() && !node.IsNull();
+  if (present != nullptr) *present = given;
+  if (!given) {
+    if (required) return Fail(Join(path, key), "missing", map);
+    return true;
+  }
+  if (!node.IsScalar()) {
+    return Fail(
+        Join(path, key), "expected a number, got " + Describe(node), node);
+  }
+  std::string text = node.Scalar();
+  // YAML 1.2 spellings of the special values (refused below as not finite).
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") text = "nan";
+  if (text == ".inf" || text == ".Inf" || text == ".INF") text = "inf";
+  if (text == "-.inf" || text == "-.Inf" || text == "-.INF") text = "-inf";
+  if (!ParseDouble(text, value)) {
+    return Fail(Join(path, key),
+                "expected a number, got " + QuoteForMessage(node.Scalar()),
+                node);
+  }
+  if (!std::isfinite(*value)) {
+    return Fail(
+        Join(path, key),
+        "expected a finite number, got " + QuoteForMessage(node.Scalar()),
+        node);
+  }
+  if (positive && !(*value > 0.0)) {
+    return Fail(Join(path, key),
+                "must be positive, got " + QuoteForMessage(node.Scalar()),
+                node);
+  }
+  return true;
+}
+
+}  // namespace odocal::internal

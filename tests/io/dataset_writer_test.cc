@@ -1,0 +1,186 @@
+// Tests of WriteDataset: what it writes loads back bit for bit, texts of any
+// shape included.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "odocal/dataset.h"
+#include "odocal/simulation.h"
+#include "test_util/cli.h"
+
+namespace odocal {
+namespace {
+
+using ::odocal::testing::MakeTempDir;
+
+// Bit-exact comparison of everything WriteDataset writes.
+void ExpectSameDataset(const Dataset& expected, const Dataset& actual) {
+  EXPECT_EQ(actual.format, "odocal/1");
+  EXPECT_EQ(actual.name, expected.name);
+  EXPECT_EQ(actual.robot.wheel_diameter_left_m,
+            expected.robot.wheel_diameter_left_m);
+  EXPECT_EQ(actual.robot.wheel_diameter_right_m,
+            expected.robot.wheel_diameter_right_m);
+  EXPECT_EQ(actual.robot.wheelbase_m, expected.robot.wheelbase_m);
+  EXPECT_EQ(actual.robot.counts_per_rev, expected.robot.counts_per_rev);
+  EXPECT_EQ(actual.counter_bits, expected.counter_bits);
+  EXPECT_EQ(actual.type, expected.type);
+  if (expected.type == ExperimentType::kUmbmark) {
+    EXPECT_EQ(actual.side_m, expected.side_m);
+    EXPECT_EQ(actual.speed_mps, expected.speed_mps);
+    EXPECT_EQ(actual.dt_s, expected.dt_s);
+  }
+  EXPECT_EQ(actual.has_measurement, expected.has_measurement);
+  EXPECT_EQ(actual.measurement.position_std_m,
+            expected.measurement.position_std_m);
+  EXPECT_EQ(actual.measurement.yaw_std_rad, expected.measurement.yaw_std_rad);
+  EXPECT_EQ(actual.has_truth, expected.has_truth);
+  if (expected.has_truth) {
+    EXPECT_EQ(actual.truth.e_b, expected.truth.e_b);
+    EXPECT_EQ(actual.truth.e_d, expected.truth.e_d);
+    EXPECT_EQ(actual.truth.e_s, expected.truth.e_s);
+    EXPECT_EQ(actual.truth_model, expected.truth_model);
+  }
+  ASSERT_EQ(actual.runs.size(), expected.runs.size());
+  for (size_t i = 0; i < expected.runs.size(); ++i) {
+    const DatasetRun& want = expected.runs[i];
+    const DatasetRun& got = actual.runs[i];
+    SCOPED_TRACE(want.id);
+    EXPECT_EQ(got.id, want.id);
+    EXPECT_EQ(got.direction, want.direction);
+    EXPECT_EQ(got.encoders_commanded, want.encoders_commanded);
+    ASSERT_EQ(got.encoders.size(), want.encoders.size());
+    for (size_t k = 0; k < want.encoders.size(); ++k) {
+      ASSERT_EQ(got.encoders[k].t_s, want.encoders[k].t_s) << k;
+      ASSERT_EQ(got.encoders[k].left_ticks, want.encoders[k].left_ticks) << k;
+      ASSERT_EQ(got.encoders[k].right_ticks, want.encoders[k].right_ticks) << k;
+    }
+    ASSERT_EQ(got.ground_truth.size(), want.ground_truth.size());
+    for (size_t k = 0; k < want.ground_truth.size(); ++k) {
+      ASSERT_EQ(got.ground_truth[k].t_s, want.ground_truth[k].t_s);
+      ASSERT_EQ(got.ground_truth[k].T_o_b.x_m, want.ground_truth[k].T_o_b.x_m);
+      ASSERT_EQ(got.ground_truth[k].T_o_b.y_m, want.ground_truth[k].T_o_b.y_m);
+      ASSERT_EQ(got.ground_truth[k].T_o_b.yaw_rad,
+                want.ground_truth[k].T_o_b.yaw_rad);
+    }
+    EXPECT_EQ(got.has_end, want.has_end);
+    EXPECT_EQ(got.has_end_yaw, want.has_end_yaw);
+    EXPECT_EQ(got.end.x_m, want.end.x_m);
+    EXPECT_EQ(got.end.y_m, want.end.y_m);
+    if (want.has_end_yaw) {
+      EXPECT_EQ(got.end.yaw_rad, want.end.yaw_rad);
+    }
+  }
+}
+
+TEST(WriteDataset, RoundTripsASimulatedUmbmarkDatasetBitExactly) {
+  SimulationOptions options;
+  options.side_m = 1.5;
+  options.runs_per_direction = 2;
+  options.errors = {0.993, 1.004, 1.002};
+  options.diameter_model = DiameterModel::kRight;
+  options.slip_std = 0.01;
+  options.endpoint_std_m = 0.02;
+  options.yaw_std_rad = 0.003;
+  options.seed = 42;
+  options.name = "round-trip";
+  Dataset simulated;
+  std::string error;
+  ASSERT_TRUE(SimulateUmbmark(options, &simulated, &error)) << error;
+  const std::string dir = MakeTempDir("roundtrip") + "/data";
+  ASSERT_TRUE(WriteDataset(simulated, dir, &error)) << error;
+
+  Dataset loaded;
+  ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
+  ExpectSameDataset(simulated, loaded);
+  EXPECT_EQ(loaded.source_path, dir);
+  EXPECT_TRUE(loaded.warnings.empty());
+}
+
+TEST(WriteDataset, RoundTripsTrajectoriesWithTwoDiametersAndCounterBits) {
+  Dataset dataset;
+  dataset.name = "loops";
+  dataset.type = ExperimentType::kTrajectories;
+  dataset.robot = {0.0841, 0.0839, 0.2013, 2796.8};
+  dataset.counter_bits = 32;
+  dataset.has_measurement = true;
+  dataset.measurement = {0.004, 0.002};
+  for (int r = 0; r < 2; ++r) {
+    DatasetRun run;
+    run.id = "loop-0" + std::to_string(r + 1);
+    for (int k = 0; k < 50; ++k) {
+      const double t_s = 0.05 * k + 1e-3 * r;
+      run.encoders.push_back({t_s, 37 * k * k - 5 * k, 41 * k * k + 3 * r});
+      run.ground_truth.push_back(
+          {t_s, {0.1 * std::sin(0.3 * k), -0.2 * k / 3.0, 0.01 * k * k}});
+    }
+    dataset.runs.push_back(run);
+  }
+  const std::string dir = MakeTempDir("roundtrip-traj") + "/data";
+  std::string error;
+  ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+  Dataset loaded;
+  ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
+  ExpectSameDataset(dataset, loaded);
+}
+
+// Names and ids are texts whatever they look like: YAML null, a number, a
+// quote, a colon, control characters. Ids that are no plain file name get
+// CSVs named run-<index>.
+TEST(WriteDataset, WritesTextsThatLookLikeOtherYamlAsTheSameText) {
+  Dataset dataset;
+  dataset.name = "null";
+  dataset.type = ExperimentType::kUmbmark;
+  dataset.side_m = 1.0;
+  dataset.robot = {0.15, 0.15, 0.385, 10000.0};
+  const std::vector<std::string> ids = {
+      "~", "123", "a \"b\": c", "tab\there", "new\nline", "back\\slash"};
+  for (const std::string& id : ids) {
+    DatasetRun run;
+    run.id = id;
+    run.direction = Direction::kCw;
+    run.encoders = {{0.0, 0, 0}, {0.1, 5, 7}};
+    run.has_end = true;
+    dataset.runs.push_back(run);
+  }
+  const std::string dir = MakeTempDir("texts") + "/data";
+  std::string error;
+  ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+  Dataset loaded;
+  ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
+  EXPECT_EQ(loaded.name, "null");
+  ASSERT_EQ(loaded.runs.size(), ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    EXPECT_EQ(loaded.runs[i].id, ids[i]);
+    EXPECT_EQ(loaded.runs[i].encoders.back().right_ticks, 7);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/123.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/run-3.csv"));
+}
+
+// A dataset whose directory cannot be made: false, one line naming it, and
+// the same with a null error pointer.
+TEST(WriteDataset, RefusesADirectoryThatCannotBeMade) {
+  const std::string base = MakeTempDir("unmakeable");
+  Dataset dataset;
+  dataset.runs.push_back({});
+  std::string error;
+  EXPECT_FALSE(WriteDataset(dataset, base + "/missing/data", &error));
+  EXPECT_EQ(error,
+            base +
+                "/missing/data: cannot create directory: No such file or "
+                "directory");
+  EXPECT_FALSE(WriteDataset(dataset, base + "/missing/data", nullptr));
+  EXPECT_FALSE(std::filesystem::exists(base + "/missing"));
+}
+
+TEST(ExperimentTypeName, NamesBothTypesAsTheManifestSpellsThem) {
+  EXPECT_STREQ(ExperimentTypeName(ExperimentType::kUmbmark), "umbmark");
+  EXPECT_STREQ(ExperimentTypeName(ExperimentType::kTrajectories),
+               "trajectories");
+}
+
+}  // namespace
+}  // namespace odocal

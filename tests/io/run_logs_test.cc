@@ -1,0 +1,95 @@
+// Tests of the per-run logs (io/run_logs.h): counter unwrapping, and the
+// encoder and trajectory readers on small hand-written files.
+#include "odocal/io/run_logs.h"
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "io/test_files.h"
+#include "test_util/cli.h"
+
+namespace odocal {
+namespace {
+
+using ::odocal::testing::MakeTempDir;
+using ::odocal::testing::WriteText;
+
+// A 16-bit counter that wraps forward (left) and backward through zero
+// (right): the unwrapped counts are the true ones, hand-written here.
+TEST(ReadEncoderLog, UnwrapsCountersOfCounterBits) {
+  const std::string dir = MakeTempDir("wrap-log");
+  // True left: 65500, 65530, 65600, 70000, 60000; raw = true mod 65536.
+  // True right: 20, 5, -10, -30000, 2000; raw = true mod 65536.
+  WriteText(dir + "/a.csv",
+            "t_s,left_ticks,right_ticks\n"
+            "0,65500,20\n"
+            "0.1,65530,5\n"
+            "0.2,64,65526\n"
+            "0.3,4464,35536\n"
+            "0.4,60000,2000\n");
+  std::vector<EncoderSample> log;
+  std::string error;
+  ASSERT_TRUE(internal::ReadEncoderLog(dir + "/a.csv", 16, &log, &error))
+      << error;
+  const std::vector<int64_t> left = {65500, 65530, 65600, 70000, 60000};
+  const std::vector<int64_t> right = {20, 5, -10, -30000, 2000};
+  const std::vector<double> times_s = {0.0, 0.1, 0.2, 0.3, 0.4};
+  ASSERT_EQ(log.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(log[k].left_ticks, left[k]) << k;
+    EXPECT_EQ(log[k].right_ticks, right[k]) << k;
+    EXPECT_EQ(log[k].t_s, times_s[k]) << k;
+  }
+}
+
+TEST(UnwrapCounterDelta, MapsDeltasIntoTheHalfOpenSignedRange) {
+  using internal::UnwrapCounterDelta;
+  // 8 bits: deltas live in [-128, 128).
+  EXPECT_EQ(UnwrapCounterDelta(0, 127, 8), 127);
+  EXPECT_EQ(UnwrapCounterDelta(0, 128, 8), -128);
+  EXPECT_EQ(UnwrapCounterDelta(200, 10, 8), 66);  // 10 + 256 - 200.
+  EXPECT_EQ(UnwrapCounterDelta(10, 200, 8), -66);
+  EXPECT_EQ(UnwrapCounterDelta(-5, 5, 8), 10);  // Signed raw values.
+  // 64 bits: plain two's-complement wrap.
+  const int64_t max = std::numeric_limits<int64_t>::max();
+  const int64_t min = std::numeric_limits<int64_t>::min();
+  EXPECT_EQ(UnwrapCounterDelta(max, min, 64), 1);
+  EXPECT_EQ(UnwrapCounterDelta(min, max, 64), -1);
+  // 63 bits: the largest non-trivial case.
+  EXPECT_EQ(UnwrapCounterDelta(0, (int64_t{1} << 62), 63), -(int64_t{1} << 62));
+}
+
+TEST(ReadTrajectoryLog, ReadsPosesAndRefusesTimeThatDoesNotIncrease) {
+  const std::string dir = MakeTempDir("trajectory");
+  WriteText(dir + "/gt.csv", "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0.5,1.25,-2,0.1\n");
+  std::vector<TrajectorySample> trajectory;
+  std::string error;
+  ASSERT_TRUE(internal::ReadTrajectoryLog(dir + "/gt.csv", &trajectory, &error))
+      << error;
+  ASSERT_EQ(trajectory.size(), 2u);
+  EXPECT_EQ(trajectory[1].t_s, 0.5);
+  EXPECT_EQ(trajectory[1].T_o_b.x_m, 1.25);
+  EXPECT_EQ(trajectory[1].T_o_b.y_m, -2.0);
+  EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.1);
+
+  WriteText(dir + "/back.csv", "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0,1,0,0\n");
+  EXPECT_FALSE(
+      internal::ReadTrajectoryLog(dir + "/back.csv", &trajectory, &error));
+  EXPECT_EQ(error,
+            dir + "/back.csv:3: t_s: time does not increase (0 after 0)");
+}
+
+TEST(ReadEncoderLog, RefusesALogOfOneSample) {
+  const std::string dir = MakeTempDir("one-sample");
+  WriteText(dir + "/a.csv", "t_s,left_ticks,right_ticks\n0,1,2\n");
+  std::vector<EncoderSample> log;
+  std::string error;
+  EXPECT_FALSE(internal::ReadEncoderLog(dir + "/a.csv", 0, &log, &error));
+  EXPECT_EQ(error, dir + "/a.csv:3: t_s: 1 samples, a log needs at least 2");
+}
+
+}  // namespace
+}  // namespace odocal
