@@ -1,14 +1,15 @@
 #include "odocal/io/csv.h"
 
-#include <sys/stat.h>
-
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
+#include <utility>
 
 namespace odocal::internal {
 namespace {
@@ -68,21 +69,13 @@ std::string QuoteForMessage(const std::string& text) {
   return quoted + "\"";
 }
 
-bool ParseCsv(const std::string& content,
-              const std::string& file,
-              const CsvOptions& options,
-              CsvTable* table,
-              std::string* error) {
-  table->file = file;
-  table->header.clear();
-  table->header_line = 1;
-  table->rows.clear();
-  if (content.empty()) {
-    *error = Location(file, 1) + "file is empty";
-    return false;
-  }
-  // Binary data: any control character other than tab, and CR other than in
-  // a CRLF line end.
+namespace {
+
+// Refuses binary data: any control character other than tab, and CR other
+// than in a CRLF line end.
+bool CheckText(const std::string& content,
+               const std::string& file,
+               std::string* error) {
   int line = 1;
   size_t line_start = 0;
   for (size_t i = 0; i < content.size(); ++i) {
@@ -103,74 +96,115 @@ bool ParseCsv(const std::string& content,
       return false;
     }
   }
+  return true;
+}
 
-  // Lines, without their "\n" or "\r\n", with their 1-based numbers.
-  std::vector<std::string> lines;
-  std::vector<int> line_numbers;
+// The lines of a file, without their "\n" or "\r\n", with their 1-based
+// numbers.
+struct Lines {
+  std::vector<std::string> text;
+  std::vector<int> numbers;
+};
+
+// Splits 'content' into lines; with 'skip_comments_and_blank_lines', drops
+// blank and '#' lines. Trailing blank lines are dropped in any case.
+Lines SplitLines(const std::string& content,
+                 bool skip_comments_and_blank_lines) {
+  Lines lines;
   size_t start = 0;
   while (start < content.size()) {
     size_t end = content.find('\n', start);
     const size_t next = end == std::string::npos ? content.size() : end + 1;
     if (end == std::string::npos) end = content.size();
     if (end > start && content[end - 1] == '\r') --end;
-    lines.push_back(content.substr(start, end - start));
-    line_numbers.push_back(static_cast<int>(lines.size()));
+    lines.text.push_back(content.substr(start, end - start));
+    lines.numbers.push_back(static_cast<int>(lines.text.size()));
     start = next;
   }
-  if (options.skip_comments_and_blank_lines) {
+  if (skip_comments_and_blank_lines) {
     size_t kept = 0;
-    for (size_t i = 0; i < lines.size(); ++i) {
-      const std::string trimmed = Trim(lines[i]);
+    for (size_t i = 0; i < lines.text.size(); ++i) {
+      const std::string trimmed = Trim(lines.text[i]);
       if (trimmed.empty() || trimmed[0] == '#') continue;
-      lines[kept] = lines[i];
-      line_numbers[kept] = line_numbers[i];
+      lines.text[kept] = lines.text[i];
+      lines.numbers[kept] = lines.numbers[i];
       ++kept;
     }
-    lines.resize(kept);
-    line_numbers.resize(kept);
+    lines.text.resize(kept);
+    lines.numbers.resize(kept);
   }
-  // Trailing blank lines are tolerated; blank lines between rows are not.
-  size_t num_lines = lines.size();
-  while (num_lines > 0 && Trim(lines[num_lines - 1]).empty()) --num_lines;
-  if (num_lines == 0) {
+  size_t num_lines = lines.text.size();
+  while (num_lines > 0 && Trim(lines.text[num_lines - 1]).empty()) --num_lines;
+  lines.text.resize(num_lines);
+  lines.numbers.resize(num_lines);
+  return lines;
+}
+
+// "<file>:<line>: <column>: missing ..." or "... extra field ..." for a row
+// of 'num_fields' fields where 'num_columns' were expected.
+std::string RaggedRowError(const std::string& file,
+                           int line_number,
+                           size_t num_fields,
+                           size_t num_columns,
+                           const std::vector<std::string>& names) {
+  if (num_fields < num_columns) {
+    const std::string name = num_fields < names.size()
+                                 ? names[num_fields]
+                                 : "column " + std::to_string(num_fields + 1);
+    return Location(file, line_number) + name + ": missing (row has " +
+           std::to_string(num_fields) + " fields, expected " +
+           std::to_string(num_columns) + ")";
+  }
+  return Location(file, line_number) + "column " +
+         std::to_string(num_columns + 1) + ": extra field (row has " +
+         std::to_string(num_fields) + " fields, expected " +
+         std::to_string(num_columns) + ")";
+}
+
+}  // namespace
+
+bool ParseCsv(const std::string& content,
+              const std::string& file,
+              const CsvOptions& options,
+              CsvTable* table,
+              std::string* error) {
+  table->file = file;
+  table->header.clear();
+  table->header_line = 1;
+  table->rows.clear();
+  if (content.empty()) {
+    *error = Location(file, 1) + "file is empty";
+    return false;
+  }
+  if (!CheckText(content, file, error)) return false;
+  const Lines lines =
+      SplitLines(content, options.skip_comments_and_blank_lines);
+  if (lines.text.empty()) {
     *error = Location(file, 1) + "file is blank";
     return false;
   }
-
   size_t first_row = 0;
   size_t num_columns = static_cast<size_t>(options.expected_columns);
   std::vector<std::string> names = options.column_names;
   if (options.has_header) {
-    table->header = SplitFields(lines[0]);
-    table->header_line = line_numbers[0];
+    table->header = SplitFields(lines.text[0]);
+    table->header_line = lines.numbers[0];
     num_columns = table->header.size();
     names = table->header;
     first_row = 1;
   }
-  for (size_t i = first_row; i < num_lines; ++i) {
-    const int line_number = line_numbers[i];
-    if (Trim(lines[i]).empty()) {
+  for (size_t i = first_row; i < lines.text.size(); ++i) {
+    const int line_number = lines.numbers[i];
+    if (Trim(lines.text[i]).empty()) {
       *error = Location(file, line_number) + "blank line between rows";
       return false;
     }
     CsvRow row;
     row.line = line_number;
-    row.fields = SplitFields(lines[i]);
+    row.fields = SplitFields(lines.text[i]);
     if (num_columns > 0 && row.fields.size() != num_columns) {
-      if (row.fields.size() < num_columns) {
-        const size_t missing = row.fields.size();
-        const std::string name = missing < names.size()
-                                     ? names[missing]
-                                     : "column " + std::to_string(missing + 1);
-        *error = Location(file, line_number) + name + ": missing (row has " +
-                 std::to_string(row.fields.size()) + " fields, expected " +
-                 std::to_string(num_columns) + ")";
-      } else {
-        *error = Location(file, line_number) + "column " +
-                 std::to_string(num_columns + 1) + ": extra field (row has " +
-                 std::to_string(row.fields.size()) + " fields, expected " +
-                 std::to_string(num_columns) + ")";
-      }
+      *error = RaggedRowError(
+          file, line_number, row.fields.size(), num_columns, names);
       return false;
     }
     table->rows.push_back(std::move(row));
@@ -182,13 +216,15 @@ bool ReadCsvFile(const std::string& path,
                  const CsvOptions& options,
                  CsvTable* table,
                  std::string* error) {
-  struct stat info;
-  if (::stat(path.c_str(), &info) != 0) {
-    *error = path + ": cannot open file: " + std::strerror(errno);
+  std::error_code status_error;
+  const std::filesystem::file_status status =
+      std::filesystem::status(path, status_error);
+  if (status_error) {
+    *error = path + ": cannot open file: " + status_error.message();
     return false;
   }
   // Not a device, FIFO or directory: reading /dev/zero or a pipe would not end.
-  if (!S_ISREG(info.st_mode)) {
+  if (!std::filesystem::is_regular_file(status)) {
     *error = path + ": cannot open file: not a regular file";
     return false;
   }
