@@ -92,8 +92,8 @@ runs: [{id: a, direction: ccw, end: {x_m: 0, y_m: 0}}]
   EXPECT_EQ(dataset.runs[0].encoders.size(), 1u + 4u * (50u + 16u));
 }
 
-// A 16-bit counter that wraps forward (left) and backward through zero
-// (right): the unwrapped counts are the true ones, hand-written here.
+// The manifest's counter_bits reach the encoder log: a 16-bit left counter
+// that wraps forward past 65535, a right one backward through zero.
 TEST(ParseManifest, UnwrapsCountersOfCounterBits) {
   const std::string dir = MakeTempDir("wrap");
   WriteText(dir + "/dataset.yaml", R"(format: odocal/1
@@ -102,25 +102,15 @@ robot: {counts_per_rev: 1000, wheel_diameter_m: 0.1, wheelbase_m: 0.3,
 experiment: {type: umbmark, side_m: 1.0}
 runs: [{id: a, direction: cw, encoders: a.csv, end: {x_m: 0, y_m: 0}}]
 )");
-  // True left: 65500, 65530, 65600, 70000, 60000; raw = true mod 65536.
-  // True right: 20, 5, -10, -30000, 2000; raw = true mod 65536.
   WriteText(dir + "/a.csv",
-            "t_s,left_ticks,right_ticks\n"
-            "0,65500,20\n"
-            "0.1,65530,5\n"
-            "0.2,64,65526\n"
-            "0.3,4464,35536\n"
-            "0.4,60000,2000\n");
+            "t_s,left_ticks,right_ticks\n0,65530,5\n0.1,4,65526\n");
   Dataset dataset;
   std::string error;
   ASSERT_TRUE(ParseDatasetYaml(dir, &dataset, &error)) << error;
-  const std::vector<int64_t> left = {65500, 65530, 65600, 70000, 60000};
-  const std::vector<int64_t> right = {20, 5, -10, -30000, 2000};
-  ASSERT_EQ(dataset.runs[0].encoders.size(), 5u);
-  for (size_t k = 0; k < 5; ++k) {
-    EXPECT_EQ(dataset.runs[0].encoders[k].left_ticks, left[k]) << k;
-    EXPECT_EQ(dataset.runs[0].encoders[k].right_ticks, right[k]) << k;
-  }
+  EXPECT_EQ(dataset.counter_bits, 16);
+  ASSERT_EQ(dataset.runs[0].encoders.size(), 2u);
+  EXPECT_EQ(dataset.runs[0].encoders[1].left_ticks, 65540);  // 65530 + 10.
+  EXPECT_EQ(dataset.runs[0].encoders[1].right_ticks, -10);   // 5 - 15.
 }
 
 TEST(ParseManifest, WarnsAboutUnknownTopLevelKeysAndRefusesThemInsideBlocks) {

@@ -66,6 +66,14 @@ bool YamlFieldReader::CheckKeys(const YAML::Node& map,
   return true;
 }
 
+// Whether 'node' (a looked-up field) is there and not null; also into
+// '*present' when that is not null.
+bool YamlFieldReader::IsGiven(const YAML::Node& node, bool* present) {
+  const bool given = node.IsDefined() && !node.IsNull();
+  if (present != nullptr) *present = given;
+  return given;
+}
+
 bool YamlFieldReader::GetMap(const YAML::Node& map,
                              const std::string& path,
                              const std::string& key,
@@ -73,11 +81,8 @@ bool YamlFieldReader::GetMap(const YAML::Node& map,
                              YAML::Node* out,
                              bool* present) const {
   const YAML::Node node = map[key];
-  const bool given = node.IsDefined() && !node.IsNull();
-  if (present != nullptr) *present = given;
-  if (!given) {
-    if (required) return Fail(Join(path, key), "missing", map);
-    return true;
+  if (!IsGiven(node, present)) {
+    return !required || Fail(Join(path, key), "missing", map);
   }
   if (!node.IsMap()) {
     return Fail(Join(path, key), "expected a map, got " + Describe(node), node);
@@ -93,11 +98,8 @@ bool YamlFieldReader::GetString(const YAML::Node& map,
                                 std::string* value,
                                 bool* present) const {
   const YAML::Node node = map[key];
-  const bool given = node.IsDefined() && !node.IsNull();
-  if (present != nullptr) *present = given;
-  if (!given) {
-    if (required) return Fail(Join(path, key), "missing", map);
-    return true;
+  if (!IsGiven(node, present)) {
+    return !required || Fail(Join(path, key), "missing", map);
   }
   if (!node.IsScalar()) {
     return Fail(
@@ -116,11 +118,8 @@ bool YamlFieldReader::GetNumber(const YAML::Node& map,
                                 double* value,
                                 bool* present) const {
   const YAML::Node node = map[key];
-  const bool given = node.IsDefined() && !node.IsNull();
-  if (present != nullptr) *present = given;
-  if (!given) {
-    if (required) return Fail(Join(path, key), "missing", map);
-    return true;
+  if (!IsGiven(node, present)) {
+    return !required || Fail(Join(path, key), "missing", map);
   }
   if (!node.IsScalar()) {
     return Fail(

@@ -66,6 +66,8 @@ class YamlFieldReader {
   const std::string& file() const { return file_; }
 
  private:
+  static bool IsGiven(const YAML::Node& node, bool* present);
+
   const std::string file_;
   std::string* const error_;
   std::vector<std::string>* const warnings_;
