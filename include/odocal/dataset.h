@@ -66,27 +66,31 @@ struct Dataset {
   std::vector<std::string> warnings;
 };
 
-// Loads and validates a dataset directory: an odocal dataset (dataset.yaml)
-// or an OptiOdom recording (<id>_metadata.csv + <id>_run-NN.csv), detected
-// automatically. On failure returns false and sets 'error' to one line that
-// names the file, the line or key, and what is wrong.
 // The cumulative counts of 'run': its encoder log or, for a CW/CCW run
 // without one, the commanded square of the dataset
 // (CommandedSquareCounts(dataset.robot, side_m, direction, speed_mps, dt_s),
 // CONVENTIONS §6/§7), generated into '*storage'. LoadDataset already fills
 // DatasetRun::encoders with those counts, so only a Dataset built in memory
-// needs the generation. Returns nullptr and sets 'error' ("run <id>: ...")
-// when the run has no log and no square can be generated.
+// needs the generation. Returns nullptr and sets 'error' ("run <id>: ...",
+// when not null) when the run has no log and no square can be generated.
+// 'storage' must not be null.
 const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
                                             const DatasetRun& run,
                                             std::vector<EncoderSample>* storage,
                                             std::string* error);
 
+// Loads and validates a dataset directory: an odocal dataset (dataset.yaml)
+// or an OptiOdom recording (<id>_metadata.csv + <id>_run-NN.csv), detected
+// automatically; 'path' may also name the dataset.yaml or the metadata file.
+// On failure returns false and sets 'error' (when not null) to one line that
+// names the file, the line or key, and what is wrong.
 bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
 
 // Writes 'dataset' as an odocal dataset directory: dataset.yaml and one
-// <run id>.csv per run with a (non-commanded) encoder log. Files are written
-// to temporaries and renamed. Creates 'dir' if needed.
+// <run id>.csv per run with a (non-commanded) encoder log. All files are
+// written to temporaries first and renamed only when all are written
+// (odocal/files.h). Creates 'dir' if needed. On failure returns false and
+// sets 'error' (when not null) to one line naming the file.
 bool WriteDataset(const Dataset& dataset,
                   const std::string& dir,
                   std::string* error);
