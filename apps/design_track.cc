@@ -12,9 +12,9 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flags.h"
-#include "odocal/calibration.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
+#include "odocal/methods.h"
 #include "odocal/track_design.h"
 
 namespace odocal::apps {
@@ -87,84 +87,6 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_;
   bool shown_ = false;
 };
-
-std::string FormatTable(const DesignResult& result) {
-  std::ostringstream out;
-  char line[256];
-  std::snprintf(line,
-                sizeof(line),
-                "%-8s %-11s %-10s %10s %10s %10s %10s %12s %7s\n",
-                "side_m",
-                "method",
-                "",
-                "E_b_rmse",
-                "E_d_rmse",
-                "E_b_bias",
-                "E_d_bias",
-                "validation_m",
-                "failed");
-  out << line;
-  for (const SideResult& side : result.sides) {
-    std::snprintf(line,
-                  sizeof(line),
-                  "%-8g %-11s %-10s %10.3e %10.3e %10s %10s %12s %7s\n",
-                  side.side_m,
-                  "crlb",
-                  "",
-                  side.crlb.e_b_std,
-                  side.crlb.e_d_std,
-                  "",
-                  "",
-                  "",
-                  "");
-    out << line;
-    for (const MethodStats& stats : side.methods) {
-      if (!stats.HasStats(result.trials)) {
-        std::snprintf(line,
-                      sizeof(line),
-                      "%-8g %-11s %-10s %10s %10s %10s %10s %12s %7d\n",
-                      side.side_m,
-                      stats.method.c_str(),
-                      "",
-                      "-",
-                      "-",
-                      "-",
-                      "-",
-                      "-",
-                      stats.failures);
-      } else {
-        std::snprintf(
-            line,
-            sizeof(line),
-            "%-8g %-11s %-10s %10.3e %10.3e %10.2e %10.2e %12.4f %7d\n",
-            side.side_m,
-            stats.method.c_str(),
-            "",
-            stats.e_b_rmse,
-            stats.e_d_rmse,
-            stats.e_b_bias,
-            stats.e_d_bias,
-            stats.validation_error_m,
-            stats.failures);
-      }
-      out << line;
-    }
-  }
-  std::snprintf(line,
-                sizeof(line),
-                "uncalibrated validation error on the %g m square: %.4f m "
-                "(CW %.4f, CCW %.4f)\n",
-                result.validation_side_m,
-                result.uncalibrated.MeanM(),
-                result.uncalibrated.cw_m,
-                result.uncalibrated.ccw_m);
-  out << line << "recommended side:\n";
-  for (const auto& [method, side_m] : result.recommended) {
-    std::snprintf(line, sizeof(line), "  %-11s %g m\n", method.c_str(), side_m);
-    out << line;
-  }
-  return out.str();
-}
 
 }  // namespace
 
@@ -307,30 +229,21 @@ int RunDesignTrack(int argc, char** argv) {
     std::cerr << "odocal: design-track: " << error << "\n";
     return kExitEstimation;
   }
-  for (const SideResult& side : result.sides) {
-    for (const MethodStats& stats : side.methods) {
-      if (stats.failures > 0) {
-        std::cerr << "odocal: " << stats.method << " failed in "
-                  << stats.failures << " of " << result.trials
-                  << " trials at side " << side.side_m
-                  << " m (first: " << stats.first_failure << ")\n";
-      }
-    }
+  for (const std::string& warning : DesignFailureWarnings(result)) {
+    std::cerr << "odocal: " << warning << "\n";
   }
   const std::string json = DesignResultToJson(result, options) + "\n";
   if (json_path == "-") {
     std::cout << json;
   } else {
-    std::cout << FormatTable(result);
-    if (!json_path.empty() &&
-        !WriteFileAtomically(json_path, json, &error)) {
+    std::cout << FormatDesignTable(result);
+    if (!json_path.empty() && !WriteFileAtomically(json_path, json, &error)) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;
     }
   }
   if (!report_path.empty() &&
-      !WriteFileAtomically(
-          report_path, DesignReportSvg(result), &error)) {
+      !WriteFileAtomically(report_path, DesignReportSvg(result), &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

@@ -20,9 +20,9 @@
 #include "odocal/closed_form.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
-#include "odocal/util/svg_plot.h"
 #include "odocal/simulation.h"
 #include "odocal/track_design.h"
+#include "odocal/util/svg_plot.h"
 
 namespace odocal {
 namespace {
@@ -47,8 +47,7 @@ bool Write(const StudyFlags& flags,
            const std::string& name,
            const std::string& content) {
   std::string error;
-  if (!WriteFileAtomically(
-          flags.out_dir + "/" + name, content, &error)) {
+  if (!WriteFileAtomically(flags.out_dir + "/" + name, content, &error)) {
     std::cerr << error << "\n";
     return false;
   }
@@ -281,14 +280,22 @@ bool Fig5(const StudyFlags& flags) {
 
 double UncalibratedCwError(double e_b, double e_d) {
   const RobotParams nominal;
-  return ComputeValidationError(nominal,
-                                {e_b, e_d, 1.0},
-                                DiameterModel::kAvg,
-                                nominal,
-                                4.0,
-                                0.2,
-                                0.1)
-      .cw_m;
+  ValidationError validation;
+  std::string error;
+  if (!ComputeValidationError(nominal,
+                              {e_b, e_d, 1.0},
+                              DiameterModel::kAvg,
+                              nominal,
+                              4.0,
+                              0.2,
+                              0.1,
+                              &validation,
+                              &error)) {
+    // The rays of Table2 keep E_b and E_d above 0.8: a bug if reached.
+    std::cerr << "table2: " << error << "\n";
+    std::exit(EXIT_FAILURE);
+  }
+  return validation.cw_m;
 }
 
 // The scale k along (E_b, E_d) = (1 - k db, 1 - k dd) at which the

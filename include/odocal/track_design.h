@@ -26,13 +26,13 @@
 #ifndef ODOCAL_TRACK_DESIGN_H_
 #define ODOCAL_TRACK_DESIGN_H_
 
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "Eigen/Core"
 #include "odocal/types.h"
 
 namespace odocal {
@@ -55,7 +55,8 @@ struct NoiseModel {
 
   // Table models: linear interpolation between the points; proportional to L
   // outside them (sigma = sigma_first * L / L_first below the first point,
-  // sigma_last * L / L_last above the last).
+  // sigma_last * L / L_last above the last). A model that is not IsValid()
+  // (a kTable without points) gives NaN.
   double EndpointStdM(double side_m) const;
   bool IsValid(std::string* error) const;
 };
@@ -101,16 +102,18 @@ struct DesignOptions {
 // from the commanded counts with WheelScalesFromErrors) with respect to
 // (E_b, E_d) at the truth, sigma the per-axis endpoint std. The truth is the
 // actual robot expressed in the avg parameterisation (E_b, E_d, E_s);
-// E_s is held at its true value.
+// E_s is held at its true value. Rows and columns are (E_b, E_d).
 struct CramerRaoBound {
-  std::array<double, 4> fisher = {0, 0, 0, 0};      // Row-major 2x2.
-  std::array<double, 4> covariance = {0, 0, 0, 0};  // F^-1, row-major.
-  double e_b_std = 0.0;  // sqrt(covariance[0]); 0 when sigma = 0.
-  double e_d_std = 0.0;  // sqrt(covariance[3]).
+  Eigen::Matrix2d fisher = Eigen::Matrix2d::Zero();      // F, 1/unit^2.
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // F^-1.
+  double e_b_std = 0.0;  // sqrt(covariance(0, 0)); 0 when sigma = 0.
+  double e_d_std = 0.0;  // sqrt(covariance(1, 1)).
 };
 
-// Fails when the options are invalid or F is singular. endpoint_std_m = 0
-// gives a zero bound (and a zero Fisher matrix: information is unbounded).
+// Fails when the inputs are invalid (non-positive robot, truth, side, runs,
+// speed or dt; negative or non-finite endpoint std) or F is singular (its
+// reciprocal condition number is below 1e-12). endpoint_std_m = 0 gives a
+// zero bound (and a zero Fisher matrix: information is unbounded).
 bool ComputeCramerRaoBound(const RobotParams& nominal,
                            const ErrorParams& truth,
                            DiameterModel diameter_model,
@@ -131,13 +134,18 @@ struct ValidationError {
   double ccw_m = 0.0;
   double MeanM() const { return 0.5 * (cw_m + ccw_m); }
 };
-ValidationError ComputeValidationError(const RobotParams& nominal,
-                                       const ErrorParams& truth,
-                                       DiameterModel diameter_model,
-                                       const RobotParams& controller,
-                                       double side_m,
-                                       double speed_mps,
-                                       double dt_s);
+
+// Fails when a robot, the truth, the side, the speed or dt is not positive
+// and finite.
+bool ComputeValidationError(const RobotParams& nominal,
+                            const ErrorParams& truth,
+                            DiameterModel diameter_model,
+                            const RobotParams& controller,
+                            double side_m,
+                            double speed_mps,
+                            double dt_s,
+                            ValidationError* validation,
+                            std::string* error);
 
 // Monte Carlo statistics of one method on one side, over the trials in which
 // the method succeeded.
@@ -176,14 +184,16 @@ struct DesignResult {
   ValidationError uncalibrated;
 };
 
-// Fills 'recommended' from 'sides' (see DesignResult::recommended).
+// Fills 'recommended' from 'sides' (see DesignResult::recommended). A side
+// without stats for a method (side.methods shorter than 'methods') does not
+// count for that method.
 std::vector<std::pair<std::string, double>> RecommendSides(
     const std::vector<std::string>& methods,
     const std::vector<SideResult>& sides,
     int trials);
 
 // Called on the calling thread of DesignTrack with the number of finished
-// (side, trial) pairs and the total.
+// (side, trial) pairs and the total, once per pair, in order.
 using DesignProgress = std::function<void(int done, int total)>;
 
 // Runs the study of 'options'. Returns false and fills 'error' when the
@@ -202,6 +212,15 @@ std::string DesignResultToJson(const DesignResult& result,
 // A self-contained SVG: validation error and E_b / E_d RMSE (with the CRLB)
 // against the side, one line per method.
 std::string DesignReportSvg(const DesignResult& result);
+
+// The result as a text table: per side the CRLB and one line per method
+// (RMSE, bias, validation error, failures), then the uncalibrated validation
+// error and the recommended sides. Ends with a newline.
+std::string FormatDesignTable(const DesignResult& result);
+
+// One line per (side, method) that failed in some trials: how often and the
+// first failure's message. No trailing newlines.
+std::vector<std::string> DesignFailureWarnings(const DesignResult& result);
 
 }  // namespace odocal
 

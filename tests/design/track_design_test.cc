@@ -1,151 +1,19 @@
-// Tests of the track-design study (include/odocal/track_design.h).
+// Tests of the track-design study (src/odocal/design/track_design.cc):
+// DesignOptions, RecommendSides and DesignTrack.
 #include "odocal/track_design.h"
 
 #include <cmath>
-#include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "odocal/dataset.h"
-#include "odocal/odometry.h"
-#include "odocal/simulation.h"
-#include "test_util/cli.h"
 
 namespace odocal {
 namespace {
 
 using ::testing::HasSubstr;
-
-// The paper's robot (CONTRACT defaults).
-RobotParams PaperRobot() { return RobotParams(); }
-
-// Fisher information of (E_b, E_d) by central finite differences of the
-// odometry (IntegrateOdometry, not the Jet residual the library uses):
-// F = runs * sum over CW, CCW of J^T J / sigma^2, J = d(x, y)/d(E_b, E_d) with
-// E_s held at 'e_s'.
-std::array<double, 4> FiniteDifferenceFisher(const RobotParams& nominal,
-                                             double e_b,
-                                             double e_d,
-                                             double e_s,
-                                             double side_m,
-                                             int runs_per_direction,
-                                             double sigma_m) {
-  // Central differences: truncation ~ h^2 |f'''| ~ 1e-12 m, round-off
-  // ~ 1e-16 * 4 m / h ~ 4e-10 m, against derivatives of 0.1 to 100 m.
-  constexpr double kStep = 1e-6;
-  std::array<double, 4> fisher = {0, 0, 0, 0};
-  for (Direction direction : {Direction::kCw, Direction::kCcw}) {
-    const std::vector<EncoderSample> log =
-        CommandedSquareCounts(nominal, side_m, direction, 0.2, 0.1);
-    const auto end = [&](double b, double d) {
-      return IntegrateOdometry(
-          ApplyErrors(nominal, {b, d, e_s}, DiameterModel::kAvg), log);
-    };
-    const Pose2 b_plus = end(e_b + kStep, e_d);
-    const Pose2 b_minus = end(e_b - kStep, e_d);
-    const Pose2 d_plus = end(e_b, e_d + kStep);
-    const Pose2 d_minus = end(e_b, e_d - kStep);
-    const double jx_b = (b_plus.x_m - b_minus.x_m) / (2 * kStep);
-    const double jy_b = (b_plus.y_m - b_minus.y_m) / (2 * kStep);
-    const double jx_d = (d_plus.x_m - d_minus.x_m) / (2 * kStep);
-    const double jy_d = (d_plus.y_m - d_minus.y_m) / (2 * kStep);
-    const double w = runs_per_direction / (sigma_m * sigma_m);
-    fisher[0] += w * (jx_b * jx_b + jy_b * jy_b);
-    fisher[1] += w * (jx_b * jx_d + jy_b * jy_d);
-    fisher[3] += w * (jx_d * jx_d + jy_d * jy_d);
-  }
-  fisher[2] = fisher[1];
-  return fisher;
-}
-
-TEST(ComputeCramerRaoBound, FisherMatchesFiniteDifferencesOfTheOdometry) {
-  // Relative agreement of the autodiff Fisher matrix with central
-  // differences: the differences are accurate to ~1e-8 relative (see
-  // FiniteDifferenceFisher), so 1e-6 leaves a wide margin and still catches
-  // any wrong derivative, wrong run count or wrong whitening.
-  constexpr double kRelativeTolerance = 1e-6;
-  const RobotParams nominal = PaperRobot();
-  for (double side_m : {0.5, 2.0, 4.0}) {
-    const double sigma_m = 0.05 * side_m;
-    CramerRaoBound bound;
-    std::string error;
-    ASSERT_TRUE(ComputeCramerRaoBound(nominal,
-                                      {0.96, 0.98, 1.0},
-                                      DiameterModel::kAvg,
-                                      side_m,
-                                      5,
-                                      0.2,
-                                      0.1,
-                                      sigma_m,
-                                      &bound,
-                                      &error))
-        << error;
-    const std::array<double, 4> expected =
-        FiniteDifferenceFisher(nominal, 0.96, 0.98, 1.0, side_m, 5, sigma_m);
-    for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(bound.fisher[i],
-                  expected[i],
-                  kRelativeTolerance * std::abs(expected[i]))
-          << "side " << side_m << " entry " << i;
-    }
-    // The bound is the square root of the diagonal of F^-1.
-    const double det = expected[0] * expected[3] - expected[1] * expected[2];
-    EXPECT_NEAR(bound.e_b_std,
-                std::sqrt(expected[3] / det),
-                kRelativeTolerance * bound.e_b_std);
-    EXPECT_NEAR(bound.e_d_std,
-                std::sqrt(expected[0] / det),
-                kRelativeTolerance * bound.e_d_std);
-  }
-}
-
-TEST(ComputeCramerRaoBound, EvaluatesTheRightModelAtItsTrueMeanScale) {
-  // Under the "right" model D_R = D_n, D_L = D_n / E_d, so the true mean
-  // scale is E_s = (1 + 1/E_d) / 2 and the truth in the avg
-  // parameterisation is (E_b, E_d, E_s). Same tolerance as above.
-  constexpr double kRelativeTolerance = 1e-6;
-  const double e_d = 0.99;
-  const double e_s = 0.5 * (1.0 + 1.0 / e_d);
-  CramerRaoBound bound;
-  std::string error;
-  ASSERT_TRUE(ComputeCramerRaoBound(PaperRobot(),
-                                    {0.99, e_d, 1.0},
-                                    DiameterModel::kRight,
-                                    2.0,
-                                    3,
-                                    0.2,
-                                    0.1,
-                                    0.1,
-                                    &bound,
-                                    &error))
-      << error;
-  const std::array<double, 4> expected =
-      FiniteDifferenceFisher(PaperRobot(), 0.99, e_d, e_s, 2.0, 3, 0.1);
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(bound.fisher[i],
-                expected[i],
-                kRelativeTolerance * std::abs(expected[i]));
-  }
-}
-
-TEST(ComputeCramerRaoBound, IsZeroWithoutNoise) {
-  CramerRaoBound bound;
-  std::string error;
-  ASSERT_TRUE(ComputeCramerRaoBound(PaperRobot(),
-                                    {0.96, 0.98, 1.0},
-                                    DiameterModel::kAvg,
-                                    1.0,
-                                    5,
-                                    0.2,
-                                    0.1,
-                                    0.0,
-                                    &bound,
-                                    &error));
-  EXPECT_EQ(bound.e_b_std, 0.0);
-  EXPECT_EQ(bound.e_d_std, 0.0);
-}
 
 TEST(DesignTrack, RefinementRmseIsWithinFifteenPercentOfTheCramerRaoBound) {
   // 200 seeded trials per side. The sample RMSE of N Gaussian errors has a
@@ -278,72 +146,16 @@ TEST(RecommendSides, PicksTheSmallestValidationErrorPerMethod) {
   EXPECT_EQ(recommended[2], std::make_pair(std::string("m2"), 3.0));
 }
 
-TEST(ComputeValidationError,
-     NominalControllerReproducesTheSimulatedReturnError) {
-  // Driving with the nominal parameters is exactly what SimulateUmbmark does
-  // without noise: the validation error is the distance of its true end
-  // from the origin. Both integrate the same counts with the same robot.
-  constexpr double kSameComputationTolerance_m = 1e-12;
-  SimulationOptions sim;
-  sim.errors = {0.97, 1.01, 1.0};
-  sim.side_m = 3.0;
-  sim.runs_per_direction = 1;
-  Dataset dataset;
-  ASSERT_TRUE(SimulateUmbmark(sim, &dataset, nullptr));
-  const ValidationError v = ComputeValidationError(sim.nominal,
-                                                   sim.errors,
-                                                   DiameterModel::kAvg,
-                                                   sim.nominal,
-                                                   3.0,
-                                                   sim.speed_mps,
-                                                   sim.dt_s);
-  EXPECT_NEAR(v.cw_m,
-              std::hypot(dataset.runs[0].end.x_m, dataset.runs[0].end.y_m),
-              kSameComputationTolerance_m);
-  EXPECT_NEAR(v.ccw_m,
-              std::hypot(dataset.runs[1].end.x_m, dataset.runs[1].end.y_m),
-              kSameComputationTolerance_m);
-  EXPECT_GT(v.cw_m, 0.1);  // A real systematic error is visible.
-}
-
-TEST(NoiseModel, PaperInterpolatesTableOneAndScalesOutside) {
-  const NoiseModel paper = PaperNoiseModel();
-  constexpr double kExact = 1e-15;  // Table values and a linear blend.
-  EXPECT_NEAR(paper.EndpointStdM(1.0), 0.057, kExact);
-  EXPECT_NEAR(paper.EndpointStdM(3.0), 0.229, kExact);
-  EXPECT_NEAR(paper.EndpointStdM(1.5), 0.5 * (0.057 + 0.122), kExact);
-  EXPECT_NEAR(paper.EndpointStdM(3.25), 0.229 + 0.25 * (0.293 - 0.229), kExact);
-  EXPECT_NEAR(paper.EndpointStdM(0.5), 0.0285, kExact);
-  EXPECT_NEAR(paper.EndpointStdM(16.0), 0.293 * 4.0, 1e-14);
-}
-
-TEST(NoiseModel, ParsesLinearAndTableSpecs) {
-  NoiseModel model;
-  std::string error;
-  ASSERT_TRUE(ParseNoiseModel("linear:0.03", &model, &error)) << error;
-  EXPECT_DOUBLE_EQ(model.EndpointStdM(2.0), 0.06);
-  EXPECT_FALSE(ParseNoiseModel("linear:-1", &model, &error));
-  EXPECT_FALSE(ParseNoiseModel("linear:abc", &model, &error));
-  EXPECT_FALSE(ParseNoiseModel("gauss", &model, &error));
-  EXPECT_THAT(error, HasSubstr("gauss"));
-
-  const std::string dir = testing::MakeTempDir("noise_table");
-  const std::string path = dir + "/noise.csv";
-  std::ofstream(path) << "# my robot\nside_m,std_m\n1,0.01\n\n3,0.05\n";
-  ASSERT_TRUE(ParseNoiseModel("table:" + path, &model, &error)) << error;
-  EXPECT_DOUBLE_EQ(model.EndpointStdM(2.0), 0.03);
-  EXPECT_DOUBLE_EQ(model.EndpointStdM(0.5), 0.005);
-  EXPECT_DOUBLE_EQ(model.EndpointStdM(6.0), 0.1);
-
-  std::ofstream(path) << "side_m,std_m\n1,0.01\n2,x\n";
-  EXPECT_FALSE(ParseNoiseModel("table:" + path, &model, &error));
-  EXPECT_THAT(error, HasSubstr(path + ":3: std_m"));
-  std::ofstream(path) << "side_m,std_m\n2,0.01\n1,0.02\n";
-  EXPECT_FALSE(ParseNoiseModel("table:" + path, &model, &error));
-  EXPECT_THAT(error, HasSubstr(path + ":3: side_m"));
-  EXPECT_FALSE(
-      ParseNoiseModel("table:" + dir + "/missing.csv", &model, &error));
-  EXPECT_THAT(error, HasSubstr("missing.csv"));
+TEST(RecommendSides, SkipsSidesWithoutStatsForAMethod) {
+  // The 1 m side has stats for m0 only: m1 can only be recommended 2 m.
+  const std::vector<SideResult> sides = {
+      MakeSide(1.0, {0.1}, {0}),
+      MakeSide(2.0, {0.2, 0.3}, {0, 0}),
+  };
+  const auto recommended = RecommendSides({"m0", "m1"}, sides, 1);
+  ASSERT_EQ(recommended.size(), 2u);
+  EXPECT_EQ(recommended[0], std::make_pair(std::string("m0"), 1.0));
+  EXPECT_EQ(recommended[1], std::make_pair(std::string("m1"), 2.0));
 }
 
 TEST(DesignOptions, RejectsInvalidStudies) {
@@ -363,6 +175,42 @@ TEST(DesignOptions, RejectsInvalidStudies) {
   options = DesignOptions();
   options.jobs = 0;
   EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("jobs"));
+  options = DesignOptions();
+  options.sides_m = {1.0, -2.0};
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("sides_m"));
+  options = DesignOptions();
+  options.noise.type = NoiseModel::Type::kTable;  // Without points.
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("noise"));
+}
+
+TEST(DesignOptions, AcceptsANullErrorOnEveryCheck) {
+  DesignOptions options;
+  options.validation_side_m = 1e9;  // Too many samples to simulate.
+  EXPECT_FALSE(options.IsValid(nullptr));
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("validation square"));
+  options = DesignOptions();
+  options.methods = {"magic"};
+  EXPECT_FALSE(options.IsValid(nullptr));
+  options = DesignOptions();
+  options.robot.wheelbase_m = -1.0;
+  EXPECT_FALSE(options.IsValid(nullptr));
+}
+
+TEST(DesignTrack, RejectsInvalidOptionsWithoutCrashing) {
+  DesignOptions options;
+  options.methods = {"umbmark", "magic"};
+  options.sides_m = {};
+  DesignResult result;
+  std::string error;
+  EXPECT_FALSE(DesignTrack(options, &result, &error));
+  EXPECT_THAT(error, HasSubstr("sides_m"));
+  options.sides_m = {1.0};
+  EXPECT_FALSE(DesignTrack(options, &result, nullptr));
 }
 
 }  // namespace

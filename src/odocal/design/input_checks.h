@@ -1,0 +1,31 @@
+// Checks of user-controlled inputs shared by the track-design files: each
+// returns false and fills 'error' (which may be null) with a one-line
+// message.
+#ifndef ODOCAL_DESIGN_INPUT_CHECKS_H_
+#define ODOCAL_DESIGN_INPUT_CHECKS_H_
+
+#include <string>
+
+#include "odocal/types.h"
+
+namespace odocal::internal {
+
+// Sets *error (when not null) to 'message'; returns false.
+bool Fail(std::string* error, const std::string& message);
+
+bool IsPositiveFinite(double value);
+
+// The inputs of one driven square: the nominal robot, the true errors, and
+// the side, speed and sample period, each positive and finite. 'what'
+// prefixes the messages ("crlb", "validation").
+bool CheckSquareInputs(const std::string& what,
+                       const RobotParams& nominal,
+                       const ErrorParams& truth,
+                       double side_m,
+                       double speed_mps,
+                       double dt_s,
+                       std::string* error);
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_DESIGN_INPUT_CHECKS_H_
