@@ -88,10 +88,16 @@ class ProgressBar {
   bool shown_ = false;
 };
 
-}  // namespace
+// The flags of design-track: DesignOptions fields bind directly, the others
+// are parsed into it by ApplyDesignFlags. Not copyable: the flag set holds
+// pointers into it.
+struct DesignFlags {
+  DesignFlags() = default;
+  DesignFlags(const DesignFlags&) = delete;
+  DesignFlags& operator=(const DesignFlags&) = delete;
 
-int RunDesignTrack(int argc, char** argv) {
   DesignOptions options;
+  RobotFlags robot_flags;
   std::string robot_dataset;
   std::string sides = "0.5,1,2,3,4";
   std::string diameter_model = "avg";
@@ -100,6 +106,153 @@ int RunDesignTrack(int argc, char** argv) {
   std::string json_path;
   std::string report_path;
   bool show_progress = true;
+};
+
+void AddDesignFlags(FlagSet* flags, DesignFlags* f) {
+  DesignOptions& options = f->options;
+  flags->AddString("robot",
+                   &f->robot_dataset,
+                   "take the nominal robot (and its speed_mps, dt_s) from "
+                   "this dataset instead of the robot flags");
+  f->robot_flags.robot = &options.robot;
+  f->robot_flags.speed_mps = &options.speed_mps;
+  f->robot_flags.dt_s = &options.dt_s;
+  AddRobotFlags(flags, &f->robot_flags);
+  flags->AddString(
+      "sides_m", &f->sides, "comma-separated square sides to compare, m");
+  flags->AddInt("runs_per_direction",
+                &options.runs_per_direction,
+                "runs per direction (CW and CCW) of each calibration");
+  flags->AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
+  flags->AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
+  flags->AddString(
+      "diameter_model",
+      &f->diameter_model,
+      "how the true E_d splits between the wheels: avg|left|right");
+  flags->AddString("noise",
+                   &f->noise,
+                   "final-position std per axis: paper (Table 1) | "
+                   "linear:STD_PER_M | table:FILE (CSV side_m,std_m)");
+  flags->AddDouble("slip_std",
+                   &options.slip_std,
+                   "std of the per-sample multiplicative wheel slip");
+  flags->AddInt("trials", &options.trials, "Monte Carlo trials per side");
+  flags->AddUint64(
+      "seed", &options.seed, "seed; the output depends on it, never on --jobs");
+  flags->AddString("methods",
+                   &f->methods,
+                   "comma-separated methods (default: all): umbmark, "
+                   "umbmark_y, umbmark_xy, coupled, coupled_y, coupled_xy, "
+                   "refined");
+  flags->AddDouble("validation_side_m",
+                   &options.validation_side_m,
+                   "side of the noise-free validation square, m");
+  flags->AddInt("jobs", &options.jobs, "worker threads");
+  flags->AddString("json",
+                   &f->json_path,
+                   "write the result (format odocal-design/1) to this file; "
+                   "'-': to stdout instead of the table");
+  flags->AddString("report",
+                   &f->report_path,
+                   "write an SVG plot of validation error and RMSE vs side");
+  flags->AddBool("progress",
+                 &f->show_progress,
+                 "progress bar on stderr when the study runs longer than 1 s");
+}
+
+// --robot: the nominal robot (and, unless given, speed and dt) of a dataset.
+// Returns kExitOk or the exit code, after printing why.
+int TakeRobotFromDataset(const FlagSet& flags, DesignFlags* f) {
+  for (const char* robot_flag :
+       {"wheel_diameter_m", "wheelbase_m", "counts_per_rev"}) {
+    if (flags.WasSet(robot_flag)) {
+      flags.PrintUsageError(std::string("--robot and --") + robot_flag +
+                            " exclude each other");
+      return kExitUsage;
+    }
+  }
+  Dataset dataset;
+  std::string error;
+  if (!LoadDataset(f->robot_dataset, &dataset, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  for (const std::string& warning : dataset.warnings) {
+    std::cerr << "odocal: warning: " << warning << "\n";
+  }
+  f->options.robot = dataset.robot;
+  if (!flags.WasSet("speed_mps")) f->options.speed_mps = dataset.speed_mps;
+  if (!flags.WasSet("dt_s")) f->options.dt_s = dataset.dt_s;
+  return kExitOk;
+}
+
+// Parses the string flags into f->options and validates them. Returns
+// kExitOk or the exit code, after printing why.
+int ApplyDesignFlags(const FlagSet& flags, DesignFlags* f) {
+  DesignOptions& options = f->options;
+  std::string error;
+  if (!ParseSides(f->sides, &options.sides_m, &error)) {
+    flags.PrintUsageError(error);
+    return kExitUsage;
+  }
+  if (!ParseDiameterModel(f->diameter_model, &options.diameter_model)) {
+    flags.PrintUsageError(
+        "--diameter_model: expected avg, left or right, got \"" +
+        f->diameter_model + "\"");
+    return kExitUsage;
+  }
+  if (flags.WasSet("methods") &&
+      !ParseMethodList(f->methods, &options.methods, &error)) {
+    flags.PrintUsageError("--methods: " + error);
+    return kExitUsage;
+  }
+  if (!ParseNoiseModel(f->noise, &options.noise, &error)) {
+    // A table file that cannot be read or parsed is bad input (exit 3).
+    if (f->noise.rfind("table:", 0) == 0) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+    flags.PrintUsageError("--" + error);
+    return kExitUsage;
+  }
+  if (!f->robot_dataset.empty()) {
+    const int exit_code = TakeRobotFromDataset(flags, f);
+    if (exit_code != kExitOk) return exit_code;
+  } else {
+    f->robot_flags.ApplyWheelDiameter();
+  }
+  if (!options.IsValid(&error)) {
+    flags.PrintUsageError(error);
+    return kExitUsage;
+  }
+  return kExitOk;
+}
+
+// The table (or the JSON, for --json=-) on stdout and the requested files.
+int WriteDesignOutputs(const DesignFlags& f, const DesignResult& result) {
+  std::string error;
+  const std::string json = DesignResultToJson(result, f.options) + "\n";
+  if (f.json_path == "-") {
+    std::cout << json;
+  } else {
+    std::cout << FormatDesignTable(result);
+    if (!f.json_path.empty() &&
+        !WriteFileAtomically(f.json_path, json, &error)) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+  }
+  if (!f.report_path.empty() &&
+      !WriteFileAtomically(f.report_path, DesignReportSvg(result), &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunDesignTrack(int argc, char** argv) {
   FlagSet flags(
       "design-track [flags]",
       "Monte Carlo study of UMBmark calibration on squares of several sides:\n"
@@ -107,54 +260,8 @@ int RunDesignTrack(int argc, char** argv) {
       "and bias of\nE_b and E_d and the error left on a noise-free validation "
       "square driven with the\ncorrected parameters; recommends per method the "
       "side with the smallest one.\nSee docs/track_design.md.");
-  flags.AddString("robot",
-                  &robot_dataset,
-                  "take the nominal robot (and its speed_mps, dt_s) from this "
-                  "dataset instead of the robot flags");
-  RobotFlags robot_flags;
-  robot_flags.robot = &options.robot;
-  robot_flags.speed_mps = &options.speed_mps;
-  robot_flags.dt_s = &options.dt_s;
-  AddRobotFlags(&flags, &robot_flags);
-  flags.AddString(
-      "sides_m", &sides, "comma-separated square sides to compare, m");
-  flags.AddInt("runs_per_direction",
-               &options.runs_per_direction,
-               "runs per direction (CW and CCW) of each calibration");
-  flags.AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
-  flags.AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
-  flags.AddString("diameter_model",
-                  &diameter_model,
-                  "how the true E_d splits between the wheels: avg|left|right");
-  flags.AddString("noise",
-                  &noise,
-                  "final-position std per axis: paper (Table 1) | "
-                  "linear:STD_PER_M | table:FILE (CSV side_m,std_m)");
-  flags.AddDouble("slip_std",
-                  &options.slip_std,
-                  "std of the per-sample multiplicative wheel slip");
-  flags.AddInt("trials", &options.trials, "Monte Carlo trials per side");
-  flags.AddUint64(
-      "seed", &options.seed, "seed; the output depends on it, never on --jobs");
-  flags.AddString("methods",
-                  &methods,
-                  "comma-separated methods (default: all): umbmark, "
-                  "umbmark_y, umbmark_xy, coupled, coupled_y, coupled_xy, "
-                  "refined");
-  flags.AddDouble("validation_side_m",
-                  &options.validation_side_m,
-                  "side of the noise-free validation square, m");
-  flags.AddInt("jobs", &options.jobs, "worker threads");
-  flags.AddString("json",
-                  &json_path,
-                  "write the result (format odocal-design/1) to this file; "
-                  "'-': to stdout instead of the table");
-  flags.AddString("report",
-                  &report_path,
-                  "write an SVG plot of validation error and RMSE vs side");
-  flags.AddBool("progress",
-                &show_progress,
-                "progress bar on stderr when the study runs longer than 1 s");
+  DesignFlags f;
+  AddDesignFlags(&flags, &f);
   std::vector<std::string> positionals;
   int exit_code = kExitOk;
   if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
@@ -164,64 +271,14 @@ int RunDesignTrack(int argc, char** argv) {
     flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");
     return kExitUsage;
   }
-  std::string error;
-  if (!ParseSides(sides, &options.sides_m, &error)) {
-    flags.PrintUsageError(error);
-    return kExitUsage;
-  }
-  if (!ParseDiameterModel(diameter_model, &options.diameter_model)) {
-    flags.PrintUsageError(
-        "--diameter_model: expected avg, left or right, got \"" +
-        diameter_model + "\"");
-    return kExitUsage;
-  }
-  if (flags.WasSet("methods") &&
-      !ParseMethodList(methods, &options.methods, &error)) {
-    flags.PrintUsageError("--methods: " + error);
-    return kExitUsage;
-  }
-  if (noise.rfind("table:", 0) == 0) {
-    // A table file that cannot be read or parsed is bad input (exit 3).
-    if (!ParseNoiseModel(noise, &options.noise, &error)) {
-      std::cerr << "odocal: " << error << "\n";
-      return kExitInput;
-    }
-  } else if (!ParseNoiseModel(noise, &options.noise, &error)) {
-    flags.PrintUsageError("--" + error);
-    return kExitUsage;
-  }
-  if (!robot_dataset.empty()) {
-    for (const char* robot_flag :
-         {"wheel_diameter_m", "wheelbase_m", "counts_per_rev"}) {
-      if (flags.WasSet(robot_flag)) {
-        flags.PrintUsageError(std::string("--robot and --") + robot_flag +
-                              " exclude each other");
-        return kExitUsage;
-      }
-    }
-    Dataset dataset;
-    if (!LoadDataset(robot_dataset, &dataset, &error)) {
-      std::cerr << "odocal: " << error << "\n";
-      return kExitInput;
-    }
-    for (const std::string& warning : dataset.warnings) {
-      std::cerr << "odocal: warning: " << warning << "\n";
-    }
-    options.robot = dataset.robot;
-    if (!flags.WasSet("speed_mps")) options.speed_mps = dataset.speed_mps;
-    if (!flags.WasSet("dt_s")) options.dt_s = dataset.dt_s;
-  } else {
-    robot_flags.ApplyWheelDiameter();
-  }
-  if (!options.IsValid(&error)) {
-    flags.PrintUsageError(error);
-    return kExitUsage;
-  }
+  exit_code = ApplyDesignFlags(flags, &f);
+  if (exit_code != kExitOk) return exit_code;
 
-  ProgressBar bar(show_progress);
+  ProgressBar bar(f.show_progress);
   DesignResult result;
+  std::string error;
   const bool ok =
-      DesignTrack(options, &result, &error, [&bar](int done, int total) {
+      DesignTrack(f.options, &result, &error, [&bar](int done, int total) {
         bar.Update(done, total);
       });
   bar.Finish();
@@ -232,22 +289,7 @@ int RunDesignTrack(int argc, char** argv) {
   for (const std::string& warning : DesignFailureWarnings(result)) {
     std::cerr << "odocal: " << warning << "\n";
   }
-  const std::string json = DesignResultToJson(result, options) + "\n";
-  if (json_path == "-") {
-    std::cout << json;
-  } else {
-    std::cout << FormatDesignTable(result);
-    if (!json_path.empty() && !WriteFileAtomically(json_path, json, &error)) {
-      std::cerr << "odocal: " << error << "\n";
-      return kExitInput;
-    }
-  }
-  if (!report_path.empty() &&
-      !WriteFileAtomically(report_path, DesignReportSvg(result), &error)) {
-    std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
-  }
-  return kExitOk;
+  return WriteDesignOutputs(f, result);
 }
 
 }  // namespace odocal::apps
