@@ -1,99 +1,43 @@
-// odocal batch: calibrates many datasets, one result object per line (JSONL).
-//
-// Workers (std::thread) take dataset indices from one atomic counter; the
-// main thread writes the results in input order. A worker may start index i
-// only when i < next_to_write + window (window = 2 x jobs), so at most
-// 'window' finished results wait for an earlier, slower one: memory does
-// not grow with the number of datasets.
+// odocal batch: calibrates many datasets, one result object per line (JSONL):
+// flag handling, odocal::CalibrateMany (input order, bounded window, one
+// failing dataset does not stop the others) and the output file.
+#include "odocal/batch.h"
+
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <exception>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <mutex>
 #include <string>
-#include <thread>
+#include <utility>
 #include <vector>
 
 #include "apps/calibration_flags.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flags.h"
-#include "nlohmann/json.hpp"
 #include "odocal/calibration.h"
-#include "odocal/dataset.h"
 
 namespace odocal::apps {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-// The outcome of one dataset.
-struct Item {
-  bool ok = false;
-  std::string line;                   // The JSONL line, without newline.
-  std::string message;                // For the progress line.
-  std::vector<std::string> warnings;  // The loader's warnings.
-};
-
-std::string Dump(const Json& json) {
-  // Invalid UTF-8 (e.g. in a path) is replaced rather than thrown on.
-  return json.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-Item ErrorItem(const std::string& path, const std::string& message) {
-  Item item;
-  Json json = Json::object();
-  json["dataset"] = path;
-  json["error"] = message;
-  item.line = Dump(json);
-  item.message = "error: " + message;
-  return item;
-}
-
-// Loads and calibrates one dataset. The result line is ResultToJson (what
-// `odocal calibrate --json` writes) in compact form, so that it fits on one
-// line: the same JSON value, the same key order, the same numbers.
-Item Process(const std::string& path, const CalibrationOptions& options) {
-  try {
-    Dataset dataset;
-    std::string error;
-    if (!LoadDataset(path, &dataset, &error)) return ErrorItem(path, error);
-    CalibrationResult result;
-    if (!Calibrate(dataset, options, &result, &error)) {
-      Item item = ErrorItem(path, "estimation failed: " + error);
-      item.warnings = dataset.warnings;
-      return item;
-    }
-    Item item;
-    item.ok = true;
-    item.line = ResultToJson(result, /*indent=*/-1);
-    item.warnings = dataset.warnings;
-    item.message = "ok";
-    if (const MethodEstimate* estimate = result.Find(result.ros_method)) {
-      char buffer[96];
-      std::snprintf(buffer,
-                    sizeof(buffer),
-                    "ok (%s: E_b = %.6f, E_d = %.6f)",
-                    estimate->method.c_str(),
-                    estimate->e_b,
-                    estimate->e_d);
-      item.message = buffer;
-    }
-    return item;
-  } catch (const std::exception& e) {
-    return ErrorItem(path, std::string("internal error: ") + e.what());
-  }
+// The progress line of one dataset.
+std::string ProgressMessage(const BatchItem& item) {
+  if (!item.ok) return "error: " + item.error;
+  const MethodEstimate* estimate = item.result.Find(item.result.ros_method);
+  if (estimate == nullptr) return "ok";
+  char buffer[96];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "ok (%s: E_b = %.6f, E_d = %.6f)",
+                estimate->method.c_str(),
+                estimate->e_b,
+                estimate->e_d);
+  return buffer;
 }
 
 // Reads a manifest: one dataset path per line; blank lines and lines that
@@ -210,12 +154,20 @@ class JsonlWriter {
   std::FILE* file_ = nullptr;
 };
 
-}  // namespace
-
-int RunBatch(int argc, char** argv) {
-  int jobs = 1;
-  std::string shard_flag = "0/1";
+// The parsed command line.
+struct BatchCommand {
+  std::vector<std::string> datasets;  // After --manifest and --shard.
   std::string jsonl_path;
+  BatchOptions options;
+};
+
+// Parses and validates the flags; returns false with 'exit_code' set when
+// the command must stop (--help, a usage error, an unreadable manifest).
+bool ParseBatchCommand(int argc,
+                       char** argv,
+                       BatchCommand* command,
+                       int* exit_code) {
+  std::string shard_flag = "0/1";
   std::string manifest_path;
   MethodFlags method_flags;
   FlagSet flags(
@@ -228,68 +180,66 @@ int RunBatch(int argc, char** argv) {
       "succeeded, 4 some failed, 3 unusable manifest or output, 2 usage.\n"
       "Progress goes to stderr. See docs/fleet.md.");
   flags.AddString("jsonl",
-                  &jsonl_path,
+                  &command->jsonl_path,
                   "output file, one JSON object per line (required; written "
                   "to a temporary file and renamed at the end; - = stdout)");
   flags.AddString("manifest",
                   &manifest_path,
                   "file with one dataset path per line (# comments and blank "
                   "lines skipped), instead of DATASET arguments");
-  flags.AddInt("jobs", &jobs, "worker threads (0 = one per hardware thread)");
+  flags.AddInt("jobs",
+               &command->options.jobs,
+               "worker threads (0 = one per hardware thread)");
   flags.AddString("shard",
                   &shard_flag,
                   "process only the datasets k (0-based input position) with "
                   "k mod n = i, for i in [0, n)");
   AddMethodFlags(&flags, &method_flags);
-  std::vector<std::string> datasets;
-  int exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &datasets, &exit_code)) {
-    return exit_code;
-  }
-  if (jsonl_path.empty()) {
-    flags.PrintUsageError("--jsonl=FILE is required");
-    return kExitUsage;
+  std::vector<std::string>& datasets = command->datasets;
+  *exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &datasets, exit_code)) return false;
+  const auto usage_error = [&](const std::string& message) {
+    flags.PrintUsageError(message);
+    *exit_code = kExitUsage;
+    return false;
+  };
+  if (command->jsonl_path.empty()) {
+    return usage_error("--jsonl=FILE is required");
   }
   if (flags.WasSet("manifest") && manifest_path.empty()) {
-    flags.PrintUsageError("--manifest: empty file name");
-    return kExitUsage;
+    return usage_error("--manifest: empty file name");
   }
   if (!manifest_path.empty() && !datasets.empty()) {
-    flags.PrintUsageError(
+    return usage_error(
         "give DATASET arguments or --manifest, not both (unexpected '" +
         datasets[0] + "')");
-    return kExitUsage;
   }
   if (manifest_path.empty() && datasets.empty()) {
-    flags.PrintUsageError("no datasets: give DATASET... or --manifest=FILE");
-    return kExitUsage;
+    return usage_error("no datasets: give DATASET... or --manifest=FILE");
   }
-  if (jobs < 0) {
-    flags.PrintUsageError("--jobs: expected a count >= 0, got " +
-                          std::to_string(jobs));
-    return kExitUsage;
+  if (command->options.jobs < 0) {
+    return usage_error("--jobs: expected a count >= 0, got " +
+                       std::to_string(command->options.jobs));
   }
-  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
   size_t shard_index = 0, shard_count = 1;
   if (!ParseShard(shard_flag, &shard_index, &shard_count)) {
-    flags.PrintUsageError("--shard: expected i/n with 0 <= i < n, got \"" +
-                          shard_flag + "\"");
-    return kExitUsage;
+    return usage_error("--shard: expected i/n with 0 <= i < n, got \"" +
+                       shard_flag + "\"");
   }
-  CalibrationOptions options;
   std::string error;
-  if (!ApplyMethodFlags(flags, method_flags, &options, &error) ||
-      !options.IsValid(&error)) {
-    flags.PrintUsageError(error);
-    return kExitUsage;
+  if (!ApplyMethodFlags(
+          flags, method_flags, &command->options.calibration, &error) ||
+      !command->options.IsValid(&error)) {
+    return usage_error(error);
   }
   if (!manifest_path.empty() &&
       !ReadManifest(manifest_path, &datasets, &error)) {
     std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
+    *exit_code = kExitInput;
+    return false;
   }
-  const size_t total = datasets.size();
   if (shard_count > 1) {
+    const size_t total = datasets.size();
     std::vector<std::string> mine;
     for (size_t k = shard_index; k < datasets.size(); k += shard_count) {
       mine.push_back(std::move(datasets[k]));
@@ -298,97 +248,77 @@ int RunBatch(int argc, char** argv) {
     std::cerr << "odocal batch: shard " << shard_index << "/" << shard_count
               << ": " << datasets.size() << " of " << total << " datasets\n";
   }
+  return true;
+}
+
+// The last progress line: counts, time, throughput and peak memory.
+void PrintSummary(size_t num_datasets,
+                  size_t num_failed,
+                  int num_workers,
+                  double elapsed_s,
+                  const std::string& jsonl_path) {
+  struct rusage usage;
+  const double peak_rss_mb =
+      ::getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss / 1024.0 : 0.0;
+  char summary[200];
+  std::snprintf(
+      summary,
+      sizeof(summary),
+      "%zu datasets, %zu ok, %zu failed, %.2f s (%.1f datasets/s, "
+      "%d jobs, peak RSS %.1f MB)",
+      num_datasets,
+      num_datasets - num_failed,
+      num_failed,
+      elapsed_s,
+      elapsed_s > 0.0 ? static_cast<double>(num_datasets) / elapsed_s : 0.0,
+      num_workers,
+      peak_rss_mb);
+  std::cerr << "odocal batch: " << summary << "; wrote " << jsonl_path << "\n";
+}
+
+}  // namespace
+
+int RunBatch(int argc, char** argv) {
+  BatchCommand command;
+  int exit_code = kExitOk;
+  if (!ParseBatchCommand(argc, argv, &command, &exit_code)) return exit_code;
+  const std::vector<std::string>& datasets = command.datasets;
 
   JsonlWriter writer;
-  if (!writer.Open(jsonl_path, &error)) {
+  std::string error;
+  if (!writer.Open(command.jsonl_path, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-
-  const size_t n = datasets.size();
-  const size_t num_workers = std::min<size_t>(static_cast<size_t>(jobs), n);
-  const size_t window = 2 * std::max<size_t>(1, num_workers);
-  std::atomic<size_t> next_index{0};
-  std::mutex mutex;
-  std::condition_variable changed;
-  size_t next_to_write = 0;     // Guarded by 'mutex'.
-  bool stop = false;            // Guarded by 'mutex'.
-  std::map<size_t, Item> done;  // Guarded by 'mutex'; at most 'window'.
-
-  auto work = [&]() {
-    while (true) {
-      const size_t i = next_index.fetch_add(1);
-      if (i >= n) return;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        changed.wait(lock, [&] { return stop || i < next_to_write + window; });
-        if (stop) return;
-      }
-      Item item = Process(datasets[i], options);
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        done.emplace(i, std::move(item));
-      }
-      changed.notify_all();
-    }
-  };
-  std::vector<std::thread> workers;
-  for (size_t w = 0; w < num_workers; ++w) workers.emplace_back(work);
-
   const auto start = std::chrono::steady_clock::now();
+  const size_t n = datasets.size();
   size_t failed = 0;
-  bool write_ok = true;
-  for (size_t k = 0; k < n; ++k) {
-    Item item;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      changed.wait(lock, [&] { return done.count(k) > 0; });
-      auto it = done.find(k);
-      item = std::move(it->second);
-      done.erase(it);
-      next_to_write = k + 1;
-    }
-    changed.notify_all();
-    for (const std::string& warning : item.warnings) {
-      std::cerr << "odocal: " << datasets[k] << ": warning: " << warning
-                << "\n";
-    }
-    if (!item.ok) ++failed;
-    std::cerr << "odocal batch: [" << k + 1 << "/" << n << "] " << datasets[k]
-              << ": " << item.message << "\n";
-    if (!writer.WriteLine(item.line, &error)) {
-      write_ok = false;
-      std::lock_guard<std::mutex> lock(mutex);
-      stop = true;
-      break;
-    }
-  }
-  changed.notify_all();
-  for (std::thread& worker : workers) worker.join();
-  if (!write_ok || !writer.Commit(&error)) {
+  std::string write_error;
+  const bool all_written = CalibrateMany(
+      datasets,
+      command.options,
+      [&](const BatchItem& item) {
+        for (const std::string& warning : item.warnings) {
+          std::cerr << "odocal: " << item.input << ": warning: " << warning
+                    << "\n";
+        }
+        if (!item.ok) ++failed;
+        std::cerr << "odocal batch: [" << item.index + 1 << "/" << n << "] "
+                  << item.input << ": " << ProgressMessage(item) << "\n";
+        return writer.WriteLine(item.json_line, &write_error);
+      },
+      &error);
+  if (!all_written || !writer.Commit(&error)) {
     writer.Abandon();
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << (write_error.empty() ? error : write_error)
+              << "\n";
     return kExitInput;
   }
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  struct rusage usage;
-  const double peak_rss_mb =
-      ::getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss / 1024.0 : 0.0;
-  char summary[200];
-  std::snprintf(summary,
-                sizeof(summary),
-                "%zu datasets, %zu ok, %zu failed, %.2f s (%.1f datasets/s, "
-                "%zu jobs, peak RSS %.1f MB)",
-                n,
-                n - failed,
-                failed,
-                elapsed_s,
-                elapsed_s > 0.0 ? static_cast<double>(n) / elapsed_s : 0.0,
-                num_workers,
-                peak_rss_mb);
-  std::cerr << "odocal batch: " << summary << "; wrote " << jsonl_path << "\n";
+  PrintSummary(
+      n, failed, command.options.NumWorkers(n), elapsed_s, command.jsonl_path);
   return failed == 0 ? kExitOk : kExitEstimation;
 }
 

@@ -124,7 +124,8 @@ int RunCalibrate(int argc, char** argv) {
   }
 
   CalibrationResult result;
-  if (!Calibrate(dataset, options, &result, &error)) {
+  if (!Calibrate(dataset, options, &result, &error) ||
+      !result.IsUsable(&error)) {
     std::cerr << "odocal: estimation failed: " << error << "\n";
     return kExitEstimation;
   }

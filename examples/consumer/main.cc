@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   }
   odocal::CalibrationOptions options;  // Every method the dataset supports.
   odocal::CalibrationResult result;
-  if (!odocal::Calibrate(dataset, options, &result, &error)) {
+  if (!odocal::Calibrate(dataset, options, &result, &error) ||
+      !result.IsUsable(&error)) {
     std::cerr << "odocal_consumer: estimation failed: " << error << "\n";
     return 4;
   }

@@ -64,12 +64,19 @@ struct CalibrationResult {
 
   // The record of 'method', or null.
   const MethodEstimate* Find(const std::string& method) const;
+
+  // True when every estimate is usable; otherwise false, and 'reason' (may
+  // be null) is "<method>: <why>" of the first that is not.
+  bool IsUsable(std::string* reason = nullptr) const;
 };
 
 // Runs the methods of 'options' on 'dataset'. Returns false and fills
-// 'error' (one line naming the method and the reason) when the options are
-// invalid, a requested method is not supported by the dataset, or an
-// estimate is degenerate; 'result' then holds what was computed so far.
+// 'error' (may be null; one line) when 'result' is null, the options or the
+// nominal robot are invalid, or no method can calibrate the dataset. A
+// method that cannot estimate from this data (a requested method the
+// dataset does not support, a degenerate estimate) is not an error: its
+// record has usable = false and the reason, and result->IsUsable() says
+// whether every method succeeded (what `odocal calibrate` exits 4 on).
 bool Calibrate(const Dataset& dataset,
                const CalibrationOptions& options,
                CalibrationResult* result,

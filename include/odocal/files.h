@@ -8,8 +8,8 @@
 
 namespace odocal {
 
-// Returns false and fills 'error' ("<path>: <reason>") when the file cannot
-// be written; the target is then left as it was.
+// Returns false and fills 'error' (may be null; "<path>: <reason>") when the
+// file cannot be written; the target is then left as it was.
 bool WriteFileAtomically(const std::string& path,
                          const std::string& content,
                          std::string* error);
@@ -26,7 +26,9 @@ struct FileContent {
 bool WriteFilesAtomically(const std::vector<FileContent>& files,
                           std::string* error);
 
-// Formats a double so that it reads back to the same value ("%.17g").
+// Formats a double with the fewest significant digits that read back to the
+// same value (std::to_chars), in printf %g layout with at least 15 digits of
+// precision: 0.385 -> "0.385", 10000 -> "10000", 1e-7 -> "1e-07", 4 -> "4".
 std::string FormatDouble(double value);
 
 }  // namespace odocal

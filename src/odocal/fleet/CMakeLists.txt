@@ -1,1 +1,11 @@
-target_sources(odocal PRIVATE calibration.cc report.cc)
+target_sources(odocal PRIVATE
+  batch.cc
+  calibrate.cc
+  report.cc
+  report_panels.cc
+  report_plot_area.cc
+  report_runs.cc
+  result_json.cc
+  result_table.cc
+  ros_params.cc
+  text_format.cc)

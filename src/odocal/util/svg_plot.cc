@@ -230,11 +230,43 @@ std::string SvgEscape(const std::string& text) {
       case '"':
         out += "&quot;";
         break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
-        out += c;
+        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
     }
   }
   return out;
+}
+
+std::string SvgPx(double value_px) { return Num(value_px); }
+
+SvgWriter::SvgWriter() : svg_("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n") {}
+
+void SvgWriter::StartTag(const std::string& tag, const Attributes& attributes) {
+  svg_ += '<';
+  svg_ += tag;
+  for (const auto& [name, value] : attributes) {
+    svg_ += ' ' + name + "=\"" + SvgEscape(value) + '"';
+  }
+}
+
+void SvgWriter::Open(const std::string& tag, const Attributes& attributes) {
+  StartTag(tag, attributes);
+  svg_ += ">\n";
+}
+
+void SvgWriter::Close(const std::string& tag) { svg_ += "</" + tag + ">\n"; }
+
+void SvgWriter::Element(const std::string& tag, const Attributes& attributes) {
+  StartTag(tag, attributes);
+  svg_ += "/>\n";
+}
+
+void SvgWriter::Text(const Attributes& attributes, const std::string& text) {
+  StartTag("text", attributes);
+  svg_ += '>' + SvgEscape(text) + "</text>\n";
 }
 
 std::string RenderSvgFigure(const std::string& title,

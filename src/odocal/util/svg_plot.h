@@ -1,10 +1,13 @@
-// A minimal hand-written SVG line-plot renderer for reports and the paper's
-// figures: panels side by side, each with linear or log axes, tick labels,
-// a legend and one polyline (with point markers) per series.
+// The one SVG writer of odocal: SvgWriter writes a document element by
+// element (what the calibration report draws with), and RenderSvgFigure a
+// line-plot figure for the paper's figures and the track design: panels side
+// by side, each with linear or log axes, tick labels, a legend and one
+// polyline (with point markers) per series.
 #ifndef ODOCAL_UTIL_SVG_PLOT_H_
 #define ODOCAL_UTIL_SVG_PLOT_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace odocal::internal {
@@ -33,8 +36,38 @@ std::string RenderSvgFigure(const std::string& title,
                             const std::vector<SvgPanel>& panels,
                             int columns = 0);
 
-// Escapes &, <, >, " for SVG text.
+// Escapes &, <, >, " and ' for SVG text and attribute values, and drops the
+// control characters XML 1.0 does not allow (all below 0x20 but tab).
 std::string SvgEscape(const std::string& text);
+
+// Pixel coordinates as SVG attribute text: fixed point, two decimals.
+std::string SvgPx(double value_px);
+
+// An SVG document written element by element, one per line. Attributes are
+// written in the given order and escaped (SvgEscape), as is text content.
+class SvgWriter {
+ public:
+  using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+  // Starts the document with the XML declaration.
+  SvgWriter();
+
+  // <tag attributes...> and, later, its </tag>.
+  void Open(const std::string& tag, const Attributes& attributes = {});
+  void Close(const std::string& tag);
+  // <tag attributes.../>
+  void Element(const std::string& tag, const Attributes& attributes);
+  // <text attributes...>text</text>
+  void Text(const Attributes& attributes, const std::string& text);
+
+  // The document so far.
+  const std::string& svg() const { return svg_; }
+
+ private:
+  void StartTag(const std::string& tag, const Attributes& attributes);
+
+  std::string svg_;
+};
 
 }  // namespace odocal::internal
 

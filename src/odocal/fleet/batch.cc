@@ -1,0 +1,124 @@
+// CalibrateMany: the batch engine on the one worker pool (RunOrdered).
+#include "odocal/batch.h"
+
+#include <algorithm>
+#include <exception>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "nlohmann/json.hpp"
+#include "odocal/dataset.h"
+#include "odocal/util/ordered_parallel.h"
+
+namespace odocal {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+// Thrown by the consumer to stop RunOrdered when on_result returns false.
+struct StoppedByCaller {};
+
+BatchItem ErrorItem(BatchItem item, const std::string& message) {
+  item.ok = false;
+  item.error = message;
+  // Invalid UTF-8 (e.g. in a path) is replaced rather than thrown on.
+  item.json_line = Json{{"dataset", item.input}, {"error", message}}.dump(
+      -1, ' ', false, Json::error_handler_t::replace);
+  return item;
+}
+
+BatchItem LoadAndCalibrate(const std::string& path,
+                           const CalibrationOptions& options) {
+  BatchItem item;
+  item.input = path;
+  Dataset dataset;
+  std::string error;
+  if (!LoadDataset(path, &dataset, &error)) {
+    return ErrorItem(std::move(item), error);
+  }
+  item.warnings = dataset.warnings;
+  if (!Calibrate(dataset, options, &item.result, &error) ||
+      !item.result.IsUsable(&error)) {
+    return ErrorItem(std::move(item), "estimation failed: " + error);
+  }
+  item.ok = true;
+  // What `odocal calibrate --json` writes, on one line: the same JSON value,
+  // the same key order, the same numbers.
+  item.json_line = ResultToJson(item.result, /*indent=*/-1);
+  return item;
+}
+
+}  // namespace
+
+bool BatchOptions::IsValid(std::string* error) const {
+  if (jobs < 0) {
+    return Fail(error,
+                "jobs: expected a count >= 0, got " + std::to_string(jobs));
+  }
+  return calibration.IsValid(error);
+}
+
+int BatchOptions::NumWorkers(size_t num_datasets) const {
+  const int threads =
+      jobs > 0
+          ? jobs
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return static_cast<int>(
+      std::min<size_t>(static_cast<size_t>(threads), num_datasets));
+}
+
+BatchItem CalibrateOne(const std::string& path,
+                       const CalibrationOptions& options) {
+  BatchItem item;
+  item.input = path;
+  try {
+    return LoadAndCalibrate(path, options);
+  } catch (const std::exception& e) {
+    return ErrorItem(std::move(item),
+                     std::string("internal error: ") + e.what());
+  } catch (...) {
+    return ErrorItem(std::move(item), "internal error: unknown exception");
+  }
+}
+
+bool CalibrateMany(const std::vector<std::string>& paths,
+                   const BatchOptions& options,
+                   const std::function<bool(const BatchItem&)>& on_result,
+                   std::string* error) {
+  if (!options.IsValid(error)) return false;
+  if (!on_result) return Fail(error, "CalibrateMany: no on_result callback");
+  const int workers = options.NumWorkers(paths.size());
+  const size_t window = options.window > 0
+                            ? options.window
+                            : 2 * static_cast<size_t>(std::max(1, workers));
+  try {
+    internal::RunOrdered<BatchItem>(
+        paths.size(),
+        workers,
+        window,
+        [&](size_t i) {
+          BatchItem item = CalibrateOne(paths[i], options.calibration);
+          item.index = i;
+          return item;
+        },
+        [&](size_t, BatchItem item) {
+          if (!on_result(item)) throw StoppedByCaller();
+        });
+  } catch (const StoppedByCaller&) {
+    return Fail(error, "CalibrateMany: stopped by on_result");
+  } catch (const std::exception& e) {
+    return Fail(error,
+                std::string("CalibrateMany: on_result threw: ") + e.what());
+  } catch (...) {
+    return Fail(error, "CalibrateMany: on_result threw");
+  }
+  return true;
+}
+
+}  // namespace odocal

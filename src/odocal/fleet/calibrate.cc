@@ -1,0 +1,148 @@
+// Calibrate: runs the requested methods on a dataset and collects one
+// estimate record per method, with Borenstein's measure before and after.
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "odocal/calibration.h"
+
+namespace odocal {
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+// The dataset's description: name, nominal robot, run counts and truth.
+CalibrationResult DescribeDataset(const Dataset& dataset) {
+  CalibrationResult out;
+  out.dataset_name = dataset.name;
+  out.dataset_format = dataset.format;
+  out.nominal = dataset.robot;
+  out.type = dataset.type;
+  out.side_m = dataset.side_m;
+  for (const DatasetRun& run : dataset.runs) {
+    if (run.direction == Direction::kCw) {
+      ++out.num_cw;
+    } else if (run.direction == Direction::kCcw) {
+      ++out.num_ccw;
+    } else {
+      ++out.num_trajectories;
+    }
+  }
+  out.has_truth = dataset.has_truth;
+  out.truth = dataset.truth;
+  out.truth_model = dataset.truth_model;
+  return out;
+}
+
+// The estimate of 'method' with, when usable and the dataset has return
+// errors, Borenstein's measure of the residual end errors: measured end
+// minus the end the corrected robot integrates from each run's counts.
+MethodEstimate EstimateWithResidualErrors(Method method,
+                                          const Dataset& dataset,
+                                          const MethodInputs& inputs,
+                                          const RefinementOptions& options) {
+  MethodEstimate estimate = Estimate(method, inputs, options);
+  if (estimate.usable && inputs.return_errors) {
+    ReturnErrors after;
+    if (ComputeReturnErrors(dataset, estimate.corrected, &after, nullptr)) {
+      estimate.after = MeasureFromReturnErrors(after);
+    }
+  }
+  return estimate;
+}
+
+// The option, else "refined" when estimated, else "umbmark" when estimated.
+std::string ChooseRosMethod(const CalibrationResult& result,
+                            const std::string& requested) {
+  if (!requested.empty()) return requested;
+  for (const char* method : {"refined", "umbmark"}) {
+    if (result.Find(method) != nullptr) return method;
+  }
+  return "";
+}
+
+}  // namespace
+
+bool CalibrationOptions::IsValid(std::string* error) const {
+  for (const std::string& method : methods) {
+    if (!IsKnownMethod(method)) {
+      return Fail(error, "unknown method \"" + method + "\"");
+    }
+  }
+  if (!ros_method.empty()) {
+    if (!IsKnownMethod(ros_method)) {
+      return Fail(error, "unknown ros method \"" + ros_method + "\"");
+    }
+    if (!methods.empty() &&
+        std::find(methods.begin(), methods.end(), ros_method) ==
+            methods.end()) {
+      return Fail(error,
+                  "ros method \"" + ros_method + "\" is not among the methods");
+    }
+  }
+  return true;
+}
+
+const MethodEstimate* CalibrationResult::Find(const std::string& method) const {
+  for (const MethodEstimate& estimate : estimates) {
+    if (estimate.method == method) return &estimate;
+  }
+  return nullptr;
+}
+
+bool CalibrationResult::IsUsable(std::string* reason) const {
+  for (const MethodEstimate& estimate : estimates) {
+    if (!estimate.usable) {
+      return Fail(reason, estimate.method + ": " + estimate.reason);
+    }
+  }
+  return true;
+}
+
+bool Calibrate(const Dataset& dataset,
+               const CalibrationOptions& options,
+               CalibrationResult* result,
+               std::string* error) {
+  if (result == nullptr) return Fail(error, "Calibrate: null result");
+  if (!options.IsValid(error)) return false;
+  std::string robot_error;
+  if (!dataset.robot.IsValid(&robot_error)) {
+    return Fail(error, "robot: " + robot_error);
+  }
+
+  CalibrationResult out = DescribeDataset(dataset);
+  const MethodInputs inputs = PrepareMethodInputs(dataset);
+  if (inputs.return_errors) {
+    out.before = MeasureFromReturnErrors(*inputs.return_errors);
+    out.return_errors = inputs.return_errors;
+  }
+
+  const std::vector<std::string> methods =
+      options.methods.empty() ? SupportedMethods(dataset) : options.methods;
+  if (methods.empty()) {
+    *result = std::move(out);
+    return Fail(error,
+                "no method can calibrate this dataset: " +
+                    (inputs.no_return_errors_reason.empty()
+                         ? std::string("it has no UMBmark runs")
+                         : inputs.no_return_errors_reason));
+  }
+  for (const std::string& name : methods) {
+    Method method;
+    if (!ParseMethod(name, &method)) {  // IsValid() admits known names only.
+      *result = std::move(out);
+      return Fail(error, "unknown method \"" + name + "\"");
+    }
+    out.estimates.push_back(EstimateWithResidualErrors(
+        method, dataset, inputs, options.refinement));
+  }
+  out.ros_method = ChooseRosMethod(out, options.ros_method);
+  *result = std::move(out);
+  return true;
+}
+
+}  // namespace odocal

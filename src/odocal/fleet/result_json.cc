@@ -1,0 +1,158 @@
+// ResultToJson: the result object of CONTRACT (format "odocal-result/1").
+//
+// Numbers are written as nlohmann::json writes doubles (shortest round
+// trip; inf and nan become null, since JSON has neither).
+#include <optional>
+#include <string>
+
+#include "nlohmann/json.hpp"
+#include "odocal/calibration.h"
+
+namespace odocal {
+
+using Json = nlohmann::ordered_json;
+
+// nlohmann::json adapters (found by argument-dependent lookup, hence in
+// namespace odocal and named as nlohmann requires) for the blocks that
+// appear more than once.
+void to_json(Json& json, const CentreOfGravity& centre) {
+  json = Json{{"x_m", centre.x_m}, {"y_m", centre.y_m}};
+}
+
+void to_json(Json& json, const SystematicErrorMeasure& measure) {
+  json = Json{{"cw", measure.cw},
+              {"ccw", measure.ccw},
+              {"e_max_syst_m", measure.e_max_syst_m}};
+}
+
+void to_json(Json& json, const RobotParams& robot) {
+  json = Json{{"wheel_diameter_left_m", robot.wheel_diameter_left_m},
+              {"wheel_diameter_right_m", robot.wheel_diameter_right_m},
+              {"wheelbase_m", robot.wheelbase_m},
+              {"counts_per_rev", robot.counts_per_rev}};
+}
+
+namespace {
+
+// {"E_b", "E_d"[, "E_s"]}: an estimate, a start, a truth or their difference.
+Json RatiosToJson(double e_b, double e_d, std::optional<double> e_s) {
+  Json json = Json{{"E_b", e_b}, {"E_d", e_d}};
+  if (e_s) json["E_s"] = *e_s;
+  return json;
+}
+
+Json CovarianceToJson(const Eigen::MatrixXd& covariance) {
+  Json rows = Json::array();
+  for (int i = 0; i < covariance.rows(); ++i) {
+    Json row = Json::array();
+    for (int j = 0; j < covariance.cols(); ++j) row.push_back(covariance(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The refinement's fields of an estimate's JSON (CONTRACT).
+void AddRefinementToJson(const RefinementRecord& record, Json* json) {
+  const RefinementResult& r = record.result;
+  if (r.usable) {
+    (*json)["E_b_std"] = r.e_b_std;
+    (*json)["E_d_std"] = r.e_d_std;
+    if (r.estimated_scale) (*json)["E_s_std"] = r.e_s_std;
+    if (r.covariance.size() > 0) {
+      (*json)["covariance"] = CovarianceToJson(r.covariance);
+    }
+  }
+  (*json)["final_cost"] = r.final_cost;
+  (*json)["iterations"] = r.iterations;
+  (*json)["ambiguous"] = r.ambiguous;
+  if (r.has_runner_up) {
+    Json runner_up =
+        RatiosToJson(r.runner_up.e_b,
+                     r.runner_up.e_d,
+                     r.estimated_scale ? std::optional<double>(r.runner_up.e_s)
+                                       : std::nullopt);
+    runner_up["final_cost"] = r.runner_up.cost;
+    (*json)["runner_up"] = runner_up;
+  }
+  (*json)["start"] =
+      RatiosToJson(record.start.e_b, record.start.e_d, std::nullopt);
+  if (!r.message.empty()) (*json)["solver_message"] = r.message;
+}
+
+Json EstimateToJson(const MethodEstimate& estimate,
+                    const CalibrationResult& result) {
+  const std::optional<double> e_s = estimate.EstimatedScale();
+  Json json = RatiosToJson(estimate.e_b, estimate.e_d, e_s);
+  if (estimate.closed_form) {
+    json["alpha_rad"] = estimate.closed_form->alpha_rad;
+    json["beta_rad"] = estimate.closed_form->beta_rad;
+    // null when beta = 0 (a straight side: R is infinite).
+    json["radius_m"] = estimate.closed_form->radius_m;
+  }
+  json["wheelbase_m"] = estimate.corrected.wheelbase_m;
+  json["wheel_diameter_left_m"] = estimate.corrected.wheel_diameter_left_m;
+  json["wheel_diameter_right_m"] = estimate.corrected.wheel_diameter_right_m;
+  if (estimate.refinement) AddRefinementToJson(*estimate.refinement, &json);
+  json["usable"] = estimate.usable;
+  if (!estimate.reason.empty()) json["reason"] = estimate.reason;
+  if (estimate.after) {
+    json["e_max_syst_after_m"] = estimate.after->e_max_syst_m;
+    json["residual_errors_after"] = *estimate.after;
+  }
+  if (result.has_truth) {
+    json["error"] = RatiosToJson(
+        estimate.e_b - result.truth.e_b,
+        estimate.e_d - result.truth.e_d,
+        e_s ? std::optional<double>(*e_s - result.truth.e_s) : std::nullopt);
+  }
+  return json;
+}
+
+void AddReturnErrorsToJson(const ReturnErrors& errors, Json* json) {
+  (*json)["return_errors"] =
+      Json{{"cw", CentreOfGravity{errors.x_cw_m, errors.y_cw_m}},
+           {"ccw", CentreOfGravity{errors.x_ccw_m, errors.y_ccw_m}}};
+  Json per_run = Json::array();
+  for (const RunReturnError& run : errors.runs) {
+    per_run.push_back(Json{{"id", run.id},
+                           {"direction", DirectionName(run.direction)},
+                           {"x_m", run.x_m},
+                           {"y_m", run.y_m}});
+  }
+  (*json)["run_return_errors"] = per_run;
+}
+
+}  // namespace
+
+std::string ResultToJson(const CalibrationResult& result, int indent) {
+  Json json = Json::object();
+  json["format"] = "odocal-result/1";
+  json["dataset"] = result.dataset_name;
+  json["nominal"] = result.nominal;
+  json["experiment"] = ExperimentTypeName(result.type);
+  if (result.type == ExperimentType::kUmbmark) json["side_m"] = result.side_m;
+  json["runs"] = Json{{"cw", result.num_cw},
+                      {"ccw", result.num_ccw},
+                      {"trajectories", result.num_trajectories}};
+  if (result.return_errors) AddReturnErrorsToJson(*result.return_errors, &json);
+  if (result.before) {
+    json["e_max_syst_before_m"] = result.before->e_max_syst_m;
+  }
+  Json estimates = Json::object();
+  for (const MethodEstimate& estimate : result.estimates) {
+    estimates[estimate.method] = EstimateToJson(estimate, result);
+  }
+  json["estimates"] = estimates;
+  if (!result.ros_method.empty()) json["ros_method"] = result.ros_method;
+  if (result.has_truth) {
+    Json truth =
+        RatiosToJson(result.truth.e_b, result.truth.e_d, result.truth.e_s);
+    truth["diameter_model"] = DiameterModelName(result.truth_model);
+    json["truth"] = truth;
+  }
+  // Invalid UTF-8 in names or ids is replaced, not thrown on (no exception
+  // crosses the API).
+  return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
+}  // namespace odocal
