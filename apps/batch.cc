@@ -154,6 +154,20 @@ class JsonlWriter {
   std::FILE* file_ = nullptr;
 };
 
+// Keeps the datasets k (input position) with k mod count = index.
+void SelectShard(size_t index,
+                 size_t count,
+                 std::vector<std::string>* datasets) {
+  const size_t total = datasets->size();
+  std::vector<std::string> mine;
+  for (size_t k = index; k < total; k += count) {
+    mine.push_back(std::move((*datasets)[k]));
+  }
+  datasets->swap(mine);
+  std::cerr << "odocal batch: shard " << index << "/" << count << ": "
+            << datasets->size() << " of " << total << " datasets\n";
+}
+
 // The parsed command line.
 struct BatchCommand {
   std::vector<std::string> datasets;  // After --manifest and --shard.
@@ -238,16 +252,7 @@ bool ParseBatchCommand(int argc,
     *exit_code = kExitInput;
     return false;
   }
-  if (shard_count > 1) {
-    const size_t total = datasets.size();
-    std::vector<std::string> mine;
-    for (size_t k = shard_index; k < datasets.size(); k += shard_count) {
-      mine.push_back(std::move(datasets[k]));
-    }
-    datasets.swap(mine);
-    std::cerr << "odocal batch: shard " << shard_index << "/" << shard_count
-              << ": " << datasets.size() << " of " << total << " datasets\n";
-  }
+  if (shard_count > 1) SelectShard(shard_index, shard_count, &datasets);
   return true;
 }
 

@@ -1,8 +1,10 @@
 // odocal calibrate: estimates E_b and E_d of a dataset with the closed forms
 // (and any other method the library offers), prints a comparison table and
 // writes the result JSON and a ros2_control parameter file (CONTRACT).
+#include <algorithm>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/calibration_flags.h"
@@ -25,13 +27,54 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return joined;
 }
 
-}  // namespace
-
-int RunCalibrate(int argc, char** argv) {
-  MethodFlags method_flags;
+// The parsed command line.
+struct CalibrateCommand {
+  std::string dataset;
+  CalibrationOptions options;
   std::string report_path;
   std::string json_path;
   std::string ros_params_path;
+};
+
+// Checks the output flags against each other; prints the usage error.
+bool ValidateOutputFlags(const FlagSet& flags,
+                         const CalibrateCommand& command) {
+  const std::pair<const char*, const std::string*> outputs[] = {
+      {"report", &command.report_path},
+      {"json", &command.json_path},
+      {"ros_params", &command.ros_params_path}};
+  for (const auto& [name, path] : outputs) {
+    if (flags.WasSet(name) && path->empty()) {
+      flags.PrintUsageError("--" + std::string(name) + ": empty file name");
+      return false;
+    }
+  }
+  std::string error;
+  if (!command.options.IsValid(&error)) {
+    flags.PrintUsageError("--ros_method: " + error);
+    return false;
+  }
+  // Without --ros_method the default must be among explicit --methods.
+  const std::vector<std::string>& methods = command.options.methods;
+  if (!command.ros_params_path.empty() && command.options.ros_method.empty() &&
+      !methods.empty() &&
+      std::find(methods.begin(), methods.end(), "refined") == methods.end() &&
+      std::find(methods.begin(), methods.end(), "umbmark") == methods.end()) {
+    flags.PrintUsageError(
+        "--ros_params: the default method (refined, else umbmark) is not "
+        "among --methods; give --ros_method");
+    return false;
+  }
+  return true;
+}
+
+// Parses and validates the flags; returns false with 'exit_code' set when
+// the command must stop (--help or a usage error).
+bool ParseCalibrateCommand(int argc,
+                           char** argv,
+                           CalibrateCommand* command,
+                           int* exit_code) {
+  MethodFlags method_flags;
   std::string ros_method;
   FlagSet flags(
       "calibrate DATASET [flags]",
@@ -41,97 +84,58 @@ int RunCalibrate(int argc, char** argv) {
           JoinNames(KnownMethodNames()) + ".");
   AddMethodFlags(&flags, &method_flags);
   flags.AddString("report",
-                  &report_path,
+                  &command->report_path,
                   "write an SVG report (paths, return-error scatter before "
                   "and after correction, methods table) to this file");
   flags.AddString("json",
-                  &json_path,
+                  &command->json_path,
                   "write the result JSON (odocal-result/1) to this file");
   flags.AddString("ros_params",
-                  &ros_params_path,
+                  &command->ros_params_path,
                   "write a ros2_control diff_drive_controller parameter file");
   flags.AddString("ros_method",
                   &ros_method,
                   "method whose parameters --ros_params writes (default: "
                   "refined when estimated, else umbmark)");
   std::vector<std::string> positionals;
-  int exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
-    return exit_code;
-  }
+  *exit_code = kExitOk;
+  if (!flags.ParseOrExit(argc, argv, &positionals, exit_code)) return false;
+  *exit_code = kExitUsage;
   if (positionals.empty()) {
     flags.PrintUsageError("a DATASET directory is required");
-    return kExitUsage;
+    return false;
   }
   if (positionals.size() > 1) {
     flags.PrintUsageError("unexpected argument '" + positionals[1] + "'");
-    return kExitUsage;
+    return false;
   }
-
-  CalibrationOptions options;
+  command->dataset = positionals[0];
   std::string error;
-  if (!ApplyMethodFlags(flags, method_flags, &options, &error)) {
+  if (!ApplyMethodFlags(flags, method_flags, &command->options, &error)) {
     flags.PrintUsageError(error);
-    return kExitUsage;
+    return false;
   }
   if (flags.WasSet("ros_method")) {
-    if (ros_params_path.empty()) {
+    if (command->ros_params_path.empty()) {
       flags.PrintUsageError("--ros_method needs --ros_params");
-      return kExitUsage;
+      return false;
     }
-    options.ros_method = ros_method;
+    command->options.ros_method = ros_method;
   }
-  if (flags.WasSet("report") && report_path.empty()) {
-    flags.PrintUsageError("--report: empty file name");
-    return kExitUsage;
-  }
-  if (flags.WasSet("json") && json_path.empty()) {
-    flags.PrintUsageError("--json: empty file name");
-    return kExitUsage;
-  }
-  if (flags.WasSet("ros_params") && ros_params_path.empty()) {
-    flags.PrintUsageError("--ros_params: empty file name");
-    return kExitUsage;
-  }
-  if (!options.IsValid(&error)) {
-    flags.PrintUsageError("--ros_method: " + error);
-    return kExitUsage;
-  }
-  // Without --ros_method the default must be among explicit --methods.
-  if (!ros_params_path.empty() && options.ros_method.empty() &&
-      !options.methods.empty()) {
-    bool has_default = false;
-    for (const std::string& method : options.methods) {
-      has_default |= method == "refined" || method == "umbmark";
-    }
-    if (!has_default) {
-      flags.PrintUsageError(
-          "--ros_params: the default method (refined, else umbmark) is not "
-          "among --methods; give --ros_method");
-      return kExitUsage;
-    }
-  }
+  if (!ValidateOutputFlags(flags, *command)) return false;
+  *exit_code = kExitOk;
+  return true;
+}
 
-  Dataset dataset;
-  if (!LoadDataset(positionals[0], &dataset, &error)) {
-    std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
+// Writes the requested files (all or none) and prints the table.
+int WriteOutputs(const CalibrateCommand& command,
+                 const Dataset& dataset,
+                 const CalibrationResult& result) {
+  std::vector<FileContent> outputs;
+  if (!command.json_path.empty()) {
+    outputs.push_back({command.json_path, ResultToJson(result) + "\n"});
   }
-  std::cerr << "odocal: loaded " << dataset.runs.size() << " runs from "
-            << positionals[0] << "\n";
-  for (const std::string& warning : dataset.warnings) {
-    std::cerr << "odocal: warning: " << warning << "\n";
-  }
-
-  CalibrationResult result;
-  if (!Calibrate(dataset, options, &result, &error) ||
-      !result.IsUsable(&error)) {
-    std::cerr << "odocal: estimation failed: " << error << "\n";
-    return kExitEstimation;
-  }
-
-  std::string ros_yaml;
-  if (!ros_params_path.empty()) {
+  if (!command.ros_params_path.empty()) {
     if (result.ros_method.empty() ||
         result.Find(result.ros_method) == nullptr) {
       std::cerr << "odocal: --ros_params: no estimate of the default method "
@@ -139,40 +143,63 @@ int RunCalibrate(int argc, char** argv) {
       return kExitUsage;
     }
     std::string warning;
-    ros_yaml = RosParamsYaml(result, result.ros_method, &warning);
+    outputs.push_back({command.ros_params_path,
+                       RosParamsYaml(result, result.ros_method, &warning)});
     if (!warning.empty()) std::cerr << "odocal: warning: " << warning << "\n";
   }
-
-  // Outputs only after every estimate succeeded, and all files or none.
-  std::vector<FileContent> outputs;
-  if (!json_path.empty()) {
-    outputs.push_back({json_path, ResultToJson(result) + "\n"});
-  }
-  if (!ros_params_path.empty()) outputs.push_back({ros_params_path, ros_yaml});
-  if (!report_path.empty()) {
+  std::string error;
+  if (!command.report_path.empty()) {
     std::string svg;
     if (!RenderCalibrationReportSvg(dataset, result, &svg, &error)) {
       std::cerr << "odocal: --report: " << error << "\n";
       return kExitInput;
     }
-    outputs.push_back({report_path, std::move(svg)});
+    outputs.push_back({command.report_path, std::move(svg)});
   }
   if (!WriteFilesAtomically(outputs, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  if (!report_path.empty()) {
-    std::cerr << "odocal: wrote " << report_path << "\n";
+  if (!command.report_path.empty()) {
+    std::cerr << "odocal: wrote " << command.report_path << "\n";
   }
   std::cout << FormatResultTable(result);
-  if (!json_path.empty()) {
-    std::cerr << "odocal: wrote " << json_path << "\n";
+  if (!command.json_path.empty()) {
+    std::cerr << "odocal: wrote " << command.json_path << "\n";
   }
-  if (!ros_params_path.empty()) {
-    std::cerr << "odocal: wrote " << ros_params_path << " ("
+  if (!command.ros_params_path.empty()) {
+    std::cerr << "odocal: wrote " << command.ros_params_path << " ("
               << result.ros_method << ")\n";
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int RunCalibrate(int argc, char** argv) {
+  CalibrateCommand command;
+  int exit_code = kExitOk;
+  if (!ParseCalibrateCommand(argc, argv, &command, &exit_code)) {
+    return exit_code;
+  }
+  Dataset dataset;
+  std::string error;
+  if (!LoadDataset(command.dataset, &dataset, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  std::cerr << "odocal: loaded " << dataset.runs.size() << " runs from "
+            << command.dataset << "\n";
+  for (const std::string& warning : dataset.warnings) {
+    std::cerr << "odocal: warning: " << warning << "\n";
+  }
+  CalibrationResult result;
+  if (!Calibrate(dataset, command.options, &result, &error) ||
+      !result.IsUsable(&error)) {
+    std::cerr << "odocal: estimation failed: " << error << "\n";
+    return kExitEstimation;
+  }
+  return WriteOutputs(command, dataset, result);
 }
 
 }  // namespace odocal::apps
