@@ -212,7 +212,7 @@ odocal("non-numeric-time", manifest(),
        'cw-01.csv:3: t_s: expected a number, got "0.1s"',
        csv=CSV.replace("0.1,10,10", "0.1s,10,10"))
 odocal("backwards-time", manifest(),
-       "cw-01.csv:5: t_s: time does not increase (0.10000000000000001 after 0.20000000000000001)",
+       "cw-01.csv:5: t_s: time does not increase (0.1 after 0.2)",
        csv=CSV.replace("0.3,30,30", "0.1,30,30"))
 odocal("repeated-time", manifest(), "cw-01.csv:4: t_s: time does not increase",
        csv=CSV.replace("0.2,20,20", "0.1,20,20"))
