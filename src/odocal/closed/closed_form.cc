@@ -7,14 +7,12 @@
 
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using internal::Fail;
 
 // alpha and beta of one form before E_b and E_d are derived from them.
 struct AlphaBeta {

@@ -18,8 +18,8 @@
 #include <cmath>
 #include <vector>
 
-#include "odocal/types.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/types.h"
 
 namespace odocal::internal {
 

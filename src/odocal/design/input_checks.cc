@@ -4,11 +4,6 @@
 
 namespace odocal::internal {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
 bool IsPositiveFinite(double value) {
   return value > 0.0 && std::isfinite(value);
 }

@@ -7,11 +7,9 @@
 #include <string>
 
 #include "odocal/types.h"
+#include "odocal/util/fail.h"  // Fail, used by every design file.
 
 namespace odocal::internal {
-
-// Sets *error (when not null) to 'message'; returns false.
-bool Fail(std::string* error, const std::string& message);
 
 bool IsPositiveFinite(double value);
 

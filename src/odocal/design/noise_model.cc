@@ -19,6 +19,9 @@ using internal::Fail;
 bool LoadNoiseTable(const std::string& path,
                     std::vector<std::pair<double, double>>* table,
                     std::string* error) {
+  // The CSV reader fills its message unconditionally.
+  std::string message;
+  if (error == nullptr) error = &message;
   internal::CsvOptions csv_options;
   csv_options.skip_comments_and_blank_lines = true;
   internal::CsvTable csv;

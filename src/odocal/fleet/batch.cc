@@ -9,17 +9,15 @@
 
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
+#include "odocal/util/fail.h"
 #include "odocal/util/ordered_parallel.h"
 
 namespace odocal {
 namespace {
 
-using Json = nlohmann::ordered_json;
+using internal::Fail;
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using Json = nlohmann::ordered_json;
 
 // Thrown by the consumer to stop RunOrdered when on_result returns false.
 struct StoppedByCaller {};

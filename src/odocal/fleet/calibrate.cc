@@ -6,14 +6,12 @@
 #include <vector>
 
 #include "odocal/calibration.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using internal::Fail;
 
 // The dataset's description: name, nominal robot, run counts and truth.
 CalibrationResult DescribeDataset(const Dataset& dataset) {

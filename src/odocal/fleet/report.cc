@@ -7,10 +7,13 @@
 
 #include "odocal/fleet/report_panels.h"
 #include "odocal/fleet/report_runs.h"
+#include "odocal/util/fail.h"
 #include "odocal/util/svg_plot.h"
 
 namespace odocal {
 namespace {
+
+using internal::Fail;
 
 using internal::kReportPanelPx;
 using internal::RunGroup;
@@ -18,11 +21,6 @@ using internal::SvgPx;
 using internal::SvgWriter;
 
 constexpr double kTitlePx = 50.0;  // Height of the title band.
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // The columns: CW and CCW (also when empty, unless the dataset only has
 // trajectories), then the trajectories.

@@ -5,14 +5,12 @@
 #include <utility>
 
 #include "glog/logging.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using internal::Fail;
 
 // The closed form of 'method', or false for the refinement.
 bool AsClosedForm(Method method, ClosedFormMethod* closed_form) {

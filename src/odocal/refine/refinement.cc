@@ -12,29 +12,27 @@
 #include "odocal/refine/noise_groups.h"
 #include "odocal/refine/problem.h"
 #include "odocal/refine/terms.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
 
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using internal::Fail;
 
 bool ValidateInput(const Dataset& dataset,
                    const RefinementOptions& options,
                    const ErrorParams& start,
                    RefinementResult* result,
                    std::string* error) {
-  if (result == nullptr) return Fail("refinement: no result to fill", error);
+  if (result == nullptr) return Fail(error, "refinement: no result to fill");
   std::string message;
   if (!options.IsValid(&message)) {
-    return Fail("refinement options: " + message, error);
+    return Fail(error, "refinement options: " + message);
   }
-  if (!dataset.robot.IsValid(&message)) return Fail("robot: " + message, error);
+  if (!dataset.robot.IsValid(&message)) return Fail(error, "robot: " + message);
   for (double value : {start.e_b, start.e_d, start.e_s}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      return Fail("refinement start: E_b, E_d, E_s must be > 0", error);
+      return Fail(error, "refinement start: E_b, E_d, E_s must be > 0");
     }
   }
   return true;

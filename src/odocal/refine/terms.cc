@@ -9,9 +9,12 @@
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/util/fail.h"
 
 namespace odocal::internal {
 namespace {
+
+using internal::Fail;
 
 // A trajectory data set must turn at least this much in total to observe E_b.
 constexpr double kMinTotalTurn_rad = 0.5 * M_PI;
@@ -92,11 +95,6 @@ void AddSegments(const DatasetRun& run,
   }
 }
 
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
 // The log index of a UMBmark run's counts: an identical raw log already
 // converted, or a new (compressed) one.
 int EndTermLog(
@@ -136,7 +134,7 @@ bool BuildTerms(const Dataset& dataset,
                             run.ground_truth.size() >= 2;
     if (!trajectory && !run.has_end) {
       if (dataset.type == ExperimentType::kTrajectories) continue;
-      return Fail("run " + run.id + ": no measured end pose", error);
+      return Fail(error, "run " + run.id + ": no measured end pose");
     }
     // A run without a log drove the commanded square (CONVENTIONS §6/§7).
     std::vector<EncoderSample> commanded;
@@ -144,12 +142,12 @@ bool BuildTerms(const Dataset& dataset,
         RunCounts(dataset, run, &commanded, error);
     if (log == nullptr) return false;
     if (log->size() < 2) {
-      return Fail("run " + run.id + ": an encoder log needs at least 2 samples",
-                  error);
+      return Fail(
+          error, "run " + run.id + ": an encoder log needs at least 2 samples");
     }
     if (!IsSorted(*log)) {
-      return Fail("run " + run.id + ": encoder times are not increasing",
-                  error);
+      return Fail(error,
+                  "run " + run.id + ": encoder times are not increasing");
     }
     if (trajectory) {
       AddSegments(run, *log, segmentation, terms);
@@ -164,10 +162,10 @@ bool BuildTerms(const Dataset& dataset,
     if (run.direction == Direction::kCcw) ++terms->num_ccw;
   }
   if (terms->end_terms.empty() && terms->segments.empty()) {
-    return Fail(dataset.type == ExperimentType::kTrajectories
+    return Fail(error,
+                dataset.type == ExperimentType::kTrajectories
                     ? "no run with a ground-truth trajectory or a measured end"
-                    : "no run with a measured end pose",
-                error);
+                    : "no run with a measured end pose");
   }
   terms->estimate_scale = !terms->segments.empty();
   return true;

@@ -1,0 +1,233 @@
+// The error contract of include/odocal/odocal.h, checked across the public
+// API: every public function that takes a 'std::string* error' accepts a
+// null one, refuses invalid input with false (not a crash, not an abort),
+// and a method that cannot estimate from valid data says usable = false.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "odocal/odocal.h"
+
+namespace odocal {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A small valid UMBmark dataset with known errors, simulated.
+Dataset SmallSquare() {
+  SimulationOptions options;
+  options.side_m = 1.0;
+  options.runs_per_direction = 2;
+  options.errors = {0.99, 1.01, 1.0};
+  Dataset dataset;
+  EXPECT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
+  return dataset;
+}
+
+TEST(ErrorContractTest, TypesRefuseNonPositiveAndNonFiniteRobots) {
+  for (double bad : {0.0, -1.0, kNan, kInf}) {
+    RobotParams robot;
+    robot.wheelbase_m = bad;
+    EXPECT_FALSE(robot.IsValid(nullptr)) << bad;
+    robot = RobotParams();
+    robot.counts_per_rev = bad;
+    EXPECT_FALSE(robot.IsValid(nullptr)) << bad;
+  }
+  DiameterModel model;
+  EXPECT_FALSE(ParseDiameterModel("middle", &model));
+}
+
+TEST(ErrorContractTest, FilesRefuseUnwritablePathsWithANullError) {
+  EXPECT_FALSE(WriteFileAtomically("/nonexistent-dir/x.json", "{}", nullptr));
+  EXPECT_FALSE(WriteFilesAtomically(
+      {{"/nonexistent-dir/a", "a"}, {"/nonexistent-dir/b", "b"}}, nullptr));
+}
+
+TEST(ErrorContractTest, DatasetsRefuseMissingAndUnwritableDirectories) {
+  Dataset dataset;
+  EXPECT_FALSE(LoadDataset("/nonexistent-dir", &dataset, nullptr));
+  EXPECT_FALSE(LoadDataset("", &dataset, nullptr));
+  EXPECT_FALSE(WriteDataset(SmallSquare(), "/nonexistent-dir/sub", nullptr));
+  // A trajectory run without a log cannot get commanded counts.
+  Dataset trajectories;
+  trajectories.type = ExperimentType::kTrajectories;
+  trajectories.runs.resize(1);
+  std::vector<EncoderSample> storage;
+  EXPECT_EQ(RunCounts(trajectories, trajectories.runs[0], &storage, nullptr),
+            nullptr);
+}
+
+TEST(ErrorContractTest, SimulationRefusesDegenerateOptions) {
+  Dataset dataset;
+  const auto refused = [&](SimulationOptions options) {
+    return !options.IsValid(nullptr) &&
+           !SimulateUmbmark(options, &dataset, nullptr);
+  };
+  SimulationOptions options;
+  options.side_m = 0.0;
+  EXPECT_TRUE(refused(options));
+  options = SimulationOptions();
+  options.side_m = kNan;
+  EXPECT_TRUE(refused(options));
+  options = SimulationOptions();
+  options.runs_per_direction = 0;
+  EXPECT_TRUE(refused(options));
+  options = SimulationOptions();
+  options.dt_s = -0.1;
+  EXPECT_TRUE(refused(options));
+  options = SimulationOptions();
+  options.errors.e_b = 0.0;
+  EXPECT_TRUE(refused(options));
+  options = SimulationOptions();
+  options.nominal.wheelbase_m = kInf;
+  EXPECT_TRUE(refused(options));
+}
+
+TEST(ErrorContractTest, ClosedFormsRefuseDatasetsWithoutBothDirections) {
+  Dataset empty;
+  ReturnErrors errors;
+  EXPECT_FALSE(ComputeReturnErrors(empty, &errors, nullptr));
+  EXPECT_FALSE(ComputeReturnErrors(empty, RobotParams(), &errors, nullptr));
+  ClosedFormEstimate estimate;
+  // Return errors of zero runs: no mean to take.
+  EXPECT_FALSE(EstimateClosedForm(ClosedFormMethod::kUmbmark,
+                                  ReturnErrors(),
+                                  1.0,
+                                  RobotParams(),
+                                  &estimate,
+                                  nullptr));
+  ASSERT_TRUE(ComputeReturnErrors(SmallSquare(), &errors, nullptr));
+  for (double side_m : {0.0, -1.0, kNan}) {
+    EXPECT_FALSE(EstimateClosedForm(ClosedFormMethod::kCoupled,
+                                    errors,
+                                    side_m,
+                                    RobotParams(),
+                                    &estimate,
+                                    nullptr))
+        << side_m;
+  }
+}
+
+TEST(ErrorContractTest, RefinementRefusesDegenerateOptions) {
+  const Dataset dataset = SmallSquare();
+  RefinementResult result;
+  const auto refused = [&](const RefinementOptions& options) {
+    return !options.IsValid(nullptr) &&
+           !RefineCalibration(
+               dataset, options, ErrorParams(), &result, nullptr);
+  };
+  RefinementOptions options;
+  options.max_iterations = 0;
+  EXPECT_TRUE(refused(options));
+  options = RefinementOptions();
+  options.box.e_b_min = kNan;
+  EXPECT_TRUE(refused(options));
+  options = RefinementOptions();
+  options.box.e_b_min = 1.3;  // Above e_b_max.
+  EXPECT_TRUE(refused(options));
+  options = RefinementOptions();
+  options.loss_scale_m = kInf;
+  EXPECT_TRUE(refused(options));
+  LossType loss;
+  EXPECT_FALSE(ParseLossType("l1", &loss));
+  StartStrategy strategy;
+  EXPECT_FALSE(ParseStartStrategy("random", &strategy));
+}
+
+TEST(ErrorContractTest, AMethodThatCannotEstimateIsNotUsableNotAnError) {
+  // Only CW runs: valid data, but E_b and E_d cannot be separated.
+  Dataset only_cw = SmallSquare();
+  std::vector<DatasetRun> cw;
+  for (const DatasetRun& run : only_cw.runs) {
+    if (run.direction == Direction::kCw) cw.push_back(run);
+  }
+  only_cw.runs = cw;
+  RefinementResult result;
+  ASSERT_TRUE(RefineCalibration(
+      only_cw, RefinementOptions(), ErrorParams(), &result, nullptr));
+  EXPECT_FALSE(result.usable);
+  EXPECT_FALSE(result.reason.empty());
+  const MethodEstimate estimate = Estimate(
+      Method::kRefined, PrepareMethodInputs(only_cw), RefinementOptions());
+  EXPECT_FALSE(estimate.usable);
+  EXPECT_FALSE(estimate.reason.empty());
+}
+
+TEST(ErrorContractTest, MethodListsAndCalibrationOptionsRefuseUnknownNames) {
+  std::vector<std::string> methods;
+  EXPECT_FALSE(ParseMethodList("umbmark,nonsense", &methods, nullptr));
+  CalibrationOptions options;
+  options.methods = {"nonsense"};
+  EXPECT_FALSE(options.IsValid(nullptr));
+  CalibrationResult result;
+  EXPECT_FALSE(Calibrate(SmallSquare(), options, &result, nullptr));
+  options = CalibrationOptions();
+  options.methods = {"umbmark"};
+  options.ros_method = "coupled";  // Not among the methods.
+  EXPECT_FALSE(options.IsValid(nullptr));
+  // A robot that was made invalid after loading.
+  Dataset dataset = SmallSquare();
+  dataset.robot.wheelbase_m = -1.0;
+  EXPECT_FALSE(Calibrate(dataset, CalibrationOptions(), &result, nullptr));
+  // Outputs: a method that is not in the result.
+  ASSERT_TRUE(Calibrate(SmallSquare(), CalibrationOptions(), &result, nullptr));
+  EXPECT_EQ(RosParamsYaml(result, "nonsense", nullptr), "");
+}
+
+TEST(ErrorContractTest, ReportAcceptsANullError) {
+  CalibrationResult result;
+  const Dataset dataset = SmallSquare();
+  ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, nullptr));
+  std::string svg;
+  EXPECT_TRUE(RenderCalibrationReportSvg(dataset, result, &svg, nullptr));
+  ReportOptions options;
+  options.method = "nonsense";
+  EXPECT_FALSE(
+      RenderCalibrationReportSvg(dataset, result, options, &svg, nullptr));
+}
+
+TEST(ErrorContractTest, TrackDesignRefusesDegenerateOptions) {
+  NoiseModel noise;
+  EXPECT_FALSE(ParseNoiseModel("linear:-1", &noise, nullptr));
+  EXPECT_FALSE(ParseNoiseModel("table:/nonexistent.csv", &noise, nullptr));
+  EXPECT_FALSE(ParseNoiseModel("gaussian", &noise, nullptr));
+  DesignResult result;
+  const auto refused = [&](const DesignOptions& options) {
+    return !options.IsValid(nullptr) && !DesignTrack(options, &result, nullptr);
+  };
+  DesignOptions options;
+  options.trials = 0;
+  EXPECT_TRUE(refused(options));
+  options = DesignOptions();
+  options.sides_m = {};
+  EXPECT_TRUE(refused(options));
+  options = DesignOptions();
+  options.sides_m = {1.0, 1.0};
+  EXPECT_TRUE(refused(options));
+  options = DesignOptions();
+  options.sides_m = {-1.0};
+  EXPECT_TRUE(refused(options));
+  options = DesignOptions();
+  options.methods = {"nonsense"};
+  EXPECT_TRUE(refused(options));
+  options = DesignOptions();
+  options.jobs = 0;
+  EXPECT_TRUE(refused(options));
+  CramerRaoBound bound;
+  EXPECT_FALSE(ComputeCramerRaoBound(RobotParams(),
+                                     ErrorParams(),
+                                     DiameterModel::kAvg,
+                                     /*side_m=*/-1.0,
+                                     5,
+                                     0.2,
+                                     0.1,
+                                     0.01,
+                                     &bound,
+                                     nullptr));
+}
+
+}  // namespace
+}  // namespace odocal
