@@ -2,6 +2,7 @@
 // (0.2 m/s, 0.1 s samples: 864 samples), so that solves can be quoted in
 // passes.
 #include "benchmark/benchmark.h"
+#include "glog/logging.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
 
@@ -9,12 +10,14 @@ namespace {
 
 void BM_Integrate(benchmark::State& state) {
   const odocal::RobotParams robot;
-  const auto log =
-      odocal::CommandedSquareCounts(robot,
-                                    static_cast<double>(state.range(0)),
-                                    odocal::Direction::kCw,
-                                    0.2,
-                                    0.1);
+  std::vector<odocal::EncoderSample> log;
+  CHECK(odocal::CommandedSquareCounts(robot,
+                                      static_cast<double>(state.range(0)),
+                                      odocal::Direction::kCw,
+                                      0.2,
+                                      0.1,
+                                      &log,
+                                      nullptr));
   for (auto _ : state) {
     benchmark::DoNotOptimize(odocal::IntegrateOdometry(robot, log));
   }

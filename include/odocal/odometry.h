@@ -6,6 +6,8 @@
 #ifndef ODOCAL_ODOMETRY_H_
 #define ODOCAL_ODOMETRY_H_
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "odocal/types.h"
@@ -25,16 +27,25 @@ std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
 double OdometryPathLengthM(const RobotParams& robot,
                            const std::vector<EncoderSample>& log);
 
+// The most samples one commanded square may have (about 1.2 GB of counts):
+// a bound checked before anything is allocated.
+constexpr int64_t kMaxCommandedSquareSamples = 50'000'000;
+
 // The counts a controller with parameters 'controller' commands for one
 // square of side 'side_m' in 'direction' (kCw or kCcw): four straights and
 // four 90-degree turns in place, each segment split into samples dt_s apart
-// at wheel speed speed_mps (CONVENTIONS §7). The first sample is t = 0 with
-// zero counts.
-std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
-                                                 double side_m,
-                                                 Direction direction,
-                                                 double speed_mps,
-                                                 double dt_s);
+// at wheel speed speed_mps (CONVENTIONS §7), into '*counts'. The first
+// sample is t = 0 with zero counts. Returns false and fills 'error' (may be
+// null) when the controller is invalid, the direction is neither, side_m,
+// speed_mps or dt_s is not positive and finite, or the square would need
+// more than kMaxCommandedSquareSamples samples.
+bool CommandedSquareCounts(const RobotParams& controller,
+                           double side_m,
+                           Direction direction,
+                           double speed_mps,
+                           double dt_s,
+                           std::vector<EncoderSample>* counts,
+                           std::string* error);
 
 }  // namespace odocal
 

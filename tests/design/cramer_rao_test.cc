@@ -14,6 +14,7 @@
 #include "odocal/core/count_increments.h"
 #include "odocal/odometry.h"
 #include "odocal/track_design.h"
+#include "test_util/commanded.h"
 
 namespace odocal {
 namespace {
@@ -34,7 +35,7 @@ Eigen::Matrix2d FiniteDifferenceJacobian(const RobotParams& nominal,
                                          double side_m,
                                          Direction direction) {
   const std::vector<EncoderSample> log =
-      CommandedSquareCounts(nominal, side_m, direction, 0.2, 0.1);
+      testing::CommandedCounts(nominal, side_m, direction, 0.2, 0.1);
   const auto end = [&](double e_b, double e_d) {
     return IntegrateOdometry(
         ApplyErrors(nominal, {e_b, e_d, at.e_s}, DiameterModel::kAvg), log);
@@ -87,7 +88,7 @@ TEST(EndPositionJacobian, MatchesFiniteDifferencesOfTheOdometry) {
         nominal,
         at,
         internal::IncrementsFromLog(
-            CommandedSquareCounts(nominal, 3.0, direction, 0.2, 0.1)));
+            testing::CommandedCounts(nominal, 3.0, direction, 0.2, 0.1)));
     ExpectRelativelyNear(jacobian,
                          FiniteDifferenceJacobian(nominal, at, 3.0, direction),
                          direction == Direction::kCw ? "CW" : "CCW");

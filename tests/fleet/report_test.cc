@@ -19,6 +19,7 @@
 #include "odocal/closed_form.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
+#include "test_util/commanded.h"
 
 namespace odocal {
 namespace {
@@ -445,7 +446,7 @@ TEST(Report, TrajectoryRunsGetTheirOwnPanel) {
   DatasetRun run;
   run.id = "loop-01";
   run.encoders =
-      CommandedSquareCounts(dataset.robot, 1.0, Direction::kCcw, 0.2, 0.1);
+      testing::CommandedCounts(dataset.robot, 1.0, Direction::kCcw, 0.2, 0.1);
   RobotParams actual = dataset.robot;
   actual.wheelbase_m *= 1.01;
   const std::vector<Pose2> truth = OdometryTrajectory(actual, run.encoders);

@@ -13,6 +13,7 @@
 #include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "test_util/cli.h"
+#include "test_util/commanded.h"
 
 namespace odocal {
 namespace {
@@ -50,7 +51,7 @@ runs:
     SCOPED_TRACE(run.id);
     EXPECT_TRUE(run.encoders_commanded);
     const auto expected =
-        CommandedSquareCounts(dataset.robot, 2.0, run.direction, 0.25, 0.05);
+        testing::CommandedCounts(dataset.robot, 2.0, run.direction, 0.25, 0.05);
     ASSERT_EQ(run.encoders.size(), expected.size());
     // Hand count (CONVENTIONS §7): a straight lasts ceil(2 / (0.25 * 0.05))
     // = 160 samples, a turn ceil((pi/4 * 0.385) / 0.0125) = 25; plus t = 0.

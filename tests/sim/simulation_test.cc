@@ -7,6 +7,7 @@
 #include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "test_util/cli.h"
+#include "test_util/commanded.h"
 
 namespace odocal {
 namespace {
@@ -16,7 +17,8 @@ namespace {
 // turn moves each wheel (pi/2)(b/2) = b/(4 D) cpr = 6416.6667 counts.
 TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
   const RobotParams robot;
-  const auto log = CommandedSquareCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
+  const auto log =
+      testing::CommandedCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
   // 4 x (200 straight + ceil(0.30238/0.2/0.1) = 16 turn) samples, plus t=0.
   ASSERT_EQ(log.size(), 865u);
   const double side = 84882.6363156775, turn = 6416.666666666667;
@@ -42,7 +44,7 @@ TEST(CommandedSquareCounts, CwSquareTurnsRightAndCloses) {
   const RobotParams robot;
   for (double side_m : {0.2, 1.0, 4.0, 16.0}) {
     const auto log =
-        CommandedSquareCounts(robot, side_m, Direction::kCw, 0.2, 0.1);
+        testing::CommandedCounts(robot, side_m, Direction::kCw, 0.2, 0.1);
     const Pose2 end = IntegrateOdometry(robot, log);
     // Rounding to whole counts leaves at most ~1 count (4.7e-5 m of arc,
     // 1.2e-4 rad of heading) per segment end; over a 16 m side a heading

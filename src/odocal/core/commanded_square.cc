@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "glog/logging.h"
 #include "odocal/odometry.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
@@ -29,39 +32,70 @@ std::vector<Segment> SquareSegments(double side_m,
   return segments;
 }
 
+// Samples of one segment: its duration at the commanded wheel speed over
+// the sample period (CONVENTIONS §7), at least one. A double, so that a huge
+// side is counted, not overflowed.
+double SegmentSamples(const Segment& segment, double speed_mps, double dt_s) {
+  const double duration_s =
+      std::max(std::abs(segment.arc_left_m), std::abs(segment.arc_right_m)) /
+      speed_mps;
+  return std::max(1.0, std::ceil(duration_s / dt_s - 1e-9));
+}
+
+bool Fail(std::string* error, const std::string& message) {
+  return internal::Fail(error, "commanded square: " + message);
+}
+
 }  // namespace
 
-std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
-                                                 double side_m,
-                                                 Direction direction,
-                                                 double speed_mps,
-                                                 double dt_s) {
-  CHECK(direction == Direction::kCw || direction == Direction::kCcw)
-      << "a square run needs a direction";
-  CHECK_GT(speed_mps, 0.0);
-  CHECK_GT(dt_s, 0.0);
+bool CommandedSquareCounts(const RobotParams& controller,
+                           double side_m,
+                           Direction direction,
+                           double speed_mps,
+                           double dt_s,
+                           std::vector<EncoderSample>* counts,
+                           std::string* error) {
+  CHECK(counts != nullptr) << "CommandedSquareCounts: null output";
+  std::string robot_error;
+  if (!controller.IsValid(&robot_error)) return Fail(error, robot_error);
+  if (direction != Direction::kCw && direction != Direction::kCcw) {
+    return Fail(error, "the direction must be cw or ccw");
+  }
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(side_m) || !positive(speed_mps) || !positive(dt_s)) {
+    return Fail(error, "side_m, speed_mps and dt_s must be positive");
+  }
+  const std::vector<Segment> segments =
+      SquareSegments(side_m, controller.wheelbase_m, direction);
+  double total_samples = 1.0;
+  for (const Segment& segment : segments) {
+    total_samples += SegmentSamples(segment, speed_mps, dt_s);
+  }
+  if (!(total_samples <= double(kMaxCommandedSquareSamples))) {
+    return Fail(error,
+                "the square needs more than " +
+                    std::to_string(kMaxCommandedSquareSamples) +
+                    " samples (side_m / (speed_mps * dt_s) is too large)");
+  }
   const double counts_per_m_left =
       controller.counts_per_rev / (M_PI * controller.wheel_diameter_left_m);
   const double counts_per_m_right =
       controller.counts_per_rev / (M_PI * controller.wheel_diameter_right_m);
 
   std::vector<EncoderSample> log = {EncoderSample{}};
+  log.reserve(static_cast<size_t>(total_samples));
   double target_left = 0.0;
   double target_right = 0.0;
   int64_t prev_left = 0;
   int64_t prev_right = 0;
   int64_t sample = 0;
-  for (const Segment& segment :
-       SquareSegments(side_m, controller.wheelbase_m, direction)) {
+  for (const Segment& segment : segments) {
     target_left += segment.arc_left_m * counts_per_m_left;
     target_right += segment.arc_right_m * counts_per_m_right;
     const int64_t end_left = std::llround(target_left);
     const int64_t end_right = std::llround(target_right);
-    const double duration_s =
-        std::max(std::abs(segment.arc_left_m), std::abs(segment.arc_right_m)) /
-        speed_mps;
-    const int64_t num_samples = std::max<int64_t>(
-        1, static_cast<int64_t>(std::ceil(duration_s / dt_s - 1e-9)));
+    const int64_t num_samples =
+        static_cast<int64_t>(SegmentSamples(segment, speed_mps, dt_s));
     for (int64_t k = 1; k <= num_samples; ++k) {
       ++sample;
       const double fraction = double(k) / double(num_samples);
@@ -74,7 +108,8 @@ std::vector<EncoderSample> CommandedSquareCounts(const RobotParams& controller,
     prev_left = end_left;
     prev_right = end_right;
   }
-  return log;
+  *counts = std::move(log);
+  return true;
 }
 
 }  // namespace odocal

@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
-#include "Eigen/Eigenvalues"
+#include "Eigen/Dense"
 #include "ceres/jet.h"
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
@@ -55,35 +56,30 @@ constexpr double kMinReciprocalCondition = 1e-12;
 
 // J^T J at unit sigma over runs_per_direction runs in each direction, one
 // rank-one update per row of J (x, then y; CW, then CCW).
-Eigen::Matrix2d UnitInformation(const RobotParams& nominal,
-                                const ErrorParams& avg,
-                                double side_m,
-                                int runs_per_direction,
-                                double speed_mps,
-                                double dt_s) {
-  Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
+bool UnitInformation(const RobotParams& nominal,
+                     const ErrorParams& avg,
+                     double side_m,
+                     int runs_per_direction,
+                     double speed_mps,
+                     double dt_s,
+                     Eigen::Matrix2d* information,
+                     std::string* error) {
+  information->setZero();
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
+    std::vector<EncoderSample> counts;
+    if (!CommandedSquareCounts(
+            nominal, side_m, direction, speed_mps, dt_s, &counts, error)) {
+      return false;
+    }
     const Eigen::Matrix2d jacobian = internal::EndPositionJacobian(
-        nominal,
-        avg,
-        internal::IncrementsFromLog(CommandedSquareCounts(
-            nominal, side_m, direction, speed_mps, dt_s)));
+        nominal, avg, internal::IncrementsFromLog(counts));
     for (int row = 0; row < 2; ++row) {
-      information.noalias() +=
+      information->noalias() +=
           jacobian.row(row).transpose() * jacobian.row(row);
     }
   }
-  return information * double(runs_per_direction);
-}
-
-// The inverse of a well-conditioned 2x2 matrix as adjugate / determinant.
-// Eigen's inverse() multiplies the adjugate by a rounded 1 / det instead,
-// which moves the last bit of some bounds (2 of the 10 of the default study)
-// against the results published before; this keeps them.
-Eigen::Matrix2d InverseOf2x2(const Eigen::Matrix2d& matrix) {
-  Eigen::Matrix2d adjugate;
-  adjugate << matrix(1, 1), -matrix(0, 1), -matrix(1, 0), matrix(0, 0);
-  return adjugate / matrix.determinant();
+  *information *= double(runs_per_direction);
+  return true;
 }
 
 bool IsWellConditioned(const Eigen::Matrix2d& information) {
@@ -118,13 +114,18 @@ bool ComputeCramerRaoBound(const RobotParams& nominal,
   if (!(endpoint_std_m >= 0.0) || !std::isfinite(endpoint_std_m)) {
     return internal::Fail(error, "crlb: the endpoint std must be >= 0");
   }
-  const Eigen::Matrix2d information = UnitInformation(
-      nominal,
-      internal::AvgParameterisation(nominal, truth, diameter_model),
-      side_m,
-      runs_per_direction,
-      speed_mps,
-      dt_s);
+  Eigen::Matrix2d information;
+  if (!UnitInformation(
+          nominal,
+          internal::AvgParameterisation(nominal, truth, diameter_model),
+          side_m,
+          runs_per_direction,
+          speed_mps,
+          dt_s,
+          &information,
+          error)) {
+    return false;
+  }
   if (!IsWellConditioned(information)) {
     return internal::Fail(error,
                           "crlb: the Fisher information of (E_b, E_d) is "
@@ -135,7 +136,7 @@ bool ComputeCramerRaoBound(const RobotParams& nominal,
   if (endpoint_std_m > 0.0) {
     const double variance = endpoint_std_m * endpoint_std_m;
     out.fisher = information * (1.0 / variance);
-    out.covariance = InverseOf2x2(information) * variance;
+    out.covariance = information.inverse() * variance;
     out.e_b_std = std::sqrt(out.covariance(0, 0));
     out.e_d_std = std::sqrt(out.covariance(1, 1));
   }

@@ -35,8 +35,11 @@ bool ComputeValidationError(const RobotParams& nominal,
   const auto scales = internal::WheelScalesOf<double>(actual);
   ValidationError out;
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
-    const std::vector<EncoderSample> log =
-        CommandedSquareCounts(controller, side_m, direction, speed_mps, dt_s);
+    std::vector<EncoderSample> log;
+    if (!CommandedSquareCounts(
+            controller, side_m, direction, speed_mps, dt_s, &log, error)) {
+      return false;
+    }
     const internal::Pose2T<double> end_T_o_b =
         internal::IntegrateIncrements(internal::IncrementsFromLog(log), scales);
     const double distance_m = std::hypot(end_T_o_b.x_m, end_T_o_b.y_m);

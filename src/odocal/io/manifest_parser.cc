@@ -434,11 +434,16 @@ bool ManifestParser::GenerateCommandedCounts(const YAML::Node& node,
                         "(speed_mps * dt_s)) would need too many samples",
                         node);
   }
-  run->encoders = CommandedSquareCounts(robot,
-                                        dataset_->side_m,
-                                        run->direction,
-                                        dataset_->speed_mps,
-                                        dataset_->dt_s);
+  std::string message;
+  if (!CommandedSquareCounts(robot,
+                             dataset_->side_m,
+                             run->direction,
+                             dataset_->speed_mps,
+                             dataset_->dt_s,
+                             &run->encoders,
+                             &message)) {
+    return fields_.Fail(path + ".encoders", "missing, and " + message, node);
+  }
   run->encoders_commanded = true;
   return true;
 }

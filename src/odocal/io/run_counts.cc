@@ -30,11 +30,17 @@ const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
     }
     return nullptr;
   }
-  *storage = CommandedSquareCounts(dataset.robot,
-                                   dataset.side_m,
-                                   run.direction,
-                                   dataset.speed_mps,
-                                   dataset.dt_s);
+  std::string message;
+  if (!CommandedSquareCounts(dataset.robot,
+                             dataset.side_m,
+                             run.direction,
+                             dataset.speed_mps,
+                             dataset.dt_s,
+                             storage,
+                             &message)) {
+    if (error != nullptr) *error = "run " + run.id + ": " + message;
+    return nullptr;
+  }
   return storage;
 }
 

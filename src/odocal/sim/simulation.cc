@@ -82,12 +82,16 @@ bool SimulateUmbmark(const SimulationOptions& options,
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
-    const std::vector<EncoderSample> log =
-        CommandedSquareCounts(options.nominal,
-                              options.side_m,
-                              direction,
-                              options.speed_mps,
-                              options.dt_s);
+    std::vector<EncoderSample> log;
+    if (!CommandedSquareCounts(options.nominal,
+                               options.side_m,
+                               direction,
+                               options.speed_mps,
+                               options.dt_s,
+                               &log,
+                               error)) {
+      return false;
+    }
     for (int i = 0; i < options.runs_per_direction; ++i) {
       DatasetRun run;
       char id[32];

@@ -12,6 +12,7 @@
 #include "odocal/odometry.h"
 #include "odocal/refine/segment_predictions.h"
 #include "odocal/simulation.h"
+#include "test_util/commanded.h"
 
 namespace odocal::internal {
 namespace {
@@ -29,7 +30,7 @@ TEST(SegmentPoseResidual, IsZeroAtTheTrueParameters) {
   const RobotParams nominal;
   const ErrorParams truth{0.97, 1.02, 1.01};
   const auto log =
-      CommandedSquareCounts(nominal, 2.0, Direction::kCcw, 0.2, 0.1);
+      testing::CommandedCounts(nominal, 2.0, Direction::kCcw, 0.2, 0.1);
   // The measured end: the counts integrated by the odometry with the true
   // robot (RobotParams path, not the error-parameter path of the residual).
   const Pose2 end = IntegrateOdometry(ApplyErrors(nominal, truth), log);
@@ -75,7 +76,7 @@ TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
   // A CW square turns -2 pi; a measured yaw of ~0 must give a small residual.
   const RobotParams nominal;
   const auto log =
-      CommandedSquareCounts(nominal, 1.0, Direction::kCw, 0.2, 0.1);
+      testing::CommandedCounts(nominal, 1.0, Direction::kCw, 0.2, 0.1);
   const Pose2 end = IntegrateOdometry(nominal, log);
   ASSERT_LT(end.yaw_rad, -6.0);
   const Pose2 measured{end.x_m, end.y_m, end.yaw_rad + 2 * M_PI + 0.01};
@@ -121,7 +122,7 @@ TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
 TEST(MergeProportionalIncrements, LeavesTheIntegratedPoseUnchanged) {
   const RobotParams nominal;
   const auto log =
-      CommandedSquareCounts(nominal, 4.0, Direction::kCw, 0.2, 0.1);
+      testing::CommandedCounts(nominal, 4.0, Direction::kCw, 0.2, 0.1);
   const auto increments = IncrementsFromLog(log);
   const auto merged = MergeProportionalIncrements(increments);
   // Left and right segment ends are rounded separately (CONVENTIONS §7), so
