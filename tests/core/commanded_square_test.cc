@@ -5,13 +5,62 @@
 
 #include "gtest/gtest.h"
 #include "odocal/odometry.h"
+#include "test_util/commanded.h"
 
 namespace odocal {
 namespace {
 
-// The segment end counts of the commanded square are tested in
-// tests/sim/simulation_test.cc (hand-derived from CONVENTIONS §7); here the
-// refusals of the error contract.
+// Hand-derived for the paper's robot (D = 0.150 m, b = 0.385 m, 10000
+// counts/rev): a 4 m side is 4e4/(0.15 pi) = 84882.6363 counts; a 90-degree
+// turn moves each wheel (pi/2)(b/2) = b/(4 D) cpr = 6416.6667 counts.
+TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
+  const RobotParams robot;
+  const auto log =
+      testing::CommandedCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
+  // 4 x (200 straight + ceil(0.30238/0.2/0.1) = 16 turn) samples, plus t=0.
+  ASSERT_EQ(log.size(), 865u);
+  const double side = 84882.6363156775, turn = 6416.666666666667;
+  // Segment ends: after straight k and turn k, cumulative rounded targets.
+  int index = 0;
+  for (int k = 1; k <= 4; ++k) {
+    index += 200;
+    EXPECT_EQ(log[index].left_ticks, std::llround(k * side - (k - 1) * turn))
+        << k;
+    EXPECT_EQ(log[index].right_ticks, std::llround(k * side + (k - 1) * turn))
+        << k;
+    index += 16;
+    EXPECT_EQ(log[index].left_ticks, std::llround(k * side - k * turn)) << k;
+    EXPECT_EQ(log[index].right_ticks, std::llround(k * side + k * turn)) << k;
+  }
+  EXPECT_NEAR(log.back().t_s, 86.4, 1e-9);
+  // Inside the first straight: N_prev + llround(N * k / K).
+  EXPECT_EQ(log[1].left_ticks, std::llround(84883.0 * 1 / 200));
+  EXPECT_EQ(log[77].right_ticks, std::llround(84883.0 * 77 / 200));
+}
+
+TEST(CommandedSquareCounts, CwSquareTurnsRightAndCloses) {
+  const RobotParams robot;
+  for (double side_m : {0.2, 1.0, 4.0, 16.0}) {
+    const auto log =
+        testing::CommandedCounts(robot, side_m, Direction::kCw, 0.2, 0.1);
+    const Pose2 end = IntegrateOdometry(robot, log);
+    // Rounding to whole counts leaves at most ~1 count (4.7e-5 m of arc,
+    // 1.2e-4 rad of heading) per segment end; over a 16 m side a heading
+    // error of 4 x 1.2e-4 rad moves the end by < 1e-2 m. Scale with the side.
+    const double tolerance_m = 5e-4 * std::max(1.0, side_m);
+    EXPECT_NEAR(end.x_m, 0.0, tolerance_m) << side_m;
+    EXPECT_NEAR(end.y_m, 0.0, tolerance_m) << side_m;
+    EXPECT_NEAR(end.yaw_rad, -2.0 * M_PI, 1e-3) << side_m;
+    // The CW square lies in y <= 0: after the first straight and turn the
+    // robot heads -y.
+    const auto poses = OdometryTrajectory(robot, log);
+    const size_t straight =
+        static_cast<size_t>(std::ceil(side_m / 0.02 - 1e-9));
+    EXPECT_NEAR(poses[straight].x_m, side_m, 1e-3 * side_m);
+    EXPECT_LT(poses[poses.size() / 2].y_m, -0.5 * side_m);
+  }
+}
+
 TEST(CommandedSquareCounts, RefusesWhatCannotBeDrivenWithOneNamedLine) {
   const RobotParams robot;
   std::vector<EncoderSample> counts;

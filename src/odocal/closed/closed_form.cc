@@ -60,6 +60,61 @@ std::string Num(double value) {
   return out.str();
 }
 
+// alpha and beta of 'method' (CONVENTIONS §5).
+AlphaBeta ComputeAlphaBeta(ClosedFormMethod method,
+                           const ReturnErrors& errors,
+                           double side_m,
+                           double b_n) {
+  switch (method) {
+    case ClosedFormMethod::kUmbmark:
+      return UmbmarkX(errors, side_m);
+    case ClosedFormMethod::kUmbmarkY:
+      return UmbmarkY(errors, side_m);
+    case ClosedFormMethod::kUmbmarkXy:
+      return Mean(UmbmarkX(errors, side_m), UmbmarkY(errors, side_m));
+    case ClosedFormMethod::kCoupled:
+      return CoupledX(errors, side_m, b_n);
+    case ClosedFormMethod::kCoupledY:
+      return CoupledY(errors, side_m, b_n);
+    case ClosedFormMethod::kCoupledXy:
+      return Mean(CoupledX(errors, side_m, b_n), CoupledY(errors, side_m, b_n));
+  }
+  return {0.0, 0.0};
+}
+
+// The curvature radius of a straight side from beta, and E_d from it
+// (CONVENTIONS §5): R = (L/2) / sin(beta/2), E_d = (R + b/2) / (R - b/2).
+bool DiameterRatioFromBeta(const std::string& name,
+                           double beta_rad,
+                           double side_m,
+                           double b_n,
+                           ClosedFormEstimate* out,
+                           std::string* error) {
+  if (beta_rad == 0.0) {
+    // A straight side is straight: no curvature, equal wheels.
+    out->radius_m = std::numeric_limits<double>::infinity();
+    out->e_d = 1.0;
+  } else {
+    const double sin_half_beta = std::sin(0.5 * beta_rad);
+    if (sin_half_beta == 0.0) {
+      // beta a non-zero multiple of 2 pi: a full circle per side.
+      return Fail(
+          error,
+          name + ": beta = " + Num(beta_rad) + " rad is a multiple of 2 pi");
+    }
+    out->radius_m = (0.5 * side_m) / sin_half_beta;
+    if (std::abs(out->radius_m) <= 0.5 * b_n) {
+      return Fail(
+          error,
+          name + ": curvature radius |R| = " + Num(std::abs(out->radius_m)) +
+              " m <= b/2 = " + Num(0.5 * b_n) + " m (beta = " + Num(beta_rad) +
+              " rad): no positive E_d explains it");
+    }
+    out->e_d = (out->radius_m + 0.5 * b_n) / (out->radius_m - 0.5 * b_n);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ComputeReturnErrors(const Dataset& dataset,
@@ -180,27 +235,7 @@ bool EstimateClosedForm(ClosedFormMethod method,
     return Fail(error, name + ": nominal robot: " + robot_error);
   }
   const double b_n = nominal.wheelbase_m;
-  AlphaBeta ab{0.0, 0.0};
-  switch (method) {
-    case ClosedFormMethod::kUmbmark:
-      ab = UmbmarkX(errors, side_m);
-      break;
-    case ClosedFormMethod::kUmbmarkY:
-      ab = UmbmarkY(errors, side_m);
-      break;
-    case ClosedFormMethod::kUmbmarkXy:
-      ab = Mean(UmbmarkX(errors, side_m), UmbmarkY(errors, side_m));
-      break;
-    case ClosedFormMethod::kCoupled:
-      ab = CoupledX(errors, side_m, b_n);
-      break;
-    case ClosedFormMethod::kCoupledY:
-      ab = CoupledY(errors, side_m, b_n);
-      break;
-    case ClosedFormMethod::kCoupledXy:
-      ab = Mean(CoupledX(errors, side_m, b_n), CoupledY(errors, side_m, b_n));
-      break;
-  }
+  const AlphaBeta ab = ComputeAlphaBeta(method, errors, side_m, b_n);
   if (!std::isfinite(ab.alpha_rad) || !std::isfinite(ab.beta_rad)) {
     return Fail(error, name + ": return errors are not finite");
   }
@@ -214,27 +249,8 @@ bool EstimateClosedForm(ClosedFormMethod method,
   out.alpha_rad = ab.alpha_rad;
   out.beta_rad = ab.beta_rad;
   out.e_b = (0.5 * M_PI) / (0.5 * M_PI - ab.alpha_rad);
-  if (ab.beta_rad == 0.0) {
-    // A straight side is straight: no curvature, equal wheels.
-    out.radius_m = std::numeric_limits<double>::infinity();
-    out.e_d = 1.0;
-  } else {
-    const double sin_half_beta = std::sin(0.5 * ab.beta_rad);
-    if (sin_half_beta == 0.0) {
-      // beta a non-zero multiple of 2 pi: a full circle per side.
-      return Fail(
-          error,
-          name + ": beta = " + Num(ab.beta_rad) + " rad is a multiple of 2 pi");
-    }
-    out.radius_m = (0.5 * side_m) / sin_half_beta;
-    if (std::abs(out.radius_m) <= 0.5 * b_n) {
-      return Fail(
-          error,
-          name + ": curvature radius |R| = " + Num(std::abs(out.radius_m)) +
-              " m <= b/2 = " + Num(0.5 * b_n) + " m (beta = " +
-              Num(ab.beta_rad) + " rad): no positive E_d explains it");
-    }
-    out.e_d = (out.radius_m + 0.5 * b_n) / (out.radius_m - 0.5 * b_n);
+  if (!DiameterRatioFromBeta(name, ab.beta_rad, side_m, b_n, &out, error)) {
+    return false;
   }
   if (!std::isfinite(out.e_b) || !std::isfinite(out.e_d) || out.e_b <= 0.0 ||
       out.e_d <= 0.0) {
