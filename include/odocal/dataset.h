@@ -79,11 +79,27 @@ const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
                                             std::vector<EncoderSample>* storage,
                                             std::string* error);
 
+struct LoadOptions {
+  // The run files that dataset.yaml names must resolve inside the dataset
+  // directory (no absolute path, ".." or symbolic link leading out of it);
+  // true reads them wherever they are. Messages never quote the content of a
+  // file outside the directory.
+  bool allow_outside = false;
+};
+
 // Loads and validates a dataset directory: an odocal dataset (dataset.yaml)
 // or an OptiOdom recording (<id>_metadata.csv + <id>_run-NN.csv), detected
 // automatically; 'path' may also name the dataset.yaml or the metadata file.
 // On failure returns false and sets 'error' (when not null) to one line that
-// names the file, the line or key, and what is wrong.
+// names the file, the line or key, and what is wrong; it quotes at most 40
+// characters of a file, escaped. Size limits (dataset.yaml 1 MiB, each CSV
+// 1 GiB, an OptiOdom metadata file 1 MiB) are checked before reading; a CSV
+// named by several runs is read once (docs/datasets.md).
+bool LoadDataset(const std::string& path,
+                 const LoadOptions& options,
+                 Dataset* dataset,
+                 std::string* error);
+// The same with the default LoadOptions.
 bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
 
 // Writes 'dataset' as an odocal dataset directory: dataset.yaml and one

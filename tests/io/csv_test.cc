@@ -33,7 +33,9 @@ TEST(ParseCsv, RefusesBlankLinesBetweenRowsAndLoneCarriageReturns) {
   EXPECT_FALSE(ParseCsv("a\n1\n\n2\n", "f.csv", CsvOptions{}, &table, &error));
   EXPECT_EQ(error, "f.csv:3: blank line between rows");
   EXPECT_FALSE(ParseCsv("a\n1\r2\n", "f.csv", CsvOptions{}, &table, &error));
-  EXPECT_EQ(error.rfind("f.csv:2: byte 2: binary data (0x0d)", 0), 0u) << error;
+  EXPECT_EQ(error,
+            "f.csv:2: byte 2: a line ends in CR alone (classic Mac line "
+            "ends); odocal reads lines ended by LF or CR LF");
 }
 
 TEST(ParseCsv, NamesTheMissingAndTheExtraColumn) {
@@ -78,6 +80,121 @@ TEST(ParseNumbers, AreStrict) {
        {"", "12a", "1.0", "1e3", "9223372036854775808", "0x1", "--1", " 3"}) {
     EXPECT_FALSE(internal::ParseInt64(bad, &integer)) << bad;
   }
+}
+
+}  // namespace
+}  // namespace odocal
+
+namespace odocal {
+namespace {
+
+using internal::CsvFiniteDouble;
+using internal::CsvInt64;
+using internal::CsvOptions;
+using internal::CsvTable;
+using internal::ParseCsv;
+
+TEST(ParseCsv, AcceptsAUtf8ByteOrderMarkBeforeTheHeader) {
+  CsvTable table;
+  std::string error;
+  ASSERT_TRUE(
+      ParseCsv("\xef\xbb\xbf"
+               "a,b\n1,2\n",
+               "f.csv",
+               CsvOptions{},
+               &table,
+               &error))
+      << error;
+  EXPECT_EQ(table.header, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(table.rows.size(), 1u);
+}
+
+TEST(ParseCsv, SaysWhichForeignSeparatorAFileUses) {
+  CsvTable table;
+  std::string error;
+  EXPECT_FALSE(ParseCsv("a\tb\n1\t2\n", "f.csv", CsvOptions{}, &table, &error));
+  EXPECT_EQ(error,
+            "f.csv:1: fields are separated by tabs; odocal reads "
+            "comma-separated values");
+  EXPECT_FALSE(ParseCsv("a;b\n1;2\n", "f.csv", CsvOptions{}, &table, &error));
+  EXPECT_EQ(error,
+            "f.csv:1: fields are separated by semicolons; odocal reads "
+            "comma-separated values");
+  // Headerless files with several expected columns are checked too.
+  CsvOptions six;
+  six.has_header = false;
+  six.expected_columns = 6;
+  EXPECT_FALSE(ParseCsv("0;1;2;3;4;5\n", "r.csv", six, &table, &error));
+  EXPECT_EQ(error.rfind("r.csv:1: fields are separated by semicolons", 0), 0u)
+      << error;
+}
+
+TEST(ParseCsv, RefusesACommentOrBlankLineBeforeTheHeaderWithItsOwnMessage) {
+  CsvTable table;
+  std::string error;
+  EXPECT_FALSE(
+      ParseCsv("# log\na\n1\n", "f.csv", CsvOptions{}, &table, &error));
+  EXPECT_EQ(error.rfind("f.csv:1: comment line before the header", 0), 0u)
+      << error;
+  EXPECT_FALSE(ParseCsv(" \na\n1\n", "f.csv", CsvOptions{}, &table, &error));
+  EXPECT_EQ(error.rfind("f.csv:1: blank line before the header", 0), 0u)
+      << error;
+  // Where comments are allowed (noise tables) they are still skipped.
+  CsvOptions comments;
+  comments.skip_comments_and_blank_lines = true;
+  EXPECT_TRUE(ParseCsv("# log\n\na\n1\n", "f.csv", comments, &table, &error))
+      << error;
+  EXPECT_EQ(table.header_line, 3);
+}
+
+TEST(CsvFields, CallANumberBeyondTheTypesRangeOutOfRange) {
+  CsvTable table;
+  std::string error;
+  ASSERT_TRUE(ParseCsv("t_s,n\n1e400,9223372036854775808\n-1e-400,x\n",
+                       "f.csv",
+                       CsvOptions{},
+                       &table,
+                       &error))
+      << error;
+  double value = 0.0;
+  int64_t integer = 0;
+  EXPECT_FALSE(CsvFiniteDouble(table, table.rows[0], 0, "t_s", &value, &error));
+  EXPECT_EQ(error,
+            "f.csv:2: t_s: number out of range of a double, got \"1e400\"");
+  EXPECT_FALSE(CsvFiniteDouble(table, table.rows[1], 0, "t_s", &value, &error));
+  EXPECT_EQ(error,
+            "f.csv:3: t_s: number out of range of a double, got \"-1e-400\"");
+  EXPECT_FALSE(CsvInt64(table, table.rows[0], 1, "n", &integer, &error));
+  EXPECT_EQ(error,
+            "f.csv:2: n: expected an integer, got \"9223372036854775808\" "
+            "(out of range of int64)");
+  EXPECT_FALSE(CsvInt64(table, table.rows[1], 1, "n", &integer, &error));
+  EXPECT_EQ(error, "f.csv:3: n: expected an integer, got \"x\"");
+  // A table of a file outside the dataset quotes nothing of it.
+  table.show_excerpts = false;
+  EXPECT_FALSE(CsvInt64(table, table.rows[1], 1, "n", &integer, &error));
+  EXPECT_EQ(error, "f.csv:3: n: expected an integer, got (text not shown)");
+}
+
+TEST(FindCsvColumns, MatchesByNameInAnyOrderAndListsUnknownColumns) {
+  CsvTable table;
+  std::string error;
+  ASSERT_TRUE(ParseCsv(
+      "note,c,a,extra\nx,3,1,y\n", "f.csv", CsvOptions{}, &table, &error));
+  std::vector<int> columns;
+  std::vector<std::string> unknown;
+  ASSERT_TRUE(internal::FindCsvColumns(
+      table, {"a", "b", "c"}, &columns, &unknown, &error))
+      << error;
+  EXPECT_EQ(columns, (std::vector<int>{2, -1, 1}));
+  EXPECT_EQ(unknown, (std::vector<std::string>{"note", "extra"}));
+  EXPECT_EQ(internal::UnknownColumnsWarning(table, unknown),
+            "f.csv:1: header: unknown columns \"note\", \"extra\" ignored");
+  ASSERT_TRUE(
+      ParseCsv("a,b,a\n1,2,3\n", "f.csv", CsvOptions{}, &table, &error));
+  EXPECT_FALSE(
+      internal::FindCsvColumns(table, {"a", "b"}, &columns, &unknown, &error));
+  EXPECT_EQ(error, "f.csv:1: header: column 3 \"a\" repeats column 1");
 }
 
 }  // namespace

@@ -1,13 +1,17 @@
 // Tests of LoadDataset: what a path may name, and the corpus of broken
 // datasets in tests/data/bad (one directory per bad-input class), each
 // refused with one line naming the file and what is wrong.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "io/test_files.h"
 #include "odocal/dataset.h"
 #include "odocal/simulation.h"
 #include "test_util/cli.h"
@@ -105,6 +109,115 @@ TEST(LoadDataset, CorpusCoversEveryBadInputClassOfTheIssue) {
         std::string(ODOCAL_TEST_DATA_DIR) + "/bad/" + name))
         << name;
   }
+}
+
+// A minimal UMBmark dataset in 'dir' whose two runs name 'cw_file' and
+// 'ccw_file' as their encoder logs.
+void WriteTwoRunDataset(const std::string& dir,
+                        const std::string& cw_file,
+                        const std::string& ccw_file) {
+  std::filesystem::create_directories(dir);
+  testing::WriteText(dir + "/dataset.yaml",
+                     "format: odocal/1\n"
+                     "robot: {counts_per_rev: 100, wheel_diameter_m: 0.1, "
+                     "wheelbase_m: 0.3}\n"
+                     "experiment: {type: umbmark, side_m: 1.0}\n"
+                     "runs:\n"
+                     "  - {id: cw, direction: cw, encoders: " +
+                         cw_file +
+                         ", end: {x_m: 0, y_m: 0}}\n"
+                         "  - {id: ccw, direction: ccw, encoders: " +
+                         ccw_file + ", end: {x_m: 0, y_m: 0}}\n");
+}
+
+// Read once: the unknown-column warning of the shared file appears once,
+// and both runs get its samples.
+TEST(LoadDataset, ReadsACsvNamedBySeveralRunsOnce) {
+  const std::string dir = MakeTempDir("shared-csv") + "/data";
+  WriteTwoRunDataset(dir, "log.csv", "./sub/../log.csv");
+  testing::WriteText(dir + "/log.csv",
+                     "t_s,left_ticks,right_ticks,extra\n0,0,0,a\n1,5,6,b\n");
+  std::filesystem::create_directories(dir + "/sub");
+  Dataset dataset;
+  std::string error;
+  ASSERT_TRUE(LoadDataset(dir, &dataset, &error)) << error;
+  ASSERT_EQ(dataset.runs.size(), 2u);
+  EXPECT_EQ(dataset.runs[1].encoders.size(), 2u);
+  EXPECT_EQ(dataset.runs[1].encoders[1].right_ticks, 6);
+  EXPECT_EQ(dataset.warnings,
+            (std::vector<std::string>{
+                dir + "/log.csv:1: header: unknown column \"extra\" ignored"}));
+}
+
+// Run files outside the directory load only when allowed, and then no
+// message quotes their content.
+TEST(LoadDataset, ReadsRunFilesOutsideTheDirectoryOnlyWhenAllowed) {
+  const std::string root = MakeTempDir("outside");
+  WriteTwoRunDataset(root + "/data", "../shared.csv", root + "/shared.csv");
+  testing::WriteText(root + "/shared.csv",
+                     "t_s,left_ticks,right_ticks\n0,0,0\n1,5,6\n");
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(LoadDataset(root + "/data", &dataset, &error));
+  EXPECT_NE(error.find("runs[0].encoders: \"../shared.csv\" leads outside"),
+            std::string::npos)
+      << error;
+  LoadOptions outside;
+  outside.allow_outside = true;
+  ASSERT_TRUE(LoadDataset(root + "/data", outside, &dataset, &error)) << error;
+  EXPECT_EQ(dataset.runs[0].encoders[1].left_ticks, 5);
+
+  testing::WriteText(root + "/shared.csv",
+                     "t_s,left_ticks,right_ticks\n0,0,0\n1,secret,6\n");
+  EXPECT_FALSE(LoadDataset(root + "/data", outside, &dataset, &error));
+  EXPECT_NE(error.find(":3: left_ticks: expected an integer, got (text not "
+                       "shown)"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(error.find("secret"), std::string::npos) << error;
+}
+
+TEST(LoadDataset, FollowsASymbolicLinkThatStaysInsideTheDirectory) {
+  const std::string dir = MakeTempDir("inside-link") + "/data";
+  WriteTwoRunDataset(dir, "cw.csv", "logs/ccw.csv");
+  std::filesystem::create_directories(dir + "/logs");
+  testing::WriteText(dir + "/logs/ccw.csv",
+                     "t_s,left_ticks,right_ticks\n0,0,0\n1,5,6\n");
+  std::filesystem::create_symlink("logs/ccw.csv", dir + "/cw.csv");
+  Dataset dataset;
+  std::string error;
+  EXPECT_TRUE(LoadDataset(dir, &dataset, &error)) << error;
+}
+
+// Refused from its size (a sparse 2 GiB file: no disk space, and no 2 GiB
+// read).
+TEST(LoadDataset, RefusesAHugeManifestBeforeReadingIt) {
+  const std::string dir = MakeTempDir("huge-manifest");
+  testing::WriteText(dir + "/dataset.yaml", "format: odocal/1\n");
+  std::filesystem::resize_file(dir + "/dataset.yaml", uintmax_t{2} << 30);
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(LoadDataset(dir, &dataset, &error));
+  EXPECT_EQ(error,
+            dir +
+                "/dataset.yaml: file too large (2147483648 bytes; the limit "
+                "is 1 MiB)");
+}
+
+// Root reads any file, so the case exists only for other users.
+TEST(LoadDataset, CallsAnUnreadableManifestUnreadableNotMissing) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root can read a mode-000 file";
+  const std::string dir = MakeTempDir("unreadable");
+  testing::WriteText(dir + "/dataset.yaml", "format: odocal/1\n");
+  std::filesystem::permissions(dir + "/dataset.yaml",
+                               std::filesystem::perms::none);
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(LoadDataset(dir, &dataset, &error));
+  EXPECT_EQ(error,
+            dir +
+                "/dataset.yaml: cannot open file: Permission denied (the "
+                "file exists but is not readable)");
 }
 
 TEST(LoadDataset, AcceptsANullErrorPointer) {

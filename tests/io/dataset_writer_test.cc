@@ -127,8 +127,8 @@ TEST(WriteDataset, RoundTripsTrajectoriesWithTwoDiametersAndCounterBits) {
 }
 
 // Names and ids are texts whatever they look like: YAML null, a number, a
-// quote, a colon, control characters. Ids that are no plain file name get
-// CSVs named run-<index>.
+// quote, a colon, a backslash. Ids that are no plain file name get CSVs named
+// run-<index>.
 TEST(WriteDataset, WritesTextsThatLookLikeOtherYamlAsTheSameText) {
   Dataset dataset;
   dataset.name = "null";
@@ -136,7 +136,7 @@ TEST(WriteDataset, WritesTextsThatLookLikeOtherYamlAsTheSameText) {
   dataset.side_m = 1.0;
   dataset.robot = {0.15, 0.15, 0.385, 10000.0};
   const std::vector<std::string> ids = {
-      "~", "123", "a \"b\": c", "tab\there", "new\nline", "back\\slash"};
+      "~", "123", "a \"b\": c", "back\\slash"};
   for (const std::string& id : ids) {
     DatasetRun run;
     run.id = id;
@@ -180,6 +180,27 @@ TEST(ExperimentTypeName, NamesBothTypesAsTheManifestSpellsThem) {
   EXPECT_STREQ(ExperimentTypeName(ExperimentType::kUmbmark), "umbmark");
   EXPECT_STREQ(ExperimentTypeName(ExperimentType::kTrajectories),
                "trajectories");
+}
+
+// A control character in a name would be refused on loading (and could
+// forge lines in outputs): WriteDataset refuses it and writes nothing.
+TEST(WriteDataset, RefusesControlCharactersInNamesAndIds) {
+  Dataset dataset;
+  dataset.name = "ok";
+  dataset.side_m = 1.0;
+  DatasetRun run;
+  run.id = "new\nline";
+  run.direction = Direction::kCw;
+  run.has_end = true;
+  dataset.runs.push_back(run);
+  const std::string dir = MakeTempDir("control") + "/data";
+  std::string error;
+  EXPECT_FALSE(WriteDataset(dataset, dir, &error));
+  EXPECT_EQ(error,
+            dir +
+                ": run 0 id contains a control character; names must be "
+                "printable");
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 }  // namespace

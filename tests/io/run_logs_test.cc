@@ -3,12 +3,14 @@
 #include "odocal/io/run_logs.h"
 
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
 #include "io/test_files.h"
+#include "odocal/io/csv.h"
 #include "test_util/cli.h"
 
 namespace odocal {
@@ -32,7 +34,10 @@ TEST(ReadEncoderLog, UnwrapsCountersOfCounterBits) {
             "0.4,60000,2000\n");
   std::vector<EncoderSample> log;
   std::string error;
-  ASSERT_TRUE(internal::ReadEncoderLog(dir + "/a.csv", 16, &log, &error))
+  internal::RunLogOptions options;
+  options.counter_bits = 16;
+  ASSERT_TRUE(internal::ReadEncoderLog(
+      dir + "/a.csv", options, &log, /*warnings=*/nullptr, &error))
       << error;
   const std::vector<int64_t> left = {65500, 65530, 65600, 70000, 60000};
   const std::vector<int64_t> right = {20, 5, -10, -30000, 2000};
@@ -67,7 +72,8 @@ TEST(ReadTrajectoryLog, ReadsPosesAndRefusesTimeThatDoesNotIncrease) {
   WriteText(dir + "/gt.csv", "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0.5,1.25,-2,0.1\n");
   std::vector<TrajectorySample> trajectory;
   std::string error;
-  ASSERT_TRUE(internal::ReadTrajectoryLog(dir + "/gt.csv", &trajectory, &error))
+  ASSERT_TRUE(internal::ReadTrajectoryLog(
+      dir + "/gt.csv", {}, &trajectory, nullptr, &error))
       << error;
   ASSERT_EQ(trajectory.size(), 2u);
   EXPECT_EQ(trajectory[1].t_s, 0.5);
@@ -76,8 +82,8 @@ TEST(ReadTrajectoryLog, ReadsPosesAndRefusesTimeThatDoesNotIncrease) {
   EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.1);
 
   WriteText(dir + "/back.csv", "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0,1,0,0\n");
-  EXPECT_FALSE(
-      internal::ReadTrajectoryLog(dir + "/back.csv", &trajectory, &error));
+  EXPECT_FALSE(internal::ReadTrajectoryLog(
+      dir + "/back.csv", {}, &trajectory, nullptr, &error));
   EXPECT_EQ(error,
             dir + "/back.csv:3: t_s: time does not increase (0 after 0)");
 }
@@ -87,8 +93,103 @@ TEST(ReadEncoderLog, RefusesALogOfOneSample) {
   WriteText(dir + "/a.csv", "t_s,left_ticks,right_ticks\n0,1,2\n");
   std::vector<EncoderSample> log;
   std::string error;
-  EXPECT_FALSE(internal::ReadEncoderLog(dir + "/a.csv", 0, &log, &error));
+  EXPECT_FALSE(
+      internal::ReadEncoderLog(dir + "/a.csv", {}, &log, nullptr, &error));
   EXPECT_EQ(error, dir + "/a.csv:3: t_s: 1 samples, a log needs at least 2");
+}
+
+}  // namespace
+}  // namespace odocal
+
+namespace odocal {
+namespace {
+
+using ::odocal::testing::MakeTempDir;
+using ::odocal::testing::WriteText;
+
+TEST(ReadEncoderLog, MatchesColumnsByNameAndWarnsOnceAboutUnknownOnes) {
+  const std::string dir = MakeTempDir("any-order");
+  WriteText(dir + "/a.csv",
+            "right_ticks,battery_v,t_s,left_ticks,note\n"
+            "5,12.1,0,7,start\n"
+            "9,12.0,0.1,8,\n");
+  std::vector<EncoderSample> log;
+  std::vector<std::string> warnings;
+  std::string error;
+  ASSERT_TRUE(
+      internal::ReadEncoderLog(dir + "/a.csv", {}, &log, &warnings, &error))
+      << error;
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[1].t_s, 0.1);
+  EXPECT_EQ(log[1].left_ticks, 8);
+  EXPECT_EQ(log[1].right_ticks, 9);
+  EXPECT_EQ(warnings,
+            (std::vector<std::string>{
+                dir + "/a.csv:1: header: unknown columns \"battery_v\", "
+                      "\"note\" ignored"}));
+}
+
+// CONTRACT: encoders may log wheel angles (t_s,left_rad,right_rad), as ROS
+// JointState gives them. A turn of the wheel (2 pi rad) is counts_per_rev
+// counts; angles are rounded to the nearest count.
+TEST(ReadEncoderLog, ConvertsWheelAnglesToCountsWithCountsPerRev) {
+  const std::string dir = MakeTempDir("radians");
+  WriteText(dir + "/a.csv",
+            "t_s,left_rad,right_rad\n"
+            "0,0,0\n"
+            "0.1,6.283185307179586,-3.141592653589793\n"
+            "0.2,12.566370614359172,0.000314\n");
+  internal::RunLogOptions options;
+  options.counts_per_rev = 10000.0;
+  options.counter_bits = 16;  // Angles never wrap: 20000 > 2^15 stays.
+  std::vector<EncoderSample> log;
+  std::string error;
+  ASSERT_TRUE(
+      internal::ReadEncoderLog(dir + "/a.csv", options, &log, nullptr, &error))
+      << error;
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[1].left_ticks, 10000);   // One turn.
+  EXPECT_EQ(log[1].right_ticks, -5000);  // Half a turn backwards.
+  EXPECT_EQ(log[2].left_ticks, 20000);
+  // 0.000314 rad = 0.4997 counts: rounds to 0.
+  EXPECT_EQ(log[2].right_ticks, 0);
+
+  WriteText(dir + "/huge.csv", "t_s,left_rad,right_rad\n0,0,0\n0.1,1e300,0\n");
+  EXPECT_FALSE(internal::ReadEncoderLog(
+      dir + "/huge.csv", options, &log, nullptr, &error));
+  EXPECT_EQ(error.rfind(dir + "/huge.csv:3: left_rad: out of range once "
+                              "converted to counts",
+                        0),
+            0u)
+      << error;
+}
+
+TEST(ReadTrajectoryLog, MatchesColumnsByName) {
+  const std::string dir = MakeTempDir("gt-order");
+  WriteText(dir + "/gt.csv", "yaw_rad,y_m,x_m,t_s\n0,0,0,0\n0.3,2,1,0.5\n");
+  std::vector<TrajectorySample> trajectory;
+  std::string error;
+  ASSERT_TRUE(internal::ReadTrajectoryLog(
+      dir + "/gt.csv", {}, &trajectory, nullptr, &error))
+      << error;
+  ASSERT_EQ(trajectory.size(), 2u);
+  EXPECT_EQ(trajectory[1].t_s, 0.5);
+  EXPECT_EQ(trajectory[1].T_o_b.x_m, 1.0);
+  EXPECT_EQ(trajectory[1].T_o_b.y_m, 2.0);
+  EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.3);
+}
+
+// The size is checked before reading: a sparse file of 1 GiB + 1 byte (no
+// disk space used) is refused at once.
+TEST(ReadEncoderLog, RefusesAFileAboveTheSizeLimitFromItsSize) {
+  const std::string path = MakeTempDir("huge-csv") + "/a.csv";
+  WriteText(path, "t_s,left_ticks,right_ticks\n");
+  std::filesystem::resize_file(path, internal::kMaxCsvBytes + 1);
+  std::vector<EncoderSample> log;
+  std::string error;
+  EXPECT_FALSE(internal::ReadEncoderLog(path, {}, &log, nullptr, &error));
+  EXPECT_EQ(error,
+            path + ": file too large (1073741825 bytes; the limit is 1 GiB)");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "odocal/io/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
@@ -73,7 +75,7 @@ namespace {
 
 // Refuses binary data: any control character other than tab, and CR other
 // than in a CRLF line end.
-bool CheckText(const std::string& content,
+bool CheckText(std::string_view content,
                const std::string& file,
                std::string* error) {
   int line = 1;
@@ -87,6 +89,13 @@ bool CheckText(const std::string& content,
     }
     const bool crlf =
         c == '\r' && i + 1 < content.size() && content[i + 1] == '\n';
+    if (c == '\r' && !crlf) {
+      *error = Location(file, line) + "byte " +
+               std::to_string(i - line_start + 1) +
+               ": a line ends in CR alone (classic Mac line ends); odocal "
+               "reads lines ended by LF or CR LF";
+      return false;
+    }
     if ((c < 0x20 && c != '\t' && !crlf) || c == 0x7f) {
       char byte[8];
       std::snprintf(byte, sizeof(byte), "0x%02x", c);
@@ -108,8 +117,7 @@ struct Lines {
 
 // Splits 'content' into lines; with 'skip_comments_and_blank_lines', drops
 // blank and '#' lines. Trailing blank lines are dropped in any case.
-Lines SplitLines(const std::string& content,
-                 bool skip_comments_and_blank_lines) {
+Lines SplitLines(std::string_view content, bool skip_comments_and_blank_lines) {
   Lines lines;
   size_t start = 0;
   while (start < content.size()) {
@@ -117,7 +125,7 @@ Lines SplitLines(const std::string& content,
     const size_t next = end == std::string::npos ? content.size() : end + 1;
     if (end == std::string::npos) end = content.size();
     if (end > start && content[end - 1] == '\r') --end;
-    lines.text.push_back(content.substr(start, end - start));
+    lines.text.emplace_back(content.substr(start, end - start));
     lines.numbers.push_back(static_cast<int>(lines.text.size()));
     start = next;
   }
@@ -138,6 +146,55 @@ Lines SplitLines(const std::string& content,
   lines.text.resize(num_lines);
   lines.numbers.resize(num_lines);
   return lines;
+}
+
+bool HasUtf8Bom(const std::string& content) {
+  return content.compare(0, 3, "\xef\xbb\xbf") == 0;
+}
+
+// The separator a line uses instead of commas ("tabs", "semicolons"), or null:
+// a line without commas that splits on tabs or semicolons into several fields.
+const char* ForeignSeparator(const std::string& line) {
+  if (line.find(',') != std::string::npos) return nullptr;
+  const std::string trimmed = Trim(line);
+  if (trimmed.find('\t') != std::string::npos) return "tabs";
+  if (trimmed.find(';') != std::string::npos) return "semicolons";
+  return nullptr;
+}
+
+// Refuses, each with its own message, what people put in a CSV's first line
+// that odocal does not read: a blank or comment line before the header, and
+// tabs or semicolons as separators.
+bool CheckFirstLine(const Lines& lines,
+                    const std::string& file,
+                    const CsvOptions& options,
+                    std::string* error) {
+  const std::string& first = lines.text[0];
+  const std::string trimmed = Trim(first);
+  const std::string where = Location(file, lines.numbers[0]);
+  if (options.has_header && !options.skip_comments_and_blank_lines) {
+    if (trimmed.empty()) {
+      *error = where +
+               "blank line before the header (the header must be "
+               "the first line)";
+      return false;
+    }
+    if (trimmed[0] == '#') {
+      *error = where +
+               "comment line before the header (the header must be "
+               "the first line; odocal CSVs have no comments)";
+      return false;
+    }
+  }
+  const bool wants_columns = options.has_header || options.expected_columns > 1;
+  if (const char* separator = ForeignSeparator(first)) {
+    if (wants_columns) {
+      *error = where + "fields are separated by " + separator +
+               "; odocal reads comma-separated values";
+      return false;
+    }
+  }
+  return true;
 }
 
 // "<file>:<line>: <column>: missing ..." or "... extra field ..." for a row
@@ -172,17 +229,22 @@ bool ParseCsv(const std::string& content,
   table->header.clear();
   table->header_line = 1;
   table->rows.clear();
-  if (content.empty()) {
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the
+  // header.
+  const std::string_view text = HasUtf8Bom(content)
+                                    ? std::string_view(content).substr(3)
+                                    : std::string_view(content);
+  if (text.empty()) {
     *error = Location(file, 1) + "file is empty";
     return false;
   }
-  if (!CheckText(content, file, error)) return false;
-  const Lines lines =
-      SplitLines(content, options.skip_comments_and_blank_lines);
+  if (!CheckText(text, file, error)) return false;
+  const Lines lines = SplitLines(text, options.skip_comments_and_blank_lines);
   if (lines.text.empty()) {
     *error = Location(file, 1) + "file is blank";
     return false;
   }
+  if (!CheckFirstLine(lines, file, options, error)) return false;
   size_t first_row = 0;
   size_t num_columns = static_cast<size_t>(options.expected_columns);
   std::vector<std::string> names = options.column_names;
@@ -212,13 +274,27 @@ bool ParseCsv(const std::string& content,
   return true;
 }
 
-bool ReadCsvFile(const std::string& path,
-                 const CsvOptions& options,
-                 CsvTable* table,
-                 std::string* error) {
+std::string SizeInWords(uint64_t bytes) {
+  if (bytes >= (uint64_t{1} << 30) && bytes % (uint64_t{1} << 30) == 0) {
+    return std::to_string(bytes >> 30) + " GiB";
+  }
+  if (bytes >= (uint64_t{1} << 20) && bytes % (uint64_t{1} << 20) == 0) {
+    return std::to_string(bytes >> 20) + " MiB";
+  }
+  return std::to_string(bytes) + " bytes";
+}
+
+bool ReadBoundedFile(const std::string& path,
+                     uint64_t max_bytes,
+                     std::string* content,
+                     std::string* error) {
   std::error_code status_error;
   const std::filesystem::file_status status =
       std::filesystem::status(path, status_error);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    *error = path + ": cannot open file: no such file";
+    return false;
+  }
   if (status_error) {
     *error = path + ": cannot open file: " + status_error.message();
     return false;
@@ -228,24 +304,54 @@ bool ReadCsvFile(const std::string& path,
     *error = path + ": cannot open file: not a regular file";
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open file: " + std::strerror(errno);
+  // The size is checked before reading: a huge file is refused, not read.
+  const uintmax_t size = std::filesystem::file_size(path, status_error);
+  if (!status_error && size > max_bytes) {
+    *error = path + ": file too large (" + std::to_string(size) +
+             " bytes; the limit is " + SizeInWords(max_bytes) + ")";
     return false;
   }
-  std::ostringstream content;
-  content << in.rdbuf();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int open_errno = errno;
+    *error =
+        path + ": cannot open file: " + std::strerror(open_errno) +
+        (open_errno == EACCES ? " (the file exists but is not readable)" : "");
+    return false;
+  }
+  // Read at most one byte more than the limit, in case the file grew.
+  content->clear();
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    content->append(buffer, static_cast<size_t>(in.gcount()));
+    if (content->size() > max_bytes) {
+      *error =
+          path + ": file too large (more than " + SizeInWords(max_bytes) + ")";
+      return false;
+    }
+  }
   if (in.bad()) {
     *error = path + ": cannot read file";
     return false;
   }
-  return ParseCsv(content.str(), path, options, table, error);
+  return true;
 }
 
-bool CheckCsvHeader(const CsvTable& table,
-                    const std::vector<std::string>& expected,
-                    std::string* error) {
-  if (table.header == expected) return true;
+bool ReadCsvFile(const std::string& path,
+                 const CsvOptions& options,
+                 CsvTable* table,
+                 std::string* error) {
+  std::string content;
+  return ReadBoundedFile(path, options.max_bytes, &content, error) &&
+         ParseCsv(content, path, options, table, error);
+}
+
+std::string CsvExcerpt(const CsvTable& table, const std::string& text) {
+  return table.show_excerpts ? QuoteForMessage(text) : "(text not shown)";
+}
+
+std::string CsvHeaderMismatch(const CsvTable& table,
+                              const std::vector<std::string>& expected) {
   std::string want;
   for (size_t i = 0; i < expected.size(); ++i) {
     want += (i == 0 ? "" : ",") + expected[i];
@@ -254,29 +360,93 @@ bool CheckCsvHeader(const CsvTable& table,
   for (size_t i = 0; i < table.header.size(); ++i) {
     got += (i == 0 ? "" : ",") + table.header[i];
   }
-  *error = Location(table.file, table.header_line) + "header: expected \"" +
-           want + "\", got " + QuoteForMessage(got);
+  return Location(table.file, table.header_line) + "header: expected \"" +
+         want + "\", got " + CsvExcerpt(table, got);
+}
+
+bool CheckCsvHeader(const CsvTable& table,
+                    const std::vector<std::string>& expected,
+                    std::string* error) {
+  if (table.header == expected) return true;
+  *error = CsvHeaderMismatch(table, expected);
   return false;
 }
 
-bool ParseDouble(const std::string& text, double* value) {
+bool FindCsvColumns(const CsvTable& table,
+                    const std::vector<std::string>& known,
+                    std::vector<int>* columns,
+                    std::vector<std::string>* unknown,
+                    std::string* error) {
+  columns->assign(known.size(), -1);
+  unknown->clear();
+  for (size_t i = 0; i < table.header.size(); ++i) {
+    const std::string& name = table.header[i];
+    for (size_t j = 0; j < i; ++j) {
+      if (table.header[j] == name) {
+        *error = Location(table.file, table.header_line) + "header: column " +
+                 std::to_string(i + 1) + " " + CsvExcerpt(table, name) +
+                 " repeats column " + std::to_string(j + 1);
+        return false;
+      }
+    }
+    const auto it = std::find(known.begin(), known.end(), name);
+    if (it == known.end()) {
+      unknown->push_back(name);
+    } else {
+      (*columns)[static_cast<size_t>(it - known.begin())] = static_cast<int>(i);
+    }
+  }
+  return true;
+}
+
+std::string UnknownColumnsWarning(const CsvTable& table,
+                                  const std::vector<std::string>& unknown) {
+  std::string names;
+  for (const std::string& name : unknown) {
+    names += (names.empty() ? "" : ", ") + CsvExcerpt(table, name);
+  }
+  return Location(table.file, table.header_line) + "header: " +
+         (unknown.size() == 1 ? "unknown column " : "unknown columns ") +
+         names + " ignored";
+}
+
+namespace {
+
+enum class NumberParse { kOk, kNotANumber, kOutOfRange };
+
+template <typename Number>
+NumberParse ParseNumber(const std::string& text, Number* value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
-  if (!SkipPlusSign(&begin, end)) return false;
+  if (!SkipPlusSign(&begin, end)) return NumberParse::kNotANumber;
   const auto result = std::from_chars(begin, end, *value);
-  return result.ec == std::errc() && result.ptr == end;
+  if (result.ptr != end) return NumberParse::kNotANumber;
+  if (result.ec == std::errc::result_out_of_range) {
+    return NumberParse::kOutOfRange;
+  }
+  return result.ec == std::errc() ? NumberParse::kOk : NumberParse::kNotANumber;
+}
+
+}  // namespace
+
+bool ParseDouble(const std::string& text, double* value, bool* out_of_range) {
+  const NumberParse parse = ParseNumber(text, value);
+  if (out_of_range != nullptr) {
+    *out_of_range = parse == NumberParse::kOutOfRange;
+  }
+  return parse == NumberParse::kOk;
 }
 
 bool ParseFiniteDouble(const std::string& text, double* value) {
   return ParseDouble(text, value) && std::isfinite(*value);
 }
 
-bool ParseInt64(const std::string& text, int64_t* value) {
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (!SkipPlusSign(&begin, end)) return false;
-  const auto result = std::from_chars(begin, end, *value);
-  return result.ec == std::errc() && result.ptr == end;
+bool ParseInt64(const std::string& text, int64_t* value, bool* out_of_range) {
+  const NumberParse parse = ParseNumber(text, value);
+  if (out_of_range != nullptr) {
+    *out_of_range = parse == NumberParse::kOutOfRange;
+  }
+  return parse == NumberParse::kOk;
 }
 
 std::string CsvLocation(const CsvTable& table, const CsvRow& row) {
@@ -290,14 +460,17 @@ bool CsvFiniteDouble(const CsvTable& table,
                      double* value,
                      std::string* error) {
   const std::string& text = row.fields[static_cast<size_t>(column)];
-  if (!ParseDouble(text, value)) {
+  bool out_of_range = false;
+  if (!ParseDouble(text, value, &out_of_range)) {
     *error = CsvLocation(table, row) + column_name +
-             ": expected a number, got " + QuoteForMessage(text);
+             (out_of_range ? ": number out of range of a double, got "
+                           : ": expected a number, got ") +
+             CsvExcerpt(table, text);
     return false;
   }
   if (!std::isfinite(*value)) {
     *error = CsvLocation(table, row) + column_name +
-             ": expected a finite number, got " + QuoteForMessage(text);
+             ": expected a finite number, got " + CsvExcerpt(table, text);
     return false;
   }
   return true;
@@ -310,9 +483,11 @@ bool CsvInt64(const CsvTable& table,
               int64_t* value,
               std::string* error) {
   const std::string& text = row.fields[static_cast<size_t>(column)];
-  if (!ParseInt64(text, value)) {
+  bool out_of_range = false;
+  if (!ParseInt64(text, value, &out_of_range)) {
     *error = CsvLocation(table, row) + column_name +
-             ": expected an integer, got " + QuoteForMessage(text);
+             ": expected an integer, got " + CsvExcerpt(table, text) +
+             (out_of_range ? " (out of range of int64)" : "");
     return false;
   }
   return true;

@@ -2,12 +2,11 @@
 // dataset (dataset.yaml, io/manifest_parser.h) or, detected automatically, an
 // OptiOdom recording directory (io/optiodom_reader.h).
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "glog/logging.h"
 #include "odocal/dataset.h"
+#include "odocal/io/csv.h"
 #include "odocal/io/manifest_parser.h"
 #include "odocal/io/optiodom_reader.h"
 
@@ -70,6 +69,7 @@ bool LoadWithoutManifest(const std::string& dir,
 }  // namespace internal
 
 bool LoadDataset(const std::string& path,
+                 const LoadOptions& options,
                  Dataset* dataset,
                  std::string* error) {
   CHECK(dataset != nullptr) << "LoadDataset(" << path << "): null dataset";
@@ -80,20 +80,24 @@ bool LoadDataset(const std::string& path,
   const std::string manifest =
       (std::filesystem::path(dir) / "dataset.yaml").string();
   std::error_code ignored;
-  if (std::filesystem::exists(manifest, ignored) &&
-      !std::filesystem::is_regular_file(manifest, ignored)) {
-    *error = manifest + ": not a regular file";
+  // A dataset.yaml that is there but unreadable is reported as such by
+  // ReadBoundedFile, not as missing.
+  if (!std::filesystem::exists(
+          std::filesystem::symlink_status(manifest, ignored))) {
+    return internal::LoadWithoutManifest(dir, manifest, dataset, error);
+  }
+  std::string text;
+  if (!internal::ReadBoundedFile(
+          manifest, internal::kMaxManifestBytes, &text, error)) {
     return false;
   }
-  std::ifstream in(manifest, std::ios::binary);
-  if (!in) return internal::LoadWithoutManifest(dir, manifest, dataset, error);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    *error = manifest + ": cannot read file";
-    return false;
-  }
-  return internal::ParseManifest(text.str(), dir, manifest, dataset, error);
+  return internal::ParseManifest(text, dir, manifest, options, dataset, error);
+}
+
+bool LoadDataset(const std::string& path,
+                 Dataset* dataset,
+                 std::string* error) {
+  return LoadDataset(path, LoadOptions{}, dataset, error);
 }
 
 }  // namespace odocal

@@ -159,11 +159,41 @@ const char* ExperimentTypeName(ExperimentType type) {
   return type == ExperimentType::kUmbmark ? "umbmark" : "trajectories";
 }
 
+namespace {
+
+bool HasControlCharacter(const std::string& text) {
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return true;
+  }
+  return false;
+}
+
+// "name" or "run <index> id" when that text holds a control character, else
+// empty.
+std::string ControlCharacterIn(const Dataset& dataset) {
+  if (HasControlCharacter(dataset.name)) return "name";
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    if (HasControlCharacter(dataset.runs[i].id)) {
+      return "run " + std::to_string(i) + " id";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 bool WriteDataset(const Dataset& dataset,
                   const std::string& dir,
                   std::string* error) {
   std::string ignored_error;
   if (error == nullptr) error = &ignored_error;
+  // LoadDataset refuses control characters in names (they would forge lines
+  // in outputs): what is written must load.
+  if (const std::string where = ControlCharacterIn(dataset); !where.empty()) {
+    *error = dir + ": " + where +
+             " contains a control character; names must be printable";
+    return false;
+  }
   std::error_code mkdir_error;
   // An existing 'dir' is fine (what is in it is then overwritten run by run).
   if (!std::filesystem::create_directory(dir, mkdir_error) && mkdir_error &&

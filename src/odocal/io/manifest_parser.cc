@@ -18,13 +18,38 @@
 namespace odocal::internal {
 namespace {
 
+namespace fs = std::filesystem;
+
+// A run file named in dataset.yaml, resolved.
+struct RunFile {
+  std::string path;       // As messages name it: <dir>/<file>, or absolute.
+  std::string canonical;  // Symbolic links and ".." resolved: the cache key.
+  bool inside = true;     // Whether it lies inside the dataset directory.
+};
+
+// 'path' with symbolic links and ".." resolved as far as it exists.
+fs::path Canonical(const fs::path& path) {
+  std::error_code error;
+  fs::path canonical = fs::weakly_canonical(path, error);
+  if (error) canonical = fs::absolute(path, error).lexically_normal();
+  return canonical;
+}
+
+// Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
+bool IsInside(const fs::path& path, const fs::path& dir) {
+  const fs::path relative = path.lexically_relative(dir);
+  return !relative.empty() && *relative.begin() != ".." && relative != ".";
+}
+
 class ManifestParser {
  public:
   ManifestParser(std::string dir,
                  std::string manifest_name,
+                 const LoadOptions& options,
                  Dataset* dataset,
                  std::string* error)
       : dir_(std::move(dir)),
+        options_(options),
         fields_(std::move(manifest_name), error, &dataset->warnings),
         dataset_(dataset),
         error_(error) {}
@@ -55,16 +80,29 @@ class ManifestParser {
                    const std::string& path,
                    DatasetRun* run);
 
-  // A run file named in the manifest: absolute, or inside the directory.
-  std::string Resolve(const std::string& file) const {
-    return (std::filesystem::path(dir_) / file).string();
-  }
+  bool Resolve(const YAML::Node& node,
+               const std::string& key,
+               const std::string& file,
+               RunFile* run_file) const;
+  bool LoadEncoders(const YAML::Node& node,
+                    const std::string& key,
+                    const std::string& file,
+                    DatasetRun* run);
+  bool LoadGroundTruth(const YAML::Node& node,
+                       const std::string& key,
+                       const std::string& file,
+                       DatasetRun* run);
 
   const std::string dir_;
+  const LoadOptions options_;
   const YamlFieldReader fields_;
   Dataset* dataset_;
   std::string* error_;
   double commanded_samples_ = 0.0;
+  // The index in dataset_->runs of the run whose log was read from a file,
+  // by canonical path: a CSV named by several runs is read once.
+  std::map<std::string, size_t> encoder_logs_;
+  std::map<std::string, size_t> trajectories_;
 };
 
 bool ManifestParser::Parse(const YAML::Node& root) {
@@ -396,11 +434,7 @@ bool ManifestParser::LoadRunLogs(const YAML::Node& node,
   }
   if (!present) {
     if (!GenerateCommandedCounts(node, path, run)) return false;
-  } else if (!ReadEncoderLog(Resolve(encoders),
-                             dataset_->counter_bits,
-                             &run->encoders,
-                             error_)) {
-    *error_ += " (" + path + ".encoders in " + fields_.file() + ")";
+  } else if (!LoadEncoders(node, path + ".encoders", encoders, run)) {
     return false;
   }
   std::string ground_truth;
@@ -408,11 +442,87 @@ bool ManifestParser::LoadRunLogs(const YAML::Node& node,
           node, path, "ground_truth", !umbmark, &ground_truth, &present)) {
     return false;
   }
-  if (present &&
-      !ReadTrajectoryLog(Resolve(ground_truth), &run->ground_truth, error_)) {
-    *error_ += " (" + path + ".ground_truth in " + fields_.file() + ")";
+  return !present ||
+         LoadGroundTruth(node, path + ".ground_truth", ground_truth, run);
+}
+
+// Resolves 'file' (the value of 'key'): relative to the dataset directory,
+// and refused outside it unless LoadOptions::allow_outside.
+bool ManifestParser::Resolve(const YAML::Node& node,
+                             const std::string& key,
+                             const std::string& file,
+                             RunFile* run_file) const {
+  const fs::path named(file);
+  const fs::path full = named.is_absolute() ? named : fs::path(dir_) / named;
+  run_file->path = full.string();
+  run_file->canonical = Canonical(full).string();
+  run_file->inside = IsInside(run_file->canonical, Canonical(dir_));
+  if (run_file->inside || options_.allow_outside) return true;
+  const char* how =
+      named.is_absolute() ? "an absolute path"
+      : IsInside(Canonical(dir_) / named.lexically_normal(), Canonical(dir_))
+          ? "a symbolic link"
+          : "\"..\"";
+  return fields_.Fail(key,
+                      QuoteForMessage(file) +
+                          " leads outside the dataset "
+                          "directory (" +
+                          how +
+                          "); run files must lie inside it unless reading "
+                          "outside is allowed (LoadOptions::allow_outside)",
+                      node[key.substr(key.rfind('.') + 1)]);
+}
+
+bool ManifestParser::LoadEncoders(const YAML::Node& node,
+                                  const std::string& key,
+                                  const std::string& file,
+                                  DatasetRun* run) {
+  RunFile run_file;
+  if (!Resolve(node, key, file, &run_file)) return false;
+  const auto cached = encoder_logs_.find(run_file.canonical);
+  if (cached != encoder_logs_.end()) {
+    run->encoders = dataset_->runs[cached->second].encoders;
+    return true;
+  }
+  RunLogOptions log_options;
+  log_options.counter_bits = dataset_->counter_bits;
+  log_options.counts_per_rev = dataset_->robot.counts_per_rev;
+  log_options.show_excerpts = run_file.inside;
+  if (!ReadEncoderLog(run_file.path,
+                      log_options,
+                      &run->encoders,
+                      &dataset_->warnings,
+                      error_)) {
+    *error_ += " (" + key + " in " + fields_.file() + ")";
     return false;
   }
+  // 'run' becomes dataset_->runs[size] once parsed (ParseRuns).
+  encoder_logs_.emplace(run_file.canonical, dataset_->runs.size());
+  return true;
+}
+
+bool ManifestParser::LoadGroundTruth(const YAML::Node& node,
+                                     const std::string& key,
+                                     const std::string& file,
+                                     DatasetRun* run) {
+  RunFile run_file;
+  if (!Resolve(node, key, file, &run_file)) return false;
+  const auto cached = trajectories_.find(run_file.canonical);
+  if (cached != trajectories_.end()) {
+    run->ground_truth = dataset_->runs[cached->second].ground_truth;
+    return true;
+  }
+  RunLogOptions log_options;
+  log_options.show_excerpts = run_file.inside;
+  if (!ReadTrajectoryLog(run_file.path,
+                         log_options,
+                         &run->ground_truth,
+                         &dataset_->warnings,
+                         error_)) {
+    *error_ += " (" + key + " in " + fields_.file() + ")";
+    return false;
+  }
+  trajectories_.emplace(run_file.canonical, dataset_->runs.size());
   return true;
 }
 
@@ -477,11 +587,22 @@ bool ParseManifest(const std::string& yaml_text,
                    const std::string& manifest_name,
                    Dataset* dataset,
                    std::string* error) {
+  return ParseManifest(
+      yaml_text, dir, manifest_name, LoadOptions{}, dataset, error);
+}
+
+bool ParseManifest(const std::string& yaml_text,
+                   const std::string& dir,
+                   const std::string& manifest_name,
+                   const LoadOptions& options,
+                   Dataset* dataset,
+                   std::string* error) {
   *dataset = Dataset{};
   dataset->source_path = dir;
   if (yaml_text.size() > kMaxManifestBytes) {
-    *error = manifest_name + ": file larger than " +
-             std::to_string(kMaxManifestBytes) + " bytes";
+    *error = manifest_name + ": file too large (" +
+             std::to_string(yaml_text.size()) + " bytes; the limit is " +
+             SizeInWords(kMaxManifestBytes) + ")";
     return false;
   }
   if (yaml_text.find('\0') != std::string::npos) {
@@ -492,7 +613,7 @@ bool ParseManifest(const std::string& yaml_text,
   // (DepthGuard) and throws a ParserException, reported below.
   try {
     const YAML::Node root = YAML::Load(yaml_text);
-    ManifestParser parser(dir, manifest_name, dataset, error);
+    ManifestParser parser(dir, manifest_name, options, dataset, error);
     return parser.Parse(root);
   } catch (const YAML::ParserException& e) {
     *error = manifest_name + ":" + std::to_string(e.mark.line + 1) +

@@ -19,8 +19,16 @@ constexpr double kMaxCommandedSamplesPerRun = 1e7;
 constexpr double kMaxCommandedSamplesTotal = 2e7;
 
 // Parses the text of a dataset.yaml whose directory is 'dir' (CSV paths are
-// relative to it). 'manifest_name' is the name used in error messages.
-// 'error' must not be null. No yaml-cpp exception leaves this function.
+// relative to it and, unless options.allow_outside, must resolve inside it).
+// 'manifest_name' is the name used in error messages. 'error' must not be
+// null. No yaml-cpp exception leaves this function.
+bool ParseManifest(const std::string& yaml_text,
+                   const std::string& dir,
+                   const std::string& manifest_name,
+                   const LoadOptions& options,
+                   Dataset* dataset,
+                   std::string* error);
+// The same with the default LoadOptions.
 bool ParseManifest(const std::string& yaml_text,
                    const std::string& dir,
                    const std::string& manifest_name,

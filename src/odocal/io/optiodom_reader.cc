@@ -16,6 +16,8 @@ namespace odocal::internal {
 namespace {
 
 constexpr char kMetadataSuffix[] = "_metadata.csv";
+// A metadata file is a dozen short rows; run files take kMaxCsvBytes.
+constexpr uint64_t kMaxOptiOdomMetadataBytes = uint64_t{1} << 20;
 
 namespace fs = std::filesystem;
 
@@ -163,6 +165,7 @@ bool ReadMetadata(const std::string& path,
                   std::string* error) {
   CsvOptions options;
   options.has_header = false;
+  options.max_bytes = kMaxOptiOdomMetadataBytes;
   CsvTable table;
   if (!ReadCsvFile(path, options, &table, error)) return false;
   metadata->file = path;

@@ -2,6 +2,7 @@
 #include "odocal/io/yaml_fields.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "odocal/io/csv.h"
 
@@ -107,6 +108,20 @@ bool YamlFieldReader::GetString(const YAML::Node& map,
   }
   *value = node.Scalar();
   if (value->empty()) return Fail(Join(path, key), "empty", node);
+  // Names and paths: a NUL or a control character (a newline, an escape
+  // sequence) would cut a path short or forge lines in outputs.
+  for (size_t i = 0; i < value->size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>((*value)[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char byte[8];
+      std::snprintf(byte, sizeof(byte), "0x%02x", c);
+      return Fail(Join(path, key),
+                  std::string("control character ") + byte + " at character " +
+                      std::to_string(i + 1) + " of " + QuoteForMessage(*value) +
+                      "; names and paths must be printable",
+                  node);
+    }
+  }
   return true;
 }
 
@@ -130,9 +145,12 @@ bool YamlFieldReader::GetNumber(const YAML::Node& map,
   if (text == ".nan" || text == ".NaN" || text == ".NAN") text = "nan";
   if (text == ".inf" || text == ".Inf" || text == ".INF") text = "inf";
   if (text == "-.inf" || text == "-.Inf" || text == "-.INF") text = "-inf";
-  if (!ParseDouble(text, value)) {
+  bool out_of_range = false;
+  if (!ParseDouble(text, value, &out_of_range)) {
     return Fail(Join(path, key),
-                "expected a number, got " + QuoteForMessage(node.Scalar()),
+                (out_of_range ? "number out of range of a double, got "
+                              : "expected a number, got ") +
+                    QuoteForMessage(node.Scalar()),
                 node);
   }
   if (!std::isfinite(*value)) {

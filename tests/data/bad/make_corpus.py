@@ -180,10 +180,37 @@ odocal("binary-csv", manifest(), "cw-01.csv:1: byte 3: binary data (0x00)",
 odocal("wrong-header", manifest(),
        'cw-01.csv:1: header: expected "t_s,left_ticks,right_ticks", got "t,left,right"',
        csv=CSV.replace(CSV_HEADER, "t,left,right\n"))
-odocal("swapped-header", manifest(),
+odocal("missing-column", manifest(),
        'cw-01.csv:1: header: expected "t_s,left_ticks,right_ticks", '
-       'got "t_s,right_ticks,left_ticks"',
-       csv=CSV.replace(CSV_HEADER, "t_s,right_ticks,left_ticks\n"))
+       'got "t_s,right_ticks,left"', "(columns in any order",
+       csv=CSV.replace(CSV_HEADER, "t_s,right_ticks,left\n"))
+odocal("repeated-column", manifest(),
+       'cw-01.csv:1: header: column 4 "left_ticks" repeats column 2',
+       csv=CSV_HEADER.replace("\n", ",left_ticks\n") +
+       "0,0,0,0\n0.1,10,10,10\n")
+odocal("ticks-and-radians", manifest(),
+       "cw-01.csv:1: header: both left_ticks,right_ticks and left_rad,right_rad",
+       csv="t_s,left_ticks,right_ticks,left_rad,right_rad\n"
+       "0,0,0,0,0\n0.1,10,10,0.1,0.1\n")
+odocal("tab-separated-csv", manifest(),
+       "cw-01.csv:1: fields are separated by tabs; odocal reads "
+       "comma-separated values",
+       csv=CSV.replace(",", "\t"))
+odocal("semicolon-separated-csv", manifest(),
+       "cw-01.csv:1: fields are separated by semicolons; odocal reads "
+       "comma-separated values",
+       csv=CSV.replace(",", ";"))
+odocal("cr-line-ends", manifest(),
+       "cw-01.csv:1: byte 27: a line ends in CR alone",
+       csv=CSV.replace("\n", "\r"))
+odocal("comment-before-header", manifest(),
+       "cw-01.csv:1: comment line before the header",
+       csv="# logged 2026-12-01\n" + CSV)
+odocal("blank-line-before-header", manifest(),
+       "cw-01.csv:1: blank line before the header", csv="\n" + CSV)
+odocal("time-out-of-range", manifest(),
+       'cw-01.csv:3: t_s: number out of range of a double, got "1e400"',
+       csv=CSV.replace("0.1,10,10", "1e400,10,10"))
 odocal("header-only-csv", manifest(), "cw-01.csv:2: t_s: 0 samples",
        csv=CSV_HEADER)
 odocal("single-sample-csv", manifest(), "cw-01.csv:3: t_s: 1 samples",
@@ -222,6 +249,33 @@ odocal("count-overflow", manifest(),
 odocal("count-too-large", manifest(),
        'cw-01.csv:2: left_ticks: expected an integer, got "9223372036854775808"',
        csv=CSV_HEADER + "0,9223372036854775808,0\n0.1,1,1\n")
+# --- the dataset directory is a boundary; names and paths are printable ---
+odocal("encoders-dot-dot", manifest(
+    runs=RUNS.replace("encoders: cw-01.csv",
+                      "encoders: ../backwards-time/cw-01.csv")),
+       'dataset.yaml: runs[0].encoders: "../backwards-time/cw-01.csv" leads '
+       'outside the dataset directory ("..")', "(line 12)")
+odocal("encoders-absolute", manifest(
+    runs=RUNS.replace("encoders: cw-01.csv", "encoders: /etc/hostname")),
+       'dataset.yaml: runs[0].encoders: "/etc/hostname" leads outside the '
+       'dataset directory (an absolute path)')
+case("encoders-symlink-outside",
+     {"dataset.yaml": manifest(), "cw-01.csv": ("symlink",
+                                                "../backwards-time/cw-01.csv")},
+     'dataset.yaml: runs[0].encoders: "cw-01.csv" leads outside the dataset '
+     'directory (a symbolic link)')
+odocal("name-with-newline", manifest(extra='name: "pioneer\\nrobot: x"\n'),
+       'dataset.yaml: name: control character 0x0a at character 8 of '
+       '"pioneer\\x0arobot: x"')
+odocal("id-with-nul", manifest(runs=RUNS.replace("id: cw-01", 'id: "cw\\0-01"')),
+       "dataset.yaml: runs[0].id: control character 0x00 at character 3")
+odocal("encoders-with-escape", manifest(
+    runs=RUNS.replace("encoders: cw-01.csv", 'encoders: "cw-01\\e[2J.csv"')),
+       "dataset.yaml: runs[0].encoders: control character 0x1b at character 6")
+odocal("robot-wheelbase-out-of-range",
+       manifest(robot=ROBOT.replace("0.385", "1e400")),
+       'dataset.yaml: robot.wheelbase_m: number out of range of a double, '
+       'got "1e400"')
 # --- trajectories and ground truth ---
 TRAJ_EXP = "experiment:\n  type: trajectories\n"
 GT = "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0.1,0.1,0,0\n0.2,0.2,0.01,0.1\n"
@@ -336,6 +390,9 @@ optiodom("optiodom-direction-mismatch",
          runs={1: square_run(False), 2: square_run(True)})
 optiodom("optiodom-two-metadata-files", "_metadata.csv: a second metadata file",
          extra={"203001010000_metadata.csv": metadata()})
+optiodom("optiodom-tab-separated-run",
+         f"{ID}_run-01.csv:1: fields are separated by tabs",
+         runs={1: square_run(True).replace(",", "\t"), 2: square_run(False)})
 optiodom("optiodom-empty-metadata", f"{ID}_metadata.csv:1: file is empty", meta="")
 
 
@@ -348,6 +405,9 @@ def main():
         directory = os.path.join(HERE, name)
         os.makedirs(directory)
         for file_name, text in files.items():
+            if isinstance(text, tuple):  # ("symlink", target)
+                os.symlink(text[1], os.path.join(directory, file_name))
+                continue
             with open(os.path.join(directory, file_name), "wb") as out:
                 out.write(text.encode("latin-1"))
         with open(os.path.join(directory, "expected_error"), "w") as out:
