@@ -1,12 +1,13 @@
 # The odocal command: thin dispatch (odocal_main.cc) to one file per command.
 add_executable(odocal_cli
   odocal_main.cc
-  flags.cc
+  common_flags.cc
+  output_paths.cc
+  batch_resume.cc
   simulate.cc
   info.cc
   calibrate.cc
   batch.cc
-  calibration_flags.cc
   design_track.cc
   command_flags.cc
 )

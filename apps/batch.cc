@@ -6,8 +6,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -16,14 +18,53 @@
 #include <utility>
 #include <vector>
 
-#include "apps/calibration_flags.h"
+#include "apps/batch_resume.h"
+#include "apps/command_flags.h"
 #include "apps/commands.h"
+#include "apps/common_flags.h"
 #include "apps/exit_codes.h"
-#include "apps/flags.h"
+#include "apps/output_paths.h"
+#include "gflags/gflags.h"
 #include "odocal/calibration.h"
+#include "odocal/files.h"
+
+DEFINE_string(jsonl,
+              "",
+              "output file, one JSON object per line (required; written to a "
+              "temporary file and renamed at the end; - = stdout)");
+DEFINE_string(manifest,
+              "",
+              "file with one dataset path per line (# comments and blank "
+              "lines skipped), instead of DATASET arguments");
+DEFINE_string(shard,
+              "0/1",
+              "process only the datasets k (0-based input position) with k "
+              "mod n = i, for i in [0, n)");
+DEFINE_bool(resume,
+            false,
+            "keep the lines of an existing --jsonl file (complete or cut "
+            "short) that match the input at their position; compute the "
+            "rest");
 
 namespace odocal::apps {
 namespace {
+
+// Set by SIGINT/SIGTERM: no further dataset is started, the temporary
+// output is removed and the command exits 128 + signal.
+std::atomic<int> g_stop_signal{0};
+
+extern "C" void OnStopSignal(int signal_number) {
+  g_stop_signal.store(signal_number);
+}
+
+void InstallStopHandlers() {
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;  // A second signal ends the process.
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
 
 // The progress line of one dataset.
 std::string ProgressMessage(const BatchItem& item) {
@@ -85,75 +126,6 @@ bool ParseShard(const std::string& text, size_t* index, size_t* count) {
   return *count >= 1 && *index < *count;
 }
 
-// The JSONL output: streamed to a temporary file beside the target and
-// renamed over it at the end ("-": streamed to stdout).
-class JsonlWriter {
- public:
-  bool Open(const std::string& path, std::string* error) {
-    path_ = path;
-    if (path == "-") {
-      file_ = stdout;
-      return true;
-    }
-    std::string pattern = path + ".tmp.XXXXXX";
-    std::vector<char> buffer(pattern.begin(), pattern.end());
-    buffer.push_back('\0');
-    const int fd = ::mkstemp(buffer.data());
-    if (fd < 0) {
-      *error = path + ": cannot write: " + std::strerror(errno);
-      return false;
-    }
-    tmp_path_ = buffer.data();
-    file_ = ::fdopen(fd, "wb");
-    if (file_ == nullptr) {
-      *error = path + ": cannot write: " + std::strerror(errno);
-      ::close(fd);
-      std::remove(tmp_path_.c_str());
-      return false;
-    }
-    return true;
-  }
-
-  bool WriteLine(const std::string& line, std::string* error) {
-    if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
-        std::fputc('\n', file_) == EOF) {
-      *error = path_ + ": cannot write: " + std::strerror(errno);
-      return false;
-    }
-    if (file_ == stdout) std::fflush(stdout);
-    return true;
-  }
-
-  // Flushes, syncs and renames the temporary file over the target.
-  bool Commit(std::string* error) {
-    if (file_ == stdout) return std::fflush(stdout) == 0;
-    const bool flushed =
-        std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
-    const bool closed = std::fclose(file_) == 0;
-    file_ = nullptr;
-    if (!flushed || !closed ||
-        std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-      *error = path_ + ": cannot write: " + std::strerror(errno);
-      std::remove(tmp_path_.c_str());
-      return false;
-    }
-    return true;
-  }
-
-  // Drops the temporary file (the target is left as it was).
-  void Abandon() {
-    if (file_ == nullptr || file_ == stdout) return;
-    std::fclose(file_);
-    file_ = nullptr;
-    std::remove(tmp_path_.c_str());
-  }
-
- private:
-  std::string path_;
-  std::string tmp_path_;
-  std::FILE* file_ = nullptr;
-};
-
 // Keeps the datasets k (input position) with k mod count = index.
 void SelectShard(size_t index,
                  size_t count,
@@ -175,52 +147,44 @@ struct BatchCommand {
   BatchOptions options;
 };
 
+const CommandSpec& BatchSpec() {
+  static const CommandSpec spec{
+      "batch --jsonl=FILE [--jobs=N] [--shard=i/n] [--methods=LIST] "
+      "(DATASET... | --manifest=FILE)",
+      "Calibrates many datasets like 'odocal calibrate' and writes one result "
+      "object\n(odocal-result/1, the --json of calibrate in compact form, "
+      "with the input path as\n\"input\") per line, in input order. A "
+      "dataset that fails gives {\"dataset\": PATH,\n\"error\": MESSAGE} "
+      "and the others go on. SIGINT/SIGTERM remove the temporary\nfile (exit "
+      "130/143). Exit status: 0 all succeeded, 4 some failed, 3 unusable\n"
+      "manifest or output, 2 usage. See docs/fleet.md.",
+      Concat({"jsonl", "manifest", "jobs", "shard", "resume", "progress"},
+             MethodFlagNames()),
+      {}};
+  return spec;
+}
+
 // Parses and validates the flags; returns false with 'exit_code' set when
 // the command must stop (--help, a usage error, an unreadable manifest).
 bool ParseBatchCommand(int argc,
                        char** argv,
                        BatchCommand* command,
                        int* exit_code) {
-  std::string shard_flag = "0/1";
-  std::string manifest_path;
-  MethodFlags method_flags;
-  FlagSet flags(
-      "batch --jsonl=FILE [--jobs=N] [--shard=i/n] [--methods=LIST] "
-      "(DATASET... | --manifest=FILE)",
-      "Calibrates many datasets like 'odocal calibrate' and writes one result "
-      "object\n(odocal-result/1, the --json of calibrate in compact form) per "
-      "line, in input order.\nA dataset that fails gives {\"dataset\": PATH, "
-      "\"error\": MESSAGE} and the others go on.\nExit status: 0 all "
-      "succeeded, 4 some failed, 3 unusable manifest or output, 2 usage.\n"
-      "Progress goes to stderr. See docs/fleet.md.");
-  flags.AddString("jsonl",
-                  &command->jsonl_path,
-                  "output file, one JSON object per line (required; written "
-                  "to a temporary file and renamed at the end; - = stdout)");
-  flags.AddString("manifest",
-                  &manifest_path,
-                  "file with one dataset path per line (# comments and blank "
-                  "lines skipped), instead of DATASET arguments");
-  flags.AddInt("jobs",
-               &command->options.jobs,
-               "worker threads (0 = one per hardware thread)");
-  flags.AddString("shard",
-                  &shard_flag,
-                  "process only the datasets k (0-based input position) with "
-                  "k mod n = i, for i in [0, n)");
-  AddMethodFlags(&flags, &method_flags);
+  const CommandSpec& spec = BatchSpec();
   std::vector<std::string>& datasets = command->datasets;
   *exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &datasets, exit_code)) return false;
+  if (!ParseCommandLine(spec, argc, argv, &datasets, exit_code)) return false;
   const auto usage_error = [&](const std::string& message) {
-    flags.PrintUsageError(message);
+    PrintUsageError(spec, message);
     *exit_code = kExitUsage;
     return false;
   };
+  command->jsonl_path = FLAGS_jsonl;
+  const std::string& manifest_path = FLAGS_manifest;
   if (command->jsonl_path.empty()) {
     return usage_error("--jsonl=FILE is required");
   }
-  if (flags.WasSet("manifest") && manifest_path.empty()) {
+  if (FlagWasSet("manifest") && manifest_path.empty()) {
     return usage_error("--manifest: empty file name");
   }
   if (!manifest_path.empty() && !datasets.empty()) {
@@ -231,19 +195,24 @@ bool ParseBatchCommand(int argc,
   if (manifest_path.empty() && datasets.empty()) {
     return usage_error("no datasets: give DATASET... or --manifest=FILE");
   }
-  if (command->options.jobs < 0) {
-    return usage_error("--jobs: expected a count >= 0, got " +
-                       std::to_string(command->options.jobs));
-  }
-  size_t shard_index = 0, shard_count = 1;
-  if (!ParseShard(shard_flag, &shard_index, &shard_count)) {
-    return usage_error("--shard: expected i/n with 0 <= i < n, got \"" +
-                       shard_flag + "\"");
+  if (FLAGS_resume && IsStreamPath(command->jsonl_path)) {
+    return usage_error("--resume needs --jsonl to be a regular file");
   }
   std::string error;
-  if (!ApplyMethodFlags(
-          flags, method_flags, &command->options.calibration, &error) ||
+  command->options.jobs = FLAGS_jobs;
+  if (!ResolveJobs(&command->options.jobs, &error)) return usage_error(error);
+  size_t shard_index = 0, shard_count = 1;
+  if (!ParseShard(FLAGS_shard, &shard_index, &shard_count)) {
+    return usage_error("--shard: expected i/n with 0 <= i < n, got \"" +
+                       FLAGS_shard + "\"");
+  }
+  if (!ApplyMethodFlags(&command->options.calibration, &error) ||
       !command->options.IsValid(&error)) {
+    return usage_error(error);
+  }
+  std::vector<std::string> inputs = datasets;
+  if (!manifest_path.empty()) inputs.push_back(manifest_path);
+  if (!CheckOutputPaths({{"jsonl", command->jsonl_path}}, inputs, &error)) {
     return usage_error(error);
   }
   if (!manifest_path.empty() &&
@@ -251,6 +220,10 @@ bool ParseBatchCommand(int argc,
     std::cerr << "odocal: " << error << "\n";
     *exit_code = kExitInput;
     return false;
+  }
+  if (!manifest_path.empty() &&
+      !CheckOutputPaths({{"jsonl", command->jsonl_path}}, datasets, &error)) {
+    return usage_error(error);
   }
   if (shard_count > 1) SelectShard(shard_index, shard_count, &datasets);
   return true;
@@ -281,26 +254,53 @@ void PrintSummary(size_t num_datasets,
   std::cerr << "odocal batch: " << summary << "; wrote " << jsonl_path << "\n";
 }
 
+// Delivers the lines kept by --resume; counts the failed ones.
+bool WriteKeptLines(const std::vector<std::string>& kept,
+                    AtomicFileWriter* writer,
+                    size_t* failed,
+                    std::string* error) {
+  for (const std::string& line : kept) {
+    if (IsErrorLine(line)) ++*failed;
+    if (!writer->Append(line + "\n", error)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int RunBatch(int argc, char** argv) {
   BatchCommand command;
   int exit_code = kExitOk;
   if (!ParseBatchCommand(argc, argv, &command, &exit_code)) return exit_code;
-  const std::vector<std::string>& datasets = command.datasets;
-
-  JsonlWriter writer;
+  std::vector<std::string> kept;
   std::string error;
-  if (!writer.Open(command.jsonl_path, &error)) {
+  if (FLAGS_resume &&
+      !ReadResumableLines(
+          command.jsonl_path, command.datasets, &kept, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  const auto start = std::chrono::steady_clock::now();
-  const size_t n = datasets.size();
+  const size_t n = command.datasets.size();
+  const std::vector<std::string> todo(command.datasets.begin() + kept.size(),
+                                      command.datasets.end());
+  const bool progress = ShowProgress();
+  if (FLAGS_resume) {
+    std::cerr << "odocal batch: resume: kept " << kept.size() << " of " << n
+              << " lines\n";
+  }
+  AtomicFileWriter writer;
   size_t failed = 0;
+  if (!writer.Open(command.jsonl_path, &error) ||
+      !WriteKeptLines(kept, &writer, &failed, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  InstallStopHandlers();
+  command.options.cancel = &g_stop_signal;
+  const auto start = std::chrono::steady_clock::now();
   std::string write_error;
   const bool all_written = CalibrateMany(
-      datasets,
+      todo,
       command.options,
       [&](const BatchItem& item) {
         for (const std::string& warning : item.warnings) {
@@ -308,13 +308,23 @@ int RunBatch(int argc, char** argv) {
                     << "\n";
         }
         if (!item.ok) ++failed;
-        std::cerr << "odocal batch: [" << item.index + 1 << "/" << n << "] "
-                  << item.input << ": " << ProgressMessage(item) << "\n";
-        return writer.WriteLine(item.json_line, &write_error);
+        if (progress) {
+          std::cerr << "odocal batch: [" << kept.size() + item.index + 1 << "/"
+                    << n << "] " << item.input << ": " << ProgressMessage(item)
+                    << "\n";
+        }
+        return writer.Append(item.json_line + "\n", &write_error) &&
+               (!writer.streams() || std::fflush(stdout) == 0);
       },
       &error);
+  if (const int signal_number = g_stop_signal.load()) {
+    writer.Abort();
+    std::cerr << "odocal batch: interrupted by signal " << signal_number << "; "
+              << command.jsonl_path << " left as it was\n";
+    return 128 + signal_number;
+  }
   if (!all_written || !writer.Commit(&error)) {
-    writer.Abandon();
+    writer.Abort();
     std::cerr << "odocal: " << (write_error.empty() ? error : write_error)
               << "\n";
     return kExitInput;
@@ -322,8 +332,13 @@ int RunBatch(int argc, char** argv) {
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  PrintSummary(
-      n, failed, command.options.NumWorkers(n), elapsed_s, command.jsonl_path);
+  if (progress) {
+    PrintSummary(n,
+                 failed,
+                 command.options.NumWorkers(todo.size()),
+                 elapsed_s,
+                 command.jsonl_path);
+  }
   return failed == 0 ? kExitOk : kExitEstimation;
 }
 

@@ -7,14 +7,25 @@
 #include <utility>
 #include <vector>
 
-#include "apps/calibration_flags.h"
+#include "apps/command_flags.h"
 #include "apps/commands.h"
+#include "apps/common_flags.h"
 #include "apps/exit_codes.h"
-#include "apps/flags.h"
+#include "apps/output_paths.h"
+#include "gflags/gflags.h"
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
 #include "odocal/report.h"
+
+DEFINE_string(ros_params,
+              "",
+              "write a ros2_control diff_drive_controller parameter file "
+              "(- = stdout)");
+DEFINE_string(ros_method,
+              "",
+              "method whose parameters --ros_params writes (default: refined "
+              "when estimated, else umbmark)");
 
 namespace odocal::apps {
 namespace {
@@ -36,22 +47,39 @@ struct CalibrateCommand {
   std::string ros_params_path;
 };
 
+const CommandSpec& CalibrateSpec() {
+  static const CommandSpec spec{
+      "calibrate DATASET [flags]",
+      "Calibrates E_b (wheelbase) and E_d (wheel diameter ratio) from a "
+      "dataset directory\n(dataset.yaml, or an OptiOdom recording) and "
+      "prints a table comparing the methods.\nMethods: " +
+          JoinNames(KnownMethodNames()) +
+          ". An output given as - goes to stdout instead of the table.",
+      Concat(MethodFlagNames(), {"report", "json", "ros_params", "ros_method"}),
+      {}};
+  return spec;
+}
+
 // Checks the output flags against each other; prints the usage error.
-bool ValidateOutputFlags(const FlagSet& flags,
-                         const CalibrateCommand& command) {
-  const std::pair<const char*, const std::string*> outputs[] = {
-      {"report", &command.report_path},
-      {"json", &command.json_path},
-      {"ros_params", &command.ros_params_path}};
-  for (const auto& [name, path] : outputs) {
-    if (flags.WasSet(name) && path->empty()) {
-      flags.PrintUsageError("--" + std::string(name) + ": empty file name");
+bool ValidateOutputFlags(const CalibrateCommand& command) {
+  const CommandSpec& spec = CalibrateSpec();
+  const std::vector<OutputPath> outputs = {
+      {"json", command.json_path},
+      {"ros_params", command.ros_params_path},
+      {"report", command.report_path}};
+  for (const OutputPath& output : outputs) {
+    if (FlagWasSet(output.flag) && output.path.empty()) {
+      PrintUsageError(spec, "--" + output.flag + ": empty file name");
       return false;
     }
   }
   std::string error;
+  if (!CheckOutputPaths(outputs, {command.dataset}, &error)) {
+    PrintUsageError(spec, error);
+    return false;
+  }
   if (!command.options.IsValid(&error)) {
-    flags.PrintUsageError("--ros_method: " + error);
+    PrintUsageError(spec, "--ros_method: " + error);
     return false;
   }
   // Without --ros_method the default must be among explicit --methods.
@@ -60,9 +88,9 @@ bool ValidateOutputFlags(const FlagSet& flags,
       !methods.empty() &&
       std::find(methods.begin(), methods.end(), "refined") == methods.end() &&
       std::find(methods.begin(), methods.end(), "umbmark") == methods.end()) {
-    flags.PrintUsageError(
-        "--ros_params: the default method (refined, else umbmark) is not "
-        "among --methods; give --ros_method");
+    PrintUsageError(spec,
+                    "--ros_params: the default method (refined, else "
+                    "umbmark) is not among --methods; give --ros_method");
     return false;
   }
   return true;
@@ -74,55 +102,38 @@ bool ParseCalibrateCommand(int argc,
                            char** argv,
                            CalibrateCommand* command,
                            int* exit_code) {
-  MethodFlags method_flags;
-  std::string ros_method;
-  FlagSet flags(
-      "calibrate DATASET [flags]",
-      "Calibrates E_b (wheelbase) and E_d (wheel diameter ratio) from a "
-      "dataset directory\n(dataset.yaml, or an OptiOdom recording) and prints "
-      "a table comparing the methods.\nMethods: " +
-          JoinNames(KnownMethodNames()) + ".");
-  AddMethodFlags(&flags, &method_flags);
-  flags.AddString("report",
-                  &command->report_path,
-                  "write an SVG report (paths, return-error scatter before "
-                  "and after correction, methods table) to this file");
-  flags.AddString("json",
-                  &command->json_path,
-                  "write the result JSON (odocal-result/1) to this file");
-  flags.AddString("ros_params",
-                  &command->ros_params_path,
-                  "write a ros2_control diff_drive_controller parameter file");
-  flags.AddString("ros_method",
-                  &ros_method,
-                  "method whose parameters --ros_params writes (default: "
-                  "refined when estimated, else umbmark)");
+  const CommandSpec& spec = CalibrateSpec();
   std::vector<std::string> positionals;
   *exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &positionals, exit_code)) return false;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+    return false;
+  }
   *exit_code = kExitUsage;
   if (positionals.empty()) {
-    flags.PrintUsageError("a DATASET directory is required");
+    PrintUsageError(spec, "a DATASET directory is required");
     return false;
   }
   if (positionals.size() > 1) {
-    flags.PrintUsageError("unexpected argument '" + positionals[1] + "'");
+    PrintUsageError(spec, "unexpected argument '" + positionals[1] + "'");
     return false;
   }
   command->dataset = positionals[0];
+  command->report_path = FLAGS_report;
+  command->json_path = FLAGS_json;
+  command->ros_params_path = FLAGS_ros_params;
   std::string error;
-  if (!ApplyMethodFlags(flags, method_flags, &command->options, &error)) {
-    flags.PrintUsageError(error);
+  if (!ApplyMethodFlags(&command->options, &error)) {
+    PrintUsageError(spec, error);
     return false;
   }
-  if (flags.WasSet("ros_method")) {
+  if (FlagWasSet("ros_method")) {
     if (command->ros_params_path.empty()) {
-      flags.PrintUsageError("--ros_method needs --ros_params");
+      PrintUsageError(spec, "--ros_method needs --ros_params");
       return false;
     }
-    command->options.ros_method = ros_method;
+    command->options.ros_method = FLAGS_ros_method;
   }
-  if (!ValidateOutputFlags(flags, *command)) return false;
+  if (!ValidateOutputFlags(*command)) return false;
   *exit_code = kExitOk;
   return true;
 }
@@ -163,7 +174,10 @@ int WriteOutputs(const CalibrateCommand& command,
   if (!command.report_path.empty()) {
     std::cerr << "odocal: wrote " << command.report_path << "\n";
   }
-  std::cout << FormatResultTable(result);
+  const bool to_stdout = command.json_path == "-" ||
+                         command.ros_params_path == "-" ||
+                         command.report_path == "-";
+  if (!to_stdout) std::cout << FormatResultTable(result);
   if (!command.json_path.empty()) {
     std::cerr << "odocal: wrote " << command.json_path << "\n";
   }

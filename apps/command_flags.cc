@@ -79,6 +79,10 @@ bool ParseCommandLine(const CommandSpec& spec,
     *exit_code = kExitUsage;
     return false;
   };
+  for (const auto& [name, value] : spec.defaults) {
+    gflags::SetCommandLineOptionWithMode(
+        name.c_str(), value.c_str(), gflags::SET_FLAGS_DEFAULT);
+  }
   bool flags_ended = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

@@ -13,6 +13,7 @@
 #ifndef ODOCAL_APPS_COMMAND_FLAGS_H_
 #define ODOCAL_APPS_COMMAND_FLAGS_H_
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct CommandSpec {
   std::string usage;        // After "odocal ": "calibrate DATASET [flags]".
   std::string description;  // One paragraph for --help.
   std::vector<std::string> flags;  // The gflags this command accepts.
+  // Flags whose default differs in this command (name -> value), e.g. the
+  // true --e_b of design-track; applied as the gflags default before
+  // parsing, so that --help shows them.
+  std::map<std::string, std::string> defaults;
 };
 
 // Parses argv[1..argc) (argv[0] is the command name) against 'spec'.

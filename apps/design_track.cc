@@ -9,16 +9,47 @@
 #include <string>
 #include <vector>
 
+#include "apps/command_flags.h"
 #include "apps/commands.h"
+#include "apps/common_flags.h"
 #include "apps/exit_codes.h"
-#include "apps/flags.h"
+#include "apps/output_paths.h"
+#include "gflags/gflags.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
 #include "odocal/methods.h"
 #include "odocal/track_design.h"
 
+namespace {
+const odocal::DesignOptions kDesignDefaults;
+}  // namespace
+
+DEFINE_string(robot,
+              "",
+              "take the nominal robot (and its speed_mps, dt_s) from this "
+              "dataset instead of the robot flags");
+DEFINE_string(sides_m,
+              "0.5,1,2,3,4",
+              "comma-separated square sides to compare, m (at most 100, "
+              "each <= 1000)");
+DEFINE_string(noise,
+              "paper",
+              "final-position std per axis: paper (Table 1) | "
+              "linear:STD_PER_M | table:FILE (CSV side_m,std_m)");
+DEFINE_int32(trials,
+             kDesignDefaults.trials,
+             "Monte Carlo trials per side (<= 1000000; trials x sides <= "
+             "10000000)");
+DEFINE_double(validation_side_m,
+              kDesignDefaults.validation_side_m,
+              "side of the noise-free validation square, m (<= 1000)");
+
 namespace odocal::apps {
 namespace {
+
+constexpr int kMaxSides = 100;
+constexpr int64_t kMaxTrials = 1000000;
+constexpr int64_t kMaxTotalTrials = 10000000;
 
 bool ParseSides(const std::string& list,
                 std::vector<double>* sides,
@@ -30,11 +61,15 @@ bool ParseSides(const std::string& list,
     char* end = nullptr;
     const double value = std::strtod(item.c_str(), &end);
     if (item.empty() || end != item.c_str() + item.size() ||
-        !std::isfinite(value) || !(value > 0.0)) {
+        !std::isfinite(value) || !(value > 0.0) || value > kMaxSideM) {
       *error =
-          "--sides_m: expected a comma-separated list of positive "
-          "numbers, got \"" +
+          "--sides_m: expected a comma-separated list of numbers in (0, "
+          "1000], got \"" +
           item + "\" in \"" + list + "\"";
+      return false;
+    }
+    if (sides->size() == kMaxSides) {
+      *error = "--sides_m: at most " + std::to_string(kMaxSides) + " sides";
       return false;
     }
     sides->push_back(value);
@@ -46,16 +81,19 @@ bool ParseSides(const std::string& list,
   return true;
 }
 
-// A progress bar on stderr, drawn only once the study has run for a second.
+// A progress bar on stderr.
 class ProgressBar {
  public:
-  explicit ProgressBar(bool enabled)
-      : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+  // 'delayed': drawn only once the study has run for a second.
+  ProgressBar(bool enabled, bool delayed)
+      : enabled_(enabled),
+        delayed_(delayed),
+        start_(std::chrono::steady_clock::now()) {}
 
   void Update(int done, int total) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
-    if (now - start_ < std::chrono::seconds(1)) return;
+    if (delayed_ && now - start_ < std::chrono::seconds(1)) return;
     if (shown_ && done != total &&
         now - last_ < std::chrono::milliseconds(200)) {
       return;
@@ -83,169 +121,164 @@ class ProgressBar {
 
  private:
   const bool enabled_;
+  const bool delayed_;
   const std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
   bool shown_ = false;
 };
 
-// The flags of design-track: DesignOptions fields bind directly, the others
-// are parsed into it by ApplyDesignFlags. Not copyable: the flag set holds
-// pointers into it.
-struct DesignFlags {
-  DesignFlags() = default;
-  DesignFlags(const DesignFlags&) = delete;
-  DesignFlags& operator=(const DesignFlags&) = delete;
-
-  DesignOptions options;
-  RobotFlags robot_flags;
-  std::string robot_dataset;
-  std::string sides = "0.5,1,2,3,4";
-  std::string diameter_model = "avg";
-  std::string noise = "paper";
-  std::string methods;
-  std::string json_path;
-  std::string report_path;
-  bool show_progress = true;
-};
-
-void AddDesignFlags(FlagSet* flags, DesignFlags* f) {
-  DesignOptions& options = f->options;
-  flags->AddString("robot",
-                   &f->robot_dataset,
-                   "take the nominal robot (and its speed_mps, dt_s) from "
-                   "this dataset instead of the robot flags");
-  f->robot_flags.robot = &options.robot;
-  f->robot_flags.speed_mps = &options.speed_mps;
-  f->robot_flags.dt_s = &options.dt_s;
-  AddRobotFlags(flags, &f->robot_flags);
-  flags->AddString(
-      "sides_m", &f->sides, "comma-separated square sides to compare, m");
-  flags->AddInt("runs_per_direction",
-                &options.runs_per_direction,
-                "runs per direction (CW and CCW) of each calibration");
-  flags->AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
-  flags->AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
-  flags->AddString(
-      "diameter_model",
-      &f->diameter_model,
-      "how the true E_d splits between the wheels: avg|left|right");
-  flags->AddString("noise",
-                   &f->noise,
-                   "final-position std per axis: paper (Table 1) | "
-                   "linear:STD_PER_M | table:FILE (CSV side_m,std_m)");
-  flags->AddDouble("slip_std",
-                   &options.slip_std,
-                   "std of the per-sample multiplicative wheel slip");
-  flags->AddInt("trials", &options.trials, "Monte Carlo trials per side");
-  flags->AddUint64(
-      "seed", &options.seed, "seed; the output depends on it, never on --jobs");
-  flags->AddString("methods",
-                   &f->methods,
-                   "comma-separated methods (default: all): umbmark, "
-                   "umbmark_y, umbmark_xy, coupled, coupled_y, coupled_xy, "
-                   "refined");
-  flags->AddDouble("validation_side_m",
-                   &options.validation_side_m,
-                   "side of the noise-free validation square, m");
-  flags->AddInt("jobs", &options.jobs, "worker threads");
-  flags->AddString("json",
-                   &f->json_path,
-                   "write the result (format odocal-design/1) to this file; "
-                   "'-': to stdout instead of the table");
-  flags->AddString("report",
-                   &f->report_path,
-                   "write an SVG plot of validation error and RMSE vs side");
-  flags->AddBool("progress",
-                 &f->show_progress,
-                 "progress bar on stderr when the study runs longer than 1 s");
+const CommandSpec& DesignSpec() {
+  static const CommandSpec spec{
+      "design-track [flags]",
+      "Monte Carlo study of UMBmark calibration on squares of several sides:\n"
+      "per side the Cramer-Rao bound of (E_b, E_d) and, per method, the RMSE "
+      "and bias of\nE_b and E_d and the error left on a noise-free validation "
+      "square driven with the\ncorrected parameters; recommends per method "
+      "the side with the smallest one.\n--json=- writes the JSON to stdout "
+      "instead of the table. See docs/track_design.md.",
+      Concat(Concat({"robot"}, RobotFlagNames()),
+             {"sides_m",
+              "runs_per_direction",
+              "e_b",
+              "e_d",
+              "diameter_model",
+              "noise",
+              "slip_std",
+              "trials",
+              "seed",
+              "methods",
+              "validation_side_m",
+              "jobs",
+              "json",
+              "report",
+              "progress"}),
+      {{"e_b", FormatDouble(kDesignDefaults.errors.e_b)},
+       {"e_d", FormatDouble(kDesignDefaults.errors.e_d)}}};
+  return spec;
 }
 
 // --robot: the nominal robot (and, unless given, speed and dt) of a dataset.
 // Returns kExitOk or the exit code, after printing why.
-int TakeRobotFromDataset(const FlagSet& flags, DesignFlags* f) {
+int TakeRobotFromDataset(DesignOptions* options) {
   for (const char* robot_flag :
        {"wheel_diameter_m", "wheelbase_m", "counts_per_rev"}) {
-    if (flags.WasSet(robot_flag)) {
-      flags.PrintUsageError(std::string("--robot and --") + robot_flag +
-                            " exclude each other");
+    if (FlagWasSet(robot_flag)) {
+      PrintUsageError(
+          DesignSpec(),
+          std::string("--robot and --") + robot_flag + " exclude each other");
       return kExitUsage;
     }
   }
   Dataset dataset;
   std::string error;
-  if (!LoadDataset(f->robot_dataset, &dataset, &error)) {
+  if (!LoadDataset(FLAGS_robot, &dataset, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
   for (const std::string& warning : dataset.warnings) {
     std::cerr << "odocal: warning: " << warning << "\n";
   }
-  f->options.robot = dataset.robot;
-  if (!flags.WasSet("speed_mps")) f->options.speed_mps = dataset.speed_mps;
-  if (!flags.WasSet("dt_s")) f->options.dt_s = dataset.dt_s;
+  options->robot = dataset.robot;
+  if (!FlagWasSet("speed_mps")) options->speed_mps = dataset.speed_mps;
+  if (!FlagWasSet("dt_s")) options->dt_s = dataset.dt_s;
   return kExitOk;
 }
 
-// Parses the string flags into f->options and validates them. Returns
-// kExitOk or the exit code, after printing why.
-int ApplyDesignFlags(const FlagSet& flags, DesignFlags* f) {
-  DesignOptions& options = f->options;
+// The count and size flags against their bounds, before any allocation.
+bool CheckDesignBounds(const DesignOptions& options, std::string* error) {
+  if (!CheckCount("trials", FLAGS_trials, kMaxTrials, error) ||
+      !CheckCount("runs_per_direction",
+                  FLAGS_runs_per_direction,
+                  kMaxRunsPerDirection,
+                  error)) {
+    return false;
+  }
+  const int64_t total = static_cast<int64_t>(FLAGS_trials) *
+                        static_cast<int64_t>(options.sides_m.size());
+  if (total > kMaxTotalTrials) {
+    *error = "--trials x --sides_m: " + std::to_string(total) +
+             " trials, at most " + std::to_string(kMaxTotalTrials);
+    return false;
+  }
+  if (!(FLAGS_validation_side_m <= kMaxSideM)) {
+    *error = "--validation_side_m: at most 1000 m";
+    return false;
+  }
+  return true;
+}
+
+// Fills 'options' from the flags and validates them. Returns kExitOk or
+// the exit code, after printing why.
+int DesignFromFlags(DesignOptions* options) {
+  const CommandSpec& spec = DesignSpec();
   std::string error;
-  if (!ParseSides(f->sides, &options.sides_m, &error)) {
-    flags.PrintUsageError(error);
+  const auto usage_error = [&spec](const std::string& message) {
+    PrintUsageError(spec, message);
     return kExitUsage;
+  };
+  if (!ParseSides(FLAGS_sides_m, &options->sides_m, &error) ||
+      !CheckDesignBounds(*options, &error)) {
+    return usage_error(error);
   }
-  if (!ParseDiameterModel(f->diameter_model, &options.diameter_model)) {
-    flags.PrintUsageError(
-        "--diameter_model: expected avg, left or right, got \"" +
-        f->diameter_model + "\"");
-    return kExitUsage;
+  options->jobs = FLAGS_jobs;
+  if (!ResolveJobs(&options->jobs, &error)) return usage_error(error);
+  if (!ParseDiameterModel(FLAGS_diameter_model, &options->diameter_model)) {
+    return usage_error("--diameter_model: expected avg, left or right, got \"" +
+                       FLAGS_diameter_model + "\"");
   }
-  if (flags.WasSet("methods") &&
-      !ParseMethodList(f->methods, &options.methods, &error)) {
-    flags.PrintUsageError("--methods: " + error);
-    return kExitUsage;
+  if (FlagWasSet("methods") &&
+      !ParseMethodList(FLAGS_methods, &options->methods, &error)) {
+    return usage_error("--methods: " + error);
   }
-  if (!ParseNoiseModel(f->noise, &options.noise, &error)) {
+  if (!CheckOutputPaths({{"json", FLAGS_json}, {"report", FLAGS_report}},
+                        FLAGS_robot.empty()
+                            ? std::vector<std::string>{}
+                            : std::vector<std::string>{FLAGS_robot},
+                        &error)) {
+    return usage_error(error);
+  }
+  options->runs_per_direction = FLAGS_runs_per_direction;
+  options->errors.e_b = FLAGS_e_b;
+  options->errors.e_d = FLAGS_e_d;
+  options->slip_std = FLAGS_slip_std;
+  options->trials = FLAGS_trials;
+  options->seed = FLAGS_seed;
+  options->validation_side_m = FLAGS_validation_side_m;
+  if (!ParseNoiseModel(FLAGS_noise, &options->noise, &error)) {
     // A table file that cannot be read or parsed is bad input (exit 3).
-    if (f->noise.rfind("table:", 0) == 0) {
+    if (FLAGS_noise.rfind("table:", 0) == 0) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;
     }
-    flags.PrintUsageError("--" + error);
-    return kExitUsage;
+    return usage_error("--" + error);
   }
-  if (!f->robot_dataset.empty()) {
-    const int exit_code = TakeRobotFromDataset(flags, f);
+  ApplyRobotFlags(&options->robot, &options->speed_mps, &options->dt_s);
+  if (!FLAGS_robot.empty()) {
+    const int exit_code = TakeRobotFromDataset(options);
     if (exit_code != kExitOk) return exit_code;
-  } else {
-    f->robot_flags.ApplyWheelDiameter();
   }
-  if (!options.IsValid(&error)) {
-    flags.PrintUsageError(error);
-    return kExitUsage;
-  }
+  if (!options->IsValid(&error)) return usage_error(error);
   return kExitOk;
 }
 
-// The table (or the JSON, for --json=-) on stdout and the requested files.
-int WriteDesignOutputs(const DesignFlags& f, const DesignResult& result) {
-  std::string error;
-  const std::string json = DesignResultToJson(result, f.options) + "\n";
-  if (f.json_path == "-") {
-    std::cout << json;
-  } else {
-    std::cout << FormatDesignTable(result);
-    if (!f.json_path.empty() &&
-        !WriteFileAtomically(f.json_path, json, &error)) {
-      std::cerr << "odocal: " << error << "\n";
-      return kExitInput;
-    }
+// The table (or the JSON, for --json=-) on stdout and the requested files,
+// all or nothing.
+int WriteDesignOutputs(const DesignOptions& options,
+                       const DesignResult& result) {
+  std::vector<FileContent> outputs;
+  if (!FLAGS_json.empty()) {
+    outputs.push_back({FLAGS_json, DesignResultToJson(result, options) + "\n"});
   }
-  if (!f.report_path.empty() &&
-      !WriteFileAtomically(f.report_path, DesignReportSvg(result), &error)) {
+  if (!FLAGS_report.empty()) {
+    outputs.push_back({FLAGS_report, DesignReportSvg(result)});
+  }
+  std::string error;
+  if (!WriteFilesAtomically(outputs, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
+  }
+  if (FLAGS_json != "-" && FLAGS_report != "-") {
+    std::cout << FormatDesignTable(result);
   }
   return kExitOk;
 }
@@ -253,32 +286,25 @@ int WriteDesignOutputs(const DesignFlags& f, const DesignResult& result) {
 }  // namespace
 
 int RunDesignTrack(int argc, char** argv) {
-  FlagSet flags(
-      "design-track [flags]",
-      "Monte Carlo study of UMBmark calibration on squares of several sides:\n"
-      "per side the Cramer-Rao bound of (E_b, E_d) and, per method, the RMSE "
-      "and bias of\nE_b and E_d and the error left on a noise-free validation "
-      "square driven with the\ncorrected parameters; recommends per method the "
-      "side with the smallest one.\nSee docs/track_design.md.");
-  DesignFlags f;
-  AddDesignFlags(&flags, &f);
+  const CommandSpec& spec = DesignSpec();
   std::vector<std::string> positionals;
   int exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
     return exit_code;
   }
   if (!positionals.empty()) {
-    flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");
+    PrintUsageError(spec, "unexpected argument '" + positionals[0] + "'");
     return kExitUsage;
   }
-  exit_code = ApplyDesignFlags(flags, &f);
+  DesignOptions options;
+  exit_code = DesignFromFlags(&options);
   if (exit_code != kExitOk) return exit_code;
 
-  ProgressBar bar(f.show_progress);
+  ProgressBar bar(ShowProgress(), /*delayed=*/!FlagWasSet("progress"));
   DesignResult result;
   std::string error;
   const bool ok =
-      DesignTrack(f.options, &result, &error, [&bar](int done, int total) {
+      DesignTrack(options, &result, &error, [&bar](int done, int total) {
         bar.Update(done, total);
       });
   bar.Finish();
@@ -289,7 +315,7 @@ int RunDesignTrack(int argc, char** argv) {
   for (const std::string& warning : DesignFailureWarnings(result)) {
     std::cerr << "odocal: " << warning << "\n";
   }
-  return WriteDesignOutputs(f, result);
+  return WriteDesignOutputs(options, result);
 }
 
 }  // namespace odocal::apps

@@ -4,13 +4,16 @@
 #include <string>
 #include <vector>
 
+#include "apps/command_flags.h"
 #include "apps/commands.h"
+#include "apps/common_flags.h"
 #include "apps/exit_codes.h"
-#include "apps/flags.h"
+#include "apps/output_paths.h"
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
 #include "odocal/odometry.h"
+#include "odocal/version.h"
 
 namespace odocal::apps {
 namespace {
@@ -35,6 +38,7 @@ nlohmann::json ToJson(const Dataset& dataset) {
   const bool umbmark = dataset.type == ExperimentType::kUmbmark;
   nlohmann::json json;
   json["format"] = dataset.format;
+  json["odocal_version"] = kVersion;
   json["name"] = dataset.name;
   json["type"] = ExperimentTypeName(dataset.type);
   json["robot"] = {
@@ -141,33 +145,45 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
   }
 }
 
+const CommandSpec& InfoSpec() {
+  static const CommandSpec spec{
+      "info DATASET [--json=FILE]",
+      "Loads and validates a dataset (an odocal dataset directory or an "
+      "OptiOdom recording)\nand prints a summary: robot, experiment, and per "
+      "run the samples, duration and\nnominal odometry path length. "
+      "--json=- writes the JSON to stdout instead.",
+      {"json"},
+      {}};
+  return spec;
+}
+
 }  // namespace
 
 int RunInfo(int argc, char** argv) {
-  std::string json_path;
-  FlagSet flags("info DATASET [--json=FILE]",
-                "Loads and validates a dataset (an odocal dataset directory or "
-                "an OptiOdom recording)\nand prints a summary: robot, "
-                "experiment, and per run the samples, duration and\nnominal "
-                "odometry path length.");
-  flags.AddString("json", &json_path, "also write the summary as JSON here");
+  const CommandSpec& spec = InfoSpec();
   std::vector<std::string> positionals;
   int exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
     return exit_code;
   }
   if (positionals.size() != 1) {
-    flags.PrintUsageError(positionals.empty()
-                              ? "DATASET is required"
-                              : "unexpected argument '" + positionals[1] + "'");
+    PrintUsageError(spec,
+                    positionals.empty()
+                        ? "DATASET is required"
+                        : "unexpected argument '" + positionals[1] + "'");
     return kExitUsage;
   }
-  if (flags.WasSet("json") && json_path.empty()) {
-    flags.PrintUsageError("--json: needs a file name");
+  const std::string& json_path = FLAGS_json;
+  std::string error;
+  if (FlagWasSet("json") && json_path.empty()) {
+    PrintUsageError(spec, "--json: needs a file name");
+    return kExitUsage;
+  }
+  if (!CheckOutputPaths({{"json", json_path}}, {positionals[0]}, &error)) {
+    PrintUsageError(spec, error);
     return kExitUsage;
   }
   Dataset dataset;
-  std::string error;
   if (!LoadDataset(positionals[0], &dataset, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
@@ -185,7 +201,7 @@ int RunInfo(int argc, char** argv) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  PrintSummary(dataset, std::cout);
+  if (json_path != "-") PrintSummary(dataset, std::cout);
   return kExitOk;
 }
 

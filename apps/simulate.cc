@@ -1,88 +1,132 @@
 // odocal simulate: writes a simulated UMBmark dataset (CONTRACT).
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
+#include "apps/command_flags.h"
 #include "apps/commands.h"
+#include "apps/common_flags.h"
 #include "apps/exit_codes.h"
-#include "apps/flags.h"
+#include "gflags/gflags.h"
 #include "odocal/dataset.h"
 #include "odocal/simulation.h"
 
+namespace {
+const odocal::SimulationOptions kDefaults;
+}  // namespace
+
+DEFINE_string(out, "", "output dataset directory (required; parents created)");
+DEFINE_string(name, kDefaults.name, "dataset name");
+DEFINE_double(side_m, kDefaults.side_m, "square side, m (<= 1000)");
+DEFINE_double(e_s,
+              kDefaults.errors.e_s,
+              "true mean wheel scale E_s = D_a,actual/D_a,nominal");
+DEFINE_double(endpoint_std_m,
+              kDefaults.endpoint_std_m,
+              "std of the measured end position noise per axis, m");
+DEFINE_double(yaw_std_rad,
+              0.0,
+              "std of the measured end yaw noise, rad; given: end yaw is "
+              "written (0 = exact)");
+
 namespace odocal::apps {
+namespace {
+
+const CommandSpec& SimulateSpec() {
+  static const CommandSpec spec{
+      "simulate --out=DIR [flags]",
+      "Simulates bidirectional UMBmark squares (CONVENTIONS §4, §7) and "
+      "writes a dataset,\nwith its truth block, that 'odocal calibrate' "
+      "reads.",
+      Concat({"out",
+              "name",
+              "side_m",
+              "runs_per_direction",
+              "e_b",
+              "e_d",
+              "e_s",
+              "diameter_model"},
+             Concat(RobotFlagNames(),
+                    {"slip_std", "endpoint_std_m", "yaw_std_rad", "seed"})),
+      {}};
+  return spec;
+}
+
+// The options from the flags; false after printing the usage error.
+bool SimulationFromFlags(SimulationOptions* options) {
+  const CommandSpec& spec = SimulateSpec();
+  std::string error;
+  if (FLAGS_out.empty()) {
+    PrintUsageError(spec, "--out is required");
+    return false;
+  }
+  if (!CheckCount("runs_per_direction",
+                  FLAGS_runs_per_direction,
+                  kMaxRunsPerDirection,
+                  &error)) {
+    PrintUsageError(spec, error);
+    return false;
+  }
+  if (!(FLAGS_side_m <= kMaxSideM)) {
+    PrintUsageError(spec, "--side_m: at most 1000 m");
+    return false;
+  }
+  if (!ParseDiameterModel(FLAGS_diameter_model, &options->diameter_model)) {
+    PrintUsageError(spec,
+                    "--diameter_model: expected avg, left or right, got \"" +
+                        FLAGS_diameter_model + "\"");
+    return false;
+  }
+  options->name = FLAGS_name;
+  options->side_m = FLAGS_side_m;
+  options->runs_per_direction = FLAGS_runs_per_direction;
+  options->errors = {FLAGS_e_b, FLAGS_e_d, FLAGS_e_s};
+  ApplyRobotFlags(&options->nominal, &options->speed_mps, &options->dt_s);
+  options->slip_std = FLAGS_slip_std;
+  options->endpoint_std_m = FLAGS_endpoint_std_m;
+  options->yaw_std_rad = FlagWasSet("yaw_std_rad") ? FLAGS_yaw_std_rad : -1.0;
+  options->seed = FLAGS_seed;
+  return true;
+}
+
+}  // namespace
 
 int RunSimulate(int argc, char** argv) {
-  SimulationOptions options;
-  std::string out_dir;
-  std::string diameter_model = "avg";
-  FlagSet flags("simulate --out=DIR [flags]",
-                "Simulates bidirectional UMBmark squares (CONVENTIONS §4, §7) "
-                "and writes a dataset,\nwith its truth block, that 'odocal "
-                "calibrate' reads.");
-  flags.AddString("out", &out_dir, "output dataset directory (required)");
-  flags.AddString("name", &options.name, "dataset name");
-  flags.AddDouble("side_m", &options.side_m, "square side, m");
-  flags.AddInt("runs_per_direction",
-               &options.runs_per_direction,
-               "runs per direction (CW, then CCW)");
-  flags.AddDouble("e_b", &options.errors.e_b, "true E_b = b_actual/b_nominal");
-  flags.AddDouble("e_d", &options.errors.e_d, "true E_d = D_R/D_L");
-  flags.AddDouble("e_s",
-                  &options.errors.e_s,
-                  "true mean wheel scale E_s = D_a,actual/D_a,nominal");
-  flags.AddString("diameter_model",
-                  &diameter_model,
-                  "how E_d splits between the wheels: avg|left|right");
-  RobotFlags robot_flags;
-  robot_flags.robot = &options.nominal;
-  robot_flags.speed_mps = &options.speed_mps;
-  robot_flags.dt_s = &options.dt_s;
-  AddRobotFlags(&flags, &robot_flags);
-  flags.AddDouble("slip_std",
-                  &options.slip_std,
-                  "std of the per-sample multiplicative wheel slip");
-  flags.AddDouble("endpoint_std_m",
-                  &options.endpoint_std_m,
-                  "std of the measured end position noise per axis, m");
-  flags.AddDouble("yaw_std_rad",
-                  &options.yaw_std_rad,
-                  "std of the measured end yaw noise, rad; given: end yaw "
-                  "is written (0 = exact)");
-  flags.AddUint64("seed", &options.seed, "seed of the std::mt19937_64");
+  const CommandSpec& spec = SimulateSpec();
   std::vector<std::string> positionals;
   int exit_code = kExitOk;
-  if (!flags.ParseOrExit(argc, argv, &positionals, &exit_code)) {
+  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
     return exit_code;
   }
   if (!positionals.empty()) {
-    flags.PrintUsageError("unexpected argument '" + positionals[0] + "'");
+    PrintUsageError(spec, "unexpected argument '" + positionals[0] + "'");
     return kExitUsage;
   }
-  if (out_dir.empty()) {
-    flags.PrintUsageError("--out is required");
-    return kExitUsage;
-  }
-  if (!ParseDiameterModel(diameter_model, &options.diameter_model)) {
-    flags.PrintUsageError(
-        "--diameter_model: expected avg, left or right, got \"" +
-        diameter_model + "\"");
-    return kExitUsage;
-  }
-  if (!flags.WasSet("yaw_std_rad")) options.yaw_std_rad = -1.0;
-  robot_flags.ApplyWheelDiameter();
-
+  SimulationOptions options;
+  if (!SimulationFromFlags(&options)) return kExitUsage;
   std::string error;
   Dataset dataset;
   if (!SimulateUmbmark(options, &dataset, &error)) {
-    flags.PrintUsageError(error);
+    PrintUsageError(spec, error);
     return kExitUsage;
   }
-  if (!WriteDataset(dataset, out_dir, &error)) {
+  const std::filesystem::path parent =
+      std::filesystem::path(FLAGS_out).parent_path();
+  std::error_code code;
+  if (!parent.empty() && !std::filesystem::create_directories(parent, code) &&
+      code) {
+    std::cerr << "odocal: " << parent.string()
+              << ": cannot create: " << code.message() << "\n";
+    return kExitInput;
+  }
+  if (!WriteDataset(dataset, FLAGS_out, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to " << out_dir
-            << "\n";
+  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to "
+            << FLAGS_out << "\n";
   return kExitOk;
 }
 

@@ -6,6 +6,7 @@
 #ifndef ODOCAL_BATCH_H_
 #define ODOCAL_BATCH_H_
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -24,6 +25,9 @@ struct BatchOptions {
   // At most this many finished results wait for an earlier, slower one
   // (memory stays bounded whatever the number of datasets); 0: 2 x jobs.
   size_t window = 0;
+  // When not null and non-zero (e.g. set by a signal handler), no further
+  // dataset is started and CalibrateMany returns false.
+  const std::atomic<int>* cancel = nullptr;
 
   bool IsValid(std::string* error) const;
   // The number of worker threads 'jobs' gives for 'num_datasets' datasets.
@@ -43,7 +47,8 @@ struct BatchItem {
   // The calibration (when the dataset loaded; partial when not ok).
   CalibrationResult result;
   // The JSONL line `odocal batch` writes, without newline: ResultToJson in
-  // compact form when ok, else {"dataset": input, "error": error}.
+  // compact form with "input": input after "odocal_version" when ok, else
+  // {"dataset": input, "error": error}.
   std::string json_line;
 };
 

@@ -1,12 +1,58 @@
 // Writes a whole file or nothing: the content goes to a temporary file beside
 // the target, which is renamed over it only when everything was written.
+// "-" names stdout; a character device or a FIFO (/dev/null, /dev/stdout, a
+// pipe) is written in place, not replaced by a regular file. New files get
+// mode 0666 & ~umask, as any program that creates a file.
 #ifndef ODOCAL_FILES_H_
 #define ODOCAL_FILES_H_
 
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace odocal {
+
+// A streaming output file, all or nothing: Open, Append as often as needed,
+// then Commit (or Abort; the destructor aborts an uncommitted file). For a
+// regular file the content goes to "<path>.tmp.XXXXXX" and Commit renames it
+// over 'path'; for "-", a character device or a FIFO it is written directly
+// (Commit flushes). Every error is "<path>: cannot write: <reason>".
+class AtomicFileWriter {
+ public:
+  AtomicFileWriter() = default;
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  ~AtomicFileWriter();
+
+  bool Open(const std::string& path, std::string* error);
+  bool Append(std::string_view data, std::string* error);
+  // Flushes, syncs and closes the temporary file without renaming it; then
+  // Commit only renames. Lets several files be made ready before any target
+  // changes (WriteFilesAtomically).
+  bool Finish(std::string* error);
+  bool Commit(std::string* error);
+  // Removes the temporary file; the target is left as it was.
+  void Abort();
+
+  // True when the output is written in place ("-", a device, a FIFO).
+  bool streams() const { return streams_; }
+  const std::string& path() const { return path_; }
+  // The temporary file ("" when streaming or not open).
+  const std::string& temporary_path() const { return tmp_path_; }
+
+ private:
+  bool Fail(std::string* error);
+
+  std::string path_;
+  std::string tmp_path_;
+  std::FILE* file_ = nullptr;
+  bool streams_ = false;
+  bool finished_ = false;
+};
+
+// True when 'path' is "-", a character device or a FIFO: written in place.
+bool IsStreamPath(const std::string& path);
 
 // Returns false and fills 'error' (may be null; "<path>: <reason>") when the
 // file cannot be written; the target is then left as it was.
@@ -16,9 +62,9 @@ bool WriteFileAtomically(const std::string& path,
 
 // Writes several files all or nothing: every content goes to a temporary
 // file first; only when all are written are they renamed over their targets.
-// On failure the temporaries are removed and no target has changed (short of
-// a rename failing after the first one succeeded: rename within a directory
-// does not fail on a file just written there).
+// When a rename fails, the targets already renamed are restored (an existing
+// one from a hard link made before, a new one removed), so no target has
+// changed. Stream targets ("-", devices, FIFOs) are written after the files.
 struct FileContent {
   std::string path;
   std::string content;

@@ -40,6 +40,19 @@ std::string StripJsonWhitespace(const std::string& text) {
   return out;
 }
 
+// The line batch writes for a dataset: calibrate's JSON compacted, with
+// "input": the path as given, after "odocal_version" (paths here need no
+// JSON escaping).
+std::string BatchLine(const std::string& calibrate_json,
+                      const std::string& input) {
+  std::string line = StripJsonWhitespace(calibrate_json);
+  const std::string key = "\"odocal_version\":\"";
+  const size_t begin = line.find(key);
+  if (begin == std::string::npos) return line;  // Kept to fail.
+  const size_t end = line.find('"', begin + key.size()) + 1;
+  return line.insert(end, ",\"input\":\"" + input + "\"");
+}
+
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   size_t begin = 0;
@@ -133,13 +146,13 @@ TEST_F(BatchTest, EachLineIsCalibratesJsonInInputOrderWhateverTheJobs) {
   for (int jobs : {1, 2, 3}) {
     const std::string out = MakeTempDir("batch-out") + "/results.jsonl";
     const CliResult result =
-        RunOdocal("batch --jobs=" + std::to_string(jobs) +
+        RunOdocal("batch --progress --jobs=" + std::to_string(jobs) +
                   " --jsonl=" + ShellQuote(out) + Quoted(paths));
     ASSERT_EQ(result.exit_code, 0) << result.err;
     const std::vector<std::string> lines = Lines(ReadFile(out));
     ASSERT_EQ(lines.size(), order.size()) << "jobs " << jobs;
     for (size_t k = 0; k < order.size(); ++k) {
-      EXPECT_EQ(lines[k], StripJsonWhitespace((*reference_)[order[k]]))
+      EXPECT_EQ(lines[k], BatchLine((*reference_)[order[k]], paths[k]))
           << "jobs " << jobs << ", line " << k;
     }
     // Progress on stderr, one line per dataset.
@@ -154,13 +167,13 @@ TEST_F(BatchTest,
   const std::vector<std::string> paths = {
       (*datasets_)[0], missing, *bad_yaml_, (*datasets_)[1]};
   const std::string out = MakeTempDir("batch-fail") + "/results.jsonl";
-  const CliResult result =
-      RunOdocal("batch --jobs=2 --jsonl=" + ShellQuote(out) + Quoted(paths));
+  const CliResult result = RunOdocal(
+      "batch --progress --jobs=2 --jsonl=" + ShellQuote(out) + Quoted(paths));
   EXPECT_EQ(result.exit_code, 4) << result.err;
   const std::vector<std::string> lines = Lines(ReadFile(out));
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0], StripJsonWhitespace((*reference_)[0]));
-  EXPECT_EQ(lines[3], StripJsonWhitespace((*reference_)[1]));
+  EXPECT_EQ(lines[0], BatchLine((*reference_)[0], paths[0]));
+  EXPECT_EQ(lines[3], BatchLine((*reference_)[1], paths[3]));
   for (size_t k : {1u, 2u}) {
     const nlohmann::json error = nlohmann::json::parse(lines[k]);
     ASSERT_TRUE(error.is_object()) << lines[k];
@@ -197,7 +210,7 @@ TEST_F(BatchTest, ManyDatasetsGiveTheSameFileWithOneOrFourJobs) {
     if (paths[k] == *bad_yaml_) continue;
     const size_t i = std::find(datasets_->begin(), datasets_->end(), paths[k]) -
                      datasets_->begin();
-    EXPECT_EQ(lines[k], StripJsonWhitespace((*reference_)[i])) << k;
+    EXPECT_EQ(lines[k], BatchLine((*reference_)[i], paths[k])) << k;
   }
   // Only the output file: the temporary was renamed over it.
   std::vector<std::string> names = ListDir(dir);
@@ -248,10 +261,11 @@ TEST_F(BatchTest, ManifestGivesTheSameResultsAsArguments) {
       RunOdocal("batch --jobs=2 --manifest=" + ShellQuote(dir + "/fleet.txt") +
                 " --jsonl=" + ShellQuote(dir + "/m.jsonl"));
   ASSERT_EQ(from_manifest.exit_code, 0) << from_manifest.err;
-  EXPECT_EQ(Lines(ReadFile(dir + "/m.jsonl")),
-            (std::vector<std::string>{StripJsonWhitespace((*reference_)[1]),
-                                      StripJsonWhitespace((*reference_)[0]),
-                                      StripJsonWhitespace((*reference_)[3])}));
+  EXPECT_EQ(
+      Lines(ReadFile(dir + "/m.jsonl")),
+      (std::vector<std::string>{BatchLine((*reference_)[1], (*datasets_)[1]),
+                                BatchLine((*reference_)[0], (*datasets_)[0]),
+                                BatchLine((*reference_)[3], (*datasets_)[3])}));
 }
 
 TEST_F(BatchTest, UnusableManifestIsExitThreeAndWritesNothing) {
@@ -305,7 +319,7 @@ TEST_F(BatchTest, MethodsAreCalibratesMethods) {
   ASSERT_EQ(batch.exit_code, 0) << batch.err;
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/b.jsonl"));
   ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0], StripJsonWhitespace(ReadFile(dir + "/ref.json")));
+  EXPECT_EQ(lines[0], BatchLine(ReadFile(dir + "/ref.json"), (*datasets_)[2]));
   const nlohmann::json parsed = nlohmann::json::parse(lines[0]);
   EXPECT_EQ(parsed.at("estimates").size(), 2u) << lines[0];
 }
@@ -325,7 +339,7 @@ TEST_F(BatchTest, RefinementFlagsAreCalibratesFlags) {
   ASSERT_EQ(batch.exit_code, 0) << batch.err;
   EXPECT_EQ(Lines(ReadFile(dir + "/b.jsonl")),
             std::vector<std::string>{
-                StripJsonWhitespace(ReadFile(dir + "/ref.json"))});
+                BatchLine(ReadFile(dir + "/ref.json"), (*datasets_)[1])});
   EXPECT_EQ(
       RunOdocal("batch --loss=bogus --jsonl=" + ShellQuote(dir + "/x.jsonl") +
                 " " + ShellQuote((*datasets_)[1]))
@@ -338,9 +352,10 @@ TEST_F(BatchTest, DashWritesTheLinesToStdout) {
       RunOdocal("batch --jsonl=- " + ShellQuote((*datasets_)[3]) + " " +
                 ShellQuote((*datasets_)[0]));
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_EQ(Lines(result.out),
-            (std::vector<std::string>{StripJsonWhitespace((*reference_)[3]),
-                                      StripJsonWhitespace((*reference_)[0])}));
+  EXPECT_EQ(
+      Lines(result.out),
+      (std::vector<std::string>{BatchLine((*reference_)[3], (*datasets_)[3]),
+                                BatchLine((*reference_)[0], (*datasets_)[0])}));
 }
 
 TEST_F(BatchTest, UnwritableOutputIsExitThree) {

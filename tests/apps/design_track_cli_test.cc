@@ -110,7 +110,7 @@ TEST(DesignTrackCli, BadFlagsAreUsageErrors) {
                             "--sides_m=1,-2",
                             "--sides_m=2,2",
                             "--trials=0",
-                            "--jobs=0",
+                            "--jobs=-1",  // 0: one per hardware thread.
                             "--methods=umbmark,magic",
                             "--methods=",
                             "--noise=gauss",

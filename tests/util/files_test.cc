@@ -1,5 +1,7 @@
 #include "odocal/files.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -12,6 +14,7 @@
 namespace odocal {
 namespace {
 
+using testing::FileExists;
 using testing::MakeTempDir;
 using testing::ReadFile;
 
@@ -59,6 +62,70 @@ TEST(WriteFilesAtomically, WritesEveryFileOrNone) {
   EXPECT_TRUE(WriteFileAtomically(dir + "/a.txt", "new", nullptr));
   EXPECT_EQ(ReadFile(dir + "/a.txt"), "new");
   EXPECT_FALSE(WriteFileAtomically(dir + "/missing/d.txt", "x", nullptr));
+}
+
+TEST(WriteFilesAtomically, RestoresEarlierTargetsWhenTheLastRenameFails) {
+  const std::string dir = MakeTempDir("files-rename");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/a.txt", "old", nullptr));
+  // A directory as the last target: its temporary is written, its rename
+  // fails (EISDIR) after a.txt and b.txt were renamed.
+  ASSERT_EQ(::mkdir((dir + "/c").c_str(), 0755), 0);
+  std::string error;
+  EXPECT_FALSE(WriteFilesAtomically(
+      {{dir + "/a.txt", "new"}, {dir + "/b.txt", "beta"}, {dir + "/c", "x"}},
+      &error));
+  EXPECT_NE(error.find("/c: cannot write"), std::string::npos) << error;
+  EXPECT_EQ(ReadFile(dir + "/a.txt"), "old");
+  EXPECT_FALSE(FileExists(dir + "/b.txt"));
+}
+
+TEST(AtomicFileWriter, StreamsAppendsAndRenamesOnlyAtCommit) {
+  const std::string path = MakeTempDir("writer") + "/out.jsonl";
+  std::string error;
+  {
+    AtomicFileWriter writer;
+    ASSERT_TRUE(writer.Open(path, &error)) << error;
+    EXPECT_FALSE(writer.streams());
+    ASSERT_TRUE(writer.Append("{}\n", &error));
+    EXPECT_FALSE(FileExists(path));  // Only the temporary so far.
+    EXPECT_TRUE(FileExists(writer.temporary_path()));
+    ASSERT_TRUE(writer.Append("[]\n", &error));
+    ASSERT_TRUE(writer.Commit(&error)) << error;
+  }
+  EXPECT_EQ(ReadFile(path), "{}\n[]\n");
+  std::string temporary;
+  {
+    AtomicFileWriter writer;  // Destroyed without Commit: aborted.
+    ASSERT_TRUE(writer.Open(path, &error));
+    ASSERT_TRUE(writer.Append("partial", &error));
+    temporary = writer.temporary_path();
+  }
+  EXPECT_FALSE(FileExists(temporary));
+  EXPECT_EQ(ReadFile(path), "{}\n[]\n");
+}
+
+TEST(AtomicFileWriter, NewFilesGetTheUmaskNotMode0600) {
+  const std::string path = MakeTempDir("writer-mode") + "/out.txt";
+  const mode_t previous = ::umask(022);
+  const bool written = WriteFileAtomically(path, "x", nullptr);
+  ::umask(previous);
+  ASSERT_TRUE(written);
+  struct stat info;
+  ASSERT_EQ(::stat(path.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0644u);
+}
+
+TEST(AtomicFileWriter, DevicesAreWrittenInPlace) {
+  EXPECT_TRUE(IsStreamPath("-"));
+  EXPECT_TRUE(IsStreamPath("/dev/null"));
+  EXPECT_FALSE(IsStreamPath("/tmp"));
+  std::string error;
+  EXPECT_TRUE(WriteFileAtomically("/dev/null", "x", &error)) << error;
+  struct stat info;
+  ASSERT_EQ(::stat("/dev/null", &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode));
+  EXPECT_FALSE(WriteFileAtomically("/dev/full", "x", &error));
+  EXPECT_NE(error.find("/dev/full: cannot write"), std::string::npos) << error;
 }
 
 }  // namespace

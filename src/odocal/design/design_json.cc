@@ -4,6 +4,7 @@
 
 #include "nlohmann/json.hpp"
 #include "odocal/track_design.h"
+#include "odocal/version.h"
 
 namespace odocal {
 namespace {
@@ -71,6 +72,7 @@ std::string DesignResultToJson(const DesignResult& result,
                                const DesignOptions& options) {
   Json json;
   json["format"] = "odocal-design/1";
+  json["odocal_version"] = kVersion;
   json["trials"] = result.trials;
   AddOptionsJson(result, options, &json);
   json["uncalibrated"] = {

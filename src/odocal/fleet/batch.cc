@@ -31,6 +31,21 @@ BatchItem ErrorItem(BatchItem item, const std::string& message) {
   return item;
 }
 
+// The result JSON with "input": path after its "format" and
+// "odocal_version" keys: --resume matches lines to inputs by it.
+std::string WithInput(const std::string& result_json, const std::string& path) {
+  const Json parsed = Json::parse(result_json);
+  Json line = Json::object();
+  for (const char* key : {"format", "odocal_version"}) {
+    if (parsed.contains(key)) line[key] = parsed[key];
+  }
+  line["input"] = path;
+  for (const auto& [key, value] : parsed.items()) {
+    if (!line.contains(key)) line[key] = value;
+  }
+  return line.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
 BatchItem LoadAndCalibrate(const std::string& path,
                            const CalibrationOptions& options) {
   BatchItem item;
@@ -48,16 +63,15 @@ BatchItem LoadAndCalibrate(const std::string& path,
   item.ok = true;
   // What `odocal calibrate --json` writes, on one line: the same JSON value,
   // the same key order, the same numbers.
-  item.json_line = ResultToJson(item.result, /*indent=*/-1);
+  item.json_line = WithInput(ResultToJson(item.result, /*indent=*/-1), path);
   return item;
 }
 
 }  // namespace
 
 bool BatchOptions::IsValid(std::string* error) const {
-  if (jobs < 0) {
-    return Fail(error,
-                "jobs: expected a count >= 0, got " + std::to_string(jobs));
+  if (jobs < 0 || jobs > 256) {
+    return Fail(error, "jobs: expected 0..256, got " + std::to_string(jobs));
   }
   return calibration.IsValid(error);
 }
@@ -101,11 +115,17 @@ bool CalibrateMany(const std::vector<std::string>& paths,
         workers,
         window,
         [&](size_t i) {
+          if (options.cancel != nullptr && options.cancel->load() != 0) {
+            return BatchItem();  // Not delivered: the consumer stops.
+          }
           BatchItem item = CalibrateOne(paths[i], options.calibration);
           item.index = i;
           return item;
         },
         [&](size_t, BatchItem item) {
+          if (options.cancel != nullptr && options.cancel->load() != 0) {
+            throw StoppedByCaller();
+          }
           if (!on_result(item)) throw StoppedByCaller();
         });
   } catch (const StoppedByCaller&) {

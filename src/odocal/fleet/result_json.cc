@@ -7,6 +7,7 @@
 
 #include "nlohmann/json.hpp"
 #include "odocal/calibration.h"
+#include "odocal/version.h"
 
 namespace odocal {
 
@@ -127,6 +128,7 @@ void AddReturnErrorsToJson(const ReturnErrors& errors, Json* json) {
 std::string ResultToJson(const CalibrationResult& result, int indent) {
   Json json = Json::object();
   json["format"] = "odocal-result/1";
+  json["odocal_version"] = kVersion;
   json["dataset"] = result.dataset_name;
   json["nominal"] = result.nominal;
   json["experiment"] = ExperimentTypeName(result.type);

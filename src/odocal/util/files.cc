@@ -1,49 +1,142 @@
 #include "odocal/files.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <iterator>
+#include <random>
+#include <string>
+#include <vector>
 
 namespace odocal {
 
 namespace {
 
-// Fills 'error' (may be null) with "<path>: cannot write: <reason>".
-bool FailToWrite(const std::string& path, std::string* error) {
+// Creates a new file "<path>.tmp.XXXXXX" (6 random letters and digits)
+// with O_EXCL and mode 0666, which the kernel reduces by the umask (mkstemp
+// would give 0600). Returns the descriptor, or -1 with errno set.
+int CreateTemporary(const std::string& path, std::string* tmp_path) {
+  static constexpr char kChars[] =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  thread_local std::mt19937_64 rng(std::random_device{}() ^
+                                   static_cast<uint64_t>(::getpid()));
+  std::uniform_int_distribution<int> pick(0, sizeof(kChars) - 2);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string candidate = path + ".tmp.";
+    for (int i = 0; i < 6; ++i) candidate += kChars[pick(rng)];
+    const int fd = ::open(
+        candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      *tmp_path = candidate;
+      return fd;
+    }
+    if (errno != EEXIST) return -1;
+  }
+  return -1;
+}
+
+bool ErrnoFail(const std::string& path, std::string* error) {
   if (error != nullptr)
     *error = path + ": cannot write: " + std::strerror(errno);
   return false;
 }
 
-std::string TemporaryPathFor(const std::string& path) {
-  return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}  // namespace
+
+bool IsStreamPath(const std::string& path) {
+  if (path == "-") return true;
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 &&
+         (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode));
 }
 
-// Writes 'content' to 'tmp_path'; on failure removes it and fills 'error'
-// naming 'path'.
-bool WriteTemporary(const std::string& path,
-                    const std::string& tmp_path,
-                    const std::string& content,
-                    std::string* error) {
-  std::FILE* file = std::fopen(tmp_path.c_str(), "wb");
-  if (file == nullptr) return FailToWrite(path, error);
-  const bool written =
-      std::fwrite(content.data(), 1, content.size(), file) == content.size();
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed) {
-    const bool failed = FailToWrite(path, error);
-    std::remove(tmp_path.c_str());
-    return failed;
+AtomicFileWriter::~AtomicFileWriter() { Abort(); }
+
+bool AtomicFileWriter::Fail(std::string* error) {
+  ErrnoFail(path_, error);
+  Abort();
+  return false;
+}
+
+bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
+  Abort();
+  path_ = path;
+  finished_ = false;
+  streams_ = IsStreamPath(path);
+  if (path == "-") {
+    file_ = stdout;
+    return true;
+  }
+  if (streams_) {
+    file_ = std::fopen(path.c_str(), "wb");
+    return file_ != nullptr || Fail(error);
+  }
+  const int fd = CreateTemporary(path, &tmp_path_);
+  if (fd < 0) return Fail(error);
+  if ((file_ = ::fdopen(fd, "wb")) == nullptr) {
+    ::close(fd);
+    return Fail(error);
   }
   return true;
 }
 
-}  // namespace
+bool AtomicFileWriter::Append(std::string_view data, std::string* error) {
+  if (file_ == nullptr) {
+    errno = EBADF;
+    return Fail(error);
+  }
+  if (std::fwrite(data.data(), 1, data.size(), file_) != data.size()) {
+    return Fail(error);
+  }
+  return true;
+}
+
+bool AtomicFileWriter::Finish(std::string* error) {
+  if (finished_) return true;
+  if (file_ == nullptr) {
+    errno = EBADF;
+    return Fail(error);
+  }
+  if (file_ == stdout) {
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) return Fail(error);
+    file_ = nullptr;
+    finished_ = true;
+    return true;
+  }
+  bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
+  if (ok && !streams_) ok = ::fsync(::fileno(file_)) == 0;
+  const int saved = errno;
+  ok = std::fclose(file_) == 0 && ok;
+  if (!ok && errno == 0) errno = saved;
+  file_ = nullptr;
+  if (!ok) return Fail(error);
+  finished_ = true;
+  return true;
+}
+
+bool AtomicFileWriter::Commit(std::string* error) {
+  if (!Finish(error)) return false;
+  if (!streams_ && std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    return Fail(error);
+  }
+  tmp_path_.clear();
+  return true;
+}
+
+void AtomicFileWriter::Abort() {
+  if (file_ != nullptr && file_ != stdout) std::fclose(file_);
+  if (file_ == stdout) std::fflush(stdout);
+  file_ = nullptr;
+  if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
+  tmp_path_.clear();
+}
 
 bool WriteFileAtomically(const std::string& path,
                          const std::string& content,
@@ -51,25 +144,67 @@ bool WriteFileAtomically(const std::string& path,
   return WriteFilesAtomically({{path, content}}, error);
 }
 
-bool WriteFilesAtomically(const std::vector<FileContent>& files,
-                          std::string* error) {
-  std::vector<std::string> written;
-  const auto remove_written = [&written]() {
-    for (const std::string& tmp_path : written) std::remove(tmp_path.c_str());
-  };
-  for (const FileContent& file : files) {
-    const std::string tmp_path = TemporaryPathFor(file.path);
-    if (!WriteTemporary(file.path, tmp_path, file.content, error)) {
-      remove_written();
-      return false;
+namespace {
+
+// Renames the finished temporaries over their targets; when one fails,
+// restores the targets renamed before it from their hard-link backups (or
+// removes them when they are new).
+bool RenameAll(std::vector<AtomicFileWriter*>& files, std::string* error) {
+  std::vector<std::string> backups(files.size());
+  const auto drop_backups = [&backups]() {
+    for (const std::string& backup : backups) {
+      if (!backup.empty()) std::remove(backup.c_str());
     }
-    written.push_back(tmp_path);
+  };
+  for (size_t i = 0; i < files.size(); ++i) {
+    struct stat info;
+    if (::lstat(files[i]->path().c_str(), &info) != 0) continue;
+    if (!S_ISREG(info.st_mode)) continue;  // A rename onto it fails anyway.
+    backups[i] = files[i]->temporary_path() + ".orig";
+    if (::link(files[i]->path().c_str(), backups[i].c_str()) != 0) {
+      backups[i].clear();
+      drop_backups();
+      return ErrnoFail(files[i]->path(), error);
+    }
   }
   for (size_t i = 0; i < files.size(); ++i) {
-    if (std::rename(written[i].c_str(), files[i].path.c_str()) != 0) {
-      FailToWrite(files[i].path, error);
-      written.erase(written.begin(), written.begin() + long(i));
-      remove_written();
+    if (files[i]->Commit(error)) continue;
+    for (size_t j = 0; j < i; ++j) {
+      if (backups[j].empty()) {
+        std::remove(files[j]->path().c_str());
+      } else if (std::rename(backups[j].c_str(), files[j]->path().c_str()) ==
+                 0) {
+        backups[j].clear();
+      }
+    }
+    drop_backups();
+    return false;
+  }
+  drop_backups();
+  return true;
+}
+
+}  // namespace
+
+bool WriteFilesAtomically(const std::vector<FileContent>& files,
+                          std::string* error) {
+  std::vector<AtomicFileWriter> writers(files.size());
+  std::vector<AtomicFileWriter*> regular;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (IsStreamPath(files[i].path)) continue;
+    if (!writers[i].Open(files[i].path, error) ||
+        !writers[i].Append(files[i].content, error) ||
+        !writers[i].Finish(error)) {
+      return false;  // The destructors remove every temporary.
+    }
+    regular.push_back(&writers[i]);
+  }
+  if (!RenameAll(regular, error)) return false;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (!IsStreamPath(files[i].path)) continue;
+    if (!writers[i].Open(files[i].path, error) ||
+        !writers[i].Append(files[i].content, error) ||
+        !writers[i].Commit(error)) {
       return false;
     }
   }

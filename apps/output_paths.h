@@ -1,0 +1,31 @@
+// Checks on a command's output paths before any work (docs/cli.md,
+// "Outputs"): two outputs may not name the same file, and no output may be
+// one of the command's inputs.
+#ifndef ODOCAL_APPS_OUTPUT_PATHS_H_
+#define ODOCAL_APPS_OUTPUT_PATHS_H_
+
+#include <string>
+#include <vector>
+
+namespace odocal::apps {
+
+struct OutputPath {
+  std::string flag;  // "json" (without dashes).
+  std::string path;  // "" when not requested; "-" for stdout.
+};
+
+// True when 'a' and 'b' name the same file: both "-", the same normalised
+// absolute path, or the same existing inode.
+bool SamePath(const std::string& a, const std::string& b);
+
+// Returns false with 'error' ("--json and --report both write to X", "--json
+// would overwrite the input X") when two requested outputs share a path or
+// an output is one of 'inputs'. A dataset directory among 'inputs' also
+// protects its dataset.yaml and the .csv files under it.
+bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
+                      const std::vector<std::string>& inputs,
+                      std::string* error);
+
+}  // namespace odocal::apps
+
+#endif  // ODOCAL_APPS_OUTPUT_PATHS_H_
