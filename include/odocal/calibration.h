@@ -11,6 +11,7 @@
 #ifndef ODOCAL_CALIBRATION_H_
 #define ODOCAL_CALIBRATION_H_
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,10 @@ struct CalibrationResult {
 
   // One record per requested method, in the requested order.
   std::vector<MethodEstimate> estimates;
+  // By method: the per-run return errors with the estimate's corrected
+  // robot, the runs whose centres are the estimate's 'after' (set exactly
+  // where 'after' is; same runs and order as 'return_errors').
+  std::map<std::string, ReturnErrors> return_errors_after;
 
   // The method for ros2_control output (the option or its default); empty
   // when none of the defaults was estimated.
@@ -64,6 +69,8 @@ struct CalibrationResult {
 
   // The record of 'method', or null.
   const MethodEstimate* Find(const std::string& method) const;
+  // return_errors_after of 'method', or null.
+  const ReturnErrors* ReturnErrorsAfter(const std::string& method) const;
 
   // True when every estimate is usable; otherwise false, and 'reason' (may
   // be null) is "<method>: <why>" of the first that is not.
@@ -88,15 +95,53 @@ bool Calibrate(const Dataset& dataset,
 // 2 (the default) pretty-prints, -1 gives one line (what batch writes).
 std::string ResultToJson(const CalibrationResult& result, int indent = 2);
 
-// A ros2_control diff_drive_controller parameter file with the corrected
-// parameters of 'method':
-//   wheel_separation = b_n, wheel_radius = D_a,n / 2,
-//   wheel_separation_multiplier = E_b,
-//   left_wheel_radius_multiplier = D_L / D_a,n,
-//   right_wheel_radius_multiplier = D_R / D_a,n.
-// Sets 'warning' (may be null; cleared otherwise) when a multiplier lies
-// outside [0.5, 1.5]. Returns "" when 'method' is not in 'result' (then
-// 'warning' says so).
+// What the ros2_control parameter file names besides the numbers.
+struct RosParamsOptions {
+  // The controller: the top-level key of its parameters and its entry (with
+  // its type) under controller_manager. A ROS 2 name: letters, digits and
+  // '_', not starting with a digit.
+  std::string controller_name = "diff_drive_controller";
+  // The wheel joints, as left_wheel_names / right_wheel_names; as many on
+  // each side. Both empty: not written (the file then says so), since the
+  // dataset does not name them.
+  std::vector<std::string> left_wheel_names;
+  std::vector<std::string> right_wheel_names;
+
+  // False (and 'error', may be null) for a controller name that is not a
+  // ROS 2 name, unequal joint counts, or an empty joint name or one with a
+  // control character or invalid UTF-8.
+  bool IsValid(std::string* error) const;
+};
+
+// A ros2_control parameter file that can be loaded on its own
+// (docs/methods.md: `ros2 param load`, a launch file), in 'yaml':
+//   controller_manager: ros__parameters: NAME: type:
+//     diff_drive_controller/DiffDriveController
+//   NAME: ros__parameters:
+//     left_wheel_names, right_wheel_names   (when 'options' gives them)
+//     wheel_separation = b_n, wheel_radius = D_a,n / 2   (nominal, m)
+//     wheel_separation_multiplier = E_b,
+//     left_wheel_radius_multiplier = D_L / D_a,n,
+//     right_wheel_radius_multiplier = D_R / D_a,n
+// with D_L, D_R the corrected diameters of 'method'. The multipliers have 9
+// significant digits, or, for a method with a std (refined), enough that the
+// last digit is at most a tenth of the smallest std, but 6 to 9. A leading
+// comment gives the dataset, the method, its E_b, E_d (E_s) and their std.
+// Written with YAML::Emitter; dataset names pass through a comment with
+// every control character and line break made visible, so no name can add a
+// key. Sets 'warning' (may be null; cleared otherwise) when a multiplier
+// lies outside [0.5, 1.5]. Returns false and fills 'error' (may be null)
+// when 'yaml' is null, 'options' are invalid, 'method' is not in 'result' or
+// not usable, or the nominal robot has no positive wheelbase and diameters.
+bool RosParamsYaml(const CalibrationResult& result,
+                   const std::string& method,
+                   const RosParamsOptions& options,
+                   std::string* yaml,
+                   std::string* warning,
+                   std::string* error);
+
+// The same with default options; returns "" on failure, with the error in
+// 'warning' (may be null).
 std::string RosParamsYaml(const CalibrationResult& result,
                           const std::string& method,
                           std::string* warning);

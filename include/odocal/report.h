@@ -7,7 +7,19 @@
 //   - per direction the scatter of the return errors before and after
 //     correction (like Fig. 7 of the seed paper: how close each run's end
 //     comes to the truth), with their centres of gravity;
-//   - the table of the methods' estimates (E_b, E_d, E_max,syst after).
+//   - a legend that explains only the marks drawn ("ground truth" only with
+//     a ground-truth trajectory);
+//   - the table of the methods' estimates: E_b, E_d and E_max,syst after
+//     (for a trajectory dataset E_s instead), with the refinement's std
+//     ("+-", 1 sigma) under its row.
+// Every path and return-error point carries its run's id (a <title>, which
+// browsers show as a tooltip), and the points that have room show it as
+// text, those farthest from their centre first: an outlier can be traced.
+// The return errors, their centres and every E_max,syst are those of
+// 'result' (CalibrationResult::return_errors, return_errors_after, before,
+// MethodEstimate::after): the numbers FormatResultTable and the JSON print,
+// with the same 6 decimals as the table. Names and ids pass through
+// SvgEscape: any bytes give valid XML (invalid UTF-8 becomes U+FFFD).
 //
 // Units & frames: every plotted position is in metres in its run's frame
 // (start pose (0, 0, 0), x forward = to the right of a panel, y left = up,
@@ -42,9 +54,10 @@ std::string ReportMethod(const CalibrationResult& result,
 // wide for a UMBmark dataset. The panels are <g> elements with the ids
 // "title", "paths-cw", "paths-ccw", "paths-trajectories" (only with
 // trajectory runs), "scatter-cw", "scatter-ccw", "legend" and "methods".
+// A square run without a log is drawn with its commanded counts (RunCounts).
 // Returns false and fills 'error' when the dataset has no run with an
-// encoder log, or 'options.method' names a method that is not in 'result'
-// or not usable.
+// encoder log or a commanded square, or 'options.method' names a method
+// that is not in 'result' or not usable.
 bool RenderCalibrationReportSvg(const Dataset& dataset,
                                 const CalibrationResult& result,
                                 const ReportOptions& options,

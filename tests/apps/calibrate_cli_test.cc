@@ -93,9 +93,9 @@ TEST(CalibrateCli, PrintsTheTableAndWritesJsonAndRosParams) {
   const double e_b = json["estimates"]["coupled"]["E_b"].get<double>();
   const double e_d = json["estimates"]["coupled"]["E_d"].get<double>();
   ASSERT_NE(e_b, json["estimates"]["umbmark"]["E_b"].get<double>());
-  // Avg model: D_L/D_a = 2/(E_d + 1), D_R/D_a = 2 E_d/(E_d + 1); shortest
-  // round-trip decimals, so at most the last bit differs.
-  constexpr double kTextTolerance = 1e-15;
+  // Avg model: D_L/D_a = 2/(E_d + 1), D_R/D_a = 2 E_d/(E_d + 1); a closed
+  // form's multipliers have 9 significant digits: half a unit of the 9th.
+  constexpr double kTextTolerance = 5e-9;
   EXPECT_NEAR(
       params["wheel_separation_multiplier"].as<double>(), e_b, kTextTolerance);
   EXPECT_NEAR(params["left_wheel_radius_multiplier"].as<double>(),
@@ -120,9 +120,11 @@ TEST(CalibrateCli, RosParamsDefaultToRefined) {
   const nlohmann::json json = nlohmann::json::parse(ReadFile(out + "/r.json"));
   const YAML::Node params = YAML::LoadFile(
       out + "/ros.yaml")["diff_drive_controller"]["ros__parameters"];
+  // The refinement's multipliers have 6 to 9 significant digits (its std
+  // decides): at most half a unit of the 6th.
   EXPECT_NEAR(params["wheel_separation_multiplier"].as<double>(),
               json["estimates"]["refined"]["E_b"].get<double>(),
-              1e-15);
+              5e-6);
 }
 
 TEST(CalibrateCli, MethodsFlagSelectsAndRejectsUnknownNames) {

@@ -62,18 +62,36 @@ TEST(PlotArea, MarksAreSvgElementsAtTheMappedPixels) {
   bounds.Add(1.0, 1.0);
   const PlotArea area(0.0, 0.0, bounds);
   SvgWriter svg;
-  area.Circle({0.5, 0.5}, 3.0, "#123456", true, &svg);
+  area.Circle({0.5, 0.5}, 3.0, "#123456", true, "", &svg);
   EXPECT_NE(svg.svg().find("<circle cx=\"160.00\" cy=\"160.00\" r=\"3.00\" "
                            "fill=\"#123456\""),
             std::string::npos)
       << svg.svg();
-  area.Polyline({{0.5, 0.5}}, "#000000", 1.0, nullptr, &svg);
+  area.Polyline({{0.5, 0.5}}, "#000000", 1.0, nullptr, "", &svg);
   EXPECT_EQ(svg.svg().find("<polyline"), std::string::npos);  // One point.
-  area.Polyline({{0.5, 0.5}, {0.5, 0.5}}, "#000000", 1.0, "5 3", &svg);
+  area.Polyline({{0.5, 0.5}, {0.5, 0.5}}, "#000000", 1.0, "5 3", "", &svg);
   EXPECT_NE(svg.svg().find("stroke-dasharray=\"5 3\" "
-                           "points=\"160.00,160.00 160.00,160.00\""),
+                           "points=\"160.00,160.00 160.00,160.00\"/>"),
             std::string::npos)
       << svg.svg();
+}
+
+TEST(PlotArea, ATitleBecomesTheMarksTooltip) {
+  Bounds bounds;
+  bounds.Add(0.0, 0.0);
+  bounds.Add(1.0, 1.0);
+  const PlotArea area(0.0, 0.0, bounds);
+  SvgWriter svg;
+  area.Circle({0.5, 0.5}, 3.0, "#123456", true, "run <7>", &svg);
+  area.Polyline({{0.0, 0.0}, {1.0, 1.0}}, "#000000", 1.0, nullptr, "r2", &svg);
+  const std::string& text = svg.svg();
+  EXPECT_NE(text.find("stroke-width=\"1.2\">\n<title>run &lt;7&gt;</title>\n"
+                      "</circle>\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\">\n<title>r2</title>\n</polyline>\n"),
+            std::string::npos)
+      << text;
 }
 
 TEST(CrossPath, DrawsBothDiagonalsOfTheSquare) {

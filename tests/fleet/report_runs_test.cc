@@ -1,7 +1,9 @@
 #include "odocal/fleet/report_runs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "fleet/simulated_dataset.h"
@@ -47,7 +49,7 @@ TEST(MakeRunPlot, ReturnErrorsAreMeasuredEndMinusOdometryEnd) {
   const Dataset dataset = SimulateSquare(1.0, 1.0, 1.0, 1);
   ASSERT_FALSE(dataset.runs.empty());
   const DatasetRun& run = dataset.runs[0];
-  const RunPlot plot = MakeRunPlot(run, dataset.robot, nullptr);
+  const RunPlot plot = MakeRunPlot(run, run.encoders, dataset.robot, nullptr);
   EXPECT_EQ(plot.id, run.id);
   ASSERT_TRUE(plot.has_end);
   EXPECT_EQ(plot.end.x_m, run.end.x_m);
@@ -65,7 +67,8 @@ TEST(MakeRunPlot, AWrongNominalWheelbaseShowsAsAReturnErrorTheTruthRemoves) {
   const Dataset dataset = SimulateSquare(1.0, 1.02, 1.0, 1);
   RobotParams truth = dataset.robot;
   truth.wheelbase_m *= 1.02;
-  const RunPlot plot = MakeRunPlot(dataset.runs[0], dataset.robot, &truth);
+  const RunPlot plot = MakeRunPlot(
+      dataset.runs[0], dataset.runs[0].encoders, dataset.robot, &truth);
   ASSERT_TRUE(plot.has_errors);
   EXPECT_GT(std::hypot(plot.error_before.x_m, plot.error_before.y_m),
             10.0 * kEndTolerance_m);
@@ -74,16 +77,64 @@ TEST(MakeRunPlot, AWrongNominalWheelbaseShowsAsAReturnErrorTheTruthRemoves) {
   EXPECT_FALSE(plot.corrected.empty());
 }
 
-TEST(GroupRuns, GroupsRunsWithEncoderLogsByDirection) {
+TEST(GroupRuns, GroupsRunsByDirectionALoglessOneWithItsCommandedSquare) {
   Dataset dataset = SimulateSquare(1.0, 1.0, 1.0, 2);
-  dataset.runs[0].encoders.clear();  // A CW run without a log: skipped.
-  const RunGroups groups = GroupRuns(dataset, nullptr);
-  EXPECT_EQ(groups.cw.runs.size(), 1u);
+  dataset.runs[0].encoders.clear();  // A CW run without a log.
+  CalibrationResult result;          // No estimates, no return errors.
+  const RunGroups groups = GroupRuns(dataset, result, "");
+  ASSERT_EQ(groups.cw.runs.size(), 2u);
   EXPECT_EQ(groups.ccw.runs.size(), 2u);
   EXPECT_TRUE(groups.trajectories.runs.empty());
-  EXPECT_FALSE(groups.empty());
+  // The commanded 1 m square: its nominal odometry spans 1 m in x.
+  double max_x_m = 0.0;
+  for (const Point& p : groups.cw.runs[0].nominal) {
+    max_x_m = std::max(max_x_m, p.x_m);
+  }
+  EXPECT_NEAR(max_x_m, 1.0, kEndTolerance_m);
+  EXPECT_TRUE(groups.cw.errors.empty());  // Not in the result: not drawn.
+  // Without a side no square can be commanded: nothing to draw.
   for (DatasetRun& run : dataset.runs) run.encoders.clear();
-  EXPECT_TRUE(GroupRuns(dataset, nullptr).empty());
+  dataset.side_m = 0.0;
+  EXPECT_TRUE(GroupRuns(dataset, result, "").empty());
+}
+
+TEST(GroupRuns, SquareErrorsAndCentresAreTheResultsOwn) {
+  const Dataset dataset = SimulateSquare(2.0, 0.99, 1.01, 3);
+  CalibrationResult result;
+  std::string error;
+  ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
+      << error;
+  const RunGroups groups = GroupRuns(dataset, result, "umbmark");
+  const ReturnErrors* after = result.ReturnErrorsAfter("umbmark");
+  ASSERT_NE(after, nullptr);
+  ASSERT_TRUE(result.return_errors.has_value());
+  std::vector<ErrorPoint> points = groups.cw.errors;
+  points.insert(
+      points.end(), groups.ccw.errors.begin(), groups.ccw.errors.end());
+  ASSERT_EQ(points.size(), result.return_errors->runs.size());
+  for (const ErrorPoint& point : points) {
+    bool found = false;
+    for (size_t i = 0; i < result.return_errors->runs.size(); ++i) {
+      const RunReturnError& run = result.return_errors->runs[i];
+      if (run.id != point.id) continue;
+      found = true;
+      EXPECT_EQ(point.before.x_m, run.x_m);
+      EXPECT_EQ(point.before.y_m, run.y_m);
+      ASSERT_TRUE(point.has_after);
+      EXPECT_EQ(point.after.x_m, after->runs[i].x_m);
+      EXPECT_EQ(point.after.y_m, after->runs[i].y_m);
+    }
+    EXPECT_TRUE(found) << point.id;
+  }
+  const MethodEstimate& umbmark = *result.Find("umbmark");
+  EXPECT_EQ(groups.cw.centres.before.x_m, result.before->cw.x_m);
+  EXPECT_EQ(groups.ccw.centres.after.y_m, umbmark.after->ccw.y_m);
+  EXPECT_TRUE(groups.cw.centres.has_after);
+  // Without a method: the errors before only.
+  const RunGroups nominal = GroupRuns(dataset, result, "");
+  EXPECT_FALSE(nominal.cw.centres.has_after);
+  EXPECT_FALSE(nominal.cw.errors.at(0).has_after);
+  EXPECT_TRUE(nominal.cw.runs.at(0).corrected.empty());
 }
 
 }  // namespace

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -35,12 +37,58 @@ struct Element {
   int parent = -1;
 };
 
+// True when 'text' is well-formed UTF-8 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF) and every character is an XML 1.0
+// Char (no C0 control but tab, LF, CR; no U+FFFE, U+FFFF).
+bool IsXmlCharacterData(const std::string& text, size_t* bad) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    *bad = i;
+    const unsigned c = p[i];
+    int length = 0;
+    unsigned cp = 0;
+    if (c < 0x80) {
+      length = 1, cp = c;
+    } else if ((c & 0xE0) == 0xC0) {
+      length = 2, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      length = 3, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      length = 4, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + length > n) return false;
+    for (int k = 1; k < length; ++k) {
+      if ((p[i + k] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (p[i + k] & 0x3F);
+    }
+    const unsigned min[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min[length] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
+      return false;
+    }
+    if ((cp < 0x20 && cp != '\t' && cp != '\n' && cp != '\r') || cp == 0xFFFE ||
+        cp == 0xFFFF) {
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
 // A minimal XML parser for what the report writes: elements, attributes in
 // double or single quotes, character data, one <?xml ...?> declaration.
-// Fails (returns false with 'error') on unbalanced or malformed markup.
+// Fails (returns false with 'error') on unbalanced or malformed markup and
+// on a document that is not UTF-8 XML characters.
 bool ParseXml(const std::string& xml,
               std::vector<Element>* elements,
               std::string* error) {
+  size_t bad = 0;
+  if (!IsXmlCharacterData(xml, &bad)) {
+    *error = "not UTF-8 XML characters at byte " + std::to_string(bad);
+    return false;
+  }
   std::vector<int> stack;
   size_t i = 0;
   int roots = 0;
@@ -218,6 +266,13 @@ std::string AllText(const std::vector<Element>& elements, int index) {
   return text;
 }
 
+// printf "%.6f": the text table's E_max,syst cell.
+std::string FormatFixedForTest(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6f", value);
+  return buffer;
+}
+
 class ReportTest : public ::testing::Test {
  protected:
   static constexpr int kRunsPerDirection = 3;
@@ -267,11 +322,13 @@ TEST_F(ReportTest, IsWellFormedSvgWithEveryDocumentedPanel) {
 
 TEST_F(ReportTest, TheCheckerRejectsBrokenMarkup) {
   // The checks above can fail: the same document with one defect each.
-  std::vector<std::string> broken(4, svg_);
+  std::vector<std::string> broken(6, svg_);
   broken[0].erase(broken[0].rfind("</g>"), 4);                 // Unclosed.
   broken[1].insert(broken[1].rfind("</svg>"), "</text>");      // Unbalanced.
   broken[2].replace(broken[2].find("width=\""), 7, "width=");  // Unquoted.
   broken[3].insert(broken[3].rfind("</svg>"), "<text>a & b</text>");
+  broken[4].insert(broken[4].rfind("</svg>"), "<text>\xff</text>");
+  broken[5].insert(broken[5].rfind("</svg>"), "<text>\x1b</text>");
   for (size_t i = 0; i < broken.size(); ++i) {
     std::vector<Element> elements;
     std::string error;
@@ -435,6 +492,167 @@ TEST_F(ReportTest, UnknownMethodIsAnError) {
   EXPECT_FALSE(
       RenderCalibrationReportSvg(dataset_, result_, options, &svg, &error));
   EXPECT_NE(error.find("no_such_method"), std::string::npos) << error;
+}
+
+// The <title> texts of the children of 'group' named 'name'.
+std::vector<std::string> Titles(const std::vector<Element>& elements,
+                                int group,
+                                const std::string& name) {
+  std::vector<std::string> titles;
+  for (int child : ChildrenNamed(elements, group, name)) {
+    const std::vector<int> title = ChildrenNamed(elements, child, "title");
+    titles.push_back(title.empty() ? "" : elements[title[0]].text);
+  }
+  return titles;
+}
+
+TEST_F(ReportTest, EveryPathAndPointCarriesItsRunId) {
+  for (Direction direction : {Direction::kCw, Direction::kCcw}) {
+    const std::string key = DirectionName(direction);
+    std::vector<std::string> ids;
+    for (const DatasetRun& run : dataset_.runs) {
+      if (run.direction == direction) ids.push_back(run.id);
+    }
+    ASSERT_EQ(ids.size(), size_t(kRunsPerDirection));
+    const int paths = FindById(elements_, "paths-" + key);
+    const int scatter = FindById(elements_, "scatter-" + key);
+    ASSERT_GE(paths, 0);
+    ASSERT_GE(scatter, 0);
+    const std::vector<std::vector<std::string>> marks = {
+        Titles(elements_, ChildGroup(elements_, paths, "nominal"), "polyline"),
+        Titles(
+            elements_, ChildGroup(elements_, paths, "corrected"), "polyline"),
+        Titles(elements_, ChildGroup(elements_, scatter, "before"), "circle"),
+        Titles(elements_, ChildGroup(elements_, scatter, "after"), "circle")};
+    for (const std::vector<std::string>& titles : marks) {
+      ASSERT_EQ(titles.size(), ids.size()) << key;
+      for (size_t i = 0; i < ids.size(); ++i) {
+        EXPECT_EQ(titles[i].rfind(ids[i] + ": ", 0), 0u)
+            << key << ": " << titles[i];
+      }
+    }
+    // At least the point farthest from the centre shows its id as text.
+    const int labels = ChildGroup(elements_, scatter, "labels");
+    ASSERT_GE(labels, 0);
+    EXPECT_FALSE(ChildrenNamed(elements_, labels, "text").empty()) << key;
+  }
+}
+
+// The text of every <text> element whose text starts with 'prefix'.
+std::vector<std::string> TextsStartingWith(const std::vector<Element>& elements,
+                                           const std::string& prefix) {
+  std::vector<std::string> texts;
+  for (const Element& element : elements) {
+    if (element.name == "text" && element.text.rfind(prefix, 0) == 0) {
+      texts.push_back(element.text);
+    }
+  }
+  return texts;
+}
+
+TEST_F(ReportTest, EMaxAfterIsTheNumberTheTextTablePrints) {
+  const std::string method = ReportMethod(result_, ReportOptions());
+  ASSERT_FALSE(method.empty());
+  // The E_max_after_m cell of the method's row in the text table.
+  const std::string table = FormatResultTable(result_);
+  const size_t row = table.find("\n" + method + " ");
+  ASSERT_NE(row, std::string::npos) << table;
+  std::istringstream cells(
+      table.substr(row + 1, table.find('\n', row + 1) - row - 1));
+  std::string cell;
+  std::vector<std::string> columns;
+  while (cells >> cell) columns.push_back(cell);
+  ASSERT_GE(columns.size(), 7u);
+  const std::string e_max = columns[6];  // method, E_b, E_d, b, D_L, D_R.
+  // The legend's line, the methods table's cell, and the larger of the two
+  // scatter panels' r_cg after.
+  EXPECT_EQ(TextsStartingWith(elements_, "E_max,syst after " + method),
+            std::vector<std::string>{"E_max,syst after " + method + ": " +
+                                     e_max + " m"});
+  const std::string methods_text =
+      AllText(elements_, FindById(elements_, "methods"));
+  EXPECT_NE(methods_text.find(e_max + " m"), std::string::npos) << methods_text;
+  const std::vector<std::string> after =
+      TextsStartingWith(elements_, "after: r_cg = ");
+  ASSERT_EQ(after.size(), 2u);
+  const double r_max =
+      std::max(std::stod(after[0].substr(14)), std::stod(after[1].substr(14)));
+  EXPECT_EQ(FormatFixedForTest(r_max), e_max);
+}
+
+TEST_F(ReportTest, TheLegendNamesGroundTruthOnlyWhenThereIsSome) {
+  // Simulated UMBmark runs: measured ends, no ground-truth trajectory.
+  const std::string legend = AllText(elements_, FindById(elements_, "legend"));
+  EXPECT_EQ(legend.find("ground truth"), std::string::npos) << legend;
+  EXPECT_NE(legend.find("measured end pose"), std::string::npos) << legend;
+}
+
+TEST_F(ReportTest, InvalidUtf8AndControlCharactersInNamesStillGiveValidXml) {
+  Dataset dataset = dataset_;
+  CalibrationResult result = result_;
+  result.dataset_name = "robot \xff\xfe\x1b[31m red\n";
+  dataset.source_path = "/data/\xc3(";
+  dataset.runs[0].id = "cw-\xe2\x82\x1b";
+  std::string svg, error;
+  ASSERT_TRUE(RenderCalibrationReportSvg(dataset, result, &svg, &error))
+      << error;
+  std::vector<Element> elements;
+  ASSERT_TRUE(ParseXml(svg, &elements, &error)) << error;
+  EXPECT_EQ(svg.find('\x1b'), std::string::npos);
+  const std::string title = AllText(elements, FindById(elements, "title"));
+  EXPECT_NE(title.find("robot \xef\xbf\xbd\xef\xbf\xbd\\x1b[31m red\\x0a"),
+            std::string::npos)
+      << title;
+  EXPECT_NE(svg.find("<title>cw-\xef\xbf\xbd\\x1b: "), std::string::npos);
+}
+
+TEST(Report, TrajectoryDatasetsShowEsAndTheStdOfTheRefinement) {
+  // Three loops of a robot with E_b = 1.01 and wheels 0.5 % large (E_s =
+  // 1.005): the refinement estimates E_s with a std.
+  Dataset dataset;
+  dataset.name = "loops";
+  dataset.type = ExperimentType::kTrajectories;
+  RobotParams actual = dataset.robot;
+  actual.wheelbase_m *= 1.01;
+  actual.wheel_diameter_left_m *= 1.005;
+  actual.wheel_diameter_right_m *= 1.005;
+  for (int i = 0; i < 3; ++i) {
+    DatasetRun run;
+    run.id = "loop-0" + std::to_string(i + 1);
+    run.encoders =
+        testing::CommandedCounts(dataset.robot,
+                                 1.0 + 0.5 * i,
+                                 i % 2 ? Direction::kCw : Direction::kCcw,
+                                 0.2,
+                                 0.1);
+    const std::vector<Pose2> truth = OdometryTrajectory(actual, run.encoders);
+    for (size_t k = 0; k < truth.size(); ++k) {
+      run.ground_truth.push_back({run.encoders[k].t_s, truth[k]});
+    }
+    dataset.runs.push_back(run);
+  }
+  CalibrationResult result;
+  std::string svg, error;
+  ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
+      << error;
+  const MethodEstimate* refined = result.Find("refined");
+  ASSERT_NE(refined, nullptr);
+  ASSERT_TRUE(refined->usable) << refined->reason;
+  ASSERT_TRUE(refined->EstimatedScale().has_value());
+  ASSERT_TRUE(RenderCalibrationReportSvg(dataset, result, &svg, &error))
+      << error;
+  std::vector<Element> elements;
+  ASSERT_TRUE(ParseXml(svg, &elements, &error)) << error;
+  const std::string methods = AllText(elements, FindById(elements, "methods"));
+  EXPECT_NE(methods.find("E_s"), std::string::npos) << methods;
+  EXPECT_EQ(methods.find("E_max after"), std::string::npos) << methods;
+  char e_s[32];
+  std::snprintf(e_s, sizeof(e_s), "%.6f", *refined->EstimatedScale());
+  EXPECT_NE(methods.find(e_s), std::string::npos) << methods;
+  EXPECT_NE(methods.find("\u00b1 "), std::string::npos) << methods;
+  // Ground-truth trajectories: the legend names them.
+  const std::string legend = AllText(elements, FindById(elements, "legend"));
+  EXPECT_NE(legend.find("ground truth"), std::string::npos) << legend;
 }
 
 TEST(Report, TrajectoryRunsGetTheirOwnPanel) {

@@ -98,5 +98,21 @@ TEST(ResultToJson, InfiniteRadiusIsNullAndOptionalFieldsAppearWhenSet) {
   EXPECT_FALSE(y.contains("alpha_rad"));
 }
 
+TEST(ResultToJson, InvalidUtf8InNamesBecomesReplacementCharacters) {
+  CalibrationResult result;
+  std::string error;
+  ASSERT_TRUE(Calibrate(
+      SimulateSquare(2.0, 0.99, 1.01), CalibrationOptions(), &result, &error));
+  result.dataset_name = "a\xff\x1b";
+  result.return_errors->runs[0].id = "r\xc3(";
+  // Parsing back (nlohmann validates UTF-8) gives U+FFFD for each bad byte
+  // and the control character escaped, not raw, in the text.
+  const std::string text = ResultToJson(result);
+  EXPECT_EQ(text.find('\x1b'), std::string::npos);
+  const nlohmann::json json = nlohmann::json::parse(text);
+  EXPECT_EQ(json["dataset"], "a\xef\xbf\xbd\x1b");
+  EXPECT_EQ(json["run_return_errors"][0]["id"], "r\xef\xbf\xbd(");
+}
+
 }  // namespace
 }  // namespace odocal

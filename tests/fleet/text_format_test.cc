@@ -31,5 +31,42 @@ TEST(FormatFloat, IntegersGetAPointZeroOthersTheShortestRoundTrip) {
   EXPECT_EQ(std::stod(FormatFloat(2.0 / 3.0)), 2.0 / 3.0);
 }
 
+TEST(FormatFloat, WithDigitsKeepsTrailingZerosAndAPoint) {
+  EXPECT_EQ(FormatFloat(0.99, 6), "0.990000");
+  EXPECT_EQ(FormatFloat(1.0, 9), "1.00000000");
+  EXPECT_EQ(FormatFloat(1.0051696085779263, 9), "1.00516961");
+  EXPECT_EQ(FormatFloat(0.98751152896031724, 6), "0.987512");
+  EXPECT_EQ(FormatFloat(0.0, 6), "0.0");
+}
+
+TEST(FormatSignificant, WritesPrintfPercentG) {
+  EXPECT_EQ(FormatSignificant(1.234e-4, 2), "0.00012");
+  EXPECT_EQ(FormatSignificant(5.6e-6, 2), "5.6e-06");
+  EXPECT_EQ(FormatSignificant(7.0e-5, 2), "7e-05");
+}
+
+TEST(PrintableText, ControlCharactersAndLineBreaksBecomeVisibleEscapes) {
+  EXPECT_EQ(PrintableText("run-01"), "run-01");
+  EXPECT_EQ(PrintableText("caf\xc3\xa9 \xe2\x9c\x93"),
+            "caf\xc3\xa9 \xe2\x9c\x93");
+  EXPECT_EQ(PrintableText("\x1b[2J\x1b]0;x\x07"), "\\x1b[2J\\x1b]0;x\\x07");
+  EXPECT_EQ(PrintableText("a\nb\rc\td\x7f"), "a\\x0ab\\x0dc\\x09d\\x7f");
+  EXPECT_EQ(PrintableText(std::string("nul\0!", 5)), "nul\\x00!");
+  // C1 controls (CSI U+009B, NEL U+0085) and the separators U+2028/9.
+  EXPECT_EQ(PrintableText("\xc2\x9b"
+                          "31m \xc2\x85 \xe2\x80\xa8 \xe2\x80\xa9"),
+            "\\u009b31m \\u0085 \\u2028 \\u2029");
+  // Invalid UTF-8: a raw 0x9B (CSI in 8-bit terminals), a truncated
+  // sequence, an overlong '/', a surrogate: one U+FFFD per maximal subpart.
+  EXPECT_EQ(PrintableText("\x9b"
+                          "1m"),
+            "\xef\xbf\xbd"
+            "1m");
+  EXPECT_EQ(PrintableText("a\xe2\x82"), "a\xef\xbf\xbd");
+  EXPECT_EQ(PrintableText("\xc0\xaf"), "\xef\xbf\xbd\xef\xbf\xbd");
+  EXPECT_EQ(PrintableText("\xed\xa0\x80"),
+            "\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd");
+}
+
 }  // namespace
 }  // namespace odocal::internal

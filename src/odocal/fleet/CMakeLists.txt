@@ -2,6 +2,7 @@ target_sources(odocal PRIVATE
   batch.cc
   calibrate.cc
   report.cc
+  report_legend.cc
   report_panels.cc
   report_plot_area.cc
   report_runs.cc

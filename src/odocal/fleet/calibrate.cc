@@ -39,15 +39,18 @@ CalibrationResult DescribeDataset(const Dataset& dataset) {
 // The estimate of 'method' with, when usable and the dataset has return
 // errors, Borenstein's measure of the residual end errors: measured end
 // minus the end the corrected robot integrates from each run's counts.
+// Those per-run errors go to '*errors_after' (the report draws them).
 MethodEstimate EstimateWithResidualErrors(Method method,
                                           const Dataset& dataset,
                                           const MethodInputs& inputs,
-                                          const RefinementOptions& options) {
+                                          const RefinementOptions& options,
+                                          CalibrationResult* result) {
   MethodEstimate estimate = Estimate(method, inputs, options);
   if (estimate.usable && inputs.return_errors) {
     ReturnErrors after;
     if (ComputeReturnErrors(dataset, estimate.corrected, &after, nullptr)) {
       estimate.after = MeasureFromReturnErrors(after);
+      result->return_errors_after[estimate.method] = std::move(after);
     }
   }
   return estimate;
@@ -90,6 +93,12 @@ const MethodEstimate* CalibrationResult::Find(const std::string& method) const {
     if (estimate.method == method) return &estimate;
   }
   return nullptr;
+}
+
+const ReturnErrors* CalibrationResult::ReturnErrorsAfter(
+    const std::string& method) const {
+  const auto it = return_errors_after.find(method);
+  return it == return_errors_after.end() ? nullptr : &it->second;
 }
 
 bool CalibrationResult::IsUsable(std::string* reason) const {
@@ -136,7 +145,7 @@ bool Calibrate(const Dataset& dataset,
       return Fail(error, "unknown method \"" + name + "\"");
     }
     out.estimates.push_back(EstimateWithResidualErrors(
-        method, dataset, inputs, options.refinement));
+        method, dataset, inputs, options.refinement, &out));
   }
   out.ros_method = ChooseRosMethod(out, options.ros_method);
   *result = std::move(out);

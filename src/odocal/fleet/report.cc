@@ -5,8 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "odocal/fleet/report_legend.h"
 #include "odocal/fleet/report_panels.h"
 #include "odocal/fleet/report_runs.h"
+#include "odocal/fleet/text_format.h"
 #include "odocal/util/fail.h"
 #include "odocal/util/svg_plot.h"
 
@@ -57,7 +59,7 @@ void StartDocument(const std::string& dataset_name,
   svg->Open("g", {{"id", "title"}});
   svg->Text(
       {{"x", "20"}, {"y", "32"}, {"font-size", "20"}, {"font-weight", "bold"}},
-      "odocal calibration report: " + dataset_name);
+      "odocal calibration report: " + internal::PrintableText(dataset_name));
   svg->Close("g");
 }
 
@@ -90,13 +92,14 @@ bool RenderCalibrationReportSvg(const Dataset& dataset,
                 "report: method \"" + options.method +
                     "\" was not estimated or is not usable");
   }
-  const MethodEstimate* chosen = method.empty() ? nullptr : result.Find(method);
-  const RobotParams* corrected =
-      chosen != nullptr ? &chosen->corrected : nullptr;
-  const internal::RunGroups groups = internal::GroupRuns(dataset, corrected);
+  const bool has_corrected = !method.empty();
+  const internal::RunGroups groups =
+      internal::GroupRuns(dataset, result, method);
   if (groups.empty()) {
     return Fail(error,
-                dataset.source_path + ": report: no run with an encoder log");
+                dataset.source_path +
+                    ": report: no run with an encoder log or a commanded "
+                    "square");
   }
   const std::vector<const RunGroup*> columns = Columns(groups);
 
@@ -107,16 +110,17 @@ bool RenderCalibrationReportSvg(const Dataset& dataset,
   StartDocument(result.dataset_name, width_px, height_px, &writer);
   for (size_t i = 0; i < columns.size(); ++i) {
     const double left_px = kReportPanelPx * static_cast<double>(i);
-    DrawPathsPanel(
-        *columns[i], left_px, kTitlePx, corrected != nullptr, &writer);
-    DrawScatterPanel(*columns[i],
-                     left_px,
-                     kTitlePx + kReportPanelPx,
-                     corrected != nullptr,
-                     &writer);
+    DrawPathsPanel(*columns[i], left_px, kTitlePx, has_corrected, &writer);
+    DrawScatterPanel(*columns[i], left_px, kTitlePx + kReportPanelPx, &writer);
   }
   const double right_px = kReportPanelPx * static_cast<double>(columns.size());
-  DrawLegend(result, dataset.source_path, method, right_px, kTitlePx, &writer);
+  DrawLegend(result,
+             dataset.source_path,
+             method,
+             internal::MarksOf(groups, has_corrected),
+             right_px,
+             kTitlePx,
+             &writer);
   DrawMethodsTable(
       result, method, right_px, kTitlePx + kReportPanelPx, &writer);
   writer.Text({{"x", "20"},

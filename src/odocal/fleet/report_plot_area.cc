@@ -14,6 +14,20 @@ std::string TickLabel(double value, double step_m, int decimals) {
       std::abs(value) < 0.5 * step_m ? 0.0 : value, decimals, "n/a");
 }
 
+// <tag .../>, or <tag ...><title>title</title></tag> when 'title' is set.
+void WithTitle(const std::string& tag,
+               const SvgWriter::Attributes& attributes,
+               const std::string& title,
+               SvgWriter* svg) {
+  if (title.empty()) {
+    svg->Element(tag, attributes);
+    return;
+  }
+  svg->Open(tag, attributes);
+  svg->Title(title);
+  svg->Close(tag);
+}
+
 }  // namespace
 
 void Bounds::Add(double x_m, double y_m) {
@@ -131,6 +145,7 @@ void PlotArea::Polyline(const std::vector<Point>& points,
                         const char* colour,
                         double width_px,
                         const char* dash,
+                        const std::string& title,
                         SvgWriter* svg) const {
   if (points.size() < 2) return;
   std::string coordinates;
@@ -142,21 +157,24 @@ void PlotArea::Polyline(const std::vector<Point>& points,
       {"fill", "none"}, {"stroke", colour}, {"stroke-width", SvgPx(width_px)}};
   if (dash != nullptr) attributes.push_back({"stroke-dasharray", dash});
   attributes.push_back({"points", coordinates});
-  svg->Element("polyline", attributes);
+  WithTitle("polyline", attributes, title, svg);
 }
 
 void PlotArea::Circle(const Point& p,
                       double radius_px,
                       const char* colour,
                       bool filled,
+                      const std::string& title,
                       SvgWriter* svg) const {
-  svg->Element("circle",
-               {{"cx", SvgPx(X(p.x_m))},
-                {"cy", SvgPx(Y(p.y_m))},
-                {"r", SvgPx(radius_px)},
-                {"fill", filled ? colour : "none"},
-                {"stroke", colour},
-                {"stroke-width", "1.2"}});
+  WithTitle("circle",
+            {{"cx", SvgPx(X(p.x_m))},
+             {"cy", SvgPx(Y(p.y_m))},
+             {"r", SvgPx(radius_px)},
+             {"fill", filled ? colour : "none"},
+             {"stroke", colour},
+             {"stroke-width", "1.2"}},
+            title,
+            svg);
 }
 
 void PlotArea::Cross(const Point& p,

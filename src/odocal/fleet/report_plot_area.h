@@ -41,21 +41,26 @@ class PlotArea {
 
   double X(double x_m) const;
   double Y(double y_m) const;
+  double right_px() const { return left_px_ + kReportPlotPx; }
 
   // Frame, grid lines and tick labels.
   void DrawAxes(const std::string& x_label,
                 const std::string& y_label,
                 SvgWriter* svg) const;
-  // Nothing for fewer than two points; 'dash' may be null (solid).
+  // Nothing for fewer than two points; 'dash' may be null (solid). A
+  // non-empty 'title' becomes the line's <title> (its tooltip).
   void Polyline(const std::vector<Point>& points,
                 const char* colour,
                 double width_px,
                 const char* dash,
+                const std::string& title,
                 SvgWriter* svg) const;
+  // A non-empty 'title' becomes the circle's <title>.
   void Circle(const Point& p,
               double radius_px,
               const char* colour,
               bool filled,
+              const std::string& title,
               SvgWriter* svg) const;
   void Cross(const Point& p,
              double half_px,

@@ -1,4 +1,6 @@
-// FormatResultTable: the comparison table `odocal calibrate` prints.
+// FormatResultTable: the comparison table `odocal calibrate` prints. Text
+// from the dataset (its name, run ids in a reason) goes through
+// PrintableText.
 #include <charconv>
 #include <cmath>
 #include <iterator>
@@ -14,6 +16,7 @@ namespace odocal {
 namespace {
 
 using internal::FormatFloat;
+using internal::PrintableText;
 
 constexpr size_t kColumnWidth = 12;
 constexpr size_t kEMaxColumnWidth = 14;
@@ -44,9 +47,10 @@ std::string PadLeft(const std::string& text, size_t width = kColumnWidth) {
 
 // The lines above the table: dataset, nominal robot, return errors, E_max.
 void FormatHeader(const CalibrationResult& result, std::ostringstream* out) {
-  *out << "dataset " << result.dataset_name;
+  // Names come from user files: printed, never acted on by the terminal.
+  *out << "dataset " << PrintableText(result.dataset_name);
   if (!result.dataset_format.empty()) {
-    *out << " (" << result.dataset_format << ")";
+    *out << " (" << PrintableText(result.dataset_format) << ")";
   }
   *out << ": " << result.num_cw << " CW + " << result.num_ccw << " CCW runs";
   if (result.num_trajectories > 0) {
@@ -124,7 +128,7 @@ void FormatMethodRow(const MethodEstimate& estimate,
                      std::ostringstream* out) {
   *out << Pad(estimate.method);
   if (!estimate.usable) {
-    *out << " failed: " << estimate.reason << "\n";
+    *out << " failed: " << PrintableText(estimate.reason) << "\n";
     return;
   }
   *out << RobotColumns(estimate.e_b, estimate.e_d, estimate.corrected)

@@ -1,10 +1,13 @@
 #include "odocal/fleet/text_format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 
 #include "odocal/files.h"
+#include "odocal/util/utf8.h"
 
 namespace odocal::internal {
 
@@ -19,10 +22,57 @@ std::string FormatFixed(double value,
   return std::string(buffer, end.ptr);
 }
 
-std::string FormatFloat(double value) {
-  std::string text = FormatDouble(value);
+namespace {
+
+// "4" -> "4.0"; text with a point, an exponent, "inf" or "nan" unchanged.
+std::string WithDecimalPoint(std::string text) {
   if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
   return text;
+}
+
+}  // namespace
+
+std::string FormatFloat(double value) {
+  return WithDecimalPoint(FormatDouble(value));
+}
+
+std::string FormatSignificant(double value, int digits) {
+  char buffer[64];  // Sign, 17 digits, point, exponent: well below 64.
+  const std::to_chars_result end = std::to_chars(buffer,
+                                                 std::end(buffer),
+                                                 value,
+                                                 std::chars_format::general,
+                                                 std::clamp(digits, 1, 17));
+  return std::string(buffer, end.ptr);
+}
+
+std::string FormatFloat(double value, int digits) {
+  if (!std::isfinite(value) || value == 0.0) {
+    return WithDecimalPoint(FormatSignificant(value, digits));
+  }
+  const int exponent =
+      static_cast<int>(std::floor(std::log10(std::abs(value))));
+  return FormatFixed(value, std::max(1, digits - 1 - exponent), "");
+}
+
+std::string PrintableText(const std::string& text) {
+  std::string out;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    char32_t c = 0;
+    DecodeUtf8(text, &pos, &c);  // An invalid sequence becomes U+FFFD.
+    char escape[8];
+    if (c < 0x20 || c == 0x7F) {
+      std::snprintf(escape, sizeof(escape), "\\x%02x", static_cast<int>(c));
+      out += escape;
+    } else if ((c >= 0x80 && c <= 0x9F) || c == 0x2028 || c == 0x2029) {
+      std::snprintf(escape, sizeof(escape), "\\u%04x", static_cast<int>(c));
+      out += escape;
+    } else {
+      AppendUtf8(c, &out);
+    }
+  }
+  return out;
 }
 
 }  // namespace odocal::internal

@@ -1,5 +1,5 @@
-// Number text shared by the result table, the ROS parameter file and the SVG
-// report.
+// Text shared by the result table, the ROS parameter file and the SVG
+// report: number formatting, and names made safe to print.
 #ifndef ODOCAL_FLEET_TEXT_FORMAT_H_
 #define ODOCAL_FLEET_TEXT_FORMAT_H_
 
@@ -17,6 +17,27 @@ std::string FormatFixed(double value,
 // text would read as an integer: "4" -> "4.0", so that YAML (and a reader)
 // sees a float. ros2 parameters typed double reject an integer value.
 std::string FormatFloat(double value);
+
+// 'value' with 'digits' significant digits, as printf "%.*g" writes it
+// (std::to_chars): FormatSignificant(1.23456e-5, 2) is "1.2e-05".
+std::string FormatSignificant(double value, int digits);
+
+// 'value' with 'digits' significant digits in fixed notation, trailing
+// zeros kept (they state the precision) and at least one decimal, so that
+// YAML reads a float: FormatFloat(0.99, 6) is "0.990000", FormatFloat(1.0,
+// 9) "1.00000000". (A value that rounds up to the next power of ten, such as
+// 0.9999999999 to 9 digits, shows one digit more.)
+std::string FormatFloat(double value, int digits);
+
+// 'text' (a dataset name, a run id, a message quoting them) as one printable
+// line: each invalid UTF-8 sequence becomes U+FFFD, and every control
+// character becomes visible text that a terminal does not act on: C0
+// (U+0000-U+001F: ESC, CR, LF, tab, ...) and DEL as "\x1b", C1
+// (U+0080-U+009F, e.g. CSI U+009B and NEL U+0085) and the line and
+// paragraph separators U+2028/U+2029 as "\u009b". So a name can neither
+// move the cursor, recolour the terminal, nor start a new line (or a new
+// YAML key: YAML 1.1 counts NEL, U+2028 and U+2029 as line breaks).
+std::string PrintableText(const std::string& text);
 
 }  // namespace odocal::internal
 

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
+#include <string>
+#include <vector>
+
+#include "odocal/util/utf8.h"
 
 namespace odocal::internal {
 namespace {
@@ -108,10 +111,23 @@ Axis MakeAxis(double min_value, double max_value, bool log_axis) {
   return axis;
 }
 
-void RenderPanel(const SvgPanel& panel,
-                 double x0,
-                 double y0,
-                 std::ostringstream& svg) {
+// Where a panel's plot area lies and how data map into it.
+struct PanelFrame {
+  Axis x_axis;
+  Axis y_axis;
+  double left = 0.0, top = 0.0;  // Plot area, px.
+  double width = kPanelWidth - kMarginLeft - kMarginRight;
+  double height = kPanelHeight - kMarginTop - kMarginBottom;
+
+  double Px(double x) const { return left + x_axis.Fraction(x) * width; }
+  double Py(double y) const {
+    return top + height - y_axis.Fraction(y) * height;
+  }
+};
+
+// The axes that hold every plottable point of 'panel', whose cell has its
+// top left corner at (x0, y0).
+PanelFrame MakePanelFrame(const SvgPanel& panel, double x0, double y0) {
   double min_x = std::numeric_limits<double>::infinity();
   double max_x = -min_x;
   double min_y = min_x;
@@ -128,87 +144,131 @@ void RenderPanel(const SvgPanel& panel,
       max_y = std::max(max_y, series.y[i]);
     }
   }
-  const Axis ax = MakeAxis(min_x, max_x, panel.log_x);
-  const Axis ay = MakeAxis(min_y, max_y, panel.log_y);
-  const double left = x0 + kMarginLeft;
-  const double top = y0 + kMarginTop;
-  const double width = kPanelWidth - kMarginLeft - kMarginRight;
-  const double height = kPanelHeight - kMarginTop - kMarginBottom;
-  const auto px = [&](double v) { return left + ax.Fraction(v) * width; };
-  const auto py = [&](double v) {
-    return top + height - ay.Fraction(v) * height;
+  PanelFrame frame;
+  frame.x_axis = MakeAxis(min_x, max_x, panel.log_x);
+  frame.y_axis = MakeAxis(min_y, max_y, panel.log_y);
+  frame.left = x0 + kMarginLeft;
+  frame.top = y0 + kMarginTop;
+  return frame;
+}
+
+// The panel's title, frame, grid lines, tick labels and axis labels.
+void DrawPanelAxes(const SvgPanel& panel,
+                   const PanelFrame& frame,
+                   double x0,
+                   double y0,
+                   SvgWriter* svg) {
+  const double left = frame.left, top = frame.top;
+  const double width = frame.width, height = frame.height;
+  svg->Text({{"x", Num(left + 0.5 * width)},
+             {"y", Num(y0 + 20)},
+             {"text-anchor", "middle"},
+             {"font-size", "13"}},
+            panel.title);
+  svg->Element("rect",
+               {{"x", Num(left)},
+                {"y", Num(top)},
+                {"width", Num(width)},
+                {"height", Num(height)},
+                {"fill", "none"},
+                {"stroke", "#000"}});
+  for (double t : frame.x_axis.ticks) {
+    const std::string x = Num(frame.Px(t));
+    svg->Element("line",
+                 {{"x1", x},
+                  {"y1", Num(top)},
+                  {"x2", x},
+                  {"y2", Num(top + height)},
+                  {"stroke", "#ddd"}});
+    svg->Text({{"x", x},
+               {"y", Num(top + height + 15)},
+               {"text-anchor", "middle"},
+               {"font-size", "10"}},
+              TickLabel(t));
+  }
+  for (double t : frame.y_axis.ticks) {
+    const double y = frame.Py(t);
+    svg->Element("line",
+                 {{"x1", Num(left)},
+                  {"y1", Num(y)},
+                  {"x2", Num(left + width)},
+                  {"y2", Num(y)},
+                  {"stroke", "#ddd"}});
+    svg->Text({{"x", Num(left - 4)},
+               {"y", Num(y + 3)},
+               {"text-anchor", "end"},
+               {"font-size", "10"}},
+              TickLabel(t));
+  }
+  svg->Text({{"x", Num(left + 0.5 * width)},
+             {"y", Num(top + height + 36)},
+             {"text-anchor", "middle"},
+             {"font-size", "11"}},
+            panel.x_label);
+  const std::string label_x = Num(x0 + 14);
+  const std::string label_y = Num(top + 0.5 * height);
+  svg->Text({{"x", label_x},
+             {"y", label_y},
+             {"text-anchor", "middle"},
+             {"font-size", "11"},
+             {"transform", "rotate(-90 " + label_x + " " + label_y + ")"}},
+            panel.y_label);
+}
+
+// Series 'index' of 'panel': a marker per point, a polyline per unbroken
+// stretch, and its legend entry right of the plot area.
+void DrawSeries(const SvgPanel& panel,
+                size_t index,
+                const PanelFrame& frame,
+                SvgWriter* svg) {
+  const SvgSeries& series = panel.series[index];
+  const std::string color =
+      series.color.empty()
+          ? kPalette[index % (sizeof(kPalette) / sizeof(*kPalette))]
+          : series.color;
+  std::vector<std::string> pieces;
+  std::string current;
+  for (size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
+    if (!Usable(series.x[i], panel.log_x) ||
+        !Usable(series.y[i], panel.log_y)) {
+      if (!current.empty()) pieces.push_back(current);
+      current.clear();
+      continue;
+    }
+    const std::string x = Num(frame.Px(series.x[i]));
+    const std::string y = Num(frame.Py(series.y[i]));
+    current += x + "," + y + " ";
+    svg->Element("circle",
+                 {{"cx", x}, {"cy", y}, {"r", "2.5"}, {"fill", color}});
+  }
+  if (!current.empty()) pieces.push_back(current);
+  const auto stroke = [&](SvgWriter::Attributes attributes) {
+    attributes.push_back({"stroke", color});
+    attributes.push_back({"stroke-width", "1.5"});
+    if (series.dashed) attributes.push_back({"stroke-dasharray", "6,4"});
+    return attributes;
   };
-
-  svg << "<text x=\"" << Num(left + 0.5 * width) << "\" y=\"" << Num(y0 + 20)
-      << "\" text-anchor=\"middle\" font-size=\"13\">" << SvgEscape(panel.title)
-      << "</text>\n";
-  svg << "<rect x=\"" << Num(left) << "\" y=\"" << Num(top) << "\" width=\""
-      << Num(width) << "\" height=\"" << Num(height)
-      << "\" fill=\"none\" stroke=\"#000\"/>\n";
-  for (double t : ax.ticks) {
-    const double x = px(t);
-    svg << "<line x1=\"" << Num(x) << "\" y1=\"" << Num(top) << "\" x2=\""
-        << Num(x) << "\" y2=\"" << Num(top + height)
-        << "\" stroke=\"#ddd\"/>\n";
-    svg << "<text x=\"" << Num(x) << "\" y=\"" << Num(top + height + 15)
-        << "\" text-anchor=\"middle\" font-size=\"10\">" << TickLabel(t)
-        << "</text>\n";
+  for (const std::string& points : pieces) {
+    SvgWriter::Attributes attributes = stroke({{"fill", "none"}});
+    attributes.push_back({"points", points});
+    svg->Element("polyline", attributes);
   }
-  for (double t : ay.ticks) {
-    const double y = py(t);
-    svg << "<line x1=\"" << Num(left) << "\" y1=\"" << Num(y) << "\" x2=\""
-        << Num(left + width) << "\" y2=\"" << Num(y)
-        << "\" stroke=\"#ddd\"/>\n";
-    svg << "<text x=\"" << Num(left - 4) << "\" y=\"" << Num(y + 3)
-        << "\" text-anchor=\"end\" font-size=\"10\">" << TickLabel(t)
-        << "</text>\n";
-  }
-  svg << "<text x=\"" << Num(left + 0.5 * width) << "\" y=\""
-      << Num(top + height + 36) << "\" text-anchor=\"middle\" font-size=\"11\">"
-      << SvgEscape(panel.x_label) << "</text>\n";
-  const double label_x = x0 + 14;
-  const double label_y = top + 0.5 * height;
-  svg << "<text x=\"" << Num(label_x) << "\" y=\"" << Num(label_y)
-      << "\" text-anchor=\"middle\" font-size=\"11\" transform=\"rotate(-90 "
-      << Num(label_x) << " " << Num(label_y) << ")\">"
-      << SvgEscape(panel.y_label) << "</text>\n";
+  const double ly = frame.top + 10 + 16.0 * static_cast<double>(index);
+  const double lx = frame.left + frame.width + 10;
+  svg->Element("line",
+               stroke({{"x1", Num(lx)},
+                       {"y1", Num(ly)},
+                       {"x2", Num(lx + 20)},
+                       {"y2", Num(ly)}}));
+  svg->Text({{"x", Num(lx + 24)}, {"y", Num(ly + 4)}, {"font-size", "10"}},
+            series.name);
+}
 
+void RenderPanel(const SvgPanel& panel, double x0, double y0, SvgWriter* svg) {
+  const PanelFrame frame = MakePanelFrame(panel, x0, y0);
+  DrawPanelAxes(panel, frame, x0, y0, svg);
   for (size_t s = 0; s < panel.series.size(); ++s) {
-    const SvgSeries& series = panel.series[s];
-    const std::string color =
-        series.color.empty()
-            ? kPalette[s % (sizeof(kPalette) / sizeof(*kPalette))]
-            : series.color;
-    const std::string dash =
-        series.dashed ? " stroke-dasharray=\"6,4\"" : std::string();
-    std::vector<std::string> pieces;
-    std::string current;
-    for (size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
-      if (!Usable(series.x[i], panel.log_x) ||
-          !Usable(series.y[i], panel.log_y)) {
-        if (!current.empty()) pieces.push_back(current);
-        current.clear();
-        continue;
-      }
-      const double x = px(series.x[i]);
-      const double y = py(series.y[i]);
-      current += Num(x) + "," + Num(y) + " ";
-      svg << "<circle cx=\"" << Num(x) << "\" cy=\"" << Num(y)
-          << "\" r=\"2.5\" fill=\"" << color << "\"/>\n";
-    }
-    if (!current.empty()) pieces.push_back(current);
-    for (const std::string& points : pieces) {
-      svg << "<polyline fill=\"none\" stroke=\"" << color
-          << "\" stroke-width=\"1.5\"" << dash << " points=\"" << points
-          << "\"/>\n";
-    }
-    const double ly = top + 10 + 16.0 * double(s);
-    const double lx = left + width + 10;
-    svg << "<line x1=\"" << Num(lx) << "\" y1=\"" << Num(ly) << "\" x2=\""
-        << Num(lx + 20) << "\" y2=\"" << Num(ly) << "\" stroke=\"" << color
-        << "\" stroke-width=\"1.5\"" << dash << "/>\n";
-    svg << "<text x=\"" << Num(lx + 24) << "\" y=\"" << Num(ly + 4)
-        << "\" font-size=\"10\">" << SvgEscape(series.name) << "</text>\n";
+    DrawSeries(panel, s, frame, svg);
   }
 }
 
@@ -216,7 +276,10 @@ void RenderPanel(const SvgPanel& panel,
 
 std::string SvgEscape(const std::string& text) {
   std::string out;
-  for (char c : text) {
+  size_t pos = 0;
+  while (pos < text.size()) {
+    char32_t c = 0;
+    DecodeUtf8(text, &pos, &c);  // An invalid sequence becomes U+FFFD.
     switch (c) {
       case '&':
         out += "&amp;";
@@ -234,7 +297,12 @@ std::string SvgEscape(const std::string& text) {
         out += "&apos;";
         break;
       default:
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
+        // XML 1.0 Char: tab, LF, CR, U+0020-U+D7FF, U+E000-U+FFFD,
+        // U+10000-U+10FFFF; the decoder yields no surrogates. LF and CR are
+        // dropped too: one text line stays one line.
+        if ((c >= 0x20 && c != 0xFFFE && c != 0xFFFF) || c == '\t') {
+          AppendUtf8(c, &out);
+        }
     }
   }
   return out;
@@ -269,6 +337,10 @@ void SvgWriter::Text(const Attributes& attributes, const std::string& text) {
   svg_ += '>' + SvgEscape(text) + "</text>\n";
 }
 
+void SvgWriter::Title(const std::string& text) {
+  svg_ += "<title>" + SvgEscape(text) + "</title>\n";
+}
+
 std::string RenderSvgFigure(const std::string& title,
                             const std::vector<SvgPanel>& panels,
                             int columns) {
@@ -277,22 +349,30 @@ std::string RenderSvgFigure(const std::string& title,
   const int rows = (num_panels + columns - 1) / columns;
   const double width = kPanelWidth * std::min(columns, num_panels);
   const double height = kTitleHeight + kPanelHeight * rows;
-  std::ostringstream svg;
-  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Num(width)
-      << "\" height=\"" << Num(height) << "\" viewBox=\"0 0 " << Num(width)
-      << " " << Num(height) << "\" font-family=\"sans-serif\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n"
-      << "<text x=\"" << Num(0.5 * width)
-      << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">"
-      << SvgEscape(title) << "</text>\n";
+  SvgWriter svg;
+  svg.Open("svg",
+           {{"xmlns", "http://www.w3.org/2000/svg"},
+            {"width", Num(width)},
+            {"height", Num(height)},
+            {"viewBox", "0 0 " + Num(width) + " " + Num(height)},
+            {"font-family", "sans-serif"}});
+  svg.Element("rect",
+              {{"width", "100%"}, {"height", "100%"}, {"fill", "#fff"}});
+  svg.Text({{"x", Num(0.5 * width)},
+            {"y", "20"},
+            {"text-anchor", "middle"},
+            {"font-size", "15"}},
+           title);
   for (size_t i = 0; i < panels.size(); ++i) {
-    const double x0 = kPanelWidth * double(int(i) % columns);
-    const double y0 = kTitleHeight + kPanelHeight * double(int(i) / columns);
-    RenderPanel(panels[i], x0, y0, svg);
+    const int column = static_cast<int>(i) % columns;
+    const int row = static_cast<int>(i) / columns;
+    RenderPanel(panels[i],
+                kPanelWidth * column,
+                kTitleHeight + kPanelHeight * row,
+                &svg);
   }
-  svg << "</svg>\n";
-  return svg.str();
+  svg.Close("svg");
+  return svg.svg();
 }
 
 }  // namespace odocal::internal

@@ -1,8 +1,10 @@
 // The one SVG writer of odocal: SvgWriter writes a document element by
-// element (what the calibration report draws with), and RenderSvgFigure a
-// line-plot figure for the paper's figures and the track design: panels side
-// by side, each with linear or log axes, tick labels, a legend and one
-// polyline (with point markers) per series.
+// element, and everything odocal draws goes through it: the calibration
+// report, and RenderSvgFigure, a line-plot figure for the paper's figures
+// and the track design (panels side by side, each with linear or log axes,
+// tick labels, a legend and one polyline with point markers per series).
+// Text and attribute values are escaped, so that any bytes in a dataset name
+// or run id give a valid XML document.
 #ifndef ODOCAL_UTIL_SVG_PLOT_H_
 #define ODOCAL_UTIL_SVG_PLOT_H_
 
@@ -36,8 +38,10 @@ std::string RenderSvgFigure(const std::string& title,
                             const std::vector<SvgPanel>& panels,
                             int columns = 0);
 
-// Escapes &, <, >, " and ' for SVG text and attribute values, and drops the
-// control characters XML 1.0 does not allow (all below 0x20 but tab).
+// Escapes &, <, >, " and ' for SVG text and attribute values, replaces each
+// invalid UTF-8 sequence by U+FFFD, and drops what XML 1.0 does not allow
+// (the control characters below 0x20 but tab, U+FFFE, U+FFFF) and line
+// breaks. The result is valid UTF-8 and valid XML character data.
 std::string SvgEscape(const std::string& text);
 
 // Pixel coordinates as SVG attribute text: fixed point, two decimals.
@@ -59,6 +63,8 @@ class SvgWriter {
   void Element(const std::string& tag, const Attributes& attributes);
   // <text attributes...>text</text>
   void Text(const Attributes& attributes, const std::string& text);
+  // <title>text</title>: inside an open element, its tooltip in a browser.
+  void Title(const std::string& text);
 
   // The document so far.
   const std::string& svg() const { return svg_; }
