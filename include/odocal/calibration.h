@@ -62,6 +62,14 @@ struct CalibrationResult {
   ErrorParams truth;
   DiameterModel truth_model = DiameterModel::kAvg;
 
+  // Plausibility findings where the data may still be right (a step far
+  // beyond the log's median speed, a side_m or turn outside the plausible
+  // box, ground truth partly without counts; docs/methods.md "Plausibility
+  // checks"), one line "run <id>: <what>: <fix>" each. A finding that shows
+  // the data are wrong is no warning: every estimate is then not usable and
+  // its reason gives the finding.
+  std::vector<std::string> warnings;
+
   // The record of 'method', or null.
   const MethodEstimate* Find(const std::string& method) const;
 
@@ -77,6 +85,12 @@ struct CalibrationResult {
 // dataset does not support, a degenerate estimate) is not an error: its
 // record has usable = false and the reason, and result->IsUsable() says
 // whether every method succeeded (what `odocal calibrate` exits 4 on).
+// Before any method runs the dataset is checked for plausibility
+// (docs/methods.md): when the data are wrong (a counter wrap, a run turning
+// against its label, a side_m the logs contradict, a frozen or truncated
+// log, ground truth on another clock) no method runs and every record is
+// usable = false with the reason "implausible input: <finding>; <fix>";
+// findings where the data may still be right go to result->warnings.
 bool Calibrate(const Dataset& dataset,
                const CalibrationOptions& options,
                CalibrationResult* result,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "odocal/calibration.h"
+#include "odocal/methods/plausibility.h"
 #include "odocal/util/fail.h"
 
 namespace odocal {
@@ -51,6 +52,21 @@ MethodEstimate EstimateWithResidualErrors(Method method,
     }
   }
   return estimate;
+}
+
+// The reason every method gives when the data are implausible: the first
+// few fatal findings.
+std::string ImplausibleReason(const std::vector<std::string>& fatal) {
+  constexpr size_t kMaxListed = 3;
+  std::string reason = "implausible input: ";
+  for (size_t i = 0; i < fatal.size() && i < kMaxListed; ++i) {
+    reason += (i > 0 ? "; " : "") + fatal[i];
+  }
+  if (fatal.size() > kMaxListed) {
+    reason += " (and " + std::to_string(fatal.size() - kMaxListed) +
+              " more findings)";
+  }
+  return reason;
 }
 
 // The option, else "refined" when estimated, else "umbmark" when estimated.
@@ -129,11 +145,23 @@ bool Calibrate(const Dataset& dataset,
                          ? std::string("it has no UMBmark runs")
                          : inputs.no_return_errors_reason));
   }
+  internal::PlausibilityFindings findings =
+      internal::CheckPlausibility(dataset);
+  out.warnings = std::move(findings.warnings);
   for (const std::string& name : methods) {
     Method method;
     if (!ParseMethod(name, &method)) {  // IsValid() admits known names only.
       *result = std::move(out);
       return Fail(error, "unknown method \"" + name + "\"");
+    }
+    if (!findings.fatal.empty()) {
+      MethodEstimate refused;
+      refused.method = name;
+      refused.usable = false;
+      refused.reason = ImplausibleReason(findings.fatal);
+      refused.corrected = dataset.robot;
+      out.estimates.push_back(std::move(refused));
+      continue;
     }
     out.estimates.push_back(EstimateWithResidualErrors(
         method, dataset, inputs, options.refinement));

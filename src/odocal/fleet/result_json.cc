@@ -144,6 +144,7 @@ std::string ResultToJson(const CalibrationResult& result, int indent) {
   }
   json["estimates"] = estimates;
   if (!result.ros_method.empty()) json["ros_method"] = result.ros_method;
+  if (!result.warnings.empty()) json["warnings"] = result.warnings;
   if (result.has_truth) {
     Json truth =
         RatiosToJson(result.truth.e_b, result.truth.e_d, result.truth.e_s);

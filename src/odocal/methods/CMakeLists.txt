@@ -1,1 +1,1 @@
-target_sources(odocal PRIVATE methods.cc)
+target_sources(odocal PRIVATE methods.cc plausibility.cc)
