@@ -246,13 +246,31 @@ TEST(CheckPlausibility, SideInTheWrongUnitIsFatal) {
   ExpectCalibrateRefuses(dataset, "check side_m (metres)");
 }
 
-TEST(CheckPlausibility, SideSlightlyOffWarnsPerRun) {
+TEST(CheckPlausibility, SideSlightlyOffWarnsOnceForAllRunsElsePerRun) {
   Dataset dataset = NoisySquare(2.0);
   dataset.side_m = 2.6;  // The logs drive 8 m: 0.77 x 4 x 2.6 m.
-  const PlausibilityFindings findings = CheckPlausibility(dataset);
+  PlausibilityFindings findings = CheckPlausibility(dataset);
   EXPECT_THAT(findings.fatal, IsEmpty());
-  ASSERT_THAT(findings.warnings, SizeIs(dataset.runs.size()));
-  EXPECT_THAT(findings.warnings[0], HasSubstr("0.769 x the square's"));
+  EXPECT_THAT(findings.warnings,
+              ElementsAre(HasSubstr("every run's path is outside the E_s box "
+                                    "[0.8, 1.25] x 4 x side_m (run cw-01: its "
+                                    "encoders drive 8 m, 0.769 x")));
+  // One run drives on 2.4 m straight after its square (120 samples of 424
+  // counts, 0.02 m): 10.4 m of path, 1.3 x 4 x 2 m.
+  dataset = NoisySquare(2.0);
+  std::vector<EncoderSample>& log = dataset.runs[0].encoders;
+  for (int i = 0; i < 120; ++i) {
+    EncoderSample next = log.back();
+    next.t_s += 0.1;
+    next.left_ticks += 424;
+    next.right_ticks += 424;
+    log.push_back(next);
+  }
+  findings = CheckPlausibility(dataset);
+  EXPECT_THAT(findings.fatal, IsEmpty());
+  EXPECT_THAT(
+      findings.warnings,
+      ElementsAre(HasSubstr("run cw-01: its encoders drive 10.4 m, 1.3 x")));
 }
 
 TEST(CheckPlausibility, AbortedRunIsFatal) {
@@ -359,7 +377,7 @@ TEST(Calibrate, WarningsReachTheResultAndItsJson) {
   ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
       << error;
   EXPECT_TRUE(result.IsUsable(&error)) << error;
-  ASSERT_THAT(result.warnings, SizeIs(dataset.runs.size()));
+  ASSERT_THAT(result.warnings, SizeIs(1));
   const nlohmann::json json = nlohmann::json::parse(ResultToJson(result));
   ASSERT_TRUE(json.contains("warnings"));
   EXPECT_EQ(json["warnings"].get<std::vector<std::string>>(), result.warnings);

@@ -283,6 +283,9 @@ void AddPerRunOrAll(const std::vector<std::string>& per_run,
 void CheckSquares(const Dataset& dataset,
                   const std::vector<const DatasetRun*>& runs,
                   PlausibilityFindings* findings) {
+  const std::string fix =
+      ": check side_m (metres), robot.counts_per_rev (x4 quadrature?) and "
+      "the wheel diameters";
   std::vector<std::string> contradicting, short_paths, odd_paths;
   size_t labelled = 0, measured = 0;
   const bool has_side = std::isfinite(dataset.side_m) && dataset.side_m > 0.0;
@@ -325,7 +328,7 @@ void CheckSquares(const Dataset& dataset,
       short_paths.push_back(drives);
     } else if (ratio < kSquarePathRatioWarnMin ||
                ratio > kSquarePathRatioWarnMax) {
-      odd_paths.push_back(drives);
+      odd_paths.push_back(drives + ", outside the E_s box [0.8, 1.25]" + fix);
     }
   }
   std::vector<std::string> per_run;
@@ -341,9 +344,6 @@ void CheckSquares(const Dataset& dataset,
                "left_ticks and right_ticks (or every cw and ccw label)";
       },
       &findings->fatal);
-  const std::string fix =
-      ": check side_m (metres), robot.counts_per_rev (x4 quadrature?) and "
-      "the wheel diameters";
   per_run.clear();
   for (const std::string& line : short_paths) {
     per_run.push_back(line + ": an aborted run or the wrong file");
@@ -356,10 +356,15 @@ void CheckSquares(const Dataset& dataset,
                first.substr(0, first.find(": an aborted")) + ")" + fix;
       },
       &findings->fatal);
-  for (const std::string& line : odd_paths) {
-    findings->warnings.push_back(line + ", outside the E_s box [0.8, 1.25]" +
-                                 fix);
-  }
+  AddPerRunOrAll(
+      odd_paths,
+      measured,
+      [&fix](const std::string& first) {
+        return "every run's path is outside the E_s box [0.8, 1.25] x 4 x "
+               "side_m (" +
+               first.substr(0, first.find(", outside")) + ")" + fix;
+      },
+      &findings->warnings);
 }
 
 // Linear interpolation of 'values' over 'times' (sorted) at 't'.
