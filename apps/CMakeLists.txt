@@ -9,6 +9,7 @@ add_executable(odocal_cli
   calibration_flags.cc
   design_track.cc
   command_flags.cc
+  validate.cc
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

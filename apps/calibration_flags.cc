@@ -37,7 +37,8 @@ void AddMethodFlags(FlagSet* flags, MethodFlags* values) {
                    "refined: upper bound of E_s (trajectories)");
   flags->AddDouble("segment_distance_m",
                    &values->segment_distance_m,
-                   "refined: trajectory segments end after this distance");
+                   "refined: trajectory segments end at the first rest after "
+                   "this distance (0: one segment per run, rest to rest)");
   flags->AddDouble("segment_turn_rad",
                    &values->segment_turn_rad,
                    "refined: ... or after this absolute turn (0: no limit)");
@@ -74,7 +75,13 @@ bool ApplyMethodFlags(const FlagSet& flags,
                     values.e_d_max,
                     values.e_s_min,
                     values.e_s_max};
-  refinement.segmentation.max_distance_m = values.segment_distance_m;
+  if (values.segment_distance_m < 0.0) {
+    *error = "--segment_distance_m: must be >= 0 (0: one segment per run)";
+    return false;
+  }
+  refinement.segmentation.max_distance_m =
+      values.segment_distance_m > 0.0 ? values.segment_distance_m
+                                      : std::numeric_limits<double>::infinity();
   refinement.segmentation.max_turn_rad =
       values.segment_turn_rad > 0.0 ? values.segment_turn_rad
                                     : std::numeric_limits<double>::infinity();

@@ -20,7 +20,7 @@ struct MethodFlags {
   double e_b_min = 0.8, e_b_max = 1.25;  // --e_b_min, --e_b_max
   double e_d_min = 0.9, e_d_max = 1.1;   // --e_d_min, --e_d_max
   double e_s_min = 0.8, e_s_max = 1.25;  // --e_s_min, --e_s_max
-  double segment_distance_m = 4.0;       // --segment_distance_m
+  double segment_distance_m = 0.0;       // --segment_distance_m (0: run)
   double segment_turn_rad = 0.0;         // --segment_turn_rad (0: no limit)
   int verbosity = 0;                     // --v (glog verbosity)
 };

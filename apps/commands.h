@@ -10,6 +10,7 @@ int RunInfo(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunBatch(int argc, char** argv);
 int RunDesignTrack(int argc, char** argv);
+int RunValidate(int argc, char** argv);
 
 }  // namespace odocal::apps
 

@@ -32,6 +32,9 @@ constexpr Command kCommands[] = {
     {"design-track",
      odocal::apps::RunDesignTrack,
      "choose the UMBmark square side by Monte Carlo and Cramer-Rao bound"},
+    {"validate",
+     odocal::apps::RunValidate,
+     "final position errors of other recordings with a calibration"},
 };
 
 void PrintHelp(std::ostream& out) {

@@ -47,6 +47,7 @@
 #include "odocal/simulation.h"    // Simulated UMBmark runs.
 #include "odocal/track_design.h"  // Test-track design (Monte Carlo, CRLB).
 #include "odocal/types.h"         // RobotParams, ErrorParams, Pose2, ...
+#include "odocal/validation.h"    // Held-out final position errors.
 #include "odocal/version.h"       // kVersion.
 
 #endif  // ODOCAL_ODOCAL_H_

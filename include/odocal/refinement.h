@@ -51,13 +51,28 @@ struct ParameterBox {
   double e_s_min = 0.8, e_s_max = 1.25;
 };
 
-// How trajectories with ground truth are cut into segments: a segment ends
-// at the first ground-truth sample where the distance travelled (ground
-// truth) reaches max_distance_m or the absolute turned angle reaches
-// max_turn_rad, whichever comes first (docs/refinement.md for the choice).
+// How trajectories with ground truth are cut into segments
+// (docs/refinement.md, "Segmentation"). Default (both infinite): one segment
+// per run, from its first ground-truth sample to its last (rest to rest).
+// Otherwise, once the distance travelled (ground truth) reaches
+// max_distance_m or the absolute turned angle reaches max_turn_rad, the
+// segment ends at the sample at rest (ground-truth speed below 0.01 m/s)
+// nearest to that point within max_distance_m / 4 of travel before or after
+// it, else at the slowest sample in that stretch; a tail shorter than
+// max_distance_m / 2 is joined to the segment before it.
 struct SegmentationOptions {
-  double max_distance_m = 4.0;
+  double max_distance_m = std::numeric_limits<double>::infinity();
   double max_turn_rad = std::numeric_limits<double>::infinity();
+};
+
+// Whether the refinement estimates the mean wheel scale E_s (trajectories
+// only; a closed square never observes it).
+enum class ScaleMode {
+  // Estimate E_s when the data separate it from E_b (the fitted correlation
+  // |corr(E_b, E_s)| <= max_scale_correlation) and the fit with it is
+  // usable; otherwise hold it at 1 and say why (RefinementResult).
+  kAuto,
+  kHold,  // Always hold E_s at 1.
 };
 
 struct RefinementOptions {
@@ -71,6 +86,12 @@ struct RefinementOptions {
   ParameterBox box;
   StartStrategy start_strategy = StartStrategy::kGlobal;
   SegmentationOptions segmentation;
+  ScaleMode scale = ScaleMode::kAuto;
+  // kAuto: E_s is held at 1 when |corr(E_b, E_s)| exceeds this.
+  double max_scale_correlation = 0.99;
+  // A parameter pair whose |correlation| exceeds this is reported as a weak
+  // direction (RefinementResult::weak_direction).
+  double weak_correlation = 0.99;
   // 0: silent. >= 1: per-iteration Ceres logging and one line per solve,
   // under glog VLOG(1) (visible with --v=1). >= 2: the Ceres full report.
   int verbosity = 0;
@@ -86,11 +107,19 @@ struct RefinementMinimum {
   double cost = 0.0;  // Ceres cost: 0.5 * sum of squared (whitened) residuals.
 };
 
+// Ratio of the segment yaw std to the segment position std used when the two
+// cannot be estimated apart (docs/refinement.md, "Noise groups").
+constexpr double kFixedSegmentYawPerPosition_rad_per_m = 1.0;
+
 struct RefinementResult {
   double e_b = 1.0;
   double e_d = 1.0;
   double e_s = 1.0;
   bool estimated_scale = false;  // E_s estimated (trajectories) or held at 1.
+  // False when E_s is held at 1 because the data cannot determine it apart
+  // from E_b (always for UMBmark squares), with the reason.
+  bool e_s_observable = false;
+  std::string e_s_reason;
   double e_b_std = 0.0;
   double e_d_std = 0.0;
   double e_s_std = 0.0;  // 0 unless estimated_scale.
@@ -111,6 +140,27 @@ struct RefinementResult {
   // "Noise groups").
   double sigma2 = 1.0;
   bool noise_estimated = false;  // Some group's std estimated from residuals.
+  // The segment position and yaw groups could not be estimated apart (too
+  // few segments): their stds were held in the fixed ratio
+  // kFixedSegmentYawPerPosition_rad_per_m and scaled together.
+  bool segment_noise_ratio_fixed = false;
+  // The whitened residuals' noise, in the groups' final stds (m, rad).
+  double segment_position_std_m = 0.0;  // 0 without segments.
+  double segment_yaw_std_rad = 0.0;
+
+  // The largest |correlation| between two estimated parameters, and a text
+  // naming them when it exceeds RefinementOptions::weak_correlation ("" when
+  // every direction is determined).
+  double max_correlation = 0.0;
+  std::string weak_direction;
+
+  // Goodness of fit, only when every noise group's std is known and there is
+  // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile
+  // with num_residuals - num_parameters degrees of freedom. Above it the fit
+  // leaves more error than the stated noise explains: not usable.
+  bool fit_tested = false;
+  double chi_square = 0.0;
+  double chi_square_quantile = 0.0;  // 99.9 %.
 
   bool usable = false;
   std::string reason;  // Why not usable ("" when usable).

@@ -93,7 +93,7 @@ TEST(CalibrateRefined, RejectsBadRefinementFlags) {
                             "--max_iterations=0",
                             "--e_d_min=1.2",
                             "--start=random",
-                            "--segment_distance_m=0",
+                            "--segment_distance_m=-1",
                             "--v=-1"}) {
     const CliResult cli =
         RunOdocal("calibrate " + ShellQuote(dataset) + " " + flags);

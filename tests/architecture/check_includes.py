@@ -40,6 +40,7 @@ PUBLIC = {
     'simulation.h': 'sim',
     'closed_form.h': 'closed',
     'refinement.h': 'refine',
+    'validation.h': 'refine',
     'methods.h': 'methods',
     'track_design.h': 'design',
     'calibration.h': 'fleet',

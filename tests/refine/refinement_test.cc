@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -578,14 +579,28 @@ TEST(RefineCalibrationTrajectories, RecoversAllThreeErrorsWithoutNoise) {
   constexpr double kRecoveryTolerance = 1e-9;  // Noise-free: exact.
   const ErrorParams truth{1.03, 0.985, 0.97};
   const Dataset dataset = SimulatedTrajectories(truth, true);
-  const RefinementResult result = Refine(dataset, ErrorParams());
+  // 4 m segments: E_s is observable apart from E_b and recovered exactly.
+  RefinementOptions options;
+  options.segmentation.max_distance_m = 4.0;
+  const RefinementResult result = Refine(dataset, ErrorParams(), options);
   EXPECT_TRUE(result.usable) << result.reason;
   EXPECT_TRUE(result.estimated_scale);
+  EXPECT_TRUE(result.e_s_observable) << result.e_s_reason;
   EXPECT_NEAR(result.e_b, truth.e_b, kRecoveryTolerance);
   EXPECT_NEAR(result.e_d, truth.e_d, kRecoveryTolerance);
   EXPECT_NEAR(result.e_s, truth.e_s, kRecoveryTolerance);
   EXPECT_EQ(result.covariance.rows(), 3);
   EXPECT_GT(result.num_residual_blocks, 3);  // Cut into segments.
+  // The default, one segment per run (3 residual blocks): these three runs
+  // see E_b and E_s only together (|corr| > 0.99), so E_s is held at 1 and
+  // the result says why.
+  const RefinementResult whole = Refine(dataset, ErrorParams());
+  EXPECT_EQ(whole.num_residual_blocks, 3);
+  EXPECT_FALSE(whole.estimated_scale);
+  EXPECT_FALSE(whole.e_s_observable);
+  EXPECT_EQ(whole.e_s, 1.0);
+  EXPECT_NE(whole.e_s_reason.find("corr(E_b, E_s)"), std::string::npos)
+      << whole.e_s_reason;
 }
 
 TEST(RefineCalibrationTrajectories, WithoutTurningIsNotUsable) {
@@ -697,6 +712,94 @@ TEST(RefineCalibration, ErrorMayBeNull) {
       RefineCalibration(dataset, options, ErrorParams(), &result, nullptr));
   EXPECT_FALSE(RefineCalibration(
       dataset, RefinementOptions(), ErrorParams(), nullptr, nullptr));
+}
+
+TEST(RefineCalibrationFit, AFitWithinTheStatedNoisePassesTheChiSquareTest) {
+  // With the noise stated correctly, 2 cost is chi-square with m - p dof:
+  // the 99.9 % quantile rejects 0.1 % of fits, 0.2 expected in 200 trials;
+  // 3 or more happen with probability ~1e-3.
+  constexpr int kTrials = 200;
+  constexpr int kMaxRejections = 2;
+  int rejected = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Dataset dataset =
+        SimulatedSquare(4.0, {0.99, 1.01, 1.0}, 5, 0.01, 500 + trial);
+    const RefinementResult result = Refine(dataset, ClosedFormStart(dataset));
+    ASSERT_TRUE(result.fit_tested);
+    // 20 residuals (x, y of 10 runs), 2 parameters: 18 dof, 42.312 in the
+    // tables; Wilson-Hilferty is within 1 %.
+    EXPECT_NEAR(result.chi_square_quantile, 42.312, 0.42);
+    if (!result.usable) ++rejected;
+  }
+  EXPECT_LE(rejected, kMaxRejections);
+}
+
+TEST(RefineCalibrationFit, NoiseFarBeyondTheStatedStdIsNotUsable) {
+  // The runs scatter with 10 mm but the dataset states 1 mm: 2 cost is
+  // ~100 x 18 dof, far above the quantile 42.3.
+  Dataset dataset = SimulatedSquare(4.0, {0.99, 1.01, 1.0}, 5, 0.01, 7);
+  dataset.measurement.position_std_m = 0.001;
+  const RefinementResult result = Refine(dataset, ClosedFormStart(dataset));
+  EXPECT_TRUE(result.fit_tested);
+  EXPECT_GT(result.chi_square, 10.0 * result.chi_square_quantile);
+  EXPECT_FALSE(result.usable);
+  EXPECT_NE(result.reason.find("more error than the stated noise"),
+            std::string::npos)
+      << result.reason;
+  // Unknown noise: nothing to test against.
+  dataset.measurement.position_std_m = 0.0;
+  EXPECT_FALSE(Refine(dataset, ClosedFormStart(dataset)).fit_tested);
+}
+
+TEST(RefineCalibrationScale, ASquareNeverObservesTheScale) {
+  const Dataset dataset = SimulatedSquare(4.0, {0.99, 1.01, 1.0}, 5, 0.01, 3);
+  const RefinementResult result = Refine(dataset, ClosedFormStart(dataset));
+  EXPECT_FALSE(result.e_s_observable);
+  EXPECT_NE(result.e_s_reason.find("closed square"), std::string::npos);
+}
+
+TEST(RefineCalibrationScale, HoldModeHoldsTheScaleOnTrajectories) {
+  const ErrorParams truth{1.03, 0.985, 1.0};
+  const Dataset dataset = SimulatedTrajectories(truth, true);
+  RefinementOptions options;
+  options.scale = ScaleMode::kHold;
+  const RefinementResult result = Refine(dataset, ErrorParams(), options);
+  EXPECT_TRUE(result.usable) << result.reason;
+  EXPECT_FALSE(result.estimated_scale);
+  EXPECT_FALSE(result.e_s_observable);
+  EXPECT_EQ(result.e_s, 1.0);
+  EXPECT_EQ(result.covariance.rows(), 2);
+  EXPECT_NEAR(result.e_b, truth.e_b, 1e-9);  // Noise-free, E_s really 1.
+  EXPECT_NEAR(result.e_d, truth.e_d, 1e-9);
+}
+
+TEST(RefineCalibrationOptiOdom, EveryCircularAndFreeRecordingIsCalibrated) {
+  // None refused: the free recording has one run (one rest-to-rest segment,
+  // 3 residuals), too few to estimate position and yaw slip apart; their
+  // ratio is fixed instead (docs/refinement.md, "Noise groups").
+  for (const char* name : {"circular/231220200121",
+                           "circular/250620202104",
+                           "free/020120212354"}) {
+    const Dataset dataset = LoadOptiOdom(name);
+    const RefinementResult result = Refine(dataset, ErrorParams());
+    EXPECT_TRUE(result.usable) << name << ": " << result.reason;
+    EXPECT_LT(MaxFinalPositionError(dataset, result.corrected),
+              MaxFinalPositionError(dataset, dataset.robot))
+        << name;
+    // Held or estimated, the result says which and why.
+    EXPECT_EQ(result.estimated_scale, result.e_s_observable) << name;
+    if (!result.e_s_observable) {
+      EXPECT_EQ(result.e_s, 1.0) << name;
+      EXPECT_EQ(result.covariance.rows(), 2) << name;
+      EXPECT_FALSE(result.e_s_reason.empty()) << name;
+    }
+  }
+  const RefinementResult free_run =
+      Refine(LoadOptiOdom("free/020120212354"), ErrorParams());
+  EXPECT_TRUE(free_run.segment_noise_ratio_fixed);
+  EXPECT_NEAR(free_run.segment_yaw_std_rad / free_run.segment_position_std_m,
+              kFixedSegmentYawPerPosition_rad_per_m,
+              1e-12);
 }
 
 }  // namespace

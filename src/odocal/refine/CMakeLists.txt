@@ -5,4 +5,6 @@ target_sources(odocal PRIVATE
   problem.cc
   refinement.cc
   segment_predictions.cc
-  terms.cc)
+  segmentation.cc
+  terms.cc
+  validation.cc)

@@ -165,6 +165,50 @@ void EstimateCovariance(RefinementState* state,
   }
 }
 
+void FindWeakDirection(int num_parameters,
+                       double weak_correlation,
+                       RefinementResult* out) {
+  static constexpr const char* kNames[kNumErrorParams] = {"E_b", "E_d", "E_s"};
+  const Eigen::MatrixXd& c = out->covariance;
+  out->max_correlation = 0.0;
+  out->weak_direction.clear();
+  int worst_i = 0, worst_j = 0;
+  for (int i = 0; i < num_parameters; ++i) {
+    for (int j = i + 1; j < num_parameters; ++j) {
+      const double scale = std::sqrt(c(i, i) * c(j, j));
+      if (!(scale > 0.0)) continue;
+      const double correlation = c(i, j) / scale;
+      if (std::abs(correlation) > std::abs(out->max_correlation)) {
+        out->max_correlation = correlation;
+        worst_i = i;
+        worst_j = j;
+      }
+    }
+  }
+  if (std::abs(out->max_correlation) > weak_correlation) {
+    char buffer[200];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "%s and %s are correlated %.4f (|corr| > %.3g): the data "
+                  "determine only a combination of the two",
+                  kNames[worst_i],
+                  kNames[worst_j],
+                  out->max_correlation,
+                  weak_correlation);
+    out->weak_direction = buffer;
+  }
+}
+
+double ChiSquareQuantile999(int dof) {
+  if (dof == 1) return 10.827566;  // Tables (Abramowitz & Stegun 26.4).
+  if (dof == 2) return -2.0 * std::log(1e-3);
+  constexpr double kNormalQuantile999 = 3.090232;
+  const double k = dof;
+  const double a = 2.0 / (9.0 * k);
+  const double cube = 1.0 - a + kNormalQuantile999 * std::sqrt(a);
+  return k * cube * cube * cube;
+}
+
 void FindRunnerUp(const std::vector<Minimum>& distinct,
                   int num_parameters,
                   RefinementResult* out) {

@@ -35,6 +35,18 @@ void EstimateCovariance(RefinementState* state,
                         int num_parameters,
                         RefinementResult* out);
 
+// out->max_correlation and out->weak_direction from out->covariance: the
+// most correlated pair of estimated parameters, named when its |correlation|
+// exceeds 'weak_correlation'.
+void FindWeakDirection(int num_parameters,
+                       double weak_correlation,
+                       RefinementResult* out);
+
+// The 99.9 % quantile of chi-square with 'dof' >= 1 degrees of freedom:
+// exact for 1 and 2, the Wilson-Hilferty cube approximation above (relative
+// error below 1 % from 3 dof on, docs/refinement.md).
+double ChiSquareQuantile999(int dof);
+
 // out->runner_up and out->ambiguous from the distinct minima (lowest first).
 void FindRunnerUp(const std::vector<Minimum>& distinct,
                   int num_parameters,

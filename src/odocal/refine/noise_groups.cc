@@ -57,8 +57,26 @@ double ReestimateNoiseGroups(const Terms& terms,
     add_block(true, kSegmentPosition, kSegmentYaw);
   }
   double change = 0.0;
+  if (weights->segment_ratio_fixed) {
+    // One pooled component over both segment groups, in their whitened units.
+    const double r = redundancy[kSegmentPosition] + redundancy[kSegmentYaw];
+    const double p_std = weights->segment_position_std_m;
+    const double y_std = weights->segment_yaw_std_rad;
+    const double whitened = sum[kSegmentPosition] / (p_std * p_std) +
+                            sum[kSegmentYaw] / (y_std * y_std);
+    if (r > kMinGroupRedundancy) {
+      const double k = std::max(kMinStd, std::sqrt(whitened / r));
+      change = std::abs(k - 1.0);
+      weights->segment_position_std_m = k * p_std;
+      weights->segment_yaw_std_rad = k * y_std;
+    }
+  }
   for (int g = 0; g < kNumNoiseGroups; ++g) {
     if (!weights->present[g] || weights->known[g]) continue;
+    if (weights->segment_ratio_fixed &&
+        (g == kSegmentPosition || g == kSegmentYaw)) {
+      continue;
+    }
     if (!(redundancy[g] > kMinGroupRedundancy)) continue;
     double* std = weights->Std(g);
     const double updated = std::max(kMinStd, std::sqrt(sum[g] / redundancy[g]));
@@ -68,20 +86,13 @@ double ReestimateNoiseGroups(const Terms& terms,
   return change;
 }
 
-bool SolveWithNoiseGroups(RefinementState* state,
-                          Minimum* minimum,
-                          NoiseGroupRedundancy* redundancy,
-                          std::string* reason) {
-  if (!state->Rebuild(reason)) return false;
-  *minimum = SolveFrom(state->given,
-                       state->solver,
-                       state->options.verbosity,
-                       state->problem.get());
-  // One group alone: its scale does not move the optimum, and sigma2 scales
-  // the covariance.
-  redundancy->estimated =
-      state->weights.AnyUnknown() && state->weights.NumPresent() > 1;
-  if (!redundancy->estimated) return true;
+namespace {
+
+// Re-estimates the unknown stds and re-solves until they settle.
+bool IterateVarianceComponents(RefinementState* state,
+                               Minimum* minimum,
+                               NoiseGroupRedundancy* redundancy,
+                               std::string* reason) {
   for (int pass = 0; pass < kMaxVarianceComponentPasses; ++pass) {
     const Minimum previous = *minimum;
     std::copy(
@@ -100,19 +111,73 @@ bool SolveWithNoiseGroups(RefinementState* state,
   return true;
 }
 
+// An unknown segment group with too little redundancy of its own.
+bool SegmentGroupUnderdetermined(const Weights& weights,
+                                 const NoiseGroupRedundancy& redundancy) {
+  for (int g : {kSegmentPosition, kSegmentYaw}) {
+    if (weights.present[g] && !weights.known[g] &&
+        !(redundancy.of_group[g] > kMinGroupRedundancy)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool SolveWithNoiseGroups(RefinementState* state,
+                          Minimum* minimum,
+                          NoiseGroupRedundancy* redundancy,
+                          std::string* reason) {
+  if (!state->Rebuild(reason)) return false;
+  *minimum = SolveFrom(state->given,
+                       state->solver,
+                       state->options.verbosity,
+                       state->problem.get());
+  // One group alone: its scale does not move the optimum, and sigma2 scales
+  // the covariance.
+  redundancy->estimated =
+      state->weights.AnyUnknown() && state->weights.NumPresent() > 1;
+  if (!redundancy->estimated) return true;
+  if (!IterateVarianceComponents(state, minimum, redundancy, reason)) {
+    return false;
+  }
+  if (!SegmentGroupUnderdetermined(state->weights, *redundancy)) return true;
+  // Too few segments to tell slip in position from slip in yaw: hold their
+  // stds in a fixed ratio and estimate one common scale.
+  Weights& weights = state->weights;
+  weights.segment_ratio_fixed = true;
+  weights.segment_position_std_m = kInitialSegmentPositionStd_m;
+  weights.segment_yaw_std_rad =
+      kInitialSegmentPositionStd_m * kFixedSegmentYawPerPosition_rad_per_m;
+  if (!state->Rebuild(reason)) return false;
+  *minimum = SolveFrom(state->given,
+                       state->solver,
+                       state->options.verbosity,
+                       state->problem.get());
+  return IterateVarianceComponents(state, minimum, redundancy, reason);
+}
+
 std::string NoRedundancyReason(const Weights& weights,
                                const NoiseGroupRedundancy& redundancy) {
   if (!redundancy.estimated) return "";
   for (int g = 0; g < kNumNoiseGroups; ++g) {
-    if (weights.present[g] && !weights.known[g] &&
-        !(redundancy.of_group[g] > kMinGroupRedundancy)) {
+    double r = redundancy.of_group[g];
+    if (weights.segment_ratio_fixed && g == kSegmentPosition) {
+      r += redundancy.of_group[kSegmentYaw];
+    } else if (weights.segment_ratio_fixed && g == kSegmentYaw) {
+      continue;
+    }
+    if (weights.present[g] && !weights.known[g] && !(r > kMinGroupRedundancy)) {
       char buffer[200];
       std::snprintf(buffer,
                     sizeof(buffer),
                     "the %s residuals have redundancy %.3g (< %.3g): their "
                     "noise cannot be estimated",
-                    NoiseGroupName(g),
-                    redundancy.of_group[g],
+                    weights.segment_ratio_fixed && g == kSegmentPosition
+                        ? "segment"
+                        : NoiseGroupName(g),
+                    r,
                     kMinGroupRedundancy);
       std::string reason = buffer;
       if (g == kEndYaw) reason += "; give measurement.yaw_std_rad";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -18,6 +19,10 @@ namespace odocal {
 namespace {
 
 using internal::Fail;
+
+constexpr const char* kSquareScaleReason =
+    "a closed square does not observe the mean wheel scale (CONVENTIONS "
+    "§3): held at 1";
 
 bool ValidateInput(const Dataset& dataset,
                    const RefinementOptions& options,
@@ -55,15 +60,12 @@ RefinementResult InitialResult(const internal::RefinementState& state,
 }
 
 // 'out' not usable for 'reason', before or instead of a solution.
-bool NotUsable(const std::string& reason,
+void NotUsable(const std::string& reason,
                const std::string& message,
-               RefinementResult* out,
-               RefinementResult* result) {
+               RefinementResult* out) {
   out->usable = false;
   out->reason = reason;
   out->message = message;
-  *result = std::move(*out);
-  return true;
 }
 
 // The answer 'best' and its noise scale.
@@ -88,6 +90,116 @@ void FillSolution(const internal::RefinementState& state,
   if (out->noise_estimated && state.weights.AllUnknown()) {
     out->sigma2 = dof > 0 ? 2.0 * best.cost / dof : 0.0;
   }
+  out->segment_noise_ratio_fixed = state.weights.segment_ratio_fixed;
+  if (state.weights.present[internal::kSegmentPosition]) {
+    // The stds the residuals were whitened by, times sqrt(sigma2).
+    const double scale = std::sqrt(out->sigma2);
+    out->segment_position_std_m = scale * state.weights.segment_position_std_m;
+    out->segment_yaw_std_rad = scale * state.weights.segment_yaw_std_rad;
+  }
+}
+
+// The goodness-of-fit test: with every noise std known and no robust loss,
+// 2 final_cost is chi-square with m - p degrees of freedom.
+void TestFit(const internal::RefinementState& state,
+             int num_parameters,
+             RefinementResult* out) {
+  const int dof = out->num_residuals - num_parameters;
+  if (!state.weights.noise_known || state.options.loss != LossType::kNone ||
+      dof < 1) {
+    return;
+  }
+  out->fit_tested = true;
+  out->chi_square = 2.0 * out->final_cost;
+  out->chi_square_quantile = internal::ChiSquareQuantile999(dof);
+  if (!out->usable || out->chi_square <= out->chi_square_quantile) return;
+  char buffer[300];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "the fit leaves more error than the stated noise explains: "
+                "chi-square %.4g > %.4g (99.9 %% quantile, %d degrees of "
+                "freedom); check measurement.position_std_m / yaw_std_rad "
+                "and the runs",
+                out->chi_square,
+                out->chi_square_quantile,
+                dof);
+  out->usable = false;
+  out->reason = buffer;
+}
+
+// Solves 'terms' (E_s free or held by terms.estimate_scale) into 'out'.
+void SolveTerms(const Dataset& dataset,
+                const RefinementOptions& options,
+                const internal::Terms& terms,
+                const ErrorParams& start,
+                RefinementResult* out) {
+  internal::RefinementState state(dataset, options, terms, start);
+  const int num_parameters = terms.estimate_scale ? 3 : 2;
+  *out = InitialResult(state, num_parameters);
+  const std::string deficiency = internal::StructuralDeficiency(dataset, terms);
+  if (!deficiency.empty()) {
+    NotUsable(deficiency, "not solved", out);
+    return;
+  }
+  std::vector<internal::Minimum> minima(1);
+  internal::NoiseGroupRedundancy redundancy;
+  std::string reason;
+  if (!internal::SolveWithNoiseGroups(
+          &state, &minima.front(), &redundancy, &reason)) {
+    NotUsable(reason, "not solved", out);
+    return;
+  }
+  std::copy(state.given, state.given + kNumErrorParams, state.params);
+  // Not evaluable at the start: the solve from it failed and says so.
+  if (!state.problem->EvaluateCost(&out->initial_cost)) out->initial_cost = 0.0;
+  out->num_starts = 1;
+  if (options.start_strategy == StartStrategy::kGlobal) {
+    const internal::GridScreening grid = internal::ScreenGrid(&state);
+    out->grid_points = grid.num_points;
+    internal::SolveFromGridMinima(&state, grid, &minima, &out->num_starts);
+  }
+
+  const std::vector<internal::Minimum> distinct =
+      internal::DistinctMinima(std::move(minima));
+  const internal::Minimum& best = distinct.front();
+  std::copy(best.params, best.params + kNumErrorParams, state.params);
+  FillSolution(state, best, num_parameters, out);
+  out->reason = internal::UsabilityReason(
+      best,
+      options.box,
+      terms.estimate_scale,
+      out->noise_estimated,
+      out->num_residuals - num_parameters,
+      internal::NoRedundancyReason(state.weights, redundancy));
+  out->usable = out->reason.empty();
+  internal::EstimateCovariance(&state, num_parameters, out);
+  internal::FindWeakDirection(num_parameters, options.weak_correlation, out);
+  TestFit(state, num_parameters, out);
+  internal::FindRunnerUp(distinct, num_parameters, out);
+}
+
+// Why E_s cannot be told apart from E_b in 'fit' (E_s estimated); "" when
+// it can.
+std::string ScaleNotObservable(const RefinementResult& fit,
+                               const RefinementOptions& options) {
+  const Eigen::MatrixXd& c = fit.covariance;
+  const double scale = std::sqrt(c(0, 0) * c(2, 2));
+  if (scale > 0.0 &&
+      std::abs(c(0, 2) / scale) > options.max_scale_correlation) {
+    char buffer[200];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "E_s is not observable apart from E_b: corr(E_b, E_s) = "
+                  "%.4f (|corr| > %.3g); held at 1",
+                  c(0, 2) / scale,
+                  options.max_scale_correlation);
+    return buffer;
+  }
+  if (!fit.usable) {
+    return "the fit with E_s free is not usable (" + fit.reason +
+           "); held at 1";
+  }
+  return "";
 }
 
 }  // namespace
@@ -160,6 +272,10 @@ bool RefinementOptions::IsValid(std::string* error) const {
       std::isnan(segmentation.max_turn_rad)) {
     return fail("segmentation: max_distance_m and max_turn_rad must be > 0");
   }
+  if (!(max_scale_correlation > 0.0 && max_scale_correlation <= 1.0) ||
+      !(weak_correlation > 0.0 && weak_correlation <= 1.0)) {
+    return fail("max_scale_correlation, weak_correlation: must be in (0, 1]");
+  }
   if (verbosity < 0) return fail("verbosity: must be >= 0");
   return true;
 }
@@ -191,46 +307,25 @@ bool RefineCalibration(const Dataset& dataset,
   if (!internal::BuildTerms(dataset, options.segmentation, &terms, error)) {
     return false;
   }
-  internal::RefinementState state(dataset, options, terms, start);
-  const int num_parameters = terms.estimate_scale ? 3 : 2;
-  RefinementResult out = InitialResult(state, num_parameters);
-  const std::string deficiency = internal::StructuralDeficiency(dataset, terms);
-  if (!deficiency.empty()) {
-    return NotUsable(deficiency, "not solved", &out, result);
+  RefinementResult out;
+  if (!terms.estimate_scale) {
+    SolveTerms(dataset, options, terms, start, &out);
+    out.e_s_reason = kSquareScaleReason;
+  } else if (options.scale == ScaleMode::kHold) {
+    terms.estimate_scale = false;
+    SolveTerms(dataset, options, terms, start, &out);
+    out.e_s_reason = "held at 1 (ScaleMode::kHold)";
+  } else {
+    SolveTerms(dataset, options, terms, start, &out);
+    const std::string why = ScaleNotObservable(out, options);
+    if (why.empty()) {
+      out.e_s_observable = true;
+    } else {
+      terms.estimate_scale = false;
+      SolveTerms(dataset, options, terms, start, &out);
+      out.e_s_reason = why;
+    }
   }
-
-  std::vector<internal::Minimum> minima(1);
-  internal::NoiseGroupRedundancy redundancy;
-  std::string reason;
-  if (!internal::SolveWithNoiseGroups(
-          &state, &minima.front(), &redundancy, &reason)) {
-    return NotUsable(reason, "not solved", &out, result);
-  }
-  std::copy(state.given, state.given + kNumErrorParams, state.params);
-  // Not evaluable at the start: the solve from it failed and says so.
-  if (!state.problem->EvaluateCost(&out.initial_cost)) out.initial_cost = 0.0;
-  out.num_starts = 1;
-  if (options.start_strategy == StartStrategy::kGlobal) {
-    const internal::GridScreening grid = internal::ScreenGrid(&state);
-    out.grid_points = grid.num_points;
-    internal::SolveFromGridMinima(&state, grid, &minima, &out.num_starts);
-  }
-
-  const std::vector<internal::Minimum> distinct =
-      internal::DistinctMinima(std::move(minima));
-  const internal::Minimum& best = distinct.front();
-  std::copy(best.params, best.params + kNumErrorParams, state.params);
-  FillSolution(state, best, num_parameters, &out);
-  out.reason = internal::UsabilityReason(
-      best,
-      options.box,
-      terms.estimate_scale,
-      out.noise_estimated,
-      out.num_residuals - num_parameters,
-      internal::NoRedundancyReason(state.weights, redundancy));
-  out.usable = out.reason.empty();
-  internal::EstimateCovariance(&state, num_parameters, &out);
-  internal::FindRunnerUp(distinct, num_parameters, &out);
   if (options.verbosity >= 1) VLOG(1) << out.BriefReport();
   *result = std::move(out);
   return true;

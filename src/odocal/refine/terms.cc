@@ -9,6 +9,7 @@
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/refine/segmentation.h"
 #include "odocal/util/fail.h"
 
 namespace odocal::internal {
@@ -59,39 +60,31 @@ bool IsSorted(const std::vector<EncoderSample>& log) {
   return true;
 }
 
-// Cuts one ground-truth trajectory into segments (SegmentationOptions).
+// Cuts one ground-truth trajectory into segments (SegmentBounds).
 void AddSegments(const DatasetRun& run,
                  const std::vector<EncoderSample>& counts,
                  const SegmentationOptions& segmentation,
                  Terms* terms) {
   const auto& gt = run.ground_truth;
-  size_t start = 0;
-  double distance_m = 0.0, turn_rad = 0.0;
-  for (size_t i = 1; i < gt.size(); ++i) {
-    distance_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                             gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
-    turn_rad +=
-        std::abs(NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
-    const bool last = i + 1 == gt.size();
-    if (distance_m >= segmentation.max_distance_m ||
-        turn_rad >= segmentation.max_turn_rad || last) {
-      std::vector<CountIncrement> increments = MergeProportionalIncrements(
-          IncrementsBetween(counts, gt[start].t_s, gt[i].t_s));
-      if (!increments.empty()) {
-        SegmentTerm segment;
-        segment.measured_T_b0_b1 = RelativePose(gt[start].T_o_b, gt[i].T_o_b);
-        terms->logs.push_back(
-            std::make_shared<const std::vector<CountIncrement>>(
-                std::move(increments)));
-        segment.log = int(terms->logs.size()) - 1;
-        terms->segments.push_back(segment);
-        terms->total_turn_rad += turn_rad;
-        terms->total_distance_m += distance_m;
-      }
-      start = i;
-      distance_m = 0.0;
-      turn_rad = 0.0;
+  for (const auto& [first, last] : SegmentBounds(gt, segmentation)) {
+    std::vector<CountIncrement> increments = MergeProportionalIncrements(
+        IncrementsBetween(counts, gt[first].t_s, gt[last].t_s));
+    if (increments.empty()) continue;
+    double distance_m = 0.0, turn_rad = 0.0;
+    for (size_t i = first + 1; i <= last; ++i) {
+      distance_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
+                               gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+      turn_rad += std::abs(
+          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
     }
+    SegmentTerm segment;
+    segment.measured_T_b0_b1 = RelativePose(gt[first].T_o_b, gt[last].T_o_b);
+    terms->logs.push_back(std::make_shared<const std::vector<CountIncrement>>(
+        std::move(increments)));
+    segment.log = int(terms->logs.size()) - 1;
+    terms->segments.push_back(segment);
+    terms->total_turn_rad += turn_rad;
+    terms->total_distance_m += distance_m;
   }
 }
 

@@ -85,6 +85,9 @@ struct Weights {
   bool present[kNumNoiseGroups] = {false, false, false, false};
   bool known[kNumNoiseGroups] = {false, false, false, false};
   bool noise_known = false;  // Every present group whitened by a known std.
+  // The two segment groups are scaled together, in the ratio
+  // kFixedSegmentYawPerPosition_rad_per_m (too few segments to separate).
+  bool segment_ratio_fixed = false;
 
   double* Std(int group);
   double Std(int group) const;

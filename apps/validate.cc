@@ -1,0 +1,161 @@
+// odocal validate CALIBRATION.json DATASET...: how well a calibration
+// predicts recordings it was not fitted to (docs/refinement.md,
+// "Validation").
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/command_flags.h"
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "gflags/gflags.h"
+#include "nlohmann/json.hpp"
+#include "odocal/dataset.h"
+#include "odocal/validation.h"
+
+DEFINE_string(method,
+              "",
+              "the estimate of CALIBRATION.json to validate (default: its "
+              "ros_method, else refined)");
+
+namespace odocal::apps {
+namespace {
+
+// The most bytes a calibration JSON may have (a result is a few kB).
+constexpr std::streamsize kMaxCalibrationBytes = 16 << 20;
+
+const CommandSpec kSpec = {
+    "validate CALIBRATION.json DATASET... [flags]",
+    "Integrates the encoder logs of each DATASET with the nominal robot and "
+    "with the calibration (E_b, E_d, E_s of one estimate of a calibrate "
+    "--json result, applied to each dataset's nominal robot) and prints, per "
+    "dataset, the mean and max final position error over its runs before "
+    "(nominal) and after.",
+    {"method"}};
+
+bool Fail(const std::string& message, std::string* error) {
+  *error = message;
+  return false;
+}
+
+// A positive finite number at json[key], or false with the key named.
+bool ReadRatio(const nlohmann::json& estimate,
+               const std::string& prefix,
+               const char* key,
+               bool null_is_one,
+               double* value,
+               std::string* error) {
+  const auto it = estimate.find(key);
+  if (null_is_one && (it == estimate.end() || it->is_null())) {
+    *value = 1.0;
+    return true;
+  }
+  if (it == estimate.end() || !it->is_number() || !(it->get<double>() > 0.0) ||
+      !std::isfinite(it->get<double>())) {
+    return Fail(prefix + key + ": expected a positive number", error);
+  }
+  *value = it->get<double>();
+  return true;
+}
+
+// Reads the chosen estimate of an odocal-result/1 file.
+bool ReadCalibration(const std::string& path,
+                     std::string* method,
+                     ErrorParams* errors,
+                     std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Fail(path + ": cannot be read", error);
+  in.seekg(0, std::ios::end);
+  if (in.tellg() > kMaxCalibrationBytes) {
+    return Fail(path + ": larger than 16 MiB, not a calibration", error);
+  }
+  in.seekg(0);
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json json = nlohmann::json::parse(text.str(), nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    return Fail(path + ": not a JSON object", error);
+  }
+  if (json.value("format", "") != "odocal-result/1") {
+    return Fail(path +
+                    ": format: expected \"odocal-result/1\" (the output "
+                    "of calibrate --json)",
+                error);
+  }
+  const auto estimates = json.find("estimates");
+  if (estimates == json.end() || !estimates->is_object()) {
+    return Fail(path + ": estimates: missing", error);
+  }
+  if (method->empty()) {
+    const auto ros = json.find("ros_method");
+    *method = ros != json.end() && ros->is_string() ? ros->get<std::string>()
+                                                    : "refined";
+  }
+  const auto estimate = estimates->find(*method);
+  if (estimate == estimates->end() || !estimate->is_object()) {
+    return Fail(path + ": estimates." + *method + ": missing", error);
+  }
+  const std::string prefix = path + ": estimates." + *method + ".";
+  return ReadRatio(*estimate, prefix, "E_b", false, &errors->e_b, error) &&
+         ReadRatio(*estimate, prefix, "E_d", false, &errors->e_d, error) &&
+         ReadRatio(*estimate, prefix, "E_s", true, &errors->e_s, error);
+}
+
+std::string Millimetres(double metres) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.2f", 1e3 * metres);
+  return buffer;
+}
+
+}  // namespace
+
+int RunValidate(int argc, char** argv) {
+  std::vector<std::string> positionals;
+  int exit_code = kExitOk;
+  if (!ParseCommandLine(kSpec, argc, argv, &positionals, &exit_code)) {
+    return exit_code;
+  }
+  if (positionals.size() < 2) {
+    PrintUsageError(kSpec,
+                    "expected CALIBRATION.json and at least one DATASET");
+    return kExitUsage;
+  }
+  std::string method = FLAGS_method, error;
+  ErrorParams errors;
+  if (!ReadCalibration(positionals[0], &method, &errors, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  std::vector<DatasetValidation> validations;
+  for (size_t i = 1; i < positionals.size(); ++i) {
+    Dataset dataset;
+    DatasetValidation validation;
+    if (!LoadDataset(positionals[i], &dataset, &error) ||
+        !ValidateCalibration(dataset, errors, &validation, &error)) {
+      std::cerr << "odocal: " << error << "\n";
+      return kExitInput;
+    }
+    validations.push_back(std::move(validation));
+  }
+  std::ostringstream out;
+  out.precision(10);
+  out << "calibration " << positionals[0] << " (" << method << "): E_b "
+      << errors.e_b << ", E_d " << errors.e_d << ", E_s " << errors.e_s
+      << "\nfinal position error, mm:\n"
+      << "dataset\truns\tnominal_mean\tnominal_max\tcalibrated_mean\t"
+         "calibrated_max\n";
+  for (const DatasetValidation& v : validations) {
+    out << v.dataset << "\t" << v.runs.size() << "\t"
+        << Millimetres(v.nominal_mean_m) << "\t" << Millimetres(v.nominal_max_m)
+        << "\t" << Millimetres(v.calibrated_mean_m) << "\t"
+        << Millimetres(v.calibrated_max_m) << "\n";
+  }
+  std::cout << out.str() << std::flush;
+  return std::cout.good() ? kExitOk : kExitInput;
+}
+
+}  // namespace odocal::apps
