@@ -44,9 +44,11 @@ DEFINE_double(e_s_min,
 DEFINE_double(e_s_max,
               kRefinement.box.e_s_max,
               "refined: upper bound of E_s (trajectories)");
+// 0 stands for the library default, one segment per run (rest to rest).
 DEFINE_double(segment_distance_m,
-              kRefinement.segmentation.max_distance_m,
-              "refined: trajectory segments end after this distance");
+              0.0,
+              "refined: trajectory segments end at the first rest after this "
+              "distance (0: one segment per run, rest to rest)");
 DEFINE_double(segment_turn_rad,
               0.0,
               "refined: ... or after this absolute turn (0: no limit)");
@@ -156,7 +158,13 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
                     FLAGS_e_d_max,
                     FLAGS_e_s_min,
                     FLAGS_e_s_max};
-  refinement.segmentation.max_distance_m = FLAGS_segment_distance_m;
+  if (FLAGS_segment_distance_m < 0.0) {
+    *error = "--segment_distance_m: must be >= 0 (0: one segment per run)";
+    return false;
+  }
+  refinement.segmentation.max_distance_m =
+      FLAGS_segment_distance_m > 0.0 ? FLAGS_segment_distance_m
+                                     : kRefinement.segmentation.max_distance_m;
   refinement.segmentation.max_turn_rad =
       FLAGS_segment_turn_rad > 0.0 ? FLAGS_segment_turn_rad
                                    : std::numeric_limits<double>::infinity();
