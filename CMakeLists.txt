@@ -53,6 +53,18 @@ if(ODOCAL_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# The Python package (python/, docs/python.md); on by default when
+# /usr/bin/python3, python3-dev, pybind11-dev and python3-numpy are there.
+# Not in the sanitizer build: an ASan-instrumented extension cannot be loaded
+# into the uninstrumented interpreter.
+include(python/OdocalPython.cmake)
+option(ODOCAL_PYTHON "Build the odocal Python package" ${ODOCAL_PYTHON_DEPS_FOUND})
+if(ODOCAL_PYTHON AND ODOCAL_SANITIZE)
+  message(STATUS "ODOCAL_SANITIZE: the Python package is not built nor tested")
+elseif(ODOCAL_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # Installation: the library, its public headers, and a CMake package so that
 # other projects can `find_package(odocal)` and link `odocal::odocal`.
 include(CMakePackageConfigHelpers)
