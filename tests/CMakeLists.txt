@@ -90,3 +90,26 @@ if(Python3_Interpreter_FOUND)
 else()
   message(STATUS "python3 not found: test independent_cross_check not registered")
 endif()
+
+# Fleet beyond one machine (docs/fleet.md "Clusters"): the Slurm job-array
+# script on a one-node Slurm cluster that the test starts on localhost, and
+# the Dask module on a LocalCluster of worker processes, each against one
+# `odocal batch`. Exit 77 = skipped with the reason printed (no root, slurm-wlm
+# / munge / python3-distributed missing, a daemon that does not come up). Not
+# in the sanitizer build: they test the scripts around the binary, which the
+# plain build's tests cover.
+if(NOT ODOCAL_SANITIZE)
+  add_test(NAME cluster.slurm_array
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array_test.sh
+                   $<TARGET_FILE:odocal_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.slurm_array PROPERTIES
+                       LABELS "cluster" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME cluster.dask
+             COMMAND ${Python3_EXECUTABLE}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/cluster/dask_test.py
+                     $<TARGET_FILE:odocal_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster.dask PROPERTIES
+                         LABELS "cluster" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endif()
+endif()
