@@ -33,6 +33,7 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # so that the EXIT trap runs on ctest's timeout too
 
 # The fleet: robots with known, different errors, and one broken dataset
 # (its error line must come back in its place too).
