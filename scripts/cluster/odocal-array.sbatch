@@ -5,8 +5,11 @@
 # (docs/fleet.md "Slurm job array"). Tested by ctest cluster.slurm_array
 # (tests/cluster/slurm_array_test.sh) on a one-node cluster on localhost.
 #
-#   sbatch --array=0-7 --export=ALL,ODOCAL_MANIFEST=fleet.txt,ODOCAL_OUT=out \
+#   ODOCAL_MANIFEST=fleet.txt ODOCAL_OUT=out sbatch --array=0-7 \
 #     scripts/cluster/odocal-array.sbatch
+#
+# (sbatch passes its environment on by default; --export=ALL,VAR=... works
+# too but delayed every task's launch by 8-14 s on the test cluster.)
 #
 # The array indices must be 0..n-1 (--array=0-7: n = SLURM_ARRAY_TASK_COUNT = 8).
 # Environment: ODOCAL_MANIFEST (required), ODOCAL_OUT (default: out),

@@ -62,6 +62,7 @@ status=0
 [[ $(wc -l <"$work/single.jsonl") -eq $entries ]] || fail "single batch: not $entries lines"
 
 # The cluster (exit 77 from local-slurm: skip, with its reason).
+fleet_s=$SECONDS
 status=0
 "$src/scripts/cluster/local-slurm" start "$work/cluster" || status=$?
 [[ $status -eq 0 ]] || {
@@ -69,13 +70,15 @@ status=0
   exit "$status"
 }
 export SLURM_CONF=$work/cluster/slurm.conf
+cluster_s=$((SECONDS - fleet_s))
 
 started=$SECONDS
 mkdir -p "$work/logs"  # sbatch does not create the --output directory
-job=$(cd "$work" && sbatch --parsable --array="0-$((shards - 1))" --chdir="$work" \
-  --output="$work/logs/odocal-%A_%a.log" \
-  --export="ALL,ODOCAL=$odocal,ODOCAL_MANIFEST=fleet.txt,ODOCAL_OUT=out" \
-  "$src/scripts/cluster/odocal-array.sbatch")
+# The settings travel in sbatch's environment (its default --export=ALL):
+# --export=ALL,VAR=... delays every task's launch by 8-14 s here (docs/fleet.md).
+job=$(cd "$work" && ODOCAL=$odocal ODOCAL_MANIFEST=fleet.txt ODOCAL_OUT=out \
+  sbatch --parsable --array="0-$((shards - 1))" --chdir="$work" \
+  --output="$work/logs/odocal-%A_%a.log" "$src/scripts/cluster/odocal-array.sbatch")
 echo "submitted job array $job ($shards tasks, $entries datasets)"
 
 # Wait until no task of the array is pending or running (scontrol keeps the
@@ -114,4 +117,5 @@ rejects --entries="$entries" "${shard_files[@]:0:2}" "$work/truncated.jsonl" "${
   fail "merge-shards --entries=$entries gave another merge"
 
 echo "PASS: job array $job_done: $shards tasks, $entries datasets, merged == single batch" \
-  "($(wc -c <"$work/merged.jsonl") bytes), ${elapsed} s from sbatch to all COMPLETED"
+  "($(wc -c <"$work/merged.jsonl") bytes); ${fleet_s} s to simulate and run the single batch," \
+  "${cluster_s} s to start the cluster, ${elapsed} s from sbatch to all COMPLETED"
