@@ -1,9 +1,11 @@
 // libFuzzer target: the strict CSV reader (src/odocal/io/csv.cc) on
-// arbitrary bytes, with and without a header, and its typed field parsers on
-// every field it accepts. Must never crash, hang or trip ASan/UBSan.
+// arbitrary bytes, with and without a header, its typed field parsers on
+// every field it accepts and its header matching by name. Must never crash,
+// hang or trip ASan/UBSan.
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "odocal/io/csv.h"
 
@@ -24,6 +26,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     }
     CheckCsvHeader(table, {"t_s", "left_ticks", "right_ticks"}, &error);
+    std::vector<int> columns;
+    std::vector<std::string> unknown;
+    if (FindCsvColumns(table,
+                       {"t_s", "left_ticks", "right_ticks"},
+                       &columns,
+                       &unknown,
+                       &error)) {
+      UnknownColumnsWarning(table, unknown);
+    }
   }
   CsvOptions optiodom_run;
   optiodom_run.has_header = false;

@@ -93,7 +93,7 @@ struct LoadOptions {
 // On failure returns false and sets 'error' (when not null) to one line that
 // names the file, the line or key, and what is wrong; it quotes at most 40
 // characters of a file, escaped. Size limits (dataset.yaml 1 MiB, each CSV
-// 1 GiB, an OptiOdom metadata file 1 MiB) are checked before reading; a CSV
+// 256 MiB, an OptiOdom metadata file 1 MiB) are checked before reading; a CSV
 // named by several runs is read once (docs/datasets.md).
 bool LoadDataset(const std::string& path,
                  const LoadOptions& options,

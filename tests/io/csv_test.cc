@@ -190,6 +190,10 @@ TEST(FindCsvColumns, MatchesByNameInAnyOrderAndListsUnknownColumns) {
   EXPECT_EQ(unknown, (std::vector<std::string>{"note", "extra"}));
   EXPECT_EQ(internal::UnknownColumnsWarning(table, unknown),
             "f.csv:1: header: unknown columns \"note\", \"extra\" ignored");
+  EXPECT_EQ(internal::UnknownColumnsWarning(
+                table, {"a", "b", "c", "d", "e", "f", "g"}),
+            "f.csv:1: header: unknown columns \"a\", \"b\", \"c\", \"d\", "
+            "\"e\" and 2 more ignored");
   ASSERT_TRUE(
       ParseCsv("a,b,a\n1,2,3\n", "f.csv", CsvOptions{}, &table, &error));
   EXPECT_FALSE(

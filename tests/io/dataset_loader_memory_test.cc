@@ -62,22 +62,23 @@ int64_t PeakKiBOfLoad(const std::string& dir) {
   return usage.ru_maxrss;
 }
 
-// Linear growth: the memory above a tiny load's doubles from 1 M to 2 M
-// samples. The band [1.7, 2.3] leaves room for allocator rounding and the
-// page granularity of the resident set, and fails for anything quadratic
-// (ratio 4) or a fixed-size buffer (ratio 1).
+// Linear growth: the memory above a tiny load's doubles from 0.5 M to 1 M
+// samples (about 140 MB and 280 MB at 285 bytes per sample). The band
+// [1.7, 2.3] leaves room for allocator rounding and the page granularity of the
+// resident set, and fails for anything quadratic (ratio 4) or a fixed-size
+// buffer (ratio 1).
 TEST(LoadDatasetMemory, GrowsLinearlyWithTheSamplesOfALog) {
   const std::string root = testing::MakeTempDir("memory");
   WriteDatasetOfSamples(root + "/tiny", 1000);
-  WriteDatasetOfSamples(root + "/one", 1000000);
-  WriteDatasetOfSamples(root + "/two", 2000000);
+  WriteDatasetOfSamples(root + "/one", 500000);
+  WriteDatasetOfSamples(root + "/two", 1000000);
   const int64_t base_kib = PeakKiBOfLoad(root + "/tiny");
   const int64_t one_kib = PeakKiBOfLoad(root + "/one");
   const int64_t two_kib = PeakKiBOfLoad(root + "/two");
   const double ratio = static_cast<double>(two_kib - base_kib) /
                        static_cast<double>(one_kib - base_kib);
   RecordProperty("peak_bytes_per_sample",
-                 std::to_string((two_kib - one_kib) * 1024 / 1000000));
+                 std::to_string((two_kib - one_kib) * 1024 / 500000));
   EXPECT_GT(ratio, 1.7) << base_kib << " " << one_kib << " " << two_kib;
   EXPECT_LT(ratio, 2.3) << base_kib << " " << one_kib << " " << two_kib;
   std::filesystem::remove_all(root);

@@ -179,7 +179,7 @@ TEST(ReadTrajectoryLog, MatchesColumnsByName) {
   EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.3);
 }
 
-// The size is checked before reading: a sparse file of 1 GiB + 1 byte (no
+// The size is checked before reading: a sparse file of 256 MiB + 1 byte (no
 // disk space used) is refused at once.
 TEST(ReadEncoderLog, RefusesAFileAboveTheSizeLimitFromItsSize) {
   const std::string path = MakeTempDir("huge-csv") + "/a.csv";
@@ -189,7 +189,7 @@ TEST(ReadEncoderLog, RefusesAFileAboveTheSizeLimitFromItsSize) {
   std::string error;
   EXPECT_FALSE(internal::ReadEncoderLog(path, {}, &log, nullptr, &error));
   EXPECT_EQ(error,
-            path + ": file too large (1073741825 bytes; the limit is 1 GiB)");
+            path + ": file too large (268435457 bytes; the limit is 256 MiB)");
 }
 
 }  // namespace

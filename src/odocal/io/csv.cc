@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -379,15 +380,16 @@ bool FindCsvColumns(const CsvTable& table,
                     std::string* error) {
   columns->assign(known.size(), -1);
   unknown->clear();
+  // The first column of each name (a map: a header may have millions).
+  std::map<std::string, size_t> first_column;
   for (size_t i = 0; i < table.header.size(); ++i) {
     const std::string& name = table.header[i];
-    for (size_t j = 0; j < i; ++j) {
-      if (table.header[j] == name) {
-        *error = Location(table.file, table.header_line) + "header: column " +
-                 std::to_string(i + 1) + " " + CsvExcerpt(table, name) +
-                 " repeats column " + std::to_string(j + 1);
-        return false;
-      }
+    const auto [seen, inserted] = first_column.emplace(name, i);
+    if (!inserted) {
+      *error = Location(table.file, table.header_line) + "header: column " +
+               std::to_string(i + 1) + " " + CsvExcerpt(table, name) +
+               " repeats column " + std::to_string(seen->second + 1);
+      return false;
     }
     const auto it = std::find(known.begin(), known.end(), name);
     if (it == known.end()) {
@@ -401,9 +403,15 @@ bool FindCsvColumns(const CsvTable& table,
 
 std::string UnknownColumnsWarning(const CsvTable& table,
                                   const std::vector<std::string>& unknown) {
+  // At most five names, each quoted short: a header of thousands of columns
+  // gives one short line.
+  constexpr size_t kMaxNamed = 5;
   std::string names;
-  for (const std::string& name : unknown) {
-    names += (names.empty() ? "" : ", ") + CsvExcerpt(table, name);
+  for (size_t i = 0; i < unknown.size() && i < kMaxNamed; ++i) {
+    names += (i == 0 ? "" : ", ") + CsvExcerpt(table, unknown[i]);
+  }
+  if (unknown.size() > kMaxNamed) {
+    names += " and " + std::to_string(unknown.size() - kMaxNamed) + " more";
   }
   return Location(table.file, table.header_line) + "header: " +
          (unknown.size() == 1 ? "unknown column " : "unknown columns ") +

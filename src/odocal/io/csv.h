@@ -20,9 +20,10 @@
 
 namespace odocal::internal {
 
-// Largest CSV file read (bytes): 1 GiB, about 45 million encoder samples of
-// "t_s,left_ticks,right_ticks" (docs/datasets.md, docs/performance.md).
-constexpr uint64_t kMaxCsvBytes = uint64_t{1} << 30;
+// Largest CSV file read (bytes): 256 MiB, about 10 million encoder samples of
+// "t_s,left_ticks,right_ticks", which take about 2.8 GB of memory to load
+// (docs/datasets.md, docs/performance.md).
+constexpr uint64_t kMaxCsvBytes = uint64_t{256} << 20;
 
 struct CsvRow {
   int line = 0;  // 1-based line number in the file.
@@ -103,7 +104,7 @@ bool FindCsvColumns(const CsvTable& table,
                     std::string* error);
 
 // The one warning about ignored columns: "<file>:<line>: header: unknown
-// columns \"a\", \"b\" ignored".
+// columns \"a\", \"b\" ignored" (at most five named, then "and N more").
 std::string UnknownColumnsWarning(const CsvTable& table,
                                   const std::vector<std::string>& unknown);
 
