@@ -70,7 +70,9 @@ TEST(CalibrateRefined, ReportsTheContractFieldsAndRecoversTheTruth) {
   EXPECT_NE(cli.out.find("E_b +- "), std::string::npos) << cli.out;
 }
 
-TEST(CalibrateRefined, TrajectoryDatasetsEstimateTheScaleToo) {
+TEST(CalibrateRefined, TrajectoryDatasetsHoldTheScaleWhenNotObservable) {
+  // One rest-to-rest segment per circular run: E_s is not observable apart
+  // from E_b (docs/refinement.md), so it is held at 1 and not reported.
   CliResult cli;
   const nlohmann::json json = CalibrateJson(
       std::string(ODOCAL_DATASETS_DIR) + "/optiodom/circular/250620202104",
@@ -80,10 +82,10 @@ TEST(CalibrateRefined, TrajectoryDatasetsEstimateTheScaleToo) {
   const auto& estimates = json["estimates"];
   EXPECT_EQ(estimates.size(), 1u);  // refined is the method.
   const auto& refined = estimates["refined"];
-  EXPECT_TRUE(refined.contains("E_s"));
-  EXPECT_TRUE(refined.contains("E_s_std"));
-  EXPECT_EQ(refined["covariance"].size(), 3u);
-  EXPECT_NE(cli.out.find("E_s = "), std::string::npos) << cli.out;
+  EXPECT_TRUE(!refined.contains("E_s") || refined["E_s"].is_null());
+  EXPECT_FALSE(refined.contains("E_s_std"));
+  EXPECT_EQ(refined["covariance"].size(), 2u);
+  EXPECT_TRUE(refined["usable"].get<bool>());
 }
 
 TEST(CalibrateRefined, RejectsBadRefinementFlags) {
