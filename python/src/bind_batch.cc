@@ -56,6 +56,7 @@ class BatchStream {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stopped_ = true;
+      queue_.clear();  // Undelivered items are dropped.
     }
     has_space_.notify_all();
     if (thread_.joinable()) thread_.join();

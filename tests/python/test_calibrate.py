@@ -69,9 +69,12 @@ def test_refinement_options_reach_the_solver():
     dataset = odocal.load_dataset(DATASETS / "sim-noisy-2m")  # truth E_b = 1.01
     free = odocal.calibrate(dataset, ["refined"])
     assert free["refined"].e_b > 1.0
-    boxed = odocal.calibrate(dataset, ["refined"], e_b_max=1.0, start="given")
-    # The bound is active: E_b sits on it (Ceres keeps iterates inside).
-    assert boxed["refined"].e_b == pytest.approx(1.0, abs=1e-12)
+    # A box that excludes the optimum: the library refuses an estimate on
+    # the bound (refine), so the option did reach the solver.
+    with pytest.raises(odocal.EstimationError) as caught:
+        odocal.calibrate(dataset, ["refined"], e_b_max=1.0, start="given")
+    assert "bound E_b = 1" in str(caught.value)
+    assert not caught.value.result["refined"].usable
 
 
 def test_result_views_match_the_library_outputs(noiseless):

@@ -26,8 +26,8 @@ def test_refinement_keywords_mean_what_the_cli_flags_mean(tmp_path):
     dataset_dir = bundled_datasets()[1]  # sim-noisy-2m
     cli = json.loads(cli_result_json(
         dataset_dir, tmp_path, "--methods=umbmark,refined", "--loss=huber",
-        "--start=given", "--e_b_max=1.005", "--max_iterations=7"))
+        "--start=given", "--e_b_max=1.05", "--max_iterations=50"))
     result = odocal.calibrate(odocal.load_dataset(dataset_dir), ["umbmark", "refined"],
-                              loss="huber", start="given", e_b_max=1.005,
-                              max_iterations=7)
+                              loss="huber", start="given", e_b_max=1.05,
+                              max_iterations=50)
     assert result.to_dict() == cli

@@ -10,11 +10,12 @@ from conftest import BAD_CORPUS, DATASETS, run_cli
 BAD_DATASETS = sorted(p for p in BAD_CORPUS.iterdir() if p.is_dir())
 
 
-def cli_error(*args):
-    """The CLI's exit code and its one error line without the "odocal: "."""
+def cli_error(*args, starts="odocal: "):
+    """The CLI's exit code and its first error line that begins with
+    'starts' ("odocal: " by default), without the "odocal: "."""
     code, out, err = run_cli(*args)
-    lines = err.splitlines()
-    assert lines and lines[0].startswith("odocal: "), err
+    lines = [line for line in err.splitlines() if line.startswith(starts)]
+    assert lines, err
     return code, lines[0][len("odocal: "):], out
 
 
@@ -54,7 +55,8 @@ def test_estimation_failure_raises_estimation_error_like_exit_4(tmp_path):
         odocal.calibrate(only_cw, ["umbmark"])
     assert str(caught.value).startswith("estimation failed: ")
     code, cli_message, _ = cli_error("calibrate", tmp_path / "only-cw",
-                                     "--methods=umbmark")
+                                     "--methods=umbmark",
+                                     starts="odocal: estimation failed: ")
     assert code == 4
     assert str(caught.value) == cli_message
     assert caught.value.result is None or isinstance(caught.value.result, odocal.Result)
