@@ -7,7 +7,10 @@ if(NOT ODOCAL_PYTHON_DEPS_FOUND)
   message(FATAL_ERROR "ODOCAL_PYTHON needs /usr/bin/python3 with python3-dev, "
                       "pybind11-dev and python3-numpy (scripts/setup)")
 endif()
-set(ODOCAL_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+# Debian's python3 reads <prefix>/lib/python3.X/dist-packages for both /usr
+# and /usr/local (lib/python3/dist-packages only under /usr).
+set(ODOCAL_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages CACHE STRING
     "Where `cmake --install` puts the odocal Python package (relative to the prefix)")
 
 # NO_EXTRAS: no link-time optimisation (minutes of linking on this machine).
