@@ -16,3 +16,7 @@ if(Python3_Development.Module_FOUND AND pybind11_FOUND)
     set(ODOCAL_PYTHON_DEPS_FOUND ON)
   endif()
 endif()
+if(NOT ODOCAL_PYTHON_DEPS_FOUND)
+  message(STATUS "python3-dev, pybind11-dev or python3-numpy not found: "
+                 "ODOCAL_PYTHON defaults to OFF (scripts/setup installs them)")
+endif()
