@@ -208,8 +208,11 @@ int RunCalibrate(int argc, char** argv) {
     std::cerr << "odocal: warning: " << warning << "\n";
   }
   CalibrationResult result;
-  if (!Calibrate(dataset, command.options, &result, &error) ||
-      !result.IsUsable(&error)) {
+  const bool calibrated = Calibrate(dataset, command.options, &result, &error);
+  for (const std::string& warning : result.warnings) {  // Plausibility.
+    std::cerr << "odocal: warning: " << warning << "\n";
+  }
+  if (!calibrated || !result.IsUsable(&error)) {
     std::cerr << "odocal: estimation failed: " << error << "\n";
     return kExitEstimation;
   }

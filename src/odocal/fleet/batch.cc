@@ -56,8 +56,11 @@ BatchItem LoadAndCalibrate(const std::string& path,
     return ErrorItem(std::move(item), error);
   }
   item.warnings = dataset.warnings;
-  if (!Calibrate(dataset, options, &item.result, &error) ||
-      !item.result.IsUsable(&error)) {
+  const bool calibrated = Calibrate(dataset, options, &item.result, &error);
+  item.warnings.insert(item.warnings.end(),
+                       item.result.warnings.begin(),
+                       item.result.warnings.end());
+  if (!calibrated || !item.result.IsUsable(&error)) {
     return ErrorItem(std::move(item), "estimation failed: " + error);
   }
   item.ok = true;
