@@ -171,17 +171,17 @@ int WriteOutputs(const CalibrateCommand& command,
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
-  if (!command.report_path.empty()) {
+  if (!command.report_path.empty() && command.report_path != "-") {
     std::cerr << "odocal: wrote " << command.report_path << "\n";
   }
   const bool to_stdout = command.json_path == "-" ||
                          command.ros_params_path == "-" ||
                          command.report_path == "-";
   if (!to_stdout) std::cout << FormatResultTable(result);
-  if (!command.json_path.empty()) {
+  if (!command.json_path.empty() && command.json_path != "-") {
     std::cerr << "odocal: wrote " << command.json_path << "\n";
   }
-  if (!command.ros_params_path.empty()) {
+  if (!command.ros_params_path.empty() && command.ros_params_path != "-") {
     std::cerr << "odocal: wrote " << command.ros_params_path << " ("
               << result.ros_method << ")\n";
   }

@@ -1,7 +1,9 @@
 // Writes a whole file or nothing: the content goes to a temporary file beside
 // the target, which is renamed over it only when everything was written.
-// "-" names stdout; a character device or a FIFO (/dev/null, /dev/stdout, a
-// pipe) is written in place, not replaced by a regular file. New files get
+// "-" names stdout; a character device, a FIFO, a socket, or any path under
+// /dev/ or /proc/ (/dev/null, /dev/stdout, /dev/fd/3) is written in place,
+// not replaced by a regular file; a symbolic link is followed (its target
+// is replaced, not the link). New files get
 // mode 0666 & ~umask, as any program that creates a file.
 #ifndef ODOCAL_FILES_H_
 #define ODOCAL_FILES_H_
@@ -51,7 +53,8 @@ class AtomicFileWriter {
   bool finished_ = false;
 };
 
-// True when 'path' is "-", a character device or a FIFO: written in place.
+// True when 'path' is written in place: "-", a character device, a FIFO, a
+// socket, or a path under /dev/ or /proc/.
 bool IsStreamPath(const std::string& path);
 
 // Returns false and fills 'error' (may be null; "<path>: <reason>") when the

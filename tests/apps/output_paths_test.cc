@@ -55,10 +55,14 @@ TEST(OutputPaths, DevicesAndFifosAreWrittenInPlace) {
   struct stat info;
   ASSERT_EQ(::stat("/dev/null", &info), 0);
   EXPECT_TRUE(S_ISCHR(info.st_mode));
-  const CliResult dev_stdout =
-      RunOdocal("info " + kDataset + " --json=/dev/stdout");
-  EXPECT_EQ(dev_stdout.exit_code, 0) << dev_stdout.err;
-  EXPECT_NE(dev_stdout.out.find("\"odocal_version\""), std::string::npos);
+  // /dev/stderr (a link to the regular file RunOdocal redirects to): written
+  // into, the link left alone (stdout would be shared with the summary).
+  const CliResult dev_stderr =
+      RunOdocal("info " + kDataset + " --json=/dev/stderr");
+  EXPECT_EQ(dev_stderr.exit_code, 0) << dev_stderr.err;
+  EXPECT_NE(dev_stderr.err.find("\"odocal_version\""), std::string::npos);
+  ASSERT_EQ(::lstat("/dev/stderr", &info), 0);
+  EXPECT_TRUE(S_ISLNK(info.st_mode));
   const std::string fifo = MakeTempDir("fifo") + "/pipe";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string copy = fifo + ".copy";

@@ -6,6 +6,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "odocal/track_design.h"
+#include "odocal/version.h"
 
 namespace odocal {
 namespace {
@@ -67,7 +68,11 @@ TEST(DesignResultToJson, KeepsTheKeyOrderAndHasNoTrailingNewline) {
   const std::string text =
       DesignResultToJson(HandMadeResult(), DesignOptions());
   EXPECT_EQ(
-      text.rfind("{\n  \"format\": \"odocal-design/1\",\n  \"trials\"", 0), 0u);
+      text.rfind(
+          "{\n  \"format\": \"odocal-design/1\",\n  \"odocal_version\": \"" +
+              std::string(kVersion) + "\",\n  \"trials\"",
+          0),
+      0u);
   EXPECT_LT(text.find("\"uncalibrated\""), text.find("\"sides\""));
   EXPECT_LT(text.find("\"sides\""), text.find("\"recommended\""));
   EXPECT_NE(text.back(), '\n');

@@ -45,7 +45,12 @@ std::string CalibrateAlone(const std::string& path) {
   EXPECT_TRUE(LoadDataset(path, &dataset, &error)) << error;
   EXPECT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
       << error;
-  return ResultToJson(result, /*indent=*/-1);
+  // The batch line has "input": the path as given, after "odocal_version"
+  // (paths here need no JSON escaping).
+  std::string line = ResultToJson(result, /*indent=*/-1);
+  const std::string key = "\"odocal_version\":\"";
+  const size_t end = line.find('"', line.find(key) + key.size()) + 1;
+  return line.insert(end, ",\"input\":\"" + path + "\"");
 }
 
 std::vector<BatchItem> RunBatch(const std::vector<std::string>& paths,

@@ -1,12 +1,14 @@
 #include "odocal/files.h"
 
 #include <fcntl.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -52,9 +54,16 @@ bool ErrnoFail(const std::string& path, std::string* error) {
 
 bool IsStreamPath(const std::string& path) {
   if (path == "-") return true;
+  // /dev/stdout, /dev/fd/N, /proc/self/fd/N name an open file that the
+  // caller holds (often a regular file: a shell redirection); replacing it
+  // would replace the link, not write into what it names.
+  if (path.rfind("/dev/", 0) == 0 || path.rfind("/proc/", 0) == 0) {
+    return true;
+  }
   struct stat info;
   return ::stat(path.c_str(), &info) == 0 &&
-         (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode));
+         (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode) ||
+          S_ISSOCK(info.st_mode));
 }
 
 AtomicFileWriter::~AtomicFileWriter() { Abort(); }
@@ -78,7 +87,14 @@ bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
     file_ = std::fopen(path.c_str(), "wb");
     return file_ != nullptr || Fail(error);
   }
-  const int fd = CreateTemporary(path, &tmp_path_);
+  // A symbolic link is followed: its target is replaced, not the link.
+  char resolved[PATH_MAX];
+  struct stat link_info;
+  if (::lstat(path.c_str(), &link_info) == 0 && S_ISLNK(link_info.st_mode) &&
+      ::realpath(path.c_str(), resolved) != nullptr) {
+    path_ = resolved;
+  }
+  const int fd = CreateTemporary(path_, &tmp_path_);
   if (fd < 0) return Fail(error);
   if ((file_ = ::fdopen(fd, "wb")) == nullptr) {
     ::close(fd);
