@@ -158,7 +158,13 @@ const CommandSpec& BatchSpec() {
       "and the others go on. SIGINT/SIGTERM remove the temporary\nfile (exit "
       "130/143). Exit status: 0 all succeeded, 4 some failed, 3 unusable\n"
       "manifest or output, 2 usage. See docs/fleet.md.",
-      Concat({"jsonl", "manifest", "jobs", "shard", "resume", "progress"},
+      Concat({"jsonl",
+              "manifest",
+              "jobs",
+              "shard",
+              "resume",
+              "progress",
+              "allow_outside"},
              MethodFlagNames()),
       {}};
   return spec;
@@ -200,6 +206,7 @@ bool ParseBatchCommand(int argc,
   }
   std::string error;
   command->options.jobs = FLAGS_jobs;
+  command->options.load = LoadOptionsFromFlags();
   if (!ResolveJobs(&command->options.jobs, &error)) return usage_error(error);
   size_t shard_index = 0, shard_count = 1;
   if (!ParseShard(FLAGS_shard, &shard_index, &shard_count)) {

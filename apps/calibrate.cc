@@ -55,7 +55,8 @@ const CommandSpec& CalibrateSpec() {
       "prints a table comparing the methods.\nMethods: " +
           JoinNames(KnownMethodNames()) +
           ". An output given as - goes to stdout instead of the table.",
-      Concat(MethodFlagNames(), {"report", "json", "ros_params", "ros_method"}),
+      Concat(MethodFlagNames(),
+             {"report", "json", "ros_params", "ros_method", "allow_outside"}),
       {}};
   return spec;
 }
@@ -198,7 +199,7 @@ int RunCalibrate(int argc, char** argv) {
   }
   Dataset dataset;
   std::string error;
-  if (!LoadDataset(command.dataset, &dataset, &error)) {
+  if (!LoadDataset(command.dataset, LoadOptionsFromFlags(), &dataset, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

@@ -49,6 +49,10 @@ DEFINE_double(segment_distance_m,
               0.0,
               "refined: trajectory segments end at the first rest after this "
               "distance (0: one segment per run, rest to rest)");
+DEFINE_bool(allow_outside,
+            odocal::LoadOptions().allow_outside,
+            "read run files that dataset.yaml names outside the dataset "
+            "directory (refused by default)");
 DEFINE_double(segment_turn_rad,
               0.0,
               "refined: ... or after this absolute turn (0: no limit)");
@@ -82,6 +86,12 @@ DEFINE_bool(progress,
             "progress on stderr (default: only when stderr is a terminal)");
 
 namespace odocal::apps {
+
+odocal::LoadOptions LoadOptionsFromFlags() {
+  odocal::LoadOptions options;
+  options.allow_outside = FLAGS_allow_outside;
+  return options;
+}
 
 std::vector<std::string> MethodFlagNames() {
   return {"methods",

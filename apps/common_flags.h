@@ -16,8 +16,10 @@
 
 #include "gflags/gflags.h"
 #include "odocal/calibration.h"
+#include "odocal/dataset.h"
 #include "odocal/types.h"
 
+DECLARE_bool(allow_outside);
 DECLARE_int32(jobs);
 DECLARE_string(methods);
 DECLARE_string(loss);
@@ -57,6 +59,9 @@ constexpr int kMaxIterations = 100000;
 constexpr double kMaxSideM = 1000.0;
 
 // The flag names of a group, for a CommandSpec.
+// The LoadOptions of --allow_outside.
+odocal::LoadOptions LoadOptionsFromFlags();
+
 std::vector<std::string> MethodFlagNames();  // --methods, refinement, --v.
 std::vector<std::string> RobotFlagNames();   // Robot and motion flags.
 // Appends 'more' to 'names'.

@@ -152,7 +152,7 @@ const CommandSpec& InfoSpec() {
       "OptiOdom recording)\nand prints a summary: robot, experiment, and per "
       "run the samples, duration and\nnominal odometry path length. "
       "--json=- writes the JSON to stdout instead.",
-      {"json"},
+      {"json", "allow_outside"},
       {}};
   return spec;
 }
@@ -184,7 +184,7 @@ int RunInfo(int argc, char** argv) {
     return kExitUsage;
   }
   Dataset dataset;
-  if (!LoadDataset(positionals[0], &dataset, &error)) {
+  if (!LoadDataset(positionals[0], LoadOptionsFromFlags(), &dataset, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

@@ -35,7 +35,8 @@ const CommandSpec kSpec = {
     "--json result, applied to each dataset's nominal robot) and prints, per "
     "dataset, the mean and max final position error over its runs before "
     "(nominal) and after.",
-    {"method"}};
+    {"method"},
+    {}};
 
 bool Fail(const std::string& message, std::string* error) {
   *error = message;

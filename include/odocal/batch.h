@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "odocal/calibration.h"
+#include "odocal/dataset.h"
 
 namespace odocal {
 
@@ -28,6 +29,8 @@ struct BatchOptions {
   // When not null and non-zero (e.g. set by a signal handler), no further
   // dataset is started and CalibrateMany returns false.
   const std::atomic<int>* cancel = nullptr;
+  // How each dataset is loaded (LoadDataset).
+  LoadOptions load;
 
   bool IsValid(std::string* error) const;
   // The number of worker threads 'jobs' gives for 'num_datasets' datasets.
@@ -67,7 +70,8 @@ bool CalibrateMany(const std::vector<std::string>& paths,
 // Loads and calibrates one dataset: the item CalibrateMany delivers for it
 // (index 0). Never throws.
 BatchItem CalibrateOne(const std::string& path,
-                       const CalibrationOptions& options);
+                       const CalibrationOptions& options,
+                       const LoadOptions& load = LoadOptions());
 
 }  // namespace odocal
 

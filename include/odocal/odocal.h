@@ -36,6 +36,7 @@
 #ifndef ODOCAL_ODOCAL_H_
 #define ODOCAL_ODOCAL_H_
 
+#include "odocal/batch.h"         // CalibrateMany: many datasets, in order.
 #include "odocal/calibration.h"   // Calibrate, ResultToJson, RosParamsYaml.
 #include "odocal/closed_form.h"   // UMBmark and coupled closed forms.
 #include "odocal/dataset.h"       // Dataset, LoadDataset, WriteDataset.

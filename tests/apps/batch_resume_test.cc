@@ -97,11 +97,12 @@ TEST_F(BatchResumeTest, LinesOfAnotherInputAreRecomputed) {
 }
 
 TEST_F(BatchResumeTest, SigintAndSigtermRemoveTheTemporaryAndKeepTheTarget) {
-  // A long batch (the manifest 20 times, one job) is signalled once it has
+  // A long batch (the manifest 300 times, one job: several seconds even on an
+  // idle machine, at a few hundred datasets a second) is signalled once it has
   // started; the target keeps its previous content, no temporary remains.
   std::ofstream big(*root_ + "/big.txt");
   const std::string fleet = ReadFile(*root_ + "/fleet.txt");
-  for (int r = 0; r < 20; ++r) big << fleet;
+  for (int r = 0; r < 300; ++r) big << fleet;
   big.close();
   for (const auto& [name, number] :
        {std::pair<const char*, int>{"INT", 2}, {"TERM", 15}}) {

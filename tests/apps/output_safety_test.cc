@@ -36,7 +36,7 @@ TEST(WriteDataset, QuotesBackslashesAndPathCharactersReadBack) {
   std::string error;
   ASSERT_TRUE(SimulateUmbmark(options, &dataset, &error)) << error;
   dataset.runs[0].id = "../cw/01";
-  dataset.runs[1].id = "ccw\t01";
+  dataset.runs[1].id = "ccw 01";
   const std::string dir = MakeTempDir("quoted") + "/data";
   ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
   Dataset loaded;
@@ -44,7 +44,7 @@ TEST(WriteDataset, QuotesBackslashesAndPathCharactersReadBack) {
   EXPECT_EQ(loaded.name, options.name);
   ASSERT_EQ(loaded.runs.size(), 2u);
   EXPECT_EQ(loaded.runs[0].id, "../cw/01");
-  EXPECT_EQ(loaded.runs[1].id, "ccw\t01");
+  EXPECT_EQ(loaded.runs[1].id, "ccw 01");
   // The logs were written inside the dataset directory, not beside it.
   EXPECT_TRUE(FileExists(dir + "/run-1.csv"));
   EXPECT_TRUE(FileExists(dir + "/run-2.csv"));

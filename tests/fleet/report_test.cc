@@ -633,8 +633,11 @@ TEST(Report, TrajectoryDatasetsShowEsAndTheStdOfTheRefinement) {
   }
   CalibrationResult result;
   std::string svg, error;
-  ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, &error))
-      << error;
+  // Segments of 1 m (four per loop) let the refinement separate E_s from
+  // E_b; one segment per run (the default) would hold E_s at 1.
+  CalibrationOptions options;
+  options.refinement.segmentation.max_distance_m = 1.0;
+  ASSERT_TRUE(Calibrate(dataset, options, &result, &error)) << error;
   const MethodEstimate* refined = result.Find("refined");
   ASSERT_NE(refined, nullptr);
   ASSERT_TRUE(refined->usable) << refined->reason;

@@ -58,6 +58,6 @@ def test_closing_early_stops_the_batch():
 def test_bad_batch_options_raise_before_starting():
     with pytest.raises(odocal.UsageError) as caught:
         odocal.calibrate_many([DATASETS / "sim-paper-4m"], jobs=-1)
-    assert str(caught.value) == "jobs: expected a count >= 0, got -1"
+    assert str(caught.value) == "jobs: expected 0..256, got -1"
     with pytest.raises(odocal.UsageError):
         odocal.calibrate_many([DATASETS / "sim-paper-4m"], loss="l2")

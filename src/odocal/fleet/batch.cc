@@ -47,12 +47,13 @@ std::string WithInput(const std::string& result_json, const std::string& path) {
 }
 
 BatchItem LoadAndCalibrate(const std::string& path,
-                           const CalibrationOptions& options) {
+                           const CalibrationOptions& options,
+                           const LoadOptions& load) {
   BatchItem item;
   item.input = path;
   Dataset dataset;
   std::string error;
-  if (!LoadDataset(path, &dataset, &error)) {
+  if (!LoadDataset(path, load, &dataset, &error)) {
     return ErrorItem(std::move(item), error);
   }
   item.warnings = dataset.warnings;
@@ -89,11 +90,12 @@ int BatchOptions::NumWorkers(size_t num_datasets) const {
 }
 
 BatchItem CalibrateOne(const std::string& path,
-                       const CalibrationOptions& options) {
+                       const CalibrationOptions& options,
+                       const LoadOptions& load) {
   BatchItem item;
   item.input = path;
   try {
-    return LoadAndCalibrate(path, options);
+    return LoadAndCalibrate(path, options, load);
   } catch (const std::exception& e) {
     return ErrorItem(std::move(item),
                      std::string("internal error: ") + e.what());
@@ -121,7 +123,8 @@ bool CalibrateMany(const std::vector<std::string>& paths,
           if (options.cancel != nullptr && options.cancel->load() != 0) {
             return BatchItem();  // Not delivered: the consumer stops.
           }
-          BatchItem item = CalibrateOne(paths[i], options.calibration);
+          BatchItem item =
+              CalibrateOne(paths[i], options.calibration, options.load);
           item.index = i;
           return item;
         },

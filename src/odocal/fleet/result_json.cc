@@ -78,12 +78,24 @@ void AddRefinementToJson(const RefinementRecord& record, Json* json) {
   (*json)["start"] =
       RatiosToJson(record.start.e_b, record.start.e_d, std::nullopt);
   if (!r.message.empty()) (*json)["solver_message"] = r.message;
+  if (r.fit_tested) {  // Goodness of fit with the stated noise.
+    (*json)["chi_square"] = r.chi_square;
+    (*json)["chi_square_quantile"] = r.chi_square_quantile;
+  }
 }
 
 Json EstimateToJson(const MethodEstimate& estimate,
                     const CalibrationResult& result) {
   const std::optional<double> e_s = estimate.EstimatedScale();
   Json json = RatiosToJson(estimate.e_b, estimate.e_d, e_s);
+  if (estimate.refinement && result.type == ExperimentType::kTrajectories) {
+    // Whether the data could separate E_s from E_b (docs/refinement.md).
+    const RefinementResult& r = estimate.refinement->result;
+    if (!e_s) json["E_s"] = nullptr;
+    json["E_s_observable"] = r.e_s_observable;
+    if (!r.e_s_reason.empty()) json["E_s_reason"] = r.e_s_reason;
+    if (!r.weak_direction.empty()) json["weak_direction"] = r.weak_direction;
+  }
   if (estimate.closed_form) {
     json["alpha_rad"] = estimate.closed_form->alpha_rad;
     json["beta_rad"] = estimate.closed_form->beta_rad;
