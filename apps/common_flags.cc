@@ -179,6 +179,7 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
       FLAGS_segment_turn_rad > 0.0 ? FLAGS_segment_turn_rad
                                    : std::numeric_limits<double>::infinity();
   refinement.verbosity = FLAGS_v;
+  if (FLAGS_v > 0) FLAGS_minloglevel = google::GLOG_INFO;
   std::string message;
   if (!refinement.IsValid(&message)) {
     // Name the flag: the option names match the flags.

@@ -315,6 +315,11 @@ int RunDesignTrack(int argc, char** argv) {
   for (const std::string& warning : DesignFailureWarnings(result)) {
     std::cerr << "odocal: " << warning << "\n";
   }
+  if (result.recommended.empty()) {
+    // No method succeeded in any trial of any side: nothing to recommend.
+    std::cerr << "odocal: design-track: no method succeeded at any side\n";
+    return kExitEstimation;
+  }
   return WriteDesignOutputs(options, result);
 }
 

@@ -90,6 +90,9 @@ int RunGuarded(const Command& command, int argc, char** argv) {
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
+  // Ceres' and glog's own (multi-line) messages stay off stderr; --v >= 1
+  // brings them back (apps/common_flags.cc). CHECK failures still print.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   if (argc < 2) {
     PrintHelp(std::cerr);
     return odocal::apps::kExitUsage;
