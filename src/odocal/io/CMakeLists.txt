@@ -3,6 +3,7 @@ target_sources(odocal PRIVATE
   dataset_loader.cc
   dataset_writer.cc
   manifest_parser.cc
+  manifest_runs.cc
   optiodom_reader.cc
   run_counts.cc
   run_logs.cc

@@ -1,0 +1,106 @@
+// The ManifestParser of ParseManifest (manifest_parser.h), shared by its two
+// source files: manifest_parser.cc (robot, experiment, measurement, truth)
+// and manifest_runs.cc (runs, their files and logs). Internal to io.
+#ifndef ODOCAL_IO_MANIFEST_PARSER_IMPL_H_
+#define ODOCAL_IO_MANIFEST_PARSER_IMPL_H_
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "odocal/dataset.h"
+#include "odocal/io/yaml_fields.h"
+#include "yaml-cpp/yaml.h"
+
+namespace odocal::internal {
+
+namespace fs = std::filesystem;
+
+// A run file named in dataset.yaml, resolved.
+struct RunFile {
+  std::string path;       // As messages name it: <dir>/<file>, or absolute.
+  std::string canonical;  // Symbolic links and ".." resolved: the cache key.
+  bool inside = true;     // Whether it lies inside the dataset directory.
+};
+
+// 'path' with symbolic links and ".." resolved as far as it exists.
+inline fs::path Canonical(const fs::path& path) {
+  std::error_code error;
+  fs::path canonical = fs::weakly_canonical(path, error);
+  if (error) canonical = fs::absolute(path, error).lexically_normal();
+  return canonical;
+}
+
+// Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
+inline bool IsInside(const fs::path& path, const fs::path& dir) {
+  const fs::path relative = path.lexically_relative(dir);
+  return !relative.empty() && *relative.begin() != ".." && relative != ".";
+}
+
+class ManifestParser {
+ public:
+  ManifestParser(std::string dir,
+                 std::string manifest_name,
+                 const LoadOptions& options,
+                 Dataset* dataset,
+                 std::string* error)
+      : dir_(std::move(dir)),
+        options_(options),
+        fields_(std::move(manifest_name), error, &dataset->warnings),
+        dataset_(dataset),
+        error_(error) {}
+
+  bool Parse(const YAML::Node& root);
+
+ private:
+  bool ParseRobot(const YAML::Node& root);
+  bool ParseWheelDiameters(const YAML::Node& robot);
+  bool ParseCounterBits(const YAML::Node& robot);
+  bool ParseExperiment(const YAML::Node& root);
+  bool ParseMeasurement(const YAML::Node& root);
+  bool ParseTruth(const YAML::Node& root);
+  bool ParseRuns(const YAML::Node& root);
+  bool ParseRun(const YAML::Node& node,
+                const std::string& path,
+                DatasetRun* run);
+  bool ParseRunDirection(const YAML::Node& node,
+                         const std::string& path,
+                         DatasetRun* run);
+  bool LoadRunLogs(const YAML::Node& node,
+                   const std::string& path,
+                   DatasetRun* run);
+  bool GenerateCommandedCounts(const YAML::Node& node,
+                               const std::string& path,
+                               DatasetRun* run);
+  bool ParseRunEnd(const YAML::Node& node,
+                   const std::string& path,
+                   DatasetRun* run);
+
+  bool Resolve(const YAML::Node& node,
+               const std::string& key,
+               const std::string& file,
+               RunFile* run_file) const;
+  bool LoadEncoders(const YAML::Node& node,
+                    const std::string& key,
+                    const std::string& file,
+                    DatasetRun* run);
+  bool LoadGroundTruth(const YAML::Node& node,
+                       const std::string& key,
+                       const std::string& file,
+                       DatasetRun* run);
+
+  const std::string dir_;
+  const LoadOptions options_;
+  const YamlFieldReader fields_;
+  Dataset* dataset_;
+  std::string* error_;
+  double commanded_samples_ = 0.0;
+  // The index in dataset_->runs of the run whose log was read from a file,
+  // by canonical path: a CSV named by several runs is read once.
+  std::map<std::string, size_t> encoder_logs_;
+  std::map<std::string, size_t> trajectories_;
+};
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_IO_MANIFEST_PARSER_IMPL_H_
