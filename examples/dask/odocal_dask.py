@@ -4,12 +4,13 @@ Maps the calibration of many datasets over Dask futures: the paths are cut
 into chunks, every chunk is one `odocal batch --jsonl=- --jobs=1 PATH...` on
 a worker, and the results come back in input order, one per path, each
 exactly the line that a single `odocal batch` over all the paths writes for
-that path (a result object, odocal-result/1, or {"dataset":PATH,"error":MSG}).
+that path (a result object, odocal-result/1, or
+{"input":PATH,"dataset":NAME,"error":MSG}).
 
 A chunk that cannot be calibrated as a whole (the binary missing, killed, an
 exit status other than 0 or 4, output that is not one JSON line per path, a
 worker lost) is not an exception either: every path in it gets a failure
-record {"dataset":PATH,"error":MSG} naming what happened, and the other
+record {"input":PATH,"dataset":NAME,"error":MSG} naming what happened, and the other
 chunks go on.
 
 The workers run the `odocal` binary (it and the datasets must be visible on
@@ -41,7 +42,8 @@ __all__ = ["calibrate_fleet", "calibrate_fleet_lines", "read_manifest"]
 
 def _failure(path, message):
     """The failure record of `odocal batch` for `path`, as one compact line."""
-    return json.dumps({"dataset": path, "error": message},
+    name = os.path.basename(os.path.normpath(path))
+    return json.dumps({"input": path, "dataset": name, "error": message},
                       ensure_ascii=False, separators=(",", ":"))
 
 

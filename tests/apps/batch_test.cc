@@ -177,8 +177,9 @@ TEST_F(BatchTest,
   for (size_t k : {1u, 2u}) {
     const nlohmann::json error = nlohmann::json::parse(lines[k]);
     ASSERT_TRUE(error.is_object()) << lines[k];
-    EXPECT_EQ(error.size(), 2u) << lines[k];
-    EXPECT_EQ(error.value("dataset", ""), paths[k]);
+    EXPECT_EQ(error.size(), 3u) << lines[k];  // input, dataset, error.
+    EXPECT_EQ(error.value("input", ""), paths[k]);
+    EXPECT_FALSE(error.value("dataset", "").empty());
     EXPECT_FALSE(error.value("error", "").empty()) << lines[k];
   }
   // The loader's message names the file that is wrong.

@@ -87,7 +87,8 @@ def main():
                       f"chunk_size={chunk_size}: parsed records differ from the single batch")
             # Input order, checked by the names given to the simulated robots.
             names = [r["dataset"] for r in records]
-            check(names[BROKEN_AT] == "fleet/broken" and "error" in records[BROKEN_AT],
+            check(records[BROKEN_AT].get("input") == "fleet/broken" and
+                  names[BROKEN_AT] == "broken" and "error" in records[BROKEN_AT],
                   f"record {BROKEN_AT} is not the broken dataset's failure: {records[BROKEN_AT]}")
             del names[BROKEN_AT]
             check(names == [f"robot-{k}" for k in range(ROBOTS)], f"out of order: {names}")
@@ -96,7 +97,7 @@ def main():
             missing = odocal_dask.calibrate_fleet(
                 client, paths[:3], odocal=os.path.join(work, "no-such-odocal"), chunk_size=2,
                 cwd=work)
-            check([r["dataset"] for r in missing] == paths[:3] and
+            check([r["input"] for r in missing] == paths[:3] and
                   all("cannot run" in r["error"] for r in missing),
                   f"a missing binary did not give one failure record per path: {missing}")
 

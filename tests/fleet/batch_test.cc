@@ -1,5 +1,6 @@
 #include "odocal/batch.h"
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -116,7 +117,12 @@ TEST(CalibrateMany, ABadDatasetInTheMiddleGivesAnErrorItemAndTheOthersGoOn) {
       EXPECT_EQ(items[i].ok, !bad) << items[i].error;
       const nlohmann::json line = nlohmann::json::parse(items[i].json_line);
       if (bad) {
-        EXPECT_EQ(line["dataset"], paths[i]);
+        EXPECT_EQ(line["input"], paths[i]);
+        // The missing dataset is named by its path's last component; the
+        // unusable one loaded, so by its own name.
+        EXPECT_EQ(line["dataset"],
+                  i == 1 ? std::filesystem::path(paths[i]).filename().string()
+                         : cw_only.name);
         EXPECT_EQ(line["error"], items[i].error);
       } else {
         EXPECT_EQ(items[i].json_line, CalibrateAlone(paths[i]));

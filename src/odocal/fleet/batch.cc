@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <utility>
@@ -22,12 +23,29 @@ using Json = nlohmann::ordered_json;
 // Thrown by the consumer to stop RunOrdered when on_result returns false.
 struct StoppedByCaller {};
 
-BatchItem ErrorItem(BatchItem item, const std::string& message) {
+// The name a failure line gives its dataset: the loaded dataset's name, or,
+// when it did not load, the last component of its path ("fleet/robot-7/" ->
+// "robot-7"), so that success and failure lines both carry one.
+std::string FailureName(const std::string& path, const Dataset* dataset) {
+  if (dataset != nullptr && !dataset->name.empty()) return dataset->name;
+  std::filesystem::path p = std::filesystem::path(path).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+// {"input": PATH, "dataset": NAME, "error": MESSAGE}: joinable to its input
+// like a result line.
+BatchItem ErrorItem(BatchItem item,
+                    const std::string& message,
+                    const Dataset* dataset = nullptr) {
   item.ok = false;
   item.error = message;
   // Invalid UTF-8 (e.g. in a path) is replaced rather than thrown on.
-  item.json_line = Json{{"dataset", item.input}, {"error", message}}.dump(
-      -1, ' ', false, Json::error_handler_t::replace);
+  item.json_line = Json{
+      {"input", item.input},
+      {"dataset", FailureName(item.input, dataset)},
+      {"error",
+       message}}.dump(-1, ' ', false, Json::error_handler_t::replace);
   return item;
 }
 
@@ -62,7 +80,7 @@ BatchItem LoadAndCalibrate(const std::string& path,
                        item.result.warnings.begin(),
                        item.result.warnings.end());
   if (!calibrated || !item.result.IsUsable(&error)) {
-    return ErrorItem(std::move(item), "estimation failed: " + error);
+    return ErrorItem(std::move(item), "estimation failed: " + error, &dataset);
   }
   item.ok = true;
   // What `odocal calibrate --json` writes, on one line: the same JSON value,
