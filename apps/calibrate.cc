@@ -27,8 +27,33 @@ DEFINE_string(ros_method,
               "method whose parameters --ros_params writes (default: refined "
               "when estimated, else umbmark)");
 
+DEFINE_string(ros_controller_name,
+              odocal::RosParamsOptions().controller_name,
+              "--ros_params: the controller's name (its key and its entry "
+              "under controller_manager)");
+DEFINE_string(left_wheel_joints,
+              "",
+              "--ros_params: comma-separated left wheel joint names "
+              "(left_wheel_names)");
+DEFINE_string(right_wheel_joints,
+              "",
+              "--ros_params: comma-separated right wheel joint names "
+              "(right_wheel_names)");
+
 namespace odocal::apps {
 namespace {
+
+// "a,b" -> {"a", "b"}; "" -> {}.
+std::vector<std::string> SplitNames(const std::string& list) {
+  std::vector<std::string> names;
+  size_t begin = 0;
+  while (!list.empty() && begin <= list.size()) {
+    const size_t comma = std::min(list.find(',', begin), list.size());
+    names.push_back(list.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+  return names;
+}
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string joined;
@@ -45,6 +70,7 @@ struct CalibrateCommand {
   std::string report_path;
   std::string json_path;
   std::string ros_params_path;
+  RosParamsOptions ros;
 };
 
 const CommandSpec& CalibrateSpec() {
@@ -56,7 +82,14 @@ const CommandSpec& CalibrateSpec() {
           JoinNames(KnownMethodNames()) +
           ". An output given as - goes to stdout instead of the table.",
       Concat(MethodFlagNames(),
-             {"report", "json", "ros_params", "ros_method", "allow_outside"}),
+             {"report",
+              "json",
+              "ros_params",
+              "ros_method",
+              "ros_controller_name",
+              "left_wheel_joints",
+              "right_wheel_joints",
+              "allow_outside"}),
       {}};
   return spec;
 }
@@ -134,6 +167,13 @@ bool ParseCalibrateCommand(int argc,
     }
     command->options.ros_method = FLAGS_ros_method;
   }
+  command->ros.controller_name = FLAGS_ros_controller_name;
+  command->ros.left_wheel_names = SplitNames(FLAGS_left_wheel_joints);
+  command->ros.right_wheel_names = SplitNames(FLAGS_right_wheel_joints);
+  if (!command->ros.IsValid(&error)) {
+    PrintUsageError(spec, "--ros_controller_name / --*_wheel_joints: " + error);
+    return false;
+  }
   if (!ValidateOutputFlags(*command)) return false;
   *exit_code = kExitOk;
   return true;
@@ -154,9 +194,17 @@ int WriteOutputs(const CalibrateCommand& command,
                    "(refined, else umbmark); give --ros_method\n";
       return kExitUsage;
     }
-    std::string warning;
-    outputs.push_back({command.ros_params_path,
-                       RosParamsYaml(result, result.ros_method, &warning)});
+    std::string warning, yaml, ros_error;
+    if (!RosParamsYaml(result,
+                       result.ros_method,
+                       command.ros,
+                       &yaml,
+                       &warning,
+                       &ros_error)) {
+      std::cerr << "odocal: --ros_params: " << ros_error << "\n";
+      return kExitUsage;
+    }
+    outputs.push_back({command.ros_params_path, std::move(yaml)});
     if (!warning.empty()) std::cerr << "odocal: warning: " << warning << "\n";
   }
   std::string error;
