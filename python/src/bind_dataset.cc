@@ -143,29 +143,7 @@ direction). ``side_m`` is the UMBmark square side; ``speed_mps`` and
 ``position_std_m`` and ``yaw_std_rad`` are the end-pose measurement noise
 (<= 0: unknown); ``truth`` a dict {"E_b", "E_d", "E_s", "diameter_model"}
 of known errors (reported, never used).)")
-      .def(py::init([](const RobotParams& robot,
-                       std::vector<PyRun> runs,
-                       const std::string& name,
-                       const std::string& type,
-                       double side_m,
-                       double speed_mps,
-                       double dt_s,
-                       double position_std_m,
-                       double yaw_std_rad,
-                       int counter_bits,
-                       const py::object& truth) {
-             return MakeDataset(robot,
-                                std::move(runs),
-                                name,
-                                type,
-                                side_m,
-                                speed_mps,
-                                dt_s,
-                                position_std_m,
-                                yaw_std_rad,
-                                counter_bits,
-                                truth);
-           }),
+      .def(py::init(&MakeDataset),
            py::arg("robot"),
            py::arg("runs"),
            py::kw_only(),

@@ -20,22 +20,25 @@ struct PyDesign {
   DesignOptions options;
 };
 
-DesignOptions MakeDesignOptions(const py::object& robot,
-                                double speed_mps,
-                                double dt_s,
-                                std::vector<double> sides_m,
-                                int runs_per_direction,
-                                double e_b,
-                                double e_d,
-                                const std::string& diameter_model,
-                                const std::string& noise,
-                                double slip_std,
-                                int trials,
-                                uint64_t seed,
-                                const py::object& methods,
-                                double validation_side_m,
-                                int jobs) {
-  DesignOptions o;
+// The options of design_track() (usage errors raised as the CLI exits 2),
+// then the study.
+PyDesign DesignOrRaise(const py::object& robot,
+                       double speed_mps,
+                       double dt_s,
+                       std::vector<double> sides_m,
+                       int runs_per_direction,
+                       double e_b,
+                       double e_d,
+                       const std::string& diameter_model,
+                       const std::string& noise,
+                       double slip_std,
+                       int trials,
+                       uint64_t seed,
+                       const py::object& methods,
+                       double validation_side_m,
+                       int jobs) {
+  PyDesign design;
+  DesignOptions& o = design.options;
   if (!robot.is_none()) o.robot = robot.cast<RobotParams>();
   o.speed_mps = speed_mps;
   o.dt_s = dt_s;
@@ -59,41 +62,6 @@ DesignOptions MakeDesignOptions(const py::object& robot,
   o.validation_side_m = validation_side_m;
   o.jobs = jobs;
   if (!o.IsValid(&error)) RaiseUsage(error);
-  return o;
-}
-
-PyDesign DesignOrRaise(const py::object& robot,
-                       double speed_mps,
-                       double dt_s,
-                       std::vector<double> sides_m,
-                       int runs_per_direction,
-                       double e_b,
-                       double e_d,
-                       const std::string& diameter_model,
-                       const std::string& noise,
-                       double slip_std,
-                       int trials,
-                       uint64_t seed,
-                       const py::object& methods,
-                       double validation_side_m,
-                       int jobs) {
-  PyDesign design;
-  design.options = MakeDesignOptions(robot,
-                                     speed_mps,
-                                     dt_s,
-                                     std::move(sides_m),
-                                     runs_per_direction,
-                                     e_b,
-                                     e_d,
-                                     diameter_model,
-                                     noise,
-                                     slip_std,
-                                     trials,
-                                     seed,
-                                     methods,
-                                     validation_side_m,
-                                     jobs);
-  std::string error;
   bool ok = false;
   {
     py::gil_scoped_release release;
