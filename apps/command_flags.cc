@@ -127,6 +127,22 @@ bool ParseCommandLine(const CommandSpec& spec,
   return true;
 }
 
+bool ParseFlagsOnly(const CommandSpec& spec,
+                    int argc,
+                    char** argv,
+                    int* exit_code) {
+  std::vector<std::string> positionals;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+    return false;
+  }
+  if (!positionals.empty()) {
+    PrintUsageError(spec, "unexpected argument '" + positionals[0] + "'");
+    *exit_code = kExitUsage;
+    return false;
+  }
+  return true;
+}
+
 std::string CommandHelp(const CommandSpec& spec) {
   std::ostringstream out;
   out << "usage: odocal " << spec.usage << "\n\n"

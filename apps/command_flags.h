@@ -40,6 +40,13 @@ bool ParseCommandLine(const CommandSpec& spec,
                       std::vector<std::string>* positionals,
                       int* exit_code);
 
+// ParseCommandLine for a command that takes no positional argument: one is
+// a usage error ("unexpected argument 'x'", exit 2).
+bool ParseFlagsOnly(const CommandSpec& spec,
+                    int argc,
+                    char** argv,
+                    int* exit_code);
+
 // The --help text of 'spec': usage, description and every accepted flag with
 // its type, help and default.
 std::string CommandHelp(const CommandSpec& spec);

@@ -287,15 +287,8 @@ int WriteDesignOutputs(const DesignOptions& options,
 
 int RunDesignTrack(int argc, char** argv) {
   const CommandSpec& spec = DesignSpec();
-  std::vector<std::string> positionals;
   int exit_code = kExitOk;
-  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
-    return exit_code;
-  }
-  if (!positionals.empty()) {
-    PrintUsageError(spec, "unexpected argument '" + positionals[0] + "'");
-    return kExitUsage;
-  }
+  if (!ParseFlagsOnly(spec, argc, argv, &exit_code)) return exit_code;
   DesignOptions options;
   exit_code = DesignFromFlags(&options);
   if (exit_code != kExitOk) return exit_code;

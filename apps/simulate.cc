@@ -95,15 +95,8 @@ bool SimulationFromFlags(SimulationOptions* options) {
 
 int RunSimulate(int argc, char** argv) {
   const CommandSpec& spec = SimulateSpec();
-  std::vector<std::string> positionals;
   int exit_code = kExitOk;
-  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
-    return exit_code;
-  }
-  if (!positionals.empty()) {
-    PrintUsageError(spec, "unexpected argument '" + positionals[0] + "'");
-    return kExitUsage;
-  }
+  if (!ParseFlagsOnly(spec, argc, argv, &exit_code)) return exit_code;
   SimulationOptions options;
   if (!SimulationFromFlags(&options)) return kExitUsage;
   std::string error;
