@@ -47,12 +47,37 @@ MethodEstimate EstimateClosedFormMethod(ClosedFormMethod method,
   return estimate;
 }
 
-MethodEstimate EstimateRefined(const Dataset& dataset,
+// The umbmark_xy start of DefaultRefinementStart from the dataset's return
+// errors.
+bool StartFromReturnErrors(const Dataset& dataset,
+                           const ReturnErrors& errors,
+                           ErrorParams* start,
+                           std::string* error) {
+  ClosedFormEstimate estimate;
+  if (!EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
+                          errors,
+                          dataset.side_m,
+                          dataset.robot,
+                          &estimate,
+                          error)) {
+    return false;
+  }
+  start->e_b = estimate.e_b;
+  start->e_d = estimate.e_d;
+  return true;
+}
+
+MethodEstimate EstimateRefined(const MethodInputs& inputs,
                                const RefinementOptions& options,
                                MethodEstimate estimate) {
+  const Dataset& dataset = *inputs.dataset;
   RefinementRecord record;
-  if (!DefaultRefinementStart(dataset, &record.start, nullptr)) {
-    record.start = ErrorParams();
+  // DefaultRefinementStart on the return errors computed once in 'inputs';
+  // the start stays the nominal robot when there are none or the closed
+  // form fails.
+  if (dataset.type != ExperimentType::kTrajectories && inputs.return_errors) {
+    StartFromReturnErrors(
+        dataset, *inputs.return_errors, &record.start, nullptr);
   }
   std::string error;
   if (!RefineCalibration(
@@ -193,18 +218,7 @@ bool DefaultRefinementStart(const Dataset& dataset,
   if (dataset.type == ExperimentType::kTrajectories) return true;
   ReturnErrors errors;
   if (!ComputeReturnErrors(dataset, &errors, error)) return false;
-  ClosedFormEstimate estimate;
-  if (!EstimateClosedForm(ClosedFormMethod::kUmbmarkXy,
-                          errors,
-                          dataset.side_m,
-                          dataset.robot,
-                          &estimate,
-                          error)) {
-    return false;
-  }
-  start->e_b = estimate.e_b;
-  start->e_d = estimate.e_d;
-  return true;
+  return StartFromReturnErrors(dataset, errors, start, error);
 }
 
 MethodEstimate Estimate(Method method,
@@ -218,7 +232,7 @@ MethodEstimate Estimate(Method method,
   if (AsClosedForm(method, &closed_form)) {
     return EstimateClosedFormMethod(closed_form, inputs, std::move(estimate));
   }
-  return EstimateRefined(*inputs.dataset, refinement, std::move(estimate));
+  return EstimateRefined(inputs, refinement, std::move(estimate));
 }
 
 }  // namespace odocal
