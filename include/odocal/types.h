@@ -58,6 +58,11 @@ struct RobotParams {
   bool IsValid(std::string* error) const;
 };
 
+// The robot of the seed paper's simulations (Table 1): D_L = D_R = 0.150 m,
+// b = 0.385 m, 10000 counts per revolution. Write it out where that robot is
+// meant; a RobotParams that was never set is not a robot.
+RobotParams PaperRobot();
+
 // The systematic errors of a robot relative to its nominal parameters.
 struct ErrorParams {
   double e_b = 1.0;  // b_actual / b_nominal.

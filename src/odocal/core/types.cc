@@ -23,6 +23,15 @@ bool RobotParams::IsValid(std::string* error) const {
   return true;
 }
 
+RobotParams PaperRobot() {
+  RobotParams robot;
+  robot.wheel_diameter_left_m = 0.150;
+  robot.wheel_diameter_right_m = 0.150;
+  robot.wheelbase_m = 0.385;
+  robot.counts_per_rev = 10000.0;
+  return robot;
+}
+
 bool ParseDiameterModel(const std::string& name, DiameterModel* model) {
   if (name == "avg") {
     *model = DiameterModel::kAvg;
