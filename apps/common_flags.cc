@@ -56,15 +56,20 @@ DEFINE_bool(allow_outside,
 DEFINE_double(segment_turn_rad,
               0.0,
               "refined: ... or after this absolute turn (0: no limit)");
+// The robot flags default to the seed paper's robot, by name: the library's
+// RobotParams has no default robot.
+const odocal::RobotParams kPaperRobot = odocal::PaperRobot();
 DEFINE_double(wheel_diameter_m,
-              kSimulation.nominal.wheel_diameter_left_m,
-              "nominal wheel diameter (both wheels), m");
+              kPaperRobot.wheel_diameter_left_m,
+              "nominal wheel diameter (both wheels), m (default: the seed "
+              "paper's robot)");
 DEFINE_double(wheelbase_m,
-              kSimulation.nominal.wheelbase_m,
-              "nominal wheelbase, m");
+              kPaperRobot.wheelbase_m,
+              "nominal wheelbase, m (default: the seed paper's robot)");
 DEFINE_double(counts_per_rev,
-              kSimulation.nominal.counts_per_rev,
-              "encoder counts per wheel revolution (may be fractional)");
+              kPaperRobot.counts_per_rev,
+              "encoder counts per wheel revolution (may be fractional; "
+              "default: the seed paper's robot)");
 DEFINE_double(speed_mps, kSimulation.speed_mps, "wheel speed, m/s");
 DEFINE_double(dt_s, kSimulation.dt_s, "sample period, s");
 DEFINE_double(e_b, kSimulation.errors.e_b, "true E_b = b_actual/b_nominal");

@@ -9,7 +9,7 @@
 namespace {
 
 void BM_Integrate(benchmark::State& state) {
-  const odocal::RobotParams robot;
+  const odocal::RobotParams robot = odocal::PaperRobot();
   std::vector<odocal::EncoderSample> log;
   CHECK(odocal::CommandedSquareCounts(robot,
                                       static_cast<double>(state.range(0)),

@@ -29,6 +29,7 @@ odocal::Dataset Square(double side_m,
                        double endpoint_std_m,
                        uint64_t seed) {
   odocal::SimulationOptions options;
+  options.nominal = odocal::PaperRobot();
   options.side_m = side_m;
   options.errors = truth;
   options.runs_per_direction = runs;

@@ -16,6 +16,7 @@ namespace {
 
 odocal::DesignOptions OneTrial(double side_m) {
   odocal::DesignOptions options;
+  options.robot = odocal::PaperRobot();
   options.sides_m = {side_m};
   options.trials = 1;
   options.jobs = 1;
@@ -63,7 +64,7 @@ BENCHMARK(BM_DesignTrialClosedForms)
     ->UseRealTime();
 
 void BM_CramerRaoBound(benchmark::State& state) {
-  const odocal::RobotParams robot;
+  const odocal::RobotParams robot = odocal::PaperRobot();
   for (auto _ : state) {
     odocal::CramerRaoBound bound;
     std::string error;

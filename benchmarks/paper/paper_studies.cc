@@ -94,6 +94,7 @@ bool Fig3(const StudyFlags& flags) {
                "(E_b = E_d = 0.99, noise-free)\n";
   for (DiameterModel model : {DiameterModel::kAvg, DiameterModel::kRight}) {
     DesignOptions options;
+    options.robot = PaperRobot();
     options.sides_m = {0.2, 1.0, 4.0, 16.0};
     options.errors = {0.99, 0.99, 1.0};
     options.diameter_model = model;
@@ -166,6 +167,7 @@ bool Fig4(const StudyFlags& flags) {
   std::string json = "{\"sides\":[";
   for (double side_m : sides) {
     SimulationOptions sim;
+    sim.nominal = PaperRobot();
     sim.errors = {0.97, 0.98, 1.0};
     sim.side_m = side_m;
     sim.runs_per_direction = 1;
@@ -221,6 +223,7 @@ bool Fig4(const StudyFlags& flags) {
 // validate on the 4 m square, CW and CCW.
 bool Fig5(const StudyFlags& flags) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {1.0, 2.0, 3.0, 4.0};
   options.errors = {0.96, 0.98, 1.0};
   options.trials = flags.trials;
@@ -279,7 +282,7 @@ bool Fig5(const StudyFlags& flags) {
 }
 
 double UncalibratedCwError(double e_b, double e_d) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   ValidationError validation;
   std::string error;
   if (!ComputeValidationError(nominal,
@@ -341,6 +344,7 @@ bool Table2(const StudyFlags& flags) {
       return false;
     }
     DesignOptions options;
+    options.robot = PaperRobot();
     options.sides_m = {2.0, 4.0};
     options.errors = {1 - k * ray.db, 1 - k * ray.dd, 1.0};
     options.trials = flags.trials;
@@ -370,6 +374,7 @@ bool Table2(const StudyFlags& flags) {
 // to L outside 1-4 m; E_b = 0.96, E_d = 0.98).
 bool Efficiency(const StudyFlags& flags) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0};
   options.errors = {0.96, 0.98, 1.0};
   options.trials = flags.trials;

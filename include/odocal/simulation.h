@@ -17,7 +17,7 @@
 namespace odocal {
 
 struct SimulationOptions {
-  RobotParams nominal;  // The paper's robot by default.
+  RobotParams nominal;  // Must be set (PaperRobot() for the paper's).
   ErrorParams errors;   // True systematic errors (E_s is used too).
   DiameterModel diameter_model = DiameterModel::kAvg;
   double side_m = 4.0;

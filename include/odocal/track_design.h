@@ -73,7 +73,7 @@ bool ParseNoiseModel(const std::string& spec,
                      std::string* error);
 
 struct DesignOptions {
-  RobotParams robot;  // Nominal robot (the paper's by default).
+  RobotParams robot;  // Nominal robot; must be set (PaperRobot()).
   double speed_mps = 0.2;
   double dt_s = 0.1;
   // Candidate square sides, each positive, no repeats. Reported in this

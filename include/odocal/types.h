@@ -41,26 +41,29 @@ struct TrajectorySample {
 };
 
 // The kinematic parameters of a differential-drive robot.
+// Every field starts at 0, "never set": IsValid refuses such a robot, so no
+// default robot is ever calibrated by accident (PaperRobot() names one).
 struct RobotParams {
-  double wheel_diameter_left_m = 0.150;
-  double wheel_diameter_right_m = 0.150;
-  double wheelbase_m = 0.385;
+  double wheel_diameter_left_m = 0.0;
+  double wheel_diameter_right_m = 0.0;
+  double wheelbase_m = 0.0;
   // Counts per wheel revolution (gear ratio x encoder counts; may be
   // fractional, e.g. 43.7 x 64 = 2796.8).
-  double counts_per_rev = 10000.0;
+  double counts_per_rev = 0.0;
 
   // D_a = (D_L + D_R) / 2.
   double MeanDiameterM() const {
     return 0.5 * (wheel_diameter_left_m + wheel_diameter_right_m);
   }
   // True when every field is finite and positive; otherwise fills 'error'
-  // (may be null) with the first offending field.
+  // (may be null) with the first offending field, or says that the robot was
+  // never set when every field is still 0.
   bool IsValid(std::string* error) const;
 };
 
-// The robot of the seed paper's simulations (Table 1): D_L = D_R = 0.150 m,
-// b = 0.385 m, 10000 counts per revolution. Write it out where that robot is
-// meant; a RobotParams that was never set is not a robot.
+// The robot of the seed paper's experiments (its Fig. 6): D_L = D_R =
+// 0.150 m, b = 0.385 m, 10000 counts per revolution. Write it out where that
+// robot is meant; a RobotParams that was never set is not a robot.
 RobotParams PaperRobot();
 
 // The systematic errors of a robot relative to its nominal parameters.

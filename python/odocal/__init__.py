@@ -32,6 +32,7 @@ from odocal._odocal import (
     UsageError,
     __version__,
     known_methods,
+    paper_robot,
 )
 from odocal import _odocal
 
@@ -39,7 +40,7 @@ __all__ = [
     "BatchItem", "BatchIterator", "Dataset", "DesignResult", "Error",
     "Estimate", "EstimationError", "InputError", "Result", "Robot", "Run",
     "UsageError", "calibrate", "calibrate_many", "design_track",
-    "known_methods", "load_dataset", "simulate",
+    "known_methods", "load_dataset", "paper_robot", "simulate",
 ]
 
 
@@ -73,14 +74,15 @@ def simulate(*, robot=None, e_b=1.0, e_d=1.0, e_s=1.0, diameter_model="avg",
              name="simulated"):
     """Simulates UMBmark squares like ``odocal simulate`` and returns the Dataset.
 
-    ``robot`` is the nominal Robot (default: the paper's); e_b, e_d, e_s the
+    ``robot`` is the nominal Robot (None: paper_robot(), the seed paper's
+    robot, by name); e_b, e_d, e_s the
     true errors, split between the wheels by ``diameter_model`` ("avg",
     "left", "right"); ``slip_std`` the per-sample multiplicative wheel slip;
     ``endpoint_std_m`` the per-axis noise of the measured end; ``yaw_std_rad``
     the end-yaw noise (None: yaw not measured). Raises UsageError.
     """
     return _odocal.simulate(
-        robot=robot, e_b=e_b, e_d=e_d, e_s=e_s, diameter_model=diameter_model,
+        robot=paper_robot() if robot is None else robot, e_b=e_b, e_d=e_d, e_s=e_s, diameter_model=diameter_model,
         side_m=side_m, runs_per_direction=runs_per_direction,
         speed_mps=speed_mps, dt_s=dt_s, slip_std=slip_std,
         endpoint_std_m=endpoint_std_m, yaw_std_rad=yaw_std_rad, seed=seed,
@@ -94,13 +96,14 @@ def design_track(*, robot=None, speed_mps=0.2, dt_s=0.1,
                  validation_side_m=4.0, jobs=1):
     """Runs the track study of ``odocal design-track``; returns a DesignResult.
 
+    ``robot``: the nominal Robot (None: paper_robot()).
     ``noise``: "paper" (Table 1), "linear:STD_PER_M" or "table:FILE".
     The result does not depend on ``jobs``. Raises UsageError for bad
     options, InputError for an unreadable noise table, EstimationError
     ("design-track: ...") when a Cramer-Rao bound cannot be computed.
     """
     return _odocal.design_track(
-        robot=robot, speed_mps=speed_mps, dt_s=dt_s, sides_m=list(sides_m),
+        robot=paper_robot() if robot is None else robot, speed_mps=speed_mps, dt_s=dt_s, sides_m=list(sides_m),
         runs_per_direction=runs_per_direction, e_b=e_b, e_d=e_d,
         diameter_model=diameter_model, noise=noise, slip_std=slip_std,
         trials=trials, seed=seed, methods=methods,

@@ -20,8 +20,8 @@ class Robot:
     wheel_diameter_right_m: float
     wheelbase_m: float
     counts_per_rev: float
-    def __init__(self, wheel_diameter_m: float = ..., wheelbase_m: float = ...,
-                 counts_per_rev: float = ..., *,
+    def __init__(self, wheel_diameter_m: float, wheelbase_m: float,
+                 counts_per_rev: float, *,
                  wheel_diameter_left_m: Optional[float] = ...,
                  wheel_diameter_right_m: Optional[float] = ...) -> None: ...
     @property
@@ -163,6 +163,7 @@ class DesignResult:
 
 def known_methods() -> list[str]: ...
 def load_dataset(path: PathLike) -> Dataset: ...
+def paper_robot() -> Robot: ...
 def calibrate(dataset: Dataset, methods: Methods = ..., *, ros_method: str = ...,
               loss: str = ..., loss_scale_m: float = ..., max_iterations: int = ...,
               start: str = ..., e_b_min: float = ..., e_b_max: float = ...,

@@ -22,7 +22,7 @@ struct PyDesign {
 
 // The options of design_track() (usage errors raised as the CLI exits 2),
 // then the study.
-PyDesign DesignOrRaise(const py::object& robot,
+PyDesign DesignOrRaise(const RobotParams& robot,
                        double speed_mps,
                        double dt_s,
                        std::vector<double> sides_m,
@@ -39,7 +39,7 @@ PyDesign DesignOrRaise(const py::object& robot,
                        int jobs) {
   PyDesign design;
   DesignOptions& o = design.options;
-  if (!robot.is_none()) o.robot = robot.cast<RobotParams>();
+  o.robot = robot;
   o.speed_mps = speed_mps;
   o.dt_s = dt_s;
   o.sides_m = std::move(sides_m);
@@ -103,7 +103,7 @@ validation square best.)")
   m.def("design_track",
         &DesignOrRaise,
         py::kw_only(),
-        py::arg("robot") = py::none(),
+        py::arg("robot"),
         py::arg("speed_mps") = defaults.speed_mps,
         py::arg("dt_s") = defaults.dt_s,
         py::arg("sides_m") = defaults.sides_m,

@@ -219,9 +219,9 @@ and counts_per_rev (encoder counts per wheel revolution, may be fractional).
              robot.counts_per_rev = counts_per_rev;
              return robot;
            }),
-           py::arg("wheel_diameter_m") = 0.150,
-           py::arg("wheelbase_m") = 0.385,
-           py::arg("counts_per_rev") = 10000.0,
+           py::arg("wheel_diameter_m"),
+           py::arg("wheelbase_m"),
+           py::arg("counts_per_rev"),
            py::kw_only(),
            py::arg("wheel_diameter_left_m") = py::none(),
            py::arg("wheel_diameter_right_m") = py::none())

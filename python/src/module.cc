@@ -160,7 +160,7 @@ CalibrationResult CalibrateOrRaise(const Dataset& dataset,
   return result;
 }
 
-Dataset SimulateOrRaise(const py::object& robot,
+Dataset SimulateOrRaise(const RobotParams& robot,
                         double e_b,
                         double e_d,
                         double e_s,
@@ -175,7 +175,7 @@ Dataset SimulateOrRaise(const py::object& robot,
                         uint64_t seed,
                         const std::string& name) {
   SimulationOptions options;
-  if (!robot.is_none()) options.nominal = robot.cast<RobotParams>();
+  options.nominal = robot;
   options.errors = {e_b, e_d, e_s};
   if (!ParseDiameterModel(diameter_model, &options.diameter_model)) {
     RaiseUsage("diameter_model: expected avg, left or right, got \"" +
@@ -264,6 +264,10 @@ PYBIND11_MODULE(_odocal, m) {
   BindResult(m);
   BindDesign(m);
   BindBatch(m);
+  m.def("paper_robot",
+        &PaperRobot,
+        "The seed paper's robot: 0.150 m wheels, b = 0.385 m, 10000 "
+        "counts/rev. Robot() has no defaults: a robot is always stated.");
   m.def("known_methods",
         &KnownMethodNames,
         "Every method odocal knows, in report order.");
@@ -282,7 +286,7 @@ PYBIND11_MODULE(_odocal, m) {
   m.def("simulate",
         &SimulateOrRaise,
         py::kw_only(),
-        py::arg("robot") = py::none(),
+        py::arg("robot"),
         py::arg("e_b") = 1.0,
         py::arg("e_d") = 1.0,
         py::arg("e_s") = 1.0,

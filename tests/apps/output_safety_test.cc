@@ -29,6 +29,7 @@ TEST(CalibrateOutputs, AFailingReportLeavesNoJsonOrRosFileEither) {
 
 TEST(WriteDataset, QuotesBackslashesAndPathCharactersReadBack) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 1.0;
   options.runs_per_direction = 1;
   options.name = "robot \"7\" a\\q";

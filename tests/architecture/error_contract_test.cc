@@ -19,6 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A small valid UMBmark dataset with known errors, simulated.
 Dataset SmallSquare() {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 1.0;
   options.runs_per_direction = 2;
   options.errors = {0.99, 1.01, 1.0};
@@ -29,10 +30,10 @@ Dataset SmallSquare() {
 
 TEST(ErrorContractTest, TypesRefuseNonPositiveAndNonFiniteRobots) {
   for (double bad : {0.0, -1.0, kNan, kInf}) {
-    RobotParams robot;
+    RobotParams robot = PaperRobot();
     robot.wheelbase_m = bad;
     EXPECT_FALSE(robot.IsValid(nullptr)) << bad;
-    robot = RobotParams();
+    robot = PaperRobot();
     robot.counts_per_rev = bad;
     EXPECT_FALSE(robot.IsValid(nullptr)) << bad;
   }
@@ -67,21 +68,27 @@ TEST(ErrorContractTest, SimulationRefusesDegenerateOptions) {
            !SimulateUmbmark(options, &dataset, nullptr);
   };
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 0.0;
   EXPECT_TRUE(refused(options));
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.side_m = kNan;
   EXPECT_TRUE(refused(options));
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.runs_per_direction = 0;
   EXPECT_TRUE(refused(options));
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.dt_s = -0.1;
   EXPECT_TRUE(refused(options));
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.errors.e_b = 0.0;
   EXPECT_TRUE(refused(options));
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.nominal.wheelbase_m = kInf;
   EXPECT_TRUE(refused(options));
 }
@@ -90,13 +97,13 @@ TEST(ErrorContractTest, ClosedFormsRefuseDatasetsWithoutBothDirections) {
   Dataset empty;
   ReturnErrors errors;
   EXPECT_FALSE(ComputeReturnErrors(empty, &errors, nullptr));
-  EXPECT_FALSE(ComputeReturnErrors(empty, RobotParams(), &errors, nullptr));
+  EXPECT_FALSE(ComputeReturnErrors(empty, PaperRobot(), &errors, nullptr));
   ClosedFormEstimate estimate;
   // Return errors of zero runs: no mean to take.
   EXPECT_FALSE(EstimateClosedForm(ClosedFormMethod::kUmbmark,
                                   ReturnErrors(),
                                   1.0,
-                                  RobotParams(),
+                                  PaperRobot(),
                                   &estimate,
                                   nullptr));
   ASSERT_TRUE(ComputeReturnErrors(SmallSquare(), &errors, nullptr));
@@ -104,7 +111,7 @@ TEST(ErrorContractTest, ClosedFormsRefuseDatasetsWithoutBothDirections) {
     EXPECT_FALSE(EstimateClosedForm(ClosedFormMethod::kCoupled,
                                     errors,
                                     side_m,
-                                    RobotParams(),
+                                    PaperRobot(),
                                     &estimate,
                                     nullptr))
         << side_m;
@@ -199,25 +206,31 @@ TEST(ErrorContractTest, TrackDesignRefusesDegenerateOptions) {
     return !options.IsValid(nullptr) && !DesignTrack(options, &result, nullptr);
   };
   DesignOptions options;
+  options.robot = PaperRobot();
   options.trials = 0;
   EXPECT_TRUE(refused(options));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.sides_m = {};
   EXPECT_TRUE(refused(options));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.sides_m = {1.0, 1.0};
   EXPECT_TRUE(refused(options));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.sides_m = {-1.0};
   EXPECT_TRUE(refused(options));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.methods = {"nonsense"};
   EXPECT_TRUE(refused(options));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.jobs = 0;
   EXPECT_TRUE(refused(options));
   CramerRaoBound bound;
-  EXPECT_FALSE(ComputeCramerRaoBound(RobotParams(),
+  EXPECT_FALSE(ComputeCramerRaoBound(PaperRobot(),
                                      ErrorParams(),
                                      DiameterModel::kAvg,
                                      /*side_m=*/-1.0,

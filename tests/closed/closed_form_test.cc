@@ -31,7 +31,7 @@ ReturnErrors HandErrors() {
 }
 
 RobotParams HandRobot() {
-  RobotParams robot;
+  RobotParams robot = PaperRobot();
   robot.wheel_diameter_left_m = 0.1;
   robot.wheel_diameter_right_m = 0.1;
   robot.wheelbase_m = 0.4;
@@ -325,7 +325,7 @@ TEST(ClosedFormMethodName, NamesRoundTrip) {
 // A robot whose counts are exactly 1 mm of arc: pi D / cpr = pi 0.1 /
 // (100 pi) = 0.001 m.
 RobotParams MillimetreRobot() {
-  RobotParams robot;
+  RobotParams robot = PaperRobot();
   robot.wheel_diameter_left_m = 0.1;
   robot.wheel_diameter_right_m = 0.1;
   robot.wheelbase_m = 0.4;
@@ -396,6 +396,7 @@ TEST(ComputeReturnErrors, RejectsMissingEndsAndMissingDirections) {
 
 TEST(ComputeReturnErrors, RunWithoutLogUsesTheCommandedSquare) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 1.0;
   options.runs_per_direction = 1;
   options.errors.e_b = 1.02;
@@ -453,6 +454,7 @@ const RoundTripCase kRoundTripCases[] = {
 // Noise-free simulated return errors of the paper's robot.
 void SimulateErrors(const RoundTripCase& c, ReturnErrors* errors) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = c.side_m;
   options.errors.e_b = c.e_b;
   options.errors.e_d = c.e_d;
@@ -487,7 +489,7 @@ constexpr double kXyFormRemainderFactor = 1.7;
 constexpr double kSecondOrderFactor = 2.0;
 
 TEST(EstimateClosedForm, RoundTripsFollowTheSecondOrderBiasOfEachForm) {
-  const RobotParams nominal;  // The paper's robot.
+  const RobotParams nominal = PaperRobot();  // The paper's robot.
   const double b_n = nominal.wheelbase_m;
   for (const RoundTripCase& c : kRoundTripCases) {
     SCOPED_TRACE("L = " + std::to_string(c.side_m) + ", E_b = " +
@@ -546,7 +548,7 @@ TEST(EstimateClosedForm, RoundTripsFollowTheSecondOrderBiasOfEachForm) {
 
 TEST(EstimateClosedForm, XyMeanIsMoreAccurateThanEitherFormWithoutNoise) {
   // The mean cancels most of the second-order bias (CONVENTIONS §8).
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   ReturnErrors errors;
   ASSERT_NO_FATAL_FAILURE(SimulateErrors({4.0, 0.99, 0.99}, &errors));
   std::string error;
@@ -566,7 +568,7 @@ TEST(EstimateClosedForm, CoupledXIsLessAccurateThanUmbmarkXOnASmallAvgSquare) {
   // L = 0.2 m, E_b = E_d = 0.99, no noise: |E_b error| 5.1e-3 for coupled x
   // and 2.1e-4 for UMBmark x. The figures are quoted to two significant
   // digits, so each must lie within half a unit of the last digit.
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   ReturnErrors errors;
   ASSERT_NO_FATAL_FAILURE(SimulateErrors({0.2, 0.99, 0.99}, &errors));
   std::string error;
@@ -586,6 +588,7 @@ TEST(EstimateClosedForm, CoupledXRecoversEbOnASmallSquareUnderTheRightModel) {
   // CONVENTIONS §8: under the "right" model (D_R nominal) the coupled term
   // recovers E_b to ~1e-4 at small L while UMBmark is off by ~5e-3.
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 0.2;
   options.runs_per_direction = 1;
   options.errors.e_b = 0.99;

@@ -14,7 +14,7 @@ namespace {
 // counts/rev): a 4 m side is 4e4/(0.15 pi) = 84882.6363 counts; a 90-degree
 // turn moves each wheel (pi/2)(b/2) = b/(4 D) cpr = 6416.6667 counts.
 TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
-  const RobotParams robot;
+  const RobotParams robot = PaperRobot();
   const auto log =
       testing::CommandedCounts(robot, 4.0, Direction::kCcw, 0.2, 0.1);
   // 4 x (200 straight + ceil(0.30238/0.2/0.1) = 16 turn) samples, plus t=0.
@@ -39,7 +39,7 @@ TEST(CommandedSquareCounts, SegmentEndCountsOfTheFourMetreCcwSquare) {
 }
 
 TEST(CommandedSquareCounts, CwSquareTurnsRightAndCloses) {
-  const RobotParams robot;
+  const RobotParams robot = PaperRobot();
   for (double side_m : {0.2, 1.0, 4.0, 16.0}) {
     const auto log =
         testing::CommandedCounts(robot, side_m, Direction::kCw, 0.2, 0.1);
@@ -62,7 +62,7 @@ TEST(CommandedSquareCounts, CwSquareTurnsRightAndCloses) {
 }
 
 TEST(CommandedSquareCounts, RefusesWhatCannotBeDrivenWithOneNamedLine) {
-  const RobotParams robot;
+  const RobotParams robot = PaperRobot();
   std::vector<EncoderSample> counts;
   std::string error;
   EXPECT_FALSE(CommandedSquareCounts(
@@ -90,14 +90,14 @@ TEST(CommandedSquareCounts, RefusesASquareBeyondTheSampleBound) {
   std::vector<EncoderSample> counts;
   std::string error;
   EXPECT_FALSE(CommandedSquareCounts(
-      RobotParams(), 3e5, Direction::kCcw, 0.2, 0.1, &counts, &error));
+      PaperRobot(), 3e5, Direction::kCcw, 0.2, 0.1, &counts, &error));
   EXPECT_NE(error.find("more than 50000000 samples"), std::string::npos)
       << error;
   EXPECT_FALSE(CommandedSquareCounts(
-      RobotParams(), 1e300, Direction::kCcw, 0.2, 1e-300, &counts, nullptr));
+      PaperRobot(), 1e300, Direction::kCcw, 0.2, 1e-300, &counts, nullptr));
   // Just below the bound it is driven: 4 x 1e6 samples per straight.
   ASSERT_TRUE(CommandedSquareCounts(
-      RobotParams(), 2e4, Direction::kCcw, 0.2, 0.1, &counts, nullptr));
+      PaperRobot(), 2e4, Direction::kCcw, 0.2, 0.1, &counts, nullptr));
   EXPECT_EQ(counts.size(), 1u + 4u * (1000000u + 16u));
 }
 

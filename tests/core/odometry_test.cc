@@ -11,7 +11,7 @@ namespace {
 // A round number of metres per count: D = 1/pi m and 1000 counts per
 // revolution give 1 mm of arc per count, b = 0.5 m.
 RobotParams MillimetreRobot() {
-  RobotParams robot;
+  RobotParams robot = PaperRobot();
   robot.wheel_diameter_left_m = 1.0 / M_PI;
   robot.wheel_diameter_right_m = 1.0 / M_PI;
   robot.wheelbase_m = 0.5;

@@ -14,7 +14,7 @@ namespace {
 // D_R = E_d D_L; E_s scales both; b = E_b b_n. For D_a = 0.150 m, E_d = 1.02:
 // D_L = 0.3 / 2.02 = 0.148514851..., D_R = 0.151485148...
 TEST(ApplyErrors, AvgModelKeepsTheMeanDiameterAndSetsTheRatio) {
-  const RobotParams nominal;  // 0.150 m wheels, b = 0.385 m.
+  const RobotParams nominal = PaperRobot();  // 0.150 m wheels, b = 0.385 m.
   const RobotParams actual =
       ApplyErrors(nominal, {0.97, 1.02, 1.0}, DiameterModel::kAvg);
   EXPECT_NEAR(actual.wheel_diameter_left_m, 0.3 / 2.02, 1e-15);
@@ -25,7 +25,7 @@ TEST(ApplyErrors, AvgModelKeepsTheMeanDiameterAndSetsTheRatio) {
 }
 
 TEST(ApplyErrors, LeftAndRightModelsKeepTheirWheelAndScaleMultiplies) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const RobotParams left =
       ApplyErrors(nominal, {1.0, 1.02, 1.0}, DiameterModel::kLeft);
   EXPECT_EQ(left.wheel_diameter_left_m, 0.150);
@@ -40,14 +40,32 @@ TEST(ApplyErrors, LeftAndRightModelsKeepTheirWheelAndScaleMultiplies) {
   EXPECT_NEAR(scaled.wheel_diameter_right_m, 0.1515, 1e-15);
 }
 
+TEST(RobotParams, ANeverSetRobotIsRefusedNotThePapersRobot) {
+  std::string error;
+  EXPECT_FALSE(RobotParams().IsValid(&error));
+  EXPECT_EQ(error,
+            "never set (wheel diameters, wheelbase_m and counts_per_rev are "
+            "0)");
+}
+
+TEST(RobotParams, PaperRobotIsTheSeedPapersExperimentalRobot) {
+  // Seed paper, experiments (Fig. 6): "wheel diameter is 150 mm, wheelbase
+  // is 385 mm, encoder resolution is 10 000 pulses/rev".
+  const RobotParams robot = PaperRobot();
+  EXPECT_EQ(robot.wheel_diameter_left_m, 0.150);
+  EXPECT_EQ(robot.wheel_diameter_right_m, 0.150);
+  EXPECT_EQ(robot.wheelbase_m, 0.385);
+  EXPECT_EQ(robot.counts_per_rev, 10000.0);
+}
+
 TEST(RobotParams, IsValidNamesTheFirstNonPositiveOrNonFiniteField) {
-  EXPECT_TRUE(RobotParams().IsValid(nullptr));
-  RobotParams robot;
+  EXPECT_TRUE(PaperRobot().IsValid(nullptr));
+  RobotParams robot = PaperRobot();
   robot.wheel_diameter_right_m = -0.1;
   std::string error;
   EXPECT_FALSE(robot.IsValid(&error));
   EXPECT_NE(error.find("wheel_diameter_right_m"), std::string::npos) << error;
-  robot = RobotParams();
+  robot = PaperRobot();
   robot.counts_per_rev = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(robot.IsValid(&error));
   EXPECT_NE(error.find("counts_per_rev"), std::string::npos) << error;

@@ -81,7 +81,7 @@ void ExpectRelativelyNear(const Eigen::Matrix2d& actual,
 }
 
 TEST(EndPositionJacobian, MatchesFiniteDifferencesOfTheOdometry) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams at = {0.97, 1.02, 1.01};
   for (Direction direction : {Direction::kCw, Direction::kCcw}) {
     const Eigen::Matrix2d jacobian = internal::EndPositionJacobian(
@@ -103,7 +103,7 @@ TEST(EndPositionJacobian, StraightRunMovesOnlyAlongItsLengthWithEd) {
   // (D_R - D_L) / (cpr b): dy/dE_d = -x^2 / (2 b) at E_d = 1, since
   // d(D_R - D_L)/dE_d = D there. E_b does not move a straight at all.
   constexpr double kTolerance = 1e-12;
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   constexpr double kCounts = 10000.0;
   const double x_m =
       M_PI * nominal.MeanDiameterM() * kCounts / nominal.counts_per_rev;
@@ -121,14 +121,14 @@ TEST(AvgParameterisation, RightModelHasTheTrueMeanScale) {
   // / 2 and E_d, E_b are unchanged.
   constexpr double kTolerance = 1e-15;
   const ErrorParams avg = internal::AvgParameterisation(
-      RobotParams(), {0.99, 0.98, 1.0}, DiameterModel::kRight);
+      PaperRobot(), {0.99, 0.98, 1.0}, DiameterModel::kRight);
   EXPECT_NEAR(avg.e_b, 0.99, kTolerance);
   EXPECT_NEAR(avg.e_d, 0.98, kTolerance);
   EXPECT_NEAR(avg.e_s, 0.5 * (1.0 + 1.0 / 0.98), kTolerance);
 }
 
 TEST(ComputeCramerRaoBound, FisherMatchesFiniteDifferencesOfTheOdometry) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   for (double side_m : {0.5, 2.0, 4.0}) {
     const double sigma_m = 0.05 * side_m;
     CramerRaoBound bound;
@@ -166,7 +166,7 @@ TEST(ComputeCramerRaoBound, EvaluatesTheRightModelAtItsTrueMeanScale) {
   const double e_s = 0.5 * (1.0 + 1.0 / e_d);
   CramerRaoBound bound;
   std::string error;
-  ASSERT_TRUE(ComputeCramerRaoBound(RobotParams(),
+  ASSERT_TRUE(ComputeCramerRaoBound(PaperRobot(),
                                     {0.99, e_d, 1.0},
                                     DiameterModel::kRight,
                                     2.0,
@@ -179,13 +179,13 @@ TEST(ComputeCramerRaoBound, EvaluatesTheRightModelAtItsTrueMeanScale) {
       << error;
   ExpectRelativelyNear(
       bound.fisher,
-      FiniteDifferenceFisher(RobotParams(), {0.99, e_d, e_s}, 2.0, 3, 0.1),
+      FiniteDifferenceFisher(PaperRobot(), {0.99, e_d, e_s}, 2.0, 3, 0.1),
       "right model");
 }
 
 TEST(ComputeCramerRaoBound, IsZeroWithoutNoise) {
   CramerRaoBound bound;
-  ASSERT_TRUE(ComputeCramerRaoBound(RobotParams(),
+  ASSERT_TRUE(ComputeCramerRaoBound(PaperRobot(),
                                     {0.96, 0.98, 1.0},
                                     DiameterModel::kAvg,
                                     1.0,
@@ -220,10 +220,10 @@ TEST(ComputeCramerRaoBound, RejectsInvalidInputsWithAMessage) {
                                  &bound,
                                  error);
   };
-  const RobotParams robot;
+  const RobotParams robot = PaperRobot();
   const ErrorParams truth = {0.96, 0.98, 1.0};
   std::string error;
-  RobotParams no_wheelbase;
+  RobotParams no_wheelbase = PaperRobot();
   no_wheelbase.wheelbase_m = 0.0;
   EXPECT_FALSE(bound_of(no_wheelbase, truth, 1.0, 5, 0.2, 0.1, &error));
   EXPECT_THAT(error, HasSubstr("wheelbase_m"));

@@ -15,6 +15,7 @@ using testing::HandMadeResult;
 
 TEST(DesignResultToJson, WritesEveryFieldOfTheFormat) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.seed = 42;
   options.slip_std = 0.001;
   const nlohmann::json json =

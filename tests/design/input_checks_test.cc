@@ -28,7 +28,7 @@ TEST(IsPositiveFinite, RejectsZeroNegativeAndNonFinite) {
 }
 
 TEST(CheckSquareInputs, NamesTheCallerAndTheBadInput) {
-  const RobotParams robot;
+  const RobotParams robot = PaperRobot();
   const ErrorParams truth = {1.0, 1.0, 1.0};
   std::string error;
   EXPECT_TRUE(CheckSquareInputs("x", robot, truth, 1.0, 0.2, 0.1, &error));

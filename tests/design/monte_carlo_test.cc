@@ -75,6 +75,7 @@ TEST(RunTrial, NoiseFreeRefinementRecoversTheTruthInMethodOrder) {
   // (CONVENTIONS §8): it recovers E_b and E_d to solver precision.
   constexpr double kSolverTolerance = 1e-9;
   DesignOptions options;
+  options.robot = PaperRobot();
   ASSERT_TRUE(ParseNoiseModel("linear:0", &options.noise, nullptr));
   ASSERT_TRUE(options.IsValid(nullptr));
   const TrialOutcome outcome =
@@ -91,6 +92,7 @@ TEST(RunTrial, NoiseFreeRefinementRecoversTheTruthInMethodOrder) {
 
 TEST(RunMonteCarlo, ReducesInTrialOrderForAnyNumberOfJobs) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {1.0, 2.0};
   options.trials = 5;
   options.slip_std = 0.002;
@@ -125,6 +127,7 @@ TEST(RunMonteCarlo, ReducesInTrialOrderForAnyNumberOfJobs) {
 
 TEST(RunMonteCarlo, ToleratesANullProgress) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {1.0};
   options.trials = 2;
   options.jobs = 2;

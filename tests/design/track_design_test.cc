@@ -22,6 +22,7 @@ TEST(DesignTrack, RefinementRmseIsWithinFifteenPercentOfTheCramerRaoBound) {
   // maximum-likelihood estimator of this model, CONVENTIONS §8).
   constexpr double kEfficiencyTolerance = 0.15;
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {1.0, 4.0};
   options.trials = 200;
   options.seed = 7;
@@ -49,6 +50,7 @@ TEST(DesignTrack, ReproducesTheNoiseFreeClosedFormErrorsOfConventions) {
   // The published values have two significant digits: +-0.05e-4 and
   // +-0.05e-3.
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {0.2};
   options.errors = {0.99, 0.99, 1.0};
   ASSERT_TRUE(ParseNoiseModel("linear:0", &options.noise, nullptr));
@@ -71,6 +73,7 @@ TEST(DesignTrack, ReproducesTheNoiseFreeClosedFormErrorsOfConventions) {
 
 TEST(DesignTrack, OutputDoesNotDependOnTheNumberOfJobs) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {1.0, 3.0};
   options.trials = 12;
   options.slip_std = 0.002;
@@ -96,6 +99,7 @@ TEST(DesignTrack, OutputDoesNotDependOnTheNumberOfJobs) {
 
 TEST(DesignTrack, ReportsProgressUpToTheTotal) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.sides_m = {0.5};
   options.trials = 4;
   options.methods = {"umbmark"};
@@ -158,29 +162,41 @@ TEST(RecommendSides, SkipsSidesWithoutStatsForAMethod) {
   EXPECT_EQ(recommended[1], std::make_pair(std::string("m1"), 2.0));
 }
 
+TEST(DesignOptions, RefusesARobotThatWasNeverSet) {
+  std::string error;
+  EXPECT_FALSE(DesignOptions().IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("robot: never set"));
+}
+
 TEST(DesignOptions, RejectsInvalidStudies) {
   std::string error;
   DesignOptions options;
+  options.robot = PaperRobot();
   EXPECT_TRUE(options.IsValid(&error)) << error;
   options.sides_m = {1.0, 1.0};
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("sides_m"));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.trials = 0;
   EXPECT_FALSE(options.IsValid(&error));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.methods = {"umbmark", "magic"};
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("magic"));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.jobs = 0;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("jobs"));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.sides_m = {1.0, -2.0};
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("sides_m"));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.noise.type = NoiseModel::Type::kTable;  // Without points.
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("noise"));
@@ -188,21 +204,25 @@ TEST(DesignOptions, RejectsInvalidStudies) {
 
 TEST(DesignOptions, AcceptsANullErrorOnEveryCheck) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.validation_side_m = 1e9;  // Too many samples to simulate.
   EXPECT_FALSE(options.IsValid(nullptr));
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("validation square"));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.methods = {"magic"};
   EXPECT_FALSE(options.IsValid(nullptr));
   options = DesignOptions();
+  options.robot = PaperRobot();
   options.robot.wheelbase_m = -1.0;
   EXPECT_FALSE(options.IsValid(nullptr));
 }
 
 TEST(DesignTrack, RejectsInvalidOptionsWithoutCrashing) {
   DesignOptions options;
+  options.robot = PaperRobot();
   options.methods = {"umbmark", "magic"};
   options.sides_m = {};
   DesignResult result;

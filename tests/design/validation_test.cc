@@ -20,6 +20,7 @@ TEST(ComputeValidationError,
   // from the origin. Both integrate the same counts with the same robot.
   constexpr double kSameComputationTolerance_m = 1e-12;
   SimulationOptions sim;
+  sim.nominal = PaperRobot();
   sim.errors = {0.97, 1.01, 1.0};
   sim.side_m = 3.0;
   sim.runs_per_direction = 1;
@@ -52,7 +53,7 @@ TEST(ComputeValidationError, PerfectCalibrationLeavesOnlyCountRounding) {
   // count (pi 0.15 m / 10000 = 4.7e-5 m) per wheel and segment, i.e. ~1e-4
   // rad of heading over a 4 m lever: 2 mm bounds it.
   constexpr double kCountRoundingTolerance_m = 2e-3;
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams truth = {0.96, 0.98, 1.0};
   const RobotParams actual = ApplyErrors(nominal, truth, DiameterModel::kAvg);
   ValidationError v;
@@ -64,7 +65,7 @@ TEST(ComputeValidationError, PerfectCalibrationLeavesOnlyCountRounding) {
 }
 
 TEST(ComputeValidationError, RejectsInvalidInputsWithAMessage) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   ValidationError v;
   std::string error;
   RobotParams broken = nominal;

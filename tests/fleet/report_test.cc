@@ -279,6 +279,7 @@ class ReportTest : public ::testing::Test {
 
   void SetUp() override {
     SimulationOptions options;
+    options.nominal = PaperRobot();
     options.errors.e_b = 0.985;
     options.errors.e_d = 1.012;
     options.side_m = 3.0;
@@ -610,6 +611,7 @@ TEST(Report, TrajectoryDatasetsShowEsAndTheStdOfTheRefinement) {
   // Three loops of a robot with E_b = 1.01 and wheels 0.5 % large (E_s =
   // 1.005): the refinement estimates E_s with a std.
   Dataset dataset;
+  dataset.robot = PaperRobot();
   dataset.name = "loops";
   dataset.type = ExperimentType::kTrajectories;
   RobotParams actual = dataset.robot;
@@ -662,6 +664,7 @@ TEST(Report, TrajectoryRunsGetTheirOwnPanel) {
   // A trajectory run: a commanded square's counts with a ground truth from
   // the same counts and a robot with a wheelbase error.
   Dataset dataset;
+  dataset.robot = PaperRobot();
   dataset.name = "trajectory";
   dataset.type = ExperimentType::kTrajectories;
   DatasetRun run;

@@ -243,7 +243,7 @@ TEST(RosParamsYaml, RefusesBadOptionsUnusableMethodsAndAnUnsetRobot) {
                              &error));
   EXPECT_NE(error.find("not usable: degenerate"), std::string::npos) << error;
   CalibrationResult unset = result;
-  unset.nominal = RobotParams();
+  unset.nominal = PaperRobot();
   unset.nominal.wheelbase_m = 0.0;
   EXPECT_FALSE(RosParamsYaml(
       unset, "umbmark", RosParamsOptions(), &yaml, nullptr, &error));

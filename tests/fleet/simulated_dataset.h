@@ -40,6 +40,7 @@ inline Dataset SimulateSquare(double side_m,
                               double e_d,
                               int runs = 2) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = side_m;
   options.errors.e_b = e_b;
   options.errors.e_d = e_d;

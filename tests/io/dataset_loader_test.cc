@@ -23,6 +23,7 @@ using ::odocal::testing::MakeTempDir;
 
 TEST(LoadDataset, AcceptsThePathOfTheManifestItself) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.runs_per_direction = 1;
   Dataset simulated;
   std::string error;

@@ -77,6 +77,7 @@ void ExpectSameDataset(const Dataset& expected, const Dataset& actual) {
 
 TEST(WriteDataset, RoundTripsASimulatedUmbmarkDatasetBitExactly) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 1.5;
   options.runs_per_direction = 2;
   options.errors = {0.993, 1.004, 1.002};

@@ -11,6 +11,7 @@ namespace {
 
 Dataset SimulatedSquare(double e_b, double e_d) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.errors = {e_b, e_d, 1.0};
   options.side_m = 2.0;
   Dataset dataset;

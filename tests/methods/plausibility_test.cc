@@ -32,6 +32,7 @@ Dataset NoisySquare(double side_m = 4.0,
                     double e_b = 1.01,
                     double e_d = 0.995) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = side_m;
   options.errors = {e_b, e_d, 1.0};
   options.slip_std = 0.002;
@@ -392,6 +393,7 @@ TEST(Calibrate, WarningsReachTheResultAndItsJson) {
 
 double LargestReturnErrorM(double e_b) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = 2.0;
   options.errors.e_b = e_b;
   options.runs_per_direction = 1;
@@ -420,7 +422,8 @@ TEST(SquareAlias, ARobotTurningTwiceAsFarClosesTheSquareToo) {
 }
 
 TEST(EncoderHeadingChangeRad, IsTheArcDifferenceOverTheWheelbase) {
-  RobotParams robot;  // D = 0.15 m, b = 0.385 m, 10000 counts/rev.
+  RobotParams robot =
+      PaperRobot();  // D = 0.15 m, b = 0.385 m, 10000 counts/rev.
   // The right wheel one revolution ahead: pi 0.15 / 0.385 rad.
   const std::vector<EncoderSample> log = {{0.0, 5, 5}, {1.0, 5, 10005}};
   EXPECT_NEAR(EncoderHeadingChangeRad(robot, log), kPi * 0.15 / 0.385, 1e-12);

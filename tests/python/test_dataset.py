@@ -127,13 +127,13 @@ def test_a_umbmark_run_without_a_log_drove_the_commanded_square():
     (lambda: odocal.Run("a", end=(1.0,)), "run a: end: expected (x_m, y_m) or (x_m, y_m, yaw_rad)"),
     (lambda: odocal.Run("a", ground_truth=np.zeros((3, 3))),
      "run a: ground_truth: expected an (N, 4) array of t_s, x_m, y_m, yaw_rad"),
-    (lambda: odocal.Dataset(odocal.Robot(wheelbase_m=-1), [odocal.Run("a", "cw")], side_m=1),
+    (lambda: odocal.Dataset(odocal.Robot(0.15, -1, 10000), [odocal.Run("a", "cw")], side_m=1),
      "robot: wheelbase_m"),
-    (lambda: odocal.Dataset(odocal.Robot(), [odocal.Run("a", "cw")]),
+    (lambda: odocal.Dataset(odocal.paper_robot(), [odocal.Run("a", "cw")]),
      "side_m: a UMBmark dataset needs a positive square side"),
-    (lambda: odocal.Dataset(odocal.Robot(), [odocal.Run("a", "cw"), odocal.Run("a", "ccw")],
+    (lambda: odocal.Dataset(odocal.paper_robot(), [odocal.Run("a", "cw"), odocal.Run("a", "ccw")],
                             side_m=1), "run a: duplicate id"),
-    (lambda: odocal.Dataset(odocal.Robot(), [odocal.Run("a")]), "run a:"),
+    (lambda: odocal.Dataset(odocal.paper_robot(), [odocal.Run("a")]), "run a:"),
 ])
 def test_invalid_arrays_raise_input_error_naming_the_run_and_field(make, message):
     with pytest.raises(odocal.InputError) as caught:
@@ -149,3 +149,12 @@ def test_datasets_are_read_only():
         d.side_m = 3.0
     assert d.supported_methods()[-1] == "refined"
     assert "umbmark" in d.supported_methods()
+
+
+def test_a_robot_is_always_stated_and_paper_robot_names_the_papers():
+    with pytest.raises(TypeError):
+        odocal.Robot()
+    # Seed paper, experiments: 150 mm wheels, 385 mm wheelbase, 10 000 pulses/rev.
+    assert odocal.paper_robot() == odocal.Robot(0.150, 0.385, 10000)
+    with pytest.raises(odocal.InputError, match="robot: never set"):
+        odocal.Dataset(odocal.Robot(0, 0, 0), [odocal.Run("a", "cw")], side_m=1)

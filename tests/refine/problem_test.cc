@@ -12,6 +12,7 @@ namespace {
 
 Dataset NoisySquare() {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.errors = {0.98, 1.01, 1.0};
   options.endpoint_std_m = 0.02;
   options.seed = 7;

@@ -28,6 +28,7 @@ Dataset SimulatedSquare(double side_m,
                         uint64_t seed,
                         double yaw_std_rad = -1.0) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = side_m;
   options.errors = truth;
   options.runs_per_direction = runs_per_direction;
@@ -544,6 +545,7 @@ namespace {
 // odometry of the true robot at every sample.
 Dataset SimulatedTrajectories(const ErrorParams& truth, bool turn) {
   Dataset dataset;
+  dataset.robot = PaperRobot();
   dataset.name = "trajectories";
   dataset.type = ExperimentType::kTrajectories;
   const RobotParams actual = ApplyErrors(dataset.robot, truth);

@@ -9,7 +9,7 @@ namespace odocal::internal {
 namespace {
 
 TEST(SegmentPredictions, IntegratesEveryLogAtTheCurrentPoint) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const auto log = std::make_shared<const std::vector<CountIncrement>>(
       std::vector<CountIncrement>{{1000, 1200}, {800, 700}});
   double errors[kNumErrorParams] = {1.02, 0.99, 1.01};

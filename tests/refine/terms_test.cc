@@ -26,6 +26,7 @@ TEST(RelativePose, ExpressesTheMotionInTheStartFrame) {
 
 TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.runs_per_direction = 3;  // Noise-free: 3 identical logs each way.
   Dataset dataset;
   std::string error;
@@ -43,6 +44,7 @@ TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
 
 TEST(BuildTerms, RejectsARunWithoutAMeasuredEnd) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   Dataset dataset;
   ASSERT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
   dataset.runs[0].has_end = false;

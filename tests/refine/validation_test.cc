@@ -30,6 +30,7 @@ DatasetRun StraightRun(const RobotParams& nominal,
 
 Dataset Straights() {
   Dataset dataset;
+  dataset.robot = PaperRobot();
   dataset.name = "straights";
   dataset.type = ExperimentType::kTrajectories;
   dataset.runs.push_back(StraightRun(dataset.robot, "short", 10000));

@@ -18,6 +18,7 @@ struct ReturnErrors {
 
 ReturnErrors SimulateReturnErrors(double side_m, double e_b, double e_d) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = side_m;
   options.runs_per_direction = 1;
   options.errors.e_b = e_b;
@@ -45,7 +46,7 @@ ReturnErrors SimulateReturnErrors(double side_m, double e_b, double e_d) {
 // one straight side (CONVENTIONS §4), both from the true parameters.
 double TrueAlpha(double e_b) { return M_PI / 2 * (1.0 - 1.0 / e_b); }
 double TrueBeta(double side_m, double e_b, double e_d) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const RobotParams actual = ApplyErrors(nominal, {e_b, e_d, 1.0});
   return side_m *
          (actual.wheel_diameter_right_m - actual.wheel_diameter_left_m) /
@@ -97,6 +98,7 @@ TEST(SimulateUmbmark, ReturnErrorsFollowTheFirstOrderRelations) {
 
 TEST(SimulateUmbmark, NoiseFreeTruthEqualsTheTrueOdometryOfTheCounts) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.errors = {0.97, 1.02, 1.0};
   options.runs_per_direction = 2;
   Dataset dataset;
@@ -116,14 +118,23 @@ TEST(SimulateUmbmark, NoiseFreeTruthEqualsTheTrueOdometryOfTheCounts) {
   }
 }
 
+TEST(SimulateUmbmark, RefusesARobotThatWasNeverSet) {
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(SimulateUmbmark(SimulationOptions(), &dataset, &error));
+  EXPECT_NE(error.find("robot: never set"), std::string::npos) << error;
+}
+
 TEST(SimulateUmbmark, RejectsInvalidOptions) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.side_m = -1.0;
   Dataset dataset;
   std::string error;
   EXPECT_FALSE(SimulateUmbmark(options, &dataset, &error));
   EXPECT_NE(error.find("side_m"), std::string::npos) << error;
   options = SimulationOptions();
+  options.nominal = PaperRobot();
   options.nominal.counts_per_rev = 0.0;
   EXPECT_FALSE(SimulateUmbmark(options, &dataset, &error));
   EXPECT_NE(error.find("counts_per_rev"), std::string::npos) << error;
@@ -131,6 +142,7 @@ TEST(SimulateUmbmark, RejectsInvalidOptions) {
 
 std::string SimulateToFiles(uint64_t seed, const std::string& tag) {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.seed = seed;
   options.side_m = 1.0;
   options.runs_per_direction = 2;

@@ -5,6 +5,14 @@
 namespace odocal {
 
 bool RobotParams::IsValid(std::string* error) const {
+  if (wheel_diameter_left_m == 0.0 && wheel_diameter_right_m == 0.0 &&
+      wheelbase_m == 0.0 && counts_per_rev == 0.0) {
+    if (error != nullptr) {
+      *error =
+          "never set (wheel diameters, wheelbase_m and counts_per_rev are 0)";
+    }
+    return false;
+  }
   const struct {
     const char* name;
     double value;

@@ -8,48 +8,51 @@
 #include "glog/logging.h"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 
+using internal::Fail;
+
 bool SimulationOptions::IsValid(std::string* error) const {
-  if (!nominal.IsValid(error)) return false;
-  const auto fail = [error](const std::string& message) {
-    if (error != nullptr) *error = message;
-    return false;
-  };
+  std::string robot_error;
+  if (!nominal.IsValid(&robot_error))
+    return Fail(error, "robot: " + robot_error);
   if (!(errors.e_b > 0.0) || !std::isfinite(errors.e_b)) {
-    return fail("e_b: must be a positive finite number");
+    return Fail(error, "e_b: must be a positive finite number");
   }
   if (!(errors.e_d > 0.0) || !std::isfinite(errors.e_d)) {
-    return fail("e_d: must be a positive finite number");
+    return Fail(error, "e_d: must be a positive finite number");
   }
   if (!(errors.e_s > 0.0) || !std::isfinite(errors.e_s)) {
-    return fail("e_s: must be a positive finite number");
+    return Fail(error, "e_s: must be a positive finite number");
   }
   if (!(side_m > 0.0) || !std::isfinite(side_m)) {
-    return fail("side_m: must be a positive finite number");
+    return Fail(error, "side_m: must be a positive finite number");
   }
-  if (runs_per_direction < 1) return fail("runs_per_direction: must be >= 1");
+  if (runs_per_direction < 1)
+    return Fail(error, "runs_per_direction: must be >= 1");
   if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) {
-    return fail("speed_mps: must be a positive finite number");
+    return Fail(error, "speed_mps: must be a positive finite number");
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
-    return fail("dt_s: must be a positive finite number");
+    return Fail(error, "dt_s: must be a positive finite number");
   }
   if (!(slip_std >= 0.0) || !std::isfinite(slip_std)) {
-    return fail("slip_std: must be a finite number >= 0");
+    return Fail(error, "slip_std: must be a finite number >= 0");
   }
   if (!(endpoint_std_m >= 0.0) || !std::isfinite(endpoint_std_m)) {
-    return fail("endpoint_std_m: must be a finite number >= 0");
+    return Fail(error, "endpoint_std_m: must be a finite number >= 0");
   }
   if (std::isnan(yaw_std_rad) || std::isinf(yaw_std_rad)) {
-    return fail("yaw_std_rad: must be a finite number");
+    return Fail(error, "yaw_std_rad: must be a finite number");
   }
   // Guard against logs too long to hold: about 1e8 samples per run.
   const double samples_per_run =
       4.0 * (side_m + M_PI * 0.5 * nominal.wheelbase_m) / (speed_mps * dt_s);
   if (samples_per_run > 1e8) {
-    return fail("side_m / (speed_mps * dt_s): more than 1e8 samples per run");
+    return Fail(error,
+                "side_m / (speed_mps * dt_s): more than 1e8 samples per run");
   }
   return true;
 }

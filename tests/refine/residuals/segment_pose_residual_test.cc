@@ -27,7 +27,7 @@ std::shared_ptr<const std::vector<CountIncrement>> Share(
 }
 
 TEST(SegmentPoseResidual, IsZeroAtTheTrueParameters) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams truth{0.97, 1.02, 1.01};
   const auto log =
       testing::CommandedCounts(nominal, 2.0, Direction::kCcw, 0.2, 0.1);
@@ -52,7 +52,7 @@ TEST(SegmentPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
   // straight on both wheels, then -500/+500 (turn in place, left).
   // With E_b = 1.1, E_d = 1, E_s = 1.2: arc per count k = 1.2 pi 0.15/1e4,
   // x = 1000 k, y = 0, yaw = 1000 k / (1.1 * 0.385) (d_R - d_L = 1000 k).
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const double k = 1.2 * M_PI * 0.15 / 1e4;
   const double x = 1000 * k;
   const double yaw = 1000 * k / (1.1 * 0.385);
@@ -74,7 +74,7 @@ TEST(SegmentPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
 
 TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
   // A CW square turns -2 pi; a measured yaw of ~0 must give a small residual.
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const auto log =
       testing::CommandedCounts(nominal, 1.0, Direction::kCw, 0.2, 0.1);
   const Pose2 end = IntegrateOdometry(nominal, log);
@@ -90,7 +90,7 @@ TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
 }
 
 TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   // A curved, irregular log: every sample different.
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 200; ++i) {
@@ -120,7 +120,7 @@ TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
 }
 
 TEST(MergeProportionalIncrements, LeavesTheIntegratedPoseUnchanged) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const auto log =
       testing::CommandedCounts(nominal, 4.0, Direction::kCw, 0.2, 0.1);
   const auto increments = IncrementsFromLog(log);
@@ -175,7 +175,7 @@ TEST(IncrementsBetween, InterpolatesPartialSamples) {
 }
 
 TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   std::vector<CountIncrement> log;
   for (int i = 0; i < 300; ++i) {
     log.push_back({250.0 + (i % 9) * 13.0, 310.0 - (i % 4) * 17.0});
@@ -229,7 +229,7 @@ TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
 }
 
 TEST(SharedSegmentPoseCostFunction, RefusesAJacobianThatWasNotPrepared) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   double point[3] = {1.0, 1.0, 1.0};
   SegmentPredictions predictions({Share({{100, 120}})}, nominal, point);
   predictions.PrepareForEvaluation(/*evaluate_jacobians=*/false, true);
@@ -269,7 +269,7 @@ std::vector<EncoderSample> Cumulative(const std::vector<CountIncrement>& incs) {
 }
 
 TEST(SegmentPoseResidual, IsZeroOnAGroundTruthSegmentAtTheTrueParameters) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams truth{1.03, 0.98, 0.97};
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 100; ++i) increments.push_back({200.0 + i, 260.0 - i});
@@ -303,7 +303,7 @@ TEST(SegmentPoseResidual, GoldenValueOfOneArc) {
   // One increment (l, r) = (1000, 2000) with E = (1, 1, 1): d_L = 1000 k,
   // d_R = 2000 k, k = pi 0.15/1e4; ds = 1500 k, dtheta = 1000 k / 0.385;
   // x = ds sinc(dtheta/2) cos(dtheta/2), y = ... sin(dtheta/2).
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const double k = M_PI * 0.15 / 1e4;
   const double ds = 1500 * k, dtheta = 1000 * k / 0.385;
   const double chord = ds * std::sin(dtheta / 2) / (dtheta / 2);
@@ -322,7 +322,7 @@ TEST(SegmentPoseResidual, GoldenValueOfOneArc) {
 }
 
 TEST(SegmentPoseResidual, SegmentJacobianMatchesNumericDifferentiation) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 60; ++i) {
     increments.push_back({400.0 - (i % 3) * 50.0, 300.0 + (i % 4) * 40.0});
