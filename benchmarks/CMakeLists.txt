@@ -16,3 +16,8 @@ add_subdirectory(paper)
 add_executable(refinement_study refinement_study.cc)
 target_link_libraries(refinement_study PRIVATE odocal glog::glog)
 odocal_set_warnings(refinement_study)
+
+# Loading (LoadDataset of long logs: speed and peak memory).
+add_executable(loading_benchmark loading_benchmark.cc)
+target_link_libraries(loading_benchmark PRIVATE odocal glog::glog benchmark::benchmark)
+odocal_set_warnings(loading_benchmark)

@@ -1,9 +1,11 @@
 #include "odocal/odometry.h"
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "odocal/core/diff_drive_kinematics.h"
 
 namespace odocal {
 namespace {
@@ -63,6 +65,72 @@ TEST(IntegrateOdometry, EmptyAndSingleSampleLogsStayAtTheOrigin) {
   EXPECT_EQ(one.x_m, 0.0);
   EXPECT_EQ(one.yaw_rad, 0.0);
   EXPECT_TRUE(OdometryTrajectory(robot, {}).empty());
+}
+
+// A random log of 'num_samples' samples: segments of 1 to 400 samples, each
+// a straight, a turn in place, an arc or a pause (increments proportional
+// within a segment, so that the pass merges them), some with +-2 counts of
+// jitter per sample (no merging), and backwards driving.
+std::vector<EncoderSample> RandomLog(std::mt19937* rng, int num_samples) {
+  std::uniform_int_distribution<int> length(1, 400);
+  std::uniform_int_distribution<int> counts(-60, 60);
+  std::uniform_int_distribution<int> kind(0, 4);
+  std::uniform_int_distribution<int> jitter(-2, 2);
+  std::vector<EncoderSample> log = {{0.0, 0, 0}};
+  while (static_cast<int>(log.size()) < num_samples) {
+    const int k = kind(*rng);
+    const int left = counts(*rng);
+    const int right = k == 0   ? left
+                      : k == 1 ? -left
+                      : k == 2 ? 0
+                               : counts(*rng);
+    const bool jittered = k == 4;
+    for (int i = length(*rng); i > 0; --i) {
+      EncoderSample next = log.back();
+      next.t_s += 0.01;
+      next.left_ticks += k == 2 ? 0 : left + (jittered ? jitter(*rng) : 0);
+      next.right_ticks += k == 2 ? 0 : right + (jittered ? jitter(*rng) : 0);
+      log.push_back(next);
+    }
+  }
+  return log;
+}
+
+// The pass (one sin/cos pair per step, merged same-curvature samples)
+// against the kinematics template stepped sample by sample
+// (StepExactArc: the heading's sin and cos recomputed at every sample), on
+// 20 random logs of 5000 samples (about 250 m of path each). Both are exact
+// arcs; they differ by rounding only: ~1e-16 relative per step over 5000
+// steps of a ~100 m pose is ~1e-10 m at most, so kPositionTolerance_m =
+// 1e-9 m and kYawTolerance_rad = 1e-11 rad (yaw adds the same increments in
+// another grouping: ~5000 x 1e-16 x |yaw| < 1e-11 for |yaw| < 20 rad).
+TEST(IntegrateOdometry, MatchesTheKinematicsTemplateStepBySampleOnRandomLogs) {
+  constexpr double kPositionTolerance_m = 1e-9;
+  constexpr double kYawTolerance_rad = 1e-11;
+  const RobotParams robot = PaperRobot();
+  const auto scales = internal::WheelScalesOf<double>(robot);
+  std::mt19937 rng(20261215);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::vector<EncoderSample> log = RandomLog(&rng, 5000);
+    internal::Pose2T<double> expected;
+    for (size_t i = 1; i < log.size(); ++i) {
+      internal::StepExactArc(
+          scales.left_m_per_count *
+              double(log[i].left_ticks - log[i - 1].left_ticks),
+          scales.right_m_per_count *
+              double(log[i].right_ticks - log[i - 1].right_ticks),
+          scales.wheelbase_m,
+          &expected);
+    }
+    const Pose2 end = IntegrateOdometry(robot, log);
+    EXPECT_NEAR(end.x_m, expected.x_m, kPositionTolerance_m) << trial;
+    EXPECT_NEAR(end.y_m, expected.y_m, kPositionTolerance_m) << trial;
+    EXPECT_NEAR(end.yaw_rad, expected.yaw_rad, kYawTolerance_rad) << trial;
+    const Pose2 last = OdometryTrajectory(robot, log).back();
+    EXPECT_NEAR(last.x_m, expected.x_m, kPositionTolerance_m) << trial;
+    EXPECT_NEAR(last.y_m, expected.y_m, kPositionTolerance_m) << trial;
+    EXPECT_NEAR(last.yaw_rad, expected.yaw_rad, kYawTolerance_rad) << trial;
+  }
 }
 
 }  // namespace

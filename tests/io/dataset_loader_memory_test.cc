@@ -63,11 +63,19 @@ int64_t PeakKiBOfLoad(const std::string& dir) {
 }
 
 // Linear growth: the memory above a tiny load's doubles from 0.5 M to 1 M
-// samples (about 140 MB and 280 MB at 285 bytes per sample). The band
-// [1.7, 2.3] leaves room for allocator rounding and the page granularity of the
-// resident set, and fails for anything quadratic (ratio 4) or a fixed-size
-// buffer (ratio 1).
+// samples. The band [1.7, 2.3] leaves room for allocator rounding and the
+// page granularity of the resident set, and fails for anything quadratic
+// (ratio 4) or a fixed-size buffer (ratio 1).
+//
+// And the bytes per sample: a loaded sample is one EncoderSample (24 bytes:
+// t_s and two int64 counts) and the reader keeps nothing else per sample (it
+// streams the file in 1 MiB blocks and reserves the samples from a count of
+// the lines). kMaxPeakBytesPerSample = 30 allows 6 bytes (25 %) for page and
+// allocator rounding; keeping the file's text (26 bytes per line here) or
+// one more double per sample (8) exceeds it, as did the reader before
+// (285 bytes per sample, docs/performance.md).
 TEST(LoadDatasetMemory, GrowsLinearlyWithTheSamplesOfALog) {
+  constexpr double kMaxPeakBytesPerSample = 30.0;
   const std::string root = testing::MakeTempDir("memory");
   WriteDatasetOfSamples(root + "/tiny", 1000);
   WriteDatasetOfSamples(root + "/one", 500000);
@@ -77,10 +85,13 @@ TEST(LoadDatasetMemory, GrowsLinearlyWithTheSamplesOfALog) {
   const int64_t two_kib = PeakKiBOfLoad(root + "/two");
   const double ratio = static_cast<double>(two_kib - base_kib) /
                        static_cast<double>(one_kib - base_kib);
-  RecordProperty("peak_bytes_per_sample",
-                 std::to_string((two_kib - one_kib) * 1024 / 500000));
+  const double bytes_per_sample =
+      1024.0 * static_cast<double>(two_kib - base_kib) / 1e6;
+  RecordProperty("peak_bytes_per_sample", std::to_string(bytes_per_sample));
   EXPECT_GT(ratio, 1.7) << base_kib << " " << one_kib << " " << two_kib;
   EXPECT_LT(ratio, 2.3) << base_kib << " " << one_kib << " " << two_kib;
+  EXPECT_LE(bytes_per_sample, kMaxPeakBytesPerSample)
+      << base_kib << " " << one_kib << " " << two_kib;
   std::filesystem::remove_all(root);
 }
 

@@ -77,6 +77,29 @@ inline std::vector<CountIncrement> MergeProportionalIncrements(
   return merged;
 }
 
+// Calls 'step(increment)' for the increments of 'log' with every maximal run
+// of same-curvature increments summed, as MergeProportionalIncrements does,
+// in one pass over the samples and without storing them: the integrated pose
+// is that of the per-sample increments (see the file comment). Zero
+// increments disappear.
+template <typename Step>
+void ForEachMergedIncrement(const std::vector<EncoderSample>& log, Step step) {
+  CountIncrement pending;
+  for (size_t i = 1; i < log.size(); ++i) {
+    const CountIncrement increment{
+        double(log[i].left_ticks - log[i - 1].left_ticks),
+        double(log[i].right_ticks - log[i - 1].right_ticks)};
+    if (SameCurvature(pending, increment)) {
+      pending.left += increment.left;
+      pending.right += increment.right;
+    } else {
+      step(pending);
+      pending = increment;
+    }
+  }
+  if (pending.left != 0.0 || pending.right != 0.0) step(pending);
+}
+
 // The cumulative counts of 'log' at time t_s, linear between samples, clamped
 // to the first and last sample. 'log' must be sorted by time and non-empty.
 inline CountIncrement CountsAt(const std::vector<EncoderSample>& log,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
 
 namespace odocal {
@@ -22,12 +23,15 @@ WheelArcs ArcsBetween(const internal::WheelScales<double>& scales,
               double(current.right_ticks - previous.right_ticks)};
 }
 
+// One sample of 'log' after 'previous' on the heading-carrying state: one
+// sin/cos pair (of the half-turn; the heading's cosine and sine are rotated,
+// diff_drive_kinematics.h).
 void StepSample(const internal::WheelScales<double>& scales,
                 const EncoderSample& previous,
                 const EncoderSample& current,
-                internal::Pose2T<double>* T_o_b) {
+                internal::ArcState<double>* state) {
   const WheelArcs arcs = ArcsBetween(scales, previous, current);
-  internal::StepExactArc(arcs.left_m, arcs.right_m, scales.wheelbase_m, T_o_b);
+  internal::StepArcState(arcs.left_m, arcs.right_m, scales.wheelbase_m, state);
 }
 
 Pose2 ToPose2(const internal::Pose2T<double>& pose) {
@@ -36,14 +40,21 @@ Pose2 ToPose2(const internal::Pose2T<double>& pose) {
 
 }  // namespace
 
+// One pass over the samples; consecutive samples of the same curvature are
+// one arc (count_increments.h), so a commanded square of a thousand samples
+// takes eight steps, and a step costs one sin/cos pair.
 Pose2 IntegrateOdometry(const RobotParams& robot,
                         const std::vector<EncoderSample>& log) {
   const auto scales = internal::WheelScalesOf<double>(robot);
-  internal::Pose2T<double> T_o_b;
-  for (size_t i = 1; i < log.size(); ++i) {
-    StepSample(scales, log[i - 1], log[i], &T_o_b);
-  }
-  return ToPose2(T_o_b);
+  internal::ArcState<double> state;
+  internal::ForEachMergedIncrement(
+      log, [&](const internal::CountIncrement& increment) {
+        internal::StepArcState(scales.left_m_per_count * increment.left,
+                               scales.right_m_per_count * increment.right,
+                               scales.wheelbase_m,
+                               &state);
+      });
+  return ToPose2(state.pose);
 }
 
 std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
@@ -51,10 +62,10 @@ std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
   const auto scales = internal::WheelScalesOf<double>(robot);
   std::vector<Pose2> poses;
   poses.reserve(log.size());
-  internal::Pose2T<double> T_o_b;
+  internal::ArcState<double> state;
   for (size_t i = 0; i < log.size(); ++i) {
-    if (i > 0) StepSample(scales, log[i - 1], log[i], &T_o_b);
-    poses.push_back(ToPose2(T_o_b));
+    if (i > 0) StepSample(scales, log[i - 1], log[i], &state);
+    poses.push_back(ToPose2(state.pose));
   }
   return poses;
 }

@@ -7,37 +7,17 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string_view>
 #include <system_error>
 #include <utility>
 
+#include "odocal/io/csv_scan.h"
+
 namespace odocal::internal {
 namespace {
-
-std::string Trim(const std::string& text) {
-  size_t begin = 0;
-  size_t end = text.size();
-  while (begin < end && (text[begin] == ' ' || text[begin] == '\t')) ++begin;
-  while (end > begin && (text[end - 1] == ' ' || text[end - 1] == '\t')) --end;
-  return text.substr(begin, end - begin);
-}
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    if (comma == std::string::npos) {
-      fields.push_back(Trim(line.substr(start)));
-      return fields;
-    }
-    fields.push_back(Trim(line.substr(start, comma - start)));
-    start = comma + 1;
-  }
-}
 
 std::string Location(const std::string& file, int line) {
   return file + ":" + std::to_string(line) + ": ";
@@ -55,7 +35,7 @@ bool SkipPlusSign(const char** begin, const char* end) {
 
 }  // namespace
 
-std::string QuoteForMessage(const std::string& text) {
+std::string QuoteForMessage(std::string_view text) {
   constexpr size_t kMaxShown = 40;
   std::string quoted = "\"";
   for (size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
@@ -74,205 +54,52 @@ std::string QuoteForMessage(const std::string& text) {
 
 namespace {
 
-// Refuses binary data: any control character other than tab, and CR other
-// than in a CRLF line end.
-bool CheckText(std::string_view content,
-               const std::string& file,
-               std::string* error) {
-  int line = 1;
-  size_t line_start = 0;
-  for (size_t i = 0; i < content.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(content[i]);
-    if (c == '\n') {
-      ++line;
-      line_start = i + 1;
-      continue;
-    }
-    const bool crlf =
-        c == '\r' && i + 1 < content.size() && content[i + 1] == '\n';
-    if (c == '\r' && !crlf) {
-      *error = Location(file, line) + "byte " +
-               std::to_string(i - line_start + 1) +
-               ": a line ends in CR alone (classic Mac line ends); odocal "
-               "reads lines ended by LF or CR LF";
-      return false;
-    }
-    if ((c < 0x20 && c != '\t' && !crlf) || c == 0x7f) {
-      char byte[8];
-      std::snprintf(byte, sizeof(byte), "0x%02x", c);
-      *error = Location(file, line) + "byte " +
-               std::to_string(i - line_start + 1) + ": binary data (" + byte +
-               "), expected a text CSV";
-      return false;
-    }
-  }
-  return true;
-}
+// Collects the rows of a scan into a CsvTable.
+class TableBuilder : public CsvVisitor {
+ public:
+  explicit TableBuilder(CsvTable* table) : table_(table) {}
 
-// The lines of a file, without their "\n" or "\r\n", with their 1-based
-// numbers.
-struct Lines {
-  std::vector<std::string> text;
-  std::vector<int> numbers;
+  bool OnHeader(const CsvTable& table,
+                size_t /*max_rows*/,
+                std::string* /*error*/) override {
+    *table_ = table;
+    return true;
+  }
+  bool OnRow(const CsvTable& /*table*/,
+             int line,
+             const std::vector<std::string_view>& fields,
+             std::string* /*error*/) override {
+    CsvRow row;
+    row.line = line;
+    row.fields.assign(fields.begin(), fields.end());
+    table_->rows.push_back(std::move(row));
+    return true;
+  }
+  bool OnEnd(const CsvTable& /*table*/, std::string* /*error*/) override {
+    return true;
+  }
+
+ private:
+  CsvTable* const table_;
 };
 
-// Splits 'content' into lines; with 'skip_comments_and_blank_lines', drops
-// blank and '#' lines. Trailing blank lines are dropped in any case.
-Lines SplitLines(std::string_view content, bool skip_comments_and_blank_lines) {
-  Lines lines;
-  size_t start = 0;
-  while (start < content.size()) {
-    size_t end = content.find('\n', start);
-    const size_t next = end == std::string::npos ? content.size() : end + 1;
-    if (end == std::string::npos) end = content.size();
-    if (end > start && content[end - 1] == '\r') --end;
-    lines.text.emplace_back(content.substr(start, end - start));
-    lines.numbers.push_back(static_cast<int>(lines.text.size()));
-    start = next;
-  }
-  if (skip_comments_and_blank_lines) {
-    size_t kept = 0;
-    for (size_t i = 0; i < lines.text.size(); ++i) {
-      const std::string trimmed = Trim(lines.text[i]);
-      if (trimmed.empty() || trimmed[0] == '#') continue;
-      lines.text[kept] = lines.text[i];
-      lines.numbers[kept] = lines.numbers[i];
-      ++kept;
-    }
-    lines.text.resize(kept);
-    lines.numbers.resize(kept);
-  }
-  size_t num_lines = lines.text.size();
-  while (num_lines > 0 && Trim(lines.text[num_lines - 1]).empty()) --num_lines;
-  lines.text.resize(num_lines);
-  lines.numbers.resize(num_lines);
-  return lines;
-}
-
-bool HasUtf8Bom(const std::string& content) {
-  return content.compare(0, 3, "\xef\xbb\xbf") == 0;
-}
-
-// The separator a line uses instead of commas ("tabs", "semicolons"), or null:
-// a line without commas that splits on tabs or semicolons into several fields.
-const char* ForeignSeparator(const std::string& line) {
-  if (line.find(',') != std::string::npos) return nullptr;
-  const std::string trimmed = Trim(line);
-  if (trimmed.find('\t') != std::string::npos) return "tabs";
-  if (trimmed.find(';') != std::string::npos) return "semicolons";
-  return nullptr;
-}
-
-// Refuses, each with its own message, what people put in a CSV's first line
-// that odocal does not read: a blank or comment line before the header, and
-// tabs or semicolons as separators.
-bool CheckFirstLine(const Lines& lines,
-                    const std::string& file,
-                    const CsvOptions& options,
-                    std::string* error) {
-  const std::string& first = lines.text[0];
-  const std::string trimmed = Trim(first);
-  const std::string where = Location(file, lines.numbers[0]);
-  if (options.has_header && !options.skip_comments_and_blank_lines) {
-    if (trimmed.empty()) {
-      *error = where +
-               "blank line before the header (the header must be "
-               "the first line)";
-      return false;
-    }
-    if (trimmed[0] == '#') {
-      *error = where +
-               "comment line before the header (the header must be "
-               "the first line; odocal CSVs have no comments)";
-      return false;
-    }
-  }
-  const bool wants_columns = options.has_header || options.expected_columns > 1;
-  if (const char* separator = ForeignSeparator(first)) {
-    if (wants_columns) {
-      *error = where + "fields are separated by " + separator +
-               "; odocal reads comma-separated values";
-      return false;
-    }
-  }
-  return true;
-}
-
-// "<file>:<line>: <column>: missing ..." or "... extra field ..." for a row
-// of 'num_fields' fields where 'num_columns' were expected.
-std::string RaggedRowError(const std::string& file,
-                           int line_number,
-                           size_t num_fields,
-                           size_t num_columns,
-                           const std::vector<std::string>& names) {
-  if (num_fields < num_columns) {
-    const std::string name = num_fields < names.size()
-                                 ? names[num_fields]
-                                 : "column " + std::to_string(num_fields + 1);
-    return Location(file, line_number) + name + ": missing (row has " +
-           std::to_string(num_fields) + " fields, expected " +
-           std::to_string(num_columns) + ")";
-  }
-  return Location(file, line_number) + "column " +
-         std::to_string(num_columns + 1) + ": extra field (row has " +
-         std::to_string(num_fields) + " fields, expected " +
-         std::to_string(num_columns) + ")";
-}
-
-}  // namespace
-
-bool ParseCsv(const std::string& content,
-              const std::string& file,
-              const CsvOptions& options,
-              CsvTable* table,
-              std::string* error) {
+void ResetTable(const std::string& file, CsvTable* table) {
   table->file = file;
   table->header.clear();
   table->header_line = 1;
   table->rows.clear();
-  // A UTF-8 byte order mark (spreadsheets write one) is not part of the
-  // header.
-  const std::string_view text = HasUtf8Bom(content)
-                                    ? std::string_view(content).substr(3)
-                                    : std::string_view(content);
-  if (text.empty()) {
-    *error = Location(file, 1) + "file is empty";
-    return false;
-  }
-  if (!CheckText(text, file, error)) return false;
-  const Lines lines = SplitLines(text, options.skip_comments_and_blank_lines);
-  if (lines.text.empty()) {
-    *error = Location(file, 1) + "file is blank";
-    return false;
-  }
-  if (!CheckFirstLine(lines, file, options, error)) return false;
-  size_t first_row = 0;
-  size_t num_columns = static_cast<size_t>(options.expected_columns);
-  std::vector<std::string> names = options.column_names;
-  if (options.has_header) {
-    table->header = SplitFields(lines.text[0]);
-    table->header_line = lines.numbers[0];
-    num_columns = table->header.size();
-    names = table->header;
-    first_row = 1;
-  }
-  for (size_t i = first_row; i < lines.text.size(); ++i) {
-    const int line_number = lines.numbers[i];
-    if (Trim(lines.text[i]).empty()) {
-      *error = Location(file, line_number) + "blank line between rows";
-      return false;
-    }
-    CsvRow row;
-    row.line = line_number;
-    row.fields = SplitFields(lines.text[i]);
-    if (num_columns > 0 && row.fields.size() != num_columns) {
-      *error = RaggedRowError(
-          file, line_number, row.fields.size(), num_columns, names);
-      return false;
-    }
-    table->rows.push_back(std::move(row));
-  }
-  return true;
+}
+
+}  // namespace
+
+bool ParseCsv(std::string_view content,
+              const std::string& file,
+              const CsvOptions& options,
+              CsvTable* table,
+              std::string* error) {
+  ResetTable(file, table);
+  TableBuilder builder(table);
+  return ScanCsv(content, file, options, &builder, error);
 }
 
 std::string SizeInWords(uint64_t bytes) {
@@ -285,9 +112,9 @@ std::string SizeInWords(uint64_t bytes) {
   return std::to_string(bytes) + " bytes";
 }
 
-bool ReadBoundedFile(const std::string& path,
+bool OpenBoundedFile(const std::string& path,
                      uint64_t max_bytes,
-                     std::string* content,
+                     std::FILE** file,
                      std::string* error) {
   std::error_code status_error;
   const std::filesystem::file_status status =
@@ -312,26 +139,38 @@ bool ReadBoundedFile(const std::string& path,
              " bytes; the limit is " + SizeInWords(max_bytes) + ")";
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  *file = std::fopen(path.c_str(), "rb");
+  if (*file == nullptr) {
     const int open_errno = errno;
     *error =
         path + ": cannot open file: " + std::strerror(open_errno) +
         (open_errno == EACCES ? " (the file exists but is not readable)" : "");
     return false;
   }
+  return true;
+}
+
+bool ReadBoundedFile(const std::string& path,
+                     uint64_t max_bytes,
+                     std::string* content,
+                     std::string* error) {
+  std::FILE* file = nullptr;
+  if (!OpenBoundedFile(path, max_bytes, &file, error)) return false;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
+                                                               &std::fclose);
   // Read at most one byte more than the limit, in case the file grew.
   content->clear();
   char buffer[1 << 16];
-  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
-    content->append(buffer, static_cast<size_t>(in.gcount()));
+  size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
+    content->append(buffer, got);
     if (content->size() > max_bytes) {
       *error =
           path + ": file too large (more than " + SizeInWords(max_bytes) + ")";
       return false;
     }
   }
-  if (in.bad()) {
+  if (std::ferror(file)) {
     *error = path + ": cannot read file";
     return false;
   }
@@ -342,12 +181,12 @@ bool ReadCsvFile(const std::string& path,
                  const CsvOptions& options,
                  CsvTable* table,
                  std::string* error) {
-  std::string content;
-  return ReadBoundedFile(path, options.max_bytes, &content, error) &&
-         ParseCsv(content, path, options, table, error);
+  ResetTable(path, table);
+  TableBuilder builder(table);
+  return ScanCsvFile(path, options, &builder, error);
 }
 
-std::string CsvExcerpt(const CsvTable& table, const std::string& text) {
+std::string CsvExcerpt(const CsvTable& table, std::string_view text) {
   return table.show_excerpts ? QuoteForMessage(text) : "(text not shown)";
 }
 
@@ -423,7 +262,7 @@ namespace {
 enum class NumberParse { kOk, kNotANumber, kOutOfRange };
 
 template <typename Number>
-NumberParse ParseNumber(const std::string& text, Number* value) {
+NumberParse ParseNumber(std::string_view text, Number* value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   if (!SkipPlusSign(&begin, end)) return NumberParse::kNotANumber;
@@ -437,7 +276,7 @@ NumberParse ParseNumber(const std::string& text, Number* value) {
 
 }  // namespace
 
-bool ParseDouble(const std::string& text, double* value, bool* out_of_range) {
+bool ParseDouble(std::string_view text, double* value, bool* out_of_range) {
   const NumberParse parse = ParseNumber(text, value);
   if (out_of_range != nullptr) {
     *out_of_range = parse == NumberParse::kOutOfRange;
@@ -445,11 +284,11 @@ bool ParseDouble(const std::string& text, double* value, bool* out_of_range) {
   return parse == NumberParse::kOk;
 }
 
-bool ParseFiniteDouble(const std::string& text, double* value) {
+bool ParseFiniteDouble(std::string_view text, double* value) {
   return ParseDouble(text, value) && std::isfinite(*value);
 }
 
-bool ParseInt64(const std::string& text, int64_t* value, bool* out_of_range) {
+bool ParseInt64(std::string_view text, int64_t* value, bool* out_of_range) {
   const NumberParse parse = ParseNumber(text, value);
   if (out_of_range != nullptr) {
     *out_of_range = parse == NumberParse::kOutOfRange;
@@ -461,27 +300,60 @@ std::string CsvLocation(const CsvTable& table, const CsvRow& row) {
   return Location(table.file, row.line);
 }
 
-bool CsvFiniteDouble(const CsvTable& table,
-                     const CsvRow& row,
-                     int column,
-                     const std::string& column_name,
-                     double* value,
-                     std::string* error) {
-  const std::string& text = row.fields[static_cast<size_t>(column)];
+std::string CsvLocation(const CsvTable& table, int line) {
+  return Location(table.file, line);
+}
+
+bool CsvFieldFiniteDouble(const CsvTable& table,
+                          int line,
+                          std::string_view text,
+                          const std::string& column_name,
+                          double* value,
+                          std::string* error) {
   bool out_of_range = false;
   if (!ParseDouble(text, value, &out_of_range)) {
-    *error = CsvLocation(table, row) + column_name +
+    *error = CsvLocation(table, line) + column_name +
              (out_of_range ? ": number out of range of a double, got "
                            : ": expected a number, got ") +
              CsvExcerpt(table, text);
     return false;
   }
   if (!std::isfinite(*value)) {
-    *error = CsvLocation(table, row) + column_name +
+    *error = CsvLocation(table, line) + column_name +
              ": expected a finite number, got " + CsvExcerpt(table, text);
     return false;
   }
   return true;
+}
+
+bool CsvFieldInt64(const CsvTable& table,
+                   int line,
+                   std::string_view text,
+                   const std::string& column_name,
+                   int64_t* value,
+                   std::string* error) {
+  bool out_of_range = false;
+  if (!ParseInt64(text, value, &out_of_range)) {
+    *error = CsvLocation(table, line) + column_name +
+             ": expected an integer, got " + CsvExcerpt(table, text) +
+             (out_of_range ? " (out of range of int64)" : "");
+    return false;
+  }
+  return true;
+}
+
+bool CsvFiniteDouble(const CsvTable& table,
+                     const CsvRow& row,
+                     int column,
+                     const std::string& column_name,
+                     double* value,
+                     std::string* error) {
+  return CsvFieldFiniteDouble(table,
+                              row.line,
+                              row.fields[static_cast<size_t>(column)],
+                              column_name,
+                              value,
+                              error);
 }
 
 bool CsvInt64(const CsvTable& table,
@@ -490,15 +362,12 @@ bool CsvInt64(const CsvTable& table,
               const std::string& column_name,
               int64_t* value,
               std::string* error) {
-  const std::string& text = row.fields[static_cast<size_t>(column)];
-  bool out_of_range = false;
-  if (!ParseInt64(text, value, &out_of_range)) {
-    *error = CsvLocation(table, row) + column_name +
-             ": expected an integer, got " + CsvExcerpt(table, text) +
-             (out_of_range ? " (out of range of int64)" : "");
-    return false;
-  }
-  return true;
+  return CsvFieldInt64(table,
+                       row.line,
+                       row.fields[static_cast<size_t>(column)],
+                       column_name,
+                       value,
+                       error);
 }
 
 }  // namespace odocal::internal

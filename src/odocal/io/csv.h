@@ -15,14 +15,16 @@
 #define ODOCAL_IO_CSV_H_
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace odocal::internal {
 
 // Largest CSV file read (bytes): 256 MiB, about 10 million encoder samples of
-// "t_s,left_ticks,right_ticks", which take about 2.8 GB of memory to load
-// (docs/datasets.md, docs/performance.md).
+// "t_s,left_ticks,right_ticks", which take about 240 MB of memory to load
+// (24 bytes per sample; docs/datasets.md, docs/performance.md).
 constexpr uint64_t kMaxCsvBytes = uint64_t{256} << 20;
 
 struct CsvRow {
@@ -53,12 +55,17 @@ struct CsvOptions {
   bool skip_comments_and_blank_lines = false;
   // ReadCsvFile refuses a larger file from its size, before reading it.
   uint64_t max_bytes = kMaxCsvBytes;
+  // Copied to CsvTable::show_excerpts.
+  bool show_excerpts = true;
+  // The scanner (io/csv_scan.h) first counts the lines of the file, so that
+  // its visitor can reserve the rows (one more read of the bytes, no memory).
+  bool count_rows = false;
 };
 
 // Splits 'content' (the bytes of the file called 'file') into rows. Returns
 // false with a one-line 'error' on empty input, binary data, blank lines
 // between rows or ragged rows.
-bool ParseCsv(const std::string& content,
+bool ParseCsv(std::string_view content,
               const std::string& file,
               const CsvOptions& options,
               CsvTable* table,
@@ -72,6 +79,14 @@ bool ParseCsv(const std::string& content,
 bool ReadBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::string* content,
+                     std::string* error);
+
+// Opens the regular file at 'path' for reading with the refusals of
+// ReadBoundedFile (missing, not regular, unreadable, larger than 'max_bytes'
+// from its size); '*file' is then the caller's to fclose.
+bool OpenBoundedFile(const std::string& path,
+                     uint64_t max_bytes,
+                     std::FILE** file,
                      std::string* error);
 
 // "1 GiB", "1 MiB" or "N bytes".
@@ -113,11 +128,11 @@ std::string UnknownColumnsWarning(const CsvTable& table,
 // and decimal digits that fit in int64_t. '*out_of_range' (when not null)
 // tells a well-formed number beyond the type's range (1e400, 1e-400,
 // 9223372036854775808) from text that is no number.
-bool ParseDouble(const std::string& text,
+bool ParseDouble(std::string_view text,
                  double* value,
                  bool* out_of_range = nullptr);
-bool ParseFiniteDouble(const std::string& text, double* value);
-bool ParseInt64(const std::string& text,
+bool ParseFiniteDouble(std::string_view text, double* value);
+bool ParseInt64(std::string_view text,
                 int64_t* value,
                 bool* out_of_range = nullptr);
 
@@ -137,16 +152,31 @@ bool CsvInt64(const CsvTable& table,
               int64_t* value,
               std::string* error);
 
+// The same for the field 'text' of line 'line' (io/csv_scan.h).
+bool CsvFieldFiniteDouble(const CsvTable& table,
+                          int line,
+                          std::string_view text,
+                          const std::string& column_name,
+                          double* value,
+                          std::string* error);
+bool CsvFieldInt64(const CsvTable& table,
+                   int line,
+                   std::string_view text,
+                   const std::string& column_name,
+                   int64_t* value,
+                   std::string* error);
+
 // "<file>:<line>: " for messages about a row.
 std::string CsvLocation(const CsvTable& table, const CsvRow& row);
+std::string CsvLocation(const CsvTable& table, int line);
 
 // Quotes 'text' for an error message: at most 40 characters, non-printable
 // bytes as \xNN.
-std::string QuoteForMessage(const std::string& text);
+std::string QuoteForMessage(std::string_view text);
 
 // QuoteForMessage(text), or "(text not shown)" when the table's file is
 // outside the dataset directory (CsvTable::show_excerpts).
-std::string CsvExcerpt(const CsvTable& table, const std::string& text);
+std::string CsvExcerpt(const CsvTable& table, std::string_view text);
 
 }  // namespace odocal::internal
 

@@ -6,48 +6,64 @@
 
 #include "odocal/files.h"
 #include "odocal/io/csv.h"
+#include "odocal/io/csv_scan.h"
 
 namespace odocal::internal {
 namespace {
 
-// Checks t_s (finite, strictly increasing) and that there are >= 2 rows.
-bool CheckTimes(const CsvTable& table,
-                const std::vector<double>& times,
-                std::string* error) {
-  if (table.rows.size() < 2) {
-    *error = table.file + ":" + std::to_string(table.rows.size() + 2) +
-             ": t_s: " + std::to_string(table.rows.size()) +
-             " samples, a log needs at least 2";
-    return false;
+// Strictly increasing sample times and at least two samples, checked as the
+// rows arrive; the errors are reported after every row was read
+// (RowTimes::Check), as when the times were checked after the rows.
+class RowTimes {
+ public:
+  void Add(const CsvTable& table, int line, double t_s) {
+    if (rows_ > 0 && !(t_s > last_t_s_) && error_.empty()) {
+      error_ = CsvLocation(table, line) + "t_s: time does not increase (" +
+               FormatDouble(t_s) + " after " + FormatDouble(last_t_s_) + ")";
+    }
+    last_t_s_ = t_s;
+    ++rows_;
   }
-  for (size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) {
-      *error = CsvLocation(table, table.rows[i]) +
-               "t_s: time does not increase (" + FormatDouble(times[i]) +
-               " after " + FormatDouble(times[i - 1]) + ")";
+
+  bool Check(const CsvTable& table, std::string* error) const {
+    if (rows_ < 2) {
+      *error = table.file + ":" + std::to_string(rows_ + 2) +
+               ": t_s: " + std::to_string(rows_) +
+               " samples, a log needs at least 2";
       return false;
     }
+    if (!error_.empty()) *error = error_;
+    return error_.empty();
+  }
+
+ private:
+  size_t rows_ = 0;
+  double last_t_s_ = 0.0;
+  std::string error_;  // The first time that does not increase.
+};
+
+// Finds the columns 'known' by name in the header (-1: absent). Unknown
+// columns give one warning.
+bool FindLogColumns(const CsvTable& table,
+                    const std::vector<std::string>& known,
+                    std::vector<int>* columns,
+                    std::vector<std::string>* warnings,
+                    std::string* error) {
+  std::vector<std::string> unknown;
+  if (!FindCsvColumns(table, known, columns, &unknown, error)) return false;
+  if (!unknown.empty() && warnings != nullptr) {
+    warnings->push_back(UnknownColumnsWarning(table, unknown));
   }
   return true;
 }
 
-// Reads the CSV at 'path' and finds the columns 'known' by name (-1: absent).
-// Unknown columns give one warning.
-bool ReadLogTable(const std::string& path,
-                  const RunLogOptions& options,
-                  const std::vector<std::string>& known,
-                  CsvTable* table,
-                  std::vector<int>* columns,
-                  std::vector<std::string>* warnings,
-                  std::string* error) {
-  if (!ReadCsvFile(path, CsvOptions{}, table, error)) return false;
-  table->show_excerpts = options.show_excerpts;
-  std::vector<std::string> unknown;
-  if (!FindCsvColumns(*table, known, columns, &unknown, error)) return false;
-  if (!unknown.empty() && warnings != nullptr) {
-    warnings->push_back(UnknownColumnsWarning(*table, unknown));
-  }
-  return true;
+// The options of a log scan: a header, the lines counted first to reserve
+// the samples, excerpts as 'options' says.
+CsvOptions LogCsvOptions(const RunLogOptions& options) {
+  CsvOptions csv;
+  csv.show_excerpts = options.show_excerpts;
+  csv.count_rows = true;
+  return csv;
 }
 
 // The columns of an encoder log: t_s and one pair, ticks or wheel angles.
@@ -87,26 +103,28 @@ bool FindEncoderColumns(const CsvTable& table,
 // The raw count of one wheel: an integer or, when 'counts_per_rev' > 0, an
 // angle in radians converted to counts.
 bool ReadWheelCount(const CsvTable& table,
-                    const CsvRow& row,
+                    int line,
+                    const std::vector<std::string_view>& fields,
                     int column,
                     double counts_per_rev,
                     int64_t* count,
                     std::string* error) {
   const std::string& name = table.header[static_cast<size_t>(column)];
+  const std::string_view text = fields[static_cast<size_t>(column)];
   if (counts_per_rev <= 0.0) {
-    return CsvInt64(table, row, column, name, count, error);
+    return CsvFieldInt64(table, line, text, name, count, error);
   }
   double angle_rad = 0.0;
-  if (!CsvFiniteDouble(table, row, column, name, &angle_rad, error)) {
+  if (!CsvFieldFiniteDouble(table, line, text, name, &angle_rad, error)) {
     return false;
   }
   const double ticks = std::round(angle_rad / (2.0 * M_PI) * counts_per_rev);
   // 2^63 and beyond do not fit in int64.
   if (!(std::fabs(ticks) < 9.2e18)) {
-    *error = CsvLocation(table, row) + name +
+    *error = CsvLocation(table, line) + name +
              ": out of range once converted to counts (" +
-             CsvExcerpt(table, row.fields[static_cast<size_t>(column)]) +
-             " rad at counts_per_rev " + FormatDouble(counts_per_rev) + ")";
+             CsvExcerpt(table, text) + " rad at counts_per_rev " +
+             FormatDouble(counts_per_rev) + ")";
     return false;
   }
   *count = static_cast<int64_t>(ticks);
@@ -115,7 +133,7 @@ bool ReadWheelCount(const CsvTable& table,
 
 // Appends the cumulative sample of raw counts (left, right) to '*log'.
 bool AppendCounts(const CsvTable& table,
-                  const CsvRow& row,
+                  int line,
                   int counter_bits,
                   int64_t left,
                   int64_t right,
@@ -136,7 +154,7 @@ bool AppendCounts(const CsvTable& table,
       delta_right = UnwrapCounterDelta(*raw_right, right, counter_bits);
     } else if (__builtin_sub_overflow(left, *raw_left, &delta_left) ||
                __builtin_sub_overflow(right, *raw_right, &delta_right)) {
-      *error = CsvLocation(table, row) +
+      *error = CsvLocation(table, line) +
                "left_ticks/right_ticks: count jumps beyond the int64 range";
       return false;
     }
@@ -144,7 +162,7 @@ bool AppendCounts(const CsvTable& table,
             last.left_ticks, delta_left, &sample.left_ticks) ||
         __builtin_add_overflow(
             last.right_ticks, delta_right, &sample.right_ticks)) {
-      *error = CsvLocation(table, row) +
+      *error = CsvLocation(table, line) +
                "left_ticks/right_ticks: unwrapped count overflows int64";
       return false;
     }
@@ -169,62 +187,167 @@ int64_t UnwrapCounterDelta(int64_t previous,
   return delta >= half ? (delta - half) - half : delta;
 }
 
+namespace {
+
+// An encoder log, read row by row into cumulative counts.
+class EncoderLogReader : public CsvVisitor {
+ public:
+  EncoderLogReader(const RunLogOptions& options,
+                   std::vector<EncoderSample>* log,
+                   std::vector<std::string>* warnings)
+      : options_(options), log_(log), warnings_(warnings) {}
+
+  bool OnHeader(const CsvTable& table,
+                size_t max_rows,
+                std::string* error) override {
+    std::vector<int> found;
+    if (!FindLogColumns(
+            table,
+            {"t_s", "left_ticks", "right_ticks", "left_rad", "right_rad"},
+            &found,
+            warnings_,
+            error) ||
+        !FindEncoderColumns(table, found, &columns_, error)) {
+      return false;
+    }
+    if (columns_.radians && !(options_.counts_per_rev > 0.0)) {
+      *error =
+          table.file + ": left_rad/right_rad: wheel angles need counts_per_rev";
+      return false;
+    }
+    counts_per_rev_ = columns_.radians ? options_.counts_per_rev : 0.0;
+    // Angles do not wrap.
+    counter_bits_ = columns_.radians ? 0 : options_.counter_bits;
+    log_->reserve(max_rows);
+    return true;
+  }
+
+  bool OnRow(const CsvTable& table,
+             int line,
+             const std::vector<std::string_view>& fields,
+             std::string* error) override {
+    EncoderSample sample;
+    int64_t left = 0;
+    int64_t right = 0;
+    if (!CsvFieldFiniteDouble(table,
+                              line,
+                              fields[static_cast<size_t>(columns_.t_s)],
+                              "t_s",
+                              &sample.t_s,
+                              error) ||
+        !ReadWheelCount(table,
+                        line,
+                        fields,
+                        columns_.left,
+                        counts_per_rev_,
+                        &left,
+                        error) ||
+        !ReadWheelCount(table,
+                        line,
+                        fields,
+                        columns_.right,
+                        counts_per_rev_,
+                        &right,
+                        error) ||
+        !AppendCounts(table,
+                      line,
+                      counter_bits_,
+                      left,
+                      right,
+                      &raw_left_,
+                      &raw_right_,
+                      sample,
+                      log_,
+                      error)) {
+      return false;
+    }
+    times_.Add(table, line, sample.t_s);
+    return true;
+  }
+
+  bool OnEnd(const CsvTable& table, std::string* error) override {
+    return times_.Check(table, error);
+  }
+
+ private:
+  const RunLogOptions& options_;
+  std::vector<EncoderSample>* const log_;
+  std::vector<std::string>* const warnings_;
+  EncoderColumns columns_;
+  double counts_per_rev_ = 0.0;
+  int counter_bits_ = 0;
+  int64_t raw_left_ = 0;  // The last raw counts, before unwrapping.
+  int64_t raw_right_ = 0;
+  RowTimes times_;
+};
+
+// A ground-truth trajectory "t_s,x_m,y_m,yaw_rad", read row by row.
+class TrajectoryLogReader : public CsvVisitor {
+ public:
+  TrajectoryLogReader(std::vector<TrajectorySample>* trajectory,
+                      std::vector<std::string>* warnings)
+      : trajectory_(trajectory), warnings_(warnings) {}
+
+  bool OnHeader(const CsvTable& table,
+                size_t max_rows,
+                std::string* error) override {
+    if (!FindLogColumns(table, kNames, &columns_, warnings_, error)) {
+      return false;
+    }
+    if (std::find(columns_.begin(), columns_.end(), -1) != columns_.end()) {
+      *error = CsvHeaderMismatch(table, kNames) + " (columns in any order)";
+      return false;
+    }
+    trajectory_->reserve(max_rows);
+    return true;
+  }
+
+  bool OnRow(const CsvTable& table,
+             int line,
+             const std::vector<std::string_view>& fields,
+             std::string* error) override {
+    TrajectorySample sample;
+    double* values[] = {&sample.t_s,
+                        &sample.T_o_b.x_m,
+                        &sample.T_o_b.y_m,
+                        &sample.T_o_b.yaw_rad};
+    for (size_t i = 0; i < kNames.size(); ++i) {
+      if (!CsvFieldFiniteDouble(table,
+                                line,
+                                fields[static_cast<size_t>(columns_[i])],
+                                kNames[i],
+                                values[i],
+                                error)) {
+        return false;
+      }
+    }
+    times_.Add(table, line, sample.t_s);
+    trajectory_->push_back(sample);
+    return true;
+  }
+
+  bool OnEnd(const CsvTable& table, std::string* error) override {
+    return times_.Check(table, error);
+  }
+
+ private:
+  const std::vector<std::string> kNames = {"t_s", "x_m", "y_m", "yaw_rad"};
+  std::vector<TrajectorySample>* const trajectory_;
+  std::vector<std::string>* const warnings_;
+  std::vector<int> columns_;
+  RowTimes times_;
+};
+
+}  // namespace
+
 bool ReadEncoderLog(const std::string& path,
                     const RunLogOptions& options,
                     std::vector<EncoderSample>* log,
                     std::vector<std::string>* warnings,
                     std::string* error) {
-  CsvTable table;
-  std::vector<int> found;
-  EncoderColumns columns;
-  if (!ReadLogTable(
-          path,
-          options,
-          {"t_s", "left_ticks", "right_ticks", "left_rad", "right_rad"},
-          &table,
-          &found,
-          warnings,
-          error) ||
-      !FindEncoderColumns(table, found, &columns, error)) {
-    return false;
-  }
-  if (columns.radians && !(options.counts_per_rev > 0.0)) {
-    *error = path + ": left_rad/right_rad: wheel angles need counts_per_rev";
-    return false;
-  }
-  const double counts_per_rev = columns.radians ? options.counts_per_rev : 0.0;
-  // Angles do not wrap.
-  const int counter_bits = columns.radians ? 0 : options.counter_bits;
   log->clear();
-  log->reserve(table.rows.size());
-  std::vector<double> times;
-  times.reserve(table.rows.size());
-  int64_t raw_left = 0;
-  int64_t raw_right = 0;
-  for (const CsvRow& row : table.rows) {
-    EncoderSample sample;
-    int64_t left = 0;
-    int64_t right = 0;
-    if (!CsvFiniteDouble(table, row, columns.t_s, "t_s", &sample.t_s, error) ||
-        !ReadWheelCount(
-            table, row, columns.left, counts_per_rev, &left, error) ||
-        !ReadWheelCount(
-            table, row, columns.right, counts_per_rev, &right, error) ||
-        !AppendCounts(table,
-                      row,
-                      counter_bits,
-                      left,
-                      right,
-                      &raw_left,
-                      &raw_right,
-                      sample,
-                      log,
-                      error)) {
-      return false;
-    }
-    times.push_back(sample.t_s);
-  }
-  return CheckTimes(table, times, error);
+  EncoderLogReader reader(options, log, warnings);
+  return ScanCsvFile(path, LogCsvOptions(options), &reader, error);
 }
 
 bool ReadTrajectoryLog(const std::string& path,
@@ -232,33 +355,9 @@ bool ReadTrajectoryLog(const std::string& path,
                        std::vector<TrajectorySample>* trajectory,
                        std::vector<std::string>* warnings,
                        std::string* error) {
-  const std::vector<std::string> names = {"t_s", "x_m", "y_m", "yaw_rad"};
-  CsvTable table;
-  std::vector<int> c;
-  if (!ReadLogTable(path, options, names, &table, &c, warnings, error)) {
-    return false;
-  }
-  if (std::find(c.begin(), c.end(), -1) != c.end()) {
-    *error = CsvHeaderMismatch(table, names) + " (columns in any order)";
-    return false;
-  }
   trajectory->clear();
-  trajectory->reserve(table.rows.size());
-  std::vector<double> times;
-  times.reserve(table.rows.size());
-  for (const CsvRow& row : table.rows) {
-    TrajectorySample sample;
-    if (!CsvFiniteDouble(table, row, c[0], "t_s", &sample.t_s, error) ||
-        !CsvFiniteDouble(table, row, c[1], "x_m", &sample.T_o_b.x_m, error) ||
-        !CsvFiniteDouble(table, row, c[2], "y_m", &sample.T_o_b.y_m, error) ||
-        !CsvFiniteDouble(
-            table, row, c[3], "yaw_rad", &sample.T_o_b.yaw_rad, error)) {
-      return false;
-    }
-    times.push_back(sample.t_s);
-    trajectory->push_back(sample);
-  }
-  return CheckTimes(table, times, error);
+  TrajectoryLogReader reader(trajectory, warnings);
+  return ScanCsvFile(path, LogCsvOptions(options), &reader, error);
 }
 
 }  // namespace odocal::internal

@@ -1,0 +1,62 @@
+// The one CSV scanner of odocal: a single pass over the bytes of a file that
+// checks them (io/csv.h lists what is accepted and refused) and hands each
+// row to a visitor as views of its fields, without a string per line or per
+// field. ParseCsv and ReadCsvFile (io/csv.h) build a CsvTable on it; the run
+// logs (io/run_logs.h) parse their numbers straight from the views.
+//
+// Errors are the same, and in the same precedence, as when the file is first
+// checked for binary data as a whole, then split into rows, then the rows
+// read: after the first error the scan goes on only to look for an error of
+// a kind that would have been found before it (binary data anywhere; a
+// ragged row or a blank line after a header or field error).
+#ifndef ODOCAL_IO_CSV_SCAN_H_
+#define ODOCAL_IO_CSV_SCAN_H_
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "odocal/io/csv.h"
+
+namespace odocal::internal {
+
+class CsvVisitor {
+ public:
+  virtual ~CsvVisitor() = default;
+  // Called once, before the first row: 'table' holds the file name, the
+  // header (empty without one), its line and show_excerpts, no rows.
+  // 'max_rows' bounds the number of rows that follow (CsvOptions::count_rows;
+  // 0 when not counted). False with 'error' stops the reading.
+  virtual bool OnHeader(const CsvTable& table,
+                        size_t max_rows,
+                        std::string* error) = 0;
+  // One row of the header's width; 'fields' (trimmed) are valid during the
+  // call only.
+  virtual bool OnRow(const CsvTable& table,
+                     int line,
+                     const std::vector<std::string_view>& fields,
+                     std::string* error) = 0;
+  // After the last row, when the file and every row were accepted.
+  virtual bool OnEnd(const CsvTable& table, std::string* error) = 0;
+};
+
+// Scans 'content' (the bytes of the file called 'file').
+bool ScanCsv(std::string_view content,
+             const std::string& file,
+             const CsvOptions& options,
+             CsvVisitor* visitor,
+             std::string* error);
+
+// Scans the regular file at 'path' in blocks of 1 MiB (a line longer than
+// that grows the block): its memory does not grow with the file. Refuses the
+// file as ReadBoundedFile does (missing, not regular, unreadable, larger than
+// options.max_bytes).
+bool ScanCsvFile(const std::string& path,
+                 const CsvOptions& options,
+                 CsvVisitor* visitor,
+                 std::string* error);
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_IO_CSV_SCAN_H_
