@@ -8,6 +8,7 @@
 
 #include "gtest/gtest.h"
 #include "odocal/methods.h"
+#include "odocal/simulation.h"
 #include "odocal/track_design.h"
 
 namespace odocal::internal {
@@ -87,6 +88,63 @@ TEST(RunTrial, NoiseFreeRefinementRecoversTheTruthInMethodOrder) {
   EXPECT_NEAR(outcome.methods[1].e_d, options.errors.e_d, kSolverTolerance);
   // The closed form is biased (CONVENTIONS §8) and so differs.
   EXPECT_NE(outcome.methods[0].e_b, outcome.methods[1].e_b);
+}
+
+// The dataset of a trial from its side's shared noise-free simulation is
+// SimulateUmbmark's with that trial's options, bit for bit (the truth here is
+// the simulator itself, called directly with the trial's seed), on two
+// sides with Table-1 end noise, and with slip (nothing shared) too.
+TEST(SimulateTrial, IsSimulateUmbmarkOfTheTrialBitForBit) {
+  for (double slip_std : {0.0, 0.002}) {
+    DesignOptions options;
+    options.slip_std = slip_std;
+    options.runs_per_direction = 3;
+    for (double side_m : {1.0, 4.0}) {
+      const SideSimulation side = SimulateSide(options, side_m);
+      EXPECT_EQ(side.shared, slip_std == 0.0);
+      for (int trial : {0, 1, 7}) {
+        SimulationOptions sim;
+        sim.nominal = options.robot;
+        sim.errors = options.errors;
+        sim.diameter_model = options.diameter_model;
+        sim.side_m = side_m;
+        sim.runs_per_direction = options.runs_per_direction;
+        sim.speed_mps = options.speed_mps;
+        sim.dt_s = options.dt_s;
+        sim.slip_std = slip_std;
+        sim.endpoint_std_m = options.noise.EndpointStdM(side_m);
+        sim.yaw_std_rad = -1.0;
+        sim.seed = TrialSeed(options.seed, side_m, trial);
+        Dataset expected;
+        ASSERT_TRUE(SimulateUmbmark(sim, &expected, nullptr));
+        Dataset actual;
+        std::string error;
+        ASSERT_TRUE(SimulateTrial(options, side, trial, &actual, &error))
+            << error;
+        EXPECT_EQ(actual.has_measurement, expected.has_measurement);
+        EXPECT_EQ(actual.measurement.position_std_m,
+                  expected.measurement.position_std_m);
+        EXPECT_EQ(actual.measurement.yaw_std_rad,
+                  expected.measurement.yaw_std_rad);
+        ASSERT_EQ(actual.runs.size(), expected.runs.size());
+        for (size_t r = 0; r < actual.runs.size(); ++r) {
+          const DatasetRun& a = actual.runs[r];
+          const DatasetRun& e = expected.runs[r];
+          EXPECT_EQ(a.id, e.id);
+          EXPECT_EQ(a.direction, e.direction);
+          EXPECT_EQ(a.end.x_m, e.end.x_m) << side_m << " " << trial << " " << r;
+          EXPECT_EQ(a.end.y_m, e.end.y_m);
+          EXPECT_EQ(a.end.yaw_rad, e.end.yaw_rad);
+          EXPECT_EQ(a.has_end_yaw, e.has_end_yaw);
+          ASSERT_EQ(a.encoders.size(), e.encoders.size());
+          for (size_t k = 0; k < a.encoders.size(); ++k) {
+            EXPECT_EQ(a.encoders[k].left_ticks, e.encoders[k].left_ticks);
+            EXPECT_EQ(a.encoders[k].right_ticks, e.encoders[k].right_ticks);
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(RunMonteCarlo, ReducesInTrialOrderForAnyNumberOfJobs) {

@@ -16,6 +16,7 @@
 #define ODOCAL_CORE_COUNT_INCREMENTS_H_
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "odocal/core/diff_drive_kinematics.h"
@@ -81,23 +82,46 @@ inline std::vector<CountIncrement> MergeProportionalIncrements(
 // of same-curvature increments summed, as MergeProportionalIncrements does,
 // in one pass over the samples and without storing them: the integrated pose
 // is that of the per-sample increments (see the file comment). Zero
-// increments disappear.
+// increments disappear. The test is exact in integers: l_a r_b == r_a l_b in
+// 128 bits and a positive dot product; a difference or a sum beyond int64
+// is stepped on its own (as a double).
 template <typename Step>
 void ForEachMergedIncrement(const std::vector<EncoderSample>& log, Step step) {
-  CountIncrement pending;
+  int64_t left = 0;  // The pending arc, in counts.
+  int64_t right = 0;
+  const auto flush = [&] {
+    if (left != 0 || right != 0)
+      step(CountIncrement{double(left), double(right)});
+  };
   for (size_t i = 1; i < log.size(); ++i) {
-    const CountIncrement increment{
-        double(log[i].left_ticks - log[i - 1].left_ticks),
-        double(log[i].right_ticks - log[i - 1].right_ticks)};
-    if (SameCurvature(pending, increment)) {
-      pending.left += increment.left;
-      pending.right += increment.right;
+    int64_t dl = 0;
+    int64_t dr = 0;
+    if (__builtin_sub_overflow(log[i].left_ticks, log[i - 1].left_ticks, &dl) ||
+        __builtin_sub_overflow(
+            log[i].right_ticks, log[i - 1].right_ticks, &dr)) {
+      flush();
+      left = right = 0;
+      step(CountIncrement{
+          double(log[i].left_ticks) - double(log[i - 1].left_ticks),
+          double(log[i].right_ticks) - double(log[i - 1].right_ticks)});
+      continue;
+    }
+    const bool parallel = (left == 0 && right == 0) || (dl == 0 && dr == 0) ||
+                          (__int128{left} * dr == __int128{right} * dl &&
+                           __int128{left} * dl + __int128{right} * dr > 0);
+    int64_t sum_left = 0;
+    int64_t sum_right = 0;
+    if (parallel && !__builtin_add_overflow(left, dl, &sum_left) &&
+        !__builtin_add_overflow(right, dr, &sum_right)) {
+      left = sum_left;
+      right = sum_right;
     } else {
-      step(pending);
-      pending = increment;
+      flush();
+      left = dl;
+      right = dr;
     }
   }
-  if (pending.left != 0.0 || pending.right != 0.0) step(pending);
+  flush();
 }
 
 // The cumulative counts of 'log' at time t_s, linear between samples, clamped

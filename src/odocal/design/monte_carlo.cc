@@ -1,11 +1,14 @@
 #include "odocal/design/monte_carlo.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "odocal/dataset.h"
 #include "odocal/refinement.h"
 #include "odocal/simulation.h"
+#include "odocal/util/fail.h"
 #include "odocal/util/ordered_parallel.h"
 
 namespace odocal::internal {
@@ -86,15 +89,58 @@ uint64_t TrialSeed(uint64_t seed, double side_m, int trial) {
   return Mix64(Mix64(Mix64(seed) ^ side_bits) ^ static_cast<uint64_t>(trial));
 }
 
+SideSimulation SimulateSide(const DesignOptions& options, double side_m) {
+  SideSimulation side;
+  side.side_m = side_m;
+  if (options.slip_std > 0.0) return side;  // Every trial slips its own way.
+  SimulationOptions sim = TrialSimulation(options, side_m, 0);
+  sim.endpoint_std_m = 0.0;
+  sim.yaw_std_rad = -1.0;
+  side.shared = SimulateUmbmark(sim, &side.noise_free, &side.error);
+  return side;
+}
+
+bool SimulateTrial(const DesignOptions& options,
+                   const SideSimulation& side,
+                   int trial,
+                   Dataset* dataset,
+                   std::string* error) {
+  const SimulationOptions sim = TrialSimulation(options, side.side_m, trial);
+  if (!side.shared) {
+    if (!side.error.empty()) return Fail(error, side.error);
+    return SimulateUmbmark(sim, dataset, error);
+  }
+  // SimulateUmbmark without slip: the noise-free ends, then per run (CW runs
+  // first, in order) the noise on x and y, and on yaw when measured, drawn
+  // in this order from one generator seeded with the trial's seed.
+  *dataset = side.noise_free;
+  dataset->has_measurement = sim.endpoint_std_m > 0.0 || sim.yaw_std_rad > 0.0;
+  dataset->measurement.position_std_m = sim.endpoint_std_m;
+  dataset->measurement.yaw_std_rad = std::max(0.0, sim.yaw_std_rad);
+  std::mt19937_64 rng(sim.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (DatasetRun& run : dataset->runs) {
+    if (sim.endpoint_std_m > 0.0) {
+      run.end.x_m += sim.endpoint_std_m * normal(rng);
+      run.end.y_m += sim.endpoint_std_m * normal(rng);
+    }
+    if (sim.yaw_std_rad >= 0.0) {
+      run.has_end_yaw = true;
+      if (sim.yaw_std_rad > 0.0)
+        run.end.yaw_rad += sim.yaw_std_rad * normal(rng);
+    }
+  }
+  return true;
+}
+
 TrialOutcome RunTrial(const DesignOptions& options,
                       const std::vector<Method>& methods,
-                      double side_m,
+                      const SideSimulation& side,
                       int trial) {
   TrialOutcome outcome;
   Dataset dataset;
   std::string error;
-  if (!SimulateUmbmark(
-          TrialSimulation(options, side_m, trial), &dataset, &error)) {
+  if (!SimulateTrial(options, side, trial, &dataset, &error)) {
     outcome.methods.resize(methods.size());
     for (MethodOutcome& out : outcome.methods) out.error = error;
     return outcome;
@@ -104,6 +150,13 @@ TrialOutcome RunTrial(const DesignOptions& options,
     outcome.methods.push_back(RunMethod(options, method, inputs));
   }
   return outcome;
+}
+
+TrialOutcome RunTrial(const DesignOptions& options,
+                      const std::vector<Method>& methods,
+                      double side_m,
+                      int trial) {
+  return RunTrial(options, methods, SimulateSide(options, side_m), trial);
 }
 
 void MethodStatsAccumulator::Add(const MethodOutcome& outcome) {
@@ -152,9 +205,13 @@ std::vector<std::vector<MethodStats>> RunMonteCarlo(
   std::vector<MethodStatsAccumulator> side_sums;  // Of the current side.
   // Pair i is trial i % trials of side i / trials: consumed in this order,
   // every side's sums are added in trial order.
+  // The per-side invariants, once per side (not per trial).
+  std::vector<SideSimulation> sides;
+  for (double side_m : options.sides_m) {
+    sides.push_back(SimulateSide(options, side_m));
+  }
   const auto compute = [&](size_t i) {
-    return RunTrial(
-        options, methods, options.sides_m[i / trials], int(i % trials));
+    return RunTrial(options, methods, sides[i / trials], int(i % trials));
   };
   const auto consume = [&](size_t i, TrialOutcome outcome) {
     if (i % trials == 0) {

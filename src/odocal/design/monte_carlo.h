@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "odocal/dataset.h"
 #include "odocal/methods.h"
 #include "odocal/track_design.h"
 
@@ -40,6 +41,33 @@ struct TrialOutcome {
 TrialOutcome RunTrial(const DesignOptions& options,
                       const std::vector<Method>& methods,
                       double side_m,
+                      int trial);
+
+// What every trial on one side shares, computed once per side: without slip
+// (options.slip_std == 0) the trials' datasets differ only in the noise on
+// the measured ends, so the side holds the noise-free simulation (commanded
+// counts and true ends of every run); with slip it holds nothing.
+struct SideSimulation {
+  double side_m = 0.0;
+  bool shared = false;  // 'noise_free' holds the side's simulation.
+  Dataset noise_free;
+  std::string error;  // Set when the side cannot be simulated.
+};
+SideSimulation SimulateSide(const DesignOptions& options, double side_m);
+
+// The dataset of trial 'trial' on 'side': the same, bit for bit, as
+// SimulateUmbmark with that trial's options (seed TrialSeed), from the
+// shared simulation when there is one.
+bool SimulateTrial(const DesignOptions& options,
+                   const SideSimulation& side,
+                   int trial,
+                   Dataset* dataset,
+                   std::string* error);
+
+// RunTrial on a side simulated once (SimulateSide).
+TrialOutcome RunTrial(const DesignOptions& options,
+                      const std::vector<Method>& methods,
+                      const SideSimulation& side,
                       int trial);
 
 // The statistics of one method on one side, from its outcomes added in trial

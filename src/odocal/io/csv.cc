@@ -115,6 +115,7 @@ std::string SizeInWords(uint64_t bytes) {
 bool OpenBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::FILE** file,
+                     uint64_t* size,
                      std::string* error) {
   std::error_code status_error;
   const std::filesystem::file_status status =
@@ -133,12 +134,13 @@ bool OpenBoundedFile(const std::string& path,
     return false;
   }
   // The size is checked before reading: a huge file is refused, not read.
-  const uintmax_t size = std::filesystem::file_size(path, status_error);
-  if (!status_error && size > max_bytes) {
-    *error = path + ": file too large (" + std::to_string(size) +
+  const uintmax_t file_size = std::filesystem::file_size(path, status_error);
+  if (!status_error && file_size > max_bytes) {
+    *error = path + ": file too large (" + std::to_string(file_size) +
              " bytes; the limit is " + SizeInWords(max_bytes) + ")";
     return false;
   }
+  *size = status_error ? 0 : file_size;
   *file = std::fopen(path.c_str(), "rb");
   if (*file == nullptr) {
     const int open_errno = errno;
@@ -150,16 +152,15 @@ bool OpenBoundedFile(const std::string& path,
   return true;
 }
 
-bool ReadBoundedFile(const std::string& path,
-                     uint64_t max_bytes,
-                     std::string* content,
-                     std::string* error) {
-  std::FILE* file = nullptr;
-  if (!OpenBoundedFile(path, max_bytes, &file, error)) return false;
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
-                                                               &std::fclose);
-  // Read at most one byte more than the limit, in case the file grew.
+bool ReadOpenFile(const std::string& path,
+                  std::FILE* file,
+                  uint64_t max_bytes,
+                  uint64_t size,
+                  std::string* content,
+                  std::string* error) {
   content->clear();
+  content->reserve(static_cast<size_t>(std::min(size, max_bytes)) + 1);
+  // Read at most one block past the limit, in case the file grew.
   char buffer[1 << 16];
   size_t got = 0;
   while ((got = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
@@ -175,6 +176,18 @@ bool ReadBoundedFile(const std::string& path,
     return false;
   }
   return true;
+}
+
+bool ReadBoundedFile(const std::string& path,
+                     uint64_t max_bytes,
+                     std::string* content,
+                     std::string* error) {
+  std::FILE* file = nullptr;
+  uint64_t size = 0;
+  if (!OpenBoundedFile(path, max_bytes, &file, &size, error)) return false;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
+                                                               &std::fclose);
+  return ReadOpenFile(path, file, max_bytes, size, content, error);
 }
 
 bool ReadCsvFile(const std::string& path,

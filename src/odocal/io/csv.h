@@ -83,11 +83,23 @@ bool ReadBoundedFile(const std::string& path,
 
 // Opens the regular file at 'path' for reading with the refusals of
 // ReadBoundedFile (missing, not regular, unreadable, larger than 'max_bytes'
-// from its size); '*file' is then the caller's to fclose.
+// from its size, which goes to '*size'); '*file' is then the caller's to
+// fclose.
 bool OpenBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::FILE** file,
+                     uint64_t* size,
                      std::string* error);
+
+// Reads the rest of 'file' (opened from 'path', about 'size' bytes) into
+// '*content': "file too large (more than ...)" past 'max_bytes' (the file
+// grew), "cannot read file" on a read error.
+bool ReadOpenFile(const std::string& path,
+                  std::FILE* file,
+                  uint64_t max_bytes,
+                  uint64_t size,
+                  std::string* content,
+                  std::string* error);
 
 // "1 GiB", "1 MiB" or "N bytes".
 std::string SizeInWords(uint64_t bytes);

@@ -10,6 +10,9 @@
 namespace odocal::internal {
 namespace {
 
+// The block in which files are read.
+constexpr size_t kBlockBytes = size_t{1} << 20;
+
 std::string Location(const std::string& file, int line) {
   return file + ":" + std::to_string(line) + ": ";
 }
@@ -266,7 +269,6 @@ bool FeedFile(const std::string& path,
               Scanner* scanner,
               uint64_t* total_bytes,
               std::string* error) {
-  constexpr size_t kBlockBytes = size_t{1} << 20;
   std::unique_ptr<char[]> buffer(new char[kBlockBytes]);
   size_t capacity = kBlockBytes;
   size_t begin = 0;  // Start of the bytes not handled yet.
@@ -318,7 +320,6 @@ bool FeedFile(const std::string& path,
 // The number of "\n" in the rest of 'file', which is then rewound: a bound
 // on the rows, read in blocks like the scan.
 size_t CountLines(std::FILE* file) {
-  constexpr size_t kBlockBytes = size_t{1} << 20;
   std::unique_ptr<char[]> buffer(new char[kBlockBytes]);
   size_t lines = 0;
   size_t got = 0;
@@ -357,9 +358,19 @@ bool ScanCsvFile(const std::string& path,
                  CsvVisitor* visitor,
                  std::string* error) {
   std::FILE* file = nullptr;
-  if (!OpenBoundedFile(path, options.max_bytes, &file, error)) return false;
+  uint64_t size = 0;
+  if (!OpenBoundedFile(path, options.max_bytes, &file, &size, error)) {
+    return false;
+  }
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
                                                                &std::fclose);
+  // A file of less than a block is read in one go and scanned in memory:
+  // one read, no line count from the disk.
+  if (size < kBlockBytes) {
+    std::string content;
+    return ReadOpenFile(path, file, options.max_bytes, size, &content, error) &&
+           ScanCsv(content, path, options, visitor, error);
+  }
   const size_t max_rows = options.count_rows ? CountLines(file) + 1 : 0;
   Scanner scanner(path, options, visitor, max_rows);
   uint64_t total_bytes = 0;
