@@ -281,6 +281,13 @@ class EncoderLogReader : public CsvVisitor {
   RowTimes times_;
 };
 
+// The columns of a ground-truth trajectory, in the order of its samples.
+const std::vector<std::string>& TrajectoryColumns() {
+  static const std::vector<std::string>* const columns =
+      new std::vector<std::string>{"t_s", "x_m", "y_m", "yaw_rad"};
+  return *columns;
+}
+
 // A ground-truth trajectory "t_s,x_m,y_m,yaw_rad", read row by row.
 class TrajectoryLogReader : public CsvVisitor {
  public:
@@ -291,11 +298,13 @@ class TrajectoryLogReader : public CsvVisitor {
   bool OnHeader(const CsvTable& table,
                 size_t max_rows,
                 std::string* error) override {
-    if (!FindLogColumns(table, kNames, &columns_, warnings_, error)) {
+    if (!FindLogColumns(
+            table, TrajectoryColumns(), &columns_, warnings_, error)) {
       return false;
     }
     if (std::find(columns_.begin(), columns_.end(), -1) != columns_.end()) {
-      *error = CsvHeaderMismatch(table, kNames) + " (columns in any order)";
+      *error = CsvHeaderMismatch(table, TrajectoryColumns()) +
+               " (columns in any order)";
       return false;
     }
     trajectory_->reserve(max_rows);
@@ -311,11 +320,11 @@ class TrajectoryLogReader : public CsvVisitor {
                         &sample.T_o_b.x_m,
                         &sample.T_o_b.y_m,
                         &sample.T_o_b.yaw_rad};
-    for (size_t i = 0; i < kNames.size(); ++i) {
+    for (size_t i = 0; i < TrajectoryColumns().size(); ++i) {
       if (!CsvFieldFiniteDouble(table,
                                 line,
                                 fields[static_cast<size_t>(columns_[i])],
-                                kNames[i],
+                                TrajectoryColumns()[i],
                                 values[i],
                                 error)) {
         return false;
@@ -331,7 +340,6 @@ class TrajectoryLogReader : public CsvVisitor {
   }
 
  private:
-  const std::vector<std::string> kNames = {"t_s", "x_m", "y_m", "yaw_rad"};
   std::vector<TrajectorySample>* const trajectory_;
   std::vector<std::string>* const warnings_;
   std::vector<int> columns_;
