@@ -8,6 +8,7 @@
 //   BM_LoadDatasetPeak/N    one load in a forked child: the peak resident set
 //                           above that of a 1 000-sample load, per sample
 //                           (counter "peak_bytes_per_sample").
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -79,8 +80,11 @@ BENCHMARK(BM_LoadDataset)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond);
 
-// The peak resident set (KiB) of a child process that loads 'dir'.
+// The peak resident set (KiB) of a child process that loads 'dir'. The
+// heap that earlier benchmarks freed is returned first: a child would start
+// with it resident and load into it without growing.
 int64_t PeakKiBOfLoad(const std::string& dir) {
+  ::malloc_trim(0);
   const pid_t pid = ::fork();
   if (pid == 0) {
     odocal::Dataset dataset;

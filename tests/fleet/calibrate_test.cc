@@ -162,16 +162,23 @@ TEST(Calibrate, BorensteinMeasureBeforeAndAfterFollowsFirstOrderTheory) {
 TEST(Calibrate, TheTrueRobotLeavesNoSystematicError) {
   // Consistency of "after": with E_b = E_d = 1 in truth, every closed form
   // returns 1 (zero return errors, nothing to correct) and the predicted
-  // measure after correction is exactly zero.
+  // measure after correction is zero, to rounding: the simulator steps each
+  // sample, the odometry one arc per run of same-curvature samples
+  // (core/count_increments.h), the same arcs in another grouping, ~1e-16
+  // relative per step over the ~200 steps of a 2 m square, < 1e-13 m.
+  // kRounding_m = 1e-12 m (and 1e-12 on the ratios, which are return errors
+  // over 4 L = 8 m) leaves a factor 10.
+  constexpr double kRounding_m = 1e-12;
+  constexpr double kRatioRounding = 1e-12;
   CalibrationResult result;
   std::string error;
   ASSERT_TRUE(Calibrate(
       SimulateSquare(2.0, 1.0, 1.0), CalibrationOptions(), &result, &error));
-  EXPECT_EQ(result.before->e_max_syst_m, 0.0);
+  EXPECT_NEAR(result.before->e_max_syst_m, 0.0, kRounding_m);
   for (const MethodEstimate& estimate : result.estimates) {
-    EXPECT_EQ(estimate.e_b, 1.0);
-    EXPECT_EQ(estimate.e_d, 1.0);
-    EXPECT_EQ(estimate.after->e_max_syst_m, 0.0);
+    EXPECT_NEAR(estimate.e_b, 1.0, kRatioRounding) << estimate.method;
+    EXPECT_NEAR(estimate.e_d, 1.0, kRatioRounding) << estimate.method;
+    EXPECT_NEAR(estimate.after->e_max_syst_m, 0.0, kRounding_m);
   }
 }
 

@@ -108,10 +108,15 @@ TEST(SimulateUmbmark, NoiseFreeTruthEqualsTheTrueOdometryOfTheCounts) {
               1.02,
               1e-15);
   EXPECT_NEAR(actual.MeanDiameterM(), 0.150, 1e-15);
+  // The simulator steps each sample, IntegrateOdometry one arc per run of
+  // same-curvature samples (core/count_increments.h): the same arcs in
+  // another grouping, ~1e-16 relative per step over the ~200 steps of a 4 m
+  // square, < 1e-13 m; kRounding_m leaves a factor 10.
+  constexpr double kRounding_m = 1e-12;
   for (const DatasetRun& run : dataset.runs) {
     const Pose2 truth = IntegrateOdometry(actual, run.encoders);
-    EXPECT_EQ(run.end.x_m, truth.x_m);
-    EXPECT_EQ(run.end.y_m, truth.y_m);
+    EXPECT_NEAR(run.end.x_m, truth.x_m, kRounding_m);
+    EXPECT_NEAR(run.end.y_m, truth.y_m, kRounding_m);
     EXPECT_FALSE(run.has_end_yaw);
   }
 }

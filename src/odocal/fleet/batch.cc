@@ -51,7 +51,29 @@ BatchItem ErrorItem(BatchItem item,
 
 // The result JSON with "input": path after its "format" and
 // "odocal_version" keys: --resume matches lines to inputs by it.
+// ResultToJson writes those two first, as strings without escapes, so the
+// path goes in after them as text; any other shape is parsed and written
+// again (the same line, slower: a parse of the result per dataset).
 std::string WithInput(const std::string& result_json, const std::string& path) {
+  const std::string input =
+      ",\"input\":" +
+      Json(path).dump(-1, ' ', false, Json::error_handler_t::replace);
+  const std::string head = "{\"format\":\"";
+  const std::string version_key = "\",\"odocal_version\":\"";
+  if (result_json.compare(0, head.size(), head) == 0) {
+    const size_t format_end = result_json.find('"', head.size());
+    const size_t version_end =
+        format_end == std::string::npos ||
+                result_json.compare(
+                    format_end, version_key.size(), version_key) != 0
+            ? std::string::npos
+            : result_json.find('"', format_end + version_key.size());
+    if (version_end != std::string::npos &&
+        result_json.find('\\', head.size()) > version_end) {
+      std::string line = result_json;
+      return line.insert(version_end + 1, input);
+    }
+  }
   const Json parsed = Json::parse(result_json);
   Json line = Json::object();
   for (const char* key : {"format", "odocal_version"}) {
