@@ -164,10 +164,10 @@ TEST(Calibrate, TheTrueRobotLeavesNoSystematicError) {
   // returns 1 (zero return errors, nothing to correct) and the predicted
   // measure after correction is zero, to rounding: the simulator steps each
   // sample, the odometry one arc per run of same-curvature samples
-  // (core/count_increments.h), the same arcs in another grouping, ~1e-16
-  // relative per step over the ~200 steps of a 2 m square, < 1e-13 m.
-  // kRounding_m = 1e-12 m (and 1e-12 on the ratios, which are return errors
-  // over 4 L = 8 m) leaves a factor 10.
+  // (core/count_increments.h), the same arcs in another grouping: ~1e-16 x
+  // 2 m of rounding per step over the ~470 samples of a 2 m square, at most
+  // 1e-13 m if every rounding adds up (measured 2.4e-14). kRounding_m =
+  // 1e-12 m, and 1e-12 on the ratios (return errors over 4 L = 8 m).
   constexpr double kRounding_m = 1e-12;
   constexpr double kRatioRounding = 1e-12;
   CalibrationResult result;

@@ -110,8 +110,9 @@ TEST(SimulateUmbmark, NoiseFreeTruthEqualsTheTrueOdometryOfTheCounts) {
   EXPECT_NEAR(actual.MeanDiameterM(), 0.150, 1e-15);
   // The simulator steps each sample, IntegrateOdometry one arc per run of
   // same-curvature samples (core/count_increments.h): the same arcs in
-  // another grouping, ~1e-16 relative per step over the ~200 steps of a 4 m
-  // square, < 1e-13 m; kRounding_m leaves a factor 10.
+  // another grouping: ~1e-16 x 4 m of rounding per step over the ~900
+  // samples of a 4 m square, at most 4e-13 m if every rounding adds up
+  // (typically 1e-14); kRounding_m = 1e-12 m is above that bound.
   constexpr double kRounding_m = 1e-12;
   for (const DatasetRun& run : dataset.runs) {
     const Pose2 truth = IntegrateOdometry(actual, run.encoders);
