@@ -14,6 +14,12 @@
 //    group's residuals (docs/refinement.md, "Noise groups").
 //  - Trajectory runs with ground truth: predicted minus measured relative
 //    pose over consecutive segments of the ground truth.
+//
+// Marker offset (RefinementOptions::estimate_marker_offset): the ground
+// truth is read as the pose T_o_m of a motion-capture marker frame m, and
+// T_b_m = (x_m, y_m, yaw_rad) is the constant pose of m in the base frame b
+// (the wheel-axis centre, x forward, y left), one per dataset. The measured
+// base motion of a segment is then T_b_m * T_m0_m1 * T_b_m^-1.
 #ifndef ODOCAL_REFINEMENT_H_
 #define ODOCAL_REFINEMENT_H_
 
@@ -49,6 +55,22 @@ struct ParameterBox {
   double e_b_min = 0.8, e_b_max = 1.25;
   double e_d_min = 0.9, e_d_max = 1.1;
   double e_s_min = 0.8, e_s_max = 1.25;
+};
+
+// The pose T_b_m of the ground-truth marker frame m in the base frame b:
+// lever arm (x_m, y_m) in metres in b, yaw_rad the yaw of m relative to b
+// (CCW positive).
+struct MarkerOffset {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+// The plausible marker offsets; also the Ceres bounds of the offset block
+// (|x_m|, |y_m| <= max_lever_arm_m, |yaw_rad| <= max_yaw_rad).
+struct MarkerOffsetBox {
+  double max_lever_arm_m = 0.5;
+  double max_yaw_rad = 0.2;
 };
 
 // How trajectories with ground truth are cut into segments
@@ -92,6 +114,14 @@ struct RefinementOptions {
   // A parameter pair whose |correlation| exceeds this is reported as a weak
   // direction (RefinementResult::weak_direction).
   double weak_correlation = 0.99;
+  // Estimate the constant marker offset T_b_m of the ground truth as a
+  // nuisance parameter block (trajectory segments only; docs/refinement.md,
+  // "Marker offset"). It is held at 0, with the reason, when the data cannot
+  // separate it: a correlation above weak_correlation with E_b, E_d, E_s or
+  // between its own components, a singular or unusable fit with it, an
+  // estimate on the bound of marker_box or a std above a quarter of it.
+  bool estimate_marker_offset = false;
+  MarkerOffsetBox marker_box;
   // 0: silent. >= 1: per-iteration Ceres logging and one line per solve,
   // under glog VLOG(1) (visible with --v=1). >= 2: the Ceres full report.
   int verbosity = 0;
@@ -153,6 +183,20 @@ struct RefinementResult {
   // every direction is determined).
   double max_correlation = 0.0;
   std::string weak_direction;
+
+  // The marker offset (RefinementOptions::estimate_marker_offset). With
+  // marker_offset_estimated: the estimate, its stds, its 3 x 3 covariance
+  // (x_m, y_m, yaw_rad; m^2, m rad, rad^2) and its cross-covariance with the
+  // estimated error parameters (rows as 'covariance', columns x_m, y_m,
+  // yaw_rad), from the same inverse information as 'covariance' (which is
+  // marginal over the offset). Otherwise all zero and empty, and
+  // marker_offset_reason says why it was held at 0 when it was asked for.
+  bool marker_offset_estimated = false;
+  std::string marker_offset_reason;
+  MarkerOffset marker_offset;
+  MarkerOffset marker_offset_std;
+  Eigen::MatrixXd marker_offset_covariance;
+  Eigen::MatrixXd marker_offset_cross_covariance;
 
   // Goodness of fit, only when every noise group's std is known and there is
   // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile

@@ -1,5 +1,6 @@
 #include "odocal/refine/covariance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,6 +9,7 @@
 
 #include "Eigen/Dense"
 #include "ceres/ceres.h"
+#include "odocal/refine/residuals/marker_offset_residual.h"
 
 namespace odocal::internal {
 namespace {
@@ -46,8 +48,10 @@ std::string ActiveBound(const double* params,
   return "";
 }
 
-// The tangent-space covariance at the problem's current point, unscaled;
-// false when Ceres finds the Jacobian rank deficient or cannot evaluate it.
+// The tangent-space covariance at the problem's current point, unscaled, of
+// the error parameters and, when the problem has it, the marker offset (in
+// that order); false when Ceres finds the Jacobian rank deficient or cannot
+// evaluate it.
 bool CeresCovariance(RefinementState* state,
                      int num_parameters,
                      Eigen::MatrixXd* covariance) {
@@ -63,21 +67,102 @@ bool CeresCovariance(RefinementState* state,
   if (!state->problem->EvaluateJacobian(&jacobian)) return false;
   ceres::Covariance ceres_covariance(options);
   const double* params = state->problem->params();
-  Eigen::Matrix<double, kNumErrorParams, kNumErrorParams, Eigen::RowMajor> c;
-  const std::vector<std::pair<const double*, const double*>> blocks = {
+  const double* offset = state->problem->marker_offset();
+  const bool with_offset = state->problem->has_marker_offset();
+  std::vector<std::pair<const double*, const double*>> blocks = {
       {params, params}};
-  if (!ceres_covariance.Compute(blocks, state->problem->problem()) ||
-      !ceres_covariance.GetCovarianceBlockInTangentSpace(
-          params, params, c.data())) {
+  if (with_offset) {
+    blocks.push_back({params, offset});
+    blocks.push_back({offset, offset});
+  }
+  if (!ceres_covariance.Compute(blocks, state->problem->problem())) {
     return false;
   }
-  // The tangent block is num_parameters x num_parameters, row-major.
-  *covariance = Eigen::Map<
-      const Eigen::
-          Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      c.data(), num_parameters, num_parameters);
+  const int p = num_parameters;
+  const int q = with_offset ? kNumMarkerOffsetParams : 0;
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // Tangent blocks: p x p, p x q, q x q, row-major.
+  RowMajor ee(p, p), eo(p, std::max(q, 1)), oo(std::max(q, 1), std::max(q, 1));
+  if (!ceres_covariance.GetCovarianceBlockInTangentSpace(
+          params, params, ee.data())) {
+    return false;
+  }
+  if (with_offset && (!ceres_covariance.GetCovarianceBlockInTangentSpace(
+                          params, offset, eo.data()) ||
+                      !ceres_covariance.GetCovarianceBlockInTangentSpace(
+                          offset, offset, oo.data()))) {
+    return false;
+  }
+  covariance->resize(p + q, p + q);
+  covariance->topLeftCorner(p, p) = ee;
+  if (with_offset) {
+    covariance->topRightCorner(p, q) = eo;
+    covariance->bottomLeftCorner(q, p) = eo.transpose();
+    covariance->bottomRightCorner(q, q) = oo;
+  }
   // A zero Jacobian passes the ratio test (0/0) with an infinite inverse.
   return covariance->allFinite();
+}
+
+// The covariance of every estimated parameter: 'covariance', then the
+// marker offset when estimated.
+Eigen::MatrixXd JointCovariance(const RefinementResult& out) {
+  if (out.marker_offset_covariance.size() == 0) return out.covariance;
+  const int p = int(out.covariance.rows());
+  const int q = kNumMarkerOffsetParams;
+  Eigen::MatrixXd joint(p + q, p + q);
+  joint.topLeftCorner(p, p) = out.covariance;
+  joint.topRightCorner(p, q) = out.marker_offset_cross_covariance;
+  joint.bottomLeftCorner(q, p) = out.marker_offset_cross_covariance.transpose();
+  joint.bottomRightCorner(q, q) = out.marker_offset_covariance;
+  return joint;
+}
+
+// The names of JointCovariance's rows.
+const char* ParameterName(int num_parameters, int i) {
+  static constexpr const char* kErrorNames[kNumErrorParams] = {
+      "E_b", "E_d", "E_s"};
+  static constexpr const char* kOffsetNames[kNumMarkerOffsetParams] = {
+      "marker x_m", "marker y_m", "marker yaw_rad"};
+  return i < num_parameters ? kErrorNames[i] : kOffsetNames[i - num_parameters];
+}
+
+// The most correlated pair (i < j) of 'c' with j >= min_j.
+struct Correlation {
+  double value = 0.0;
+  int i = 0;
+  int j = 0;
+};
+
+Correlation LargestCorrelation(const Eigen::MatrixXd& c, int min_j) {
+  Correlation worst;
+  for (int j = std::max(1, min_j); j < c.rows(); ++j) {
+    for (int i = 0; i < j; ++i) {
+      const double scale = std::sqrt(c(i, i) * c(j, j));
+      if (!(scale > 0.0)) continue;
+      const double correlation = c(i, j) / scale;
+      if (std::abs(correlation) > std::abs(worst.value)) {
+        worst = {correlation, i, j};
+      }
+    }
+  }
+  return worst;
+}
+
+std::string CorrelationText(const Correlation& worst,
+                            int num_parameters,
+                            double weak_correlation) {
+  char buffer[200];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "%s and %s are correlated %.4f (|corr| > %.3g): the data "
+                "determine only a combination of the two",
+                ParameterName(num_parameters, worst.i),
+                ParameterName(num_parameters, worst.j),
+                worst.value,
+                weak_correlation);
+  return buffer;
 }
 
 // A 2-sigma interval wider than the whole plausible box: the data do not
@@ -152,10 +237,21 @@ void EstimateCovariance(RefinementState* state,
         "the Jacobian at the answer";
     return;
   }
-  out->covariance = out->sigma2 * covariance;
+  covariance *= out->sigma2;
+  const int p = num_parameters;
+  out->covariance = covariance.topLeftCorner(p, p);
   out->e_b_std = std::sqrt(out->covariance(0, 0));
   out->e_d_std = std::sqrt(out->covariance(1, 1));
   if (num_parameters == 3) out->e_s_std = std::sqrt(out->covariance(2, 2));
+  if (covariance.rows() > p) {
+    const int q = kNumMarkerOffsetParams;
+    out->marker_offset_covariance = covariance.bottomRightCorner(q, q);
+    out->marker_offset_cross_covariance = covariance.topRightCorner(p, q);
+    const Eigen::MatrixXd& c = out->marker_offset_covariance;
+    out->marker_offset_std = {std::sqrt(c(kLeverArmX, kLeverArmX)),
+                              std::sqrt(c(kLeverArmY, kLeverArmY)),
+                              std::sqrt(c(kMarkerYaw, kMarkerYaw))};
+  }
   if (!out->usable) return;
   const std::string undetermined =
       UndeterminedParameter(*out, state->options.box, num_parameters);
@@ -168,35 +264,74 @@ void EstimateCovariance(RefinementState* state,
 void FindWeakDirection(int num_parameters,
                        double weak_correlation,
                        RefinementResult* out) {
-  static constexpr const char* kNames[kNumErrorParams] = {"E_b", "E_d", "E_s"};
-  const Eigen::MatrixXd& c = out->covariance;
-  out->max_correlation = 0.0;
+  const Correlation worst = LargestCorrelation(JointCovariance(*out), 0);
+  out->max_correlation = worst.value;
   out->weak_direction.clear();
-  int worst_i = 0, worst_j = 0;
-  for (int i = 0; i < num_parameters; ++i) {
-    for (int j = i + 1; j < num_parameters; ++j) {
-      const double scale = std::sqrt(c(i, i) * c(j, j));
-      if (!(scale > 0.0)) continue;
-      const double correlation = c(i, j) / scale;
-      if (std::abs(correlation) > std::abs(out->max_correlation)) {
-        out->max_correlation = correlation;
-        worst_i = i;
-        worst_j = j;
-      }
+  if (std::abs(worst.value) > weak_correlation) {
+    out->weak_direction =
+        CorrelationText(worst, num_parameters, weak_correlation);
+  }
+}
+
+std::string MarkerOffsetNotSeparable(const RefinementResult& fit,
+                                     int num_parameters,
+                                     const MarkerOffsetBox& box,
+                                     double weak_correlation) {
+  const std::string held = "; held at 0";
+  if (!fit.usable) {
+    return "the fit with the marker offset is not usable (" + fit.reason + ")" +
+           held;
+  }
+  if (fit.marker_offset_covariance.size() == 0) {
+    return "the fit with the marker offset has no covariance" + held;
+  }
+  const struct {
+    const char* name;
+    double value, std, limit;
+  } parts[] = {{"x_m",
+                fit.marker_offset.x_m,
+                fit.marker_offset_std.x_m,
+                box.max_lever_arm_m},
+               {"y_m",
+                fit.marker_offset.y_m,
+                fit.marker_offset_std.y_m,
+                box.max_lever_arm_m},
+               {"yaw_rad",
+                fit.marker_offset.yaw_rad,
+                fit.marker_offset_std.yaw_rad,
+                box.max_yaw_rad}};
+  char buffer[240];
+  for (const auto& part : parts) {
+    // The same rules as the error parameters: on a bound, or a 2-sigma
+    // interval wider than the whole box (2 * limit wide).
+    if (std::abs(part.value) >= part.limit * (1.0 - 1e-9)) {
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    "the marker offset %s = %.6g lies on the bound of "
+                    "RefinementOptions::marker_box (+-%.3g)",
+                    part.name,
+                    part.value,
+                    part.limit);
+      return buffer + held;
+    }
+    if (4.0 * part.std > 2.0 * part.limit) {
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    "the marker offset %s is not determined: its std %.3g is "
+                    "more than a quarter of its box (%.3g wide)",
+                    part.name,
+                    part.std,
+                    2.0 * part.limit);
+      return buffer + held;
     }
   }
-  if (std::abs(out->max_correlation) > weak_correlation) {
-    char buffer[200];
-    std::snprintf(buffer,
-                  sizeof(buffer),
-                  "%s and %s are correlated %.4f (|corr| > %.3g): the data "
-                  "determine only a combination of the two",
-                  kNames[worst_i],
-                  kNames[worst_j],
-                  out->max_correlation,
-                  weak_correlation);
-    out->weak_direction = buffer;
+  const Correlation worst =
+      LargestCorrelation(JointCovariance(fit), num_parameters);
+  if (std::abs(worst.value) > weak_correlation) {
+    return "the marker offset is not separable: " +
+           CorrelationText(worst, num_parameters, weak_correlation) + held;
   }
+  return "";
 }
 
 double ChiSquareQuantile999(int dof) {

@@ -56,6 +56,17 @@ void SetBounds(const ParameterBox& box,
   }
 }
 
+void SetMarkerOffsetBounds(const MarkerOffsetBox& box,
+                           double* marker_offset,
+                           ceres::Problem* problem) {
+  const double limits[kNumMarkerOffsetParams] = {
+      box.max_lever_arm_m, box.max_lever_arm_m, box.max_yaw_rad};
+  for (int i = 0; i < kNumMarkerOffsetParams; ++i) {
+    problem->SetParameterLowerBound(marker_offset, i, -limits[i]);
+    problem->SetParameterUpperBound(marker_offset, i, limits[i]);
+  }
+}
+
 double Clamp(double value, double lo, double hi) {
   return std::min(hi, std::max(lo, value));
 }
@@ -87,20 +98,31 @@ RefinementProblem::RefinementProblem(const Terms& terms,
                        bool use_yaw,
                        double position_std_m,
                        double yaw_std_rad,
-                       double loss_scale) {
+                       double loss_scale,
+                       bool through_marker_offset) {
     const SegmentPrediction* prediction = predictions_->prediction(log);
+    ceres::CostFunction* cost = new SharedSegmentPoseCostFunction(
+        prediction,
+        Measurement(measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad));
+    ceres::CostFunction* raw_cost = new SharedSegmentPoseCostFunction(
+        prediction, Measurement(measured_T_b0_b1, use_yaw, 1.0, 1.0));
+    if (!through_marker_offset) {
+      problem_->AddResidualBlock(cost, MakeLoss(loss.type, loss_scale), params);
+      raw_problem_->AddResidualBlock(raw_cost, nullptr, params);
+      return;
+    }
+    // measured_T_b0_b1 is the marker motion T_m0_m1 here.
     problem_->AddResidualBlock(
-        new SharedSegmentPoseCostFunction(
-            prediction,
-            Measurement(
-                measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad)),
+        new MarkerOffsetSegmentCostFunction(
+            cost, measured_T_b0_b1, 1.0 / position_std_m),
         MakeLoss(loss.type, loss_scale),
-        params);
+        params,
+        marker_offset_);
     raw_problem_->AddResidualBlock(
-        new SharedSegmentPoseCostFunction(
-            prediction, Measurement(measured_T_b0_b1, use_yaw, 1.0, 1.0)),
+        new MarkerOffsetSegmentCostFunction(raw_cost, measured_T_b0_b1, 1.0),
         nullptr,
-        params);
+        params,
+        marker_offset_);
   };
   for (const EndTerm& term : terms.end_terms) {
     add(term.log,
@@ -108,7 +130,8 @@ RefinementProblem::RefinementProblem(const Terms& terms,
         term.use_yaw,
         weights.end_position_std_m,
         weights.end_yaw_std_rad,
-        loss.end_scale);
+        loss.end_scale,
+        /*through_marker_offset=*/false);
   }
   for (const SegmentTerm& term : terms.segments) {
     add(term.log,
@@ -116,9 +139,14 @@ RefinementProblem::RefinementProblem(const Terms& terms,
         /*use_yaw=*/true,
         weights.segment_position_std_m,
         weights.segment_yaw_std_rad,
-        loss.segment_scale);
+        loss.segment_scale,
+        terms.estimate_marker_offset);
   }
   SetBounds(box, terms.estimate_scale, params, problem_.get());
+  has_marker_offset_ = terms.estimate_marker_offset && !terms.segments.empty();
+  if (has_marker_offset_) {
+    SetMarkerOffsetBounds(terms.marker_box, marker_offset_, problem_.get());
+  }
 }
 
 bool RefinementProblem::EvaluateCost(double* cost) {
@@ -218,6 +246,7 @@ Minimum SolveFrom(const double* start,
                   RefinementProblem* problem) {
   double* params = problem->params();
   std::copy(start, start + kNumErrorParams, params);
+  std::fill_n(problem->marker_offset(), kNumMarkerOffsetParams, 0.0);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, problem->problem(), &summary);
   if (verbosity >= 2) {
@@ -228,6 +257,9 @@ Minimum SolveFrom(const double* start,
   }
   Minimum minimum;
   std::copy(params, params + kNumErrorParams, minimum.params);
+  std::copy(problem->marker_offset(),
+            problem->marker_offset() + kNumMarkerOffsetParams,
+            minimum.marker_offset);
   minimum.cost = summary.final_cost;
   minimum.iterations = int(summary.iterations.size()) - 1;
   minimum.termination = summary.termination_type;

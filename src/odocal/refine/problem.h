@@ -16,6 +16,7 @@
 #include "Eigen/Core"
 #include "ceres/ceres.h"
 #include "odocal/dataset.h"
+#include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segment_predictions.h"
 #include "odocal/refine/terms.h"
 #include "odocal/refinement.h"
@@ -34,6 +35,9 @@ class RefinementProblem {
  public:
   // 'params' is the parameter block the solves move (not owned; it must
   // outlive this object). E_s is held constant unless terms.estimate_scale.
+  // With terms.estimate_marker_offset every segment term also takes the
+  // marker offset block marker_offset() (MarkerOffsetSegmentCostFunction),
+  // bounded by terms.marker_box.
   RefinementProblem(const Terms& terms,
                     const Weights& weights,
                     const LossSpec& loss,
@@ -43,6 +47,11 @@ class RefinementProblem {
 
   ceres::Problem* problem() { return problem_.get(); }
   double* params() { return params_; }
+  // The marker offset block T_b_m (residuals/marker_offset_residual.h
+  // layout), owned here; in the problem only with
+  // Terms::estimate_marker_offset, else it stays 0.
+  double* marker_offset() { return marker_offset_; }
+  bool has_marker_offset() const { return has_marker_offset_; }
 
   // Evaluations at the current value of params(); false when Ceres cannot
   // evaluate there (a non-finite residual or Jacobian).
@@ -62,6 +71,8 @@ class RefinementProblem {
   // residuals are the raw predicted - measured errors, exactly.
   std::unique_ptr<ceres::Problem> raw_problem_;
   double* const params_;
+  double marker_offset_[kNumMarkerOffsetParams] = {0.0, 0.0, 0.0};
+  bool has_marker_offset_ = false;
 };
 
 // The robust loss of 'options' at the current weights: the automatic scale
@@ -104,13 +115,15 @@ struct RefinementState {
 // One converged (or not) solve.
 struct Minimum {
   double params[kNumErrorParams] = {1.0, 1.0, 1.0};
+  double marker_offset[kNumMarkerOffsetParams] = {0.0, 0.0, 0.0};
   double cost = 0.0;
   int iterations = 0;
   ceres::TerminationType termination = ceres::FAILURE;
   std::string message;
 };
 
-// Solves from 'start'; leaves problem->params() at the answer.
+// Solves from 'start' (and a zero marker offset); leaves problem->params()
+// and problem->marker_offset() at the answer.
 Minimum SolveFrom(const double* start,
                   const ceres::Solver::Options& solver,
                   int verbosity,

@@ -23,6 +23,9 @@ using internal::Fail;
 constexpr const char* kSquareScaleReason =
     "a closed square does not observe the mean wheel scale (CONVENTIONS "
     "§3): held at 1";
+constexpr const char* kNoSegmentsMarkerReason =
+    "no ground-truth trajectory segments: the marker offset applies to "
+    "motion-capture trajectories only; held at 0";
 
 bool ValidateInput(const Dataset& dataset,
                    const RefinementOptions& options,
@@ -68,7 +71,8 @@ void NotUsable(const std::string& reason,
   out->message = message;
 }
 
-// The answer 'best' and its noise scale.
+// The answer 'best' and its noise scale; 'num_parameters' counts every
+// estimated parameter (the marker offset's too).
 void FillSolution(const internal::RefinementState& state,
                   const internal::Minimum& best,
                   int num_parameters,
@@ -82,6 +86,11 @@ void FillSolution(const internal::RefinementState& state,
   out->message = best.message;
   out->corrected =
       ApplyErrors(state.dataset.robot, {out->e_b, out->e_d, out->e_s});
+  if (state.problem->has_marker_offset()) {
+    out->marker_offset = {best.marker_offset[internal::kLeverArmX],
+                          best.marker_offset[internal::kLeverArmY],
+                          best.marker_offset[internal::kMarkerYaw]};
+  }
   out->noise_estimated = !state.weights.noise_known;
   // Every present group unknown: the common scale of the weights is free and
   // is the residual variance (~1 after the variance components). A known
@@ -127,14 +136,16 @@ void TestFit(const internal::RefinementState& state,
   out->reason = buffer;
 }
 
-// Solves 'terms' (E_s free or held by terms.estimate_scale) into 'out'.
+// Solves 'terms' (E_s free or held by terms.estimate_scale, the marker offset
+// by terms.estimate_marker_offset) into 'out'.
 void SolveTerms(const Dataset& dataset,
                 const RefinementOptions& options,
                 const internal::Terms& terms,
                 const ErrorParams& start,
                 RefinementResult* out) {
   internal::RefinementState state(dataset, options, terms, start);
-  const int num_parameters = terms.estimate_scale ? 3 : 2;
+  const int num_parameters = internal::NumErrorParameters(terms);
+  const int num_estimated = internal::NumEstimatedParameters(terms);
   *out = InitialResult(state, num_parameters);
   const std::string deficiency = internal::StructuralDeficiency(dataset, terms);
   if (!deficiency.empty()) {
@@ -150,6 +161,8 @@ void SolveTerms(const Dataset& dataset,
     return;
   }
   std::copy(state.given, state.given + kNumErrorParams, state.params);
+  std::fill_n(
+      state.problem->marker_offset(), internal::kNumMarkerOffsetParams, 0.0);
   // Not evaluable at the start: the solve from it failed and says so.
   if (!state.problem->EvaluateCost(&out->initial_cost)) out->initial_cost = 0.0;
   out->num_starts = 1;
@@ -163,18 +176,21 @@ void SolveTerms(const Dataset& dataset,
       internal::DistinctMinima(std::move(minima));
   const internal::Minimum& best = distinct.front();
   std::copy(best.params, best.params + kNumErrorParams, state.params);
-  FillSolution(state, best, num_parameters, out);
+  std::copy(best.marker_offset,
+            best.marker_offset + internal::kNumMarkerOffsetParams,
+            state.problem->marker_offset());
+  FillSolution(state, best, num_estimated, out);
   out->reason = internal::UsabilityReason(
       best,
       options.box,
       terms.estimate_scale,
       out->noise_estimated,
-      out->num_residuals - num_parameters,
+      out->num_residuals - num_estimated,
       internal::NoRedundancyReason(state.weights, redundancy));
   out->usable = out->reason.empty();
   internal::EstimateCovariance(&state, num_parameters, out);
   internal::FindWeakDirection(num_parameters, options.weak_correlation, out);
-  TestFit(state, num_parameters, out);
+  TestFit(state, num_estimated, out);
   internal::FindRunnerUp(distinct, num_parameters, out);
 }
 
@@ -200,6 +216,33 @@ std::string ScaleNotObservable(const RefinementResult& fit,
            "); held at 1";
   }
   return "";
+}
+
+// E_s by options.scale (docs/refinement.md): estimated, or held at 1 when
+// the data do not separate it; 'terms' holds the final choice.
+void SolveWithScaleRule(const Dataset& dataset,
+                        const RefinementOptions& options,
+                        const ErrorParams& start,
+                        internal::Terms* terms,
+                        RefinementResult* out) {
+  if (!terms->estimate_scale) {
+    SolveTerms(dataset, options, *terms, start, out);
+    out->e_s_reason = kSquareScaleReason;
+  } else if (options.scale == ScaleMode::kHold) {
+    terms->estimate_scale = false;
+    SolveTerms(dataset, options, *terms, start, out);
+    out->e_s_reason = "held at 1 (ScaleMode::kHold)";
+  } else {
+    SolveTerms(dataset, options, *terms, start, out);
+    const std::string why = ScaleNotObservable(*out, options);
+    if (why.empty()) {
+      out->e_s_observable = true;
+    } else {
+      terms->estimate_scale = false;
+      SolveTerms(dataset, options, *terms, start, out);
+      out->e_s_reason = why;
+    }
+  }
 }
 
 }  // namespace
@@ -276,6 +319,13 @@ bool RefinementOptions::IsValid(std::string* error) const {
       !(weak_correlation > 0.0 && weak_correlation <= 1.0)) {
     return fail("max_scale_correlation, weak_correlation: must be in (0, 1]");
   }
+  if (!(marker_box.max_lever_arm_m > 0.0) ||
+      !std::isfinite(marker_box.max_lever_arm_m) ||
+      !(marker_box.max_yaw_rad > 0.0) || !(marker_box.max_yaw_rad <= M_PI)) {
+    return fail(
+        "marker_box: max_lever_arm_m must be finite and > 0, max_yaw_rad in "
+        "(0, pi]");
+  }
   if (verbosity < 0) return fail("verbosity: must be >= 0");
   return true;
 }
@@ -286,6 +336,12 @@ std::string RefinementResult::BriefReport() const {
   out << "refined: E_b " << e_b << " +- " << e_b_std << ", E_d " << e_d
       << " +- " << e_d_std;
   if (estimated_scale) out << ", E_s " << e_s << " +- " << e_s_std;
+  if (marker_offset_estimated) {
+    out << ", marker offset (" << marker_offset.x_m << " +- "
+        << marker_offset_std.x_m << " m, " << marker_offset.y_m << " +- "
+        << marker_offset_std.y_m << " m, " << marker_offset.yaw_rad << " +- "
+        << marker_offset_std.yaw_rad << " rad)";
+  }
   out << "; cost " << initial_cost << " -> " << final_cost << " in "
       << iterations << " iterations, " << num_starts << " start(s)";
   if (grid_points > 0) out << ", " << grid_points << " grid points";
@@ -307,24 +363,29 @@ bool RefineCalibration(const Dataset& dataset,
   if (!internal::BuildTerms(dataset, options.segmentation, &terms, error)) {
     return false;
   }
+  terms.marker_box = options.marker_box;
+  terms.estimate_marker_offset =
+      options.estimate_marker_offset && !terms.segments.empty();
+  const bool scale_possible = terms.estimate_scale;
   RefinementResult out;
-  if (!terms.estimate_scale) {
-    SolveTerms(dataset, options, terms, start, &out);
-    out.e_s_reason = kSquareScaleReason;
-  } else if (options.scale == ScaleMode::kHold) {
-    terms.estimate_scale = false;
-    SolveTerms(dataset, options, terms, start, &out);
-    out.e_s_reason = "held at 1 (ScaleMode::kHold)";
-  } else {
-    SolveTerms(dataset, options, terms, start, &out);
-    const std::string why = ScaleNotObservable(out, options);
+  SolveWithScaleRule(dataset, options, start, &terms, &out);
+  if (terms.estimate_marker_offset) {
+    const std::string why =
+        internal::MarkerOffsetNotSeparable(out,
+                                           internal::NumErrorParameters(terms),
+                                           options.marker_box,
+                                           options.weak_correlation);
     if (why.empty()) {
-      out.e_s_observable = true;
+      out.marker_offset_estimated = true;
     } else {
-      terms.estimate_scale = false;
-      SolveTerms(dataset, options, terms, start, &out);
-      out.e_s_reason = why;
+      // E_s is decided again without the offset.
+      terms.estimate_scale = scale_possible;
+      terms.estimate_marker_offset = false;
+      SolveWithScaleRule(dataset, options, start, &terms, &out);
+      out.marker_offset_reason = why;
     }
+  } else if (options.estimate_marker_offset) {
+    out.marker_offset_reason = kNoSegmentsMarkerReason;
   }
   if (options.verbosity >= 1) VLOG(1) << out.BriefReport();
   *result = std::move(out);

@@ -9,6 +9,7 @@
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segmentation.h"
 #include "odocal/util/fail.h"
 
@@ -189,6 +190,15 @@ std::string StructuralDeficiency(const Dataset& dataset, const Terms& terms) {
     }
   }
   return "";
+}
+
+int NumErrorParameters(const Terms& terms) {
+  return terms.estimate_scale ? 3 : 2;
+}
+
+int NumEstimatedParameters(const Terms& terms) {
+  return NumErrorParameters(terms) +
+         (terms.estimate_marker_offset ? kNumMarkerOffsetParams : 0);
 }
 
 int NumResiduals(const Terms& terms) {

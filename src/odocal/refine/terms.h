@@ -39,6 +39,10 @@ struct Terms {
   std::vector<EndTerm> end_terms;
   std::vector<SegmentTerm> segments;
   bool estimate_scale = false;
+  // The segments are compared through the marker offset block T_b_m
+  // (residuals/marker_offset_residual.h); never with end terms alone.
+  bool estimate_marker_offset = false;
+  MarkerOffsetBox marker_box;  // Its bounds (RefinementOptions::marker_box).
   int num_cw = 0;
   int num_ccw = 0;
   double total_turn_rad = 0.0;    // Ground truth, over all segments.
@@ -60,6 +64,12 @@ bool BuildTerms(const Dataset& dataset,
 // Why the problem cannot determine its parameters, before solving ("" if it
 // can).
 std::string StructuralDeficiency(const Dataset& dataset, const Terms& terms);
+
+// Estimated error parameters (E_b, E_d[, E_s]): 2 or 3.
+int NumErrorParameters(const Terms& terms);
+// All estimated parameters: the error parameters and, with
+// estimate_marker_offset, the 3 of the marker offset.
+int NumEstimatedParameters(const Terms& terms);
 
 // Residual rows: end terms x, y[, yaw], then segments x, y, yaw.
 int NumResiduals(const Terms& terms);
