@@ -70,7 +70,7 @@ struct MarkerOffset {
 // (|x_m|, |y_m| <= max_lever_arm_m, |yaw_rad| <= max_yaw_rad).
 struct MarkerOffsetBox {
   double max_lever_arm_m = 0.5;
-  double max_yaw_rad = 0.2;
+  double max_yaw_rad = 0.1;
 };
 
 // How trajectories with ground truth are cut into segments
