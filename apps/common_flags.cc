@@ -49,6 +49,11 @@ DEFINE_double(segment_distance_m,
               0.0,
               "refined: trajectory segments end at the first rest after this "
               "distance (0: one segment per run, rest to rest)");
+DEFINE_bool(estimate_marker_offset,
+            kRefinement.estimate_marker_offset,
+            "refined: also estimate the constant pose of the ground-truth "
+            "marker in the base frame (x_m, y_m, yaw_rad) per dataset; held "
+            "at 0 with a reason when the trajectories do not separate it");
 DEFINE_bool(allow_outside,
             odocal::LoadOptions().allow_outside,
             "read run files that dataset.yaml names outside the dataset "
@@ -107,6 +112,7 @@ std::vector<std::string> MethodFlagNames() {
           "e_s_max",
           "segment_distance_m",
           "segment_turn_rad",
+          "estimate_marker_offset",
           "v"};
 }
 
@@ -178,6 +184,7 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
   refinement.segmentation.max_turn_rad =
       FLAGS_segment_turn_rad > 0.0 ? FLAGS_segment_turn_rad
                                    : std::numeric_limits<double>::infinity();
+  refinement.estimate_marker_offset = FLAGS_estimate_marker_offset;
   refinement.verbosity = FLAGS_v;
   if (FLAGS_v > 0) FLAGS_minloglevel = google::GLOG_INFO;
   std::string message;

@@ -9,7 +9,15 @@
 //     OptiOdom's "max final position error"), beside nominal and the
 //     authors' published OptiOdom figure of that recording.
 //
+//   refinement_study marker DATASETS_DIR SEGMENT_DISTANCE_M
+//     The marker offset (RefinementOptions::estimate_marker_offset): per
+//     recording the offset fitted to it alone, then leave-one-recording-out
+//     (segments of SEGMENT_DISTANCE_M, 0 = rest to rest) without and with the
+//     option: the left-out max final position error, its ratio to the
+//     published OptiOdom fit of that recording, the median and worst ratio.
+//
 // Not a test (it asserts nothing) and not a benchmark (it times nothing).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -270,12 +278,115 @@ int Transfer(const std::string& dir, double distance_m) {
   return 0;
 }
 
+std::vector<odocal::Dataset> LoadRecordings(const std::string& dir) {
+  std::vector<odocal::Dataset> recordings;
+  for (const char* name : kRecordings) {
+    odocal::Dataset dataset;
+    std::string error;
+    if (!odocal::LoadDataset(dir + "/optiodom/" + name, &dataset, &error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return {};
+    }
+    recordings.push_back(std::move(dataset));
+  }
+  return recordings;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int MarkerOffset(const std::string& dir, double distance_m) {
+  const std::vector<odocal::Dataset> recordings = LoadRecordings(dir);
+  if (recordings.empty()) return 3;
+  const auto published = Published(dir + "/optiodom/published-results.csv");
+  odocal::RefinementOptions base;
+  if (distance_m > 0.0) base.segmentation.max_distance_m = distance_m;
+  std::printf("in-sample offset per recording (x_m, y_m, yaw_deg +- std):\n");
+  for (const auto& r : recordings) {
+    odocal::RefinementOptions options = base;
+    options.estimate_marker_offset = true;
+    odocal::RefinementResult result;
+    std::string error;
+    odocal::RefineCalibration(
+        Merge({r}), options, odocal::ErrorParams(), &result, &error);
+    const auto& o = result.marker_offset;
+    const auto& s = result.marker_offset_std;
+    std::printf(
+        "  %s: %s (%.4f +- %.4f, %.4f +- %.4f, %.3f +- %.3f deg) E_b %.6f "
+        "E_d %.6f %s\n",
+        r.name.c_str(),
+        result.marker_offset_estimated ? "estimated" : "held",
+        o.x_m,
+        s.x_m,
+        o.y_m,
+        s.y_m,
+        o.yaw_rad * 180.0 / M_PI,
+        s.yaw_rad * 180.0 / M_PI,
+        result.e_b,
+        result.e_d,
+        result.marker_offset_reason.c_str());
+  }
+  for (bool with : {false, true}) {
+    std::printf("leave-one-out, %s the marker offset:\n",
+                with ? "with" : "without");
+    std::vector<double> ratios;
+    for (size_t out = 0; out < recordings.size(); ++out) {
+      std::vector<odocal::Dataset> train;
+      for (size_t i = 0; i < recordings.size(); ++i) {
+        if (i != out) train.push_back(recordings[i]);
+      }
+      odocal::RefinementOptions options = base;
+      options.estimate_marker_offset = with;
+      odocal::RefinementResult result;
+      std::string error;
+      if (!odocal::RefineCalibration(
+              Merge(train), options, odocal::ErrorParams(), &result, &error) ||
+          !result.usable) {
+        std::fprintf(stderr,
+                     "refinement failed: %s %s\n",
+                     error.c_str(),
+                     result.reason.c_str());
+        return 4;
+      }
+      const double err =
+          MaxFinalPositionError(recordings[out], result.corrected);
+      const std::string& name = recordings[out].name;
+      const double paper = published.count(name) ? published.at(name) : NAN;
+      ratios.push_back(err / paper);
+      std::printf(
+          "  %s: %.2f mm (published %.2f mm, ratio %.3f) E_b %.6f E_d %.6f "
+          "offset %s (%.4f, %.4f m, %.3f deg) %s\n",
+          name.c_str(),
+          1e3 * err,
+          1e3 * paper,
+          err / paper,
+          result.e_b,
+          result.e_d,
+          result.marker_offset_estimated ? "estimated" : "held",
+          result.marker_offset.x_m,
+          result.marker_offset.y_m,
+          result.marker_offset.yaw_rad * 180.0 / M_PI,
+          result.marker_offset_reason.c_str());
+    }
+    std::printf("  median ratio %.3f, worst %.3f\n",
+                Median(ratios),
+                *std::max_element(ratios.begin(), ratios.end()));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   if (argc == 3 && std::string(argv[1]) == "segmentation") {
     return Segmentation(argv[2]);
+  }
+  if (argc == 4 && std::string(argv[1]) == "marker") {
+    return MarkerOffset(argv[2], std::stod(argv[3]));
   }
   if (argc == 4 && std::string(argv[1]) == "transfer") {
     return Transfer(argv[2], std::stod(argv[3]));

@@ -168,7 +168,8 @@ def calibrate(dataset: Dataset, methods: Methods = ..., *, ros_method: str = ...
               start: str = ..., e_b_min: float = ..., e_b_max: float = ...,
               e_d_min: float = ..., e_d_max: float = ..., e_s_min: float = ...,
               e_s_max: float = ..., segment_distance_m: float = ...,
-              segment_turn_rad: float = ...) -> Result: ...
+              segment_turn_rad: float = ...,
+              estimate_marker_offset: bool = ...) -> Result: ...
 def simulate(*, robot: Optional[Robot] = ..., e_b: float = ..., e_d: float = ...,
              e_s: float = ..., diameter_model: str = ..., side_m: float = ...,
              runs_per_direction: int = ..., speed_mps: float = ..., dt_s: float = ...,

@@ -35,6 +35,7 @@ void TakeOption(const py::dict& kwargs, const char* name, T* value) {
     RaiseUsage(std::string(name) + ": expected " +
                (std::is_same_v<T, std::string> ? "a str"
                 : std::is_same_v<T, int>       ? "an int"
+                : std::is_same_v<T, bool>      ? "a bool"
                                                : "a number") +
                ", got " + py::repr(kwargs[name]).cast<std::string>());
   }
@@ -51,7 +52,8 @@ constexpr const char* kRefinementKeys[] = {"loss",
                                            "e_s_min",
                                            "e_s_max",
                                            "segment_distance_m",
-                                           "segment_turn_rad"};
+                                           "segment_turn_rad",
+                                           "estimate_marker_offset"};
 
 void CheckKeys(const py::dict& kwargs) {
   for (const auto& item : kwargs) {
@@ -103,6 +105,7 @@ RefinementOptions ParseRefinement(const py::dict& kwargs) {
   TakeOption(kwargs, "e_s_max", &r.box.e_s_max);
   TakeOption(kwargs, "segment_distance_m", &r.segmentation.max_distance_m);
   TakeOption(kwargs, "segment_turn_rad", &segment_turn_rad);
+  TakeOption(kwargs, "estimate_marker_offset", &r.estimate_marker_offset);
   if (!ParseLossType(loss, &r.loss)) {
     RaiseUsage("loss: expected none, huber or cauchy, got \"" + loss + "\"");
   }

@@ -52,6 +52,28 @@ Json CovarianceToJson(const Eigen::MatrixXd& covariance) {
   return rows;
 }
 
+// The marker offset T_b_m when it was asked for (docs/refinement.md,
+// "Marker offset"): estimated, or null with the reason.
+void AddMarkerOffsetToJson(const RefinementResult& r, Json* json) {
+  if (!r.marker_offset_estimated && r.marker_offset_reason.empty()) return;
+  (*json)["marker_offset_estimated"] = r.marker_offset_estimated;
+  if (!r.marker_offset_estimated) {
+    (*json)["marker_offset"] = nullptr;
+    (*json)["marker_offset_reason"] = r.marker_offset_reason;
+    return;
+  }
+  Json offset = Json{{"x_m", r.marker_offset.x_m},
+                     {"y_m", r.marker_offset.y_m},
+                     {"yaw_rad", r.marker_offset.yaw_rad},
+                     {"x_m_std", r.marker_offset_std.x_m},
+                     {"y_m_std", r.marker_offset_std.y_m},
+                     {"yaw_rad_std", r.marker_offset_std.yaw_rad}};
+  if (r.marker_offset_covariance.size() > 0) {
+    offset["covariance"] = CovarianceToJson(r.marker_offset_covariance);
+  }
+  (*json)["marker_offset"] = offset;
+}
+
 // The refinement's fields of an estimate's JSON (CONTRACT).
 void AddRefinementToJson(const RefinementRecord& record, Json* json) {
   const RefinementResult& r = record.result;
@@ -82,6 +104,7 @@ void AddRefinementToJson(const RefinementRecord& record, Json* json) {
     (*json)["chi_square"] = r.chi_square;
     (*json)["chi_square_quantile"] = r.chi_square_quantile;
   }
+  AddMarkerOffsetToJson(r, json);
 }
 
 Json EstimateToJson(const MethodEstimate& estimate,
