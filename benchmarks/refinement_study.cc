@@ -85,6 +85,29 @@ odocal::Dataset Merge(const std::vector<odocal::Dataset>& parts) {
   return merged;
 }
 
+// Refines from every recording but recordings[out], merged; false (and a
+// line on stderr) when it fails or is not usable.
+bool LeaveOneOut(const std::vector<odocal::Dataset>& recordings,
+                 size_t out,
+                 const odocal::RefinementOptions& options,
+                 odocal::RefinementResult* result) {
+  std::vector<odocal::Dataset> train;
+  for (size_t i = 0; i < recordings.size(); ++i) {
+    if (i != out) train.push_back(recordings[i]);
+  }
+  std::string error;
+  if (!odocal::RefineCalibration(
+          Merge(train), options, odocal::ErrorParams(), result, &error) ||
+      !result->usable) {
+    std::fprintf(stderr,
+                 "refinement failed: %s %s\n",
+                 error.c_str(),
+                 result->reason.c_str());
+    return false;
+  }
+  return true;
+}
+
 int Segmentation(const std::string& dir) {
   std::vector<odocal::Dataset> recordings;
   for (const char* name : kRecordings) {
@@ -134,24 +157,11 @@ int Segmentation(const std::string& dir) {
   for (const auto& c : candidates) {
     std::vector<double> errors;
     for (size_t out = 0; out < recordings.size(); ++out) {
-      std::vector<odocal::Dataset> train;
-      for (size_t i = 0; i < recordings.size(); ++i) {
-        if (i != out) train.push_back(recordings[i]);
-      }
       odocal::RefinementOptions options;
       options.segmentation.max_distance_m = c.distance_m;
       options.segmentation.max_turn_rad = c.turn_rad;
       odocal::RefinementResult result;
-      std::string error;
-      if (!odocal::RefineCalibration(
-              Merge(train), options, odocal::ErrorParams(), &result, &error) ||
-          !result.usable) {
-        std::fprintf(stderr,
-                     "refinement failed: %s %s\n",
-                     error.c_str(),
-                     result.reason.c_str());
-        return 4;
-      }
+      if (!LeaveOneOut(recordings, out, options, &result)) return 4;
       errors.push_back(
           MaxFinalPositionError(recordings[out], result.corrected));
     }
@@ -334,23 +344,10 @@ int MarkerOffset(const std::string& dir, double distance_m) {
                 with ? "with" : "without");
     std::vector<double> ratios;
     for (size_t out = 0; out < recordings.size(); ++out) {
-      std::vector<odocal::Dataset> train;
-      for (size_t i = 0; i < recordings.size(); ++i) {
-        if (i != out) train.push_back(recordings[i]);
-      }
       odocal::RefinementOptions options = base;
       options.estimate_marker_offset = with;
       odocal::RefinementResult result;
-      std::string error;
-      if (!odocal::RefineCalibration(
-              Merge(train), options, odocal::ErrorParams(), &result, &error) ||
-          !result.usable) {
-        std::fprintf(stderr,
-                     "refinement failed: %s %s\n",
-                     error.c_str(),
-                     result.reason.c_str());
-        return 4;
-      }
+      if (!LeaveOneOut(recordings, out, options, &result)) return 4;
       const double err =
           MaxFinalPositionError(recordings[out], result.corrected);
       const std::string& name = recordings[out].name;

@@ -59,12 +59,8 @@ struct ParameterBox {
 
 // The pose T_b_m of the ground-truth marker frame m in the base frame b:
 // lever arm (x_m, y_m) in metres in b, yaw_rad the yaw of m relative to b
-// (CCW positive).
-struct MarkerOffset {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double yaw_rad = 0.0;
-};
+// (CCW positive). Its stds use the same layout.
+using MarkerOffset = Pose2;
 
 // The plausible marker offsets; also the Ceres bounds of the offset block
 // (|x_m|, |y_m| <= max_lever_arm_m, |yaw_rad| <= max_yaw_rad).
