@@ -85,6 +85,21 @@ odocal::Dataset Merge(const std::vector<odocal::Dataset>& parts) {
   return merged;
 }
 
+// The six recordings; empty (and a line on stderr) when one fails to load.
+std::vector<odocal::Dataset> LoadRecordings(const std::string& dir) {
+  std::vector<odocal::Dataset> recordings;
+  for (const char* name : kRecordings) {
+    odocal::Dataset dataset;
+    std::string error;
+    if (!odocal::LoadDataset(dir + "/optiodom/" + name, &dataset, &error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return {};
+    }
+    recordings.push_back(std::move(dataset));
+  }
+  return recordings;
+}
+
 // Refines from every recording but recordings[out], merged; false (and a
 // line on stderr) when it fails or is not usable.
 bool LeaveOneOut(const std::vector<odocal::Dataset>& recordings,
@@ -109,16 +124,8 @@ bool LeaveOneOut(const std::vector<odocal::Dataset>& recordings,
 }
 
 int Segmentation(const std::string& dir) {
-  std::vector<odocal::Dataset> recordings;
-  for (const char* name : kRecordings) {
-    odocal::Dataset dataset;
-    std::string error;
-    if (!odocal::LoadDataset(dir + "/optiodom/" + name, &dataset, &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return 3;
-    }
-    recordings.push_back(std::move(dataset));
-  }
+  const std::vector<odocal::Dataset> recordings = LoadRecordings(dir);
+  if (recordings.empty()) return 3;
   const auto published = Published(dir + "/optiodom/published-results.csv");
   std::printf("%-18s", "segmentation");
   for (const auto& r : recordings) std::printf(" %13s", r.name.c_str());
@@ -182,16 +189,8 @@ int Segmentation(const std::string& dir) {
 
 // Train on each recording alone (rows), evaluate on each (columns).
 int CrossMatrix(const std::string& dir, double distance_m, double turn_rad) {
-  std::vector<odocal::Dataset> recordings;
-  for (const char* name : kRecordings) {
-    odocal::Dataset dataset;
-    std::string error;
-    if (!odocal::LoadDataset(dir + "/optiodom/" + name, &dataset, &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return 3;
-    }
-    recordings.push_back(std::move(dataset));
-  }
+  const std::vector<odocal::Dataset> recordings = LoadRecordings(dir);
+  if (recordings.empty()) return 3;
   std::printf("%-14s", "train \\ test");
   for (const auto& r : recordings) std::printf(" %12s", r.name.c_str());
   std::printf("   E_b       E_d       E_s\n");
@@ -286,20 +285,6 @@ int Transfer(const std::string& dir, double distance_m) {
     std::printf("\n");
   }
   return 0;
-}
-
-std::vector<odocal::Dataset> LoadRecordings(const std::string& dir) {
-  std::vector<odocal::Dataset> recordings;
-  for (const char* name : kRecordings) {
-    odocal::Dataset dataset;
-    std::string error;
-    if (!odocal::LoadDataset(dir + "/optiodom/" + name, &dataset, &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return {};
-    }
-    recordings.push_back(std::move(dataset));
-  }
-  return recordings;
 }
 
 double Median(std::vector<double> v) {
