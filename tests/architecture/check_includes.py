@@ -16,16 +16,18 @@ import tempfile
 # What each part may include besides itself, lowest part first.
 ALLOWED = {
     'util': set(),
+    # The ROS bag readers and message decoder: below io, above util only.
+    'bag': {'util'},
     'core': {'util'},
-    'io': {'core', 'util'},
+    'io': {'bag', 'core', 'util'},
     # The simulator writes into io's dataset model (odocal/dataset.h); io
     # never includes sim, so there is no cycle.
-    'sim': {'io', 'core', 'util'},
-    'closed': {'io', 'sim', 'core', 'util'},
-    'refine': {'io', 'sim', 'core', 'util'},
-    'methods': {'closed', 'refine', 'io', 'sim', 'core', 'util'},
-    'design': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
-    'fleet': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
+    'sim': {'io', 'bag', 'core', 'util'},
+    'closed': {'io', 'bag', 'sim', 'core', 'util'},
+    'refine': {'io', 'bag', 'sim', 'core', 'util'},
+    'methods': {'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
+    'design': {'methods', 'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
+    'fleet': {'methods', 'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
 }
 PARTS = set(ALLOWED)
 

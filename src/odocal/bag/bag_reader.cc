@@ -1,0 +1,103 @@
+#include "odocal/bag/bag_reader.h"
+
+#include <cstring>
+#include <map>
+#include <system_error>
+
+#include "odocal/bag/bag_file.h"
+#include "odocal/bag/mcap_reader.h"
+#include "odocal/bag/ros1_reader.h"
+#include "odocal/bag/rosbag2_directory.h"
+#include "odocal/util/fail.h"
+
+namespace odocal::bag {
+namespace {
+
+using internal::Fail;
+
+bool StartsWith(const uint8_t* bytes, size_t size, const char* prefix) {
+  const size_t n = std::strlen(prefix);
+  return size >= n && std::memcmp(bytes, prefix, n) == 0;
+}
+
+}  // namespace
+
+const char* BagFormatName(BagFormat format) {
+  switch (format) {
+    case BagFormat::kMcap:
+      return "mcap";
+    case BagFormat::kRos2Sqlite:
+      return "ros2-sqlite3";
+    case BagFormat::kRos1:
+      return "ros1";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<BagReader> OpenBag(const std::filesystem::path& path,
+                                   std::string* error) {
+  std::error_code code;
+  if (std::filesystem::is_directory(path, code)) {
+    return OpenRosbag2Directory(path, error);
+  }
+  BagFile file;
+  if (!file.Open(path, error)) return nullptr;
+  uint8_t magic[16] = {};
+  const size_t n = file.size() < sizeof(magic) ? file.size() : sizeof(magic);
+  file.ReadAt(0, n, magic);
+  if (n >= 5 && magic[0] == 0x89 && StartsWith(magic + 1, n - 1, "MCAP")) {
+    return McapReader::Open(path, error);
+  }
+  if (StartsWith(magic, n, "#ROSBAG V2.0\n")) {
+    return Ros1Reader::Open(path, error);
+  }
+  if (StartsWith(magic, n, "#ROSBAG V")) {
+    Fail(error,
+         file.name() +
+             ": a ROS 1 bag of a version other than 2.0 (only bag "
+             "format 2.0 is supported)");
+    return nullptr;
+  }
+  if (StartsWith(magic, n, "SQLite format 3")) return OpenDb3File(path, error);
+  if (n >= 4 && magic[0] == 0x28 && magic[1] == 0xB5 && magic[2] == 0x2F &&
+      magic[3] == 0xFD) {
+    Fail(error,
+         file.name() +
+             ": a zstd-compressed file; open the rosbag2 directory, "
+             "whose metadata.yaml says how it is compressed");
+    return nullptr;
+  }
+  Fail(error,
+       file.name() +
+           ": not a bag (neither MCAP, rosbag2 sqlite3, nor ROS 1 bag "
+           "2.0)");
+  return nullptr;
+}
+
+bool SummarizeBag(BagReader* reader,
+                  std::vector<TopicSummary>* summary,
+                  std::string* error) {
+  std::map<int, size_t> index;
+  summary->clear();
+  for (const Connection& connection : reader->connections()) {
+    index[connection.id] = summary->size();
+    summary->push_back({connection.id, 0, 0, 0});
+  }
+  return reader->ReadMessages(
+      [&](const Message& message) {
+        const auto it = index.find(message.connection_id);
+        if (it == index.end()) return true;
+        TopicSummary& topic = (*summary)[it->second];
+        if (topic.count == 0 || message.log_time_ns < topic.first_ns) {
+          topic.first_ns = message.log_time_ns;
+        }
+        if (topic.count == 0 || message.log_time_ns > topic.last_ns) {
+          topic.last_ns = message.log_time_ns;
+        }
+        ++topic.count;
+        return true;
+      },
+      error);
+}
+
+}  // namespace odocal::bag
