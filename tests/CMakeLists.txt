@@ -19,6 +19,18 @@ foreach(part util bag core io sim closed refine methods design fleet apps archit
   endif()
 endforeach()
 
+# The bag tests write their fixtures with others' code (tests/bag/fixtures/):
+# node with the npm packages of package-lock.json, and Debian's python3 with
+# python3-rosbag. A missing tool fails those tests (scripts/setup installs
+# them).
+find_program(ODOCAL_NODE_EXECUTABLE NAMES node nodejs)
+if(TARGET bag_test)
+  target_compile_definitions(bag_test PRIVATE
+    ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
+    ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}"
+    ODOCAL_PYTHON3="/usr/bin/python3")
+endif()
+
 # libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.

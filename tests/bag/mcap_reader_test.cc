@@ -1,0 +1,247 @@
+#include "odocal/bag/mcap_reader.h"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bag/bag_fixtures.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace odocal::bag {
+namespace {
+
+using ::odocal::testing::ExpectSpecValues;
+using ::odocal::testing::MakePoseSamples;
+using ::odocal::testing::MakeSpec;
+using ::odocal::testing::MakeWheelSamples;
+using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::ScratchDir;
+using ::odocal::testing::WriteMcapFixture;
+using ::testing::HasSubstr;
+
+std::vector<uint8_t> ReadBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteBytes(const std::filesystem::path& path,
+                const std::vector<uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+}
+
+uint64_t U64At(const std::vector<uint8_t>& bytes, size_t at) {
+  uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = v << 8 | bytes[at + i];
+  return v;
+}
+
+void SetU64At(std::vector<uint8_t>* bytes, size_t at, uint64_t v) {
+  for (int i = 0; i < 8; ++i)
+    (*bytes)[at + i] = static_cast<uint8_t>(v >> 8 * i);
+}
+
+// Offset of the first top-level Chunk record (opcode 0x06), found by
+// walking the records as the MCAP specification lays them out: magic (8),
+// then opcode (1), length (8), content.
+size_t FirstChunk(const std::vector<uint8_t>& bytes) {
+  size_t at = 8;
+  while (at + 9 <= bytes.size()) {
+    if (bytes[at] == 0x06) return at;
+    at += 9 + U64At(bytes, at + 1);
+  }
+  return 0;
+}
+
+// Chunk content: start, end, uncompressed_size (u64) at content + 16,
+// uncompressed_crc (u32) at + 24, compression (u32 length + bytes), then
+// records_length (u64) and the records.
+constexpr size_t kChunkUncompressedSize = 9 + 16;
+size_t ChunkRecords(const std::vector<uint8_t>& bytes, size_t chunk) {
+  const size_t compression = chunk + 9 + 28;
+  const uint32_t n = bytes[compression] | bytes[compression + 1] << 8 |
+                     bytes[compression + 2] << 16 |
+                     bytes[compression + 3] << 24;
+  return compression + 4 + n + 8;
+}
+
+class McapFixture : public ::testing::Test {
+ protected:
+  std::filesystem::path Write(const std::string& options, int wheels = 40) {
+    wheels_ = MakeWheelSamples(wheels);
+    poses_ = MakePoseSamples(wheels / 2);
+    const std::filesystem::path path = dir_.path() / "fixture.mcap";
+    std::string log;
+    EXPECT_TRUE(WriteMcapFixture(
+        MakeSpec(wheels_, poses_, /*ros2=*/true), path, options, &log))
+        << log;
+    return path;
+  }
+  std::string OpenError(const std::filesystem::path& path) {
+    std::string error;
+    EXPECT_EQ(McapReader::Open(path, &error), nullptr);
+    return error;
+  }
+  std::string ReadError(const std::filesystem::path& path) {
+    std::vector<testing::DecodedMessage> messages;
+    std::string error;
+    EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    return error;
+  }
+
+  ScratchDir dir_;
+  std::vector<testing::WheelSample> wheels_;
+  std::vector<testing::PoseSample> poses_;
+};
+
+TEST_F(McapFixture, ReadsEveryValueFromUncompressedLz4AndZstdChunks) {
+  for (const std::string compression : {"none", "lz4", "zstd"}) {
+    SCOPED_TRACE(compression);
+    // Small chunks: the messages span many of them.
+    const auto path =
+        Write("--compression=" + compression + " --chunk-size=2000");
+    std::vector<testing::DecodedMessage> messages;
+    std::string error;
+    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+    ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  }
+}
+
+TEST_F(McapFixture, ReadsMessagesOutsideChunks) {
+  const auto path = Write("--no-chunks");
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+}
+
+TEST_F(McapFixture, FindsChannelsInTheDataSectionWhenTheSummaryHasNone) {
+  const auto path = Write("--compression=zstd --no-summary-channels");
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+}
+
+TEST_F(McapFixture, ListsChannelsWithTheirRos2SchemaAndEncoding) {
+  const auto path = Write("--compression=lz4");
+  std::string error;
+  auto reader = McapReader::Open(path, &error);
+  ASSERT_NE(reader, nullptr) << error;
+  ASSERT_EQ(reader->connections().size(), 3u);
+  const Connection& joints = reader->connections()[0];
+  EXPECT_EQ(joints.topic, "/joint_states");
+  EXPECT_EQ(joints.type, "sensor_msgs/msg/JointState");
+  EXPECT_EQ(joints.message_encoding, "cdr");
+  EXPECT_EQ(joints.schema_encoding, "ros2msg");
+  EXPECT_THAT(joints.schema, HasSubstr("float64[] position"));
+  EXPECT_EQ(reader->format(), BagFormat::kMcap);
+}
+
+TEST_F(McapFixture, StopsWhenTheVisitorSaysSo) {
+  const auto path = Write("--compression=zstd --chunk-size=2000");
+  std::string error;
+  auto reader = McapReader::Open(path, &error);
+  ASSERT_NE(reader, nullptr) << error;
+  int seen = 0;
+  EXPECT_TRUE(
+      reader->ReadMessages([&](const Message&) { return ++seen < 5; }, &error))
+      << error;
+  EXPECT_EQ(seen, 5);
+}
+
+TEST_F(McapFixture, RefusesATruncatedFile) {
+  const auto path = Write("--compression=zstd");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  bytes.resize(bytes.size() / 2);
+  WriteBytes(path, bytes);
+  EXPECT_THAT(OpenError(path), HasSubstr("truncated"));
+}
+
+TEST_F(McapFixture, RefusesAChunkWhoseRecordsRunPastItsEnd) {
+  const auto path = Write("--compression=none");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  const size_t chunk = FirstChunk(bytes);
+  ASSERT_GT(chunk, 0u);
+  const size_t records = ChunkRecords(bytes, chunk);
+  SetU64At(&bytes, records - 8, U64At(bytes, records - 8) + 100);
+  WriteBytes(path, bytes);
+  const std::string error = ReadError(path);
+  EXPECT_THAT(error, HasSubstr("truncated chunk"));
+  EXPECT_THAT(error, HasSubstr(path.string()));
+}
+
+TEST_F(McapFixture, RefusesAChunkWithAWrongCrc) {
+  const auto path = Write("--compression=none");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  const size_t chunk = FirstChunk(bytes);
+  ASSERT_GT(chunk, 0u);
+  // A byte inside the last record of the chunk (a message payload).
+  const size_t end = chunk + 9 + U64At(bytes, chunk + 1);
+  bytes[end - 3] ^= 0x5A;
+  WriteBytes(path, bytes);
+  EXPECT_THAT(ReadError(path), HasSubstr("chunk CRC mismatch"));
+}
+
+TEST_F(McapFixture, RefusesAWrongDataSectionCrc) {
+  const auto path = Write("--compression=zstd");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  // The Header record's library string, covered only by the data section
+  // CRC (the writer sets it, per the specification).
+  const size_t library = 8 + 9 + 4 + 4 + 4;  // Magic, record, "ros2", length.
+  bytes[library] ^= 0x01;
+  WriteBytes(path, bytes);
+  EXPECT_THAT(ReadError(path), HasSubstr("data section CRC mismatch"));
+}
+
+TEST_F(McapFixture, RefusesADecompressionBombBeforeAllocating) {
+  const auto path = Write("--compression=zstd");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  const size_t chunk = FirstChunk(bytes);
+  ASSERT_GT(chunk, 0u);
+  SetU64At(&bytes, chunk + kChunkUncompressedSize, uint64_t{1} << 40);
+  WriteBytes(path, bytes);
+  const std::string error = ReadError(path);
+  EXPECT_THAT(error, HasSubstr("decompression bomb"));
+  EXPECT_THAT(error, HasSubstr("1099511627776"));
+}
+
+TEST_F(McapFixture, RefusesAChunkThatExpandsBeyondItsDeclaredSize) {
+  for (const std::string compression : {"zstd", "lz4"}) {
+    SCOPED_TRACE(compression);
+    const auto path = Write("--compression=" + compression);
+    std::vector<uint8_t> bytes = ReadBytes(path);
+    const size_t chunk = FirstChunk(bytes);
+    ASSERT_GT(chunk, 0u);
+    const uint64_t declared = U64At(bytes, chunk + kChunkUncompressedSize);
+    SetU64At(&bytes, chunk + kChunkUncompressedSize, declared / 2);
+    WriteBytes(path, bytes);
+    EXPECT_THAT(ReadError(path), HasSubstr("more than the"));
+  }
+}
+
+TEST_F(McapFixture, RefusesCorruptCompressedData) {
+  const auto path = Write("--compression=lz4");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  const size_t chunk = FirstChunk(bytes);
+  ASSERT_GT(chunk, 0u);
+  const size_t records = ChunkRecords(bytes, chunk);
+  for (size_t i = 8; i < 40; ++i) bytes[records + i] ^= 0xFF;
+  WriteBytes(path, bytes);
+  EXPECT_THAT(ReadError(path), HasSubstr("chunk: lz4"));
+}
+
+TEST(McapReader, RefusesAFileThatIsNotMcap) {
+  ScratchDir dir;
+  const auto path = dir.path() / "x.mcap";
+  WriteBytes(path, {'n', 'o', 't', ' ', 'm', 'c', 'a', 'p', 0, 0, 0});
+  std::string error;
+  EXPECT_EQ(McapReader::Open(path, &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("not an MCAP file"));
+}
+
+}  // namespace
+}  // namespace odocal::bag
