@@ -206,7 +206,13 @@ inline std::string VendorDefinition(bool ros2) {
                  "MSG: builtin_interfaces/Time\n"
                  "int32 sec\n"
                  "uint32 nanosec\n"
-               : "");
+               : "============================================================="
+                 "==="
+                 "================\n"
+                 "MSG: std_msgs/Header\n"
+                 "uint32 seq\n"
+                 "time stamp\n"
+                 "string frame_id\n");
 }
 
 inline json Stamp(int64_t t_ns, bool ros2) {

@@ -132,8 +132,14 @@ std::unique_ptr<Ros1Reader> Ros1Reader::Open(const std::filesystem::path& path,
              (what.empty() ? "" : ": " + what));
     return nullptr;
   }
-  if (reader->index_pos_ == 0 || reader->index_pos_ >= file.size() ||
-      reader->index_pos_ < reader->data_start_) {
+  if (reader->index_pos_ >= file.size()) {
+    Fail(error,
+         file.name() + ": truncated: the index is at offset " +
+             std::to_string(reader->index_pos_) + ", beyond the " +
+             std::to_string(file.size()) + " bytes of the file");
+    return nullptr;
+  }
+  if (reader->index_pos_ == 0 || reader->index_pos_ < reader->data_start_) {
     Fail(error,
          file.name() + ": the bag is not indexed (index_pos " +
              std::to_string(reader->index_pos_) +

@@ -1,0 +1,202 @@
+#include "odocal/bag/rosbag2_directory.h"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bag/bag_fixtures.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace odocal::bag {
+namespace {
+
+namespace fs = std::filesystem;
+using ::odocal::testing::ExpectSpecValues;
+using ::odocal::testing::MakePoseSamples;
+using ::odocal::testing::MakeSpec;
+using ::odocal::testing::MakeWheelSamples;
+using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::RunWriter;
+using ::odocal::testing::ScratchDir;
+using ::odocal::testing::WriteRos2SqliteFixture;
+using ::testing::HasSubstr;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteText(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+class Ros2SqliteFixture : public ::testing::Test {
+ protected:
+  fs::path Write(const std::string& schema,
+                 const std::string& compression,
+                 int files = 1,
+                 bool with_vendor = true) {
+    wheels_ = MakeWheelSamples(40);
+    poses_ = MakePoseSamples(20);
+    const fs::path path = dir_.path() / "recording";
+    std::string log;
+    EXPECT_TRUE(WriteRos2SqliteFixture(
+        MakeSpec(wheels_, poses_, /*ros2=*/true, with_vendor),
+        path,
+        schema,
+        compression,
+        files,
+        &log))
+        << log;
+    return path;
+  }
+  std::string ReadError(const fs::path& path) {
+    std::vector<testing::DecodedMessage> messages;
+    std::string error;
+    EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    return error;
+  }
+
+  ScratchDir dir_;
+  std::vector<testing::WheelSample> wheels_;
+  std::vector<testing::PoseSample> poses_;
+};
+
+TEST_F(Ros2SqliteFixture,
+       ReadsEveryValueWithStoredDefinitionsAndAnyCompression) {
+  for (const std::string compression : {"none", "message", "file"}) {
+    SCOPED_TRACE(compression);
+    const fs::path path = Write("jazzy", compression);
+    std::vector<testing::DecodedMessage> messages;
+    std::string error;
+    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+    ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+    fs::remove_all(path);
+  }
+}
+
+TEST_F(Ros2SqliteFixture, DecodesStandardTypesWithoutStoredDefinitions) {
+  for (const std::string compression : {"none", "message", "file"}) {
+    SCOPED_TRACE(compression);
+    // Humble's schema has no message_definitions table: the built-in
+    // definitions decode JointState and PoseStamped.
+    const fs::path path =
+        Write("humble", compression, 1, /*with_vendor=*/false);
+    std::vector<testing::DecodedMessage> messages;
+    std::string error;
+    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+    ExpectSpecValues(messages,
+                     wheels_,
+                     poses_,
+                     /*ros2=*/true,
+                     /*with_vendor=*/false);
+    fs::remove_all(path);
+  }
+}
+
+TEST_F(Ros2SqliteFixture, NamesTheVendorTypeItCannotDecodeWithoutDefinition) {
+  const fs::path path = Write("humble", "none");
+  EXPECT_THAT(ReadError(path),
+              HasSubstr("no definition of acme_msgs/msg/DriverStates in the "
+                        "file, and odocal has none built in"));
+}
+
+TEST_F(Ros2SqliteFixture, ReadsSeveralFilesAsOneBag) {
+  const fs::path path = Write("jazzy", "message", /*files=*/3);
+  std::string error;
+  auto reader = OpenRosbag2Directory(path, &error);
+  ASSERT_NE(reader, nullptr) << error;
+  EXPECT_EQ(reader->connections().size(), 3u);
+  EXPECT_EQ(reader->format(), BagFormat::kRos2Sqlite);
+  std::vector<testing::DecodedMessage> messages;
+  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+}
+
+TEST_F(Ros2SqliteFixture, OpensOneDb3FileAndADirectoryWithoutMetadata) {
+  const fs::path path = Write("jazzy", "none");
+  const fs::path db3 = path / "recording_0.db3";
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(db3, &messages, &error)) << error;
+  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  fs::remove(path / "metadata.yaml");
+  messages.clear();
+  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+}
+
+TEST_F(Ros2SqliteFixture, ReturnsMessagesInTimestampOrder) {
+  const fs::path path = Write("jazzy", "none");
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  for (size_t i = 1; i < messages.size(); ++i) {
+    EXPECT_LE(messages[i - 1].log_time_ns, messages[i].log_time_ns);
+  }
+}
+
+TEST_F(Ros2SqliteFixture, RefusesACorruptCompressedMessage) {
+  const fs::path path = Write("jazzy", "message");
+  const fs::path db3 = path / "recording_0.db3";
+  std::string bytes = ReadText(db3);
+  // Every zstd frame starts with the magic 28 B5 2F FD; break the first.
+  const size_t frame = bytes.find("\x28\xB5\x2F\xFD");
+  ASSERT_NE(frame, std::string::npos);
+  bytes[frame + 1] = 0;
+  WriteText(db3, bytes);
+  EXPECT_THAT(ReadError(path), HasSubstr("compression_mode: message"));
+}
+
+TEST_F(Ros2SqliteFixture, RefusesAFileCompressionBomb) {
+  const fs::path path = Write("jazzy", "file");
+  // 64 MiB of zeros, zstd-compressed by zstd-codec to about 6 KB: far more
+  // than kMaxFileExpansion times its size.
+  const fs::path zeros = dir_.path() / "zeros";
+  fs::resize_file(path / "recording_0.db3.zstd", 0);
+  { std::ofstream(zeros, std::ios::binary).close(); }
+  fs::resize_file(zeros, uint64_t{64} << 20);
+  std::string log;
+  ASSERT_TRUE(
+      RunWriter(std::string(ODOCAL_NODE) + " " +
+                    testing::Quote(testing::FixturesDir() / "write_cdr.js") +
+                    " --zstd-file " + testing::Quote(zeros) + " " +
+                    testing::Quote(path / "recording_0.db3.zstd"),
+                dir_.path() / "bomb.log",
+                &log))
+      << log;
+  std::string error;
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("decompression bomb"));
+  EXPECT_THAT(error, HasSubstr("recording_0.db3.zstd"));
+}
+
+TEST_F(Ros2SqliteFixture, RefusesMetadataNamingAMissingFileOrAnotherStorage) {
+  const fs::path path = Write("jazzy", "none");
+  const std::string yaml = ReadText(path / "metadata.yaml");
+  fs::remove(path / "recording_0.db3");
+  std::string error;
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("listed in metadata.yaml but missing"));
+  std::string other = yaml;
+  other.replace(other.find("sqlite3"), 7, "rosbag_v2");
+  WriteText(path / "metadata.yaml", other);
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("storage_identifier 'rosbag_v2'"));
+  WriteText(path / "metadata.yaml", "rosbag2_bagfile_information: [1, 2\n");
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("metadata.yaml: line"));
+}
+
+TEST(Rosbag2Directory, RefusesADirectoryWithoutABag) {
+  ScratchDir dir;
+  std::string error;
+  EXPECT_EQ(OpenRosbag2Directory(dir.path(), &error), nullptr);
+  EXPECT_THAT(error, HasSubstr("not a rosbag2 directory"));
+}
+
+}  // namespace
+}  // namespace odocal::bag
