@@ -154,7 +154,10 @@ bool Bz2Exact(const uint8_t* input,
       static_cast<unsigned int>(input_size),
       /*small=*/0,
       /*verbosity=*/0);
-  if (status == BZ_OUTBUFF_FULL) return Fail(error, TooLarge(expected_size));
+  if (status == BZ_OUTBUFF_FULL ||
+      (status == BZ_OK && produced > expected_size)) {
+    return Fail(error, TooLarge(expected_size));
+  }
   if (status != BZ_OK) {
     return Fail(error,
                 "bz2: corrupt or truncated data (error " +

@@ -1,0 +1,306 @@
+#include "odocal/bag/message_decoder.h"
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bag/bag_fixtures.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace odocal::bag {
+namespace {
+
+namespace fs = std::filesystem;
+using ::odocal::testing::json;
+using ::odocal::testing::MakePoseSamples;
+using ::odocal::testing::MakeSpec;
+using ::odocal::testing::MakeWheelSamples;
+using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::RunWriter;
+using ::odocal::testing::ScratchDir;
+using ::odocal::testing::WriteMcapFixture;
+using ::odocal::testing::WriteRos1Fixture;
+using ::odocal::testing::WriteRos2SqliteFixture;
+using ::testing::HasSubstr;
+
+// Every primitive kind, fixed and variable arrays, and a float64 after a
+// string and a uint8 (CDR pads it to 8 bytes; ROS 1 does not).
+constexpr char kAllTypes[] =
+    "bool flag\nint8 i8\nuint8 u8\nint16 i16\nuint16 u16\nint32 i32\n"
+    "uint32 u32\nint64 i64\nuint64 u64\nfloat32 f32\nfloat64 f64\n"
+    "string text\nfloat64[3] fixed\nint16[] seq\nstring[] words\n"
+    "uint8 after_strings\nfloat64 aligned\n";
+
+json AllTypesSpec(bool ros2) {
+  // JavaScript needs the 64-bit values as strings; Python takes integers.
+  const json i64 = ros2 ? json("-9007199254740993") : json(-9007199254740993);
+  const json u64 =
+      ros2 ? json("18446744073709551615") : json(18446744073709551615u);
+  json value = {{"flag", true},
+                {"i8", -7},
+                {"u8", 250},
+                {"i16", -30000},
+                {"u16", 60000},
+                {"i32", -2000000000},
+                {"u32", 4000000000u},
+                {"i64", i64},
+                {"u64", u64},
+                {"f32", 1.5},
+                {"f64", -2.25e-300},
+                // ASCII: @foxglove/cdr 3 writes the UTF-16 length of a
+                // string as its byte length, wrong for other characters.
+                {"text", "hello, odocal"},
+                {"fixed", {1.0, 2.0, 3.0}},
+                {"seq", {-1, 2, -3}},
+                {"words", {"a", "bc", ""}},
+                {"after_strings", 9},
+                {"aligned", 0.1}};
+  return {{"topics",
+           {{{"topic", "/all"},
+             {"type", "acme_msgs/AllTypes"},
+             {"definition", kAllTypes}}}},
+          {"messages",
+           {{{"topic", "/all"}, {"log_time_ns", "5"}, {"value", value}}}}};
+}
+
+void ExpectAllTypes(const Value& v) {
+  auto integer = [&](const char* name) { return v.Field(name)->integer; };
+  auto number = [&](const char* name) { return v.Field(name)->number; };
+  EXPECT_EQ(integer("flag"), 1);
+  EXPECT_EQ(integer("i8"), -7);
+  EXPECT_EQ(integer("u8"), 250);
+  EXPECT_EQ(integer("i16"), -30000);
+  EXPECT_EQ(integer("u16"), 60000);
+  EXPECT_EQ(integer("i32"), -2000000000);
+  EXPECT_EQ(integer("u32"), 4000000000);
+  EXPECT_EQ(integer("i64"), -9007199254740993);
+  EXPECT_EQ(number("u64"), 18446744073709551615.0);
+  EXPECT_FALSE(v.Field("f32")->is_integer);
+  EXPECT_EQ(number("f32"), 1.5);
+  EXPECT_EQ(number("f64"), -2.25e-300);
+  EXPECT_EQ(v.Field("text")->text, "hello, odocal");
+  ASSERT_EQ(v.Field("fixed")->elements.size(), 3u);
+  EXPECT_EQ(v.Field("fixed")->elements[2].number, 3.0);
+  ASSERT_EQ(v.Field("seq")->elements.size(), 3u);
+  EXPECT_EQ(v.Field("seq")->elements[2].integer, -3);
+  ASSERT_EQ(v.Field("words")->elements.size(), 3u);
+  EXPECT_EQ(v.Field("words")->elements[1].text, "bc");
+  EXPECT_EQ(v.Field("words")->elements[2].text, "");
+  EXPECT_EQ(integer("after_strings"), 9);
+  EXPECT_EQ(number("aligned"), 0.1);
+}
+
+TEST(MessageDecoder, DecodesEveryPrimitiveAsTheCdrWriterSerializedIt) {
+  ScratchDir dir;
+  std::string log;
+  ASSERT_TRUE(WriteMcapFixture(
+      AllTypesSpec(true), dir.path() / "all.mcap", "--compression=zstd", &log))
+      << log;
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(dir.path() / "all.mcap", &messages, &error))
+      << error;
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_EQ(messages[0].value.type, "acme_msgs/msg/AllTypes");
+  ExpectAllTypes(messages[0].value);
+}
+
+TEST(MessageDecoder, DecodesEveryPrimitiveAsRosbagSerializedIt) {
+  ScratchDir dir;
+  std::string log;
+  ASSERT_TRUE(WriteRos1Fixture(
+      AllTypesSpec(false), dir.path() / "all.bag", "none", "", &log))
+      << log;
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(ReadAndDecode(dir.path() / "all.bag", &messages, &error))
+      << error;
+  ASSERT_EQ(messages.size(), 1u);
+  ExpectAllTypes(messages[0].value);
+}
+
+// The first /joint_states message of a fixture, its connection and bytes.
+struct Payload {
+  Connection connection;
+  std::vector<uint8_t> bytes;
+};
+
+Payload FirstJointState(const fs::path& path) {
+  Payload payload;
+  std::string error;
+  auto reader = OpenBag(path, &error);
+  EXPECT_NE(reader, nullptr) << error;
+  if (reader == nullptr) return payload;
+  for (const Connection& c : reader->connections()) {
+    if (c.topic == "/joint_states") payload.connection = c;
+  }
+  reader->ReadMessages(
+      [&](const Message& m) {
+        if (m.connection_id != payload.connection.id) return true;
+        payload.bytes.assign(m.data, m.data + m.size);
+        return false;
+      },
+      &error);
+  return payload;
+}
+
+class ShortAndLongMessages : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShortAndLongMessages, AreRefusedNamingTheField) {
+  ScratchDir dir;
+  std::string log;
+  const json spec = MakeSpec(MakeWheelSamples(2),
+                             MakePoseSamples(1),
+                             /*ros2=*/GetParam() == "mcap",
+                             false);
+  const fs::path path = dir.path() / ("fixture." + GetParam());
+  ASSERT_TRUE(GetParam() == "mcap"
+                  ? WriteMcapFixture(spec, path, "", &log)
+                  : WriteRos1Fixture(spec, path, "none", "", &log))
+      << log;
+  Payload payload = FirstJointState(path);
+  ASSERT_FALSE(payload.bytes.empty());
+  std::unique_ptr<MessageDecoder> decoder;
+  std::string error;
+  ASSERT_TRUE(MessageDecoder::Create(payload.connection, &decoder, &error))
+      << error;
+  Value value;
+  ASSERT_TRUE(decoder->Decode(
+      payload.bytes.data(), payload.bytes.size(), &value, &error))
+      << error;
+  // The last 12 bytes hold effort's and velocity's empty lengths and the
+  // end of position: cut there, the decoder stops inside position.
+  EXPECT_FALSE(decoder->Decode(
+      payload.bytes.data(), payload.bytes.size() - 12, &value, &error));
+  EXPECT_THAT(error, HasSubstr("field 'position[1]'"));
+  EXPECT_THAT(error, HasSubstr("JointState"));
+  std::vector<uint8_t> longer = payload.bytes;
+  longer.resize(longer.size() + 8, 0);
+  EXPECT_FALSE(decoder->Decode(longer.data(), longer.size(), &value, &error));
+  EXPECT_THAT(error, HasSubstr("8 bytes after its last field"));
+  EXPECT_FALSE(decoder->Decode(payload.bytes.data(), 2, &value, &error));
+}
+
+INSTANTIATE_TEST_SUITE_P(McapAndRos1,
+                         ShortAndLongMessages,
+                         ::testing::Values("mcap", "bag"));
+
+TEST(MessageDecoder, RefusesAnArrayLengthBeyondTheMessage) {
+  ScratchDir dir;
+  std::string log;
+  ASSERT_TRUE(
+      WriteMcapFixture(MakeSpec(MakeWheelSamples(1), {}, /*ros2=*/true, false),
+                       dir.path() / "f.mcap",
+                       "",
+                       &log))
+      << log;
+  Payload payload = FirstJointState(dir.path() / "f.mcap");
+  ASSERT_FALSE(payload.bytes.empty());
+  std::unique_ptr<MessageDecoder> decoder;
+  std::string error;
+  ASSERT_TRUE(MessageDecoder::Create(payload.connection, &decoder, &error));
+  // CDR: header (4), stamp (8), frame_id "base_link" (4 + 10, padded to 16):
+  // the 'name' count follows at byte 4 + 8 + 16 = 28.
+  std::vector<uint8_t> bytes = payload.bytes;
+  ASSERT_EQ(bytes[28], 2);
+  bytes[28] = 0xFF;
+  bytes[31] = 0x7F;
+  Value value;
+  EXPECT_FALSE(decoder->Decode(bytes.data(), bytes.size(), &value, &error));
+  EXPECT_THAT(error, HasSubstr("more than the rest of the message can hold"));
+}
+
+TEST(MessageDecoder, RefusesXcdr2Encapsulation) {
+  ScratchDir dir;
+  std::string log;
+  ASSERT_TRUE(
+      WriteMcapFixture(MakeSpec(MakeWheelSamples(1), {}, /*ros2=*/true, false),
+                       dir.path() / "f.mcap",
+                       "",
+                       &log))
+      << log;
+  Payload payload = FirstJointState(dir.path() / "f.mcap");
+  ASSERT_FALSE(payload.bytes.empty());
+  std::unique_ptr<MessageDecoder> decoder;
+  std::string error;
+  ASSERT_TRUE(MessageDecoder::Create(payload.connection, &decoder, &error));
+  payload.bytes[1] = 0x07;  // DELIMITED_CDR2 little endian.
+  Value value;
+  EXPECT_FALSE(decoder->Decode(
+      payload.bytes.data(), payload.bytes.size(), &value, &error));
+  EXPECT_THAT(error, HasSubstr("CDR encapsulation 0,7"));
+}
+
+TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
+  ScratchDir dir;
+  std::string log;
+  const fs::path path = dir.path() / "r";
+  ASSERT_TRUE(WriteRos2SqliteFixture(
+      MakeSpec(MakeWheelSamples(2), MakePoseSamples(1), /*ros2=*/true),
+      path,
+      "jazzy",
+      "none",
+      1,
+      &log))
+      << log;
+  // Break line 10 of the vendor definition ("uint16 encoder_raw").
+  ASSERT_TRUE(RunWriter(
+      std::string(ODOCAL_PYTHON3) +
+          " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
+          "db.execute(\\\"UPDATE message_definitions SET "
+          "encoded_message_definition=replace(encoded_message_definition,"
+          "'uint16 encoder_raw','uint16[ encoder_raw')\\\"); db.commit()\" " +
+          testing::Quote(path / "r_0.db3"),
+      dir.path() / "patch.log",
+      &log))
+      << log;
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
+  EXPECT_EQ(error,
+            "definition of acme_msgs/DriverState: line 10: bad array type "
+            "'uint16['");
+}
+
+TEST(MessageDecoder, RefusesARecordedMessageShorterThanItsDefinition) {
+  ScratchDir dir;
+  std::string log;
+  const fs::path path = dir.path() / "r";
+  ASSERT_TRUE(WriteRos2SqliteFixture(
+      MakeSpec(MakeWheelSamples(2), MakePoseSamples(1), /*ros2=*/true),
+      path,
+      "jazzy",
+      "none",
+      1,
+      &log))
+      << log;
+  ASSERT_TRUE(RunWriter(
+      std::string(ODOCAL_PYTHON3) +
+          " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
+          "db.execute('UPDATE messages SET data=substr(data,1,30)'); "
+          "db.commit()\" " +
+          testing::Quote(path / "r_0.db3"),
+      dir.path() / "patch.log",
+      &log))
+      << log;
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
+  EXPECT_THAT(error, HasSubstr("message of 26 bytes: field '"));
+  EXPECT_EQ(error.find('\n'), std::string::npos);
+}
+
+TEST(MessageDecoder, RefusesAnUnknownMessageEncoding) {
+  Connection connection;
+  connection.topic = "/x";
+  connection.type = "std_msgs/String";
+  connection.message_encoding = "protobuf";
+  std::unique_ptr<MessageDecoder> decoder;
+  std::string error;
+  EXPECT_FALSE(MessageDecoder::Create(connection, &decoder, &error));
+  EXPECT_THAT(error, HasSubstr("message encoding 'protobuf'"));
+}
+
+}  // namespace
+}  // namespace odocal::bag
