@@ -29,6 +29,12 @@ if(TARGET bag_test)
     ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
     ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}"
     ODOCAL_PYTHON3="/usr/bin/python3")
+  # The streaming measurement of docs/performance.md ("Reading bags").
+  add_executable(bag_read_throughput bag/read_throughput_main.cc)
+  target_link_libraries(bag_read_throughput PRIVATE odocal)
+  target_include_directories(bag_read_throughput PRIVATE
+                             ${PROJECT_SOURCE_DIR}/src)
+  odocal_set_warnings(bag_read_throughput)
 endif()
 
 # libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built

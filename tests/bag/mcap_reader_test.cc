@@ -1,5 +1,7 @@
 #include "odocal/bag/mcap_reader.h"
 
+#include <sys/resource.h>
+
 #include <fstream>
 #include <string>
 #include <vector>
@@ -232,6 +234,48 @@ TEST_F(McapFixture, RefusesCorruptCompressedData) {
   for (size_t i = 8; i < 40; ++i) bytes[records + i] ^= 0xFF;
   WriteBytes(path, bytes);
   EXPECT_THAT(ReadError(path), HasSubstr("chunk: lz4"));
+}
+
+int64_t PeakRssBytes() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return int64_t{usage.ru_maxrss} * 1024;  // Linux reports KiB.
+}
+
+// Streaming: reading a 24 MB recording of 1 MiB chunks (written by
+// @mcap/core, 64 KiB image payloads beside JointState) raises this
+// process's peak memory by a few chunks, not by the file. The bound, 8 MiB,
+// holds the compressed and decompressed chunk buffers (2 MiB) with room for
+// allocator slack, and is a third of the file: a reader that loaded the
+// file or kept its messages would exceed it.
+TEST(McapReader, StreamsARecordingWithMemoryBoundedByTheChunkSize) {
+  ScratchDir dir;
+  const auto path = dir.path() / "large.mcap";
+  std::string log;
+  ASSERT_TRUE(testing::RunWriter(
+      std::string(ODOCAL_NODE) + " " +
+          testing::Quote(testing::FixturesDir() / "write_large_mcap.js") + " " +
+          testing::Quote(path) + " 24 --chunk-size=1048576",
+      dir.path() / "log",
+      &log))
+      << log;
+  constexpr int64_t kMaxRssGrowth_bytes = int64_t{8} << 20;
+  const int64_t before = PeakRssBytes();
+  std::string error;
+  auto reader = McapReader::Open(path, &error);
+  ASSERT_NE(reader, nullptr) << error;
+  int64_t messages = 0;
+  uint64_t bytes = 0;
+  ASSERT_TRUE(reader->ReadMessages(
+      [&](const Message& m) {
+        ++messages;
+        bytes += m.size;
+        return true;
+      },
+      &error))
+      << error;
+  EXPECT_GT(bytes, uint64_t{24} << 20);
+  EXPECT_LT(PeakRssBytes() - before, kMaxRssGrowth_bytes);
 }
 
 TEST(McapReader, RefusesAFileThatIsNotMcap) {
