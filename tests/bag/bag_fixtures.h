@@ -69,6 +69,17 @@ inline std::string Quote(const fs::path& path) {
 
 inline fs::path FixturesDir() { return ODOCAL_BAG_FIXTURES_DIR; }
 
+// The bytes of a file, to corrupt a fixture the way a test needs.
+inline std::string ReadFileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+inline void WriteFileBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
 inline bool WriteSpec(const json& spec, const fs::path& path) {
   std::ofstream out(path);
   out << spec.dump();
@@ -330,6 +341,15 @@ inline bool ReadAndDecode(const fs::path& path,
       },
       error);
   return read && ok;
+}
+
+// Reading and decoding 'path' must fail with a one-line message: returns it.
+inline std::string ReadError(const fs::path& path) {
+  std::vector<DecodedMessage> messages;
+  std::string error;
+  EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  return error;
 }
 
 inline const bag::Value* At(const bag::Value& root, const std::string& path) {

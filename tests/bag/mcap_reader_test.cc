@@ -18,20 +18,20 @@ using ::odocal::testing::MakePoseSamples;
 using ::odocal::testing::MakeSpec;
 using ::odocal::testing::MakeWheelSamples;
 using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::ReadError;
 using ::odocal::testing::ScratchDir;
 using ::odocal::testing::WriteMcapFixture;
 using ::testing::HasSubstr;
 
-std::vector<uint8_t> ReadBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+using Bytes = std::vector<uint8_t>;
+
+Bytes ReadBytes(const std::filesystem::path& path) {
+  const std::string bytes = testing::ReadFileBytes(path);
+  return Bytes(bytes.begin(), bytes.end());
 }
 
-void WriteBytes(const std::filesystem::path& path,
-                const std::vector<uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
+void WriteBytes(const std::filesystem::path& path, const Bytes& bytes) {
+  testing::WriteFileBytes(path, std::string(bytes.begin(), bytes.end()));
 }
 
 uint64_t U64At(const std::vector<uint8_t>& bytes, size_t at) {
@@ -84,13 +84,6 @@ class McapFixture : public ::testing::Test {
   std::string OpenError(const std::filesystem::path& path) {
     std::string error;
     EXPECT_EQ(McapReader::Open(path, &error), nullptr);
-    return error;
-  }
-  std::string ReadError(const std::filesystem::path& path) {
-    std::vector<testing::DecodedMessage> messages;
-    std::string error;
-    EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
     return error;
   }
 

@@ -232,11 +232,14 @@ TEST(MessageDecoder, RefusesXcdr2Encapsulation) {
   EXPECT_THAT(error, HasSubstr("CDR encapsulation 0,7"));
 }
 
-TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
-  ScratchDir dir;
+// Writes a jazzy rosbag2 sqlite3 fixture into 'dir' / "r", runs the SQL
+// 'statement' on its database with Python's sqlite3 module, and returns
+// the one-line error of reading it.
+std::string ErrorAfterPatchingDb3(const ScratchDir& dir,
+                                  const std::string& statement) {
   std::string log;
   const fs::path path = dir.path() / "r";
-  ASSERT_TRUE(WriteRos2SqliteFixture(
+  EXPECT_TRUE(WriteRos2SqliteFixture(
       MakeSpec(MakeWheelSamples(2), MakePoseSamples(1), /*ros2=*/true),
       path,
       "jazzy",
@@ -244,51 +247,39 @@ TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
       1,
       &log))
       << log;
-  // Break line 10 of the vendor definition ("uint16 encoder_raw").
-  ASSERT_TRUE(RunWriter(
-      std::string(ODOCAL_PYTHON3) +
-          " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
-          "db.execute(\\\"UPDATE message_definitions SET "
-          "encoded_message_definition=replace(encoded_message_definition,"
-          "'uint16 encoder_raw','uint16[ encoder_raw')\\\"); db.commit()\" " +
-          testing::Quote(path / "r_0.db3"),
+  const fs::path script = dir.path() / "patch.py";
+  testing::WriteFileBytes(script,
+                          "import sqlite3, sys\n"
+                          "db = sqlite3.connect(sys.argv[1])\n"
+                          "db.execute(sys.argv[2])\n"
+                          "db.commit()\n");
+  EXPECT_TRUE(RunWriter(
+      std::string(ODOCAL_PYTHON3) + " " + testing::Quote(script) + " " +
+          testing::Quote(path / "r_0.db3") + " \"" + statement + "\"",
       dir.path() / "patch.log",
       &log))
       << log;
-  std::vector<testing::DecodedMessage> messages;
-  std::string error;
-  EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
-  EXPECT_EQ(error,
+  return testing::ReadError(path);
+}
+
+TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
+  ScratchDir dir;
+  // Breaks line 10 of the vendor definition ("uint16 encoder_raw").
+  EXPECT_EQ(ErrorAfterPatchingDb3(
+                dir,
+                "UPDATE message_definitions SET encoded_message_definition="
+                "replace(encoded_message_definition, 'uint16 encoder_raw', "
+                "'uint16[ encoder_raw')"),
             "definition of acme_msgs/DriverState: line 10: bad array type "
             "'uint16['");
 }
 
 TEST(MessageDecoder, RefusesARecordedMessageShorterThanItsDefinition) {
   ScratchDir dir;
-  std::string log;
-  const fs::path path = dir.path() / "r";
-  ASSERT_TRUE(WriteRos2SqliteFixture(
-      MakeSpec(MakeWheelSamples(2), MakePoseSamples(1), /*ros2=*/true),
-      path,
-      "jazzy",
-      "none",
-      1,
-      &log))
-      << log;
-  ASSERT_TRUE(RunWriter(
-      std::string(ODOCAL_PYTHON3) +
-          " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
-          "db.execute('UPDATE messages SET data=substr(data,1,30)'); "
-          "db.commit()\" " +
-          testing::Quote(path / "r_0.db3"),
-      dir.path() / "patch.log",
-      &log))
-      << log;
-  std::vector<testing::DecodedMessage> messages;
-  std::string error;
-  EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
-  EXPECT_THAT(error, HasSubstr("message of 26 bytes: field '"));
-  EXPECT_EQ(error.find('\n'), std::string::npos);
+  // 30 bytes: the CDR header and 26 bytes of payload.
+  EXPECT_THAT(ErrorAfterPatchingDb3(
+                  dir, "UPDATE messages SET data=substr(data, 1, 30)"),
+              HasSubstr("message of 26 bytes: field '"));
 }
 
 TEST(MessageDecoder, RefusesAnUnknownMessageEncoding) {

@@ -16,19 +16,10 @@ using ::odocal::testing::MakePoseSamples;
 using ::odocal::testing::MakeSpec;
 using ::odocal::testing::MakeWheelSamples;
 using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::ReadError;
 using ::odocal::testing::ScratchDir;
 using ::odocal::testing::WriteRos1Fixture;
 using ::testing::HasSubstr;
-
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void WriteText(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
 
 class Ros1Fixture : public ::testing::Test {
  protected:
@@ -45,13 +36,6 @@ class Ros1Fixture : public ::testing::Test {
                                  &log))
         << log;
     return path;
-  }
-  std::string ReadError(const std::filesystem::path& path) {
-    std::vector<testing::DecodedMessage> messages;
-    std::string error;
-    EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-    return error;
   }
 
   ScratchDir dir_;
@@ -91,8 +75,8 @@ TEST_F(Ros1Fixture, ListsConnectionsWithTheirStoredDefinitions) {
 
 TEST_F(Ros1Fixture, RefusesATruncatedBag) {
   const auto path = Write("bz2");
-  const std::string bytes = ReadText(path);
-  WriteText(path, bytes.substr(0, bytes.size() * 2 / 3));
+  const std::string bytes = testing::ReadFileBytes(path);
+  testing::WriteFileBytes(path, bytes.substr(0, bytes.size() * 2 / 3));
   std::string error;
   EXPECT_EQ(Ros1Reader::Open(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("truncated"));
@@ -109,11 +93,11 @@ size_t FirstChunkSize(const std::string& bytes) {
 
 TEST_F(Ros1Fixture, RefusesADecompressionBombBeforeAllocating) {
   const auto path = Write("bz2");
-  std::string bytes = ReadText(path);
+  std::string bytes = testing::ReadFileBytes(path);
   const size_t size = FirstChunkSize(bytes);
   ASSERT_GT(size, 0u);
   bytes.replace(size, 4, std::string("\xFF\xFF\xFF\x7F", 4));
-  WriteText(path, bytes);
+  testing::WriteFileBytes(path, bytes);
   EXPECT_THAT(ReadError(path), HasSubstr("decompression bomb"));
 }
 
@@ -121,29 +105,29 @@ TEST_F(Ros1Fixture, RefusesAChunkThatExpandsBeyondItsDeclaredSize) {
   for (const std::string compression : {"bz2", "lz4"}) {
     SCOPED_TRACE(compression);
     const auto path = Write(compression);
-    std::string bytes = ReadText(path);
+    std::string bytes = testing::ReadFileBytes(path);
     const size_t size = FirstChunkSize(bytes);
     ASSERT_GT(size, 0u);
     bytes.replace(size, 4, std::string("\x10\x00\x00\x00", 4));  // 16 bytes.
-    WriteText(path, bytes);
+    testing::WriteFileBytes(path, bytes);
     EXPECT_THAT(ReadError(path), HasSubstr("more than the 16 bytes"));
   }
 }
 
 TEST_F(Ros1Fixture, RefusesCorruptCompressedData) {
   const auto path = Write("bz2");
-  std::string bytes = ReadText(path);
+  std::string bytes = testing::ReadFileBytes(path);
   const size_t bz = bytes.find("BZh");
   ASSERT_NE(bz, std::string::npos);
   for (size_t i = 10; i < 40; ++i) bytes[bz + i] ^= 0x55;
-  WriteText(path, bytes);
+  testing::WriteFileBytes(path, bytes);
   EXPECT_THAT(ReadError(path), HasSubstr("chunk: bz2"));
 }
 
 TEST(Ros1Reader, RefusesAnotherBagVersion) {
   ScratchDir dir;
   const auto path = dir.path() / "old.bag";
-  WriteText(path, "#ROSBAG V1.2\nxxxxxxxxxxxxxxxxxxx");
+  testing::WriteFileBytes(path, "#ROSBAG V1.2\nxxxxxxxxxxxxxxxxxxx");
   std::string error;
   EXPECT_EQ(OpenBag(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("2.0"));

@@ -17,20 +17,11 @@ using ::odocal::testing::MakePoseSamples;
 using ::odocal::testing::MakeSpec;
 using ::odocal::testing::MakeWheelSamples;
 using ::odocal::testing::ReadAndDecode;
+using ::odocal::testing::ReadError;
 using ::odocal::testing::RunWriter;
 using ::odocal::testing::ScratchDir;
 using ::odocal::testing::WriteRos2SqliteFixture;
 using ::testing::HasSubstr;
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void WriteText(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
 
 class Ros2SqliteFixture : public ::testing::Test {
  protected:
@@ -51,13 +42,6 @@ class Ros2SqliteFixture : public ::testing::Test {
         &log))
         << log;
     return path;
-  }
-  std::string ReadError(const fs::path& path) {
-    std::vector<testing::DecodedMessage> messages;
-    std::string error;
-    EXPECT_FALSE(ReadAndDecode(path, &messages, &error));
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-    return error;
   }
 
   ScratchDir dir_;
@@ -142,12 +126,12 @@ TEST_F(Ros2SqliteFixture, ReturnsMessagesInTimestampOrder) {
 TEST_F(Ros2SqliteFixture, RefusesACorruptCompressedMessage) {
   const fs::path path = Write("jazzy", "message");
   const fs::path db3 = path / "recording_0.db3";
-  std::string bytes = ReadText(db3);
+  std::string bytes = testing::ReadFileBytes(db3);
   // Every zstd frame starts with the magic 28 B5 2F FD; break the first.
   const size_t frame = bytes.find("\x28\xB5\x2F\xFD");
   ASSERT_NE(frame, std::string::npos);
   bytes[frame + 1] = 0;
-  WriteText(db3, bytes);
+  testing::WriteFileBytes(db3, bytes);
   EXPECT_THAT(ReadError(path), HasSubstr("compression_mode: message"));
 }
 
@@ -176,17 +160,18 @@ TEST_F(Ros2SqliteFixture, RefusesAFileCompressionBomb) {
 
 TEST_F(Ros2SqliteFixture, RefusesMetadataNamingAMissingFileOrAnotherStorage) {
   const fs::path path = Write("jazzy", "none");
-  const std::string yaml = ReadText(path / "metadata.yaml");
+  const std::string yaml = testing::ReadFileBytes(path / "metadata.yaml");
   fs::remove(path / "recording_0.db3");
   std::string error;
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("listed in metadata.yaml but missing"));
   std::string other = yaml;
   other.replace(other.find("sqlite3"), 7, "rosbag_v2");
-  WriteText(path / "metadata.yaml", other);
+  testing::WriteFileBytes(path / "metadata.yaml", other);
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("storage_identifier 'rosbag_v2'"));
-  WriteText(path / "metadata.yaml", "rosbag2_bagfile_information: [1, 2\n");
+  testing::WriteFileBytes(path / "metadata.yaml",
+                          "rosbag2_bagfile_information: [1, 2\n");
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("metadata.yaml: line"));
 }

@@ -18,13 +18,14 @@ using ::odocal::testing::ScratchDir;
 using ::odocal::testing::WriteRos2SqliteFixture;
 using ::testing::HasSubstr;
 
-TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
-  ScratchDir dir;
+// A rosbag2 sqlite3 fixture of 'schema' in 'dir', opened as one .db3 file.
+std::unique_ptr<SqliteReader> OpenFixture(const ScratchDir& dir,
+                                          const std::string& schema) {
   std::string log;
-  ASSERT_TRUE(WriteRos2SqliteFixture(
+  EXPECT_TRUE(WriteRos2SqliteFixture(
       MakeSpec(MakeWheelSamples(3), MakePoseSamples(2), /*ros2=*/true),
       dir.path() / "r",
-      "jazzy",
+      schema,
       "none",
       1,
       &log))
@@ -34,7 +35,14 @@ TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
                                    "r_0.db3",
                                    /*zstd_messages=*/false,
                                    &error);
-  ASSERT_NE(reader, nullptr) << error;
+  EXPECT_NE(reader, nullptr) << error;
+  return reader;
+}
+
+TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
+  ScratchDir dir;
+  auto reader = OpenFixture(dir, "jazzy");
+  ASSERT_NE(reader, nullptr);
   ASSERT_EQ(reader->connections().size(), 3u);
   const Connection& vendor = reader->connections()[2];
   EXPECT_EQ(vendor.topic, "/drivers");
@@ -43,29 +51,18 @@ TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
   EXPECT_EQ(vendor.schema_encoding, "ros2msg");
   EXPECT_THAT(vendor.schema, HasSubstr("int64 measured_travel"));
   int count = 0;
+  std::string error;
   ASSERT_TRUE(
       reader->ReadMessages([&](const Message&) { return ++count > 0; }, &error))
       << error;
+  // 3 JointState, 3 vendor and 2 PoseStamped messages (MakeSpec).
   EXPECT_EQ(count, 3 * 2 + 2);
 }
 
 TEST(SqliteReader, HumbleTopicsHaveNoDefinition) {
   ScratchDir dir;
-  std::string log;
-  ASSERT_TRUE(WriteRos2SqliteFixture(
-      MakeSpec(MakeWheelSamples(3), MakePoseSamples(2), /*ros2=*/true),
-      dir.path() / "r",
-      "humble",
-      "none",
-      1,
-      &log))
-      << log;
-  std::string error;
-  auto reader = SqliteReader::Open(dir.path() / "r" / "r_0.db3",
-                                   "r_0.db3",
-                                   /*zstd_messages=*/false,
-                                   &error);
-  ASSERT_NE(reader, nullptr) << error;
+  auto reader = OpenFixture(dir, "humble");
+  ASSERT_NE(reader, nullptr);
   for (const Connection& c : reader->connections()) {
     EXPECT_EQ(c.schema, "") << c.topic;
     EXPECT_EQ(c.schema_encoding, "") << c.topic;

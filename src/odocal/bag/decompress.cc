@@ -4,6 +4,7 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -92,6 +93,39 @@ bool ZstdExact(const uint8_t* input,
     return Fail(error,
                 "zstd: truncated data (" + std::to_string(produced) + " of " +
                     std::to_string(expected_size) + " declared bytes)");
+  }
+  output->resize(produced);
+  return true;
+}
+
+// Decompresses frames of unknown size into an output that doubles as
+// needed, up to 'max_size' bytes.
+bool ZstdGrowing(const uint8_t* input,
+                 size_t input_size,
+                 uint64_t max_size,
+                 std::vector<uint8_t>* output,
+                 std::string* error) {
+  ZstdStream stream(ZSTD_createDStream());
+  if (stream == nullptr) return Fail(error, "zstd: out of memory");
+  ZSTD_inBuffer in{input, input_size, 0};
+  output->resize(std::min<uint64_t>(max_size + 1, 4 * input_size + 4096));
+  size_t produced = 0;
+  size_t status = 1;
+  for (;;) {
+    ZSTD_outBuffer out{output->data(), output->size(), produced};
+    status = ZSTD_decompressStream(stream.get(), &out, &in);
+    if (ZSTD_isError(status)) {
+      return Fail(error, std::string("zstd: ") + ZSTD_getErrorName(status));
+    }
+    produced = out.pos;
+    if (produced > max_size) return Fail(error, TooLarge(max_size));
+    if (status == 0 && in.pos == in.size) break;
+    if (out.pos < out.size && in.pos == in.size) {
+      return Fail(error, "zstd: truncated data");
+    }
+    if (out.pos == out.size) {
+      output->resize(std::min<uint64_t>(max_size + 1, 2 * output->size()));
+    }
   }
   output->resize(produced);
   return true;
@@ -228,28 +262,14 @@ bool DecompressZstdBounded(const uint8_t* input,
       return Fail(error,
                   "zstd: declares " + std::to_string(declared) +
                       " bytes, more than the limit of " +
-                      std::to_string(max_size));
+                      std::to_string(max_size) +
+                      " (corrupt, or a decompression bomb)");
     }
     if (ZSTD_findFrameCompressedSize(input, input_size) == input_size) {
       return ZstdExact(input, input_size, declared, output, error);
     }
   }
-  output->resize(static_cast<size_t>(max_size) + 1);
-  size_t produced = 0;
-  bool finished = false;
-  if (!ZstdInto(input,
-                input_size,
-                output->data(),
-                output->size(),
-                &produced,
-                &finished,
-                error)) {
-    return false;
-  }
-  if (produced > max_size) return Fail(error, TooLarge(max_size));
-  if (!finished) return Fail(error, "zstd: truncated data");
-  output->resize(produced);
-  return true;
+  return ZstdGrowing(input, input_size, max_size, output, error);
 }
 
 bool DecompressZstdFile(const std::filesystem::path& input,
