@@ -13,10 +13,6 @@ namespace odocal::bag {
 namespace {
 
 namespace fs = std::filesystem;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ScratchDir;
 using ::testing::HasSubstr;
 
 TEST(BagFormatName, NamesEachFormat) {
@@ -28,22 +24,26 @@ TEST(BagFormatName, NamesEachFormat) {
 // Writes the same recording in every format and checks that OpenBag tells
 // them apart and that SummarizeBag counts what the writers were given.
 TEST(OpenBag, DetectsEachFormatAndSummarizesItsTopics) {
-  ScratchDir dir;
-  const auto wheels = MakeWheelSamples(12);
-  const auto poses = MakePoseSamples(5);
+  testing::ScratchDir dir;
+  const auto wheels = testing::MakeWheelSamples(12);
+  const auto poses = testing::MakePoseSamples(5);
   std::string log;
   ASSERT_TRUE(testing::WriteMcapFixture(
-      MakeSpec(wheels, poses, true), dir.path() / "a.mcap", "", &log))
+      testing::MakeSpec(wheels, poses, true), dir.path() / "a.mcap", "", &log))
       << log;
-  ASSERT_TRUE(testing::WriteRos2SqliteFixture(MakeSpec(wheels, poses, true),
-                                              dir.path() / "b",
-                                              "jazzy",
-                                              "none",
-                                              1,
-                                              &log))
+  ASSERT_TRUE(
+      testing::WriteRos2SqliteFixture(testing::MakeSpec(wheels, poses, true),
+                                      dir.path() / "b",
+                                      "jazzy",
+                                      "none",
+                                      1,
+                                      &log))
       << log;
-  ASSERT_TRUE(testing::WriteRos1Fixture(
-      MakeSpec(wheels, poses, false), dir.path() / "c.bag", "lz4", "", &log))
+  ASSERT_TRUE(testing::WriteRos1Fixture(testing::MakeSpec(wheels, poses, false),
+                                        dir.path() / "c.bag",
+                                        "lz4",
+                                        "",
+                                        &log))
       << log;
   const std::pair<fs::path, BagFormat> cases[] = {
       {dir.path() / "a.mcap", BagFormat::kMcap},
@@ -68,7 +68,7 @@ TEST(OpenBag, DetectsEachFormatAndSummarizesItsTopics) {
     EXPECT_EQ(by_topic["/joint_states"].count, 12);
     EXPECT_EQ(by_topic["/drivers"].count, 12);
     EXPECT_EQ(by_topic["/mocap/pose"].count, 5);
-    // MakeSpec logs /joint_states 500 ns after each sample's stamp.
+    // testing::MakeSpec logs /joint_states 500 ns after each sample's stamp.
     EXPECT_EQ(by_topic["/joint_states"].first_ns, wheels.front().t_ns + 500);
     EXPECT_EQ(by_topic["/joint_states"].last_ns, wheels.back().t_ns + 500);
     EXPECT_EQ(by_topic["/mocap/pose"].last_ns, poses.back().t_ns + 900);
@@ -76,7 +76,7 @@ TEST(OpenBag, DetectsEachFormatAndSummarizesItsTopics) {
 }
 
 TEST(OpenBag, RefusesWhatIsNotABag) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const fs::path text = dir.path() / "notes.txt";
   std::ofstream(text) << "t_s,left_ticks,right_ticks\n";
   std::string error;

@@ -12,9 +12,6 @@ namespace odocal::bag {
 namespace {
 
 namespace fs = std::filesystem;
-using ::odocal::testing::Quote;
-using ::odocal::testing::RunWriter;
-using ::odocal::testing::ScratchDir;
 using ::testing::HasSubstr;
 
 std::vector<uint8_t> ReadBytes(const fs::path& path) {
@@ -46,21 +43,22 @@ class Compressed : public ::testing::Test {
     std::string command;
     if (codec == "zstd") {
       command = std::string(ODOCAL_NODE) + " " +
-                Quote(testing::FixturesDir() / "write_cdr.js") +
-                " --zstd-file " + Quote(plain_) + " " + Quote(out);
+                testing::Quote(testing::FixturesDir() / "write_cdr.js") +
+                " --zstd-file " + testing::Quote(plain_) + " " +
+                testing::Quote(out);
     } else {
       const std::string module = codec == "bz2" ? "bz2" : "roslz4";
       command = std::string(ODOCAL_PYTHON3) + " -c \"import sys, " + module +
                 "; open(sys.argv[2], 'wb').write(" + module +
                 ".compress(open(sys.argv[1], 'rb').read()))\" " +
-                Quote(plain_) + " " + Quote(out);
+                testing::Quote(plain_) + " " + testing::Quote(out);
     }
     std::string log;
-    EXPECT_TRUE(RunWriter(command, dir_.path() / "log", &log)) << log;
+    EXPECT_TRUE(testing::RunWriter(command, dir_.path() / "log", &log)) << log;
     return ReadBytes(out);
   }
 
-  ScratchDir dir_;
+  testing::ScratchDir dir_;
   fs::path plain_ = dir_.path() / "plain";
 };
 

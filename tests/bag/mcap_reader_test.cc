@@ -13,14 +13,6 @@
 namespace odocal::bag {
 namespace {
 
-using ::odocal::testing::ExpectSpecValues;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ReadAndDecode;
-using ::odocal::testing::ReadError;
-using ::odocal::testing::ScratchDir;
-using ::odocal::testing::WriteMcapFixture;
 using ::testing::HasSubstr;
 
 using Bytes = std::vector<uint8_t>;
@@ -72,12 +64,12 @@ size_t ChunkRecords(const std::vector<uint8_t>& bytes, size_t chunk) {
 class McapFixture : public ::testing::Test {
  protected:
   std::filesystem::path Write(const std::string& options, int wheels = 40) {
-    wheels_ = MakeWheelSamples(wheels);
-    poses_ = MakePoseSamples(wheels / 2);
+    wheels_ = testing::MakeWheelSamples(wheels);
+    poses_ = testing::MakePoseSamples(wheels / 2);
     const std::filesystem::path path = dir_.path() / "fixture.mcap";
     std::string log;
-    EXPECT_TRUE(WriteMcapFixture(
-        MakeSpec(wheels_, poses_, /*ros2=*/true), path, options, &log))
+    EXPECT_TRUE(testing::WriteMcapFixture(
+        testing::MakeSpec(wheels_, poses_, /*ros2=*/true), path, options, &log))
         << log;
     return path;
   }
@@ -87,7 +79,7 @@ class McapFixture : public ::testing::Test {
     return error;
   }
 
-  ScratchDir dir_;
+  testing::ScratchDir dir_;
   std::vector<testing::WheelSample> wheels_;
   std::vector<testing::PoseSample> poses_;
 };
@@ -100,8 +92,8 @@ TEST_F(McapFixture, ReadsEveryValueFromUncompressedLz4AndZstdChunks) {
         Write("--compression=" + compression + " --chunk-size=2000");
     std::vector<testing::DecodedMessage> messages;
     std::string error;
-    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-    ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+    ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+    testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
   }
 }
 
@@ -109,16 +101,16 @@ TEST_F(McapFixture, ReadsMessagesOutsideChunks) {
   const auto path = Write("--no-chunks");
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
 }
 
 TEST_F(McapFixture, FindsChannelsInTheDataSectionWhenTheSummaryHasNone) {
   const auto path = Write("--compression=zstd --no-summary-channels");
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
 }
 
 TEST_F(McapFixture, ListsChannelsWithTheirRos2SchemaAndEncoding) {
@@ -164,7 +156,7 @@ TEST_F(McapFixture, RefusesAChunkWhoseRecordsRunPastItsEnd) {
   const size_t records = ChunkRecords(bytes, chunk);
   SetU64At(&bytes, records - 8, U64At(bytes, records - 8) + 100);
   WriteBytes(path, bytes);
-  const std::string error = ReadError(path);
+  const std::string error = testing::ReadError(path);
   EXPECT_THAT(error, HasSubstr("truncated chunk"));
   EXPECT_THAT(error, HasSubstr(path.string()));
 }
@@ -178,7 +170,7 @@ TEST_F(McapFixture, RefusesAChunkWithAWrongCrc) {
   const size_t end = chunk + 9 + U64At(bytes, chunk + 1);
   bytes[end - 3] ^= 0x5A;
   WriteBytes(path, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("chunk CRC mismatch"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("chunk CRC mismatch"));
 }
 
 TEST_F(McapFixture, RefusesAWrongDataSectionCrc) {
@@ -189,7 +181,7 @@ TEST_F(McapFixture, RefusesAWrongDataSectionCrc) {
   const size_t library = 8 + 9 + 4 + 4 + 4;  // Magic, record, "ros2", length.
   bytes[library] ^= 0x01;
   WriteBytes(path, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("data section CRC mismatch"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("data section CRC mismatch"));
 }
 
 TEST_F(McapFixture, RefusesADecompressionBombBeforeAllocating) {
@@ -199,7 +191,7 @@ TEST_F(McapFixture, RefusesADecompressionBombBeforeAllocating) {
   ASSERT_GT(chunk, 0u);
   SetU64At(&bytes, chunk + kChunkUncompressedSize, uint64_t{1} << 40);
   WriteBytes(path, bytes);
-  const std::string error = ReadError(path);
+  const std::string error = testing::ReadError(path);
   EXPECT_THAT(error, HasSubstr("decompression bomb"));
   EXPECT_THAT(error, HasSubstr("1099511627776"));
 }
@@ -214,7 +206,7 @@ TEST_F(McapFixture, RefusesAChunkThatExpandsBeyondItsDeclaredSize) {
     const uint64_t declared = U64At(bytes, chunk + kChunkUncompressedSize);
     SetU64At(&bytes, chunk + kChunkUncompressedSize, declared / 2);
     WriteBytes(path, bytes);
-    EXPECT_THAT(ReadError(path), HasSubstr("more than the"));
+    EXPECT_THAT(testing::ReadError(path), HasSubstr("more than the"));
   }
 }
 
@@ -226,7 +218,7 @@ TEST_F(McapFixture, RefusesCorruptCompressedData) {
   const size_t records = ChunkRecords(bytes, chunk);
   for (size_t i = 8; i < 40; ++i) bytes[records + i] ^= 0xFF;
   WriteBytes(path, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("chunk: lz4"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("chunk: lz4"));
 }
 
 int64_t PeakRssBytes() {
@@ -242,7 +234,7 @@ int64_t PeakRssBytes() {
 // allocator slack, and is a third of the file: a reader that loaded the
 // file or kept its messages would exceed it.
 TEST(McapReader, StreamsARecordingWithMemoryBoundedByTheChunkSize) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const auto path = dir.path() / "large.mcap";
   std::string log;
   ASSERT_TRUE(testing::RunWriter(
@@ -272,7 +264,7 @@ TEST(McapReader, StreamsARecordingWithMemoryBoundedByTheChunkSize) {
 }
 
 TEST(McapReader, RefusesAFileThatIsNotMcap) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const auto path = dir.path() / "x.mcap";
   WriteBytes(path, {'n', 'o', 't', ' ', 'm', 'c', 'a', 'p', 0, 0, 0});
   std::string error;

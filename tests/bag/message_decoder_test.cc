@@ -12,16 +12,6 @@ namespace odocal::bag {
 namespace {
 
 namespace fs = std::filesystem;
-using ::odocal::testing::json;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ReadAndDecode;
-using ::odocal::testing::RunWriter;
-using ::odocal::testing::ScratchDir;
-using ::odocal::testing::WriteMcapFixture;
-using ::odocal::testing::WriteRos1Fixture;
-using ::odocal::testing::WriteRos2SqliteFixture;
 using ::testing::HasSubstr;
 
 // Every primitive kind, fixed and variable arrays, and a float64 after a
@@ -32,30 +22,32 @@ constexpr char kAllTypes[] =
     "string text\nfloat64[3] fixed\nint16[] seq\nstring[] words\n"
     "uint8 after_strings\nfloat64 aligned\n";
 
-json AllTypesSpec(bool ros2) {
+testing::json AllTypesSpec(bool ros2) {
   // JavaScript needs the 64-bit values as strings; Python takes integers.
-  const json i64 = ros2 ? json("-9007199254740993") : json(-9007199254740993);
-  const json u64 =
-      ros2 ? json("18446744073709551615") : json(18446744073709551615u);
-  json value = {{"flag", true},
-                {"i8", -7},
-                {"u8", 250},
-                {"i16", -30000},
-                {"u16", 60000},
-                {"i32", -2000000000},
-                {"u32", 4000000000u},
-                {"i64", i64},
-                {"u64", u64},
-                {"f32", 1.5},
-                {"f64", -2.25e-300},
-                // ASCII: @foxglove/cdr 3 writes the UTF-16 length of a
-                // string as its byte length, wrong for other characters.
-                {"text", "hello, odocal"},
-                {"fixed", {1.0, 2.0, 3.0}},
-                {"seq", {-1, 2, -3}},
-                {"words", {"a", "bc", ""}},
-                {"after_strings", 9},
-                {"aligned", 0.1}};
+  const testing::json i64 = ros2 ? testing::json("-9007199254740993")
+                                 : testing::json(-9007199254740993);
+  const testing::json u64 = ros2 ? testing::json("18446744073709551615")
+                                 : testing::json(18446744073709551615u);
+  testing::json value = {
+      {"flag", true},
+      {"i8", -7},
+      {"u8", 250},
+      {"i16", -30000},
+      {"u16", 60000},
+      {"i32", -2000000000},
+      {"u32", 4000000000u},
+      {"i64", i64},
+      {"u64", u64},
+      {"f32", 1.5},
+      {"f64", -2.25e-300},
+      // ASCII: @foxglove/cdr 3 writes the UTF-16 length of a
+      // string as its byte length, wrong for other characters.
+      {"text", "hello, odocal"},
+      {"fixed", {1.0, 2.0, 3.0}},
+      {"seq", {-1, 2, -3}},
+      {"words", {"a", "bc", ""}},
+      {"after_strings", 9},
+      {"aligned", 0.1}};
   return {{"topics",
            {{{"topic", "/all"},
              {"type", "acme_msgs/AllTypes"},
@@ -92,14 +84,15 @@ void ExpectAllTypes(const Value& v) {
 }
 
 TEST(MessageDecoder, DecodesEveryPrimitiveAsTheCdrWriterSerializedIt) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   std::string log;
-  ASSERT_TRUE(WriteMcapFixture(
+  ASSERT_TRUE(testing::WriteMcapFixture(
       AllTypesSpec(true), dir.path() / "all.mcap", "--compression=zstd", &log))
       << log;
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(dir.path() / "all.mcap", &messages, &error))
+  ASSERT_TRUE(
+      testing::ReadAndDecode(dir.path() / "all.mcap", &messages, &error))
       << error;
   ASSERT_EQ(messages.size(), 1u);
   EXPECT_EQ(messages[0].value.type, "acme_msgs/msg/AllTypes");
@@ -107,14 +100,14 @@ TEST(MessageDecoder, DecodesEveryPrimitiveAsTheCdrWriterSerializedIt) {
 }
 
 TEST(MessageDecoder, DecodesEveryPrimitiveAsRosbagSerializedIt) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   std::string log;
-  ASSERT_TRUE(WriteRos1Fixture(
+  ASSERT_TRUE(testing::WriteRos1Fixture(
       AllTypesSpec(false), dir.path() / "all.bag", "none", "", &log))
       << log;
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(dir.path() / "all.bag", &messages, &error))
+  ASSERT_TRUE(testing::ReadAndDecode(dir.path() / "all.bag", &messages, &error))
       << error;
   ASSERT_EQ(messages.size(), 1u);
   ExpectAllTypes(messages[0].value);
@@ -148,16 +141,16 @@ Payload FirstJointState(const fs::path& path) {
 class ShortAndLongMessages : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShortAndLongMessages, AreRefusedNamingTheField) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   std::string log;
-  const json spec = MakeSpec(MakeWheelSamples(2),
-                             MakePoseSamples(1),
-                             /*ros2=*/GetParam() == "mcap",
-                             false);
+  const testing::json spec = testing::MakeSpec(testing::MakeWheelSamples(2),
+                                               testing::MakePoseSamples(1),
+                                               /*ros2=*/GetParam() == "mcap",
+                                               false);
   const fs::path path = dir.path() / ("fixture." + GetParam());
   ASSERT_TRUE(GetParam() == "mcap"
-                  ? WriteMcapFixture(spec, path, "", &log)
-                  : WriteRos1Fixture(spec, path, "none", "", &log))
+                  ? testing::WriteMcapFixture(spec, path, "", &log)
+                  : testing::WriteRos1Fixture(spec, path, "none", "", &log))
       << log;
   Payload payload = FirstJointState(path);
   ASSERT_FALSE(payload.bytes.empty());
@@ -186,61 +179,68 @@ INSTANTIATE_TEST_SUITE_P(McapAndRos1,
                          ShortAndLongMessages,
                          ::testing::Values("mcap", "bag"));
 
-TEST(MessageDecoder, RefusesAnArrayLengthBeyondTheMessage) {
-  ScratchDir dir;
-  std::string log;
-  ASSERT_TRUE(
-      WriteMcapFixture(MakeSpec(MakeWheelSamples(1), {}, /*ros2=*/true, false),
-                       dir.path() / "f.mcap",
-                       "",
-                       &log))
-      << log;
-  Payload payload = FirstJointState(dir.path() / "f.mcap");
-  ASSERT_FALSE(payload.bytes.empty());
+// The first JointState payload of a one-sample MCAP fixture, and its
+// decoder.
+struct JointStateCase {
+  testing::ScratchDir dir;
+  Payload payload;
   std::unique_ptr<MessageDecoder> decoder;
+};
+
+void MakeJointStateCase(JointStateCase* c) {
+  std::string log;
+  const fs::path path = c->dir.path() / "f.mcap";
+  ASSERT_TRUE(testing::WriteMcapFixture(
+      testing::MakeSpec(testing::MakeWheelSamples(1), {}, true, false),
+      path,
+      "",
+      &log))
+      << log;
+  c->payload = FirstJointState(path);
+  ASSERT_FALSE(c->payload.bytes.empty());
   std::string error;
-  ASSERT_TRUE(MessageDecoder::Create(payload.connection, &decoder, &error));
+  ASSERT_TRUE(
+      MessageDecoder::Create(c->payload.connection, &c->decoder, &error))
+      << error;
+}
+
+TEST(MessageDecoder, RefusesAnArrayLengthBeyondTheMessage) {
+  JointStateCase c;
+  ASSERT_NO_FATAL_FAILURE(MakeJointStateCase(&c));
   // CDR: header (4), stamp (8), frame_id "base_link" (4 + 10, padded to 16):
   // the 'name' count follows at byte 4 + 8 + 16 = 28.
-  std::vector<uint8_t> bytes = payload.bytes;
+  std::vector<uint8_t> bytes = c.payload.bytes;
   ASSERT_EQ(bytes[28], 2);
   bytes[28] = 0xFF;
   bytes[31] = 0x7F;
   Value value;
-  EXPECT_FALSE(decoder->Decode(bytes.data(), bytes.size(), &value, &error));
+  std::string error;
+  EXPECT_FALSE(c.decoder->Decode(bytes.data(), bytes.size(), &value, &error));
   EXPECT_THAT(error, HasSubstr("more than the rest of the message can hold"));
 }
 
 TEST(MessageDecoder, RefusesXcdr2Encapsulation) {
-  ScratchDir dir;
-  std::string log;
-  ASSERT_TRUE(
-      WriteMcapFixture(MakeSpec(MakeWheelSamples(1), {}, /*ros2=*/true, false),
-                       dir.path() / "f.mcap",
-                       "",
-                       &log))
-      << log;
-  Payload payload = FirstJointState(dir.path() / "f.mcap");
-  ASSERT_FALSE(payload.bytes.empty());
-  std::unique_ptr<MessageDecoder> decoder;
-  std::string error;
-  ASSERT_TRUE(MessageDecoder::Create(payload.connection, &decoder, &error));
-  payload.bytes[1] = 0x07;  // DELIMITED_CDR2 little endian.
+  JointStateCase c;
+  ASSERT_NO_FATAL_FAILURE(MakeJointStateCase(&c));
+  std::vector<uint8_t> bytes = c.payload.bytes;
+  bytes[1] = 0x07;  // DELIMITED_CDR2 little endian.
   Value value;
-  EXPECT_FALSE(decoder->Decode(
-      payload.bytes.data(), payload.bytes.size(), &value, &error));
+  std::string error;
+  EXPECT_FALSE(c.decoder->Decode(bytes.data(), bytes.size(), &value, &error));
   EXPECT_THAT(error, HasSubstr("CDR encapsulation 0,7"));
 }
 
 // Writes a jazzy rosbag2 sqlite3 fixture into 'dir' / "r", runs the SQL
 // 'statement' on its database with Python's sqlite3 module, and returns
 // the one-line error of reading it.
-std::string ErrorAfterPatchingDb3(const ScratchDir& dir,
+std::string ErrorAfterPatchingDb3(const testing::ScratchDir& dir,
                                   const std::string& statement) {
   std::string log;
   const fs::path path = dir.path() / "r";
-  EXPECT_TRUE(WriteRos2SqliteFixture(
-      MakeSpec(MakeWheelSamples(2), MakePoseSamples(1), /*ros2=*/true),
+  EXPECT_TRUE(testing::WriteRos2SqliteFixture(
+      testing::MakeSpec(testing::MakeWheelSamples(2),
+                        testing::MakePoseSamples(1),
+                        /*ros2=*/true),
       path,
       "jazzy",
       "none",
@@ -253,7 +253,7 @@ std::string ErrorAfterPatchingDb3(const ScratchDir& dir,
                           "db = sqlite3.connect(sys.argv[1])\n"
                           "db.execute(sys.argv[2])\n"
                           "db.commit()\n");
-  EXPECT_TRUE(RunWriter(
+  EXPECT_TRUE(testing::RunWriter(
       std::string(ODOCAL_PYTHON3) + " " + testing::Quote(script) + " " +
           testing::Quote(path / "r_0.db3") + " \"" + statement + "\"",
       dir.path() / "patch.log",
@@ -263,7 +263,7 @@ std::string ErrorAfterPatchingDb3(const ScratchDir& dir,
 }
 
 TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   // Breaks line 10 of the vendor definition ("uint16 encoder_raw").
   EXPECT_EQ(ErrorAfterPatchingDb3(
                 dir,
@@ -275,7 +275,7 @@ TEST(MessageDecoder, RefusesAStoredDefinitionThatDoesNotParse) {
 }
 
 TEST(MessageDecoder, RefusesARecordedMessageShorterThanItsDefinition) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   // 30 bytes: the CDR header and 26 bytes of payload.
   EXPECT_THAT(ErrorAfterPatchingDb3(
                   dir, "UPDATE messages SET data=substr(data, 1, 30)"),

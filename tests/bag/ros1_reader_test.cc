@@ -11,34 +11,27 @@
 namespace odocal::bag {
 namespace {
 
-using ::odocal::testing::ExpectSpecValues;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ReadAndDecode;
-using ::odocal::testing::ReadError;
-using ::odocal::testing::ScratchDir;
-using ::odocal::testing::WriteRos1Fixture;
 using ::testing::HasSubstr;
 
 class Ros1Fixture : public ::testing::Test {
  protected:
   std::filesystem::path Write(const std::string& compression,
                               const std::string& options = "") {
-    wheels_ = MakeWheelSamples(40);
-    poses_ = MakePoseSamples(20);
+    wheels_ = testing::MakeWheelSamples(40);
+    poses_ = testing::MakePoseSamples(20);
     const std::filesystem::path path = dir_.path() / "fixture.bag";
     std::string log;
-    EXPECT_TRUE(WriteRos1Fixture(MakeSpec(wheels_, poses_, /*ros2=*/false),
-                                 path,
-                                 compression,
-                                 options,
-                                 &log))
+    EXPECT_TRUE(testing::WriteRos1Fixture(
+        testing::MakeSpec(wheels_, poses_, /*ros2=*/false),
+        path,
+        compression,
+        options,
+        &log))
         << log;
     return path;
   }
 
-  ScratchDir dir_;
+  testing::ScratchDir dir_;
   std::vector<testing::WheelSample> wheels_;
   std::vector<testing::PoseSample> poses_;
 };
@@ -50,8 +43,8 @@ TEST_F(Ros1Fixture, ReadsEveryValueFromUncompressedBz2AndLz4Chunks) {
     const auto path = Write(compression, "--chunk-threshold=2000");
     std::vector<testing::DecodedMessage> messages;
     std::string error;
-    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-    ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/false);
+    ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+    testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/false);
   }
 }
 
@@ -98,7 +91,7 @@ TEST_F(Ros1Fixture, RefusesADecompressionBombBeforeAllocating) {
   ASSERT_GT(size, 0u);
   bytes.replace(size, 4, std::string("\xFF\xFF\xFF\x7F", 4));
   testing::WriteFileBytes(path, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("decompression bomb"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("decompression bomb"));
 }
 
 TEST_F(Ros1Fixture, RefusesAChunkThatExpandsBeyondItsDeclaredSize) {
@@ -110,7 +103,7 @@ TEST_F(Ros1Fixture, RefusesAChunkThatExpandsBeyondItsDeclaredSize) {
     ASSERT_GT(size, 0u);
     bytes.replace(size, 4, std::string("\x10\x00\x00\x00", 4));  // 16 bytes.
     testing::WriteFileBytes(path, bytes);
-    EXPECT_THAT(ReadError(path), HasSubstr("more than the 16 bytes"));
+    EXPECT_THAT(testing::ReadError(path), HasSubstr("more than the 16 bytes"));
   }
 }
 
@@ -121,11 +114,11 @@ TEST_F(Ros1Fixture, RefusesCorruptCompressedData) {
   ASSERT_NE(bz, std::string::npos);
   for (size_t i = 10; i < 40; ++i) bytes[bz + i] ^= 0x55;
   testing::WriteFileBytes(path, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("chunk: bz2"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("chunk: bz2"));
 }
 
 TEST(Ros1Reader, RefusesAnotherBagVersion) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const auto path = dir.path() / "old.bag";
   testing::WriteFileBytes(path, "#ROSBAG V1.2\nxxxxxxxxxxxxxxxxxxx");
   std::string error;

@@ -12,15 +12,6 @@ namespace odocal::bag {
 namespace {
 
 namespace fs = std::filesystem;
-using ::odocal::testing::ExpectSpecValues;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ReadAndDecode;
-using ::odocal::testing::ReadError;
-using ::odocal::testing::RunWriter;
-using ::odocal::testing::ScratchDir;
-using ::odocal::testing::WriteRos2SqliteFixture;
 using ::testing::HasSubstr;
 
 class Ros2SqliteFixture : public ::testing::Test {
@@ -29,12 +20,12 @@ class Ros2SqliteFixture : public ::testing::Test {
                  const std::string& compression,
                  int files = 1,
                  bool with_vendor = true) {
-    wheels_ = MakeWheelSamples(40);
-    poses_ = MakePoseSamples(20);
+    wheels_ = testing::MakeWheelSamples(40);
+    poses_ = testing::MakePoseSamples(20);
     const fs::path path = dir_.path() / "recording";
     std::string log;
-    EXPECT_TRUE(WriteRos2SqliteFixture(
-        MakeSpec(wheels_, poses_, /*ros2=*/true, with_vendor),
+    EXPECT_TRUE(testing::WriteRos2SqliteFixture(
+        testing::MakeSpec(wheels_, poses_, /*ros2=*/true, with_vendor),
         path,
         schema,
         compression,
@@ -44,7 +35,7 @@ class Ros2SqliteFixture : public ::testing::Test {
     return path;
   }
 
-  ScratchDir dir_;
+  testing::ScratchDir dir_;
   std::vector<testing::WheelSample> wheels_;
   std::vector<testing::PoseSample> poses_;
 };
@@ -56,8 +47,8 @@ TEST_F(Ros2SqliteFixture,
     const fs::path path = Write("jazzy", compression);
     std::vector<testing::DecodedMessage> messages;
     std::string error;
-    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-    ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+    ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+    testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
     fs::remove_all(path);
   }
 }
@@ -71,19 +62,19 @@ TEST_F(Ros2SqliteFixture, DecodesStandardTypesWithoutStoredDefinitions) {
         Write("humble", compression, 1, /*with_vendor=*/false);
     std::vector<testing::DecodedMessage> messages;
     std::string error;
-    ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-    ExpectSpecValues(messages,
-                     wheels_,
-                     poses_,
-                     /*ros2=*/true,
-                     /*with_vendor=*/false);
+    ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+    testing::ExpectSpecValues(messages,
+                              wheels_,
+                              poses_,
+                              /*ros2=*/true,
+                              /*with_vendor=*/false);
     fs::remove_all(path);
   }
 }
 
 TEST_F(Ros2SqliteFixture, NamesTheVendorTypeItCannotDecodeWithoutDefinition) {
   const fs::path path = Write("humble", "none");
-  EXPECT_THAT(ReadError(path),
+  EXPECT_THAT(testing::ReadError(path),
               HasSubstr("no definition of acme_msgs/msg/DriverStates in the "
                         "file, and odocal has none built in"));
 }
@@ -96,8 +87,8 @@ TEST_F(Ros2SqliteFixture, ReadsSeveralFilesAsOneBag) {
   EXPECT_EQ(reader->connections().size(), 3u);
   EXPECT_EQ(reader->format(), BagFormat::kRos2Sqlite);
   std::vector<testing::DecodedMessage> messages;
-  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
 }
 
 TEST_F(Ros2SqliteFixture, OpensOneDb3FileAndADirectoryWithoutMetadata) {
@@ -105,19 +96,19 @@ TEST_F(Ros2SqliteFixture, OpensOneDb3FileAndADirectoryWithoutMetadata) {
   const fs::path db3 = path / "recording_0.db3";
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(db3, &messages, &error)) << error;
-  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  ASSERT_TRUE(testing::ReadAndDecode(db3, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
   fs::remove(path / "metadata.yaml");
   messages.clear();
-  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
-  ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
 }
 
 TEST_F(Ros2SqliteFixture, ReturnsMessagesInTimestampOrder) {
   const fs::path path = Write("jazzy", "none");
   std::vector<testing::DecodedMessage> messages;
   std::string error;
-  ASSERT_TRUE(ReadAndDecode(path, &messages, &error)) << error;
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
   for (size_t i = 1; i < messages.size(); ++i) {
     EXPECT_LE(messages[i - 1].log_time_ns, messages[i].log_time_ns);
   }
@@ -132,7 +123,7 @@ TEST_F(Ros2SqliteFixture, RefusesACorruptCompressedMessage) {
   ASSERT_NE(frame, std::string::npos);
   bytes[frame + 1] = 0;
   testing::WriteFileBytes(db3, bytes);
-  EXPECT_THAT(ReadError(path), HasSubstr("compression_mode: message"));
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("compression_mode: message"));
 }
 
 TEST_F(Ros2SqliteFixture, RefusesAFileCompressionBomb) {
@@ -144,13 +135,13 @@ TEST_F(Ros2SqliteFixture, RefusesAFileCompressionBomb) {
   { std::ofstream(zeros, std::ios::binary).close(); }
   fs::resize_file(zeros, uint64_t{64} << 20);
   std::string log;
-  ASSERT_TRUE(
-      RunWriter(std::string(ODOCAL_NODE) + " " +
-                    testing::Quote(testing::FixturesDir() / "write_cdr.js") +
-                    " --zstd-file " + testing::Quote(zeros) + " " +
-                    testing::Quote(path / "recording_0.db3.zstd"),
-                dir_.path() / "bomb.log",
-                &log))
+  ASSERT_TRUE(testing::RunWriter(
+      std::string(ODOCAL_NODE) + " " +
+          testing::Quote(testing::FixturesDir() / "write_cdr.js") +
+          " --zstd-file " + testing::Quote(zeros) + " " +
+          testing::Quote(path / "recording_0.db3.zstd"),
+      dir_.path() / "bomb.log",
+      &log))
       << log;
   std::string error;
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
@@ -177,7 +168,7 @@ TEST_F(Ros2SqliteFixture, RefusesMetadataNamingAMissingFileOrAnotherStorage) {
 }
 
 TEST(Rosbag2Directory, RefusesADirectoryWithoutABag) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   std::string error;
   EXPECT_EQ(OpenRosbag2Directory(dir.path(), &error), nullptr);
   EXPECT_THAT(error, HasSubstr("not a rosbag2 directory"));

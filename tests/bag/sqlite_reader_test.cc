@@ -11,19 +11,16 @@ namespace odocal::bag {
 namespace {
 
 namespace fs = std::filesystem;
-using ::odocal::testing::MakePoseSamples;
-using ::odocal::testing::MakeSpec;
-using ::odocal::testing::MakeWheelSamples;
-using ::odocal::testing::ScratchDir;
-using ::odocal::testing::WriteRos2SqliteFixture;
 using ::testing::HasSubstr;
 
 // A rosbag2 sqlite3 fixture of 'schema' in 'dir', opened as one .db3 file.
-std::unique_ptr<SqliteReader> OpenFixture(const ScratchDir& dir,
+std::unique_ptr<SqliteReader> OpenFixture(const testing::ScratchDir& dir,
                                           const std::string& schema) {
   std::string log;
-  EXPECT_TRUE(WriteRos2SqliteFixture(
-      MakeSpec(MakeWheelSamples(3), MakePoseSamples(2), /*ros2=*/true),
+  EXPECT_TRUE(testing::WriteRos2SqliteFixture(
+      testing::MakeSpec(testing::MakeWheelSamples(3),
+                        testing::MakePoseSamples(2),
+                        /*ros2=*/true),
       dir.path() / "r",
       schema,
       "none",
@@ -40,7 +37,7 @@ std::unique_ptr<SqliteReader> OpenFixture(const ScratchDir& dir,
 }
 
 TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   auto reader = OpenFixture(dir, "jazzy");
   ASSERT_NE(reader, nullptr);
   ASSERT_EQ(reader->connections().size(), 3u);
@@ -55,12 +52,12 @@ TEST(SqliteReader, ListsTopicsWithDefinitionsFromTheMessageDefinitionsTable) {
   ASSERT_TRUE(
       reader->ReadMessages([&](const Message&) { return ++count > 0; }, &error))
       << error;
-  // 3 JointState, 3 vendor and 2 PoseStamped messages (MakeSpec).
+  // 3 JointState, 3 vendor and 2 PoseStamped messages (testing::MakeSpec).
   EXPECT_EQ(count, 3 * 2 + 2);
 }
 
 TEST(SqliteReader, HumbleTopicsHaveNoDefinition) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   auto reader = OpenFixture(dir, "humble");
   ASSERT_NE(reader, nullptr);
   for (const Connection& c : reader->connections()) {
@@ -70,7 +67,7 @@ TEST(SqliteReader, HumbleTopicsHaveNoDefinition) {
 }
 
 TEST(SqliteReader, RefusesAFileThatIsNotARosbag2Database) {
-  ScratchDir dir;
+  testing::ScratchDir dir;
   const fs::path path = dir.path() / "x.db3";
   std::ofstream(path) << "SQLite format 3" << std::string(200, 'x');
   std::string error;
