@@ -31,9 +31,14 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
-std::string TooLarge(uint64_t limit) {
-  return "decompresses to more than the " + std::to_string(limit) +
+std::string TooLarge(uint64_t declared) {
+  return "decompresses to more than the " + std::to_string(declared) +
          " bytes declared (corrupt, or a decompression bomb)";
+}
+
+std::string BeyondLimit(uint64_t limit) {
+  return "decompresses to more than the limit of " + std::to_string(limit) +
+         " bytes (corrupt, or a decompression bomb)";
 }
 
 // Decompresses zstd 'input' into 'output' (its size is the capacity) and
@@ -118,7 +123,7 @@ bool ZstdGrowing(const uint8_t* input,
       return Fail(error, std::string("zstd: ") + ZSTD_getErrorName(status));
     }
     produced = out.pos;
-    if (produced > max_size) return Fail(error, TooLarge(max_size));
+    if (produced > max_size) return Fail(error, BeyondLimit(max_size));
     if (status == 0 && in.pos == in.size) break;
     if (out.pos < out.size && in.pos == in.size) {
       return Fail(error, "zstd: truncated data");
@@ -304,7 +309,7 @@ bool DecompressZstdFile(const std::filesystem::path& input,
         return Fail(error, std::string("zstd: ") + ZSTD_getErrorName(status));
       }
       written += out_view.pos;
-      if (written > max_size) return Fail(error, TooLarge(max_size));
+      if (written > max_size) return Fail(error, BeyondLimit(max_size));
       if (std::fwrite(out_buffer.data(), 1, out_view.pos, out.get()) !=
           out_view.pos) {
         return Fail(error,
