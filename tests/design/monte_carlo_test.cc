@@ -98,6 +98,7 @@ TEST(RunTrial, NoiseFreeRefinementRecoversTheTruthInMethodOrder) {
 TEST(SimulateTrial, IsSimulateUmbmarkOfTheTrialBitForBit) {
   for (double slip_std : {0.0, 0.002}) {
     DesignOptions options;
+    options.robot = PaperRobot();
     options.slip_std = slip_std;
     options.runs_per_direction = 3;
     for (double side_m : {1.0, 4.0}) {
