@@ -11,6 +11,9 @@ add_executable(odocal_cli
   design_track.cc
   command_flags.cc
   validate.cc
+  bag_input.cc
+  bag_info.cc
+  import.cc
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/bag_input.h"
 #include "apps/batch_resume.h"
 #include "apps/command_flags.h"
 #include "apps/commands.h"
@@ -145,6 +146,7 @@ struct BatchCommand {
   std::vector<std::string> datasets;  // After --manifest and --shard.
   std::string jsonl_path;
   BatchOptions options;
+  InputLoader inputs;  // options.loader reads through it.
 };
 
 const CommandSpec& BatchSpec() {
@@ -157,14 +159,16 @@ const CommandSpec& BatchSpec() {
       "dataset that fails gives {\"dataset\": PATH,\n\"error\": MESSAGE} "
       "and the others go on. SIGINT/SIGTERM remove the temporary\nfile (exit "
       "130/143). Exit status: 0 all succeeded, 4 some failed, 3 unusable\n"
-      "manifest or output, 2 usage. See docs/fleet.md.",
+      "manifest or output, 2 usage. See docs/fleet.md. ROS bags are read\n"
+      "with --config (docs/ros.md).",
       Concat({"jsonl",
               "manifest",
               "jobs",
               "shard",
               "resume",
               "progress",
-              "allow_outside"},
+              "allow_outside",
+              "config"},
              MethodFlagNames()),
       {}};
   return spec;
@@ -219,9 +223,20 @@ bool ParseBatchCommand(int argc,
   }
   std::vector<std::string> inputs = datasets;
   if (!manifest_path.empty()) inputs.push_back(manifest_path);
+  if (!FLAGS_config.empty()) inputs.push_back(FLAGS_config);
   if (!CheckOutputPaths({{"jsonl", command->jsonl_path}}, inputs, &error)) {
     return usage_error(error);
   }
+  if (!command->inputs.Init(command->options.load)) {
+    *exit_code = kExitInput;
+    return false;
+  }
+  command->inputs.ApplySkidSteer(&command->options.calibration);
+  command->options.loader =
+      [inputs = &command->inputs](
+          const std::string& path, Dataset* dataset, std::string* load_error) {
+        return inputs->Load(path, dataset, nullptr, load_error);
+      };
   if (!manifest_path.empty() &&
       !ReadManifest(manifest_path, &datasets, &error)) {
     std::cerr << "odocal: " << error << "\n";

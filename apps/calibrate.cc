@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/bag_input.h"
 #include "apps/command_flags.h"
 #include "apps/commands.h"
 #include "apps/common_flags.h"
@@ -75,12 +76,14 @@ struct CalibrateCommand {
 
 const CommandSpec& CalibrateSpec() {
   static const CommandSpec spec{
-      "calibrate DATASET [flags]",
+      "calibrate DATASET|BAG [flags]",
       "Calibrates E_b (wheelbase) and E_d (wheel diameter ratio) from a "
       "dataset directory\n(dataset.yaml, or an OptiOdom recording) and "
       "prints a table comparing the methods.\nMethods: " +
           JoinNames(KnownMethodNames()) +
-          ". An output given as - goes to stdout instead of the table.",
+          ". An output given as - goes to stdout instead of the table.\nA "
+          "ROS bag is read with --config (docs/ros.md); its runs are "
+          "printed on stderr first.",
       Concat(MethodFlagNames(),
              {"report",
               "json",
@@ -89,7 +92,8 @@ const CommandSpec& CalibrateSpec() {
               "ros_controller_name",
               "left_wheel_joints",
               "right_wheel_joints",
-              "allow_outside"}),
+              "allow_outside",
+              "config"}),
       {}};
   return spec;
 }
@@ -108,7 +112,9 @@ bool ValidateOutputFlags(const CalibrateCommand& command) {
     }
   }
   std::string error;
-  if (!CheckOutputPaths(outputs, {command.dataset}, &error)) {
+  std::vector<std::string> inputs = {command.dataset};
+  if (!FLAGS_config.empty()) inputs.push_back(FLAGS_config);
+  if (!CheckOutputPaths(outputs, inputs, &error)) {
     PrintUsageError(spec, error);
     return false;
   }
@@ -144,7 +150,8 @@ bool ParseCalibrateCommand(int argc,
   }
   *exit_code = kExitUsage;
   if (positionals.empty()) {
-    PrintUsageError(spec, "a DATASET directory is required");
+    PrintUsageError(spec,
+                    "a DATASET directory (or a BAG with --config) is required");
     return false;
   }
   if (positionals.size() > 1) {
@@ -245,11 +252,18 @@ int RunCalibrate(int argc, char** argv) {
   if (!ParseCalibrateCommand(argc, argv, &command, &exit_code)) {
     return exit_code;
   }
+  InputLoader inputs;
+  if (!inputs.Init(LoadOptionsFromFlags())) return kExitInput;
+  inputs.ApplySkidSteer(&command.options);
   Dataset dataset;
+  ImportReport segmentation;
   std::string error;
-  if (!LoadDataset(command.dataset, LoadOptionsFromFlags(), &dataset, &error)) {
+  if (!inputs.Load(command.dataset, &dataset, &segmentation, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
+  }
+  if (!segmentation.runs.empty()) {
+    std::cerr << FormatImportReport(segmentation);
   }
   std::cerr << "odocal: loaded " << dataset.runs.size() << " runs from "
             << command.dataset << "\n";

@@ -11,6 +11,8 @@ int RunCalibrate(int argc, char** argv);
 int RunBatch(int argc, char** argv);
 int RunDesignTrack(int argc, char** argv);
 int RunValidate(int argc, char** argv);
+int RunBagInfo(int argc, char** argv);
+int RunImport(int argc, char** argv);
 
 }  // namespace odocal::apps
 

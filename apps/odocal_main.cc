@@ -39,6 +39,12 @@ constexpr Command kCommands[] = {
     {"validate",
      odocal::apps::RunValidate,
      "final position errors of other recordings with a calibration"},
+    {"bag-info",
+     odocal::apps::RunBagInfo,
+     "the topics of a ROS bag and what they can serve as"},
+    {"import",
+     odocal::apps::RunImport,
+     "a ROS bag to a dataset, cut into runs (docs/ros.md)"},
 };
 
 void PrintHelp(std::ostream& out) {

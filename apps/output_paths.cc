@@ -79,4 +79,14 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
   return true;
 }
 
+bool CreateParentDirectories(const std::string& path, std::string* error) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code code;
+  if (!parent.empty() && !fs::create_directories(parent, code) && code) {
+    *error = parent.string() + ": cannot create: " + code.message();
+    return false;
+  }
+  return true;
+}
+
 }  // namespace odocal::apps

@@ -26,6 +26,10 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
                       std::string* error);
 
+// Creates the parent directories of 'path' (simulate --out, import --out);
+// false with 'error' ("<parent>: cannot create: <why>") when that fails.
+bool CreateParentDirectories(const std::string& path, std::string* error);
+
 }  // namespace odocal::apps
 
 #endif  // ODOCAL_APPS_OUTPUT_PATHS_H_

@@ -1,14 +1,13 @@
 // odocal simulate: writes a simulated UMBmark dataset (CONTRACT).
-#include <filesystem>
 #include <iostream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "apps/command_flags.h"
 #include "apps/commands.h"
 #include "apps/common_flags.h"
 #include "apps/exit_codes.h"
+#include "apps/output_paths.h"
 #include "gflags/gflags.h"
 #include "odocal/dataset.h"
 #include "odocal/simulation.h"
@@ -105,16 +104,8 @@ int RunSimulate(int argc, char** argv) {
     PrintUsageError(spec, error);
     return kExitUsage;
   }
-  const std::filesystem::path parent =
-      std::filesystem::path(FLAGS_out).parent_path();
-  std::error_code code;
-  if (!parent.empty() && !std::filesystem::create_directories(parent, code) &&
-      code) {
-    std::cerr << "odocal: " << parent.string()
-              << ": cannot create: " << code.message() << "\n";
-    return kExitInput;
-  }
-  if (!WriteDataset(dataset, FLAGS_out, &error)) {
+  if (!CreateParentDirectories(FLAGS_out, &error) ||
+      !WriteDataset(dataset, FLAGS_out, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/bag_input.h"
 #include "apps/command_flags.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
@@ -34,8 +35,9 @@ const CommandSpec kSpec = {
     "with the calibration (E_b, E_d, E_s of one estimate of a calibrate "
     "--json result, applied to each dataset's nominal robot) and prints, per "
     "dataset, the mean and max final position error over its runs before "
-    "(nominal) and after.",
-    {"method"},
+    "(nominal) and after. A DATASET may be a ROS bag read with --config "
+    "(docs/ros.md).",
+    {"method", "config"},
     {}};
 
 bool Fail(const std::string& message, std::string* error) {
@@ -131,11 +133,13 @@ int RunValidate(int argc, char** argv) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
+  InputLoader inputs;
+  if (!inputs.Init(LoadOptions())) return kExitInput;
   std::vector<DatasetValidation> validations;
   for (size_t i = 1; i < positionals.size(); ++i) {
     Dataset dataset;
     DatasetValidation validation;
-    if (!LoadDataset(positionals[i], &dataset, &error) ||
+    if (!inputs.Load(positionals[i], &dataset, nullptr, &error) ||
         !ValidateCalibration(dataset, errors, &validation, &error)) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;

@@ -3,7 +3,7 @@
 # include directions between parts are checked by tests/architecture/.
 add_library(odocal)
 add_library(odocal::odocal ALIAS odocal)
-foreach(part util core io sim closed refine methods design fleet)
+foreach(part util core io sim closed refine methods design fleet ros)
   add_subdirectory(odocal/${part})
 endforeach()
 target_compile_features(odocal PUBLIC cxx_std_17)

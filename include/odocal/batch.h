@@ -31,6 +31,12 @@ struct BatchOptions {
   const std::atomic<int>* cancel = nullptr;
   // How each dataset is loaded (LoadDataset).
   LoadOptions load;
+  // When set, loads each input instead of LoadDataset (`odocal batch
+  // --config` imports ROS bags with it, ros_import.h); false + 'error' is the
+  // input's failure line.
+  std::function<bool(
+      const std::string& path, Dataset* dataset, std::string* error)>
+      loader;
 
   bool IsValid(std::string* error) const;
   // The number of worker threads 'jobs' gives for 'num_datasets' datasets.

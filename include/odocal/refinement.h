@@ -44,12 +44,20 @@ enum class StartStrategy {
 const char* StartStrategyName(StartStrategy strategy);
 bool ParseStartStrategy(const std::string& name, StartStrategy* strategy);
 
-// The physically plausible box; also the Ceres bounds.
+// The physically plausible box; also the Ceres bounds. The global start
+// screens its grid over the whole box (docs/refinement.md).
 struct ParameterBox {
   double e_b_min = 0.8, e_b_max = 1.25;
   double e_d_min = 0.9, e_d_max = 1.1;
   double e_s_min = 0.8, e_s_max = 1.25;
 };
+
+// The upper E_b bound for skid-steer and tracked robots (Jackal, Husky):
+// their effective wheelbase, what diff_drive_controller's
+// wheel_separation_multiplier scales, is 1.5-2 times the geometric one
+// (docs/ros.md, "Skid steer"). `skid_steer: true` in an import config sets
+// ParameterBox::e_b_max to it.
+constexpr double kSkidSteerMaxWheelbaseRatio = 2.5;
 
 // How trajectories with ground truth are cut into segments
 // (docs/refinement.md, "Segmentation"). Default (both infinite): one segment

@@ -66,12 +66,14 @@ std::string WithInput(const std::string& result_json, const std::string& path) {
 
 BatchItem LoadAndCalibrate(const std::string& path,
                            const CalibrationOptions& options,
-                           const LoadOptions& load) {
+                           const LoadOptions& load,
+                           const decltype(BatchOptions::loader)& loader) {
   BatchItem item;
   item.input = path;
   Dataset dataset;
   std::string error;
-  if (!LoadDataset(path, load, &dataset, &error)) {
+  if (loader ? !loader(path, &dataset, &error)
+             : !LoadDataset(path, load, &dataset, &error)) {
     return ErrorItem(std::move(item), error);
   }
   item.warnings = dataset.warnings;
@@ -87,6 +89,23 @@ BatchItem LoadAndCalibrate(const std::string& path,
   // the same key order, the same numbers.
   item.json_line = WithInput(ResultToJson(item.result, /*indent=*/-1), path);
   return item;
+}
+
+// CalibrateOne with the batch's loader.
+BatchItem CalibrateGuarded(const std::string& path,
+                           const CalibrationOptions& options,
+                           const LoadOptions& load,
+                           const decltype(BatchOptions::loader)& loader) {
+  BatchItem item;
+  item.input = path;
+  try {
+    return LoadAndCalibrate(path, options, load, loader);
+  } catch (const std::exception& e) {
+    return ErrorItem(std::move(item),
+                     std::string("internal error: ") + e.what());
+  } catch (...) {
+    return ErrorItem(std::move(item), "internal error: unknown exception");
+  }
 }
 
 }  // namespace
@@ -110,16 +129,7 @@ int BatchOptions::NumWorkers(size_t num_datasets) const {
 BatchItem CalibrateOne(const std::string& path,
                        const CalibrationOptions& options,
                        const LoadOptions& load) {
-  BatchItem item;
-  item.input = path;
-  try {
-    return LoadAndCalibrate(path, options, load);
-  } catch (const std::exception& e) {
-    return ErrorItem(std::move(item),
-                     std::string("internal error: ") + e.what());
-  } catch (...) {
-    return ErrorItem(std::move(item), "internal error: unknown exception");
-  }
+  return CalibrateGuarded(path, options, load, nullptr);
 }
 
 bool CalibrateMany(const std::vector<std::string>& paths,
@@ -141,8 +151,8 @@ bool CalibrateMany(const std::vector<std::string>& paths,
           if (options.cancel != nullptr && options.cancel->load() != 0) {
             return BatchItem();  // Not delivered: the consumer stops.
           }
-          BatchItem item =
-              CalibrateOne(paths[i], options.calibration, options.load);
+          BatchItem item = CalibrateGuarded(
+              paths[i], options.calibration, options.load, options.loader);
           item.index = i;
           return item;
         },

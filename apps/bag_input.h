@@ -1,0 +1,51 @@
+// ROS bags as inputs of calibrate, batch and validate (docs/ros.md): a bag
+// is read with the import config of --config (odocal/ros_import.h), its
+// segmentation printed on stderr before any estimate; any other input is a
+// dataset (LoadDataset). --config is defined here, once, for every command
+// that reads bags.
+#ifndef ODOCAL_APPS_BAG_INPUT_H_
+#define ODOCAL_APPS_BAG_INPUT_H_
+
+#include <string>
+
+#include "gflags/gflags.h"
+#include "odocal/calibration.h"
+#include "odocal/dataset.h"
+#include "odocal/ros_import.h"
+
+DECLARE_string(config);
+
+namespace odocal::apps {
+
+// The inputs of one command: the config of --config (read once), and how a
+// dataset loads.
+class InputLoader {
+ public:
+  // Reads --config when given. False (with the one-line message printed,
+  // exit 3) when the config does not load.
+  bool Init(const LoadOptions& load);
+
+  // Loads 'path': a bag through ImportBag (needs --config; its
+  // segmentation into 'report', which may be null) or a dataset. False with
+  // 'error' set (one line) when it does not load. Thread-safe.
+  bool Load(const std::string& path,
+            Dataset* dataset,
+            ImportReport* report,
+            std::string* error) const;
+
+  // skid_steer: true in the config widens the refinement's E_b bound to
+  // kSkidSteerMaxWheelbaseRatio, unless --e_b_max was given.
+  void ApplySkidSteer(CalibrationOptions* options) const;
+
+  bool has_config() const { return has_config_; }
+  const ImportConfig& config() const { return config_; }
+
+ private:
+  LoadOptions load_;
+  bool has_config_ = false;
+  ImportConfig config_;
+};
+
+}  // namespace odocal::apps
+
+#endif  // ODOCAL_APPS_BAG_INPUT_H_

@@ -1,0 +1,115 @@
+// odocal import BAG --config=FILE --out=DIR: a ROS bag to an odocal dataset
+// (docs/ros.md). --dry_run prints the runs found and writes nothing.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/bag_input.h"
+#include "apps/command_flags.h"
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "apps/output_paths.h"
+#include "gflags/gflags.h"
+#include "odocal/dataset.h"
+#include "odocal/refinement.h"
+#include "odocal/ros_import.h"
+
+DECLARE_string(out);
+DEFINE_bool(dry_run,
+            false,
+            "print the runs found in the bag (the segmentation) on stdout and "
+            "write nothing");
+
+namespace odocal::apps {
+namespace {
+
+const CommandSpec& ImportSpec() {
+  static const CommandSpec spec{
+      "import BAG --config=FILE (--out=DIR | --dry_run)",
+      "Reads a ROS bag (MCAP, rosbag2 directory or .db3, ROS 1 .bag) with the "
+      "import config\n(wheels, ground truth, robot, run rules; docs/ros.md), "
+      "cuts it into runs at rests and\nwrites an odocal dataset that "
+      "'odocal calibrate' reads. The runs are printed on stderr\n(on stdout "
+      "with --dry_run).",
+      {"config", "out", "dry_run"},
+      {}};
+  return spec;
+}
+
+// Parses the command line into 'bag'; false with 'exit_code' set.
+bool ParseImport(int argc, char** argv, std::string* bag, int* exit_code) {
+  const CommandSpec& spec = ImportSpec();
+  std::vector<std::string> positionals;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+    return false;
+  }
+  *exit_code = kExitUsage;
+  std::string error;
+  if (positionals.size() != 1) {
+    PrintUsageError(spec,
+                    positionals.empty()
+                        ? "a BAG is required"
+                        : "unexpected argument '" + positionals[1] + "'");
+    return false;
+  }
+  *bag = positionals[0];
+  if (FLAGS_config.empty()) {
+    PrintUsageError(spec, "--config=FILE is required (docs/ros.md)");
+    return false;
+  }
+  if (FLAGS_dry_run == !FLAGS_out.empty()) {
+    PrintUsageError(spec, "give --out=DIR or --dry_run (one of them)");
+    return false;
+  }
+  if (!FLAGS_out.empty() &&
+      !CheckOutputPaths({{"out", FLAGS_out}}, {*bag, FLAGS_config}, &error)) {
+    PrintUsageError(spec, error);
+    return false;
+  }
+  *exit_code = kExitOk;
+  return true;
+}
+
+}  // namespace
+
+int RunImport(int argc, char** argv) {
+  std::string bag;
+  int exit_code = kExitOk;
+  if (!ParseImport(argc, argv, &bag, &exit_code)) return exit_code;
+  InputLoader inputs;
+  if (!inputs.Init(LoadOptions())) return kExitInput;
+  Dataset dataset;
+  ImportReport report;
+  std::string error;
+  if (!IsBagPath(bag)) {
+    std::cerr << "odocal: " << bag
+              << ": not a ROS bag (.mcap, rosbag2 directory with "
+                 "metadata.yaml, .db3, ROS 1 .bag)\n";
+    return kExitInput;
+  }
+  if (!inputs.Load(bag, &dataset, &report, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  for (const std::string& warning : dataset.warnings) {
+    std::cerr << "odocal: warning: " << warning << "\n";
+  }
+  (FLAGS_dry_run ? std::cout : std::cerr) << FormatImportReport(report);
+  if (FLAGS_dry_run) return kExitOk;
+  if (!CreateParentDirectories(FLAGS_out, &error) ||
+      !WriteDataset(dataset, FLAGS_out, &error)) {
+    std::cerr << "odocal: " << error << "\n";
+    return kExitInput;
+  }
+  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to "
+            << FLAGS_out << "\n";
+  if (inputs.config().skid_steer) {
+    std::cerr << "odocal: robot.skid_steer: calibrate the dataset with "
+                 "--e_b_max="
+              << kSkidSteerMaxWheelbaseRatio
+              << " (calibrate BAG --config widens the bound itself)\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace odocal::apps

@@ -1,0 +1,439 @@
+// ImportBag and DescribeBag: one streaming pass over the bag (bag part),
+// the wheel and ground-truth messages decoded and reduced to readings
+// (messages.h), then the readings into a Dataset (wheel_logs.h, runs.h).
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "odocal/bag/bag_reader.h"
+#include "odocal/bag/message_decoder.h"
+#include "odocal/ros/messages.h"
+#include "odocal/ros/runs.h"
+#include "odocal/ros/wheel_logs.h"
+#include "odocal/ros_import.h"
+
+namespace odocal {
+namespace {
+
+using internal::StampedPose;
+using internal::WheelReading;
+
+bool Fail(const std::string& message, std::string* error) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+std::string WithoutMsg(const std::string& type) {
+  const size_t at = type.find("/msg/");
+  return at == std::string::npos ? type
+                                 : type.substr(0, at) + type.substr(at + 4);
+}
+
+// The message type a source needs ("" = any).
+std::string ExpectedType(WheelSource source) {
+  switch (source) {
+    case WheelSource::kJointState:
+      return "sensor_msgs/JointState";
+    case WheelSource::kOdometry:
+      return "nav_msgs/Odometry";
+    case WheelSource::kTicks:
+      return "";
+  }
+  return "";
+}
+
+std::string ExpectedType(TruthSource source) {
+  switch (source) {
+    case TruthSource::kPoseStamped:
+      return "geometry_msgs/PoseStamped";
+    case TruthSource::kTf:
+      return "tf2_msgs/TFMessage";
+    case TruthSource::kOdometry:
+      return "nav_msgs/Odometry";
+    case TruthSource::kNone:
+      return "";
+  }
+  return "";
+}
+
+// "JointState topics in this bag: /a, /b" (or "none"), for messages.
+std::string TopicsOfType(const std::vector<bag::Connection>& connections,
+                         const std::string& type) {
+  std::vector<std::string> topics;
+  for (const bag::Connection& c : connections) {
+    if ((type.empty() || WithoutMsg(c.type) == type) &&
+        std::find(topics.begin(), topics.end(), c.topic) == topics.end()) {
+      topics.push_back(c.topic);
+    }
+  }
+  std::string list;
+  for (const std::string& topic : topics) {
+    list += (list.empty() ? "" : ", ") + topic;
+  }
+  const std::string what =
+      type.empty() ? "topics" : type.substr(type.find('/') + 1) + " topics";
+  return what + " in this bag: " + (list.empty() ? "none" : list);
+}
+
+// One topic the import reads.
+struct Stream {
+  std::string key;  // "wheels" or "ground_truth" (the config section).
+  std::string topic;
+  std::string type;  // Expected ("" = any).
+  int64_t messages = 0;
+};
+
+// The decoders of the connections on 'stream.topic', checked for type.
+bool AttachDecoders(
+    const std::vector<bag::Connection>& connections,
+    const Stream& stream,
+    int role,
+    std::map<int, std::pair<int, std::unique_ptr<bag::MessageDecoder>>>* out,
+    std::string* type_found,
+    std::string* error) {
+  for (const bag::Connection& c : connections) {
+    if (c.topic != stream.topic) continue;
+    if (!stream.type.empty() && WithoutMsg(c.type) != stream.type) {
+      return Fail(stream.key + ".topic: " + stream.topic + " is " + c.type +
+                      ", not " + stream.type + "; " +
+                      TopicsOfType(connections, stream.type),
+                  error);
+    }
+    std::unique_ptr<bag::MessageDecoder> decoder;
+    if (!bag::MessageDecoder::Create(c, &decoder, error)) return false;
+    (*out)[c.id] = {role, std::move(decoder)};
+    *type_found = c.type;
+  }
+  return true;
+}
+
+struct Readings {
+  std::vector<WheelReading> wheels;
+  std::vector<StampedPose> wheel_poses;  // WheelSource::kOdometry.
+  std::vector<StampedPose> truth;
+  std::vector<std::string> tf_pairs;  // Frame pairs seen on the TF topic.
+};
+
+class MessageSink {
+ public:
+  MessageSink(const ImportConfig& config, Readings* readings)
+      : config_(config), readings_(readings) {}
+
+  bool Init(std::string* error) {
+    if (config_.wheels.source != WheelSource::kTicks) return true;
+    return bag::FieldPath::Parse(config_.wheels.left_field, &left_, error) &&
+           bag::FieldPath::Parse(config_.wheels.right_field, &right_, error);
+  }
+
+  bool Wheel(const bag::Value& message, int64_t log_ns, std::string* error) {
+    WheelReading reading;
+    if (!Stamp(message, config_.wheels.stamp, log_ns, &reading.t_ns, error)) {
+      return false;
+    }
+    switch (config_.wheels.source) {
+      case WheelSource::kJointState:
+        if (!internal::JointStateAngles(message,
+                                        config_.wheels.left_joint,
+                                        config_.wheels.right_joint,
+                                        &reading.left_rad,
+                                        &reading.right_rad,
+                                        error)) {
+          return false;
+        }
+        break;
+      case WheelSource::kTicks:
+        if (!Tick(message, left_, &reading.left_ticks, error) ||
+            !Tick(message, right_, &reading.right_ticks, error)) {
+          return false;
+        }
+        break;
+      case WheelSource::kOdometry: {
+        StampedPose pose{reading.t_ns, {}};
+        if (!internal::MessagePose(message,
+                                   TruthSource::kOdometry,
+                                   UpAxis::kZ,
+                                   &pose.T_w_b,
+                                   error)) {
+          return false;
+        }
+        readings_->wheel_poses.push_back(pose);
+        return true;
+      }
+    }
+    readings_->wheels.push_back(reading);
+    return true;
+  }
+
+  bool Truth(const bag::Value& message, int64_t log_ns, std::string* error) {
+    const TruthConfig& truth = config_.truth;
+    if (truth.source == TruthSource::kTf) {
+      const size_t before = readings_->truth.size();
+      if (!internal::TfPoses(message,
+                             truth.parent_frame,
+                             truth.child_frame,
+                             truth.up_axis,
+                             &readings_->truth,
+                             &readings_->tf_pairs,
+                             error)) {
+        return false;
+      }
+      if (truth.stamp == StampSource::kLog) {
+        for (size_t i = before; i < readings_->truth.size(); ++i) {
+          readings_->truth[i].t_ns = log_ns;
+        }
+      }
+      return true;
+    }
+    StampedPose pose;
+    if (!Stamp(message, truth.stamp, log_ns, &pose.t_ns, error) ||
+        !internal::MessagePose(
+            message, truth.source, truth.up_axis, &pose.T_w_b, error)) {
+      return false;
+    }
+    readings_->truth.push_back(pose);
+    return true;
+  }
+
+ private:
+  static bool Stamp(const bag::Value& message,
+                    StampSource source,
+                    int64_t log_ns,
+                    int64_t* t_ns,
+                    std::string* error) {
+    if (source == StampSource::kLog) {
+      *t_ns = log_ns;
+      return true;
+    }
+    if (internal::HeaderStampNs(message, t_ns, error)) return true;
+    if (error != nullptr) *error += " (stamp: log uses the recorder's time)";
+    return false;
+  }
+
+  static bool Tick(const bag::Value& message,
+                   const bag::FieldPath& path,
+                   int64_t* ticks,
+                   std::string* error) {
+    const bag::Value* value = path.Resolve(message, error);
+    if (value == nullptr) return false;
+    if (value->kind != bag::Value::Kind::kNumber || !value->is_integer) {
+      return Fail(path.text() +
+                      ": not an integer field (wheels.source ticks "
+                      "reads integer counters)",
+                  error);
+    }
+    *ticks = value->integer;
+    return true;
+  }
+
+  const ImportConfig& config_;
+  Readings* const readings_;
+  bag::FieldPath left_, right_;
+};
+
+// Streams the bag into 'readings' and counts the messages per stream.
+bool ReadStreams(const std::string& path,
+                 bag::BagReader* reader,
+                 const ImportConfig& config,
+                 Stream* wheels,
+                 Stream* truth,
+                 Readings* readings,
+                 ImportReport* report,
+                 std::string* error) {
+  const auto& connections = reader->connections();
+  std::map<int, std::pair<int, std::unique_ptr<bag::MessageDecoder>>> decoders;
+  const bool has_truth = config.truth.source != TruthSource::kNone;
+  std::string truth_type;
+  if (!AttachDecoders(
+          connections, *wheels, 0, &decoders, &report->wheel_type, error) ||
+      (has_truth &&
+       !AttachDecoders(
+           connections, *truth, 1, &decoders, &truth_type, error))) {
+    return false;
+  }
+  MessageSink sink(config, readings);
+  if (!sink.Init(error)) return Fail("wheels: " + *error, error);
+  bag::Value value;
+  std::string failure;
+  const bool read = reader->ReadMessages(
+      [&](const bag::Message& message) {
+        const auto it = decoders.find(message.connection_id);
+        if (it == decoders.end()) return true;
+        Stream* stream = it->second.first == 0 ? wheels : truth;
+        ++stream->messages;
+        if (!it->second.second->Decode(
+                message.data, message.size, &value, &failure) ||
+            !(it->second.first == 0
+                  ? sink.Wheel(value, message.log_time_ns, &failure)
+                  : sink.Truth(value, message.log_time_ns, &failure))) {
+          failure = path + ": " + stream->topic + " message " +
+                    std::to_string(stream->messages) + ": " + failure;
+          return false;
+        }
+        return true;
+      },
+      error);
+  if (!failure.empty()) return Fail(failure, error);
+  return read;
+}
+
+}  // namespace
+
+bool ImportBag(const std::string& path,
+               const ImportConfig& config,
+               Dataset* dataset,
+               ImportReport* report,
+               std::string* error) {
+  std::string message;
+  std::string* out = error != nullptr ? error : &message;
+  if (!config.IsValid(out)) return Fail(config.path + ": " + *out, error);
+  std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, out);
+  if (reader == nullptr) return false;
+  ImportReport summary;
+  summary.format = bag::BagFormatName(reader->format());
+  Stream wheels{
+      "wheels", config.wheels.topic, ExpectedType(config.wheels.source)};
+  Stream truth{
+      "ground_truth", config.truth.topic, ExpectedType(config.truth.source)};
+  Readings readings;
+  if (!ReadStreams(path,
+                   reader.get(),
+                   config,
+                   &wheels,
+                   &truth,
+                   &readings,
+                   &summary,
+                   out)) {
+    return false;
+  }
+  const bool has_truth = config.truth.source != TruthSource::kNone;
+  const bool by_pose = config.wheels.source == WheelSource::kOdometry;
+  const size_t wheel_count =
+      by_pose ? readings.wheel_poses.size() : readings.wheels.size();
+  if (wheel_count < 2) {
+    return Fail(path + ": " + std::to_string(wheels.messages) +
+                    " messages on " + wheels.topic + "; " +
+                    TopicsOfType(reader->connections(), wheels.type),
+                error);
+  }
+  if (has_truth && readings.truth.empty()) {
+    std::string pairs;
+    for (const std::string& pair : readings.tf_pairs) {
+      if (pairs.find(pair) == std::string::npos) {
+        pairs += (pairs.empty() ? "" : ", ") + pair;
+      }
+    }
+    return Fail(
+        path + ": " + std::to_string(truth.messages) + " messages on " +
+            truth.topic +
+            (config.truth.source == TruthSource::kTf
+                 ? " with " + config.truth.parent_frame + " -> " +
+                       config.truth.child_frame +
+                       "; transforms there: " + (pairs.empty() ? "none" : pairs)
+                 : "; " + TopicsOfType(reader->connections(), truth.type)),
+        error);
+  }
+  // Repeated stamps (a message recorded twice, or stamped from a clock that
+  // did not move) are dropped: a log must move forward in time.
+  const int dropped = by_pose ? internal::SortByStamp(&readings.wheel_poses)
+                              : internal::SortByStamp(&readings.wheels);
+  internal::SortByStamp(&readings.truth);
+  if (dropped > 0) {
+    summary.warnings.push_back(std::to_string(dropped) + " messages on " +
+                               wheels.topic + " repeat a stamp; dropped");
+  }
+  std::vector<EncoderSample> log;
+  const int64_t t0_ns =
+      by_pose ? readings.wheel_poses[0].t_ns : readings.wheels[0].t_ns;
+  switch (config.wheels.source) {
+    case WheelSource::kJointState:
+      log = internal::CountsFromAngles(
+          readings.wheels, config.robot.counts_per_rev, t0_ns);
+      break;
+    case WheelSource::kTicks:
+      if (!internal::CountsFromTicks(
+              readings.wheels, config.wheels.counter_bits, t0_ns, &log, out)) {
+        return Fail(path + ": " + wheels.topic + ": " + *out, error);
+      }
+      break;
+    case WheelSource::kOdometry:
+      log = internal::CountsFromOdometry(
+          readings.wheel_poses, config.robot, t0_ns);
+      summary.warnings.push_back(
+          "wheels from nav_msgs/Odometry: the poses are inverted with the "
+          "nominal robot of the config, which must be the parameters the "
+          "robot's odometry integrated with; slip the controller filtered, "
+          "a fused (EKF) pose or a changed parameter make the estimate wrong");
+      break;
+  }
+  std::vector<TrajectorySample> truth_w;
+  for (const StampedPose& pose : readings.truth) {
+    truth_w.push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
+  }
+  std::vector<internal::MeasuredEnd> ends;
+  ImportConfig resolved = config;
+  if (!config.runs.ends_file.empty()) {
+    std::filesystem::path ends_path(config.runs.ends_file);
+    if (ends_path.is_relative() && !config.path.empty()) {
+      ends_path = std::filesystem::path(config.path).parent_path() / ends_path;
+    }
+    resolved.runs.ends_file = ends_path.string();
+    if (!internal::ReadMeasuredEnds(resolved.runs.ends_file, &ends, out)) {
+      return false;
+    }
+  }
+  if (resolved.name.empty()) {
+    resolved.name = std::filesystem::path(path).filename().string();
+  }
+  if (!internal::AssembleDataset(resolved,
+                                 log,
+                                 truth_w,
+                                 ends.empty() ? nullptr : &ends,
+                                 dataset,
+                                 &summary,
+                                 out)) {
+    return Fail(path + ": " + *out, error);
+  }
+  dataset->source_path = path;
+  summary.wheel_topic = wheels.topic;
+  summary.wheel_messages = wheels.messages;
+  summary.truth_topic = has_truth ? truth.topic : "";
+  summary.truth_messages = int64_t(readings.truth.size());
+  dataset->warnings = summary.warnings;
+  if (report != nullptr) *report = std::move(summary);
+  return true;
+}
+
+bool DescribeBag(const std::string& path, BagInfo* info, std::string* error) {
+  std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, error);
+  if (reader == nullptr) return false;
+  std::vector<bag::TopicSummary> summary;
+  if (!bag::SummarizeBag(reader.get(), &summary, error)) return false;
+  BagInfo out;
+  out.path = path;
+  out.format = bag::BagFormatName(reader->format());
+  std::map<std::string, size_t> by_topic;
+  for (const bag::Connection& c : reader->connections()) {
+    if (by_topic.count(c.topic) != 0) continue;
+    by_topic[c.topic] = out.topics.size();
+    out.topics.push_back({c.topic, c.type, 0, 0, 0, TopicRoles(c.type)});
+  }
+  for (const bag::TopicSummary& s : summary) {
+    for (const bag::Connection& c : reader->connections()) {
+      if (c.id != s.connection_id) continue;
+      BagTopic& topic = out.topics[by_topic[c.topic]];
+      topic.first_ns = topic.messages == 0
+                           ? s.first_ns
+                           : std::min(topic.first_ns, s.first_ns);
+      topic.last_ns =
+          topic.messages == 0 ? s.last_ns : std::max(topic.last_ns, s.last_ns);
+      topic.messages += s.count;
+    }
+  }
+  *info = std::move(out);
+  return true;
+}
+
+}  // namespace odocal

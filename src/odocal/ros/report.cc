@@ -1,0 +1,205 @@
+// What the ros part prints and decides without reading a bag: the names of
+// the sources, the segmentation table, the bag-info text, the roles a
+// message type can play, whether a path is a bag, and the config's checks.
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "odocal/ros_import.h"
+
+namespace odocal {
+namespace {
+
+std::string Line(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Line(const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof(buffer), format, args);
+  va_end(args);
+  return buffer;
+}
+
+// "sensor_msgs/msg/JointState" and "sensor_msgs/JointState" -> the same.
+std::string WithoutMsg(const std::string& type) {
+  const size_t at = type.find("/msg/");
+  return at == std::string::npos ? type
+                                 : type.substr(0, at) + type.substr(at + 4);
+}
+
+bool Fail(const std::string& message, std::string* error) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+}  // namespace
+
+const char* WheelSourceName(WheelSource source) {
+  switch (source) {
+    case WheelSource::kJointState:
+      return "joint_state";
+    case WheelSource::kTicks:
+      return "ticks";
+    case WheelSource::kOdometry:
+      return "odometry";
+  }
+  return "?";
+}
+
+const char* TruthSourceName(TruthSource source) {
+  switch (source) {
+    case TruthSource::kNone:
+      return "none";
+    case TruthSource::kPoseStamped:
+      return "pose";
+    case TruthSource::kTf:
+      return "tf";
+    case TruthSource::kOdometry:
+      return "odometry";
+  }
+  return "?";
+}
+
+bool ImportConfig::IsValid(std::string* error) const {
+  std::string why;
+  if (!robot.IsValid(&why)) return Fail("robot: " + why, error);
+  if (type == ExperimentType::kUmbmark && !(side_m > 0.0)) {
+    return Fail("experiment.side_m: must be positive", error);
+  }
+  if (wheels.topic.empty()) return Fail("wheels.topic: missing", error);
+  if (wheels.source == WheelSource::kJointState &&
+      (wheels.left_joint.empty() || wheels.right_joint.empty())) {
+    return Fail("wheels.left_joint / right_joint: missing", error);
+  }
+  if (wheels.source == WheelSource::kTicks &&
+      (wheels.left_field.empty() || wheels.right_field.empty())) {
+    return Fail("wheels.left_field / right_field: missing", error);
+  }
+  if (wheels.counter_bits != 0 &&
+      (wheels.counter_bits < 2 || wheels.counter_bits > 64)) {
+    return Fail("wheels.counter_bits: expected 2..64", error);
+  }
+  const bool has_truth = truth.source != TruthSource::kNone;
+  if (has_truth && truth.topic.empty()) {
+    return Fail("ground_truth.topic: missing", error);
+  }
+  if (truth.source == TruthSource::kTf &&
+      (truth.parent_frame.empty() || truth.child_frame.empty())) {
+    return Fail("ground_truth.parent_frame / child_frame: missing", error);
+  }
+  if (!(runs.rest_s > 0.0) || !(runs.still_m > 0.0) ||
+      !(runs.min_distance_m >= 0.0)) {
+    return Fail(
+        "runs: rest_s and still_m must be positive, min_distance_m "
+        "not negative",
+        error);
+  }
+  if (type == ExperimentType::kTrajectories && !has_truth) {
+    return Fail("ground_truth: missing (type trajectories needs it)", error);
+  }
+  if (type == ExperimentType::kUmbmark && !has_truth &&
+      runs.ends_file.empty()) {
+    return Fail("runs.ends_file: missing (a umbmark session needs its ends)",
+                error);
+  }
+  return true;
+}
+
+std::string FormatImportReport(const ImportReport& report) {
+  std::string out = Line("wheels: %s (%s), %lld messages",
+                         report.wheel_topic.c_str(),
+                         report.wheel_type.c_str(),
+                         static_cast<long long>(report.wheel_messages));
+  if (!report.truth_topic.empty()) {
+    out += Line("; ground truth: %s, %lld poses",
+                report.truth_topic.c_str(),
+                static_cast<long long>(report.truth_messages));
+  }
+  out += Line("\n%zu runs (%d short motions dropped):\n",
+              report.runs.size(),
+              report.dropped_motions);
+  out +=
+      "run\tdirection\tstart_s\tend_s\tsamples\tdistance_m\tturn_deg\t"
+      "end_x_m\tend_y_m\tend_from\n";
+  for (const ImportedRun& run : report.runs) {
+    out += Line("%s\t%s\t%.2f\t%.2f\t%d\t%.3f\t%.1f\t",
+                run.id.c_str(),
+                DirectionName(run.direction),
+                run.start_s,
+                run.end_s,
+                run.samples,
+                run.distance_m,
+                run.turn_rad * 180.0 / M_PI);
+    out += run.has_end ? Line("%.4f\t%.4f\t", run.end.x_m, run.end.y_m)
+                       : std::string("-\t-\t");
+    out += (run.end_from.empty() ? "-" : run.end_from) + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> TopicRoles(const std::string& type) {
+  const std::string name = WithoutMsg(type);
+  if (name == "sensor_msgs/JointState") return {"wheels (joint_state)"};
+  if (name == "nav_msgs/Odometry") {
+    return {"wheels (odometry, inverted)", "ground truth (odometry)"};
+  }
+  if (name == "geometry_msgs/PoseStamped") return {"ground truth (pose)"};
+  if (name == "tf2_msgs/TFMessage" || name == "tf/tfMessage") {
+    return {"ground truth (tf)"};
+  }
+  return {};
+}
+
+std::string FormatBagInfo(const BagInfo& info) {
+  std::string out = info.path + ": " + info.format + ", " +
+                    std::to_string(info.topics.size()) + " topics\n" +
+                    "topic\ttype\tmessages\tfirst_s\tlast_s\tcan serve as\n";
+  int64_t first = 0, last = 0;
+  bool any = false;
+  for (const BagTopic& topic : info.topics) {
+    std::string roles;
+    for (const std::string& role : topic.roles) {
+      roles += (roles.empty() ? "" : ", ") + role;
+    }
+    out += Line("%s\t%s\t%lld\t%.3f\t%.3f\t%s\n",
+                topic.topic.c_str(),
+                topic.type.c_str(),
+                static_cast<long long>(topic.messages),
+                topic.first_ns * 1e-9,
+                topic.last_ns * 1e-9,
+                roles.empty() ? "-" : roles.c_str());
+    if (topic.messages == 0) continue;
+    first = any ? std::min(first, topic.first_ns) : topic.first_ns;
+    last = any ? std::max(last, topic.last_ns) : topic.last_ns;
+    any = true;
+  }
+  out += any ? Line("time span: %.3f s (%.3f .. %.3f)\n",
+                    (last - first) * 1e-9,
+                    first * 1e-9,
+                    last * 1e-9)
+             : std::string("no messages\n");
+  return out;
+}
+
+bool IsBagPath(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path p(path);
+  if (std::filesystem::is_directory(p, ec)) {
+    return std::filesystem::exists(p / "metadata.yaml", ec) &&
+           !std::filesystem::exists(p / "dataset.yaml", ec);
+  }
+  std::ifstream in(path, std::ios::binary);
+  char magic[16] = {};
+  in.read(magic, sizeof(magic));
+  const std::string head(magic, size_t(in.gcount()));
+  return head.rfind("\x89MCAP0\r\n", 0) == 0 ||
+         head.rfind(std::string("SQLite format 3\0", 16), 0) == 0 ||
+         head.rfind("#ROSBAG V2.0\n", 0) == 0;
+}
+
+}  // namespace odocal

@@ -1,0 +1,132 @@
+#include "odocal/ros/wheel_logs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "odocal/core/normalize_angle.h"
+#include "odocal/io/run_logs.h"
+
+namespace odocal::internal {
+namespace {
+
+double SecondsSince(int64_t t_ns, int64_t t0_ns) {
+  return double(t_ns - t0_ns) * 1e-9;
+}
+
+bool AddWithoutOverflow(int64_t a, int64_t b, int64_t* sum) {
+  return !__builtin_add_overflow(a, b, sum);
+}
+
+}  // namespace
+
+template <typename Reading>
+int SortByStamp(std::vector<Reading>* readings) {
+  std::stable_sort(
+      readings->begin(),
+      readings->end(),
+      [](const Reading& a, const Reading& b) { return a.t_ns < b.t_ns; });
+  const auto last = std::unique(
+      readings->begin(),
+      readings->end(),
+      [](const Reading& a, const Reading& b) { return a.t_ns == b.t_ns; });
+  const int dropped = int(readings->end() - last);
+  readings->erase(last, readings->end());
+  return dropped;
+}
+
+template int SortByStamp<WheelReading>(std::vector<WheelReading>*);
+template int SortByStamp<StampedPose>(std::vector<StampedPose>*);
+
+std::vector<EncoderSample> CountsFromAngles(
+    const std::vector<WheelReading>& readings,
+    double counts_per_rev,
+    int64_t t0_ns) {
+  std::vector<EncoderSample> log;
+  log.reserve(readings.size());
+  const double counts_per_rad = counts_per_rev / (2.0 * M_PI);
+  for (const WheelReading& reading : readings) {
+    log.push_back({SecondsSince(reading.t_ns, t0_ns),
+                   std::llround((reading.left_rad - readings[0].left_rad) *
+                                counts_per_rad),
+                   std::llround((reading.right_rad - readings[0].right_rad) *
+                                counts_per_rad)});
+  }
+  return log;
+}
+
+bool CountsFromTicks(const std::vector<WheelReading>& readings,
+                     int counter_bits,
+                     int64_t t0_ns,
+                     std::vector<EncoderSample>* log,
+                     std::string* error) {
+  log->clear();
+  log->reserve(readings.size());
+  int64_t left = 0, right = 0;
+  for (size_t i = 0; i < readings.size(); ++i) {
+    if (i > 0) {
+      const WheelReading& a = readings[i - 1];
+      const WheelReading& b = readings[i];
+      int64_t delta_left = 0, delta_right = 0;
+      bool ok = true;
+      if (counter_bits > 0) {
+        delta_left =
+            UnwrapCounterDelta(a.left_ticks, b.left_ticks, counter_bits);
+        delta_right =
+            UnwrapCounterDelta(a.right_ticks, b.right_ticks, counter_bits);
+      } else {
+        ok =
+            !__builtin_sub_overflow(b.left_ticks, a.left_ticks, &delta_left) &&
+            !__builtin_sub_overflow(b.right_ticks, a.right_ticks, &delta_right);
+      }
+      if (!ok || !AddWithoutOverflow(left, delta_left, &left) ||
+          !AddWithoutOverflow(right, delta_right, &right)) {
+        if (error != nullptr) {
+          *error = "wheel reading " + std::to_string(i) +
+                   ": tick difference beyond int64 (set wheels.counter_bits "
+                   "for a wrapping counter)";
+        }
+        return false;
+      }
+    }
+    log->push_back({SecondsSince(readings[i].t_ns, t0_ns), left, right});
+  }
+  return true;
+}
+
+std::vector<EncoderSample> CountsFromOdometry(
+    const std::vector<StampedPose>& poses,
+    const RobotParams& robot,
+    int64_t t0_ns) {
+  std::vector<EncoderSample> log;
+  log.reserve(poses.size());
+  const double half_b = 0.5 * robot.wheelbase_m;
+  const double left_counts_per_m =
+      robot.counts_per_rev / (M_PI * robot.wheel_diameter_left_m);
+  const double right_counts_per_m =
+      robot.counts_per_rev / (M_PI * robot.wheel_diameter_right_m);
+  double left = 0.0, right = 0.0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (i > 0) {
+      const Pose2& a = poses[i - 1].T_w_b;
+      const Pose2& b = poses[i].T_w_b;
+      const double dtheta = NormalizeAngle(b.yaw_rad - a.yaw_rad);
+      const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
+      const double chord = std::hypot(dx, dy);
+      const double u = 0.5 * dtheta;
+      const double sinc =
+          std::abs(u) < 1e-4 ? 1.0 - u * u / 6.0 : std::sin(u) / u;
+      const double heading = a.yaw_rad + u;
+      const double along = dx * std::cos(heading) + dy * std::sin(heading);
+      const double ds = (along < 0.0 ? -chord : chord) / sinc;
+      left += (ds - dtheta * half_b) * left_counts_per_m;
+      right += (ds + dtheta * half_b) * right_counts_per_m;
+    }
+    log.push_back({SecondsSince(poses[i].t_ns, t0_ns),
+                   std::llround(left),
+                   std::llround(right)});
+  }
+  return log;
+}
+
+}  // namespace odocal::internal
