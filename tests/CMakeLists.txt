@@ -10,7 +10,7 @@ add_dependencies(odocal_test_util odocal_cli)
 # One test executable per part of src/odocal/ (and one for apps/): the
 # tests mirror the source tree file for file (docs/testing.md). A part's
 # tests are every *_test.cc under tests/<part>/.
-foreach(part util core io sim closed refine methods design fleet apps architecture)
+foreach(part util core io sim closed refine methods design fleet ros apps architecture)
   file(GLOB_RECURSE part_tests CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
   if(part_tests)

@@ -26,6 +26,10 @@ ALLOWED = {
     'methods': {'closed', 'refine', 'io', 'sim', 'core', 'util'},
     'design': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
     'fleet': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
+    # The bag readers and decoders (branch bag) sit below io; the ros import
+    # turns their messages into io's dataset model.
+    'bag': {'util'},
+    'ros': {'bag', 'io', 'core', 'util'},
 }
 PARTS = set(ALLOWED)
 
@@ -46,6 +50,7 @@ PUBLIC = {
     'calibration.h': 'fleet',
     'report.h': 'fleet',
     'batch.h': 'fleet',
+    'ros_import.h': 'ros',
     'odocal.h': 'umbrella',
 }
 
