@@ -37,13 +37,13 @@ void ExpectPose(const Pose2& expected, const Pose2& actual) {
 TEST(JointStateAngles, ReadsTheNamedJointsWhereverTheyAre) {
   double left = 0, right = 0;
   std::string error;
-  ASSERT_TRUE(JointStateAngles(
-      ::odocal::testing::JointStateMessage(Sample(), false),
-      "left_wheel",
-      "right_wheel",
-      &left,
-      &right,
-      &error))
+  ASSERT_TRUE(
+      JointStateAngles(::odocal::testing::JointStateMessage(Sample(), false),
+                       "left_wheel",
+                       "right_wheel",
+                       &left,
+                       &right,
+                       &error))
       << error;
   EXPECT_EQ(left, 12.5);
   EXPECT_EQ(right, -3.25);
@@ -52,13 +52,13 @@ TEST(JointStateAngles, ReadsTheNamedJointsWhereverTheyAre) {
 TEST(JointStateAngles, MissingJointNamesTheJointsThereAre) {
   double left = 0, right = 0;
   std::string error;
-  EXPECT_FALSE(JointStateAngles(
-      ::odocal::testing::JointStateMessage(Sample(), false),
-      "wheel_left_joint",
-      "right_wheel",
-      &left,
-      &right,
-      &error));
+  EXPECT_FALSE(
+      JointStateAngles(::odocal::testing::JointStateMessage(Sample(), false),
+                       "wheel_left_joint",
+                       "right_wheel",
+                       &left,
+                       &right,
+                       &error));
   EXPECT_THAT(error, HasSubstr("no joint 'wheel_left_joint'"));
   EXPECT_THAT(error, HasSubstr("caster_joint, left_wheel, right_wheel"));
 }

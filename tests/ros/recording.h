@@ -29,7 +29,7 @@ struct RecordedSample {
   int64_t t_ns = 0;
   double left_rad = 0.0;
   double right_rad = 0.0;
-  int64_t left_ticks = 0;   // Cumulative counts over the whole recording.
+  int64_t left_ticks = 0;  // Cumulative counts over the whole recording.
   int64_t right_ticks = 0;
   Pose2 T_w_b;  // True pose.
 };
@@ -74,8 +74,8 @@ inline std::vector<RecordedSample> RecordSession(const Dataset& simulated,
     rest();
   }
   for (RecordedSample& sample : out) {
-    sample.left_rad = 2.0 * M_PI * double(sample.left_ticks) /
-                      simulated.robot.counts_per_rev;
+    sample.left_rad =
+        2.0 * M_PI * double(sample.left_ticks) / simulated.robot.counts_per_rev;
     sample.right_rad = 2.0 * M_PI * double(sample.right_ticks) /
                        simulated.robot.counts_per_rev;
   }
@@ -103,8 +103,9 @@ inline bag::Value Text(const std::string& text) {
   return v;
 }
 
-inline bag::Value Struct(const std::string& type,
-                         std::vector<std::pair<std::string, bag::Value>> fields) {
+inline bag::Value Struct(
+    const std::string& type,
+    std::vector<std::pair<std::string, bag::Value>> fields) {
   bag::Value v;
   v.kind = bag::Value::Kind::kStruct;
   v.type = type;
@@ -140,7 +141,8 @@ inline bag::Value JointStateMessage(const RecordedSample& sample, bool ros1) {
        {"name",
         Array({Text("caster_joint"), Text("left_wheel"), Text("right_wheel")})},
        {"position",
-        Array({Number(0.3), Number(sample.left_rad), Number(sample.right_rad)})},
+        Array(
+            {Number(0.3), Number(sample.left_rad), Number(sample.right_rad)})},
        {"velocity", Array({})},
        {"effort", Array({})}});
 }
@@ -151,19 +153,18 @@ inline bag::Value PoseValue(const Pose2& T_w_b, UpAxis up) {
   // z up: rotation about z. y up: about y, with planar y = -z, so a CCW yaw
   // seen from above (+y) is a rotation about +y by yaw.
   const bool z_up = up == UpAxis::kZ;
-  return Struct(
-      "geometry_msgs/msg/Pose",
-      {{"position",
-        Struct("geometry_msgs/msg/Point",
-               {{"x", Number(T_w_b.x_m)},
-                {"y", Number(z_up ? T_w_b.y_m : 0.25)},
-                {"z", Number(z_up ? 0.25 : -T_w_b.y_m)}})},
-       {"orientation",
-        Struct("geometry_msgs/msg/Quaternion",
-               {{"x", Number(0.0)},
-                {"y", Number(z_up ? 0.0 : std::sin(h))},
-                {"z", Number(z_up ? std::sin(h) : 0.0)},
-                {"w", Number(std::cos(h))}})}});
+  return Struct("geometry_msgs/msg/Pose",
+                {{"position",
+                  Struct("geometry_msgs/msg/Point",
+                         {{"x", Number(T_w_b.x_m)},
+                          {"y", Number(z_up ? T_w_b.y_m : 0.25)},
+                          {"z", Number(z_up ? 0.25 : -T_w_b.y_m)}})},
+                 {"orientation",
+                  Struct("geometry_msgs/msg/Quaternion",
+                         {{"x", Number(0.0)},
+                          {"y", Number(z_up ? 0.0 : std::sin(h))},
+                          {"z", Number(z_up ? std::sin(h) : 0.0)},
+                          {"w", Number(std::cos(h))}})}});
 }
 
 inline bag::Value PoseStampedMessage(const RecordedSample& sample, UpAxis up) {
@@ -195,19 +196,21 @@ inline bag::Value TfMessage(const RecordedSample& sample,
 }
 
 inline bag::Value OdometryMessage(const RecordedSample& sample) {
-  return Struct(
-      "nav_msgs/msg/Odometry",
-      {{"header", Header(sample.t_ns, "odom", false)},
-       {"child_frame_id", Text("base_link")},
-       {"pose",
-        Struct("geometry_msgs/msg/PoseWithCovariance",
-               {{"pose", PoseValue(sample.T_w_b, UpAxis::kZ)},
-                {"covariance", Array({})}})}});
+  return Struct("nav_msgs/msg/Odometry",
+                {{"header", Header(sample.t_ns, "odom", false)},
+                 {"child_frame_id", Text("base_link")},
+                 {"pose",
+                  Struct("geometry_msgs/msg/PoseWithCovariance",
+                         {{"pose", PoseValue(sample.T_w_b, UpAxis::kZ)},
+                          {"covariance", Array({})}})}});
 }
 
 // The paper's robot with E_b, E_d errors, 'runs' runs per direction on a
 // 'side_m' square, no noise.
-inline Dataset SimulatedSession(double e_b, double e_d, double side_m, int runs) {
+inline Dataset SimulatedSession(double e_b,
+                                double e_d,
+                                double side_m,
+                                int runs) {
   SimulationOptions options;
   options.nominal = PaperRobot();
   options.errors = {e_b, e_d, 1.0};

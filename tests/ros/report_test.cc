@@ -60,8 +60,9 @@ TEST(FormatImportReport, OneLinePerRunWithDirectionAndEnd) {
   run.end_from = "ends.csv:2";
   report.runs.push_back(run);
   const std::string text = FormatImportReport(report);
-  EXPECT_THAT(text, HasSubstr("wheels: /joint_states (sensor_msgs/msg/"
-                              "JointState), 1200 messages"));
+  EXPECT_THAT(text,
+              HasSubstr("wheels: /joint_states (sensor_msgs/msg/"
+                        "JointState), 1200 messages"));
   EXPECT_THAT(text,
               HasSubstr("run-01\tcw\t3.00\t45.50\t426\t8.000\t-360.0\t0.0123\t"
                         "-0.0456\tends.csv:2\n"));

@@ -42,18 +42,19 @@ Decoded Decode(const std::vector<RecordedSample>& recording, UpAxis up) {
     WheelReading reading;
     StampedPose pose;
     std::string error;
-    const bag::Value joints = ::odocal::testing::JointStateMessage(sample, false);
+    const bag::Value joints =
+        ::odocal::testing::JointStateMessage(sample, false);
     const bag::Value mocap = ::odocal::testing::PoseStampedMessage(sample, up);
-    EXPECT_TRUE(HeaderStampNs(joints, &reading.t_ns, &error) &&
-                JointStateAngles(joints,
-                                 "left_wheel",
-                                 "right_wheel",
-                                 &reading.left_rad,
-                                 &reading.right_rad,
-                                 &error) &&
-                HeaderStampNs(mocap, &pose.t_ns, &error) &&
-                MessagePose(
-                    mocap, TruthSource::kPoseStamped, up, &pose.T_w_b, &error))
+    EXPECT_TRUE(
+        HeaderStampNs(joints, &reading.t_ns, &error) &&
+        JointStateAngles(joints,
+                         "left_wheel",
+                         "right_wheel",
+                         &reading.left_rad,
+                         &reading.right_rad,
+                         &error) &&
+        HeaderStampNs(mocap, &pose.t_ns, &error) &&
+        MessagePose(mocap, TruthSource::kPoseStamped, up, &pose.T_w_b, &error))
         << error;
     wheels.push_back(reading);
     truth.push_back(pose);
@@ -81,10 +82,10 @@ void ExpectRecovers(const Dataset& dataset, double e_b, double e_d) {
 }
 
 TEST(FindMotions, FindsEveryRunBetweenRests) {
-  const Dataset session = ::odocal::testing::SimulatedSession(0.99, 1.01, 1.0, 3);
-  const Decoded decoded =
-      Decode(::odocal::testing::RecordSession(session, kRest_s, kDt_s),
-             UpAxis::kZ);
+  const Dataset session =
+      ::odocal::testing::SimulatedSession(0.99, 1.01, 1.0, 3);
+  const Decoded decoded = Decode(
+      ::odocal::testing::RecordSession(session, kRest_s, kDt_s), UpAxis::kZ);
   const auto motions = FindMotions(decoded.log, PaperRobot(), RunRules());
   ASSERT_EQ(motions.size(), session.runs.size());
   for (size_t i = 0; i < motions.size(); ++i) {
@@ -107,8 +108,13 @@ TEST(AssembleDataset, UmbmarkSessionWithMocapRecoversTheErrors) {
     Dataset dataset;
     ImportReport report;
     std::string error;
-    ASSERT_TRUE(AssembleDataset(
-        config, decoded.log, decoded.truth_w, nullptr, &dataset, &report, &error))
+    ASSERT_TRUE(AssembleDataset(config,
+                                decoded.log,
+                                decoded.truth_w,
+                                nullptr,
+                                &dataset,
+                                &report,
+                                &error))
         << error;
     ASSERT_EQ(dataset.runs.size(), 6u);
     for (size_t i = 0; i < 6; ++i) {
@@ -122,10 +128,10 @@ TEST(AssembleDataset, UmbmarkSessionWithMocapRecoversTheErrors) {
 }
 
 TEST(AssembleDataset, MeasuredEndsFileGivesTheEnds) {
-  const Dataset session = ::odocal::testing::SimulatedSession(1.012, 0.994, 2.0, 2);
-  const Decoded decoded =
-      Decode(::odocal::testing::RecordSession(session, kRest_s, kDt_s),
-             UpAxis::kZ);
+  const Dataset session =
+      ::odocal::testing::SimulatedSession(1.012, 0.994, 2.0, 2);
+  const Decoded decoded = Decode(
+      ::odocal::testing::RecordSession(session, kRest_s, kDt_s), UpAxis::kZ);
   // The tape-measured ends: the simulator's true ends, written by hand.
   const std::string dir = ::odocal::testing::MakeTempDir("ros_ends");
   const std::string path = dir + "/ends.csv";
@@ -145,15 +151,15 @@ TEST(AssembleDataset, MeasuredEndsFileGivesTheEnds) {
   config.truth = TruthConfig();
   config.runs.ends_file = path;
   Dataset dataset;
-  ASSERT_TRUE(
-      AssembleDataset(config, decoded.log, {}, &ends, &dataset, nullptr, &error))
+  ASSERT_TRUE(AssembleDataset(
+      config, decoded.log, {}, &ends, &dataset, nullptr, &error))
       << error;
   EXPECT_FALSE(dataset.runs[0].has_end_yaw);
   ExpectRecovers(dataset, 1.012, 0.994);
 
   ends.pop_back();
-  EXPECT_FALSE(
-      AssembleDataset(config, decoded.log, {}, &ends, &dataset, nullptr, &error));
+  EXPECT_FALSE(AssembleDataset(
+      config, decoded.log, {}, &ends, &dataset, nullptr, &error));
   EXPECT_THAT(error, HasSubstr("3 measured ends for 4 runs"));
 }
 
@@ -167,8 +173,10 @@ TEST(ReadMeasuredEnds, RunsMustBeNumberedInOrder) {
 }
 
 TEST(AssembleDataset, TrajectoriesCarryTheTruthInTheRunFrame) {
-  const Dataset session = ::odocal::testing::SimulatedSession(0.99, 1.01, 2.0, 1);
-  const auto recording = ::odocal::testing::RecordSession(session, kRest_s, kDt_s);
+  const Dataset session =
+      ::odocal::testing::SimulatedSession(0.99, 1.01, 2.0, 1);
+  const auto recording =
+      ::odocal::testing::RecordSession(session, kRest_s, kDt_s);
   const Decoded decoded = Decode(recording, UpAxis::kZ);
   ImportConfig config = ::odocal::testing::SessionConfig(2.0);
   config.type = ExperimentType::kTrajectories;
@@ -184,8 +192,10 @@ TEST(AssembleDataset, TrajectoriesCarryTheTruthInTheRunFrame) {
   // The run frame: the truth starts at the origin and ends at the run's
   // true end relative to its start (the simulator's end of that run).
   EXPECT_NEAR(second.ground_truth.front().T_o_b.x_m, 0.0, 1e-12);
-  EXPECT_NEAR(second.ground_truth.back().T_o_b.x_m, session.runs[1].end.x_m, 1e-9);
-  EXPECT_NEAR(second.ground_truth.back().T_o_b.y_m, session.runs[1].end.y_m, 1e-9);
+  EXPECT_NEAR(
+      second.ground_truth.back().T_o_b.x_m, session.runs[1].end.x_m, 1e-9);
+  EXPECT_NEAR(
+      second.ground_truth.back().T_o_b.y_m, session.runs[1].end.y_m, 1e-9);
   // A CCW square turns about +2 pi (the true robot over-turns: E_b < 1):
   // the yaw is unwrapped along the path, not wrapped back near 0.
   EXPECT_GT(second.ground_truth.back().T_o_b.yaw_rad, 1.9 * M_PI);
@@ -229,9 +239,8 @@ TEST(AssembleDataset, RefusesAUmbmarkRunThatDoesNotTurnAFullSquare) {
 
 TEST(AssembleDataset, MissingTruthAtARunStartIsNamed) {
   const Dataset session = ::odocal::testing::SimulatedSession(1.0, 1.0, 1.0, 1);
-  const Decoded decoded =
-      Decode(::odocal::testing::RecordSession(session, kRest_s, kDt_s),
-             UpAxis::kZ);
+  const Decoded decoded = Decode(
+      ::odocal::testing::RecordSession(session, kRest_s, kDt_s), UpAxis::kZ);
   std::vector<TrajectorySample> late(decoded.truth_w.begin() + 100,
                                      decoded.truth_w.end());
   Dataset dataset;
@@ -243,7 +252,8 @@ TEST(AssembleDataset, MissingTruthAtARunStartIsNamed) {
                                &dataset,
                                nullptr,
                                &error));
-  EXPECT_THAT(error, HasSubstr("no ground-truth pose within 0.5 s of the run 1"));
+  EXPECT_THAT(error,
+              HasSubstr("no ground-truth pose within 0.5 s of the run 1"));
 }
 
 }  // namespace
