@@ -7,17 +7,33 @@ target_include_directories(odocal_test_util PUBLIC ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(odocal_test_util PUBLIC odocal GTest::gtest)
 add_dependencies(odocal_test_util odocal_cli)
 
+file(GLOB ODOCAL_BAG_SOURCES ${PROJECT_SOURCE_DIR}/src/odocal/bag/*.cc)
 # One test executable per part of src/odocal/ (and one for apps/): the
 # tests mirror the source tree file for file (docs/testing.md). A part's
 # tests are every *_test.cc under tests/<part>/.
 foreach(part util core io sim closed refine methods design fleet ros apps architecture)
   file(GLOB_RECURSE part_tests CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
+  # The runs through real bags need the bag part's readers.
+  if(NOT ODOCAL_BAG_SOURCES)
+    list(FILTER part_tests EXCLUDE REGEX "_bag_cli_test\\.cc$")
+  endif()
   if(part_tests)
     odocal_add_test(${part}_test ${part_tests}
                     LIBS yaml-cpp nlohmann_json::nlohmann_json)
   endif()
 endforeach()
+
+# import_bag_cli_test writes its bags with the bag part's fixture writers
+# (node + the npm packages of package-lock.json, Debian's python3-rosbag)
+# from the specs of tests/ros/fixtures/session_spec.py.
+if(ODOCAL_BAG_SOURCES)
+  find_program(ODOCAL_NODE_EXECUTABLE NAMES node nodejs)
+  target_compile_definitions(apps_test PRIVATE
+    ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
+    ODOCAL_ROS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/ros/fixtures"
+    ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}")
+endif()
 
 # libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
