@@ -61,7 +61,10 @@ Decoded Decode(const std::vector<RecordedSample>& recording, UpAxis up) {
   }
   Decoded out;
   const int64_t t0 = wheels[0].t_ns;
-  out.log = CountsFromAngles(wheels, PaperRobot().counts_per_rev, t0);
+  std::string error;
+  EXPECT_TRUE(CountsFromAngles(
+      wheels, PaperRobot().counts_per_rev, t0, &out.log, &error))
+      << error;
   for (const StampedPose& pose : truth) {
     out.truth_w.push_back({double(pose.t_ns - t0) * 1e-9, pose.T_w_b});
   }

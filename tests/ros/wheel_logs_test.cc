@@ -60,7 +60,9 @@ TEST(CountsFromAngles, StoresAnglesAtTheResolutionGiven) {
   readings[1].left_rad = 100.0 + 2.0 * M_PI;
   readings[2].right_rad = -M_PI / 2;
   for (int i = 0; i < 3; ++i) readings[i].t_ns = 5 + i * kStep_ns;
-  const auto log = CountsFromAngles(readings, 1000.0, 5);
+  std::vector<EncoderSample> log;
+  std::string error;
+  ASSERT_TRUE(CountsFromAngles(readings, 1000.0, 5, &log, &error)) << error;
   EXPECT_EQ(log[1].left_ticks, 1000);
   EXPECT_EQ(log[2].left_ticks, -15915);  // -100 rad = -15.9155 rev.
   EXPECT_EQ(log[2].right_ticks, -250);
@@ -78,13 +80,27 @@ TEST(CountsFromOdometry, InvertsTheNominalOdometryToTheCountsThatDroveIt) {
     for (size_t i = 0; i < path.size(); ++i) {
       poses.push_back({int64_t(i) * kStep_ns, path[i]});
     }
-    const auto log = CountsFromOdometry(poses, robot, 0);
+    std::vector<EncoderSample> log;
+    std::string error;
+    ASSERT_TRUE(CountsFromOdometry(poses, robot, 0, &log, &error)) << error;
     ASSERT_EQ(log.size(), run.encoders.size());
     for (size_t i = 0; i < log.size(); ++i) {
       EXPECT_NEAR(log[i].left_ticks, run.encoders[i].left_ticks, 1) << i;
       EXPECT_NEAR(log[i].right_ticks, run.encoders[i].right_ticks, 1) << i;
     }
   }
+}
+
+TEST(CountsFromAngles, RefusesAnAngleBeyondInt64Counts) {
+  std::vector<WheelReading> readings(2);
+  readings[1].t_ns = kStep_ns;
+  readings[1].right_rad = 1e300;
+  std::vector<EncoderSample> log;
+  std::string error;
+  EXPECT_FALSE(CountsFromAngles(readings, 10000.0, 0, &log, &error));
+  EXPECT_NE(error.find("wheel reading 1: the wheel travel is beyond"),
+            std::string::npos)
+      << error;
 }
 
 TEST(SortByStamp, SortsAndDropsRepeatedStamps) {

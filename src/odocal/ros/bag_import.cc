@@ -345,22 +345,21 @@ bool ImportBag(const std::string& path,
                                wheels.topic + " repeat a stamp; dropped");
   }
   std::vector<EncoderSample> log;
+  bool converted = false;
   const int64_t t0_ns =
       by_pose ? readings.wheel_poses[0].t_ns : readings.wheels[0].t_ns;
   switch (config.wheels.source) {
     case WheelSource::kJointState:
-      log = internal::CountsFromAngles(
-          readings.wheels, config.robot.counts_per_rev, t0_ns);
+      converted = internal::CountsFromAngles(
+          readings.wheels, config.robot.counts_per_rev, t0_ns, &log, out);
       break;
     case WheelSource::kTicks:
-      if (!internal::CountsFromTicks(
-              readings.wheels, config.wheels.counter_bits, t0_ns, &log, out)) {
-        return Fail(path + ": " + wheels.topic + ": " + *out, error);
-      }
+      converted = internal::CountsFromTicks(
+          readings.wheels, config.wheels.counter_bits, t0_ns, &log, out);
       break;
     case WheelSource::kOdometry:
-      log = internal::CountsFromOdometry(
-          readings.wheel_poses, config.robot, t0_ns);
+      converted = internal::CountsFromOdometry(
+          readings.wheel_poses, config.robot, t0_ns, &log, out);
       summary.warnings.push_back(
           "wheels from nav_msgs/Odometry: the poses are inverted with the "
           "nominal robot of the config, which must be the parameters the "
@@ -368,6 +367,7 @@ bool ImportBag(const std::string& path,
           "a fused (EKF) pose or a changed parameter make the estimate wrong");
       break;
   }
+  if (!converted) return Fail(path + ": " + wheels.topic + ": " + *out, error);
   std::vector<TrajectorySample> truth_w;
   for (const StampedPose& pose : readings.truth) {
     truth_w.push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});

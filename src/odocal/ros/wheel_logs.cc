@@ -18,6 +18,25 @@ bool AddWithoutOverflow(int64_t a, int64_t b, int64_t* sum) {
   return !__builtin_add_overflow(a, b, sum);
 }
 
+// Counts of one sample, rounded; false when beyond +-2^62 (or not finite).
+bool RoundCounts(double left,
+                 double right,
+                 size_t index,
+                 EncoderSample* sample,
+                 std::string* error) {
+  constexpr double kMaxCounts = 4.6e18;  // About 2^62.
+  if (!(std::abs(left) < kMaxCounts) || !(std::abs(right) < kMaxCounts)) {
+    if (error != nullptr) {
+      *error = "wheel reading " + std::to_string(index) +
+               ": the wheel travel is beyond the range of int64 counts";
+    }
+    return false;
+  }
+  sample->left_ticks = std::llround(left);
+  sample->right_ticks = std::llround(right);
+  return true;
+}
+
 }  // namespace
 
 template <typename Reading>
@@ -38,21 +57,28 @@ int SortByStamp(std::vector<Reading>* readings) {
 template int SortByStamp<WheelReading>(std::vector<WheelReading>*);
 template int SortByStamp<StampedPose>(std::vector<StampedPose>*);
 
-std::vector<EncoderSample> CountsFromAngles(
-    const std::vector<WheelReading>& readings,
-    double counts_per_rev,
-    int64_t t0_ns) {
-  std::vector<EncoderSample> log;
-  log.reserve(readings.size());
+bool CountsFromAngles(const std::vector<WheelReading>& readings,
+                      double counts_per_rev,
+                      int64_t t0_ns,
+                      std::vector<EncoderSample>* log,
+                      std::string* error) {
+  log->clear();
+  log->reserve(readings.size());
   const double counts_per_rad = counts_per_rev / (2.0 * M_PI);
-  for (const WheelReading& reading : readings) {
-    log.push_back({SecondsSince(reading.t_ns, t0_ns),
-                   std::llround((reading.left_rad - readings[0].left_rad) *
-                                counts_per_rad),
-                   std::llround((reading.right_rad - readings[0].right_rad) *
-                                counts_per_rad)});
+  for (size_t i = 0; i < readings.size(); ++i) {
+    EncoderSample sample;
+    sample.t_s = SecondsSince(readings[i].t_ns, t0_ns);
+    if (!RoundCounts(
+            (readings[i].left_rad - readings[0].left_rad) * counts_per_rad,
+            (readings[i].right_rad - readings[0].right_rad) * counts_per_rad,
+            i,
+            &sample,
+            error)) {
+      return false;
+    }
+    log->push_back(sample);
   }
-  return log;
+  return true;
 }
 
 bool CountsFromTicks(const std::vector<WheelReading>& readings,
@@ -94,12 +120,13 @@ bool CountsFromTicks(const std::vector<WheelReading>& readings,
   return true;
 }
 
-std::vector<EncoderSample> CountsFromOdometry(
-    const std::vector<StampedPose>& poses,
-    const RobotParams& robot,
-    int64_t t0_ns) {
-  std::vector<EncoderSample> log;
-  log.reserve(poses.size());
+bool CountsFromOdometry(const std::vector<StampedPose>& poses,
+                        const RobotParams& robot,
+                        int64_t t0_ns,
+                        std::vector<EncoderSample>* log,
+                        std::string* error) {
+  log->clear();
+  log->reserve(poses.size());
   const double half_b = 0.5 * robot.wheelbase_m;
   const double left_counts_per_m =
       robot.counts_per_rev / (M_PI * robot.wheel_diameter_left_m);
@@ -122,11 +149,12 @@ std::vector<EncoderSample> CountsFromOdometry(
       left += (ds - dtheta * half_b) * left_counts_per_m;
       right += (ds + dtheta * half_b) * right_counts_per_m;
     }
-    log.push_back({SecondsSince(poses[i].t_ns, t0_ns),
-                   std::llround(left),
-                   std::llround(right)});
+    EncoderSample sample;
+    sample.t_s = SecondsSince(poses[i].t_ns, t0_ns);
+    if (!RoundCounts(left, right, i, &sample, error)) return false;
+    log->push_back(sample);
   }
-  return log;
+  return true;
 }
 
 }  // namespace odocal::internal

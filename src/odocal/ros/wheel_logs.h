@@ -34,11 +34,13 @@ template <typename Reading>
 int SortByStamp(std::vector<Reading>* readings);
 
 // Wheel angles to counts: round(rad / (2 pi) * counts_per_rev), each angle
-// taken relative to the first reading.
-std::vector<EncoderSample> CountsFromAngles(
-    const std::vector<WheelReading>& readings,
-    double counts_per_rev,
-    int64_t t0_ns);
+// taken relative to the first reading. False (with 'error') when a count
+// leaves the range of int64 (an absurd angle).
+bool CountsFromAngles(const std::vector<WheelReading>& readings,
+                      double counts_per_rev,
+                      int64_t t0_ns,
+                      std::vector<EncoderSample>* log,
+                      std::string* error);
 
 // Raw counter values to cumulative counts from zero, each per-reading
 // difference unwrapped at 'counter_bits' (0: no wrapping; a difference
@@ -53,11 +55,13 @@ bool CountsFromTicks(const std::vector<WheelReading>& readings,
 // two poses is taken as a constant-curvature arc (CONVENTIONS §2) with
 // dtheta = the wrapped yaw change and ds = the chord / sinc(dtheta / 2),
 // negative when the chord points backwards; the wheel arcs ds -/+ dtheta b /
-// 2 become counts at counts_per_rev, summed as reals and rounded.
-std::vector<EncoderSample> CountsFromOdometry(
-    const std::vector<StampedPose>& poses,
-    const RobotParams& robot,
-    int64_t t0_ns);
+// 2 become counts at counts_per_rev, summed as reals and rounded. False
+// (with 'error') when a count leaves the range of int64.
+bool CountsFromOdometry(const std::vector<StampedPose>& poses,
+                        const RobotParams& robot,
+                        int64_t t0_ns,
+                        std::vector<EncoderSample>* log,
+                        std::string* error);
 
 }  // namespace odocal::internal
 
