@@ -202,7 +202,7 @@ TEST(ImportBagCli, ErrorsNameWhatIsMissingAndWhatIsThere) {
        "nav_msgs/Odometry; Odometry topics in this bag: none"},
       {std::string(kJointState) + "ground_truth: {source: tf, parent_frame: "
                                   "map, child_frame: robot}\n",
-       "0 messages on /tf with map -> robot; transforms there: none"},
+       "0 messages on /tf, none with map -> robot; transforms there: none"},
   };
   for (const Bad& bad : cases) {
     std::ofstream(dir + "/import.yaml") << head << bad.config;

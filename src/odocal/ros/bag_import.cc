@@ -329,7 +329,7 @@ bool ImportBag(const std::string& path,
         path + ": " + std::to_string(truth.messages) + " messages on " +
             truth.topic +
             (config.truth.source == TruthSource::kTf
-                 ? " with " + config.truth.parent_frame + " -> " +
+                 ? ", none with " + config.truth.parent_frame + " -> " +
                        config.truth.child_frame +
                        "; transforms there: " + (pairs.empty() ? "none" : pairs)
                  : "; " + TopicsOfType(reader->connections(), truth.type)),
