@@ -46,7 +46,7 @@ constexpr char kJointState[] =
 constexpr char kMocap[] =
     "ground_truth: {source: pose, topic: /mocap/robot/pose}\n";
 
-bool Run(const std::string& command, std::string* log) {
+bool RunShell(const std::string& command, std::string* log) {
   const int status = std::system((command + " >" + *log + " 2>&1").c_str());
   *log = command + "\n" + ReadFile(*log);
   return status == 0;
@@ -76,11 +76,12 @@ void RunCase(const Case& c) {
       "DIR=" + ShellQuote(dir) + " SPEC=" + ShellQuote(dir + "/spec.json") +
       " BAG=" + ShellQuote(dir + "/session") + " NODE=" + ShellQuote(kNode) +
       " PY=" + kPython + " FIX=" + ShellQuote(kBagFixtures) + "; ";
-  ASSERT_TRUE(Run(env + "$PY " + ShellQuote(kRosFixtures + "/session_spec.py") +
-                      " " + ShellQuote(dataset) +
-                      " \"$SPEC\" --ends=" + ShellQuote(dir + "/ends.csv") +
-                      " " + c.spec_flags + " && " + c.writer,
-                  &log))
+  ASSERT_TRUE(
+      RunShell(env + "$PY " + ShellQuote(kRosFixtures + "/session_spec.py") +
+                   " " + ShellQuote(dataset) +
+                   " \"$SPEC\" --ends=" + ShellQuote(dir + "/ends.csv") + " " +
+                   c.spec_flags + " && " + c.writer,
+               &log))
       << log;
   const std::string config = dir + "/import.yaml";
   std::ofstream(config)
@@ -172,7 +173,7 @@ TEST(ImportBagCli, ErrorsNameWhatIsMissingAndWhatIsThere) {
                 .exit_code,
             0);
   std::string log = dir + "/writer.log";
-  ASSERT_TRUE(Run(
+  ASSERT_TRUE(RunShell(
       kPython + " " + ShellQuote(kRosFixtures + "/session_spec.py") + " " +
           ShellQuote(dataset) + " " + ShellQuote(dir + "/spec.json") + " && " +
           kNode + " " + ShellQuote(kBagFixtures + "/write_mcap.js") + " " +
@@ -186,13 +187,15 @@ TEST(ImportBagCli, ErrorsNameWhatIsMissingAndWhatIsThere) {
     std::string config, message;
   } cases[] = {
       {std::string(kJointState) + kMocap, ""},
-      {"wheels: {source: joint_state, topic: /robot/joint_states, left_joint: "
-       "left_wheel_joint, right_joint: right_wheel_joint}\n" +
+      {std::string("wheels: {source: joint_state, topic: /robot/joint_states, "
+                   "left_joint: left_wheel_joint, right_joint: "
+                   "right_wheel_joint}\n") +
            kMocap,
        "0 messages on /robot/joint_states; JointState topics in this bag: "
        "/joint_states"},
-      {"wheels: {source: joint_state, topic: /joint_states, left_joint: "
-       "wheel_left, right_joint: right_wheel_joint}\n" +
+      {std::string(
+           "wheels: {source: joint_state, topic: /joint_states, "
+           "left_joint: wheel_left, right_joint: right_wheel_joint}\n") +
            kMocap,
        "/joint_states message 1: no joint 'wheel_left'; joints in the "
        "message: caster, left_wheel_joint, right_wheel_joint"},

@@ -279,6 +279,105 @@ bool ReadStreams(const std::string& path,
   return read;
 }
 
+// Refuses too few wheel readings or no truth, naming what the bag has.
+bool CheckReadings(const std::string& path,
+                   const ImportConfig& config,
+                   const bag::BagReader& reader,
+                   const Stream& wheels,
+                   const Stream& truth,
+                   const Readings& readings,
+                   std::string* error) {
+  const bool by_pose = config.wheels.source == WheelSource::kOdometry;
+  const size_t wheel_count =
+      by_pose ? readings.wheel_poses.size() : readings.wheels.size();
+  if (wheel_count < 2) {
+    return Fail(path + ": " + std::to_string(wheels.messages) +
+                    " messages on " + wheels.topic + "; " +
+                    TopicsOfType(reader.connections(), wheels.type),
+                error);
+  }
+  if (config.truth.source == TruthSource::kNone || !readings.truth.empty()) {
+    return true;
+  }
+  std::string pairs;
+  for (const std::string& pair : readings.tf_pairs) {
+    if (pairs.find(pair) == std::string::npos) {
+      pairs += (pairs.empty() ? "" : ", ") + pair;
+    }
+  }
+  return Fail(path + ": " + std::to_string(truth.messages) + " messages on " +
+                  truth.topic +
+                  (config.truth.source == TruthSource::kTf
+                       ? ", none with " + config.truth.parent_frame + " -> " +
+                             config.truth.child_frame + "; transforms there: " +
+                             (pairs.empty() ? "none" : pairs)
+                       : "; " + TopicsOfType(reader.connections(), truth.type)),
+              error);
+}
+
+// The readings in time order as one encoder log and the truth on its clock
+// (seconds since the first wheel reading).
+bool LogsFromReadings(const ImportConfig& config,
+                      Readings* readings,
+                      std::vector<EncoderSample>* log,
+                      std::vector<TrajectorySample>* truth_w,
+                      ImportReport* summary,
+                      std::string* error) {
+  const bool by_pose = config.wheels.source == WheelSource::kOdometry;
+  // Repeated stamps (a message recorded twice, or stamped from a clock that
+  // did not move) are dropped: a log must move forward in time.
+  const int dropped = by_pose ? internal::SortByStamp(&readings->wheel_poses)
+                              : internal::SortByStamp(&readings->wheels);
+  internal::SortByStamp(&readings->truth);
+  if (dropped > 0) {
+    summary->warnings.push_back(std::to_string(dropped) + " messages on " +
+                                config.wheels.topic +
+                                " repeat a stamp; dropped");
+  }
+  const int64_t t0_ns =
+      by_pose ? readings->wheel_poses[0].t_ns : readings->wheels[0].t_ns;
+  for (const StampedPose& pose : readings->truth) {
+    truth_w->push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
+  }
+  switch (config.wheels.source) {
+    case WheelSource::kJointState:
+      return internal::CountsFromAngles(
+          readings->wheels, config.robot.counts_per_rev, t0_ns, log, error);
+    case WheelSource::kTicks:
+      return internal::CountsFromTicks(
+          readings->wheels, config.wheels.counter_bits, t0_ns, log, error);
+    case WheelSource::kOdometry:
+      summary->warnings.push_back(
+          "wheels from nav_msgs/Odometry: the poses are inverted with the "
+          "nominal robot of the config, which must be the parameters the "
+          "robot's odometry integrated with; slip the controller filtered, "
+          "a fused (EKF) pose or a changed parameter make the estimate wrong");
+      return internal::CountsFromOdometry(
+          readings->wheel_poses, config.robot, t0_ns, log, error);
+  }
+  return false;
+}
+
+// The config with its ends file resolved against the config's directory and
+// the dataset name defaulted, and the measured ends read.
+bool ResolveConfig(const std::string& path,
+                   const ImportConfig& config,
+                   ImportConfig* resolved,
+                   std::vector<internal::MeasuredEnd>* ends,
+                   std::string* error) {
+  *resolved = config;
+  if (resolved->name.empty()) {
+    resolved->name = std::filesystem::path(path).filename().string();
+  }
+  if (config.runs.ends_file.empty()) return true;
+  std::filesystem::path ends_path(config.runs.ends_file);
+  if (ends_path.is_relative() && !config.path.empty()) {
+    ends_path = std::filesystem::path(config.path).parent_path() / ends_path;
+  }
+  resolved->runs.ends_file = ends_path.string();
+  return internal::ReadMeasuredEnds(resolved->runs.ends_file, ends, error);
+}
+
 }  // namespace
 
 bool ImportBag(const std::string& path,
@@ -289,6 +388,9 @@ bool ImportBag(const std::string& path,
   std::string message;
   std::string* out = error != nullptr ? error : &message;
   if (!config.IsValid(out)) return Fail(config.path + ": " + *out, error);
+  ImportConfig resolved;
+  std::vector<internal::MeasuredEnd> ends;
+  if (!ResolveConfig(path, config, &resolved, &ends, out)) return false;
   std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, out);
   if (reader == nullptr) return false;
   ImportReport summary;
@@ -298,6 +400,8 @@ bool ImportBag(const std::string& path,
   Stream truth{
       "ground_truth", config.truth.topic, ExpectedType(config.truth.source)};
   Readings readings;
+  std::vector<EncoderSample> log;
+  std::vector<TrajectorySample> truth_w;
   if (!ReadStreams(path,
                    reader.get(),
                    config,
@@ -305,87 +409,12 @@ bool ImportBag(const std::string& path,
                    &truth,
                    &readings,
                    &summary,
-                   out)) {
+                   out) ||
+      !CheckReadings(path, config, *reader, wheels, truth, readings, out)) {
     return false;
   }
-  const bool has_truth = config.truth.source != TruthSource::kNone;
-  const bool by_pose = config.wheels.source == WheelSource::kOdometry;
-  const size_t wheel_count =
-      by_pose ? readings.wheel_poses.size() : readings.wheels.size();
-  if (wheel_count < 2) {
-    return Fail(path + ": " + std::to_string(wheels.messages) +
-                    " messages on " + wheels.topic + "; " +
-                    TopicsOfType(reader->connections(), wheels.type),
-                error);
-  }
-  if (has_truth && readings.truth.empty()) {
-    std::string pairs;
-    for (const std::string& pair : readings.tf_pairs) {
-      if (pairs.find(pair) == std::string::npos) {
-        pairs += (pairs.empty() ? "" : ", ") + pair;
-      }
-    }
-    return Fail(
-        path + ": " + std::to_string(truth.messages) + " messages on " +
-            truth.topic +
-            (config.truth.source == TruthSource::kTf
-                 ? ", none with " + config.truth.parent_frame + " -> " +
-                       config.truth.child_frame +
-                       "; transforms there: " + (pairs.empty() ? "none" : pairs)
-                 : "; " + TopicsOfType(reader->connections(), truth.type)),
-        error);
-  }
-  // Repeated stamps (a message recorded twice, or stamped from a clock that
-  // did not move) are dropped: a log must move forward in time.
-  const int dropped = by_pose ? internal::SortByStamp(&readings.wheel_poses)
-                              : internal::SortByStamp(&readings.wheels);
-  internal::SortByStamp(&readings.truth);
-  if (dropped > 0) {
-    summary.warnings.push_back(std::to_string(dropped) + " messages on " +
-                               wheels.topic + " repeat a stamp; dropped");
-  }
-  std::vector<EncoderSample> log;
-  bool converted = false;
-  const int64_t t0_ns =
-      by_pose ? readings.wheel_poses[0].t_ns : readings.wheels[0].t_ns;
-  switch (config.wheels.source) {
-    case WheelSource::kJointState:
-      converted = internal::CountsFromAngles(
-          readings.wheels, config.robot.counts_per_rev, t0_ns, &log, out);
-      break;
-    case WheelSource::kTicks:
-      converted = internal::CountsFromTicks(
-          readings.wheels, config.wheels.counter_bits, t0_ns, &log, out);
-      break;
-    case WheelSource::kOdometry:
-      converted = internal::CountsFromOdometry(
-          readings.wheel_poses, config.robot, t0_ns, &log, out);
-      summary.warnings.push_back(
-          "wheels from nav_msgs/Odometry: the poses are inverted with the "
-          "nominal robot of the config, which must be the parameters the "
-          "robot's odometry integrated with; slip the controller filtered, "
-          "a fused (EKF) pose or a changed parameter make the estimate wrong");
-      break;
-  }
-  if (!converted) return Fail(path + ": " + wheels.topic + ": " + *out, error);
-  std::vector<TrajectorySample> truth_w;
-  for (const StampedPose& pose : readings.truth) {
-    truth_w.push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
-  }
-  std::vector<internal::MeasuredEnd> ends;
-  ImportConfig resolved = config;
-  if (!config.runs.ends_file.empty()) {
-    std::filesystem::path ends_path(config.runs.ends_file);
-    if (ends_path.is_relative() && !config.path.empty()) {
-      ends_path = std::filesystem::path(config.path).parent_path() / ends_path;
-    }
-    resolved.runs.ends_file = ends_path.string();
-    if (!internal::ReadMeasuredEnds(resolved.runs.ends_file, &ends, out)) {
-      return false;
-    }
-  }
-  if (resolved.name.empty()) {
-    resolved.name = std::filesystem::path(path).filename().string();
+  if (!LogsFromReadings(config, &readings, &log, &truth_w, &summary, out)) {
+    return Fail(path + ": " + wheels.topic + ": " + *out, error);
   }
   if (!internal::AssembleDataset(resolved,
                                  log,
@@ -399,6 +428,7 @@ bool ImportBag(const std::string& path,
   dataset->source_path = path;
   summary.wheel_topic = wheels.topic;
   summary.wheel_messages = wheels.messages;
+  const bool has_truth = config.truth.source != TruthSource::kNone;
   summary.truth_topic = has_truth ? truth.topic : "";
   summary.truth_messages = int64_t(readings.truth.size());
   dataset->warnings = summary.warnings;
