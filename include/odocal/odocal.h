@@ -45,6 +45,7 @@
 #include "odocal/odometry.h"      // Dead reckoning from encoder counts.
 #include "odocal/refinement.h"    // Ceres refinement of E_b, E_d (, E_s).
 #include "odocal/report.h"        // The SVG calibration report.
+#include "odocal/ros_import.h"    // ROS bags into a Dataset.
 #include "odocal/simulation.h"    // Simulated UMBmark runs.
 #include "odocal/track_design.h"  // Test-track design (Monte Carlo, CRLB).
 #include "odocal/types.h"         // RobotParams, ErrorParams, Pose2, ...

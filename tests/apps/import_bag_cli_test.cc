@@ -37,7 +37,10 @@ struct Case {
   const char* spec_flags;  // session_spec.py
   // Shell line writing $SPEC into $BAG ($DIR is the scratch directory).
   const char* writer;
-  const char* config;  // After the common robot/experiment keys.
+  const char* config;    // After the common robot/experiment keys.
+  double e_b = kTrueEb;  // Injected by odocal simulate.
+  double e_d = kTrueEd;
+  const char* robot_extra = "";  // More robot keys ("skid_steer: true").
 };
 
 constexpr char kJointState[] =
@@ -53,13 +56,15 @@ bool RunShell(const std::string& command, std::string* log) {
 }
 
 // The refined E_b, E_d of a calibrate --json=- run.
-void ExpectTruth(const CliResult& result, const std::string& what) {
+void ExpectTruth(const CliResult& result,
+                 const Case& c,
+                 const std::string& what) {
   ASSERT_EQ(result.exit_code, 0) << what << "\n" << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out, nullptr, false);
   ASSERT_FALSE(json.is_discarded()) << what << "\n" << result.out;
   const auto& refined = json["estimates"]["refined"];
-  EXPECT_NEAR(refined["E_b"].get<double>(), kTrueEb, kRatioTolerance) << what;
-  EXPECT_NEAR(refined["E_d"].get<double>(), kTrueEd, kRatioTolerance) << what;
+  EXPECT_NEAR(refined["E_b"].get<double>(), c.e_b, kRatioTolerance) << what;
+  EXPECT_NEAR(refined["E_d"].get<double>(), c.e_d, kRatioTolerance) << what;
 }
 
 void RunCase(const Case& c) {
@@ -67,8 +72,8 @@ void RunCase(const Case& c) {
   const std::string dir = MakeTempDir(std::string("bag_") + c.name);
   const std::string dataset = dir + "/simulated";
   ASSERT_EQ(RunOdocal("simulate --out=" + ShellQuote(dataset) +
-                      " --side_m=2 --runs_per_direction=2 --e_b=0.99 "
-                      "--e_d=1.006")
+                      " --side_m=2 --runs_per_direction=2 --e_b=" +
+                      std::to_string(c.e_b) + " --e_d=" + std::to_string(c.e_d))
                 .exit_code,
             0);
   std::string log = dir + "/writer.log";
@@ -86,7 +91,8 @@ void RunCase(const Case& c) {
   const std::string config = dir + "/import.yaml";
   std::ofstream(config)
       << "robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385, "
-         "counts_per_rev: 10000}\nexperiment: {type: umbmark, side_m: 2}\n"
+         "counts_per_rev: 10000"
+      << c.robot_extra << "}\nexperiment: {type: umbmark, side_m: 2}\n"
       << c.config;
   const std::string bag =
       ShellQuote(dir + "/session") + " --config=" + ShellQuote(config);
@@ -99,10 +105,15 @@ void RunCase(const Case& c) {
   const CliResult import =
       RunOdocal("import " + bag + " --out=" + ShellQuote(imported));
   ASSERT_EQ(import.exit_code, 0) << import.err;
+  // A skid-steer dataset is calibrated with the bound import prints.
+  const std::string bound =
+      std::string(c.robot_extra).empty() ? "" : " --e_b_max=2.5";
   ExpectTruth(RunOdocal("calibrate " + ShellQuote(imported) +
-                        " --methods=refined --json=-"),
+                        " --methods=refined --json=-" + bound),
+              c,
               "import, then calibrate the dataset");
   ExpectTruth(RunOdocal("calibrate " + bag + " --methods=refined --json=-"),
+              c,
               "calibrate BAG --config");
 }
 
@@ -163,6 +174,21 @@ TEST(ImportBagCli, YUpMocapRecoversTheTruth) {
            "--up=y",
            "$NODE \"$FIX/write_mcap.js\" \"$SPEC\" \"$BAG\"",
            config.c_str()});
+}
+
+TEST(ImportBagCli, SkidSteerConfigWidensTheWheelbaseBound) {
+  // E_b = 1.8 lies outside the default box (<= 1.25); skid_steer: true in
+  // the config lets calibrate BAG --config reach it.
+  Case c{"skid",
+         "",
+         "$NODE \"$FIX/write_mcap.js\" \"$SPEC\" \"$BAG\"",
+         nullptr,
+         1.8,
+         1.004,
+         ", skid_steer: true"};
+  const std::string config = std::string(kJointState) + kMocap;
+  c.config = config.c_str();
+  RunCase(c);
 }
 
 TEST(ImportBagCli, ErrorsNameWhatIsMissingAndWhatIsThere) {

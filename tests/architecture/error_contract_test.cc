@@ -229,5 +229,17 @@ TEST(ErrorContractTest, TrackDesignRefusesDegenerateOptions) {
                                      nullptr));
 }
 
+TEST(ErrorContractTest, RosImportRefusesMissingFilesAndInvalidConfigs) {
+  ImportConfig config;
+  EXPECT_FALSE(LoadImportConfig("/nonexistent/import.yaml", &config, nullptr));
+  EXPECT_FALSE(config.IsValid(nullptr));  // No side, no topic.
+  Dataset dataset;
+  EXPECT_FALSE(
+      ImportBag("/nonexistent.mcap", config, &dataset, nullptr, nullptr));
+  BagInfo info;
+  EXPECT_FALSE(DescribeBag("/nonexistent.mcap", &info, nullptr));
+  EXPECT_FALSE(IsBagPath("/nonexistent.mcap"));
+}
+
 }  // namespace
 }  // namespace odocal

@@ -10,6 +10,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "odocal/calibration.h"
+#include "odocal/refinement.h"
 #include "odocal/ros/messages.h"
 #include "odocal/ros/wheel_logs.h"
 #include "ros/recording.h"
@@ -164,6 +165,37 @@ TEST(AssembleDataset, MeasuredEndsFileGivesTheEnds) {
   EXPECT_FALSE(AssembleDataset(
       config, decoded.log, {}, &ends, &dataset, nullptr, &error));
   EXPECT_THAT(error, HasSubstr("3 measured ends for 4 runs"));
+}
+
+TEST(AssembleDataset, SkidSteerNeedsTheWiderWheelbaseBound) {
+  // A skid-steer robot turns as if its wheels were 1.8 times further apart.
+  // The default box (E_b <= 1.25) cannot hold it; the skid-steer bound can.
+  const Dataset session =
+      ::odocal::testing::SimulatedSession(1.8, 1.004, 2.0, 2);
+  const Decoded decoded = Decode(
+      ::odocal::testing::RecordSession(session, kRest_s, kDt_s), UpAxis::kZ);
+  Dataset dataset;
+  std::string error;
+  ASSERT_TRUE(AssembleDataset(::odocal::testing::SessionConfig(2.0),
+                              decoded.log,
+                              decoded.truth_w,
+                              nullptr,
+                              &dataset,
+                              nullptr,
+                              &error))
+      << error;
+  CalibrationOptions options;
+  options.methods = {"refined"};
+  CalibrationResult narrow;
+  ASSERT_TRUE(Calibrate(dataset, options, &narrow, &error)) << error;
+  EXPECT_FALSE(narrow.Find("refined")->usable);
+  options.refinement.box.e_b_max = kSkidSteerMaxWheelbaseRatio;
+  CalibrationResult wide;
+  ASSERT_TRUE(Calibrate(dataset, options, &wide, &error)) << error;
+  const MethodEstimate* refined = wide.Find("refined");
+  ASSERT_TRUE(refined->usable) << refined->reason;
+  EXPECT_NEAR(refined->e_b, 1.8, kRatioTolerance);
+  EXPECT_NEAR(refined->e_d, 1.004, kRatioTolerance);
 }
 
 TEST(ReadMeasuredEnds, RunsMustBeNumberedInOrder) {
