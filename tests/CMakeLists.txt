@@ -10,7 +10,7 @@ add_dependencies(odocal_test_util odocal_cli)
 # One test executable per part of src/odocal/ (and one for apps/): the
 # tests mirror the source tree file for file (docs/testing.md). A part's
 # tests are every *_test.cc under tests/<part>/.
-foreach(part util bag core io sim closed refine methods design fleet apps architecture)
+foreach(part util bag core io sim closed refine methods design fleet ros apps architecture)
   file(GLOB_RECURSE part_tests CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cc)
   if(part_tests)
@@ -19,23 +19,25 @@ foreach(part util bag core io sim closed refine methods design fleet apps archit
   endif()
 endforeach()
 
-# The bag tests write their fixtures with others' code (tests/bag/fixtures/):
-# node with the npm packages of package-lock.json, and Debian's python3 with
-# python3-rosbag. A missing tool fails those tests (scripts/setup installs
-# them).
+# The bag and import tests write their fixtures with others' code
+# (tests/bag/fixtures/, tests/ros/fixtures/): node with the npm packages of
+# package-lock.json, and Debian's python3 with python3-rosbag. A missing tool
+# fails those tests (scripts/setup installs them).
 find_program(ODOCAL_NODE_EXECUTABLE NAMES node nodejs)
-if(TARGET bag_test)
-  target_compile_definitions(bag_test PRIVATE
-    ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
-    ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}"
-    ODOCAL_PYTHON3="/usr/bin/python3")
-  # The streaming measurement of docs/performance.md ("Reading bags").
-  add_executable(bag_read_throughput bag/read_throughput_main.cc)
-  target_link_libraries(bag_read_throughput PRIVATE odocal)
-  target_include_directories(bag_read_throughput PRIVATE
-                             ${PROJECT_SOURCE_DIR}/src)
-  odocal_set_warnings(bag_read_throughput)
-endif()
+target_compile_definitions(bag_test PRIVATE
+  ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
+  ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}"
+  ODOCAL_PYTHON3="/usr/bin/python3")
+target_compile_definitions(apps_test PRIVATE
+  ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
+  ODOCAL_ROS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/ros/fixtures"
+  ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}")
+# The streaming measurement of docs/performance.md ("Reading bags").
+add_executable(bag_read_throughput bag/read_throughput_main.cc)
+target_link_libraries(bag_read_throughput PRIVATE odocal)
+target_include_directories(bag_read_throughput PRIVATE
+                           ${PROJECT_SOURCE_DIR}/src)
+odocal_set_warnings(bag_read_throughput)
 
 # libFuzzer targets (fuzz/, docs/datasets.md): a separate clang++ project built
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed

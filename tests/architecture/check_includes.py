@@ -22,12 +22,16 @@ ALLOWED = {
     'io': {'bag', 'core', 'util'},
     # The simulator writes into io's dataset model (odocal/dataset.h); io
     # never includes sim, so there is no cycle.
-    'sim': {'io', 'bag', 'core', 'util'},
-    'closed': {'io', 'bag', 'sim', 'core', 'util'},
-    'refine': {'io', 'bag', 'sim', 'core', 'util'},
-    'methods': {'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
-    'design': {'methods', 'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
-    'fleet': {'methods', 'closed', 'refine', 'io', 'bag', 'sim', 'core', 'util'},
+    'sim': {'io', 'core', 'util'},
+    'closed': {'io', 'sim', 'core', 'util'},
+    'refine': {'io', 'sim', 'core', 'util'},
+    'methods': {'closed', 'refine', 'io', 'sim', 'core', 'util'},
+    'design': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
+    'fleet': {'methods', 'closed', 'refine', 'io', 'sim', 'core', 'util'},
+    # The bag readers and decoders (branch bag) sit below io; the ros import
+    # turns their messages into io's dataset model.
+    'bag': {'util'},
+    'ros': {'bag', 'io', 'core', 'util'},
 }
 PARTS = set(ALLOWED)
 
@@ -48,6 +52,7 @@ PUBLIC = {
     'calibration.h': 'fleet',
     'report.h': 'fleet',
     'batch.h': 'fleet',
+    'ros_import.h': 'ros',
     'odocal.h': 'umbrella',
 }
 

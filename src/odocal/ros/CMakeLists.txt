@@ -1,0 +1,7 @@
+target_sources(odocal PRIVATE
+  bag_import.cc
+  config.cc
+  messages.cc
+  report.cc
+  runs.cc
+  wheel_logs.cc)
