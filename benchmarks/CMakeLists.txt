@@ -5,6 +5,8 @@ odocal_set_warnings(odometry_benchmark)
 
 # Refinement.
 add_executable(refinement_benchmark refinement_benchmark.cc)
+# BM_PassOverOneRun times the internal passes.
+target_include_directories(refinement_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(refinement_benchmark PRIVATE odocal glog::glog benchmark::benchmark)
 odocal_set_warnings(refinement_benchmark)
 

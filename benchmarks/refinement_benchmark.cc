@@ -2,22 +2,34 @@
 // direction, 0.1 s samples (864 per run), Table-1 endpoint noise (29.3 cm per
 // axis, std known), from the umbmark_xy closed-form start, default options
 // (global start strategy). Variants show what each part costs:
-//   BM_RefineSquareGivenStart    : the same, start strategy "given" (one
-//   solve). BM_RefineSquareDistinctLogs  : every run's counts jittered by +-1
-//   count per
-//                                  sample (as real encoders), so no two logs
-//                                  are equal and no samples merge: the
-//                                  per-sample integration cost.
-//   BM_RefineSquare16m           : issue 8's 16 m case (E_b 0.96, E_d 0.98,
-//                                  one noise-free run per direction).
-// BM_Integrate (odometry_benchmark) times one nominal pass over one run, so
-// the solve can be quoted in passes. docs/performance.md has the numbers.
+//   BM_RefineSquareGivenStart   : the same, start strategy "given" (one
+//                                 solve).
+//   BM_RefineSquareDistinctLogs : every run's count increments jittered by
+//                                 +-1 per sample (a random walk of the
+//                                 readings), so no two logs are equal and no
+//                                 samples merge.
+//   BM_RefineJittered           : issue 18's case: the square with every
+//                                 reading after the first jittered by an
+//                                 independent -1, 0 or +1 count per wheel and
+//                                 sample (SplitMix64, reproduced bit for bit
+//                                 by benchmarks/python/refine_square.py
+//                                 --jitter_seed); global:0 is the given start.
+//   BM_RefineSquare16m          : issue 8's 16 m case (E_b 0.96, E_d 0.98,
+//                                 one noise-free run per direction).
+// Counters: passes = integrations of every log with the analytic Jacobian
+// per refinement (one per point Ceres evaluated), grid_points = the global
+// start's value-only passes. BM_Integrate (odometry_benchmark) times one
+// nominal pass over one run. docs/performance.md has the numbers.
+#include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "benchmark/benchmark.h"
 #include "glog/logging.h"
+#include "odocal/core/count_increments.h"
 #include "odocal/methods.h"
+#include "odocal/refine/segment_predictions.h"
 #include "odocal/refinement.h"
 #include "odocal/simulation.h"
 
@@ -34,6 +46,7 @@ odocal::Dataset Square(double side_m,
   options.runs_per_direction = runs;
   options.endpoint_std_m = endpoint_std_m;
   options.seed = seed;
+  options.nominal = odocal::PaperRobot();
   odocal::Dataset dataset;
   std::string error;
   CHECK(odocal::SimulateUmbmark(options, &dataset, &error)) << error;
@@ -54,6 +67,26 @@ void JitterCounts(odocal::Dataset* dataset, uint64_t seed) {
   }
 }
 
+// SplitMix64 (Steele, Lea and Flood 2014): a stream that numpy reproduces.
+uint64_t SplitMix64(uint64_t* state) {
+  uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Adds -1, 0 or +1 (the stream value mod 3, minus 1) to every reading after
+// the first, left then right, sample by sample, run by run.
+void JitterReadings(odocal::Dataset* dataset, uint64_t seed) {
+  uint64_t state = seed;
+  for (auto& run : dataset->runs) {
+    for (size_t i = 1; i < run.encoders.size(); ++i) {
+      run.encoders[i].left_ticks += int64_t(SplitMix64(&state) % 3) - 1;
+      run.encoders[i].right_ticks += int64_t(SplitMix64(&state) % 3) - 1;
+    }
+  }
+}
+
 void RunRefinement(benchmark::State& state,
                    const odocal::Dataset& dataset,
                    const odocal::RefinementOptions& options) {
@@ -69,6 +102,7 @@ void RunRefinement(benchmark::State& state,
   state.counters["iterations"] = result.iterations;
   state.counters["starts"] = result.num_starts;
   state.counters["grid_points"] = result.grid_points;
+  state.counters["passes"] = result.num_passes;
   state.counters["E_b"] = result.e_b;
   state.counters["E_d"] = result.e_d;
 }
@@ -102,6 +136,56 @@ BENCHMARK(BM_RefineSquareDistinctLogs)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMicrosecond);
+
+// The seed of the jitter stream (scripts/bench passes it to the twin).
+constexpr uint64_t kJitterSeed = 18;
+
+void BM_RefineJittered(benchmark::State& state) {
+  odocal::Dataset dataset = Square(4.0, kPaperErrors, 5, 0.293, 1);
+  JitterReadings(&dataset, kJitterSeed);
+  odocal::RefinementOptions options;
+  options.start_strategy = state.range(0) == 0 ? odocal::StartStrategy::kGiven
+                                               : odocal::StartStrategy::kGlobal;
+  RunRefinement(state, dataset, options);
+}
+BENCHMARK(BM_RefineJittered)
+    ->ArgName("global")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
+
+// One pass over one jittered 864-sample run (items = samples): kind 0 the
+// plain double pass (the grid screen), 1 the analytic Jacobian
+// (IntegrateWithJacobian, the solves), 2 the same Jacobian by autodiff
+// (Jet<3>, the pass the solves used before).
+void BM_PassOverOneRun(benchmark::State& state) {
+  using odocal::internal::CountIncrement;
+  odocal::Dataset dataset = Square(4.0, kPaperErrors, 5, 0.293, 1);
+  JitterReadings(&dataset, kJitterSeed);
+  const std::vector<CountIncrement> log =
+      odocal::internal::IncrementsFromLog(dataset.runs.front().encoders);
+  const odocal::RobotParams nominal = dataset.robot;
+  const double errors[odocal::kNumErrorParams] = {0.99, 1.01, 1.0};
+  using Jet = odocal::internal::SegmentPrediction::Jet;
+  const auto jet_scales = odocal::internal::WheelScalesFromErrors(
+      nominal, Jet(0.99, 0), Jet(1.01, 1), Jet(1.0, 2));
+  const auto scales =
+      odocal::internal::WheelScalesFromErrors(nominal, 0.99, 1.01, 1.0);
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      benchmark::DoNotOptimize(
+          odocal::internal::IntegrateIncrements(log, scales));
+    } else if (state.range(0) == 1) {
+      benchmark::DoNotOptimize(
+          odocal::internal::IntegrateWithJacobian(log, nominal, errors));
+    } else {
+      benchmark::DoNotOptimize(
+          odocal::internal::IntegrateIncrements(log, jet_scales));
+    }
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(log.size()));
+}
+BENCHMARK(BM_PassOverOneRun)->ArgName("kind")->Arg(0)->Arg(1)->Arg(2);
 
 void BM_RefineSquare16m(benchmark::State& state) {
   RunRefinement(state,

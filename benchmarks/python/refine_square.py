@@ -1,22 +1,43 @@
 #!/usr/bin/python3
-"""Reference implementation of odocal's end-pose refinement in Python/scipy.
+"""Reference implementations of odocal's end-pose refinement in Python.
 
-The same least squares as BM_RefineSquare (docs/performance.md): every run's
-full encoder log integrated with the exact-arc model of CONVENTIONS §2 under
-candidate (E_b, E_d) (avg diameter model, E_s = 1), minus the measured end
-position, whitened by the dataset's position std; started from the
-umbmark_xy closed form (CONVENTIONS §5), bounded by the box
-E_b in [0.8, 1.25], E_d in [0.9, 1.1]; scipy.optimize.least_squares (trust
-region reflective, 2-point numeric Jacobian), tolerances 1e-14.
+The same least squares as BM_RefineSquare and BM_RefineJittered
+(docs/performance.md): every run's full encoder log integrated with the
+exact-arc model of CONVENTIONS §2 under candidate (E_b, E_d) (avg diameter
+model, E_s = 1), minus the measured end position, whitened by the dataset's
+position std; started from the umbmark_xy closed form (CONVENTIONS §5),
+bounded by the box E_b in [0.8, 1.25], E_d in [0.9, 1.1].
+
+Solvers (--solver):
+  scipy           scipy.optimize.least_squares (trust region reflective,
+                  2-point numeric Jacobian), tolerances 1e-14.
+  scipy_analytic  the same with the analytic Jacobian (one pass gives the
+                  residuals and the Jacobian; memoised per point).
+  numpy_lm        the fastest numpy version found: Levenberg-Marquardt on the
+                  2 x 2 normal equations, one vectorised pass (all runs at
+                  once, residuals and analytic Jacobian together) per point;
+                  stops on a relative step below 1e-12 as Ceres does.
+The vectorised pass: with per-run cumulative counts the heading before each
+sample is linear in the counts, so it needs no scan per point:
+  phi_i = (k_R (R_<i + r_i / 2) - k_L (L_<i + l_i / 2)) / b   (mid heading)
+  p_end = sum_i ds_i sinc(h_i) (cos phi_i, sin phi_i),  h_i = dtheta_i / 2
+  d phi / dE_b = -phi / E_b,  d phi / dE_d = (k_R' R_mid - k_L' L_mid) / b.
+
+--jitter_seed N adds -1, 0 or +1 count (SplitMix64 stream mod 3, minus 1) to
+every reading after the first, left then right, sample by sample, run by
+run: bit for bit the JitterReadings of benchmarks/refinement_benchmark.cc.
 
 Independent of the C++ code: it reads an odocal dataset directory (written by
-`odocal simulate`) and prints one JSON line with the estimate, the cost and
-the median wall time of one solve over --repeat solves.
+`odocal simulate`) and prints one JSON line with the estimate, the cost, the
+passes (integrations of every run) of the last solve and the median wall time
+of one solve over --repeat solves.
 
-Usage: refine_square.py DATASET_DIR [--repeat N]
+Usage: refine_square.py DATASET_DIR [--repeat N] [--solver S]
+                        [--jitter_seed N]
 Needs Debian's python3-numpy, python3-scipy, python3-yaml (scripts/bench).
 """
 import argparse
+import ctypes
 import json
 import math
 import os
@@ -28,18 +49,44 @@ import yaml
 from scipy.optimize import least_squares
 
 
-def load(path):
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+def splitmix64(seed, n):
+    """The first n outputs of SplitMix64 from 'seed' (uint64 arithmetic)."""
+    z = np.uint64(seed) + GOLDEN * np.arange(1, n + 1, dtype=np.uint64)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+def jitter_readings(readings, seed):
+    """JitterReadings of refinement_benchmark.cc: 'readings' is the list of
+    every run's (n, 2) integer counts, jittered in place from row 1 on."""
+    draws = sum(2 * (len(r) - 1) for r in readings)
+    jitter = (splitmix64(seed, draws) % np.uint64(3)).astype(np.int64) - 1
+    used = 0
+    for r in readings:
+        k = 2 * (len(r) - 1)
+        r[1:] += jitter[used:used + k].reshape(-1, 2)
+        used += k
+
+
+def load(path, jitter_seed=None):
     with open(os.path.join(path, "dataset.yaml")) as f:
         meta = yaml.safe_load(f)
     robot = meta["robot"]
     d = robot.get("wheel_diameter_m")
     d_left = robot.get("wheel_diameter_left_m", d)
     d_right = robot.get("wheel_diameter_right_m", d)
+    readings = [np.loadtxt(os.path.join(path, run["encoders"]), delimiter=",",
+                           skiprows=1)[:, 1:3].astype(np.int64)
+                for run in meta["runs"]]
+    if jitter_seed is not None:
+        jitter_readings(readings, jitter_seed)
     runs = []
-    for run in meta["runs"]:
-        counts = np.loadtxt(os.path.join(path, run["encoders"]), delimiter=",",
-                            skiprows=1)
-        increments = np.diff(counts[:, 1:3], axis=0)
+    for run, counts in zip(meta["runs"], readings):
+        increments = np.diff(counts, axis=0).astype(np.float64)
         end = run["end"]
         runs.append((run["direction"], increments,
                      np.array([end["x_m"], end["y_m"]])))
@@ -101,30 +148,160 @@ def umbmark_xy_start(data):
     return np.array([e_b, e_d])
 
 
-def solve(data):
-    start = umbmark_xy_start(data)
-    start = np.clip(start, [0.8, 0.9], [1.25, 1.1])
-    return least_squares(residuals, start, args=(data,), method="trf",
-                         bounds=([0.8, 0.9], [1.25, 1.1]), xtol=1e-14,
-                         ftol=1e-14, gtol=1e-14)
+LOWER = np.array([0.8, 0.9])
+UPPER = np.array([1.25, 1.1])
+
+
+class VectorisedPass:
+    """Residuals and their analytic Jacobian for all runs in one pass."""
+
+    def __init__(self, data):
+        incs = [inc for _, inc, _ in data["runs"]]
+        self.starts = np.cumsum([0] + [len(i) for i in incs[:-1]])
+        inc = np.concatenate(incs)
+        self.left, self.right = inc[:, 0].copy(), inc[:, 1].copy()
+        # Counts before each sample plus half of it, per run (mid heading).
+        mids = []
+        for i in incs:
+            before = np.cumsum(i, axis=0) - i
+            mids.append(before + 0.5 * i)
+        mid = np.concatenate(mids)
+        self.left_mid, self.right_mid = mid[:, 0].copy(), mid[:, 1].copy()
+        self.ends = np.concatenate([end for _, _, end in data["runs"]])
+        self.data = data
+        self.passes = 0
+
+    def __call__(self, p):
+        """Whitened residuals (x, y per run) and their Jacobian (2 columns)."""
+        self.passes += 1
+        e_b, e_d = p
+        k_l, k_r, b = scales(self.data, e_b, e_d)
+        dk_l, dk_r = -k_l / (e_d + 1.0), k_r / (e_d * (e_d + 1.0))
+        l, r = self.left, self.right
+        ds = 0.5 * (k_r * r + k_l * l)
+        half = (0.5 / b) * (k_r * r - k_l * l)
+        phi = (k_r * self.right_mid - k_l * self.left_mid) / b
+        sin_h, cos_h = np.sin(half), np.cos(half)
+        small = np.abs(half) < 1e-4
+        safe = np.where(small, 1.0, half)
+        h2 = half * half
+        sinc = np.where(small, 1.0 - h2 / 6.0 + h2 * h2 / 120.0, sin_h / safe)
+        dsinc = np.where(small, half * (h2 / 30.0 - 1.0 / 3.0),
+                         (cos_h - sinc) / safe)
+        chord = ds * sinc
+        c, s = np.cos(phi), np.sin(phi)
+        cc, cs = chord * c, chord * s
+        # E_b: ds fixed, d half = -half / E_b, d phi = -phi / E_b.
+        dchord_b = ds * dsinc * (-half / e_b)
+        dphi_b = -phi / e_b
+        # E_d: through the wheel scales.
+        dds_d = 0.5 * (dk_r * r + dk_l * l)
+        dhalf_d = (0.5 / b) * (dk_r * r - dk_l * l)
+        dchord_d = dds_d * sinc + ds * dsinc * dhalf_d
+        dphi_d = (dk_r * self.right_mid - dk_l * self.left_mid) / b
+        sums = np.add.reduceat(np.stack([
+            cc, cs,
+            dchord_b * c - cs * dphi_b, dchord_b * s + cc * dphi_b,
+            dchord_d * c - cs * dphi_d, dchord_d * s + cc * dphi_d]),
+            self.starts, axis=1) / self.data["std"]
+        res = sums[0:2].T.ravel() - self.ends / self.data["std"]
+        jac = np.empty((res.size, 2))
+        jac[:, 0] = sums[2:4].T.ravel()
+        jac[:, 1] = sums[4:6].T.ravel()
+        return res, jac
+
+
+def solve_scipy(data):
+    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    result = least_squares(residuals, start, args=(data,), method="trf",
+                           bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
+                           gtol=1e-14)
+    # 2-point differences: one pass per parameter per Jacobian.
+    return result.x, result.cost, int(result.nfev + 2 * result.njev)
+
+
+def solve_scipy_analytic(data):
+    evaluate = VectorisedPass(data)
+    memo = {}
+
+    def both(p):
+        key = p.tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = evaluate(p)
+        return memo[key]
+
+    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    result = least_squares(lambda p: both(p)[0], start,
+                           jac=lambda p: both(p)[1], method="trf",
+                           bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
+                           gtol=1e-14)
+    return result.x, result.cost, evaluate.passes
+
+
+def solve_numpy_lm(data):
+    evaluate = VectorisedPass(data)
+    x = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    r, jac = evaluate(x)
+    cost = 0.5 * r @ r
+    damping = 0.0  # Gauss-Newton steps; Marquardt damping after a failure.
+    for _ in range(100):
+        a = jac.T @ jac
+        step = np.linalg.solve(a + damping * np.diag(np.diag(a)), -jac.T @ r)
+        candidate = np.clip(x + step, LOWER, UPPER)
+        r_new, jac_new = evaluate(candidate)
+        cost_new = 0.5 * r_new @ r_new
+        # Ceres' parameter tolerance (1e-12 relative step), and a cost change
+        # at the rounding of a sum of 20 squares (1e-14 relative).
+        converged = (np.linalg.norm(candidate - x) <= 1e-12 * np.linalg.norm(x)
+                     or abs(cost_new - cost) <= 1e-14 * cost)
+        if cost_new < cost:
+            x, r, jac, cost = candidate, r_new, jac_new, cost_new
+            damping *= 0.1
+        else:
+            damping = max(10.0 * damping, 1e-6)
+        if converged:
+            break
+    return x, cost, evaluate.passes
+
+
+SOLVERS = {"scipy": solve_scipy, "scipy_analytic": solve_scipy_analytic,
+           "numpy_lm": solve_numpy_lm}
+
+
+def keep_freed_memory():
+    """Stops glibc from returning freed heap to the kernel (and from mapping
+    arrays above 128 KiB afresh): every numpy temporary of a pass would
+    otherwise fault its pages in again, which on this VM cost ~10x the pass
+    (measured 5.4 ms against 0.6 ms CPU per pass)."""
+    libc = ctypes.CDLL("libc.so.6")
+    m_trim_threshold, m_mmap_threshold = -1, -3  # malloc.h.
+    libc.mallopt(m_trim_threshold, 1 << 30)
+    libc.mallopt(m_mmap_threshold, 1 << 26)
 
 
 def main():
+    keep_freed_memory()
     parser = argparse.ArgumentParser()
     parser.add_argument("dataset")
     parser.add_argument("--repeat", type=int, default=30)
+    parser.add_argument("--solver", choices=sorted(SOLVERS), default="scipy")
+    parser.add_argument("--jitter_seed", type=int, default=None)
     args = parser.parse_args()
-    data = load(args.dataset)
-    times = []
-    result = None
+    data = load(args.dataset, args.jitter_seed)
+    solve = SOLVERS[args.solver]
+    times, cpu_times = [], []
+    x, cost, passes = None, None, None
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        result = solve(data)
+        t0, c0 = time.perf_counter(), time.process_time()
+        x, cost, passes = solve(data)
         times.append(time.perf_counter() - t0)
+        cpu_times.append(time.process_time() - c0)
     print(json.dumps({
-        "E_b": result.x[0], "E_d": result.x[1], "final_cost": result.cost,
-        "nfev": int(result.nfev), "median_s": float(np.median(times)),
-        "repeat": args.repeat}))
+        "solver": args.solver, "E_b": x[0], "E_d": x[1],
+        "final_cost": float(cost), "passes": passes,
+        "median_s": float(np.median(times)),
+        "median_cpu_s": float(np.median(cpu_times)), "repeat": args.repeat}))
     return 0
 
 

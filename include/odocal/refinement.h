@@ -134,6 +134,10 @@ struct RefinementResult {
   int num_residual_blocks = 0;
   int num_starts = 0;   // Ceres solves run (1 with kGiven).
   int grid_points = 0;  // Grid evaluations of kGlobal (0: grid skipped).
+  // Passes over every log with the analytic Jacobian (one per point Ceres
+  // evaluated): all solves, the noise groups and the covariance. The grid
+  // adds grid_points cheaper passes (values only).
+  int num_passes = 0;
   // Residual variance the covariance is scaled by: 2 final_cost /
   // (num_residuals - num_parameters) when no noise group has a known std
   // (then ~1 once several groups are estimated), else 1 (docs/refinement.md,

@@ -1,8 +1,13 @@
 #include "odocal/refine/global_start.h"
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "odocal/simulation.h"
 
 namespace odocal::internal {
 namespace {
@@ -21,6 +26,103 @@ TEST(DistinctMinima, SortsByCostAndMergesSolutionsWithin1e6) {
   ASSERT_EQ(distinct.size(), 2u);
   EXPECT_EQ(distinct[0].cost, 2.0);
   EXPECT_EQ(distinct[1].cost, 4.0);  // The lower of the two merged.
+}
+
+// A 4 m square, 3 + 3 runs, every reading after the first jittered by an
+// independent -1, 0 or +1 count per wheel (as real encoders).
+Dataset JitteredSquare(double endpoint_std_m, uint64_t seed) {
+  SimulationOptions options;
+  options.nominal = PaperRobot();
+  options.errors = {0.99, 1.01, 1.0};
+  options.runs_per_direction = 3;
+  options.endpoint_std_m = endpoint_std_m;
+  options.seed = seed;
+  Dataset dataset;
+  EXPECT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_int_distribution<int> jitter(-1, 1);
+  for (DatasetRun& run : dataset.runs) {
+    for (size_t i = 1; i < run.encoders.size(); ++i) {
+      run.encoders[i].left_ticks += jitter(rng);
+      run.encoders[i].right_ticks += jitter(rng);
+    }
+  }
+  return dataset;
+}
+
+// The minima of the exact pass at every grid point (the screen before the
+// compressed pass), by the 8-neighbour rule.
+std::vector<GridMinimum> BruteForceMinima(RefinementState* state,
+                                          const GridScreening& grid) {
+  const ParameterBox& box = state->options.box;
+  const int n_b =
+      int(std::lround((box.e_b_max - box.e_b_min) / grid.step_b)) + 1;
+  const int n_d =
+      int(std::lround((box.e_d_max - box.e_d_min) / grid.step_d)) + 1;
+  EXPECT_EQ(n_b * n_d, grid.num_points);
+  const auto value = [&](double lo, double hi, int n, int i) {
+    return lo + (hi - lo) * double(i) / double(n - 1);
+  };
+  std::vector<double> cost(size_t(n_b) * n_d);
+  for (int i = 0; i < n_b; ++i) {
+    for (int j = 0; j < n_d; ++j) {
+      const double at[3] = {value(box.e_b_min, box.e_b_max, n_b, i),
+                            value(box.e_d_min, box.e_d_max, n_d, j),
+                            state->given[kScale]};
+      double& c = cost[size_t(i) * n_d + j];
+      if (!state->problem->ScreenCost(at, &c)) c = NAN;
+    }
+  }
+  std::vector<GridMinimum> minima;
+  for (int i = 0; i < n_b; ++i) {
+    for (int j = 0; j < n_d; ++j) {
+      const double c = cost[size_t(i) * n_d + j];
+      bool lowest = std::isfinite(c);
+      for (int ii = std::max(0, i - 1); ii <= std::min(n_b - 1, i + 1); ++ii) {
+        for (int jj = std::max(0, j - 1); jj <= std::min(n_d - 1, j + 1);
+             ++jj) {
+          if (cost[size_t(ii) * n_d + jj] < c) lowest = false;
+        }
+      }
+      if (lowest) {
+        minima.push_back({value(box.e_b_min, box.e_b_max, n_b, i),
+                          value(box.e_d_min, box.e_d_max, n_d, j),
+                          c});
+      }
+    }
+  }
+  std::sort(minima.begin(), minima.end(), [](const auto& a, const auto& b) {
+    return a.cost < b.cost;
+  });
+  return minima;
+}
+
+TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
+  // Table-1 noise (29.3 cm, known) and 2 cm (tighter: larger whitened
+  // bounds), and a Huber loss (automatic scale).
+  for (const double std_m : {0.293, 0.02}) {
+    for (const LossType loss : {LossType::kNone, LossType::kHuber}) {
+      const Dataset dataset = JitteredSquare(std_m, 5);
+      RefinementOptions options;
+      options.loss = loss;
+      Terms terms;
+      ASSERT_TRUE(BuildTerms(dataset, options.segmentation, &terms, nullptr));
+      RefinementState state(dataset, options, terms, ErrorParams());
+      std::string reason;
+      ASSERT_TRUE(state.Rebuild(&reason)) << reason;
+      const GridScreening grid = ScreenGrid(&state);
+      ASSERT_GT(grid.num_points, 0);
+      const std::vector<GridMinimum> expected = BruteForceMinima(&state, grid);
+      ASSERT_EQ(grid.minima.size(), expected.size()) << std_m;
+      for (size_t k = 0; k < expected.size(); ++k) {
+        EXPECT_EQ(grid.minima[k].e_b, expected[k].e_b) << k;
+        EXPECT_EQ(grid.minima[k].e_d, expected[k].e_d) << k;
+        EXPECT_EQ(grid.minima[k].cost, expected[k].cost) << k;
+      }
+      // The point of the compressed pass: few exact evaluations.
+      EXPECT_LT(grid.num_exact_points, grid.num_points / 2) << std_m;
+    }
+  }
 }
 
 }  // namespace

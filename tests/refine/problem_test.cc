@@ -1,5 +1,6 @@
 #include "odocal/refine/problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@ namespace {
 
 Dataset NoisySquare() {
   SimulationOptions options;
+  options.nominal = PaperRobot();
   options.errors = {0.98, 1.01, 1.0};
   options.endpoint_std_m = 0.02;
   options.seed = 7;
@@ -74,6 +76,33 @@ TEST(RefinementProblem, JacobianMatchesCentralDifferencesOfTheCost) {
       EXPECT_NEAR(jacobian(row, col),
                   (plus[row] - minus[row]) / (2 * h * std_m),
                   1e-5 * (1 + std::abs(jacobian(row, col))));
+    }
+  }
+}
+
+TEST(RefinementProblem, ScreenCostEqualsTheCeresCostWithAndWithoutLoss) {
+  const Dataset dataset = NoisySquare();
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  LossSpec huber;
+  huber.type = LossType::kHuber;
+  huber.end_scale = 0.5;  // Whitened: some residuals beyond it.
+  for (const LossSpec& loss : {LossSpec(), huber}) {
+    double params[kNumErrorParams] = {1.0, 1.0, 1.0};
+    RefinementProblem problem(terms,
+                              InitialWeights(dataset, terms),
+                              loss,
+                              dataset.robot,
+                              ParameterBox(),
+                              params);
+    for (const auto& at : {std::vector<double>{0.99, 1.0, 1.0},
+                           std::vector<double>{1.2, 0.91, 1.0}}) {
+      double screen = 0.0, ceres_cost = 0.0;
+      ASSERT_TRUE(problem.ScreenCost(at.data(), &screen));
+      std::copy(at.begin(), at.end(), params);
+      ASSERT_TRUE(problem.EvaluateCost(&ceres_cost));
+      // The same residuals (equal to the bit), summed in another order.
+      EXPECT_NEAR(screen, ceres_cost, 1e-13 * ceres_cost);
     }
   }
 }

@@ -104,6 +104,56 @@ ArcState<T> MakeArcState(const Pose2T<T>& pose) {
   return state;
 }
 
+// The quantities of one exact-arc step from 'state': what StepArcState
+// applies, and what an analytic Jacobian of the step needs (d sinc, the mid
+// heading).
+template <typename T>
+struct ArcStep {
+  T ds_m;        // (d_R + d_L) / 2.
+  T dtheta_rad;  // (d_R - d_L) / b.
+  T half_rad;    // dtheta / 2.
+  T sin_half;    // sin(half), cos(half).
+  T cos_half;
+  T sinc_half;  // sinc(half).
+  T chord_m;    // ds sinc(half): the chord of the arc.
+  T cos_mid;    // cos, sin of the mid heading theta + half.
+  T sin_mid;
+};
+
+template <typename T>
+ArcStep<T> MakeArcStep(const T& d_left_m,
+                       const T& d_right_m,
+                       const T& wheelbase_m,
+                       const ArcState<T>& state) {
+  ArcStep<T> step;
+  step.ds_m = T(0.5) * (d_right_m + d_left_m);
+  step.dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
+  step.half_rad = T(0.5) * step.dtheta_rad;
+  SinCos(step.half_rad, &step.sin_half, &step.cos_half);
+  step.sinc_half = SincFromSin(step.half_rad, step.sin_half);
+  step.chord_m = step.ds_m * step.sinc_half;
+  step.cos_mid = state.cos_yaw * step.cos_half - state.sin_yaw * step.sin_half;
+  step.sin_mid = state.sin_yaw * step.cos_half + state.cos_yaw * step.sin_half;
+  return step;
+}
+
+// Moves 'state' along 'step' (made from the same state by MakeArcStep).
+template <typename T>
+void AdvanceArcState(const ArcStep<T>& step, ArcState<T>* state) {
+  state->pose.x_m += step.chord_m * step.cos_mid;
+  state->pose.y_m += step.chord_m * step.sin_mid;
+  state->pose.yaw_rad += step.dtheta_rad;
+  if (++state->steps_since_resync >= kArcStateResyncSteps) {
+    SinCos(state->pose.yaw_rad, &state->sin_yaw, &state->cos_yaw);
+    state->steps_since_resync = 0;
+  } else {
+    state->cos_yaw =
+        step.cos_mid * step.cos_half - step.sin_mid * step.sin_half;
+    state->sin_yaw =
+        step.sin_mid * step.cos_half + step.cos_mid * step.sin_half;
+  }
+}
+
 // The exact arc of the wheel arcs d_left_m, d_right_m (CONVENTIONS §2):
 //   x += ds sinc(dtheta/2) cos(theta + dtheta/2), same with sin for y.
 template <typename T>
@@ -111,24 +161,7 @@ void StepArcState(const T& d_left_m,
                   const T& d_right_m,
                   const T& wheelbase_m,
                   ArcState<T>* state) {
-  const T ds_m = T(0.5) * (d_right_m + d_left_m);
-  const T dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
-  const T half_rad = T(0.5) * dtheta_rad;
-  T sin_half, cos_half;
-  SinCos(half_rad, &sin_half, &cos_half);
-  const T chord_m = ds_m * SincFromSin(half_rad, sin_half);
-  const T cos_mid = state->cos_yaw * cos_half - state->sin_yaw * sin_half;
-  const T sin_mid = state->sin_yaw * cos_half + state->cos_yaw * sin_half;
-  state->pose.x_m += chord_m * cos_mid;
-  state->pose.y_m += chord_m * sin_mid;
-  state->pose.yaw_rad += dtheta_rad;
-  if (++state->steps_since_resync >= kArcStateResyncSteps) {
-    SinCos(state->pose.yaw_rad, &state->sin_yaw, &state->cos_yaw);
-    state->steps_since_resync = 0;
-  } else {
-    state->cos_yaw = cos_mid * cos_half - sin_mid * sin_half;
-    state->sin_yaw = sin_mid * cos_half + cos_mid * sin_half;
-  }
+  AdvanceArcState(MakeArcStep(d_left_m, d_right_m, wheelbase_m, *state), state);
 }
 
 // Advances 'T_o_b' by the exact arc of the wheel arcs d_left_m, d_right_m.

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
-#include "ceres/jet.h"
 #include "odocal/core/diff_drive_kinematics.h"
 
 namespace odocal::internal {
@@ -30,30 +30,37 @@ bool SameMinimum(const Minimum& a, const Minimum& b) {
 }
 
 // Max over every log's path of |d yaw / d E_b| and |d yaw / d E_d| at 'at':
-// how fast the predicted headings turn with each parameter.
+// how fast the predicted headings turn with each parameter. The heading after
+// a sample is linear in the counts so far, L and R, and needs no arcs:
+//   yaw = (k_R R - k_L L) / b,  d yaw / dE_b = -yaw / E_b,
+//   d yaw / dE_d = (k_R' R - k_L' L) / b  (k' = d k / dE_d, avg model).
 void HeadingSensitivities(const Terms& terms,
                           const RobotParams& nominal,
                           const double* at,
                           double* per_e_b,
                           double* per_e_d) {
-  using Jet = ceres::Jet<double, 2>;
-  const auto scales = WheelScalesFromErrors(nominal,
-                                            Jet(at[kWheelbaseRatio], 0),
-                                            Jet(at[kDiameterRatio], 1),
-                                            Jet(at[kScale]));
-  *per_e_b = 0.0;
+  const double e_b = at[kWheelbaseRatio];
+  const double e_d = at[kDiameterRatio];
+  const WheelScales<double> scales =
+      WheelScalesFromErrors(nominal, e_b, e_d, at[kScale]);
+  const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
+  const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
+  double max_yaw = 0.0;
   *per_e_d = 0.0;
   for (const IncrementsPtr& log : terms.logs) {
-    Pose2T<Jet> pose;
+    double left = 0.0, right = 0.0;
     for (const CountIncrement& inc : *log) {
-      StepExactArc(scales.left_m_per_count * inc.left,
-                   scales.right_m_per_count * inc.right,
-                   scales.wheelbase_m,
-                   &pose);
-      *per_e_b = std::max(*per_e_b, std::abs(pose.yaw_rad.v[0]));
-      *per_e_d = std::max(*per_e_d, std::abs(pose.yaw_rad.v[1]));
+      left += inc.left;
+      right += inc.right;
+      max_yaw = std::max(max_yaw,
+                         std::abs(scales.right_m_per_count * right -
+                                  scales.left_m_per_count * left));
+      *per_e_d =
+          std::max(*per_e_d, std::abs(d_right_d * right - d_left_d * left));
     }
   }
+  *per_e_b = max_yaw / scales.wheelbase_m / e_b;
+  *per_e_d /= scales.wheelbase_m;
 }
 
 int GridPoints(double range, double sensitivity) {
@@ -65,21 +72,104 @@ double GridValue(double lo, double hi, int n, int i) {
   return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * double(i) / double(n - 1);
 }
 
-// True when cost[i][j] is finite and no 8-neighbour is lower.
-bool IsGridMinimum(
-    const std::vector<double>& cost, int n_b, int n_d, int i, int j) {
-  const double c = cost[size_t(i) * n_d + j];
-  if (!std::isfinite(c)) return false;
-  for (int di = -1; di <= 1; ++di) {
-    for (int dj = -1; dj <= 1; ++dj) {
-      const int ii = i + di, jj = j + dj;
-      if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= n_b || jj >= n_d) {
-        continue;
+// The screen's costs: the compressed pass (ScreenCostWithBound) at every
+// point, the exact value pass (ScreenCost) only where a decision needs it.
+class GridCosts {
+ public:
+  GridCosts(RefinementState* state, int n_b, int n_d)
+      : state_(state),
+        n_b_(n_b),
+        n_d_(n_d),
+        approx_(size_t(n_b) * n_d),
+        bound_(size_t(n_b) * n_d),
+        exact_(size_t(n_b) * n_d, kUnknown) {
+    for (int i = 0; i < n_b; ++i) {
+      for (int j = 0; j < n_d; ++j) {
+        const size_t k = Index(i, j);
+        const std::vector<double> at = Point(i, j);
+        if (!state->problem->ScreenCostWithBound(
+                at.data(), &approx_[k], &bound_[k])) {
+          approx_[k] = std::numeric_limits<double>::quiet_NaN();
+        }
       }
-      if (cost[size_t(ii) * n_d + jj] < c) return false;
     }
   }
-  return true;
+
+  std::vector<double> Point(int i, int j) const {
+    const ParameterBox& box = state_->options.box;
+    return {GridValue(box.e_b_min, box.e_b_max, n_b_, i),
+            GridValue(box.e_d_min, box.e_d_max, n_d_, j),
+            state_->given[kScale]};
+  }
+
+  // The cost of ScreenCost (NaN where it is not finite).
+  double Exact(int i, int j) {
+    double& c = exact_[Index(i, j)];
+    if (!Known(c)) {
+      const std::vector<double> at = Point(i, j);
+      if (!state_->problem->ScreenCost(at.data(), &c)) {
+        c = std::numeric_limits<double>::quiet_NaN();
+      }
+      ++num_exact_;
+    }
+    return c;
+  }
+
+  // Bounds on Exact(i, j) without evaluating it (-inf / +inf: none).
+  double Lower(int i, int j) const { return Limit(i, j, -1.0); }
+  double Upper(int i, int j) const { return Limit(i, j, 1.0); }
+
+  int num_exact() const { return num_exact_; }
+
+ private:
+  // exact_ before it is evaluated (a cost is never negative).
+  static constexpr double kUnknown = -std::numeric_limits<double>::infinity();
+  static bool Known(double exact) { return exact != kUnknown; }
+
+  size_t Index(int i, int j) const { return size_t(i) * n_d_ + j; }
+
+  double Limit(int i, int j, double side) const {
+    const size_t k = Index(i, j);
+    if (Known(exact_[k])) return exact_[k];
+    if (!std::isfinite(approx_[k])) {
+      return side * std::numeric_limits<double>::infinity();
+    }
+    return approx_[k] + side * bound_[k];
+  }
+
+  RefinementState* const state_;
+  const int n_b_, n_d_;
+  std::vector<double> approx_, bound_, exact_;
+  int num_exact_ = 0;
+};
+
+// True when Exact(i, j) is finite and no 8-neighbour's Exact is lower, with
+// the exact costs evaluated only where the bounds cannot decide.
+bool IsGridMinimum(GridCosts* costs, int n_b, int n_d, int i, int j) {
+  const auto for_neighbours = [&](auto&& visit) {
+    for (int di = -1; di <= 1; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int ii = i + di, jj = j + dj;
+        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= n_b ||
+            jj >= n_d) {
+          continue;
+        }
+        if (!visit(ii, jj)) return false;
+      }
+    }
+    return true;
+  };
+  // Certainly not a minimum: a neighbour certainly lower.
+  const double lower = costs->Lower(i, j);
+  if (!for_neighbours(
+          [&](int ii, int jj) { return !(costs->Upper(ii, jj) < lower); })) {
+    return false;
+  }
+  const double c = costs->Exact(i, j);
+  if (!std::isfinite(c)) return false;
+  return for_neighbours([&](int ii, int jj) {
+    return costs->Lower(ii, jj) >= c || !(costs->Exact(ii, jj) < c);
+  });
 }
 
 }  // namespace
@@ -95,28 +185,17 @@ GridScreening ScreenGrid(RefinementState* state) {
   if (n_b <= 2 && n_d <= 2) return grid;
   grid.step_b = n_b > 1 ? (box.e_b_max - box.e_b_min) / (n_b - 1) : 1.0;
   grid.step_d = n_d > 1 ? (box.e_d_max - box.e_d_min) / (n_d - 1) : 1.0;
-  std::vector<double> cost(size_t(n_b) * n_d);
-  double* params = state->problem->params();
-  for (int i = 0; i < n_b; ++i) {
-    for (int j = 0; j < n_d; ++j) {
-      params[kWheelbaseRatio] = GridValue(box.e_b_min, box.e_b_max, n_b, i);
-      params[kDiameterRatio] = GridValue(box.e_d_min, box.e_d_max, n_d, j);
-      params[kScale] = state->given[kScale];
-      double& c = cost[size_t(i) * n_d + j];
-      if (!state->problem->EvaluateCost(&c)) {
-        c = std::numeric_limits<double>::quiet_NaN();
-      }
-    }
-  }
+  GridCosts costs(state, n_b, n_d);
   grid.num_points = n_b * n_d;
   for (int i = 0; i < n_b; ++i) {
     for (int j = 0; j < n_d; ++j) {
-      if (!IsGridMinimum(cost, n_b, n_d, i, j)) continue;
-      grid.minima.push_back({GridValue(box.e_b_min, box.e_b_max, n_b, i),
-                             GridValue(box.e_d_min, box.e_d_max, n_d, j),
-                             cost[size_t(i) * n_d + j]});
+      if (!IsGridMinimum(&costs, n_b, n_d, i, j)) continue;
+      const std::vector<double> at = costs.Point(i, j);
+      grid.minima.push_back(
+          {at[kWheelbaseRatio], at[kDiameterRatio], costs.Exact(i, j)});
     }
   }
+  grid.num_exact_points = costs.num_exact();
   std::sort(grid.minima.begin(),
             grid.minima.end(),
             [](const GridMinimum& a, const GridMinimum& b) {

@@ -26,10 +26,16 @@ struct GridScreening {
   double step_b = 1.0;              // Grid steps in E_b and E_d.
   double step_d = 1.0;
   int num_points = 0;  // 0: the box spans too little phase for a grid.
+  // Points whose exact cost the bounds of the compressed pass did not spare.
+  int num_exact_points = 0;
 };
 
-// Evaluates the cost of state->problem (Problem::Evaluate) on the grid around
-// state->given's E_s. Points where Ceres cannot evaluate are skipped.
+// Finds the grid minima of the cost of state->problem at state->given's E_s
+// (points with a non-finite cost are skipped): the compressed pass with its
+// error bound at every point (RefinementProblem::ScreenCostWithBound), the
+// exact value pass (ScreenCost) only at the points the bounds cannot decide
+// (candidate minima and their close neighbours). The minima and their costs
+// are those of the exact pass at every point.
 GridScreening ScreenGrid(RefinementState* state);
 
 // Solves from up to kMaxGridStarts grid minima away from the known 'minima'

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "glog/logging.h"
+#include "odocal/core/normalize_angle.h"
 #include "odocal/refine/residuals/segment_pose_residual.h"
 
 namespace odocal::internal {
@@ -89,13 +91,17 @@ RefinementProblem::RefinementProblem(const Terms& terms,
                        double yaw_std_rad,
                        double loss_scale) {
     const SegmentPrediction* prediction = predictions_->prediction(log);
+    ScreenBlock block;
+    block.log = log;
+    block.measurement =
+        Measurement(measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad);
+    ceres::LossFunction* loss_function = MakeLoss(loss.type, loss_scale);
+    block.loss = loss_function;
     problem_->AddResidualBlock(
-        new SharedSegmentPoseCostFunction(
-            prediction,
-            Measurement(
-                measured_T_b0_b1, use_yaw, position_std_m, yaw_std_rad)),
-        MakeLoss(loss.type, loss_scale),
+        new SharedSegmentPoseCostFunction(prediction, block.measurement),
+        loss_function,
         params);
+    screen_blocks_.push_back(block);
     raw_problem_->AddResidualBlock(
         new SharedSegmentPoseCostFunction(
             prediction, Measurement(measured_T_b0_b1, use_yaw, 1.0, 1.0)),
@@ -124,6 +130,60 @@ RefinementProblem::RefinementProblem(const Terms& terms,
 bool RefinementProblem::EvaluateCost(double* cost) {
   return problem_->Evaluate(
       ceres::Problem::EvaluateOptions(), cost, nullptr, nullptr, nullptr);
+}
+
+bool RefinementProblem::ScreenCost(const double* at, double* cost) {
+  predictions_->IntegrateValues(at, &screen_poses_);
+  *cost = ScreenCostOf(screen_poses_, nullptr, nullptr);
+  return std::isfinite(*cost);
+}
+
+bool RefinementProblem::ScreenCostWithBound(const double* at,
+                                            double* cost,
+                                            double* bound) {
+  predictions_->IntegrateScreenLogs(at, &screen_poses_, &screen_bounds_m_);
+  *cost = ScreenCostOf(screen_poses_, &screen_bounds_m_, bound);
+  return std::isfinite(*cost);
+}
+
+double RefinementProblem::ScreenCostOf(const std::vector<Pose2T<double>>& poses,
+                                       const std::vector<double>* bounds_m,
+                                       double* bound) const {
+  // Rounding of either pass, relative to a block's cost, and the distance
+  // to the yaw wrap under which the bound gives up.
+  constexpr double kRoundingSlack = 1e-10;
+  constexpr double kYawWrapMargin_rad = 1e-6;
+  double total = 0.0;
+  if (bound != nullptr) *bound = 0.0;
+  for (const ScreenBlock& block : screen_blocks_) {
+    const Pose2T<double>& pose = poses[size_t(block.log)];
+    double residuals[3];
+    ComputeSegmentPoseError(pose, block.measurement, residuals);
+    double squared_norm = 0.0;
+    for (int i = 0; i < block.measurement.num_residuals(); ++i) {
+      squared_norm += residuals[i] * residuals[i];
+    }
+    // As ceres::ResidualBlock: 0.5 rho(|r|^2), rho(s) = s without a loss.
+    double rho[3] = {squared_norm, 1.0, 0.0};
+    if (block.loss != nullptr) block.loss->Evaluate(squared_norm, rho);
+    total += 0.5 * rho[0];
+    if (bound == nullptr) continue;
+    // The position rows move by at most delta (whitened), the yaw row not
+    // at all (the heading is exact): |r|^2 by 2 |r_xy| delta + delta^2, and
+    // rho' <= 1 (Huber, Cauchy) passes that on to rho.
+    const double delta = block.measurement.sqrt_information_position *
+                         (*bounds_m)[size_t(block.log)];
+    const double r_xy = std::hypot(residuals[0], residuals[1]);
+    *bound += 0.5 * (2.0 * r_xy * delta + delta * delta) +
+              kRoundingSlack * (1.0 + 0.5 * rho[0]);
+    if (block.measurement.use_yaw &&
+        M_PI - std::abs(NormalizeAngle(
+                   pose.yaw_rad - block.measurement.measured_T_b0_b1.yaw_rad)) <
+            kYawWrapMargin_rad) {
+      *bound = std::numeric_limits<double>::infinity();
+    }
+  }
+  return total;
 }
 
 bool RefinementProblem::EvaluateRawResiduals(std::vector<double>* raw) {
@@ -252,10 +312,15 @@ RefinementState::RefinementState(const Dataset& dataset,
   std::copy(given, given + kNumErrorParams, params);
 }
 
+int RefinementState::NumPasses() const {
+  return replaced_passes + (problem ? problem->num_passes() : 0);
+}
+
 bool RefinementState::Rebuild(std::string* reason) {
   if (!ResolveLoss(options, dataset, terms, weights, given, &loss, reason)) {
     return false;
   }
+  if (problem) replaced_passes += problem->num_passes();
   problem.reset();
   problem = std::make_unique<RefinementProblem>(
       terms, weights, loss, dataset.robot, options.box, params);

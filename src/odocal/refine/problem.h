@@ -55,8 +55,37 @@ class RefinementProblem {
   // space: one row per residual, one column per estimated parameter.
   bool EvaluateJacobian(Eigen::MatrixXd* jacobian);
 
+  // The grid screen's costs at 'at' (not params()), without Ceres and
+  // without derivatives. ScreenCost: the cost of EvaluateCost, every log
+  // integrated once in double. ScreenCostWithBound: on the compressed logs
+  // (ScreenLog, ~10x fewer steps on jittered logs), with 'bound' >=
+  // |*cost - ScreenCost| (infinite where a yaw residual is within 1e-6 rad
+  // of its +-pi wrap). False when the cost is not finite.
+  bool ScreenCost(const double* at, double* cost);
+  bool ScreenCostWithBound(const double* at, double* cost, double* bound);
+
+  // Passes over every log with the Jacobian so far (one per point Ceres
+  // evaluated, SegmentPredictions::num_passes).
+  int num_passes() const { return predictions_->num_passes(); }
+
  private:
+  // A residual block of problem_ as ScreenCost evaluates it.
+  struct ScreenBlock {
+    int log = 0;
+    SegmentPoseMeasurement measurement;
+    const ceres::LossFunction* loss = nullptr;  // Owned by problem_.
+  };
+
   std::unique_ptr<SegmentPredictions> predictions_;  // Outlives problem_.
+  std::vector<ScreenBlock> screen_blocks_;
+  // The cost of the blocks over 'poses'; with 'bounds_m' (each log's end
+  // position error bound) also the bound on its error in *bound.
+  double ScreenCostOf(const std::vector<Pose2T<double>>& poses,
+                      const std::vector<double>* bounds_m,
+                      double* bound) const;
+
+  std::vector<Pose2T<double>> screen_poses_;  // Scratch of the screen.
+  std::vector<double> screen_bounds_m_;
   std::unique_ptr<ceres::Problem> problem_;
   // The same residual blocks, unwhitened (unit stds) and without loss: its
   // residuals are the raw predicted - measured errors, exactly.
@@ -99,6 +128,11 @@ struct RefinementState {
   Weights weights;
   LossSpec loss;
   std::unique_ptr<RefinementProblem> problem;
+  // Passes with the Jacobian of the problems Rebuild replaced.
+  int replaced_passes = 0;
+
+  // Passes over every log with the Jacobian so far, every problem built.
+  int NumPasses() const;
 };
 
 // One converged (or not) solve.

@@ -176,6 +176,7 @@ void SolveTerms(const Dataset& dataset,
   internal::FindWeakDirection(num_parameters, options.weak_correlation, out);
   TestFit(state, num_parameters, out);
   internal::FindRunnerUp(distinct, num_parameters, out);
+  out->num_passes = state.NumPasses();
 }
 
 // Why E_s cannot be told apart from E_b in 'fit' (E_s estimated); "" when

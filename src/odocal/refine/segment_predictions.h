@@ -1,10 +1,28 @@
 // Work shared between residual blocks: every log (a run's counts, shared by
 // the runs with identical counts, or a trajectory segment) is integrated once
-// per parameter point, in PrepareForEvaluation, and every
-// SharedSegmentPoseCostFunction of that log reads the result
+// per parameter point, in PrepareForEvaluation, with its analytic Jacobian,
+// and every SharedSegmentPoseCostFunction of that log reads the result
 // (ceres::EvaluationCallback, Ceres 2.1).
 //
 // Units & frames: as SegmentPoseResidual (metres, radians, frame b0).
+//
+// The analytic Jacobian (IntegrateWithJacobian) carries d(x, y, theta) / d
+// (E_b, E_d) forward through the steps of the one kinematics template
+// (MakeArcStep / AdvanceArcState, diff_drive_kinematics.h), in doubles. Per
+// step, with k_L, k_R the wheel scales, b the wheelbase, l, r the counts,
+// h = dtheta / 2, c the chord, phi = theta + h the mid heading:
+//   d ds     / dE_b = 0,     d ds / dE_d = (k_R' r + k_L' l) / 2
+//   d h      / dE_b = -h / E_b,   d h / dE_d = (k_R' r - k_L' l) / (2 b)
+//   k_L' = d k_L / dE_d = -k_L / (E_d + 1),  k_R' = k_R / (E_d (E_d + 1))
+//   d c      = d ds sinc(h) + ds sinc'(h) d h
+//   d x     += d c cos(phi) - c sin(phi) (d theta + d h)
+//   d y     += d c sin(phi) + c cos(phi) (d theta + d h)
+//   d theta += 2 d h
+// E_s scales the wheel arcs as E_b scales the wheelbase, so the pose is
+// homogeneous in (E_s, E_b) (positions of degree 1, heading of degree 0) and
+// Euler's identity gives the third column without carrying it:
+//   d x / dE_s = (x - E_b d x / dE_b) / E_s,  d theta / dE_s = -E_b d theta
+//   / dE_b / E_s.
 #ifndef ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 #define ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 
@@ -20,6 +38,36 @@ namespace odocal::internal {
 
 using IncrementsPtr = std::shared_ptr<const std::vector<CountIncrement>>;
 
+// IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
+// from the origin, the value in .a (equal to the double pass to the last
+// bit: the same template steps) and d/d[E_b, E_d, E_s] in .v (analytic).
+// errors: [E_b, E_d, E_s] (types.h layout), all > 0.
+Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
+    const std::vector<CountIncrement>& increments,
+    const RobotParams& nominal,
+    const double* errors);
+
+// A log compressed for the grid screen: runs of samples in which both
+// wheels travel the same way (forward or backward) merged into one arc each,
+// and the parameter-free factor of the bound on the end-position error that
+// the merging makes (segment_predictions.cc derives it):
+//   |p_compressed - p_exact| <= ScreenBoundScale(nominal, E) * bound_counts2.
+// The heading is exact (linear in the counts). Turns against each other
+// (one wheel forward, one backward) are kept sample by sample.
+struct ScreenLog {
+  std::vector<CountIncrement> arcs;
+  double bound_counts2 = 0.0;
+};
+
+// Merges runs of at most kMaxScreenArcSamples samples while a run's bound
+// factor stays below max_arc_bound_counts2.
+ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
+                            double max_arc_bound_counts2);
+
+// k_L k_R / b max(E_d, 1 / E_d) of the wheel scales at 'errors' (metres per
+// count^2): the parameter part of the screen bound.
+double ScreenBoundScale(const RobotParams& nominal, const double* errors);
+
 class SegmentPredictions : public ceres::EvaluationCallback {
  public:
   // 'errors' is the problem's parameter block [E_b, E_d, E_s]: Ceres writes
@@ -29,21 +77,42 @@ class SegmentPredictions : public ceres::EvaluationCallback {
                      const RobotParams& nominal,
                      const double* errors);
 
-  // Integrates every log at the current point: with the Jacobian (Jets) when
-  // evaluate_jacobians, else in double. A point already integrated (with the
-  // Jacobian when asked for) is not integrated again.
+  // Integrates every log at the current point, always with the Jacobian
+  // (IntegrateWithJacobian costs about one plain pass more per 8: Ceres asks
+  // for the Jacobian at an accepted step after evaluating its cost, and
+  // then gets it without a second pass). A point already integrated is not
+  // integrated again.
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
 
   // The prediction of log 'log'; stable for the lifetime of this object.
   const SegmentPrediction* prediction(int log) const;
 
+  // The cheap pass: every log integrated at 'errors' in double, values only
+  // (no derivatives, no Ceres; the global start's grid screen). Does not
+  // touch the predictions.
+  void IntegrateValues(const double* errors,
+                       std::vector<Pose2T<double>>* poses) const;
+
+  // The cheaper pass: every log's ScreenLog integrated at 'errors', and the
+  // bound on each end position's error (metres). The screen logs are made at
+  // the first call.
+  void IntegrateScreenLogs(const double* errors,
+                           std::vector<Pose2T<double>>* poses,
+                           std::vector<double>* bounds_m);
+
+  // Passes over every log so far with the Jacobian (one per evaluation
+  // point; IntegrateValues is not counted).
+  int num_passes() const { return num_passes_; }
+
  private:
   const std::vector<IncrementsPtr> logs_;
   const RobotParams nominal_;
   const double* const errors_;
   std::vector<SegmentPrediction> predictions_;
+  std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
   bool has_value_ = false;
+  int num_passes_ = 0;
 };
 
 }  // namespace odocal::internal

@@ -27,7 +27,7 @@ std::shared_ptr<const std::vector<CountIncrement>> Share(
 }
 
 TEST(SegmentPoseResidual, IsZeroAtTheTrueParameters) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams truth{0.97, 1.02, 1.01};
   const auto log =
       testing::CommandedCounts(nominal, 2.0, Direction::kCcw, 0.2, 0.1);
@@ -52,7 +52,7 @@ TEST(SegmentPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
   // straight on both wheels, then -500/+500 (turn in place, left).
   // With E_b = 1.1, E_d = 1, E_s = 1.2: arc per count k = 1.2 pi 0.15/1e4,
   // x = 1000 k, y = 0, yaw = 1000 k / (1.1 * 0.385) (d_R - d_L = 1000 k).
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const double k = 1.2 * M_PI * 0.15 / 1e4;
   const double x = 1000 * k;
   const double yaw = 1000 * k / (1.1 * 0.385);
@@ -74,7 +74,7 @@ TEST(SegmentPoseResidual, GoldenValueOfAStraightAndATurnInPlace) {
 
 TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
   // A CW square turns -2 pi; a measured yaw of ~0 must give a small residual.
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const auto log =
       testing::CommandedCounts(nominal, 1.0, Direction::kCw, 0.2, 0.1);
   const Pose2 end = IntegrateOdometry(nominal, log);
@@ -90,7 +90,7 @@ TEST(SegmentPoseResidual, YawResidualWrapsAcrossFullTurns) {
 }
 
 TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   // A curved, irregular log: every sample different.
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 200; ++i) {
@@ -120,7 +120,7 @@ TEST(SegmentPoseResidual, JacobianMatchesNumericDifferentiation) {
 }
 
 TEST(MergeProportionalIncrements, LeavesTheIntegratedPoseUnchanged) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const auto log =
       testing::CommandedCounts(nominal, 4.0, Direction::kCw, 0.2, 0.1);
   const auto increments = IncrementsFromLog(log);
@@ -175,7 +175,7 @@ TEST(IncrementsBetween, InterpolatesPartialSamples) {
 }
 
 TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   std::vector<CountIncrement> log;
   for (int i = 0; i < 300; ++i) {
     log.push_back({250.0 + (i % 9) * 13.0, 310.0 - (i % 4) * 17.0});
@@ -215,12 +215,29 @@ TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
             blocks, r_shared, with_jacobian ? jac_shared : nullptr));
         ASSERT_TRUE(twin[k]->Evaluate(
             blocks, r_twin, with_jacobian ? jac_twin : nullptr));
-        // Same template, same operations: equal to the last bit.
+        // Residuals: the same template steps in double, equal to the last
+        // bit; with the Jacobian the twin's values come from Jet arithmetic
+        // (ceres divides by multiplying with the inverse): a few ulps. The
+        // Jacobian is the callback's analytic one against autodiff: the same
+        // derivatives by different sums over 300 steps, ~1e-13 relative
+        // (segment_predictions_test bounds the pass at 1e-10).
+        constexpr double kJetValueTolerance = 1e-13;
+        constexpr double kJacobianTolerance = 1e-10;
         for (int i = 0; i < twin[k]->num_residuals(); ++i) {
-          EXPECT_EQ(r_shared[i], r_twin[i]) << p << k << i;
-          if (!with_jacobian) continue;
+          if (!with_jacobian) {
+            EXPECT_EQ(r_shared[i], r_twin[i]) << p << k << i;
+            continue;
+          }
+          EXPECT_NEAR(r_shared[i],
+                      r_twin[i],
+                      kJetValueTolerance * std::max(1.0, std::abs(r_twin[i])))
+              << p << k << i;
           for (int j = 0; j < 3; ++j) {
-            EXPECT_EQ(j_shared[i * 3 + j], j_twin[i * 3 + j]) << p << k << i;
+            const double expected = j_twin[i * 3 + j];
+            EXPECT_NEAR(j_shared[i * 3 + j],
+                        expected,
+                        kJacobianTolerance * std::max(1.0, std::abs(expected)))
+                << p << k << i;
           }
         }
       }
@@ -228,20 +245,33 @@ TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
   }
 }
 
-TEST(SharedSegmentPoseCostFunction, RefusesAJacobianThatWasNotPrepared) {
-  const RobotParams nominal;
+TEST(SharedSegmentPoseCostFunction, HasTheJacobianAfterACostOnlyPass) {
+  // Ceres evaluates a candidate's cost, then asks for the Jacobian at the
+  // accepted point without a new evaluation point: one pass serves both.
+  const RobotParams nominal = PaperRobot();
   double point[3] = {1.0, 1.0, 1.0};
-  SegmentPredictions predictions({Share({{100, 120}})}, nominal, point);
+  const auto increments = Share({{100, 120}, {300, 250}});
+  SegmentPredictions predictions({increments}, nominal, point);
   predictions.PrepareForEvaluation(/*evaluate_jacobians=*/false, true);
+  predictions.PrepareForEvaluation(/*evaluate_jacobians=*/true, false);
   SegmentPoseMeasurement measurement;
   ASSERT_TRUE(
       MakeSegmentPoseMeasurement(Pose2(), true, 0.1, 0.1, &measurement));
   SharedSegmentPoseCostFunction cost(predictions.prediction(0), measurement);
+  std::unique_ptr<ceres::CostFunction> twin(SegmentPoseResidual::Create(
+      increments, nominal, Pose2(), true, 0.1, 0.1));
   const double* blocks[] = {point};
-  double residuals[3], jacobian[9];
+  double residuals[3], jacobian[9], twin_residuals[3], twin_jacobian[9];
   double* jacobians[] = {jacobian};
-  EXPECT_TRUE(cost.Evaluate(blocks, residuals, nullptr));
-  EXPECT_FALSE(cost.Evaluate(blocks, residuals, jacobians));
+  double* twin_jacobians[] = {twin_jacobian};
+  ASSERT_TRUE(cost.Evaluate(blocks, residuals, jacobians));
+  ASSERT_TRUE(twin->Evaluate(blocks, twin_residuals, twin_jacobians));
+  EXPECT_EQ(predictions.num_passes(), 1);
+  // Two steps: a few roundings of derivatives ~1e2 (whitened by 10).
+  constexpr double kJacobianTolerance = 1e-12;
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(jacobian[i], twin_jacobian[i], kJacobianTolerance) << i;
+  }
 }
 
 TEST(MakeSegmentPoseMeasurement, RejectsNonPositiveStds) {
@@ -269,7 +299,7 @@ std::vector<EncoderSample> Cumulative(const std::vector<CountIncrement>& incs) {
 }
 
 TEST(SegmentPoseResidual, IsZeroOnAGroundTruthSegmentAtTheTrueParameters) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const ErrorParams truth{1.03, 0.98, 0.97};
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 100; ++i) increments.push_back({200.0 + i, 260.0 - i});
@@ -303,7 +333,7 @@ TEST(SegmentPoseResidual, GoldenValueOfOneArc) {
   // One increment (l, r) = (1000, 2000) with E = (1, 1, 1): d_L = 1000 k,
   // d_R = 2000 k, k = pi 0.15/1e4; ds = 1500 k, dtheta = 1000 k / 0.385;
   // x = ds sinc(dtheta/2) cos(dtheta/2), y = ... sin(dtheta/2).
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   const double k = M_PI * 0.15 / 1e4;
   const double ds = 1500 * k, dtheta = 1000 * k / 0.385;
   const double chord = ds * std::sin(dtheta / 2) / (dtheta / 2);
@@ -322,7 +352,7 @@ TEST(SegmentPoseResidual, GoldenValueOfOneArc) {
 }
 
 TEST(SegmentPoseResidual, SegmentJacobianMatchesNumericDifferentiation) {
-  const RobotParams nominal;
+  const RobotParams nominal = PaperRobot();
   std::vector<CountIncrement> increments;
   for (int i = 0; i < 60; ++i) {
     increments.push_back({400.0 - (i % 3) * 50.0, 300.0 + (i % 4) * 40.0});

@@ -136,12 +136,12 @@ class SegmentPoseResidual {
 };
 
 // The predicted T_b0_b1 of one log at the current parameter point, as a
-// SegmentPredictions callback leaves it: with d/d[E_b, E_d, E_s] in the Jet
-// part when has_jacobian, else the value alone (in .a).
+// SegmentPredictions callback leaves it: the value in .a and d/d[E_b, E_d,
+// E_s] in .v (the callback's analytic Jacobian; a Jet holds the pair so that
+// ComputeSegmentPoseError chains it through the error).
 struct SegmentPrediction {
   using Jet = ceres::Jet<double, kNumErrorParams>;
   Pose2T<Jet> T_b0_b1;
-  bool has_jacobian = false;
 };
 
 // The residual over a prediction shared by every residual block of one log.
@@ -165,8 +165,6 @@ class SharedSegmentPoseCostFunction : public ceres::CostFunction {
       ComputeSegmentPoseError(value, measurement_, residuals);
       return true;
     }
-    // Ceres asks for Jacobians only after PrepareForEvaluation(true, ...).
-    if (!prediction_->has_jacobian) return false;
     SegmentPrediction::Jet error[3];
     ComputeSegmentPoseError(predicted, measurement_, error);
     for (int i = 0; i < num_residuals(); ++i) {
