@@ -185,7 +185,14 @@ SegmentPredictions::SegmentPredictions(std::vector<IncrementsPtr> logs,
 
 void SegmentPredictions::PrepareForEvaluation(bool /*evaluate_jacobians*/,
                                               bool new_evaluation_point) {
-  if (has_value_ && !new_evaluation_point) return;
+  // Problem::Evaluate calls always say "new point"; the refinement evaluates
+  // the Jacobian and the raw residuals at one point in turn.
+  if (has_value_ &&
+      (!new_evaluation_point ||
+       std::equal(errors_, errors_ + kNumErrorParams, last_errors_))) {
+    return;
+  }
+  std::copy(errors_, errors_ + kNumErrorParams, last_errors_);
   for (size_t i = 0; i < logs_.size(); ++i) {
     predictions_[i].T_b0_b1 =
         IntegrateWithJacobian(*logs_[i], nominal_, errors_);

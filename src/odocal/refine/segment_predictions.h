@@ -78,10 +78,10 @@ class SegmentPredictions : public ceres::EvaluationCallback {
                      const double* errors);
 
   // Integrates every log at the current point, always with the Jacobian
-  // (IntegrateWithJacobian costs about one plain pass more per 8: Ceres asks
-  // for the Jacobian at an accepted step after evaluating its cost, and
-  // then gets it without a second pass). A point already integrated is not
-  // integrated again.
+  // (IntegrateWithJacobian costs ~1.2 plain passes: Ceres asks for the
+  // Jacobian at an accepted step after evaluating its cost, and then gets it
+  // without a second pass). The point last integrated (the same parameter
+  // values) is not integrated again.
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
 
@@ -112,6 +112,7 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   std::vector<SegmentPrediction> predictions_;
   std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
   bool has_value_ = false;
+  double last_errors_[kNumErrorParams];  // The point of predictions_.
   int num_passes_ = 0;
 };
 
