@@ -76,6 +76,10 @@ bool CeresCovariance(RefinementState* state,
       const Eigen::
           Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       c.data(), num_parameters, num_parameters);
+  // Ceres' SVD (V S^-2 V^T) is symmetric only up to rounding.
+  const Eigen::MatrixXd symmetric =
+      0.5 * (*covariance + covariance->transpose());
+  *covariance = symmetric;
   // A zero Jacobian passes the ratio test (0/0) with an infinite inverse.
   return covariance->allFinite();
 }
