@@ -260,11 +260,9 @@ ceres::Solver::Options SolverOptions(const RefinementOptions& options) {
   solver.linear_solver_type = ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
   // Tight tolerances: the answer must be the least-squares optimum to ~1e-9
-  // (docs/refinement.md). The function tolerance sits at the rounding of the
-  // cost (measured: cost changes of +-3e-13 relative from rounding once the
-  // steps are ~1e-10): below it Ceres spent ~10 more passes per solve on
-  // steps that rounding rejects, moving E_b, E_d by < 2e-11 relative.
-  solver.function_tolerance = 1e-13;
+  // (docs/refinement.md); a few extra iterations of a 2-3 parameter problem
+  // are cheap.
+  solver.function_tolerance = 1e-15;
   solver.gradient_tolerance = 1e-16;
   solver.parameter_tolerance = 1e-12;
   solver.num_threads = 1;
