@@ -101,6 +101,10 @@ bool CeresCovariance(RefinementState* state,
     covariance->bottomLeftCorner(q, p) = eo.transpose();
     covariance->bottomRightCorner(q, q) = oo;
   }
+  // Ceres' SVD (V S^-2 V^T) is symmetric only up to rounding.
+  const Eigen::MatrixXd symmetric =
+      0.5 * (*covariance + covariance->transpose());
+  *covariance = symmetric;
   // A zero Jacobian passes the ratio test (0/0) with an infinite inverse.
   return covariance->allFinite();
 }

@@ -215,12 +215,29 @@ TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
             blocks, r_shared, with_jacobian ? jac_shared : nullptr));
         ASSERT_TRUE(twin[k]->Evaluate(
             blocks, r_twin, with_jacobian ? jac_twin : nullptr));
-        // Same template, same operations: equal to the last bit.
+        // Residuals: the same template steps in double, equal to the last
+        // bit; with the Jacobian the twin's values come from Jet arithmetic
+        // (ceres divides by multiplying with the inverse): a few ulps. The
+        // Jacobian is the callback's analytic one against autodiff: the same
+        // derivatives by different sums over 300 steps, ~1e-13 relative
+        // (segment_predictions_test bounds the pass at 1e-10).
+        constexpr double kJetValueTolerance = 1e-13;
+        constexpr double kJacobianTolerance = 1e-10;
         for (int i = 0; i < twin[k]->num_residuals(); ++i) {
-          EXPECT_EQ(r_shared[i], r_twin[i]) << p << k << i;
-          if (!with_jacobian) continue;
+          if (!with_jacobian) {
+            EXPECT_EQ(r_shared[i], r_twin[i]) << p << k << i;
+            continue;
+          }
+          EXPECT_NEAR(r_shared[i],
+                      r_twin[i],
+                      kJetValueTolerance * std::max(1.0, std::abs(r_twin[i])))
+              << p << k << i;
           for (int j = 0; j < 3; ++j) {
-            EXPECT_EQ(j_shared[i * 3 + j], j_twin[i * 3 + j]) << p << k << i;
+            const double expected = j_twin[i * 3 + j];
+            EXPECT_NEAR(j_shared[i * 3 + j],
+                        expected,
+                        kJacobianTolerance * std::max(1.0, std::abs(expected)))
+                << p << k << i;
           }
         }
       }
@@ -228,20 +245,33 @@ TEST(SharedSegmentPoseCostFunction, EqualsTheAutodiffTwinForEveryRunOfALog) {
   }
 }
 
-TEST(SharedSegmentPoseCostFunction, RefusesAJacobianThatWasNotPrepared) {
+TEST(SharedSegmentPoseCostFunction, HasTheJacobianAfterACostOnlyPass) {
+  // Ceres evaluates a candidate's cost, then asks for the Jacobian at the
+  // accepted point without a new evaluation point: one pass serves both.
   const RobotParams nominal = PaperRobot();
   double point[3] = {1.0, 1.0, 1.0};
-  SegmentPredictions predictions({Share({{100, 120}})}, nominal, point);
+  const auto increments = Share({{100, 120}, {300, 250}});
+  SegmentPredictions predictions({increments}, nominal, point);
   predictions.PrepareForEvaluation(/*evaluate_jacobians=*/false, true);
+  predictions.PrepareForEvaluation(/*evaluate_jacobians=*/true, false);
   SegmentPoseMeasurement measurement;
   ASSERT_TRUE(
       MakeSegmentPoseMeasurement(Pose2(), true, 0.1, 0.1, &measurement));
   SharedSegmentPoseCostFunction cost(predictions.prediction(0), measurement);
+  std::unique_ptr<ceres::CostFunction> twin(SegmentPoseResidual::Create(
+      increments, nominal, Pose2(), true, 0.1, 0.1));
   const double* blocks[] = {point};
-  double residuals[3], jacobian[9];
+  double residuals[3], jacobian[9], twin_residuals[3], twin_jacobian[9];
   double* jacobians[] = {jacobian};
-  EXPECT_TRUE(cost.Evaluate(blocks, residuals, nullptr));
-  EXPECT_FALSE(cost.Evaluate(blocks, residuals, jacobians));
+  double* twin_jacobians[] = {twin_jacobian};
+  ASSERT_TRUE(cost.Evaluate(blocks, residuals, jacobians));
+  ASSERT_TRUE(twin->Evaluate(blocks, twin_residuals, twin_jacobians));
+  EXPECT_EQ(predictions.num_passes(), 1);
+  // Two steps: a few roundings of derivatives ~1e2 (whitened by 10).
+  constexpr double kJacobianTolerance = 1e-12;
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(jacobian[i], twin_jacobian[i], kJacobianTolerance) << i;
+  }
 }
 
 TEST(MakeSegmentPoseMeasurement, RejectsNonPositiveStds) {
