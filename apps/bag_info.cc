@@ -20,21 +20,14 @@ int RunBagInfo(int argc, char** argv) {
       "serve as in an import config\n(wheels, ground truth; docs/ros.md).",
       {},
       {}};
-  std::vector<std::string> positionals;
+  std::string bag;
   int exit_code = kExitOk;
-  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
+  if (!ParseOneArgument(spec, argc, argv, "a BAG", &bag, &exit_code)) {
     return exit_code;
-  }
-  if (positionals.size() != 1) {
-    PrintUsageError(spec,
-                    positionals.empty()
-                        ? "a BAG is required"
-                        : "unexpected argument '" + positionals[1] + "'");
-    return kExitUsage;
   }
   BagInfo info;
   std::string error;
-  if (!DescribeBag(positionals[0], &info, &error)) {
+  if (!DescribeBag(bag, &info, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

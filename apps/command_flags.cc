@@ -143,6 +143,28 @@ bool ParseFlagsOnly(const CommandSpec& spec,
   return true;
 }
 
+bool ParseOneArgument(const CommandSpec& spec,
+                      int argc,
+                      char** argv,
+                      const std::string& name,
+                      std::string* argument,
+                      int* exit_code) {
+  std::vector<std::string> positionals;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+    return false;
+  }
+  if (positionals.size() != 1) {
+    PrintUsageError(spec,
+                    positionals.empty()
+                        ? name + " is required"
+                        : "unexpected argument '" + positionals[1] + "'");
+    *exit_code = kExitUsage;
+    return false;
+  }
+  *argument = positionals[0];
+  return true;
+}
+
 std::string CommandHelp(const CommandSpec& spec) {
   std::ostringstream out;
   out << "usage: odocal " << spec.usage << "\n\n"

@@ -47,6 +47,16 @@ bool ParseFlagsOnly(const CommandSpec& spec,
                     char** argv,
                     int* exit_code);
 
+// ParseCommandLine for a command that takes exactly one positional argument,
+// 'name' in its messages ("a BAG is required", "unexpected argument 'x'":
+// usage errors, exit 2); 'argument' is set when it returns true.
+bool ParseOneArgument(const CommandSpec& spec,
+                      int argc,
+                      char** argv,
+                      const std::string& name,
+                      std::string* argument,
+                      int* exit_code);
+
 // The --help text of 'spec': usage, description and every accepted flag with
 // its type, help and default.
 std::string CommandHelp(const CommandSpec& spec);

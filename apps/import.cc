@@ -39,20 +39,11 @@ const CommandSpec& ImportSpec() {
 // Parses the command line into 'bag'; false with 'exit_code' set.
 bool ParseImport(int argc, char** argv, std::string* bag, int* exit_code) {
   const CommandSpec& spec = ImportSpec();
-  std::vector<std::string> positionals;
-  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+  if (!ParseOneArgument(spec, argc, argv, "a BAG", bag, exit_code)) {
     return false;
   }
   *exit_code = kExitUsage;
   std::string error;
-  if (positionals.size() != 1) {
-    PrintUsageError(spec,
-                    positionals.empty()
-                        ? "a BAG is required"
-                        : "unexpected argument '" + positionals[1] + "'");
-    return false;
-  }
-  *bag = positionals[0];
   if (FLAGS_config.empty()) {
     PrintUsageError(spec, "--config=FILE is required (docs/ros.md)");
     return false;
@@ -96,13 +87,7 @@ int RunImport(int argc, char** argv) {
   }
   (FLAGS_dry_run ? std::cout : std::cerr) << FormatImportReport(report);
   if (FLAGS_dry_run) return kExitOk;
-  if (!CreateParentDirectories(FLAGS_out, &error) ||
-      !WriteDataset(dataset, FLAGS_out, &error)) {
-    std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
-  }
-  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to "
-            << FLAGS_out << "\n";
+  if (!WriteDatasetDirectory(dataset, FLAGS_out)) return kExitInput;
   if (inputs.config().skid_steer) {
     std::cerr << "odocal: robot.skid_steer: calibrate the dataset with "
                  "--e_b_max="

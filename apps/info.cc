@@ -161,17 +161,11 @@ const CommandSpec& InfoSpec() {
 
 int RunInfo(int argc, char** argv) {
   const CommandSpec& spec = InfoSpec();
-  std::vector<std::string> positionals;
+  std::string dataset_path;
   int exit_code = kExitOk;
-  if (!ParseCommandLine(spec, argc, argv, &positionals, &exit_code)) {
+  if (!ParseOneArgument(
+          spec, argc, argv, "DATASET", &dataset_path, &exit_code)) {
     return exit_code;
-  }
-  if (positionals.size() != 1) {
-    PrintUsageError(spec,
-                    positionals.empty()
-                        ? "DATASET is required"
-                        : "unexpected argument '" + positionals[1] + "'");
-    return kExitUsage;
   }
   const std::string& json_path = FLAGS_json;
   std::string error;
@@ -179,12 +173,12 @@ int RunInfo(int argc, char** argv) {
     PrintUsageError(spec, "--json: needs a file name");
     return kExitUsage;
   }
-  if (!CheckOutputPaths({{"json", json_path}}, {positionals[0]}, &error)) {
+  if (!CheckOutputPaths({{"json", json_path}}, {dataset_path}, &error)) {
     PrintUsageError(spec, error);
     return kExitUsage;
   }
   Dataset dataset;
-  if (!LoadDataset(positionals[0], LoadOptionsFromFlags(), &dataset, &error)) {
+  if (!LoadDataset(dataset_path, LoadOptionsFromFlags(), &dataset, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }

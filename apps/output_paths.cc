@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <iostream>
 #include <system_error>
 
 namespace odocal::apps {
@@ -79,14 +80,19 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
   return true;
 }
 
-bool CreateParentDirectories(const std::string& path, std::string* error) {
-  const fs::path parent = fs::path(path).parent_path();
+bool WriteDatasetDirectory(const Dataset& dataset, const std::string& out) {
+  const fs::path parent = fs::path(out).parent_path();
   std::error_code code;
+  std::string error;
   if (!parent.empty() && !fs::create_directories(parent, code) && code) {
-    *error = parent.string() + ": cannot create: " + code.message();
-    return false;
+    error = parent.string() + ": cannot create: " + code.message();
+  } else if (WriteDataset(dataset, out, &error)) {
+    std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to " << out
+              << "\n";
+    return true;
   }
-  return true;
+  std::cerr << "odocal: " << error << "\n";
+  return false;
 }
 
 }  // namespace odocal::apps

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "odocal/dataset.h"
+
 namespace odocal::apps {
 
 struct OutputPath {
@@ -26,9 +28,10 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
                       std::string* error);
 
-// Creates the parent directories of 'path' (simulate --out, import --out);
-// false with 'error' ("<parent>: cannot create: <why>") when that fails.
-bool CreateParentDirectories(const std::string& path, std::string* error);
+// Writes 'dataset' as the directory 'out' (simulate --out, import --out),
+// creating its parents; says "wrote N runs to OUT" on stderr, or the error
+// ("<parent>: cannot create: <why>", or WriteDataset's) and returns false.
+bool WriteDatasetDirectory(const Dataset& dataset, const std::string& out);
 
 }  // namespace odocal::apps
 

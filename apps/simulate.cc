@@ -104,14 +104,7 @@ int RunSimulate(int argc, char** argv) {
     PrintUsageError(spec, error);
     return kExitUsage;
   }
-  if (!CreateParentDirectories(FLAGS_out, &error) ||
-      !WriteDataset(dataset, FLAGS_out, &error)) {
-    std::cerr << "odocal: " << error << "\n";
-    return kExitInput;
-  }
-  std::cerr << "odocal: wrote " << dataset.runs.size() << " runs to "
-            << FLAGS_out << "\n";
-  return kExitOk;
+  return WriteDatasetDirectory(dataset, FLAGS_out) ? kExitOk : kExitInput;
 }
 
 }  // namespace odocal::apps

@@ -6,11 +6,30 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-import odocal
-from conftest import DATASETS, bundled_datasets
+import numpy as np
 
-# The bundled dataset whose refinement takes longest (a trajectory recording).
-LONGEST = next((DATASETS / "optiodom" / "free").iterdir())
+import odocal
+from conftest import bundled_datasets
+
+
+def long_solve():
+    """A dataset whose refinement takes well over 0.1 s: 10 squares of 4 m at
+    1 kHz (80 000 samples a run), every count jittered by -1, 0 or +1 so that
+    no two samples merge into one arc, with the simulated ends."""
+    simulated = odocal.simulate(side_m=4.0, dt_s=0.001, endpoint_std_m=0.01,
+                                seed=3)
+    rng = np.random.default_rng(3)
+    runs = []
+    for run in simulated.runs:
+        def jittered(ticks):
+            return ticks + np.concatenate(
+                ([0], rng.integers(-1, 2, len(ticks) - 1)))
+        runs.append(odocal.Run(run.id, run.direction, t_s=run.t_s,
+                               left_ticks=jittered(run.left_ticks),
+                               right_ticks=jittered(run.right_ticks),
+                               end=run.end))
+    return odocal.Dataset(simulated.robot, runs, side_m=4.0,
+                          position_std_m=0.01)
 
 
 def test_concurrent_calibrations_of_shared_datasets_match_sequential_ones():
@@ -24,7 +43,7 @@ def test_concurrent_calibrations_of_shared_datasets_match_sequential_ones():
 
 
 def test_the_gil_is_released_while_calibrating():
-    dataset = odocal.load_dataset(LONGEST)
+    dataset = long_solve()
     stop = threading.Event()
     ticks = [0]
 
