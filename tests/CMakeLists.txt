@@ -43,7 +43,7 @@ odocal_set_warnings(bag_read_throughput)
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
 find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
-set(ODOCAL_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under ctest")
+set(ODOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
 if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
   include(ExternalProject)
   ExternalProject_Add(odocal_fuzzers

@@ -95,7 +95,8 @@ Dataset SimulateMarkerRecording(const std::vector<std::vector<Leg>>& runs,
     run.ground_truth.push_back({0.0, marker_pose(T_o_b)});
     for (const Leg& leg : runs[r]) {
       for (int k = 0; k < leg.samples; ++k) {
-        const EncoderSample& last = run.encoders.back();
+        // A copy: the push_back below may reallocate the log.
+        const EncoderSample last = run.encoders.back();
         run.encoders.push_back({last.t_s + 0.1,
                                 last.left_ticks + int64_t(leg.left),
                                 last.right_ticks + int64_t(leg.right)});

@@ -14,17 +14,15 @@
 #include "odocal/ros/runs.h"
 #include "odocal/ros/wheel_logs.h"
 #include "odocal/ros_import.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
 
+using internal::Fail;
+
 using internal::StampedPose;
 using internal::WheelReading;
-
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 std::string WithoutMsg(const std::string& type) {
   const size_t at = type.find("/msg/");
@@ -97,10 +95,10 @@ bool AttachDecoders(
   for (const bag::Connection& c : connections) {
     if (c.topic != stream.topic) continue;
     if (!stream.type.empty() && WithoutMsg(c.type) != stream.type) {
-      return Fail(stream.key + ".topic: " + stream.topic + " is " + c.type +
+      return Fail(error,
+                  stream.key + ".topic: " + stream.topic + " is " + c.type +
                       ", not " + stream.type + "; " +
-                      TopicsOfType(connections, stream.type),
-                  error);
+                      TopicsOfType(connections, stream.type));
     }
     std::unique_ptr<bag::MessageDecoder> decoder;
     if (!bag::MessageDecoder::Create(c, &decoder, error)) return false;
@@ -219,10 +217,10 @@ class MessageSink {
     const bag::Value* value = path.Resolve(message, error);
     if (value == nullptr) return false;
     if (value->kind != bag::Value::Kind::kNumber || !value->is_integer) {
-      return Fail(path.text() +
+      return Fail(error,
+                  path.text() +
                       ": not an integer field (wheels.source ticks "
-                      "reads integer counters)",
-                  error);
+                      "reads integer counters)");
     }
     *ticks = value->integer;
     return true;
@@ -254,7 +252,7 @@ bool ReadStreams(const std::string& path,
     return false;
   }
   MessageSink sink(config, readings);
-  if (!sink.Init(error)) return Fail("wheels: " + *error, error);
+  if (!sink.Init(error)) return Fail(error, "wheels: " + *error);
   bag::Value value;
   std::string failure;
   const bool read = reader->ReadMessages(
@@ -275,7 +273,7 @@ bool ReadStreams(const std::string& path,
         return true;
       },
       error);
-  if (!failure.empty()) return Fail(failure, error);
+  if (!failure.empty()) return Fail(error, failure);
   return read;
 }
 
@@ -291,10 +289,10 @@ bool CheckReadings(const std::string& path,
   const size_t wheel_count =
       by_pose ? readings.wheel_poses.size() : readings.wheels.size();
   if (wheel_count < 2) {
-    return Fail(path + ": " + std::to_string(wheels.messages) +
+    return Fail(error,
+                path + ": " + std::to_string(wheels.messages) +
                     " messages on " + wheels.topic + "; " +
-                    TopicsOfType(reader.connections(), wheels.type),
-                error);
+                    TopicsOfType(reader.connections(), wheels.type));
   }
   if (config.truth.source == TruthSource::kNone || !readings.truth.empty()) {
     return true;
@@ -305,14 +303,15 @@ bool CheckReadings(const std::string& path,
       pairs += (pairs.empty() ? "" : ", ") + pair;
     }
   }
-  return Fail(path + ": " + std::to_string(truth.messages) + " messages on " +
-                  truth.topic +
-                  (config.truth.source == TruthSource::kTf
-                       ? ", none with " + config.truth.parent_frame + " -> " +
-                             config.truth.child_frame + "; transforms there: " +
-                             (pairs.empty() ? "none" : pairs)
-                       : "; " + TopicsOfType(reader.connections(), truth.type)),
-              error);
+  return Fail(
+      error,
+      path + ": " + std::to_string(truth.messages) + " messages on " +
+          truth.topic +
+          (config.truth.source == TruthSource::kTf
+               ? ", none with " + config.truth.parent_frame + " -> " +
+                     config.truth.child_frame +
+                     "; transforms there: " + (pairs.empty() ? "none" : pairs)
+               : "; " + TopicsOfType(reader.connections(), truth.type)));
 }
 
 // The readings in time order as one encoder log and the truth on its clock
@@ -387,7 +386,7 @@ bool ImportBag(const std::string& path,
                std::string* error) {
   std::string message;
   std::string* out = error != nullptr ? error : &message;
-  if (!config.IsValid(out)) return Fail(config.path + ": " + *out, error);
+  if (!config.IsValid(out)) return Fail(error, config.path + ": " + *out);
   ImportConfig resolved;
   std::vector<internal::MeasuredEnd> ends;
   if (!ResolveConfig(path, config, &resolved, &ends, out)) return false;
@@ -414,7 +413,7 @@ bool ImportBag(const std::string& path,
     return false;
   }
   if (!LogsFromReadings(config, &readings, &log, &truth_w, &summary, out)) {
-    return Fail(path + ": " + wheels.topic + ": " + *out, error);
+    return Fail(error, path + ": " + wheels.topic + ": " + *out);
   }
   if (!internal::AssembleDataset(resolved,
                                  log,
@@ -423,7 +422,7 @@ bool ImportBag(const std::string& path,
                                  dataset,
                                  &summary,
                                  out)) {
-    return Fail(path + ": " + *out, error);
+    return Fail(error, path + ": " + *out);
   }
   dataset->source_path = path;
   summary.wheel_topic = wheels.topic;

@@ -2,15 +2,12 @@
 
 #include <cmath>
 
+#include "odocal/util/fail.h"
+
 namespace odocal::internal {
 namespace {
 
 using bag::Value;
-
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // "fields: a, b, c" of a struct, for messages.
 std::string FieldNames(const Value& value) {
@@ -26,12 +23,12 @@ bool Child(const Value& value,
            std::string_view name,
            const Value** child,
            std::string* error) {
-  *child = FindField(value, name);
+  *child = value.Field(name);
   if (*child != nullptr) return true;
   const std::string type = value.type.empty() ? "message" : value.type;
-  return Fail("no field '" + std::string(name) + "' in " + type + " (" +
-                  FieldNames(value) + ")",
-              error);
+  return Fail(error,
+              "no field '" + std::string(name) + "' in " + type + " (" +
+                  FieldNames(value) + ")");
 }
 
 bool Number(const Value& value,
@@ -41,8 +38,8 @@ bool Number(const Value& value,
   const Value* field = nullptr;
   if (!Child(value, name, &field, error)) return false;
   if (field->kind != Value::Kind::kNumber || !std::isfinite(field->number)) {
-    return Fail("field '" + std::string(name) + "' is not a finite number",
-                error);
+    return Fail(error,
+                "field '" + std::string(name) + "' is not a finite number");
   }
   *number = field->number;
   return true;
@@ -55,7 +52,7 @@ bool Integer(const Value& value,
   const Value* field = nullptr;
   if (!Child(value, name, &field, error)) return false;
   if (field->kind != Value::Kind::kNumber || !field->is_integer) {
-    return Fail("field '" + std::string(name) + "' is not an integer", error);
+    return Fail(error, "field '" + std::string(name) + "' is not an integer");
   }
   *integer = field->integer;
   return true;
@@ -68,7 +65,7 @@ bool Text(const Value& value,
   const Value* field = nullptr;
   if (!Child(value, name, &field, error)) return false;
   if (field->kind != Value::Kind::kString) {
-    return Fail("field '" + std::string(name) + "' is not a string", error);
+    return Fail(error, "field '" + std::string(name) + "' is not a string");
   }
   *text = field->text;
   return true;
@@ -95,7 +92,7 @@ bool PlanarFromVectors(const Value& position,
   }
   const double norm =
       std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(norm > 1e-9)) return Fail("orientation: zero quaternion", error);
+  if (!(norm > 1e-9)) return Fail(error, "orientation: zero quaternion");
   const double x = q[0] / norm, y = q[1] / norm, z = q[2] / norm,
                w = q[3] / norm;
   // First column of the rotation matrix: the body x axis in the parent frame.
@@ -112,16 +109,8 @@ bool PlanarFromVectors(const Value& position,
 
 }  // namespace
 
-const Value* FindField(const Value& value, std::string_view name) {
-  if (value.kind != Value::Kind::kStruct) return nullptr;
-  for (const auto& [field_name, field] : value.fields) {
-    if (field_name == name) return &field;
-  }
-  return nullptr;
-}
-
 bool StampNs(const Value& stamp, int64_t* t_ns, std::string* error) {
-  const bool ros2 = FindField(stamp, "sec") != nullptr;
+  const bool ros2 = stamp.Field("sec") != nullptr;
   int64_t sec = 0, nanosec = 0;
   if (!Integer(stamp, ros2 ? "sec" : "secs", &sec, error) ||
       !Integer(stamp, ros2 ? "nanosec" : "nsecs", &nanosec, error)) {
@@ -131,9 +120,9 @@ bool StampNs(const Value& stamp, int64_t* t_ns, std::string* error) {
   constexpr int64_t kMaxSec = 9'000'000'000;
   if (sec < -kMaxSec || sec > kMaxSec || nanosec < 0 ||
       nanosec >= 1'000'000'000) {
-    return Fail("stamp out of range (sec " + std::to_string(sec) +
-                    ", nanosec " + std::to_string(nanosec) + ")",
-                error);
+    return Fail(error,
+                "stamp out of range (sec " + std::to_string(sec) +
+                    ", nanosec " + std::to_string(nanosec) + ")");
   }
   *t_ns = sec * 1'000'000'000 + nanosec;
   return true;
@@ -160,7 +149,7 @@ bool JointStateAngles(const Value& message,
   }
   if (names->kind != Value::Kind::kArray ||
       positions->kind != Value::Kind::kArray) {
-    return Fail("name and position must be arrays", error);
+    return Fail(error, "name and position must be arrays");
   }
   int left = -1, right = -1;
   std::string joints;
@@ -171,22 +160,22 @@ bool JointStateAngles(const Value& message,
     if (name == right_joint) right = int(i);
   }
   if (left < 0 || right < 0) {
-    return Fail(
-        "no joint '" + (left < 0 ? left_joint : right_joint) +
-            "'; joints in the message: " + (joints.empty() ? "(none)" : joints),
-        error);
+    return Fail(error,
+                "no joint '" + (left < 0 ? left_joint : right_joint) +
+                    "'; joints in the message: " +
+                    (joints.empty() ? "(none)" : joints));
   }
   const size_t needed = size_t(std::max(left, right)) + 1;
   if (positions->elements.size() < needed) {
-    return Fail("position has " + std::to_string(positions->elements.size()) +
+    return Fail(error,
+                "position has " + std::to_string(positions->elements.size()) +
                     " values for " + std::to_string(names->elements.size()) +
-                    " joints",
-                error);
+                    " joints");
   }
   *left_rad = positions->elements[size_t(left)].number;
   *right_rad = positions->elements[size_t(right)].number;
   if (!std::isfinite(*left_rad) || !std::isfinite(*right_rad)) {
-    return Fail("wheel joint position is not finite", error);
+    return Fail(error, "wheel joint position is not finite");
   }
   return true;
 }

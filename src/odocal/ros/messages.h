@@ -30,9 +30,6 @@ struct StampedPose {
   Pose2 T_w_b;
 };
 
-// The field 'name' of a struct value; nullptr when absent or not a struct.
-const bag::Value* FindField(const bag::Value& value, std::string_view name);
-
 // A stamp {sec, nanosec} or {secs, nsecs} in nanoseconds.
 bool StampNs(const bag::Value& stamp, int64_t* t_ns, std::string* error);
 

@@ -11,9 +11,12 @@
 #include <vector>
 
 #include "odocal/ros_import.h"
+#include "odocal/util/fail.h"
 
 namespace odocal {
 namespace {
+
+using internal::Fail;
 
 std::string Line(const char* format, ...) __attribute__((format(printf, 1, 2)));
 std::string Line(const char* format, ...) {
@@ -30,11 +33,6 @@ std::string WithoutMsg(const std::string& type) {
   const size_t at = type.find("/msg/");
   return at == std::string::npos ? type
                                  : type.substr(0, at) + type.substr(at + 4);
-}
-
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
 }
 
 }  // namespace
@@ -67,45 +65,44 @@ const char* TruthSourceName(TruthSource source) {
 
 bool ImportConfig::IsValid(std::string* error) const {
   std::string why;
-  if (!robot.IsValid(&why)) return Fail("robot: " + why, error);
+  if (!robot.IsValid(&why)) return Fail(error, "robot: " + why);
   if (type == ExperimentType::kUmbmark && !(side_m > 0.0)) {
-    return Fail("experiment.side_m: must be positive", error);
+    return Fail(error, "experiment.side_m: must be positive");
   }
-  if (wheels.topic.empty()) return Fail("wheels.topic: missing", error);
+  if (wheels.topic.empty()) return Fail(error, "wheels.topic: missing");
   if (wheels.source == WheelSource::kJointState &&
       (wheels.left_joint.empty() || wheels.right_joint.empty())) {
-    return Fail("wheels.left_joint / right_joint: missing", error);
+    return Fail(error, "wheels.left_joint / right_joint: missing");
   }
   if (wheels.source == WheelSource::kTicks &&
       (wheels.left_field.empty() || wheels.right_field.empty())) {
-    return Fail("wheels.left_field / right_field: missing", error);
+    return Fail(error, "wheels.left_field / right_field: missing");
   }
   if (wheels.counter_bits != 0 &&
       (wheels.counter_bits < 2 || wheels.counter_bits > 64)) {
-    return Fail("wheels.counter_bits: expected 2..64", error);
+    return Fail(error, "wheels.counter_bits: expected 2..64");
   }
   const bool has_truth = truth.source != TruthSource::kNone;
   if (has_truth && truth.topic.empty()) {
-    return Fail("ground_truth.topic: missing", error);
+    return Fail(error, "ground_truth.topic: missing");
   }
   if (truth.source == TruthSource::kTf &&
       (truth.parent_frame.empty() || truth.child_frame.empty())) {
-    return Fail("ground_truth.parent_frame / child_frame: missing", error);
+    return Fail(error, "ground_truth.parent_frame / child_frame: missing");
   }
   if (!(runs.rest_s > 0.0) || !(runs.still_m > 0.0) ||
       !(runs.min_distance_m >= 0.0)) {
-    return Fail(
-        "runs: rest_s and still_m must be positive, min_distance_m "
-        "not negative",
-        error);
+    return Fail(error,
+                "runs: rest_s and still_m must be positive, min_distance_m "
+                "not negative");
   }
   if (type == ExperimentType::kTrajectories && !has_truth) {
-    return Fail("ground_truth: missing (type trajectories needs it)", error);
+    return Fail(error, "ground_truth: missing (type trajectories needs it)");
   }
   if (type == ExperimentType::kUmbmark && !has_truth &&
       runs.ends_file.empty()) {
-    return Fail("runs.ends_file: missing (a umbmark session needs its ends)",
-                error);
+    return Fail(error,
+                "runs.ends_file: missing (a umbmark session needs its ends)");
   }
   return true;
 }

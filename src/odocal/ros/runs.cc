@@ -7,6 +7,7 @@
 #include "odocal/core/normalize_angle.h"
 #include "odocal/io/csv.h"
 #include "odocal/odometry.h"
+#include "odocal/util/fail.h"
 
 namespace odocal::internal {
 namespace {
@@ -16,11 +17,6 @@ namespace {
 // sample of that rest is the same pose, but one further than this from the
 // wheel sample means the truth stream has a gap there.
 constexpr double kMaxTruthGap_s = 0.5;
-
-bool Fail(const std::string& message, std::string* error) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 std::string Format(const char* format, double value) {
   char buffer[64];
@@ -59,14 +55,14 @@ const TrajectorySample* NearestTruth(const std::vector<TrajectorySample>& truth,
     best = &*(it - 1);
   }
   if (best == nullptr || std::abs(best->t_s - t_s) > kMaxTruthGap_s) {
-    Fail("no ground-truth pose within " + Format("%.1f", kMaxTruthGap_s) +
+    Fail(error,
+         "no ground-truth pose within " + Format("%.1f", kMaxTruthGap_s) +
              " s of the " + what + " (t = " + Format("%.2f", t_s) +
              " s; the truth covers " +
              (truth.empty() ? std::string("nothing")
                             : Format("%.2f", truth.front().t_s) + ".." +
                                   Format("%.2f", truth.back().t_s) + " s") +
-             ")",
-         error);
+             ")");
     return nullptr;
   }
   return best;
@@ -106,11 +102,11 @@ bool CompleteRun(const ImportConfig& config,
   const std::string label = RunLabel(index, *row);
   if (config.type == ExperimentType::kUmbmark) {
     if (std::abs(row->turn_rad) < M_PI || std::abs(row->turn_rad) > 3 * M_PI) {
-      return Fail(label + ": turns " +
+      return Fail(error,
+                  label + ": turns " +
                       Format("%.0f", row->turn_rad * 180 / M_PI) +
                       " deg by the nominal odometry; a UMBmark square turns "
-                      "+-360 (check the wheel joints and runs.rest_s)",
-                  error);
+                      "+-360 (check the wheel joints and runs.rest_s)");
     }
     run->direction = row->turn_rad < 0.0 ? Direction::kCw : Direction::kCcw;
     row->direction = run->direction;
@@ -140,7 +136,7 @@ bool CompleteRun(const ImportConfig& config,
                            row->start_s,
                            row->end_s,
                            &run->ground_truth)) {
-      return Fail(label + ": fewer than two ground-truth poses", error);
+      return Fail(error, label + ": fewer than two ground-truth poses");
     }
   }
   row->has_end = run->has_end;
@@ -203,9 +199,9 @@ bool ReadMeasuredEnds(const std::string& path,
     return false;
   }
   if (columns[0] < 0 || columns[1] < 0 || columns[2] < 0 || !unknown.empty()) {
-    return Fail(CsvHeaderMismatch(table, {"run", "x_m", "y_m"}) +
-                    " (columns in any order; optional yaw_rad)",
-                error);
+    return Fail(error,
+                CsvHeaderMismatch(table, {"run", "x_m", "y_m"}) +
+                    " (columns in any order; optional yaw_rad)");
   }
   ends->clear();
   for (const CsvRow& row : table.rows) {
@@ -223,15 +219,15 @@ bool ReadMeasuredEnds(const std::string& path,
     }
     if (run != int64_t(ends->size()) + 1) {
       return Fail(
+          error,
           CsvLocation(table, row) + "run: expected " +
               std::to_string(ends->size() + 1) +
               " (runs are numbered 1, 2, ... in recording order), got " +
-              std::to_string(run),
-          error);
+              std::to_string(run));
     }
     ends->push_back(end);
   }
-  if (ends->empty()) return Fail(path + ": no rows", error);
+  if (ends->empty()) return Fail(error, path + ": no rows");
   return true;
 }
 
@@ -277,19 +273,19 @@ bool AssembleDataset(const ImportConfig& config,
   }
   if (out.runs.empty()) {
     return Fail(
+        error,
         "no run found: " + std::to_string(log.size()) + " wheel samples over " +
             Format("%.1f", log.empty() ? 0.0 : log.back().t_s - log[0].t_s) +
             " s, no motion between rests of at least " +
             Format("%g", config.runs.min_distance_m) +
-            " m (runs.min_distance_m)",
-        error);
+            " m (runs.min_distance_m)");
   }
   if (ends != nullptr && ends->size() != out.runs.size()) {
-    return Fail(config.runs.ends_file + ": " + std::to_string(ends->size()) +
+    return Fail(error,
+                config.runs.ends_file + ": " + std::to_string(ends->size()) +
                     " measured ends for " + std::to_string(out.runs.size()) +
                     " runs found in the recording (odocal import --dry_run "
-                    "shows them)",
-                error);
+                    "shows them)");
   }
   for (size_t i = 0; i < out.runs.size(); ++i) {
     if (!CompleteRun(
