@@ -1,7 +1,5 @@
 // odocal batch under interruption and restart (issue 12.2) and its progress
 // lines (issue 17.4), through the real binary.
-#include <dirent.h>
-
 #include <fstream>
 #include <string>
 #include <vector>
@@ -12,18 +10,6 @@
 
 namespace odocal::testing {
 namespace {
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (dirent* entry = ::readdir(d)) {
-      const std::string name = entry->d_name;
-      if (name != "." && name != "..") names.push_back(name);
-    }
-    ::closedir(d);
-  }
-  return names;
-}
 
 class BatchResumeTest : public ::testing::Test {
  protected:

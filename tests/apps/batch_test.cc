@@ -1,8 +1,6 @@
 // `odocal batch` through the real binary: every line must be what
 // `odocal calibrate --json` writes for the same dataset (compacted to one
 // line), in input order whatever --jobs; failures are isolated (exit 4).
-#include <dirent.h>
-
 #include <algorithm>
 #include <fstream>
 #include <string>
@@ -66,18 +64,6 @@ std::vector<std::string> Lines(const std::string& text) {
     begin = end + 1;
   }
   return lines;
-}
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (dirent* entry = ::readdir(d)) {
-      const std::string name = entry->d_name;
-      if (name != "." && name != "..") names.push_back(name);
-    }
-    ::closedir(d);
-  }
-  return names;
 }
 
 class BatchTest : public ::testing::Test {

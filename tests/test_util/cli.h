@@ -3,6 +3,7 @@
 #define ODOCAL_TESTS_TEST_UTIL_CLI_H_
 
 #include <string>
+#include <vector>
 
 namespace odocal::testing {
 
@@ -21,6 +22,9 @@ std::string MakeTempDir(const std::string& tag);
 // The whole content of a file ("" when it cannot be read).
 std::string ReadFile(const std::string& path);
 bool FileExists(const std::string& path);
+// The names in 'dir' without "." and "..", in readdir order ({} when it
+// cannot be read).
+std::vector<std::string> ListDir(const std::string& dir);
 
 // Single-quotes 'text' for the shell.
 std::string ShellQuote(const std::string& text);
