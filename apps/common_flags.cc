@@ -104,21 +104,11 @@ odocal::LoadOptions LoadOptionsFromFlags() {
 }
 
 std::vector<std::string> MethodFlagNames() {
-  return {"methods",
-          "loss",
-          "loss_scale_m",
-          "max_iterations",
-          "start",
-          "e_b_min",
-          "e_b_max",
-          "e_d_min",
-          "e_d_max",
-          "e_s_min",
-          "e_s_max",
-          "segment_distance_m",
-          "segment_turn_rad",
-          "estimate_marker_offset",
-          "v"};
+  std::vector<std::string> names = {"methods"};
+  const std::vector<std::string>& refinement = RefinementOptionNames();
+  names.insert(names.end(), refinement.begin(), refinement.end());
+  names.push_back("v");
+  return names;
 }
 
 std::vector<std::string> RobotFlagNames() {

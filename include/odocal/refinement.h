@@ -26,6 +26,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "Eigen/Core"
 #include "ceres/types.h"
@@ -132,6 +133,13 @@ struct RefinementOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// The names by which the front ends set RefinementOptions: the flags of
+// `odocal calibrate` and `batch`, and the keywords of the Python package's
+// calibrate() (loss, loss_scale_m, max_iterations, start, the box bounds
+// e_b_min ... e_s_max, segment_distance_m, segment_turn_rad,
+// estimate_marker_offset).
+const std::vector<std::string>& RefinementOptionNames();
 
 // A second local minimum of the cost over the box.
 struct RefinementMinimum {

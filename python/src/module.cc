@@ -2,6 +2,7 @@
 // Errors follow the CLI: what exits 2 raises UsageError, 3 InputError and 4
 // EstimationError, with the one-line message the CLI prints after "odocal: ".
 // Every call that loads, solves or simulates releases the GIL.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -12,6 +13,7 @@
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
 #include "odocal/methods.h"
+#include "odocal/refinement.h"
 #include "odocal/simulation.h"
 #include "odocal/version.h"
 #include "pybind11/stl.h"
@@ -41,29 +43,14 @@ void TakeOption(const py::dict& kwargs, const char* name, T* value) {
   }
 }
 
-constexpr const char* kRefinementKeys[] = {"loss",
-                                           "loss_scale_m",
-                                           "max_iterations",
-                                           "start",
-                                           "e_b_min",
-                                           "e_b_max",
-                                           "e_d_min",
-                                           "e_d_max",
-                                           "e_s_min",
-                                           "e_s_max",
-                                           "segment_distance_m",
-                                           "segment_turn_rad",
-                                           "estimate_marker_offset"};
-
 void CheckKeys(const py::dict& kwargs) {
   for (const auto& item : kwargs) {
     const std::string key = py::str(item.first);
-    bool known = false;
-    for (const char* name : kRefinementKeys) known = known || key == name;
-    if (!known) {
+    const std::vector<std::string>& known = RefinementOptionNames();
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
       std::string names;
-      for (const char* name : kRefinementKeys) {
-        names += (names.empty() ? "" : ", ") + std::string(name);
+      for (const std::string& name : known) {
+        names += (names.empty() ? "" : ", ") + name;
       }
       RaiseUsage("unknown option \"" + key +
                  "\" (refinement options: " + names + ")");

@@ -288,6 +288,23 @@ bool ParseStartStrategy(const std::string& name, StartStrategy* strategy) {
   return true;
 }
 
+const std::vector<std::string>& RefinementOptionNames() {
+  static const std::vector<std::string> names = {"loss",
+                                                 "loss_scale_m",
+                                                 "max_iterations",
+                                                 "start",
+                                                 "e_b_min",
+                                                 "e_b_max",
+                                                 "e_d_min",
+                                                 "e_d_max",
+                                                 "e_s_min",
+                                                 "e_s_max",
+                                                 "segment_distance_m",
+                                                 "segment_turn_rad",
+                                                 "estimate_marker_offset"};
+  return names;
+}
+
 bool RefinementOptions::IsValid(std::string* error) const {
   const auto fail = [error](const std::string& message) {
     if (error != nullptr) *error = message;
