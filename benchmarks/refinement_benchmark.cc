@@ -156,15 +156,17 @@ BENCHMARK(BM_RefineJittered)
     ->Unit(benchmark::kMicrosecond);
 
 // One pass over one jittered 864-sample run (items = samples): kind 0 the
-// plain double pass (the grid screen), 1 the analytic Jacobian
-// (IntegrateWithJacobian, the solves), 2 the same Jacobian by autodiff
-// (Jet<3>, the pass the solves used before).
+// plain double pass of the template, 1 the analytic Jacobian as the solves
+// run it (IntegrateWithJacobian on the log indexed once: one sin/cos per
+// distinct increment), 2 the same Jacobian by autodiff (Jet<3>, the pass
+// the solves used before issue 18).
 void BM_PassOverOneRun(benchmark::State& state) {
   using odocal::internal::CountIncrement;
   odocal::Dataset dataset = Square(4.0, kPaperErrors, 5, 0.293, 1);
   JitterReadings(&dataset, kJitterSeed);
   const std::vector<CountIncrement> log =
       odocal::internal::IncrementsFromLog(dataset.runs.front().encoders);
+  const odocal::internal::IndexedLog indexed = odocal::internal::IndexLog(log);
   const odocal::RobotParams nominal = dataset.robot;
   const double errors[odocal::kNumErrorParams] = {0.99, 1.01, 1.0};
   using Jet = odocal::internal::SegmentPrediction::Jet;
@@ -178,7 +180,7 @@ void BM_PassOverOneRun(benchmark::State& state) {
           odocal::internal::IntegrateIncrements(log, scales));
     } else if (state.range(0) == 1) {
       benchmark::DoNotOptimize(
-          odocal::internal::IntegrateWithJacobian(log, nominal, errors));
+          odocal::internal::IntegrateWithJacobian(indexed, nominal, errors));
     } else {
       benchmark::DoNotOptimize(
           odocal::internal::IntegrateIncrements(log, jet_scales));

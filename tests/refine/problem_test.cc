@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,55 @@ TEST(RefinementProblem, JacobianFailsWhereTheHeadingsOverflow) {
   // A wheelbase of 1e-200 m: d yaw / d E_b ~ 1e400 overflows.
   Eigen::MatrixXd jacobian;
   EXPECT_FALSE(problem.EvaluateJacobian(&jacobian));
+}
+
+// The square with every reading after the first jittered by -1, 0 or +1
+// count per wheel (real logs: nothing merges).
+Dataset JitteredSquare() {
+  Dataset dataset = NoisySquare();
+  std::mt19937 rng(18);
+  std::uniform_int_distribution<int> jitter(-1, 1);
+  for (DatasetRun& run : dataset.runs) {
+    for (size_t i = 1; i < run.encoders.size(); ++i) {
+      run.encoders[i].left_ticks += jitter(rng);
+      run.encoders[i].right_ticks += jitter(rng);
+    }
+  }
+  return dataset;
+}
+
+TEST(SolveFrom, StopsWithinTheDocumentedDistanceOfCeresOwnOptimum) {
+  const Dataset dataset = JitteredSquare();
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  const ceres::Solver::Options solver = SolverOptions(RefinementOptions());
+  const double start[kNumErrorParams] = {1.0, 1.0, 1.0};
+  double params[kNumErrorParams];
+  RefinementProblem problem(terms,
+                            InitialWeights(dataset, terms),
+                            LossSpec(),
+                            dataset.robot,
+                            ParameterBox(),
+                            params);
+  // The reference: Ceres alone, to its own tolerances (parameter 1e-12).
+  std::copy(start, start + kNumErrorParams, params);
+  ceres::Solver::Summary reference;
+  ceres::Solve(solver, problem.problem(), &reference);
+  ASSERT_EQ(reference.termination_type, ceres::CONVERGENCE);
+  const std::vector<double> optimum(params, params + kNumErrorParams);
+  const Minimum minimum = SolveFrom(start, solver, 0, &problem);
+  EXPECT_EQ(minimum.termination, ceres::CONVERGENCE) << minimum.message;
+  // The rule, not Ceres, stopped it (Ceres went on rejecting steps).
+  EXPECT_NE(minimum.message.find("estimated distance"), std::string::npos)
+      << minimum.message;
+  // The rule stops within 1e-9 |x| of the optimum (|x| = sqrt(3) here);
+  // Ceres' own answer is within ~1e-11 of it (its rejected rounding-level
+  // steps), hence 2e-9 in all.
+  for (int i = 0; i < kNumErrorParams; ++i) {
+    EXPECT_NEAR(minimum.params[i], optimum[size_t(i)], 2e-9) << i;
+  }
+  EXPECT_LE(minimum.cost, reference.final_cost * (1.0 + 1e-13));
+  EXPECT_LE(minimum.iterations, int(reference.iterations.size()) - 1);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "odocal/refine/segment_predictions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -84,6 +85,78 @@ TEST(IntegrateWithJacobian, MatchesTheJetTemplateOnRandomInputs) {
       }
     }
   }
+}
+
+// A log of a constant speed with +-1 count of reading jitter: increments
+// of 420..428 counts, so at most 9 x 9 distinct ones among 3000 samples,
+// and a turn in place; the solves' indexed passes read each one's step
+// quantities from a table.
+std::vector<CountIncrement> JitteredLog(std::mt19937* rng) {
+  std::uniform_int_distribution<int> jitter(-4, 4);
+  std::vector<CountIncrement> log;
+  for (int i = 0; i < 3000; ++i) {
+    const double c = i < 2500 ? 424.0 : 300.0;
+    log.push_back({(i < 2500 ? c : -c) + jitter(*rng), c + jitter(*rng)});
+  }
+  return log;
+}
+
+TEST(IndexLog, MapsEverySampleToItsDistinctIncrement) {
+  std::mt19937 rng(3);
+  const std::vector<CountIncrement> log = JitteredLog(&rng);
+  const IndexedLog indexed = IndexLog(log);
+  ASSERT_EQ(indexed.of_sample.size(), log.size());
+  EXPECT_LE(indexed.distinct.size(), 2u * 81u);
+  for (size_t i = 0; i < log.size(); ++i) {
+    const CountIncrement& d = indexed.distinct[indexed.of_sample[i]];
+    EXPECT_EQ(d.left, log[i].left);
+    EXPECT_EQ(d.right, log[i].right);
+  }
+  for (size_t a = 0; a < indexed.distinct.size(); ++a) {
+    for (size_t b = a + 1; b < indexed.distinct.size(); ++b) {
+      EXPECT_FALSE(indexed.distinct[a].left == indexed.distinct[b].left &&
+                   indexed.distinct[a].right == indexed.distinct[b].right);
+    }
+  }
+}
+
+TEST(IntegrateWithJacobian, IndexedPassesEqualTheTemplateOnARepetitiveLog) {
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(4);
+  const std::vector<CountIncrement> log = JitteredLog(&rng);
+  const double errors[kNumErrorParams] = {0.97, 1.02, 1.01};
+  const WheelScales<double> scales = WheelScalesFromErrors(
+      nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
+  const Pose2T<double> value = IntegrateIncrements(log, scales);
+  const Pose2T<Jet> analytic = IntegrateWithJacobian(log, nominal, errors);
+  // The table holds what each step would compute: equal to the bit.
+  EXPECT_EQ(analytic.x_m.a, value.x_m);
+  EXPECT_EQ(analytic.y_m.a, value.y_m);
+  EXPECT_EQ(analytic.yaw_rad.a, value.yaw_rad);
+  const Pose2T<Jet> autodiff = IntegrateIncrements(
+      log,
+      WheelScalesFromErrors(nominal,
+                            Jet(errors[kWheelbaseRatio], kWheelbaseRatio),
+                            Jet(errors[kDiameterRatio], kDiameterRatio),
+                            Jet(errors[kScale], kScale)));
+  // As MatchesTheJetTemplateOnRandomInputs (3000 steps: 1e-10).
+  for (int j = 0; j < kNumErrorParams; ++j) {
+    EXPECT_NEAR(analytic.x_m.v[j],
+                autodiff.x_m.v[j],
+                1e-10 * std::max(1.0, std::abs(autodiff.x_m.v[j])));
+    EXPECT_NEAR(analytic.y_m.v[j],
+                autodiff.y_m.v[j],
+                1e-10 * std::max(1.0, std::abs(autodiff.y_m.v[j])));
+  }
+  // The value-only pass of the grid screen: the same steps, to the bit.
+  const auto shared = std::make_shared<const std::vector<CountIncrement>>(log);
+  SegmentPredictions predictions({shared}, nominal, errors);
+  std::vector<Pose2T<double>> poses;
+  predictions.IntegrateValues(errors, &poses);
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_EQ(poses[0].x_m, value.x_m);
+  EXPECT_EQ(poses[0].y_m, value.y_m);
+  EXPECT_EQ(poses[0].yaw_rad, value.yaw_rad);
 }
 
 TEST(IntegrateWithJacobian, MatchesCentralDifferencesOfTheDoublePass) {

@@ -47,6 +47,10 @@ inline bool SameCurvature(const CountIncrement& a, const CountIncrement& b) {
   constexpr double kExactLimit = 67108864.0;  // 2^26.
   if (a.left == 0.0 && a.right == 0.0) return true;
   if (b.left == 0.0 && b.right == 0.0) return true;
+  // Unequal products are never parallel when they are exact, and "not
+  // mergeable" when they are not: the cheap test first (most samples of a
+  // jittered log end here).
+  if (a.left * b.right != a.right * b.left) return false;
   if (std::abs(a.left) >= kExactLimit || std::abs(a.right) >= kExactLimit ||
       std::abs(b.left) >= kExactLimit || std::abs(b.right) >= kExactLimit) {
     return false;
@@ -55,7 +59,6 @@ inline bool SameCurvature(const CountIncrement& a, const CountIncrement& b) {
       b.left != std::floor(b.left) || b.right != std::floor(b.right)) {
     return false;  // Fractional (interpolated) counts: not provably exact.
   }
-  if (a.left * b.right != a.right * b.left) return false;
   // Parallel; same direction when the dot product is positive.
   return a.left * b.left + a.right * b.right > 0.0;
 }

@@ -104,11 +104,11 @@ ArcState<T> MakeArcState(const Pose2T<T>& pose) {
   return state;
 }
 
-// The quantities of one exact-arc step from 'state': what StepArcState
-// applies, and what an analytic Jacobian of the step needs (d sinc, the mid
-// heading).
+// The quantities of one exact-arc step that depend on the wheel arcs alone,
+// not on the heading: samples with equal arcs share them (one sin/cos pair
+// per distinct increment of a log, segment_predictions.h).
 template <typename T>
-struct ArcStep {
+struct ArcIncrement {
   T ds_m;        // (d_R + d_L) / 2.
   T dtheta_rad;  // (d_R - d_L) / b.
   T half_rad;    // dtheta / 2.
@@ -116,25 +116,45 @@ struct ArcStep {
   T cos_half;
   T sinc_half;  // sinc(half).
   T chord_m;    // ds sinc(half): the chord of the arc.
-  T cos_mid;    // cos, sin of the mid heading theta + half.
+};
+
+template <typename T>
+ArcIncrement<T> MakeArcIncrement(const T& d_left_m,
+                                 const T& d_right_m,
+                                 const T& wheelbase_m) {
+  ArcIncrement<T> inc;
+  inc.ds_m = T(0.5) * (d_right_m + d_left_m);
+  inc.dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
+  inc.half_rad = T(0.5) * inc.dtheta_rad;
+  SinCos(inc.half_rad, &inc.sin_half, &inc.cos_half);
+  inc.sinc_half = SincFromSin(inc.half_rad, inc.sin_half);
+  inc.chord_m = inc.ds_m * inc.sinc_half;
+  return inc;
+}
+
+// One exact-arc step from 'state': its increment and the mid heading, what
+// AdvanceArcState applies, and what an analytic Jacobian of the step needs.
+template <typename T>
+struct ArcStep : ArcIncrement<T> {
+  T cos_mid;  // cos, sin of the mid heading theta + half.
   T sin_mid;
 };
+
+template <typename T>
+ArcStep<T> MakeArcStep(const ArcIncrement<T>& inc, const ArcState<T>& state) {
+  ArcStep<T> step;
+  static_cast<ArcIncrement<T>&>(step) = inc;
+  step.cos_mid = state.cos_yaw * inc.cos_half - state.sin_yaw * inc.sin_half;
+  step.sin_mid = state.sin_yaw * inc.cos_half + state.cos_yaw * inc.sin_half;
+  return step;
+}
 
 template <typename T>
 ArcStep<T> MakeArcStep(const T& d_left_m,
                        const T& d_right_m,
                        const T& wheelbase_m,
                        const ArcState<T>& state) {
-  ArcStep<T> step;
-  step.ds_m = T(0.5) * (d_right_m + d_left_m);
-  step.dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
-  step.half_rad = T(0.5) * step.dtheta_rad;
-  SinCos(step.half_rad, &step.sin_half, &step.cos_half);
-  step.sinc_half = SincFromSin(step.half_rad, step.sin_half);
-  step.chord_m = step.ds_m * step.sinc_half;
-  step.cos_mid = state.cos_yaw * step.cos_half - state.sin_yaw * step.sin_half;
-  step.sin_mid = state.sin_yaw * step.cos_half + state.cos_yaw * step.sin_half;
-  return step;
+  return MakeArcStep(MakeArcIncrement(d_left_m, d_right_m, wheelbase_m), state);
 }
 
 // Moves 'state' along 'step' (made from the same state by MakeArcStep).

@@ -6,5 +6,6 @@ target_sources(odocal PRIVATE
   refinement.cc
   segment_predictions.cc
   segmentation.cc
+  stopping_rule.cc
   terms.cc
   validation.cc)

@@ -8,6 +8,7 @@
 #include "glog/logging.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/refine/residuals/segment_pose_residual.h"
+#include "odocal/refine/stopping_rule.h"
 
 namespace odocal::internal {
 namespace {
@@ -311,8 +312,17 @@ Minimum SolveFrom(const double* start,
   double* params = problem->params();
   std::copy(start, start + kNumErrorParams, params);
   std::fill_n(problem->marker_offset(), kNumMarkerOffsetParams, 0.0);
+  double x_norm = 0.0;
+  for (int i = 0; i < kNumErrorParams; ++i) x_norm += start[i] * start[i];
+  StoppingRule rule(std::sqrt(x_norm), solver.parameter_tolerance);
+  ceres::Solver::Options options = solver;
+  options.callbacks.push_back(&rule);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, problem->problem(), &summary);
+  ceres::Solve(options, problem->problem(), &summary);
+  if (rule.stopped()) {
+    summary.termination_type = ceres::CONVERGENCE;
+    summary.message = rule.message();
+  }
   if (verbosity >= 2) {
     VLOG(2) << summary.FullReport();
   } else if (verbosity >= 1) {

@@ -160,11 +160,12 @@ void SolveTerms(const Dataset& dataset,
     NotUsable(reason, "not solved", out);
     return;
   }
-  std::copy(state.given, state.given + kNumErrorParams, state.params);
-  std::fill_n(
-      state.problem->marker_offset(), internal::kNumMarkerOffsetParams, 0.0);
   // Not evaluable at the start: the solve from it failed and says so.
-  if (!state.problem->EvaluateCost(&out->initial_cost)) out->initial_cost = 0.0;
+  // (ScreenCost is EvaluateCost's cost at a zero marker offset, without
+  // Ceres and its Jacobian pass.)
+  if (!state.problem->ScreenCost(state.given, &out->initial_cost)) {
+    out->initial_cost = 0.0;
+  }
   out->num_starts = 1;
   if (options.start_strategy == StartStrategy::kGlobal) {
     const internal::GridScreening grid = internal::ScreenGrid(&state);

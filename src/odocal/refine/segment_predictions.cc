@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "glog/logging.h"
@@ -27,18 +28,39 @@ struct PoseDerivative {
   double yaw = 0.0;
 };
 
-// Advances 'd' by one step whose ds and half-turn move with E by d_ds, d_half.
+// Advances 'd' by one step whose chord and half-turn move with E by d_chord,
+// d_half.
 void StepDerivative(const ArcStep<double>& step,
-                    double d_ds,
+                    double d_chord,
                     double d_half,
                     PoseDerivative* d) {
-  const double d_sinc =
-      SincDerivative(step.half_rad, step.cos_half, step.sinc_half);
-  const double d_chord = d_ds * step.sinc_half + step.ds_m * d_sinc * d_half;
   const double chord_d_mid = step.chord_m * (d->yaw + d_half);
   d->x += d_chord * step.cos_mid - chord_d_mid * step.sin_mid;
   d->y += d_chord * step.sin_mid + chord_d_mid * step.cos_mid;
   d->yaw += 2.0 * d_half;
+}
+
+// A distinct increment's step quantities and how its chord and half-turn
+// move with E_b and E_d (d ds / dE_b = 0).
+struct JacobianIncrement {
+  ArcIncrement<double> arc;
+  double d_chord_b, d_half_b;
+  double d_chord_d, d_half_d;
+};
+
+uint64_t Bits(double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  return bits;
+}
+
+// A 64-bit mix (the MurmurHash3 finaliser) of an increment's bit patterns.
+uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits) {
+  uint64_t h = left_bits ^ (right_bits * 0x9e3779b97f4a7c15ULL);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  return h;
 }
 
 // The screen merges at most this many samples into one arc.
@@ -88,6 +110,15 @@ double ArcBoundFactor(const CountIncrement* inc, size_t n) {
   return factor;
 }
 
+std::vector<IndexedLog> IndexAll(const std::vector<IncrementsPtr>& logs) {
+  std::vector<IndexedLog> indexed;
+  for (const IncrementsPtr& log : logs) {
+    CHECK(log != nullptr);
+    indexed.push_back(IndexLog(*log));
+  }
+  return indexed;
+}
+
 }  // namespace
 
 ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
@@ -126,10 +157,36 @@ double ScreenBoundScale(const RobotParams& nominal, const double* errors) {
          scales.wheelbase_m * std::max(e_d, 1.0 / e_d);
 }
 
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
-    const std::vector<CountIncrement>& increments,
-    const RobotParams& nominal,
-    const double* errors) {
+IndexedLog IndexLog(const std::vector<CountIncrement>& increments) {
+  IndexedLog log;
+  log.of_sample.resize(increments.size());
+  // Open addressing on the bit patterns, at most half full: equal bits are
+  // equal steps (the same template arithmetic on the same inputs).
+  constexpr uint32_t kEmpty = ~uint32_t(0);
+  size_t capacity = 16;
+  while (capacity < 2 * increments.size()) capacity *= 2;
+  std::vector<uint32_t> slots(capacity, kEmpty);
+  for (size_t i = 0; i < increments.size(); ++i) {
+    const uint64_t left = Bits(increments[i].left);
+    const uint64_t right = Bits(increments[i].right);
+    size_t slot = HashIncrement(left, right) & (capacity - 1);
+    while (slots[slot] != kEmpty &&
+           !(Bits(log.distinct[slots[slot]].left) == left &&
+             Bits(log.distinct[slots[slot]].right) == right)) {
+      slot = (slot + 1) & (capacity - 1);
+    }
+    if (slots[slot] == kEmpty) {
+      slots[slot] = uint32_t(log.distinct.size());
+      log.distinct.push_back(increments[i]);
+    }
+    log.of_sample[i] = slots[slot];
+  }
+  return log;
+}
+
+Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(const IndexedLog& log,
+                                                     const RobotParams& nominal,
+                                                     const double* errors) {
   const double e_b = errors[kWheelbaseRatio];
   const double e_d = errors[kDiameterRatio];
   const double e_s = errors[kScale];
@@ -139,21 +196,33 @@ Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
   const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
   const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
   const double half_d_per_count = 0.5 / scales.wheelbase_m;
-  ArcState<double> state = MakeArcState(Pose2T<double>());
-  PoseDerivative by_b, by_d;
-  for (const CountIncrement& inc : increments) {
-    const ArcStep<double> step =
-        MakeArcStep(scales.left_m_per_count * inc.left,
-                    scales.right_m_per_count * inc.right,
-                    scales.wheelbase_m,
-                    state);
-    StepDerivative(step, 0.0, -step.half_rad / e_b, &by_b);
+  std::vector<JacobianIncrement> table(log.distinct.size());
+  for (size_t k = 0; k < table.size(); ++k) {
+    const CountIncrement& inc = log.distinct[k];
+    JacobianIncrement& entry = table[k];
+    entry.arc = MakeArcIncrement(scales.left_m_per_count * inc.left,
+                                 scales.right_m_per_count * inc.right,
+                                 scales.wheelbase_m);
+    const ArcIncrement<double>& arc = entry.arc;
+    const double d_sinc =
+        SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
+    // d chord = d ds sinc(h) + ds sinc'(h) d h.
+    entry.d_half_b = -arc.half_rad / e_b;
+    entry.d_chord_b = arc.ds_m * d_sinc * entry.d_half_b;
     const double right_d = d_right_d * inc.right;
     const double left_d = d_left_d * inc.left;
-    StepDerivative(step,
-                   0.5 * (right_d + left_d),
-                   half_d_per_count * (right_d - left_d),
-                   &by_d);
+    const double d_ds_d = 0.5 * (right_d + left_d);
+    entry.d_half_d = half_d_per_count * (right_d - left_d);
+    entry.d_chord_d =
+        d_ds_d * arc.sinc_half + arc.ds_m * d_sinc * entry.d_half_d;
+  }
+  ArcState<double> state = MakeArcState(Pose2T<double>());
+  PoseDerivative by_b, by_d;
+  for (const uint32_t k : log.of_sample) {
+    const JacobianIncrement& inc = table[k];
+    const ArcStep<double> step = MakeArcStep(inc.arc, state);
+    StepDerivative(step, inc.d_chord_b, inc.d_half_b, &by_b);
+    StepDerivative(step, inc.d_chord_d, inc.d_half_d, &by_d);
     AdvanceArcState(step, &state);
   }
   using Jet = SegmentPrediction::Jet;
@@ -172,15 +241,22 @@ Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
           with_derivatives(pose.yaw_rad, by_b.yaw, by_d.yaw, 0.0)};
 }
 
+Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
+    const std::vector<CountIncrement>& increments,
+    const RobotParams& nominal,
+    const double* errors) {
+  return IntegrateWithJacobian(IndexLog(increments), nominal, errors);
+}
+
 SegmentPredictions::SegmentPredictions(std::vector<IncrementsPtr> logs,
                                        const RobotParams& nominal,
                                        const double* errors)
     : logs_(std::move(logs)),
       nominal_(nominal),
+      indexed_(IndexAll(logs_)),
       errors_(errors),
       predictions_(logs_.size()) {
   CHECK(errors_ != nullptr);
-  for (const IncrementsPtr& log : logs_) CHECK(log != nullptr);
 }
 
 void SegmentPredictions::PrepareForEvaluation(bool /*evaluate_jacobians*/,
@@ -195,7 +271,7 @@ void SegmentPredictions::PrepareForEvaluation(bool /*evaluate_jacobians*/,
   std::copy(errors_, errors_ + kNumErrorParams, last_errors_);
   for (size_t i = 0; i < logs_.size(); ++i) {
     predictions_[i].T_b0_b1 =
-        IntegrateWithJacobian(*logs_[i], nominal_, errors_);
+        IntegrateWithJacobian(indexed_[i], nominal_, errors_);
   }
   has_value_ = true;
   ++num_passes_;
@@ -209,8 +285,22 @@ void SegmentPredictions::IntegrateValues(
                             errors[kDiameterRatio],
                             errors[kScale]);
   poses->resize(logs_.size());
+  std::vector<ArcIncrement<double>> table;
   for (size_t i = 0; i < logs_.size(); ++i) {
-    (*poses)[i] = IntegrateIncrements(*logs_[i], scales);
+    const IndexedLog& log = indexed_[i];
+    table.resize(log.distinct.size());
+    for (size_t k = 0; k < table.size(); ++k) {
+      table[k] =
+          MakeArcIncrement(scales.left_m_per_count * log.distinct[k].left,
+                           scales.right_m_per_count * log.distinct[k].right,
+                           scales.wheelbase_m);
+    }
+    // IntegrateIncrements' steps, the increments' parts looked up.
+    ArcState<double> state = MakeArcState(Pose2T<double>());
+    for (const uint32_t k : log.of_sample) {
+      AdvanceArcState(MakeArcStep(table[k], state), &state);
+    }
+    (*poses)[i] = state.pose;
   }
 }
 

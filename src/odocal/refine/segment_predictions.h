@@ -26,6 +26,7 @@
 #ifndef ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 #define ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -38,10 +39,26 @@ namespace odocal::internal {
 
 using IncrementsPtr = std::shared_ptr<const std::vector<CountIncrement>>;
 
+// A log with its distinct count increments and, per sample, which one it
+// is. The quantities of a step that depend on the increment alone (its sin/cos
+// pair, sinc, and their derivatives: ArcIncrement) are then made once per
+// distinct increment and pass: a jittered 864-sample run of the benchmark
+// square has ~60 distinct increments, a log with none repeated has n.
+struct IndexedLog {
+  std::vector<CountIncrement> distinct;
+  std::vector<uint32_t> of_sample;  // increments[i] == distinct[of_sample[i]].
+};
+
+IndexedLog IndexLog(const std::vector<CountIncrement>& increments);
+
 // IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
 // from the origin, the value in .a (equal to the double pass to the last
 // bit: the same template steps) and d/d[E_b, E_d, E_s] in .v (analytic).
 // errors: [E_b, E_d, E_s] (types.h layout), all > 0.
+Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(const IndexedLog& log,
+                                                     const RobotParams& nominal,
+                                                     const double* errors);
+// The same for a log not yet indexed (indexes it first).
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
     const RobotParams& nominal,
@@ -78,10 +95,11 @@ class SegmentPredictions : public ceres::EvaluationCallback {
                      const double* errors);
 
   // Integrates every log at the current point, always with the Jacobian
-  // (IntegrateWithJacobian costs ~1.2 plain passes: Ceres asks for the
-  // Jacobian at an accepted step after evaluating its cost, and then gets it
-  // without a second pass). The point last integrated (the same parameter
-  // values) is not integrated again.
+  // (the indexed IntegrateWithJacobian costs less than a plain template
+  // pass on a jittered log: Ceres asks for the Jacobian at an accepted step
+  // after evaluating its cost, and then gets it without a second pass). The
+  // point last integrated (the same parameter values) is not integrated
+  // again.
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
 
@@ -89,8 +107,9 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   const SegmentPrediction* prediction(int log) const;
 
   // The cheap pass: every log integrated at 'errors' in double, values only
-  // (no derivatives, no Ceres; the global start's grid screen). Does not
-  // touch the predictions.
+  // (no derivatives, no Ceres; the global start's grid screen), through the
+  // indexed logs: equal to IntegrateIncrements to the bit. Does not touch
+  // the predictions.
   void IntegrateValues(const double* errors,
                        std::vector<Pose2T<double>>* poses) const;
 
@@ -108,6 +127,7 @@ class SegmentPredictions : public ceres::EvaluationCallback {
  private:
   const std::vector<IncrementsPtr> logs_;
   const RobotParams nominal_;
+  const std::vector<IndexedLog> indexed_;  // Of logs_, for the solves.
   const double* const errors_;
   std::vector<SegmentPrediction> predictions_;
   std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
