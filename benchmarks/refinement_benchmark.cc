@@ -21,6 +21,7 @@
 // start's value-only passes. BM_Integrate (odometry_benchmark) times one
 // nominal pass over one run. docs/performance.md has the numbers.
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -166,7 +167,11 @@ void BM_PassOverOneRun(benchmark::State& state) {
   JitterReadings(&dataset, kJitterSeed);
   const std::vector<CountIncrement> log =
       odocal::internal::IncrementsFromLog(dataset.runs.front().encoders);
-  const odocal::internal::IndexedLog indexed = odocal::internal::IndexLog(log);
+  const odocal::internal::IndexedLogs indexed = odocal::internal::IndexLogs(
+      {std::make_shared<const std::vector<CountIncrement>>(log)});
+  std::vector<
+      odocal::internal::Pose2T<odocal::internal::SegmentPrediction::Jet>>
+      poses;
   const odocal::RobotParams nominal = dataset.robot;
   const double errors[odocal::kNumErrorParams] = {0.99, 1.01, 1.0};
   using Jet = odocal::internal::SegmentPrediction::Jet;
@@ -179,8 +184,8 @@ void BM_PassOverOneRun(benchmark::State& state) {
       benchmark::DoNotOptimize(
           odocal::internal::IntegrateIncrements(log, scales));
     } else if (state.range(0) == 1) {
-      benchmark::DoNotOptimize(
-          odocal::internal::IntegrateWithJacobian(indexed, nominal, errors));
+      odocal::internal::IntegrateWithJacobian(indexed, nominal, errors, &poses);
+      benchmark::DoNotOptimize(poses.data());
     } else {
       benchmark::DoNotOptimize(
           odocal::internal::IntegrateIncrements(log, jet_scales));

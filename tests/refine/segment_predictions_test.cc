@@ -101,16 +101,24 @@ std::vector<CountIncrement> JitteredLog(std::mt19937* rng) {
   return log;
 }
 
-TEST(IndexLog, MapsEverySampleToItsDistinctIncrement) {
+TEST(IndexLogs, MapsEverySampleToItsDistinctIncrement) {
   std::mt19937 rng(3);
-  const std::vector<CountIncrement> log = JitteredLog(&rng);
-  const IndexedLog indexed = IndexLog(log);
-  ASSERT_EQ(indexed.of_sample.size(), log.size());
+  const std::vector<IncrementsPtr> logs = {
+      std::make_shared<const std::vector<CountIncrement>>(JitteredLog(&rng)),
+      std::make_shared<const std::vector<CountIncrement>>(JitteredLog(&rng))};
+  const IndexedLogs indexed = IndexLogs(logs);
+  ASSERT_EQ(indexed.num_logs(), 2u);
+  // Both logs draw from the same 2 x 9 x 9 increments.
   EXPECT_LE(indexed.distinct.size(), 2u * 81u);
-  for (size_t i = 0; i < log.size(); ++i) {
-    const CountIncrement& d = indexed.distinct[indexed.of_sample[i]];
-    EXPECT_EQ(d.left, log[i].left);
-    EXPECT_EQ(d.right, log[i].right);
+  for (size_t j = 0; j < logs.size(); ++j) {
+    const std::vector<CountIncrement>& log = *logs[j];
+    ASSERT_EQ(indexed.begin[j + 1] - indexed.begin[j], log.size());
+    for (size_t i = 0; i < log.size(); ++i) {
+      const CountIncrement& d =
+          indexed.distinct[indexed.of_sample[indexed.begin[j] + i]];
+      EXPECT_EQ(d.left, log[i].left);
+      EXPECT_EQ(d.right, log[i].right);
+    }
   }
   for (size_t a = 0; a < indexed.distinct.size(); ++a) {
     for (size_t b = a + 1; b < indexed.distinct.size(); ++b) {

@@ -65,20 +65,23 @@ inline bool SameCurvature(const CountIncrement& a, const CountIncrement& b) {
 
 // Replaces every maximal run of same-curvature increments by its sum. The
 // integrated pose is unchanged for every parameter value (see the file
-// comment); zero increments disappear.
+// comment); zero increments disappear. In place: no second vector.
 inline std::vector<CountIncrement> MergeProportionalIncrements(
-    const std::vector<CountIncrement>& increments) {
-  std::vector<CountIncrement> merged;
+    std::vector<CountIncrement> increments) {
+  size_t merged = 0;  // increments[0, merged) is the merged prefix.
   for (const CountIncrement& inc : increments) {
     if (inc.left == 0.0 && inc.right == 0.0) continue;
-    if (!merged.empty() && SameCurvature(merged.back(), inc)) {
-      merged.back().left += inc.left;
-      merged.back().right += inc.right;
+    if (merged > 0 && SameCurvature(increments[merged - 1], inc)) {
+      increments[merged - 1].left += inc.left;
+      increments[merged - 1].right += inc.right;
     } else {
-      merged.push_back(inc);
+      increments[merged++] = inc;
     }
   }
-  return merged;
+  increments.resize(merged);
+  // A commanded square keeps a few increments of hundreds of samples.
+  if (increments.capacity() > 2 * merged) increments.shrink_to_fit();
+  return increments;
 }
 
 // Calls 'step(increment)' for the increments of 'log' with every maximal run

@@ -132,46 +132,42 @@ ArcIncrement<T> MakeArcIncrement(const T& d_left_m,
   return inc;
 }
 
-// One exact-arc step from 'state': its increment and the mid heading, what
-// AdvanceArcState applies, and what an analytic Jacobian of the step needs.
+// The mid heading theta + half of a step from 'state': what AdvanceArcState
+// applies, and what an analytic Jacobian of the step needs.
 template <typename T>
-struct ArcStep : ArcIncrement<T> {
-  T cos_mid;  // cos, sin of the mid heading theta + half.
+struct MidHeading {
+  T cos_mid;
   T sin_mid;
 };
 
 template <typename T>
-ArcStep<T> MakeArcStep(const ArcIncrement<T>& inc, const ArcState<T>& state) {
-  ArcStep<T> step;
-  static_cast<ArcIncrement<T>&>(step) = inc;
-  step.cos_mid = state.cos_yaw * inc.cos_half - state.sin_yaw * inc.sin_half;
-  step.sin_mid = state.sin_yaw * inc.cos_half + state.cos_yaw * inc.sin_half;
-  return step;
+MidHeading<T> MidHeadingOf(const ArcIncrement<T>& inc,
+                           const ArcState<T>& state) {
+  return {state.cos_yaw * inc.cos_half - state.sin_yaw * inc.sin_half,
+          state.sin_yaw * inc.cos_half + state.cos_yaw * inc.sin_half};
 }
 
+// Moves 'state' along 'inc', whose mid heading from it is 'mid'.
 template <typename T>
-ArcStep<T> MakeArcStep(const T& d_left_m,
-                       const T& d_right_m,
-                       const T& wheelbase_m,
-                       const ArcState<T>& state) {
-  return MakeArcStep(MakeArcIncrement(d_left_m, d_right_m, wheelbase_m), state);
-}
-
-// Moves 'state' along 'step' (made from the same state by MakeArcStep).
-template <typename T>
-void AdvanceArcState(const ArcStep<T>& step, ArcState<T>* state) {
-  state->pose.x_m += step.chord_m * step.cos_mid;
-  state->pose.y_m += step.chord_m * step.sin_mid;
-  state->pose.yaw_rad += step.dtheta_rad;
+void AdvanceArcState(const ArcIncrement<T>& inc,
+                     const MidHeading<T>& mid,
+                     ArcState<T>* state) {
+  state->pose.x_m += inc.chord_m * mid.cos_mid;
+  state->pose.y_m += inc.chord_m * mid.sin_mid;
+  state->pose.yaw_rad += inc.dtheta_rad;
   if (++state->steps_since_resync >= kArcStateResyncSteps) {
     SinCos(state->pose.yaw_rad, &state->sin_yaw, &state->cos_yaw);
     state->steps_since_resync = 0;
   } else {
-    state->cos_yaw =
-        step.cos_mid * step.cos_half - step.sin_mid * step.sin_half;
-    state->sin_yaw =
-        step.sin_mid * step.cos_half + step.cos_mid * step.sin_half;
+    state->cos_yaw = mid.cos_mid * inc.cos_half - mid.sin_mid * inc.sin_half;
+    state->sin_yaw = mid.sin_mid * inc.cos_half + mid.cos_mid * inc.sin_half;
   }
+}
+
+// Moves 'state' along 'inc' (its increment parts made once, elsewhere).
+template <typename T>
+void StepArcState(const ArcIncrement<T>& inc, ArcState<T>* state) {
+  AdvanceArcState(inc, MidHeadingOf(inc, *state), state);
 }
 
 // The exact arc of the wheel arcs d_left_m, d_right_m (CONVENTIONS §2):
@@ -181,7 +177,7 @@ void StepArcState(const T& d_left_m,
                   const T& d_right_m,
                   const T& wheelbase_m,
                   ArcState<T>* state) {
-  AdvanceArcState(MakeArcStep(d_left_m, d_right_m, wheelbase_m, *state), state);
+  StepArcState(MakeArcIncrement(d_left_m, d_right_m, wheelbase_m), state);
 }
 
 // Advances 'T_o_b' by the exact arc of the wheel arcs d_left_m, d_right_m.

@@ -72,7 +72,7 @@ double GridValue(double lo, double hi, int n, int i) {
   return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * double(i) / double(n - 1);
 }
 
-// The screen's costs: the compressed pass (ScreenCostWithBound) at every
+// The screen's costs: the compressed pass (ScreenCostsWithBound) at every
 // point, the exact value pass (ScreenCost) only where a decision needs it.
 class GridCosts {
  public:
@@ -83,16 +83,13 @@ class GridCosts {
         approx_(size_t(n_b) * n_d),
         bound_(size_t(n_b) * n_d),
         exact_(size_t(n_b) * n_d, kUnknown) {
+    std::vector<std::vector<double>> at;
     for (int i = 0; i < n_b; ++i) {
-      for (int j = 0; j < n_d; ++j) {
-        const size_t k = Index(i, j);
-        const std::vector<double> at = Point(i, j);
-        if (!state->problem->ScreenCostWithBound(
-                at.data(), &approx_[k], &bound_[k])) {
-          approx_[k] = std::numeric_limits<double>::quiet_NaN();
-        }
-      }
+      for (int j = 0; j < n_d; ++j) at.push_back(Point(i, j));  // Index(i, j).
     }
+    std::vector<const double*> points;
+    for (const std::vector<double>& point : at) points.push_back(point.data());
+    state->problem->ScreenCostsWithBound(points, &approx_, &bound_);
   }
 
   std::vector<double> Point(int i, int j) const {

@@ -32,7 +32,7 @@ struct GridScreening {
 
 // Finds the grid minima of the cost of state->problem at state->given's E_s
 // (points with a non-finite cost are skipped): the compressed pass with its
-// error bound at every point (RefinementProblem::ScreenCostWithBound), the
+// error bound at every point (RefinementProblem::ScreenCostsWithBound), the
 // exact value pass (ScreenCost) only at the points the bounds cannot decide
 // (candidate minima and their close neighbours). The minima and their costs
 // are those of the exact pass at every point.

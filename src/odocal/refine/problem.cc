@@ -167,20 +167,29 @@ bool RefinementProblem::EvaluateCost(double* cost) {
 
 bool RefinementProblem::ScreenCost(const double* at, double* cost) {
   predictions_->IntegrateValues(at, &screen_poses_);
-  *cost = ScreenCostOf(screen_poses_, nullptr, nullptr);
+  *cost = ScreenCostOf(screen_poses_.data(), nullptr, nullptr);
   return std::isfinite(*cost);
 }
 
-bool RefinementProblem::ScreenCostWithBound(const double* at,
-                                            double* cost,
-                                            double* bound) {
-  predictions_->IntegrateScreenLogs(at, &screen_poses_, &screen_bounds_m_);
-  *cost = ScreenCostOf(screen_poses_, &screen_bounds_m_, bound);
-  return std::isfinite(*cost);
+void RefinementProblem::ScreenCostsWithBound(
+    const std::vector<const double*>& points,
+    std::vector<double>* costs,
+    std::vector<double>* bounds) {
+  predictions_->IntegrateScreenLogs(points, &screen_poses_, &screen_bounds_m_);
+  const size_t num_logs = predictions_->num_logs();
+  costs->resize(points.size());
+  bounds->resize(points.size());
+  for (size_t p = 0; p < points.size(); ++p) {
+    double& cost = (*costs)[p];
+    cost = ScreenCostOf(&screen_poses_[p * num_logs],
+                        &screen_bounds_m_[p * num_logs],
+                        &(*bounds)[p]);
+    if (!std::isfinite(cost)) cost = std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
-double RefinementProblem::ScreenCostOf(const std::vector<Pose2T<double>>& poses,
-                                       const std::vector<double>* bounds_m,
+double RefinementProblem::ScreenCostOf(const Pose2T<double>* poses,
+                                       const double* bounds_m,
                                        double* bound) const {
   // Rounding of either pass, relative to a block's cost, and the distance
   // to the yaw wrap under which the bound gives up.
@@ -205,7 +214,7 @@ double RefinementProblem::ScreenCostOf(const std::vector<Pose2T<double>>& poses,
     // at all (the heading is exact): |r|^2 by 2 |r_xy| delta + delta^2, and
     // rho' <= 1 (Huber, Cauchy) passes that on to rho.
     const double delta = block.measurement.sqrt_information_position *
-                         (*bounds_m)[size_t(block.log)];
+                         bounds_m[size_t(block.log)];
     const double r_xy = std::hypot(residuals[0], residuals[1]);
     *bound += 0.5 * (2.0 * r_xy * delta + delta * delta) +
               kRoundingSlack * (1.0 + 0.5 * rho[0]);
@@ -335,6 +344,7 @@ Minimum SolveFrom(const double* start,
             problem->marker_offset() + kNumMarkerOffsetParams,
             minimum.marker_offset);
   minimum.cost = summary.final_cost;
+  minimum.initial_cost = summary.initial_cost;
   minimum.iterations = int(summary.iterations.size()) - 1;
   minimum.termination = summary.termination_type;
   minimum.message = summary.message;
@@ -370,6 +380,7 @@ bool RefinementState::Rebuild(std::string* reason) {
   problem.reset();
   problem = std::make_unique<RefinementProblem>(
       terms, weights, loss, dataset.robot, options.box, params);
+  ++num_builds;
   return true;
 }
 

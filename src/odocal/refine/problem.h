@@ -66,12 +66,16 @@ class RefinementProblem {
 
   // The grid screen's costs at 'at' (not params()), without Ceres and
   // without derivatives. ScreenCost: the cost of EvaluateCost, every log
-  // integrated once in double. ScreenCostWithBound: on the compressed logs
-  // (ScreenLog, ~10x fewer steps on jittered logs), with 'bound' >=
-  // |*cost - ScreenCost| (infinite where a yaw residual is within 1e-6 rad
-  // of its +-pi wrap). False when the cost is not finite.
+  // integrated once in double (false when it is not finite).
+  // ScreenCostsWithBound: at each of 'points', on the compressed logs
+  // (ScreenLog, ~10x fewer steps on jittered logs), with bounds[p] >=
+  // |costs[p] - ScreenCost(points[p])| (infinite where a yaw residual is
+  // within 1e-6 rad of its +-pi wrap); costs[p] is NaN where it is not
+  // finite.
   bool ScreenCost(const double* at, double* cost);
-  bool ScreenCostWithBound(const double* at, double* cost, double* bound);
+  void ScreenCostsWithBound(const std::vector<const double*>& points,
+                            std::vector<double>* costs,
+                            std::vector<double>* bounds);
 
   // Passes over every log with the Jacobian so far (one per point Ceres
   // evaluated, SegmentPredictions::num_passes).
@@ -87,10 +91,11 @@ class RefinementProblem {
 
   std::unique_ptr<SegmentPredictions> predictions_;  // Outlives problem_.
   std::vector<ScreenBlock> screen_blocks_;
-  // The cost of the blocks over 'poses'; with 'bounds_m' (each log's end
-  // position error bound) also the bound on its error in *bound.
-  double ScreenCostOf(const std::vector<Pose2T<double>>& poses,
-                      const std::vector<double>* bounds_m,
+  // The cost of the blocks over 'poses' (one per log); with 'bounds_m'
+  // (each log's end position error bound) also the bound on its error in
+  // *bound.
+  double ScreenCostOf(const Pose2T<double>* poses,
+                      const double* bounds_m,
                       double* bound) const;
 
   std::vector<Pose2T<double>> screen_poses_;  // Scratch of the screen.
@@ -141,6 +146,7 @@ struct RefinementState {
   std::unique_ptr<RefinementProblem> problem;
   // Passes with the Jacobian of the problems Rebuild replaced.
   int replaced_passes = 0;
+  int num_builds = 0;  // Problems Rebuild made.
 
   // Passes over every log with the Jacobian so far, every problem built.
   int NumPasses() const;
@@ -151,6 +157,7 @@ struct Minimum {
   double params[kNumErrorParams] = {1.0, 1.0, 1.0};
   double marker_offset[kNumMarkerOffsetParams] = {0.0, 0.0, 0.0};
   double cost = 0.0;
+  double initial_cost = 0.0;  // At the start (Ceres' initial_cost).
   int iterations = 0;
   ceres::TerminationType termination = ceres::FAILURE;
   std::string message;

@@ -160,10 +160,14 @@ void SolveTerms(const Dataset& dataset,
     NotUsable(reason, "not solved", out);
     return;
   }
-  // Not evaluable at the start: the solve from it failed and says so.
-  // (ScreenCost is EvaluateCost's cost at a zero marker offset, without
-  // Ceres and its Jacobian pass.)
-  if (!state.problem->ScreenCost(state.given, &out->initial_cost)) {
+  // The cost at the start: that of the solve from it when no re-weighting
+  // rebuilt the problem since (no second pass), else ScreenCost
+  // (EvaluateCost's cost at a zero marker offset). Not evaluable at the
+  // start: the solve from it failed and says so.
+  const internal::Minimum& first = minima.front();
+  if (state.num_builds == 1 && first.termination != ceres::FAILURE) {
+    out->initial_cost = first.initial_cost;
+  } else if (!state.problem->ScreenCost(state.given, &out->initial_cost)) {
     out->initial_cost = 0.0;
   }
   out->num_starts = 1;

@@ -28,15 +28,16 @@ struct PoseDerivative {
   double yaw = 0.0;
 };
 
-// Advances 'd' by one step whose chord and half-turn move with E by d_chord,
-// d_half.
-void StepDerivative(const ArcStep<double>& step,
+// Advances 'd' by one step 'inc' from mid heading 'mid', whose chord and
+// half-turn move with E by d_chord, d_half.
+void StepDerivative(const ArcIncrement<double>& inc,
+                    const MidHeading<double>& mid,
                     double d_chord,
                     double d_half,
                     PoseDerivative* d) {
-  const double chord_d_mid = step.chord_m * (d->yaw + d_half);
-  d->x += d_chord * step.cos_mid - chord_d_mid * step.sin_mid;
-  d->y += d_chord * step.sin_mid + chord_d_mid * step.cos_mid;
+  const double chord_d_mid = inc.chord_m * (d->yaw + d_half);
+  d->x += d_chord * mid.cos_mid - chord_d_mid * mid.sin_mid;
+  d->y += d_chord * mid.sin_mid + chord_d_mid * mid.cos_mid;
   d->yaw += 2.0 * d_half;
 }
 
@@ -110,13 +111,137 @@ double ArcBoundFactor(const CountIncrement* inc, size_t n) {
   return factor;
 }
 
-std::vector<IndexedLog> IndexAll(const std::vector<IncrementsPtr>& logs) {
-  std::vector<IndexedLog> indexed;
-  for (const IncrementsPtr& log : logs) {
-    CHECK(log != nullptr);
-    indexed.push_back(IndexLog(*log));
+// The table of the distinct increments at 'errors'.
+void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
+                       const RobotParams& nominal,
+                       const double* errors,
+                       std::vector<JacobianIncrement>* table) {
+  const double e_b = errors[kWheelbaseRatio];
+  const double e_d = errors[kDiameterRatio];
+  const WheelScales<double> scales =
+      WheelScalesFromErrors(nominal, e_b, e_d, errors[kScale]);
+  // d k / dE_d of each wheel scale (the avg diameter model).
+  const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
+  const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
+  const double half_d_per_count = 0.5 / scales.wheelbase_m;
+  table->resize(distinct.size());
+  for (size_t k = 0; k < table->size(); ++k) {
+    const CountIncrement& inc = distinct[k];
+    JacobianIncrement& entry = (*table)[k];
+    entry.arc = MakeArcIncrement(scales.left_m_per_count * inc.left,
+                                 scales.right_m_per_count * inc.right,
+                                 scales.wheelbase_m);
+    const ArcIncrement<double>& arc = entry.arc;
+    const double d_sinc =
+        SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
+    // d chord = d ds sinc(h) + ds sinc'(h) d h.
+    entry.d_half_b = -arc.half_rad / e_b;
+    entry.d_chord_b = arc.ds_m * d_sinc * entry.d_half_b;
+    const double right_d = d_right_d * inc.right;
+    const double left_d = d_left_d * inc.left;
+    const double d_ds_d = 0.5 * (right_d + left_d);
+    entry.d_half_d = half_d_per_count * (right_d - left_d);
+    entry.d_chord_d =
+        d_ds_d * arc.sinc_half + arc.ds_m * d_sinc * entry.d_half_d;
   }
-  return indexed;
+}
+
+// One log's integration so far: the template's state and d/dE_b, d/dE_d.
+struct JacobianLane {
+  ArcState<double> state = MakeArcState(Pose2T<double>());
+  PoseDerivative by_b, by_d;
+};
+
+void StepLane(const JacobianIncrement& inc, JacobianLane* lane) {
+  const MidHeading<double> mid = MidHeadingOf(inc.arc, lane->state);
+  StepDerivative(inc.arc, mid, inc.d_chord_b, inc.d_half_b, &lane->by_b);
+  StepDerivative(inc.arc, mid, inc.d_chord_d, inc.d_half_d, &lane->by_d);
+  AdvanceArcState(inc.arc, mid, &lane->state);
+}
+
+// The lane's pose with d/d[E_b, E_d, E_s].
+Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane& lane,
+                                        const double* errors) {
+  const double e_b = errors[kWheelbaseRatio];
+  const double e_s = errors[kScale];
+  using Jet = SegmentPrediction::Jet;
+  const auto with_derivatives =
+      [&](double value, double by_e_b, double by_e_d, double homogeneity) {
+        Jet jet(value);
+        jet.v[kWheelbaseRatio] = by_e_b;
+        jet.v[kDiameterRatio] = by_e_d;
+        // Euler: E_s d/dE_s + E_b d/dE_b = homogeneity x value.
+        jet.v[kScale] = (homogeneity * value - e_b * by_e_b) / e_s;
+        return jet;
+      };
+  const Pose2T<double>& pose = lane.state.pose;
+  const PoseDerivative& b = lane.by_b;
+  const PoseDerivative& d = lane.by_d;
+  return {with_derivatives(pose.x_m, b.x, d.x, 1.0),
+          with_derivatives(pose.y_m, b.y, d.y, 1.0),
+          with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
+}
+
+// The template's steps of every log of 'logs' at kLanes points at once
+// (points[0, kLanes)), values only, into poses[point][log] (flat). The lanes
+// are independent chains of steps, which overlap in the CPU: one alone waits
+// on its heading rotation every step.
+template <int kLanes>
+void IntegrateValuesOf(const IndexedLogs& logs,
+                       const RobotParams& nominal,
+                       const double* const* points,
+                       Pose2T<double>* poses) {
+  const size_t num_distinct = logs.distinct.size();
+  std::vector<ArcIncrement<double>> tables(kLanes * num_distinct);
+  for (int lane = 0; lane < kLanes; ++lane) {
+    const double* errors = points[lane];
+    const WheelScales<double> scales =
+        WheelScalesFromErrors(nominal,
+                              errors[kWheelbaseRatio],
+                              errors[kDiameterRatio],
+                              errors[kScale]);
+    ArcIncrement<double>* table = &tables[lane * num_distinct];
+    for (size_t k = 0; k < num_distinct; ++k) {
+      table[k] =
+          MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
+                           scales.right_m_per_count * logs.distinct[k].right,
+                           scales.wheelbase_m);
+    }
+  }
+  for (size_t j = 0; j < logs.num_logs(); ++j) {
+    // IntegrateIncrements' steps, the increments' parts looked up.
+    ArcState<double> states[kLanes];
+    for (ArcState<double>& state : states) {
+      state = MakeArcState(Pose2T<double>());
+    }
+    for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
+      const size_t k = logs.of_sample[i];
+      for (int lane = 0; lane < kLanes; ++lane) {
+        StepArcState(tables[lane * num_distinct + k], &states[lane]);
+      }
+    }
+    for (int lane = 0; lane < kLanes; ++lane) {
+      poses[lane * logs.num_logs() + j] = states[lane].pose;
+    }
+  }
+}
+
+// IntegrateValuesOf at every point of 'points', four at a time.
+void IntegrateValuesAt(const IndexedLogs& logs,
+                       const RobotParams& nominal,
+                       const std::vector<const double*>& points,
+                       std::vector<Pose2T<double>>* poses) {
+  constexpr int kLanes = 4;
+  poses->resize(points.size() * logs.num_logs());
+  size_t first = 0;
+  for (; first + kLanes <= points.size(); first += kLanes) {
+    IntegrateValuesOf<kLanes>(
+        logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
+  }
+  for (; first < points.size(); ++first) {
+    IntegrateValuesOf<1>(
+        logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
+  }
 }
 
 }  // namespace
@@ -157,95 +282,86 @@ double ScreenBoundScale(const RobotParams& nominal, const double* errors) {
          scales.wheelbase_m * std::max(e_d, 1.0 / e_d);
 }
 
-IndexedLog IndexLog(const std::vector<CountIncrement>& increments) {
-  IndexedLog log;
-  log.of_sample.resize(increments.size());
-  // Open addressing on the bit patterns, at most half full: equal bits are
-  // equal steps (the same template arithmetic on the same inputs).
-  constexpr uint32_t kEmpty = ~uint32_t(0);
-  size_t capacity = 16;
-  while (capacity < 2 * increments.size()) capacity *= 2;
-  std::vector<uint32_t> slots(capacity, kEmpty);
-  for (size_t i = 0; i < increments.size(); ++i) {
-    const uint64_t left = Bits(increments[i].left);
-    const uint64_t right = Bits(increments[i].right);
-    size_t slot = HashIncrement(left, right) & (capacity - 1);
-    while (slots[slot] != kEmpty &&
-           !(Bits(log.distinct[slots[slot]].left) == left &&
-             Bits(log.distinct[slots[slot]].right) == right)) {
-      slot = (slot + 1) & (capacity - 1);
-    }
-    if (slots[slot] == kEmpty) {
-      slots[slot] = uint32_t(log.distinct.size());
-      log.distinct.push_back(increments[i]);
-    }
-    log.of_sample[i] = slots[slot];
+IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
+  IndexedLogs indexed;
+  indexed.begin.push_back(0);
+  for (const IncrementsPtr& log : logs) {
+    CHECK(log != nullptr);
+    indexed.begin.push_back(indexed.begin.back() + log->size());
   }
-  return log;
+  indexed.of_sample.resize(indexed.begin.back());
+  // Open addressing on the bit patterns, at most half full (grown with the
+  // distinct increments, which are usually far fewer than the samples):
+  // equal bits are equal steps (the same template arithmetic on the same
+  // inputs).
+  constexpr uint32_t kEmpty = ~uint32_t(0);
+  std::vector<uint32_t> slots;
+  const auto find_slot = [&](uint64_t left, uint64_t right) {
+    const size_t mask = slots.size() - 1;
+    size_t slot = HashIncrement(left, right) & mask;
+    while (slots[slot] != kEmpty &&
+           !(Bits(indexed.distinct[slots[slot]].left) == left &&
+             Bits(indexed.distinct[slots[slot]].right) == right)) {
+      slot = (slot + 1) & mask;
+    }
+    return slot;
+  };
+  const auto grow = [&](size_t capacity) {
+    slots.assign(capacity, kEmpty);
+    for (size_t k = 0; k < indexed.distinct.size(); ++k) {
+      const CountIncrement& d = indexed.distinct[k];
+      slots[find_slot(Bits(d.left), Bits(d.right))] = uint32_t(k);
+    }
+  };
+  grow(256);
+  size_t sample = 0;
+  for (const IncrementsPtr& log : logs) {
+    for (const CountIncrement& inc : *log) {
+      const uint64_t left = Bits(inc.left);
+      const uint64_t right = Bits(inc.right);
+      size_t slot = find_slot(left, right);
+      if (slots[slot] == kEmpty) {
+        slots[slot] = uint32_t(indexed.distinct.size());
+        indexed.distinct.push_back(inc);
+        if (2 * indexed.distinct.size() > slots.size()) {
+          grow(2 * slots.size());
+          slot = find_slot(left, right);
+        }
+      }
+      indexed.of_sample[sample++] = slots[slot];
+    }
+  }
+  return indexed;
 }
 
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(const IndexedLog& log,
-                                                     const RobotParams& nominal,
-                                                     const double* errors) {
-  const double e_b = errors[kWheelbaseRatio];
-  const double e_d = errors[kDiameterRatio];
-  const double e_s = errors[kScale];
-  const WheelScales<double> scales =
-      WheelScalesFromErrors(nominal, e_b, e_d, e_s);
-  // d k / dE_d of each wheel scale (the avg diameter model).
-  const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
-  const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
-  const double half_d_per_count = 0.5 / scales.wheelbase_m;
-  std::vector<JacobianIncrement> table(log.distinct.size());
-  for (size_t k = 0; k < table.size(); ++k) {
-    const CountIncrement& inc = log.distinct[k];
-    JacobianIncrement& entry = table[k];
-    entry.arc = MakeArcIncrement(scales.left_m_per_count * inc.left,
-                                 scales.right_m_per_count * inc.right,
-                                 scales.wheelbase_m);
-    const ArcIncrement<double>& arc = entry.arc;
-    const double d_sinc =
-        SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
-    // d chord = d ds sinc(h) + ds sinc'(h) d h.
-    entry.d_half_b = -arc.half_rad / e_b;
-    entry.d_chord_b = arc.ds_m * d_sinc * entry.d_half_b;
-    const double right_d = d_right_d * inc.right;
-    const double left_d = d_left_d * inc.left;
-    const double d_ds_d = 0.5 * (right_d + left_d);
-    entry.d_half_d = half_d_per_count * (right_d - left_d);
-    entry.d_chord_d =
-        d_ds_d * arc.sinc_half + arc.ds_m * d_sinc * entry.d_half_d;
+void IntegrateWithJacobian(const IndexedLogs& logs,
+                           const RobotParams& nominal,
+                           const double* errors,
+                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses) {
+  std::vector<JacobianIncrement> table;
+  MakeJacobianTable(logs.distinct, nominal, errors, &table);
+  poses->resize(logs.num_logs());
+  for (size_t j = 0; j < logs.num_logs(); ++j) {
+    JacobianLane lane;
+    for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
+      StepLane(table[logs.of_sample[i]], &lane);
+    }
+    (*poses)[j] = LanePose(lane, errors);
   }
-  ArcState<double> state = MakeArcState(Pose2T<double>());
-  PoseDerivative by_b, by_d;
-  for (const uint32_t k : log.of_sample) {
-    const JacobianIncrement& inc = table[k];
-    const ArcStep<double> step = MakeArcStep(inc.arc, state);
-    StepDerivative(step, inc.d_chord_b, inc.d_half_b, &by_b);
-    StepDerivative(step, inc.d_chord_d, inc.d_half_d, &by_d);
-    AdvanceArcState(step, &state);
-  }
-  using Jet = SegmentPrediction::Jet;
-  const Pose2T<double>& pose = state.pose;
-  const auto with_derivatives =
-      [&](double value, double by_e_b, double by_e_d, double homogeneity) {
-        Jet jet(value);
-        jet.v[kWheelbaseRatio] = by_e_b;
-        jet.v[kDiameterRatio] = by_e_d;
-        // Euler: E_s d/dE_s + E_b d/dE_b = homogeneity x value.
-        jet.v[kScale] = (homogeneity * value - e_b * by_e_b) / e_s;
-        return jet;
-      };
-  return {with_derivatives(pose.x_m, by_b.x, by_d.x, 1.0),
-          with_derivatives(pose.y_m, by_b.y, by_d.y, 1.0),
-          with_derivatives(pose.yaw_rad, by_b.yaw, by_d.yaw, 0.0)};
 }
 
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
     const RobotParams& nominal,
     const double* errors) {
-  return IntegrateWithJacobian(IndexLog(increments), nominal, errors);
+  std::vector<Pose2T<SegmentPrediction::Jet>> poses;
+  IntegrateWithJacobian(
+      IndexLogs(
+          {std::make_shared<const std::vector<CountIncrement>>(increments)}),
+      nominal,
+      errors,
+      &poses);
+  return poses.front();
 }
 
 SegmentPredictions::SegmentPredictions(std::vector<IncrementsPtr> logs,
@@ -253,7 +369,7 @@ SegmentPredictions::SegmentPredictions(std::vector<IncrementsPtr> logs,
                                        const double* errors)
     : logs_(std::move(logs)),
       nominal_(nominal),
-      indexed_(IndexAll(logs_)),
+      indexed_(IndexLogs(logs_)),
       errors_(errors),
       predictions_(logs_.size()) {
   CHECK(errors_ != nullptr);
@@ -269,9 +385,9 @@ void SegmentPredictions::PrepareForEvaluation(bool /*evaluate_jacobians*/,
     return;
   }
   std::copy(errors_, errors_ + kNumErrorParams, last_errors_);
+  IntegrateWithJacobian(indexed_, nominal_, errors_, &poses_);
   for (size_t i = 0; i < logs_.size(); ++i) {
-    predictions_[i].T_b0_b1 =
-        IntegrateWithJacobian(indexed_[i], nominal_, errors_);
+    predictions_[i].T_b0_b1 = poses_[i];
   }
   has_value_ = true;
   ++num_passes_;
@@ -279,53 +395,33 @@ void SegmentPredictions::PrepareForEvaluation(bool /*evaluate_jacobians*/,
 
 void SegmentPredictions::IntegrateValues(
     const double* errors, std::vector<Pose2T<double>>* poses) const {
-  const WheelScales<double> scales =
-      WheelScalesFromErrors(nominal_,
-                            errors[kWheelbaseRatio],
-                            errors[kDiameterRatio],
-                            errors[kScale]);
-  poses->resize(logs_.size());
-  std::vector<ArcIncrement<double>> table;
-  for (size_t i = 0; i < logs_.size(); ++i) {
-    const IndexedLog& log = indexed_[i];
-    table.resize(log.distinct.size());
-    for (size_t k = 0; k < table.size(); ++k) {
-      table[k] =
-          MakeArcIncrement(scales.left_m_per_count * log.distinct[k].left,
-                           scales.right_m_per_count * log.distinct[k].right,
-                           scales.wheelbase_m);
-    }
-    // IntegrateIncrements' steps, the increments' parts looked up.
-    ArcState<double> state = MakeArcState(Pose2T<double>());
-    for (const uint32_t k : log.of_sample) {
-      AdvanceArcState(MakeArcStep(table[k], state), &state);
-    }
-    (*poses)[i] = state.pose;
-  }
+  IntegrateValuesAt(indexed_, nominal_, {errors}, poses);
 }
 
-void SegmentPredictions::IntegrateScreenLogs(const double* errors,
-                                             std::vector<Pose2T<double>>* poses,
-                                             std::vector<double>* bounds_m) {
+void SegmentPredictions::IntegrateScreenLogs(
+    const std::vector<const double*>& points,
+    std::vector<Pose2T<double>>* poses,
+    std::vector<double>* bounds_m) {
   if (screen_logs_.empty()) {
     const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
     const double max_factor =
         kMaxScreenArcError_m / ScreenBoundScale(nominal_, unit);
+    std::vector<IncrementsPtr> arcs;
     for (const IncrementsPtr& log : logs_) {
       screen_logs_.push_back(CompressForScreen(*log, max_factor));
+      arcs.push_back(std::make_shared<const std::vector<CountIncrement>>(
+          screen_logs_.back().arcs));
     }
+    // The turns' samples repeat (kept one by one, and alike across runs).
+    indexed_screen_logs_ = IndexLogs(arcs);
   }
-  const WheelScales<double> scales =
-      WheelScalesFromErrors(nominal_,
-                            errors[kWheelbaseRatio],
-                            errors[kDiameterRatio],
-                            errors[kScale]);
-  const double scale = ScreenBoundScale(nominal_, errors);
-  poses->resize(logs_.size());
-  bounds_m->resize(logs_.size());
-  for (size_t i = 0; i < logs_.size(); ++i) {
-    (*poses)[i] = IntegrateIncrements(screen_logs_[i].arcs, scales);
-    (*bounds_m)[i] = scale * screen_logs_[i].bound_counts2;
+  IntegrateValuesAt(indexed_screen_logs_, nominal_, points, poses);
+  bounds_m->resize(points.size() * logs_.size());
+  for (size_t p = 0; p < points.size(); ++p) {
+    const double scale = ScreenBoundScale(nominal_, points[p]);
+    for (size_t i = 0; i < logs_.size(); ++i) {
+      (*bounds_m)[p * logs_.size() + i] = scale * screen_logs_[i].bound_counts2;
+    }
   }
 }
 

@@ -8,7 +8,8 @@
 //
 // The analytic Jacobian (IntegrateWithJacobian) carries d(x, y, theta) / d
 // (E_b, E_d) forward through the steps of the one kinematics template
-// (MakeArcStep / AdvanceArcState, diff_drive_kinematics.h), in doubles. Per
+// (MakeArcIncrement / MidHeadingOf / AdvanceArcState,
+// diff_drive_kinematics.h), in doubles. Per
 // step, with k_L, k_R the wheel scales, b the wheelbase, l, r the counts,
 // h = dtheta / 2, c the chord, phi = theta + h the mid heading:
 //   d ds     / dE_b = 0,     d ds / dE_d = (k_R' r + k_L' l) / 2
@@ -39,26 +40,32 @@ namespace odocal::internal {
 
 using IncrementsPtr = std::shared_ptr<const std::vector<CountIncrement>>;
 
-// A log with its distinct count increments and, per sample, which one it
-// is. The quantities of a step that depend on the increment alone (its sin/cos
-// pair, sinc, and their derivatives: ArcIncrement) are then made once per
-// distinct increment and pass: a jittered 864-sample run of the benchmark
-// square has ~60 distinct increments, a log with none repeated has n.
-struct IndexedLog {
+// Logs with their distinct count increments (over all of them) and, per
+// sample, which one it is. The quantities of a step that depend on the
+// increment alone (its sin/cos pair, sinc, and their derivatives:
+// ArcIncrement) are then made once per distinct increment and pass: the 10
+// jittered 864-sample runs of the benchmark square share ~100 distinct
+// increments; logs with none repeated have one per sample.
+struct IndexedLogs {
   std::vector<CountIncrement> distinct;
-  std::vector<uint32_t> of_sample;  // increments[i] == distinct[of_sample[i]].
+  // Every log's samples, one log after the other: increments[i] of log j is
+  // distinct[of_sample[begin[j] + i]], begin[j + 1] - begin[j] samples.
+  std::vector<uint32_t> of_sample;
+  std::vector<size_t> begin;  // num_logs() + 1 entries.
+  size_t num_logs() const { return begin.size() - 1; }
 };
 
-IndexedLog IndexLog(const std::vector<CountIncrement>& increments);
+IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs);
 
 // IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
-// from the origin, the value in .a (equal to the double pass to the last
-// bit: the same template steps) and d/d[E_b, E_d, E_s] in .v (analytic).
-// errors: [E_b, E_d, E_s] (types.h layout), all > 0.
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(const IndexedLog& log,
-                                                     const RobotParams& nominal,
-                                                     const double* errors);
-// The same for a log not yet indexed (indexes it first).
+// of every log from the origin, the value in .a (equal to the double pass to
+// the last bit: the same template steps) and d/d[E_b, E_d, E_s] in .v
+// (analytic). errors: [E_b, E_d, E_s] (types.h layout), all > 0.
+void IntegrateWithJacobian(const IndexedLogs& logs,
+                           const RobotParams& nominal,
+                           const double* errors,
+                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses);
+// The same for one log not yet indexed (indexes it first).
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
     const RobotParams& nominal,
@@ -103,6 +110,8 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
 
+  size_t num_logs() const { return logs_.size(); }
+
   // The prediction of log 'log'; stable for the lifetime of this object.
   const SegmentPrediction* prediction(int log) const;
 
@@ -113,10 +122,11 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   void IntegrateValues(const double* errors,
                        std::vector<Pose2T<double>>* poses) const;
 
-  // The cheaper pass: every log's ScreenLog integrated at 'errors', and the
-  // bound on each end position's error (metres). The screen logs are made at
-  // the first call.
-  void IntegrateScreenLogs(const double* errors,
+  // The cheaper pass: every log's ScreenLog integrated at each of 'points'
+  // ([E_b, E_d, E_s] each), and the bound on each end position's error
+  // (metres), into poses and bounds_m [point][log] (flat, num logs per
+  // point). The screen logs are made at the first call.
+  void IntegrateScreenLogs(const std::vector<const double*>& points,
                            std::vector<Pose2T<double>>* poses,
                            std::vector<double>* bounds_m);
 
@@ -127,10 +137,12 @@ class SegmentPredictions : public ceres::EvaluationCallback {
  private:
   const std::vector<IncrementsPtr> logs_;
   const RobotParams nominal_;
-  const std::vector<IndexedLog> indexed_;  // Of logs_, for the solves.
+  const IndexedLogs indexed_;  // Of logs_, for the solves.
   const double* const errors_;
   std::vector<SegmentPrediction> predictions_;
+  std::vector<Pose2T<SegmentPrediction::Jet>> poses_;  // Scratch of a pass.
   std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
+  IndexedLogs indexed_screen_logs_;     // Of screen_logs_' arcs.
   bool has_value_ = false;
   double last_errors_[kNumErrorParams];  // The point of predictions_.
   int num_passes_ = 0;
