@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -165,6 +166,70 @@ TEST(IntegrateWithJacobian, IndexedPassesEqualTheTemplateOnARepetitiveLog) {
   EXPECT_EQ(poses[0].x_m, value.x_m);
   EXPECT_EQ(poses[0].y_m, value.y_m);
   EXPECT_EQ(poses[0].yaw_rad, value.yaw_rad);
+}
+
+TEST(IntegrateWithJacobian, LogsInLockstepEqualEachLogsOwnPass) {
+  // Three logs of different lengths: the first two run in the two lanes
+  // of one register over their common length, the third alone.
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(5);
+  std::vector<IncrementsPtr> logs;
+  for (int n : {700, 1000, 300}) {
+    std::vector<CountIncrement> log = JitteredLog(&rng);
+    log.resize(size_t(n));
+    logs.push_back(std::make_shared<const std::vector<CountIncrement>>(log));
+  }
+  const double errors[kNumErrorParams] = {1.04, 0.95, 0.98};
+  std::vector<Pose2T<Jet>> poses;
+  IntegrateWithJacobian(IndexLogs(logs), nominal, errors, &poses);
+  ASSERT_EQ(poses.size(), 3u);
+  for (size_t j = 0; j < logs.size(); ++j) {
+    const Pose2T<Jet> alone = IntegrateWithJacobian(*logs[j], nominal, errors);
+    for (const auto& [got, want] :
+         {std::pair{poses[j].x_m, alone.x_m},
+          std::pair{poses[j].y_m, alone.y_m},
+          std::pair{poses[j].yaw_rad, alone.yaw_rad}}) {
+      EXPECT_EQ(got.a, want.a) << j;
+      for (int i = 0; i < kNumErrorParams; ++i) {
+        EXPECT_EQ(got.v[i], want.v[i]) << j << " " << i;
+      }
+    }
+  }
+}
+
+TEST(SegmentPredictions, ScreenPointsInLanesEqualOnePointAtATime) {
+  // Five points: four in the lanes of two registers, the fifth alone.
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(6);
+  std::vector<IncrementsPtr> logs;
+  for (int j = 0; j < 3; ++j) {
+    logs.push_back(
+        std::make_shared<const std::vector<CountIncrement>>(JitteredLog(&rng)));
+  }
+  double params[kNumErrorParams] = {1.0, 1.0, 1.0};
+  SegmentPredictions predictions(logs, nominal, params);
+  const double at[5][kNumErrorParams] = {{0.8, 0.9, 1.0},
+                                         {0.95, 1.02, 1.0},
+                                         {1.1, 1.05, 1.0},
+                                         {1.25, 1.1, 1.0},
+                                         {1.01, 0.99, 1.0}};
+  std::vector<const double*> points;
+  for (const auto& point : at) points.push_back(point);
+  std::vector<Pose2T<double>> poses;
+  std::vector<double> bounds;
+  predictions.IntegrateScreenLogs(points, &poses, &bounds);
+  ASSERT_EQ(poses.size(), 15u);
+  for (size_t p = 0; p < points.size(); ++p) {
+    std::vector<Pose2T<double>> alone;
+    std::vector<double> alone_bounds;
+    predictions.IntegrateScreenLogs({points[p]}, &alone, &alone_bounds);
+    for (size_t j = 0; j < logs.size(); ++j) {
+      EXPECT_EQ(poses[p * 3 + j].x_m, alone[j].x_m) << p << " " << j;
+      EXPECT_EQ(poses[p * 3 + j].y_m, alone[j].y_m) << p << " " << j;
+      EXPECT_EQ(poses[p * 3 + j].yaw_rad, alone[j].yaw_rad) << p << " " << j;
+      EXPECT_EQ(bounds[p * 3 + j], alone_bounds[j]) << p << " " << j;
+    }
+  }
 }
 
 TEST(IntegrateWithJacobian, MatchesCentralDifferencesOfTheDoublePass) {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "glog/logging.h"
+#include "odocal/core/lanes.h"
 
 namespace odocal::internal {
 namespace {
@@ -22,23 +23,25 @@ double SincDerivative(double u, double cos_u, double sinc_u) {
 }
 
 // d(x, y, theta) / dE for one parameter E, carried along the steps.
+template <typename T>
 struct PoseDerivative {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
+  T x = T(0.0);
+  T y = T(0.0);
+  T yaw = T(0.0);
 };
 
 // Advances 'd' by one step 'inc' from mid heading 'mid', whose chord and
 // half-turn move with E by d_chord, d_half.
-void StepDerivative(const ArcIncrement<double>& inc,
-                    const MidHeading<double>& mid,
-                    double d_chord,
-                    double d_half,
-                    PoseDerivative* d) {
-  const double chord_d_mid = inc.chord_m * (d->yaw + d_half);
+template <typename T>
+void StepDerivative(const ArcIncrement<T>& inc,
+                    const MidHeading<T>& mid,
+                    const T& d_chord,
+                    const T& d_half,
+                    PoseDerivative<T>* d) {
+  const T chord_d_mid = inc.chord_m * (d->yaw + d_half);
   d->x += d_chord * mid.cos_mid - chord_d_mid * mid.sin_mid;
   d->y += d_chord * mid.sin_mid + chord_d_mid * mid.cos_mid;
-  d->yaw += 2.0 * d_half;
+  d->yaw += T(2.0) * d_half;
 }
 
 // A distinct increment's step quantities and how its chord and half-turn
@@ -146,21 +149,68 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
   }
 }
 
-// One log's integration so far: the template's state and d/dE_b, d/dE_d.
+// One log's integration so far (two logs' with T = Lanes2): the
+// template's state and d/dE_b, d/dE_d.
+template <typename T>
 struct JacobianLane {
-  ArcState<double> state = MakeArcState(Pose2T<double>());
-  PoseDerivative by_b, by_d;
+  ArcState<T> state = MakeArcState(Pose2T<T>());
+  PoseDerivative<T> by_b, by_d;
 };
 
-void StepLane(const JacobianIncrement& inc, JacobianLane* lane) {
-  const MidHeading<double> mid = MidHeadingOf(inc.arc, lane->state);
-  StepDerivative(inc.arc, mid, inc.d_chord_b, inc.d_half_b, &lane->by_b);
-  StepDerivative(inc.arc, mid, inc.d_chord_d, inc.d_half_d, &lane->by_d);
-  AdvanceArcState(inc.arc, mid, &lane->state);
+template <typename T>
+void StepLane(const ArcIncrement<T>& arc,
+              const T& d_chord_b,
+              const T& d_half_b,
+              const T& d_chord_d,
+              const T& d_half_d,
+              JacobianLane<T>* lane) {
+  const MidHeading<T> mid = MidHeadingOf(arc, lane->state);
+  StepDerivative(arc, mid, d_chord_b, d_half_b, &lane->by_b);
+  StepDerivative(arc, mid, d_chord_d, d_half_d, &lane->by_d);
+  AdvanceArcState(arc, mid, &lane->state);
+}
+
+void StepLane(const JacobianIncrement& inc, JacobianLane<double>* lane) {
+  StepLane(
+      inc.arc, inc.d_chord_b, inc.d_half_b, inc.d_chord_d, inc.d_half_d, lane);
+}
+
+// Steps two logs at once, 'a' in lane 0 and 'b' in lane 1.
+void StepLanes(const JacobianIncrement& a,
+               const JacobianIncrement& b,
+               JacobianLane<Lanes2>* lanes) {
+  ArcIncrement<Lanes2> arc;
+  arc.chord_m = Lanes2(a.arc.chord_m, b.arc.chord_m);
+  arc.dtheta_rad = Lanes2(a.arc.dtheta_rad, b.arc.dtheta_rad);
+  arc.cos_half = Lanes2(a.arc.cos_half, b.arc.cos_half);
+  arc.sin_half = Lanes2(a.arc.sin_half, b.arc.sin_half);
+  StepLane(arc,
+           Lanes2(a.d_chord_b, b.d_chord_b),
+           Lanes2(a.d_half_b, b.d_half_b),
+           Lanes2(a.d_chord_d, b.d_chord_d),
+           Lanes2(a.d_half_d, b.d_half_d),
+           lanes);
+}
+
+// Lane 'i' of 'lanes' as a lane of its own.
+JacobianLane<double> SplitLane(const JacobianLane<Lanes2>& lanes, int i) {
+  JacobianLane<double> lane;
+  lane.state.pose = {lanes.state.pose.x_m[i],
+                     lanes.state.pose.y_m[i],
+                     lanes.state.pose.yaw_rad[i]};
+  lane.state.cos_yaw = lanes.state.cos_yaw[i];
+  lane.state.sin_yaw = lanes.state.sin_yaw[i];
+  lane.state.steps_since_resync = lanes.state.steps_since_resync;
+  const auto of = [i](const PoseDerivative<Lanes2>& d) {
+    return PoseDerivative<double>{d.x[i], d.y[i], d.yaw[i]};
+  };
+  lane.by_b = of(lanes.by_b);
+  lane.by_d = of(lanes.by_d);
+  return lane;
 }
 
 // The lane's pose with d/d[E_b, E_d, E_s].
-Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane& lane,
+Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
                                         const double* errors) {
   const double e_b = errors[kWheelbaseRatio];
   const double e_s = errors[kScale];
@@ -175,53 +225,72 @@ Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane& lane,
         return jet;
       };
   const Pose2T<double>& pose = lane.state.pose;
-  const PoseDerivative& b = lane.by_b;
-  const PoseDerivative& d = lane.by_d;
+  const PoseDerivative<double>& b = lane.by_b;
+  const PoseDerivative<double>& d = lane.by_d;
   return {with_derivatives(pose.x_m, b.x, d.x, 1.0),
           with_derivatives(pose.y_m, b.y, d.y, 1.0),
           with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
 }
 
-// The template's steps of every log of 'logs' at kLanes points at once
-// (points[0, kLanes)), values only, into poses[point][log] (flat). The lanes
-// are independent chains of steps, which overlap in the CPU: one alone waits
-// on its heading rotation every step.
-template <int kLanes>
+// Lane access for the value pass's number types.
+double LaneOf(double value, int /*lane*/) { return value; }
+double LaneOf(const Lanes2& value, int lane) { return value[lane]; }
+void SetLane(int /*lane*/, double x, double* value) { *value = x; }
+void SetLane(int lane, double x, Lanes2* value) { value->v[lane] = x; }
+template <typename T>
+constexpr int kLanesOf = 1;
+template <>
+constexpr int kLanesOf<Lanes2> = 2;
+
+// The template's steps of every log of 'logs' at kVectors x kLanesOf<T>
+// points at once (points[0, that)), values only, into poses[point][log]
+// (flat). Every lane is an independent chain of steps; one alone waits on
+// its heading rotation every step.
+template <typename T, int kVectors>
 void IntegrateValuesOf(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const double* const* points,
                        Pose2T<double>* poses) {
+  constexpr int kLanes = kLanesOf<T>;
   const size_t num_distinct = logs.distinct.size();
-  std::vector<ArcIncrement<double>> tables(kLanes * num_distinct);
-  for (int lane = 0; lane < kLanes; ++lane) {
-    const double* errors = points[lane];
+  // tables[v * num_distinct + k]: distinct increment k at vector v's points.
+  std::vector<ArcIncrement<T>> tables(kVectors * num_distinct);
+  for (int p = 0; p < kVectors * kLanes; ++p) {
+    const double* errors = points[p];
     const WheelScales<double> scales =
         WheelScalesFromErrors(nominal,
                               errors[kWheelbaseRatio],
                               errors[kDiameterRatio],
                               errors[kScale]);
-    ArcIncrement<double>* table = &tables[lane * num_distinct];
+    const int lane = p % kLanes;
+    ArcIncrement<T>* table = &tables[(p / kLanes) * num_distinct];
     for (size_t k = 0; k < num_distinct; ++k) {
-      table[k] =
+      const ArcIncrement<double> inc =
           MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
                            scales.right_m_per_count * logs.distinct[k].right,
                            scales.wheelbase_m);
+      // The fields the steps read (MidHeadingOf, AdvanceArcState).
+      SetLane(lane, inc.chord_m, &table[k].chord_m);
+      SetLane(lane, inc.dtheta_rad, &table[k].dtheta_rad);
+      SetLane(lane, inc.cos_half, &table[k].cos_half);
+      SetLane(lane, inc.sin_half, &table[k].sin_half);
     }
   }
   for (size_t j = 0; j < logs.num_logs(); ++j) {
     // IntegrateIncrements' steps, the increments' parts looked up.
-    ArcState<double> states[kLanes];
-    for (ArcState<double>& state : states) {
-      state = MakeArcState(Pose2T<double>());
-    }
+    ArcState<T> states[kVectors];
+    for (ArcState<T>& state : states) state = MakeArcState(Pose2T<T>());
     for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
       const size_t k = logs.of_sample[i];
-      for (int lane = 0; lane < kLanes; ++lane) {
-        StepArcState(tables[lane * num_distinct + k], &states[lane]);
+      for (int v = 0; v < kVectors; ++v) {
+        StepArcState(tables[v * num_distinct + k], &states[v]);
       }
     }
-    for (int lane = 0; lane < kLanes; ++lane) {
-      poses[lane * logs.num_logs() + j] = states[lane].pose;
+    for (int p = 0; p < kVectors * kLanes; ++p) {
+      const Pose2T<T>& pose = states[p / kLanes].pose;
+      poses[p * logs.num_logs() + j] = {LaneOf(pose.x_m, p % kLanes),
+                                        LaneOf(pose.y_m, p % kLanes),
+                                        LaneOf(pose.yaw_rad, p % kLanes)};
     }
   }
 }
@@ -231,15 +300,15 @@ void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
                        std::vector<Pose2T<double>>* poses) {
-  constexpr int kLanes = 4;
+  constexpr int kPoints = 4;  // Two vectors of two lanes.
   poses->resize(points.size() * logs.num_logs());
   size_t first = 0;
-  for (; first + kLanes <= points.size(); first += kLanes) {
-    IntegrateValuesOf<kLanes>(
+  for (; first + kPoints <= points.size(); first += kPoints) {
+    IntegrateValuesOf<Lanes2, 2>(
         logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
-    IntegrateValuesOf<1>(
+    IntegrateValuesOf<double, 1>(
         logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
   }
 }
@@ -341,13 +410,26 @@ void IntegrateWithJacobian(const IndexedLogs& logs,
   std::vector<JacobianIncrement> table;
   MakeJacobianTable(logs.distinct, nominal, errors, &table);
   poses->resize(logs.num_logs());
-  for (size_t j = 0; j < logs.num_logs(); ++j) {
-    JacobianLane lane;
-    for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
+  const auto finish = [&](JacobianLane<double> lane, size_t j, size_t from) {
+    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
       StepLane(table[logs.of_sample[i]], &lane);
     }
     (*poses)[j] = LanePose(lane, errors);
+  };
+  // Two logs in lockstep over their common length, then each one's rest.
+  size_t j = 0;
+  for (; j + 1 < logs.num_logs(); j += 2) {
+    const size_t a = logs.begin[j], b = logs.begin[j + 1];
+    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
+    JacobianLane<Lanes2> lanes;
+    for (size_t i = 0; i < common; ++i) {
+      StepLanes(
+          table[logs.of_sample[a + i]], table[logs.of_sample[b + i]], &lanes);
+    }
+    finish(SplitLane(lanes, 0), j, a + common);
+    finish(SplitLane(lanes, 1), j + 1, b + common);
   }
+  if (j < logs.num_logs()) finish(JacobianLane<double>(), j, logs.begin[j]);
 }
 
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
