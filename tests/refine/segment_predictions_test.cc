@@ -179,10 +179,23 @@ TEST(IntegrateWithJacobian, LogsInLockstepEqualEachLogsOwnPass) {
     log.resize(size_t(n));
     logs.push_back(std::make_shared<const std::vector<CountIncrement>>(log));
   }
-  const double errors[kNumErrorParams] = {1.04, 0.95, 0.98};
+  double errors[kNumErrorParams] = {1.04, 0.95, 0.98};
   std::vector<Pose2T<Jet>> poses;
   IntegrateWithJacobian(IndexLogs(logs), nominal, errors, &poses);
   ASSERT_EQ(poses.size(), 3u);
+  // The value-only pass pairs the logs the same way: against the template.
+  SegmentPredictions predictions(logs, nominal, errors);
+  std::vector<Pose2T<double>> values;
+  predictions.IntegrateValues(errors, &values);
+  ASSERT_EQ(values.size(), 3u);
+  for (size_t j = 0; j < logs.size(); ++j) {
+    const Pose2T<double> value = IntegrateIncrements(
+        *logs[j],
+        WheelScalesFromErrors(nominal, errors[0], errors[1], errors[2]));
+    EXPECT_EQ(values[j].x_m, value.x_m) << j;
+    EXPECT_EQ(values[j].y_m, value.y_m) << j;
+    EXPECT_EQ(values[j].yaw_rad, value.yaw_rad) << j;
+  }
   for (size_t j = 0; j < logs.size(); ++j) {
     const Pose2T<Jet> alone = IntegrateWithJacobian(*logs[j], nominal, errors);
     for (const auto& [got, want] :

@@ -232,29 +232,19 @@ Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
           with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
 }
 
-// Lane access for the value pass's number types.
-double LaneOf(double value, int /*lane*/) { return value; }
-double LaneOf(const Lanes2& value, int lane) { return value[lane]; }
-void SetLane(int /*lane*/, double x, double* value) { *value = x; }
-void SetLane(int lane, double x, Lanes2* value) { value->v[lane] = x; }
-template <typename T>
-constexpr int kLanesOf = 1;
-template <>
-constexpr int kLanesOf<Lanes2> = 2;
-
-// The template's steps of every log of 'logs' at kVectors x kLanesOf<T>
-// points at once (points[0, that)), values only, into poses[point][log]
-// (flat). Every lane is an independent chain of steps; one alone waits on
-// its heading rotation every step.
-template <typename T, int kVectors>
+// The template's steps of every log of 'logs' at 2 kVectors points at once
+// (points[0, that)), values only, into poses[point][log] (flat): points 2v
+// and 2v + 1 in the two lanes of vector v. Every lane is an independent
+// chain of steps; one alone waits on its heading rotation every step.
+template <int kVectors>
 void IntegrateValuesOf(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const double* const* points,
                        Pose2T<double>* poses) {
-  constexpr int kLanes = kLanesOf<T>;
+  constexpr int kLanes = 2;
   const size_t num_distinct = logs.distinct.size();
   // tables[v * num_distinct + k]: distinct increment k at vector v's points.
-  std::vector<ArcIncrement<T>> tables(kVectors * num_distinct);
+  std::vector<ArcIncrement<Lanes2>> tables(kVectors * num_distinct);
   for (int p = 0; p < kVectors * kLanes; ++p) {
     const double* errors = points[p];
     const WheelScales<double> scales =
@@ -263,23 +253,25 @@ void IntegrateValuesOf(const IndexedLogs& logs,
                               errors[kDiameterRatio],
                               errors[kScale]);
     const int lane = p % kLanes;
-    ArcIncrement<T>* table = &tables[(p / kLanes) * num_distinct];
+    ArcIncrement<Lanes2>* table = &tables[(p / kLanes) * num_distinct];
     for (size_t k = 0; k < num_distinct; ++k) {
       const ArcIncrement<double> inc =
           MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
                            scales.right_m_per_count * logs.distinct[k].right,
                            scales.wheelbase_m);
       // The fields the steps read (MidHeadingOf, AdvanceArcState).
-      SetLane(lane, inc.chord_m, &table[k].chord_m);
-      SetLane(lane, inc.dtheta_rad, &table[k].dtheta_rad);
-      SetLane(lane, inc.cos_half, &table[k].cos_half);
-      SetLane(lane, inc.sin_half, &table[k].sin_half);
+      table[k].chord_m.v[lane] = inc.chord_m;
+      table[k].dtheta_rad.v[lane] = inc.dtheta_rad;
+      table[k].cos_half.v[lane] = inc.cos_half;
+      table[k].sin_half.v[lane] = inc.sin_half;
     }
   }
   for (size_t j = 0; j < logs.num_logs(); ++j) {
     // IntegrateIncrements' steps, the increments' parts looked up.
-    ArcState<T> states[kVectors];
-    for (ArcState<T>& state : states) state = MakeArcState(Pose2T<T>());
+    ArcState<Lanes2> states[kVectors];
+    for (ArcState<Lanes2>& state : states) {
+      state = MakeArcState(Pose2T<Lanes2>());
+    }
     for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
       const size_t k = logs.of_sample[i];
       for (int v = 0; v < kVectors; ++v) {
@@ -287,15 +279,67 @@ void IntegrateValuesOf(const IndexedLogs& logs,
       }
     }
     for (int p = 0; p < kVectors * kLanes; ++p) {
-      const Pose2T<T>& pose = states[p / kLanes].pose;
-      poses[p * logs.num_logs() + j] = {LaneOf(pose.x_m, p % kLanes),
-                                        LaneOf(pose.y_m, p % kLanes),
-                                        LaneOf(pose.yaw_rad, p % kLanes)};
+      const Pose2T<Lanes2>& pose = states[p / kLanes].pose;
+      poses[p * logs.num_logs() + j] = {
+          pose.x_m[p % kLanes], pose.y_m[p % kLanes], pose.yaw_rad[p % kLanes]};
     }
   }
 }
 
-// IntegrateValuesOf at every point of 'points', four at a time.
+// The template's steps of every log of 'logs' at one point, values only,
+// two logs at a time in the lanes of one register (over their common
+// length, then each one's rest), into poses[log].
+void IntegrateValuesOfLogPairs(const IndexedLogs& logs,
+                               const RobotParams& nominal,
+                               const double* errors,
+                               Pose2T<double>* poses) {
+  const WheelScales<double> scales = WheelScalesFromErrors(
+      nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
+  std::vector<ArcIncrement<double>> table(logs.distinct.size());
+  for (size_t k = 0; k < table.size(); ++k) {
+    table[k] =
+        MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
+                         scales.right_m_per_count * logs.distinct[k].right,
+                         scales.wheelbase_m);
+  }
+  const auto finish = [&](ArcState<double> state, size_t j, size_t from) {
+    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
+      StepArcState(table[logs.of_sample[i]], &state);
+    }
+    poses[j] = state.pose;
+  };
+  size_t j = 0;
+  for (; j + 1 < logs.num_logs(); j += 2) {
+    const size_t a = logs.begin[j], b = logs.begin[j + 1];
+    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
+    ArcState<Lanes2> lanes = MakeArcState(Pose2T<Lanes2>());
+    for (size_t i = 0; i < common; ++i) {
+      const ArcIncrement<double>& in_a = table[logs.of_sample[a + i]];
+      const ArcIncrement<double>& in_b = table[logs.of_sample[b + i]];
+      ArcIncrement<Lanes2> inc;
+      inc.chord_m = Lanes2(in_a.chord_m, in_b.chord_m);
+      inc.dtheta_rad = Lanes2(in_a.dtheta_rad, in_b.dtheta_rad);
+      inc.cos_half = Lanes2(in_a.cos_half, in_b.cos_half);
+      inc.sin_half = Lanes2(in_a.sin_half, in_b.sin_half);
+      StepArcState(inc, &lanes);
+    }
+    for (int lane = 0; lane < 2; ++lane) {
+      ArcState<double> state;
+      state.pose = {
+          lanes.pose.x_m[lane], lanes.pose.y_m[lane], lanes.pose.yaw_rad[lane]};
+      state.cos_yaw = lanes.cos_yaw[lane];
+      state.sin_yaw = lanes.sin_yaw[lane];
+      state.steps_since_resync = lanes.steps_since_resync;
+      finish(state, j + size_t(lane), (lane == 0 ? a : b) + common);
+    }
+  }
+  if (j < logs.num_logs()) {
+    finish(MakeArcState(Pose2T<double>()), j, logs.begin[j]);
+  }
+}
+
+// The values of every log at every point of 'points': four points at a time
+// (IntegrateValuesOf), the rest one by one with the logs in pairs.
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
@@ -304,12 +348,12 @@ void IntegrateValuesAt(const IndexedLogs& logs,
   poses->resize(points.size() * logs.num_logs());
   size_t first = 0;
   for (; first + kPoints <= points.size(); first += kPoints) {
-    IntegrateValuesOf<Lanes2, 2>(
+    IntegrateValuesOf<2>(
         logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
-    IntegrateValuesOf<double, 1>(
-        logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
+    IntegrateValuesOfLogPairs(
+        logs, nominal, points[first], &(*poses)[first * logs.num_logs()]);
   }
 }
 
