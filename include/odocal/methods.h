@@ -9,6 +9,7 @@
 #ifndef ODOCAL_METHODS_H_
 #define ODOCAL_METHODS_H_
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@
 #include "odocal/types.h"
 
 namespace odocal {
+namespace internal {
+struct RunArcs;  // src/odocal/closed/run_arcs.h
+}  // namespace internal
 
 // Every method, in report order: the six closed forms, then the refinement.
 enum class Method {
@@ -86,11 +90,14 @@ struct MethodEstimate {
 };
 
 // What every method of one dataset shares, computed once: the dataset's
-// return errors, or why it has none.
+// return errors, or why it has none, and each run's odometry arcs (opaque:
+// the return errors after each method's correction integrate them instead
+// of the samples).
 struct MethodInputs {
   const Dataset* dataset = nullptr;
   std::optional<ReturnErrors> return_errors;
   std::string no_return_errors_reason;  // Set when return_errors is not.
+  std::shared_ptr<const internal::RunArcs> run_arcs;
 };
 MethodInputs PrepareMethodInputs(const Dataset& dataset);
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "odocal/closed/run_arcs.h"
 #include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
@@ -616,6 +617,48 @@ TEST(EstimateClosedForm, CoupledXRecoversEbOnASmallSquareUnderTheRightModel) {
   EXPECT_LT(std::abs(coupled.e_b - 0.99), 5e-4);
   EXPECT_GT(std::abs(umbmark.e_b - 0.99), 2.5e-3);
   EXPECT_LT(std::abs(umbmark.e_b - 0.99), 1e-2);
+}
+
+// The runs' arcs made once (MakeRunArcs) give the return errors of
+// ComputeReturnErrors to the bit, before and after a correction, for logged
+// and commanded (logless) runs, and the same error for a run without an end.
+TEST(RunArcs, ReturnErrorsEqualThoseFromTheSamples) {
+  SimulationOptions options;
+  options.nominal = PaperRobot();
+  options.errors = {0.99, 1.01, 1.0};
+  options.runs_per_direction = 2;
+  options.endpoint_std_m = 0.01;
+  Dataset dataset;
+  ASSERT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
+  dataset.runs[1].encoders.clear();  // Drove the commanded square.
+  for (size_t i = 1; i < dataset.runs[2].encoders.size(); ++i) {
+    dataset.runs[2].encoders[i].left_ticks += int64_t(i % 3) - 1;
+  }
+  const internal::RunArcs arcs = internal::MakeRunArcs(dataset);
+  RobotParams corrected = dataset.robot;
+  corrected.wheelbase_m *= 0.99;
+  for (const RobotParams& robot : {dataset.robot, corrected}) {
+    ReturnErrors from_samples, from_arcs;
+    ASSERT_TRUE(ComputeReturnErrors(dataset, robot, &from_samples, nullptr));
+    ASSERT_TRUE(internal::ComputeReturnErrors(
+        dataset, &arcs, robot, &from_arcs, nullptr));
+    ASSERT_EQ(from_arcs.runs.size(), from_samples.runs.size());
+    for (size_t i = 0; i < from_arcs.runs.size(); ++i) {
+      EXPECT_EQ(from_arcs.runs[i].x_m, from_samples.runs[i].x_m) << i;
+      EXPECT_EQ(from_arcs.runs[i].y_m, from_samples.runs[i].y_m) << i;
+    }
+    EXPECT_EQ(from_arcs.x_cw_m, from_samples.x_cw_m);
+    EXPECT_EQ(from_arcs.y_ccw_m, from_samples.y_ccw_m);
+  }
+  dataset.runs[3].has_end = false;
+  const internal::RunArcs without_end = internal::MakeRunArcs(dataset);
+  ReturnErrors unused;
+  std::string from_samples, from_arcs;
+  EXPECT_FALSE(ComputeReturnErrors(dataset, &unused, &from_samples));
+  EXPECT_FALSE(internal::ComputeReturnErrors(
+      dataset, &without_end, dataset.robot, &unused, &from_arcs));
+  EXPECT_EQ(from_arcs, from_samples);
+  EXPECT_NE(from_arcs.find("no measured end pose"), std::string::npos);
 }
 
 }  // namespace

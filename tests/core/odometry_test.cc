@@ -6,6 +6,7 @@
 
 #include "gtest/gtest.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/core/odometry_arcs.h"
 
 namespace odocal {
 namespace {
@@ -130,6 +131,26 @@ TEST(IntegrateOdometry, MatchesTheKinematicsTemplateStepBySampleOnRandomLogs) {
     EXPECT_NEAR(last.x_m, expected.x_m, kPositionTolerance_m) << trial;
     EXPECT_NEAR(last.y_m, expected.y_m, kPositionTolerance_m) << trial;
     EXPECT_NEAR(last.yaw_rad, expected.yaw_rad, kYawTolerance_rad) << trial;
+  }
+}
+
+// The stored arcs integrate to IntegrateOdometry's pose to the bit (the
+// same steps), for any robot.
+TEST(IntegrateOdometryArcs, EqualsIntegrateOdometryOnRandomLogs) {
+  std::mt19937 rng(11);
+  RobotParams robot = MillimetreRobot();
+  for (int trial = 0; trial < 10; ++trial) {
+    const std::vector<EncoderSample> log = RandomLog(&rng, 3000);
+    const std::vector<internal::CountIncrement> arcs =
+        internal::OdometryArcs(log);
+    EXPECT_LT(arcs.size(), log.size());  // The straights' samples merge.
+    robot.wheelbase_m *= 1.01;
+    robot.wheel_diameter_left_m *= 0.999;
+    const Pose2 direct = IntegrateOdometry(robot, log);
+    const Pose2 stored = internal::IntegrateOdometryArcs(robot, arcs);
+    EXPECT_EQ(stored.x_m, direct.x_m) << trial;
+    EXPECT_EQ(stored.y_m, direct.y_m) << trial;
+    EXPECT_EQ(stored.yaw_rad, direct.yaw_rad) << trial;
   }
 }
 

@@ -304,6 +304,17 @@ TEST(SegmentPredictions, IntegratesEveryLogOncePerPointWithItsJacobian) {
   predictions.PrepareForEvaluation(true, true);
   EXPECT_EQ(predictions.num_passes(), 2);
   EXPECT_NE(predictions.prediction(0)->T_b0_b1.yaw_rad.a, expected.yaw_rad.a);
+  // Back to the point before (a solve's answer after a rejected step): kept.
+  errors[kWheelbaseRatio] = 1.02;
+  predictions.PrepareForEvaluation(true, true);
+  EXPECT_EQ(predictions.num_passes(), 2);
+  EXPECT_EQ(predictions.prediction(0)->T_b0_b1.yaw_rad.a, expected.yaw_rad.a);
+  EXPECT_EQ(predictions.prediction(1)->T_b0_b1.x_m.v[kDiameterRatio],
+            expected.x_m.v[kDiameterRatio]);
+  // A third point is integrated.
+  errors[kDiameterRatio] = 1.05;
+  predictions.PrepareForEvaluation(true, true);
+  EXPECT_EQ(predictions.num_passes(), 3);
 }
 
 TEST(SegmentPredictions, CheapPassEqualsTheDoubleIntegrationOfEveryLog) {

@@ -1,6 +1,7 @@
 #include "odocal/refine/stopping_rule.h"
 
 #include <cmath>
+#include <string>
 
 #include "gtest/gtest.h"
 
@@ -12,90 +13,112 @@ namespace {
 constexpr double kXNorm = 1.4;
 constexpr double kParameterTolerance = 1e-12;
 
-ceres::IterationSummary Accepted(int iteration,
-                                 double step,
-                                 double cost_change,
-                                 double cost = 8.0) {
+ceres::IterationSummary Step(int iteration,
+                             bool accepted,
+                             double step,
+                             double cost_change,
+                             double relative_decrease) {
   ceres::IterationSummary summary;
   summary.iteration = iteration;
-  summary.step_is_successful = true;
+  summary.step_is_successful = accepted;
   summary.step_is_valid = true;
   summary.step_norm = step;
   summary.cost_change = cost_change;
-  summary.cost = cost;
-  summary.relative_decrease = 0.95;
+  summary.relative_decrease = relative_decrease;
+  summary.cost = 8.0;
   return summary;
 }
 
-// Feeds steps s_k = 1e-3 q^(k-1) with decreases d0 q^(2(k-1)) (a linearly
-// converging solve) until the rule stops; the iteration it stopped at, or
-// -1 within 'max_iterations'.
-int StopIteration(StoppingRule* rule,
-                  double q,
-                  double d0,
-                  int max_iterations = 30) {
-  ceres::IterationSummary start;
-  EXPECT_EQ((*rule)(start), ceres::SOLVER_CONTINUE);
-  for (int k = 1; k <= max_iterations; ++k) {
-    const double step = 1e-3 * std::pow(q, k - 1);
-    const double decrease = d0 * std::pow(q, 2 * (k - 1));
-    if ((*rule)(Accepted(k, step, decrease)) ==
-        ceres::SOLVER_TERMINATE_SUCCESSFULLY) {
-      return k;
-    }
+// Feeds accepted steps s_k = 1e-3 q^(k-1), k = 1..n, with decreases
+// 1e3 q^(2(k-1)) and actual/predicted 0.95; the iteration the rule stopped
+// at, or -1.
+int FeedAccepted(StoppingRule* rule, double q, int n) {
+  EXPECT_EQ((*rule)(ceres::IterationSummary()), ceres::SOLVER_CONTINUE);
+  for (int k = 1; k <= n; ++k) {
+    const ceres::IterationSummary summary = Step(k,
+                                                 true,
+                                                 1e-3 * std::pow(q, k - 1),
+                                                 1e3 * std::pow(q, 2 * (k - 1)),
+                                                 0.95);
+    if ((*rule)(summary) == ceres::SOLVER_TERMINATE_SUCCESSFULLY) return k;
   }
   return -1;
 }
 
-TEST(StoppingRule, StopsWhenTheNextStepIsBelowTheCostsRounding) {
-  // q = 0.05, cost 8, d_k = 0.1 q^(2(k-1)). By hand: after step 4
-  // (1.25e-7) the distance q s / (1 - q) = 6.58e-9 exceeds 1e-9 |x| =
-  // 1.4e-9; after step 5 (6.25e-9) it is 3.29e-10, and the next decrease
-  // q^2 d_5 = 9.8e-15 is below 1e-13 x 8.
+TEST(StoppingRule, AcceptedStepsStopAtTheParameterTolerance) {
+  // q = 0.05: distances q s_k / (1 - q): step 6 (3.125e-10) 1.6e-11 > 1e-12
+  // (1.4 + 1e-12); step 7 (1.5625e-11) 8.2e-13 below it.
   StoppingRule rule(kXNorm, kParameterTolerance);
-  EXPECT_EQ(StopIteration(&rule, 0.05, 0.1), 5);
-  EXPECT_TRUE(rule.stopped());
-  EXPECT_NEAR(rule.estimated_distance(), 0.05 * 6.25e-9 / 0.95, 1e-20);
-  EXPECT_NE(rule.message().find("below the cost's rounding"),
+  EXPECT_EQ(FeedAccepted(&rule, 0.05, 30), 7);
+  EXPECT_NEAR(rule.estimated_distance(), 0.05 * 1.5625e-11 / 0.95, 1e-24);
+  EXPECT_NE(rule.message().find("within the parameter tolerance"),
             std::string::npos);
 }
 
-TEST(StoppingRule, WithVisibleDecreasesStopsOnlyAtTheParameterTolerance) {
-  // Decreases of 1e9 q^(2(k-1)) stay above the rounding through step 7
-  // (q^2 d_7 = 6.1e-10 > 8e-13); distances: step 6 (3.125e-10) 1.6e-11,
-  // step 7 (1.5625e-11) 8.2e-13 <= 1e-12 (1.4 + 1e-12).
+TEST(StoppingRule, TwoAcceptedStepsAreNoEstimate) {
+  // A fleet square: 4.0e-3 then 9.7e-7 (q = 2.4e-4, which would put the
+  // optimum 2.3e-10 away) while the next step measured 2.0e-9: the first
+  // ratio of a solve is not yet its rate. Two steps never stop it.
   StoppingRule rule(kXNorm, kParameterTolerance);
-  EXPECT_EQ(StopIteration(&rule, 0.05, 1e9), 7);
-  EXPECT_NE(rule.message().find("within the parameter tolerance"),
-            std::string::npos);
+  rule(ceres::IterationSummary());
+  EXPECT_EQ(rule(Step(1, true, 4.0e-3, 44.8, 0.999)), ceres::SOLVER_CONTINUE);
+  EXPECT_EQ(rule(Step(2, true, 9.7e-7, 4.1e-6, 1.0)), ceres::SOLVER_CONTINUE);
+  EXPECT_FALSE(rule.stopped());
 }
 
 TEST(StoppingRule, NeverStopsASlowlyContractingSolve) {
   // q = 0.6 > kMaxContraction: the distance estimate is not trusted.
   StoppingRule rule(kXNorm, kParameterTolerance);
-  EXPECT_EQ(StopIteration(&rule, 0.6, 1e-20), -1);
+  EXPECT_EQ(FeedAccepted(&rule, 0.6, 60), -1);
   EXPECT_FALSE(rule.stopped());
   EXPECT_TRUE(rule.message().empty());
 }
 
-TEST(StoppingRule, ARejectedOrPoorStepRestartsTheEstimate) {
+// The jittered benchmark square's last iterations (Ceres' log): accepted
+// steps contracting by ~0.045, then a step of 2.33e-10 rejected with a cost
+// change of -3.03e-13 at actual/predicted -185 (predicted 1.6e-15).
+void FeedTheBenchmarksAcceptedSteps(StoppingRule* rule) {
+  (*rule)(ceres::IterationSummary());
+  const double steps[] = {1.57e-3, 5.97e-5, 2.82e-6, 1.19e-7, 5.36e-9};
+  const double decreases[] = {6.09e-2, 1.12e-4, 2.16e-7, 4.17e-10, 7.89e-13};
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ((*rule)(Step(k + 1, true, steps[k], decreases[k], 0.95)),
+              ceres::SOLVER_CONTINUE);
+  }
+}
+
+TEST(StoppingRule, StopsOnARoundingLevelRejectionAfterAcceptedSteps) {
   StoppingRule rule(kXNorm, kParameterTolerance);
-  ceres::IterationSummary start;
-  rule(start);
-  EXPECT_EQ(rule(Accepted(1, 1e-6, 1e-14)), ceres::SOLVER_CONTINUE);
-  ceres::IterationSummary rejected = Accepted(2, 5e-8, -3e-13);
-  rejected.step_is_successful = false;
-  EXPECT_EQ(rule(rejected), ceres::SOLVER_CONTINUE);
-  // s_1 / s_3 would say q = 1e-5; the step between was rejected.
-  EXPECT_EQ(rule(Accepted(3, 1e-11, 1e-24)), ceres::SOLVER_CONTINUE);
-  // A model that predicts its decrease poorly is no evidence either.
-  ceres::IterationSummary poor = Accepted(4, 1e-13, 1e-28);
-  poor.relative_decrease = 0.3;
-  EXPECT_EQ(rule(poor), ceres::SOLVER_CONTINUE);
-  EXPECT_EQ(rule(Accepted(5, 1e-14, 1e-30)), ceres::SOLVER_CONTINUE);
-  // Two accepted model steps in a row: q = 0.1, distance 1.1e-16.
-  EXPECT_EQ(rule(Accepted(6, 1e-15, 1e-32)),
+  FeedTheBenchmarksAcceptedSteps(&rule);
+  EXPECT_EQ(rule(Step(6, false, 2.33e-10, -3.03e-13, -185.0)),
             ceres::SOLVER_TERMINATE_SUCCESSFULLY);
+  // Twice the Gauss-Newton step from the current point.
+  EXPECT_DOUBLE_EQ(rule.estimated_distance(), 4.66e-10);
+  EXPECT_NE(rule.message().find("below the cost's rounding"),
+            std::string::npos);
+}
+
+TEST(StoppingRule, ARejectionThatIsNotRoundingOrTooLongGoesOn) {
+  {  // The model predicted a visible decrease (1e-4): a real rejection.
+    StoppingRule rule(kXNorm, kParameterTolerance);
+    FeedTheBenchmarksAcceptedSteps(&rule);
+    EXPECT_EQ(rule(Step(6, false, 2.33e-10, -1e-4, -1.0)),
+              ceres::SOLVER_CONTINUE);
+  }
+  {  // 2 x 1e-9 > 1e-9 |x| = 1.4e-9: too far to stop at.
+    StoppingRule rule(kXNorm, kParameterTolerance);
+    FeedTheBenchmarksAcceptedSteps(&rule);
+    EXPECT_EQ(rule(Step(6, false, 1e-9, -3e-13, -185.0)),
+              ceres::SOLVER_CONTINUE);
+  }
+  {  // A second rejection: the shrunk trust region's step is no measure.
+    StoppingRule rule(kXNorm, kParameterTolerance);
+    FeedTheBenchmarksAcceptedSteps(&rule);
+    EXPECT_EQ(rule(Step(6, false, 1e-9, -3e-13, -185.0)),
+              ceres::SOLVER_CONTINUE);
+    EXPECT_EQ(rule(Step(7, false, 2e-10, -3e-13, -185.0)),
+              ceres::SOLVER_CONTINUE);
+  }
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #include <limits>
 #include <sstream>
 
+#include "glog/logging.h"
+#include "odocal/closed/run_arcs.h"
+#include "odocal/core/odometry_arcs.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
 #include "odocal/util/fail.h"
@@ -127,7 +130,37 @@ bool ComputeReturnErrors(const Dataset& dataset,
                          const RobotParams& odometry_robot,
                          ReturnErrors* errors,
                          std::string* error) {
+  return internal::ComputeReturnErrors(
+      dataset, nullptr, odometry_robot, errors, error);
+}
+
+namespace internal {
+
+RunArcs MakeRunArcs(const Dataset& dataset) {
+  RunArcs arcs;
+  arcs.of_run.resize(dataset.runs.size());
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    const DatasetRun& run = dataset.runs[i];
+    if ((run.direction != Direction::kCw && run.direction != Direction::kCcw) ||
+        !run.has_end) {
+      continue;
+    }
+    std::vector<EncoderSample> commanded;
+    const std::vector<EncoderSample>* counts =
+        RunCounts(dataset, run, &commanded, nullptr);
+    if (counts != nullptr) arcs.of_run[i] = OdometryArcs(*counts);
+  }
+  return arcs;
+}
+
+bool ComputeReturnErrors(const Dataset& dataset,
+                         const RunArcs* arcs,
+                         const RobotParams& odometry_robot,
+                         ReturnErrors* errors,
+                         std::string* error) {
   if (errors == nullptr) return Fail(error, "ComputeReturnErrors: null output");
+  CHECK(arcs == nullptr || arcs->of_run.size() == dataset.runs.size())
+      << "ComputeReturnErrors: arcs of another dataset";
   std::string robot_error;
   if (!dataset.robot.IsValid(&robot_error)) {
     return Fail(error, "robot: " + robot_error);
@@ -137,20 +170,26 @@ bool ComputeReturnErrors(const Dataset& dataset,
   }
   ReturnErrors out;
   double sum_x_cw = 0.0, sum_y_cw = 0.0, sum_x_ccw = 0.0, sum_y_ccw = 0.0;
-  for (const DatasetRun& run : dataset.runs) {
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    const DatasetRun& run = dataset.runs[i];
     if (run.direction != Direction::kCw && run.direction != Direction::kCcw) {
       continue;  // Not a square run (general trajectory).
     }
     if (!run.has_end) {
       return Fail(error, "run " + run.id + ": no measured end pose");
     }
-    // A run without a log drove the commanded square exactly in encoder
-    // space (CONTRACT, CONVENTIONS §6-7).
-    std::vector<EncoderSample> commanded;
-    const std::vector<EncoderSample>* counts =
-        RunCounts(dataset, run, &commanded, error);
-    if (counts == nullptr) return false;
-    const Pose2 odometry_end = IntegrateOdometry(odometry_robot, *counts);
+    Pose2 odometry_end;
+    if (arcs != nullptr && arcs->of_run[i]) {
+      odometry_end = IntegrateOdometryArcs(odometry_robot, *arcs->of_run[i]);
+    } else {
+      // A run without a log drove the commanded square exactly in encoder
+      // space (CONTRACT, CONVENTIONS §6-7).
+      std::vector<EncoderSample> commanded;
+      const std::vector<EncoderSample>* counts =
+          RunCounts(dataset, run, &commanded, error);
+      if (counts == nullptr) return false;
+      odometry_end = IntegrateOdometry(odometry_robot, *counts);
+    }
     RunReturnError run_error;
     run_error.id = run.id;
     run_error.direction = run.direction;
@@ -179,6 +218,8 @@ bool ComputeReturnErrors(const Dataset& dataset,
   *errors = std::move(out);
   return true;
 }
+
+}  // namespace internal
 
 const char* ClosedFormMethodName(ClosedFormMethod method) {
   switch (method) {

@@ -4,6 +4,7 @@
 
 #include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/core/odometry_arcs.h"
 
 namespace odocal {
 namespace {
@@ -40,6 +41,38 @@ Pose2 ToPose2(const internal::Pose2T<double>& pose) {
 
 }  // namespace
 
+namespace internal {
+namespace {
+
+void StepArc(const WheelScales<double>& scales,
+             const CountIncrement& arc,
+             ArcState<double>* state) {
+  StepArcState(scales.left_m_per_count * arc.left,
+               scales.right_m_per_count * arc.right,
+               scales.wheelbase_m,
+               state);
+}
+
+}  // namespace
+
+std::vector<CountIncrement> OdometryArcs(
+    const std::vector<EncoderSample>& log) {
+  std::vector<CountIncrement> arcs;
+  ForEachMergedIncrement(
+      log, [&](const CountIncrement& arc) { arcs.push_back(arc); });
+  return arcs;
+}
+
+Pose2 IntegrateOdometryArcs(const RobotParams& robot,
+                            const std::vector<CountIncrement>& arcs) {
+  const auto scales = WheelScalesOf<double>(robot);
+  ArcState<double> state;
+  for (const CountIncrement& arc : arcs) StepArc(scales, arc, &state);
+  return ToPose2(state.pose);
+}
+
+}  // namespace internal
+
 // One pass over the samples; consecutive samples of the same curvature are
 // one arc (count_increments.h), so a commanded square of a thousand samples
 // takes eight steps, and a step costs one sin/cos pair.
@@ -47,13 +80,10 @@ Pose2 IntegrateOdometry(const RobotParams& robot,
                         const std::vector<EncoderSample>& log) {
   const auto scales = internal::WheelScalesOf<double>(robot);
   internal::ArcState<double> state;
-  internal::ForEachMergedIncrement(
-      log, [&](const internal::CountIncrement& increment) {
-        internal::StepArcState(scales.left_m_per_count * increment.left,
-                               scales.right_m_per_count * increment.right,
-                               scales.wheelbase_m,
-                               &state);
-      });
+  internal::ForEachMergedIncrement(log,
+                                   [&](const internal::CountIncrement& arc) {
+                                     internal::StepArc(scales, arc, &state);
+                                   });
   return ToPose2(state.pose);
 }
 

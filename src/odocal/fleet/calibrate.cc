@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "odocal/calibration.h"
+#include "odocal/closed/run_arcs.h"
 #include "odocal/methods/plausibility.h"
 #include "odocal/util/fail.h"
 
@@ -49,7 +50,11 @@ MethodEstimate EstimateWithResidualErrors(Method method,
   MethodEstimate estimate = Estimate(method, inputs, options);
   if (estimate.usable && inputs.return_errors) {
     ReturnErrors after;
-    if (ComputeReturnErrors(dataset, estimate.corrected, &after, nullptr)) {
+    if (internal::ComputeReturnErrors(dataset,
+                                      inputs.run_arcs.get(),
+                                      estimate.corrected,
+                                      &after,
+                                      nullptr)) {
       estimate.after = MeasureFromReturnErrors(after);
       result->return_errors_after[estimate.method] = std::move(after);
     }
@@ -144,8 +149,12 @@ bool Calibrate(const Dataset& dataset,
     out.return_errors = inputs.return_errors;
   }
 
+  // SupportedMethods(dataset), without computing the return errors again:
+  // every method when the dataset has them.
   const std::vector<std::string> methods =
-      options.methods.empty() ? SupportedMethods(dataset) : options.methods;
+      !options.methods.empty() ? options.methods
+      : inputs.return_errors   ? KnownMethodNames()
+                               : SupportedMethods(dataset);
   if (methods.empty()) {
     *result = std::move(out);
     return Fail(error,

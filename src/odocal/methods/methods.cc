@@ -1,10 +1,12 @@
 #include "odocal/methods.h"
 
 #include <algorithm>
+#include <memory>
 #include <sstream>
 #include <utility>
 
 #include "glog/logging.h"
+#include "odocal/closed/run_arcs.h"
 #include "odocal/util/fail.h"
 
 namespace odocal {
@@ -202,8 +204,14 @@ std::optional<double> MethodEstimate::EstimatedScale() const {
 MethodInputs PrepareMethodInputs(const Dataset& dataset) {
   MethodInputs inputs;
   inputs.dataset = &dataset;
+  inputs.run_arcs =
+      std::make_shared<const internal::RunArcs>(internal::MakeRunArcs(dataset));
   ReturnErrors errors;
-  if (ComputeReturnErrors(dataset, &errors, &inputs.no_return_errors_reason)) {
+  if (internal::ComputeReturnErrors(dataset,
+                                    inputs.run_arcs.get(),
+                                    dataset.robot,
+                                    &errors,
+                                    &inputs.no_return_errors_reason)) {
     inputs.return_errors = std::move(errors);
     inputs.no_return_errors_reason.clear();
   }

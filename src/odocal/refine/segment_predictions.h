@@ -105,8 +105,8 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   // (the indexed IntegrateWithJacobian costs less than a plain template
   // pass on a jittered log: Ceres asks for the Jacobian at an accepted step
   // after evaluating its cost, and then gets it without a second pass). The
-  // point last integrated (the same parameter values) is not integrated
-  // again.
+  // two points last integrated (the same parameter values) are not
+  // integrated again.
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
 
@@ -140,7 +140,12 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   const IndexedLogs indexed_;  // Of logs_, for the solves.
   const double* const errors_;
   std::vector<SegmentPrediction> predictions_;
-  std::vector<Pose2T<SegmentPrediction::Jet>> poses_;  // Scratch of a pass.
+  std::vector<Pose2T<SegmentPrediction::Jet>> poses_;  // At last_errors_.
+  // The point integrated before that, kept: a solve that rejects its last
+  // step ends at it, and the covariance is evaluated there.
+  std::vector<Pose2T<SegmentPrediction::Jet>> previous_poses_;
+  double previous_errors_[kNumErrorParams];
+  bool has_previous_ = false;
   std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
   IndexedLogs indexed_screen_logs_;     // Of screen_logs_' arcs.
   bool has_value_ = false;

@@ -3,18 +3,22 @@
 //
 // Near the optimum Levenberg-Marquardt on these problems converges linearly:
 // every accepted step is about q times the one before (q ~ 0.045 on the
-// jittered benchmark square, whose residuals are not small). Once the next
-// step's decrease of the cost is below the cost's rounding, Ceres accepts or
-// rejects its candidates by rounding noise, and its parameter tolerance stops
-// only after a string of rejected steps (10 of 19 passes on that square).
-// After two accepted steps in a row, s_{k-1} and s_k, with q = s_k / s_{k-1},
-// the optimum lies about q s_k / (1 - q) from the current point, and the next
-// step would decrease the cost by about q^2 times the last decrease. The rule
-// stops the solve at the current point when
-//   - the estimated distance is within Ceres' parameter tolerance, or
-//   - the next decrease is below kCostRounding of the cost and the estimated
-//     distance is within kRoundingStopDistance (relative to |x|),
-// and the solve then reports CONVERGENCE.
+// jittered benchmark square, whose residuals are not small). Once a step's
+// predicted decrease of the cost is below the cost's rounding, Ceres accepts
+// or rejects it by rounding noise, and when it rejects it its parameter
+// tolerance stops only after a string of further rejected steps (10 of 19
+// passes on that square). The rule stops the solve at the current point,
+// reported as CONVERGENCE:
+//   - after an accepted step: when the last three accepted steps in a row
+//     contract (q = the larger of the last two ratios, <= kMaxContraction)
+//     and the distance to the optimum q s / (1 - q) is within Ceres'
+//     parameter tolerance (the step Ceres would take next is below it);
+//   - after a rejected step that follows an accepted one: when its predicted
+//     decrease is below kCostRounding of the cost (the rejection is rounding)
+//     and twice its length is within kRoundingStopDistance |x|. That step is
+//     a Gauss-Newton step from the current point (the trust region had just
+//     grown), so it measures the distance to the optimum: the distance is at
+//     most s / (1 - q) <= 2 s while the accepted steps contracted by q <= 1/2.
 //
 // Units: the step norms of ceres::IterationSummary (the parameter block's
 // tangent space: E_b, E_d, E_s, and the marker offset when estimated).
@@ -31,10 +35,11 @@ namespace odocal::internal {
 // cost (7.9) moved by up to 3e-13 (4e-14 relative) between points closer
 // than 1e-9.
 constexpr double kCostRounding = 1e-13;
-// The largest estimated distance to the optimum, relative to |x|, at which
-// the rule stops for rounding (docs/refinement.md: the optimum to ~1e-9).
+// The largest distance to the optimum, relative to |x|, at which the rule
+// stops on a rounding-level rejection (docs/refinement.md: the optimum to
+// ~1e-9).
 constexpr double kRoundingStopDistance = 1e-9;
-// Steps must contract at least this fast for the estimate to hold.
+// Accepted steps must contract at least this fast for the estimates to hold.
 constexpr double kMaxContraction = 0.5;
 // Accepted steps whose actual / predicted decrease is below this are not
 // model steps (damped or far from the optimum) and restart the estimate.
@@ -57,9 +62,19 @@ class StoppingRule : public ceres::IterationCallback {
   const std::string& message() const { return message_; }
 
  private:
+  ceres::CallbackReturnType OnAccepted(const ceres::IterationSummary& summary);
+  ceres::CallbackReturnType OnRejected(const ceres::IterationSummary& summary);
+  ceres::CallbackReturnType Stop(double distance, const char* why);
+
   const double x_norm_;
   const double parameter_tolerance_;
-  double previous_step_ = 0.0;  // The last accepted step; 0: none in a row.
+  // The accepted model steps in a row so far: the last one and the ratios
+  // of the last two pairs (0: none yet).
+  int accepted_in_a_row_ = 0;
+  double last_step_ = 0.0;
+  double last_ratio_ = 0.0;
+  double ratio_before_ = 0.0;
+  bool previous_accepted_ = false;
   bool stopped_ = false;
   double estimated_distance_ = 0.0;
   std::string message_;
