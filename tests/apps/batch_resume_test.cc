@@ -84,8 +84,10 @@ TEST_F(BatchResumeTest, LinesOfAnotherInputAreRecomputed) {
 
 TEST_F(BatchResumeTest, SigintAndSigtermRemoveTheTemporaryAndKeepTheTarget) {
   // A long batch (the manifest 300 times, one job: several seconds even on an
-  // idle machine, at a few hundred datasets a second) is signalled once it has
-  // started; the target keeps its previous content, no temporary remains.
+  // idle machine, at a few hundred datasets a second) is signalled once its
+  // progress shows the first dataset (polled every 50 ms, for at most 60 s:
+  // a fixed wait failed under load, before the batch had begun); the target
+  // keeps its previous content, no temporary remains.
   std::ofstream big(*root_ + "/big.txt");
   const std::string fleet = ReadFile(*root_ + "/fleet.txt");
   for (int r = 0; r < 300; ++r) big << fleet;
@@ -95,12 +97,15 @@ TEST_F(BatchResumeTest, SigintAndSigtermRemoveTheTemporaryAndKeepTheTarget) {
     const std::string dir = MakeTempDir("interrupt");
     std::ofstream(dir + "/out.jsonl") << "previous\n";
     std::string err;
-    const int status =
-        RunScript("\"$ODOCAL\" batch --jobs=1 --progress --manifest=" +
-                      ShellQuote(*root_ + "/big.txt") +
-                      " --jsonl=" + ShellQuote(dir + "/out.jsonl") +
-                      " & pid=$!; sleep 1; kill -" + name + " $pid; wait $pid",
-                  &err);
+    const std::string log = ShellQuote(MakeTempDir("log") + "/err.txt");
+    const int status = RunScript(
+        "\"$ODOCAL\" batch --jobs=1 --progress --manifest=" +
+            ShellQuote(*root_ + "/big.txt") +
+            " --jsonl=" + ShellQuote(dir + "/out.jsonl") + " 2>" + log +
+            " & pid=$!; for i in $(seq 1200); do grep -q '\\[1/' " + log +
+            " && break; sleep 0.05; done; kill -" + name +
+            " $pid; wait $pid; status=$?; cat " + log + " >&2; exit $status",
+        &err);
     EXPECT_EQ(status, 128 + number) << name << "\n" << err;
     EXPECT_NE(err.find("[1/"), std::string::npos) << err;  // It had begun.
     EXPECT_NE(err.find("interrupted by signal"), std::string::npos) << err;
