@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
 #include "odocal/simulation.h"
+#include "test_util/jitter.h"
 
 namespace odocal::internal {
 namespace {
@@ -39,14 +39,7 @@ Dataset JitteredSquare(double endpoint_std_m, uint64_t seed) {
   options.seed = seed;
   Dataset dataset;
   EXPECT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
-  std::mt19937 rng(static_cast<unsigned>(seed));
-  std::uniform_int_distribution<int> jitter(-1, 1);
-  for (DatasetRun& run : dataset.runs) {
-    for (size_t i = 1; i < run.encoders.size(); ++i) {
-      run.encoders[i].left_ticks += jitter(rng);
-      run.encoders[i].right_ticks += jitter(rng);
-    }
-  }
+  testing::JitterReadings(seed, &dataset);
   return dataset;
 }
 

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
 #include "odocal/simulation.h"
+#include "test_util/jitter.h"
 
 namespace odocal::internal {
 namespace {
@@ -126,23 +126,9 @@ TEST(RefinementProblem, JacobianFailsWhereTheHeadingsOverflow) {
   EXPECT_FALSE(problem.EvaluateJacobian(&jacobian));
 }
 
-// The square with every reading after the first jittered by -1, 0 or +1
-// count per wheel (real logs: nothing merges).
-Dataset JitteredSquare() {
-  Dataset dataset = NoisySquare();
-  std::mt19937 rng(18);
-  std::uniform_int_distribution<int> jitter(-1, 1);
-  for (DatasetRun& run : dataset.runs) {
-    for (size_t i = 1; i < run.encoders.size(); ++i) {
-      run.encoders[i].left_ticks += jitter(rng);
-      run.encoders[i].right_ticks += jitter(rng);
-    }
-  }
-  return dataset;
-}
-
 TEST(SolveFrom, StopsWithinTheDocumentedDistanceOfCeresOwnOptimum) {
-  const Dataset dataset = JitteredSquare();
+  Dataset dataset = NoisySquare();
+  testing::JitterReadings(18, &dataset);  // Real logs: nothing merges.
   Terms terms;
   ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
   const ceres::Solver::Options solver = SolverOptions(RefinementOptions());

@@ -230,6 +230,19 @@ WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
           e_b * T(nominal.wheelbase_m)};
 }
 
+// d k / dE_d of the two wheel scales of WheelScalesFromErrors at E_d = e_d
+// (metres per count): k_L' = -k_L / (E_d + 1), k_R' = k_R / (E_d (E_d + 1)).
+struct WheelScaleSlopes {
+  double left_m_per_count;
+  double right_m_per_count;
+};
+
+inline WheelScaleSlopes WheelScalesByDiameterRatio(
+    const WheelScales<double>& scales, double e_d) {
+  return {-scales.left_m_per_count / (e_d + 1.0),
+          scales.right_m_per_count / (e_d * (e_d + 1.0))};
+}
+
 // Integrates count increments from 'start' (default: the run frame origin).
 template <typename T>
 Pose2T<T> IntegrateIncrements(const std::vector<CountIncrement>& increments,

@@ -43,8 +43,7 @@ void HeadingSensitivities(const Terms& terms,
   const double e_d = at[kDiameterRatio];
   const WheelScales<double> scales =
       WheelScalesFromErrors(nominal, e_b, e_d, at[kScale]);
-  const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
-  const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
+  const WheelScaleSlopes by_d = WheelScalesByDiameterRatio(scales, e_d);
   double max_yaw = 0.0;
   *per_e_d = 0.0;
   for (const IncrementsPtr& log : terms.logs) {
@@ -55,8 +54,9 @@ void HeadingSensitivities(const Terms& terms,
       max_yaw = std::max(max_yaw,
                          std::abs(scales.right_m_per_count * right -
                                   scales.left_m_per_count * left));
-      *per_e_d =
-          std::max(*per_e_d, std::abs(d_right_d * right - d_left_d * left));
+      *per_e_d = std::max(*per_e_d,
+                          std::abs(by_d.right_m_per_count * right -
+                                   by_d.left_m_per_count * left));
     }
   }
   *per_e_b = max_yaw / scales.wheelbase_m / e_b;

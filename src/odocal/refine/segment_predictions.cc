@@ -123,9 +123,7 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
   const double e_d = errors[kDiameterRatio];
   const WheelScales<double> scales =
       WheelScalesFromErrors(nominal, e_b, e_d, errors[kScale]);
-  // d k / dE_d of each wheel scale (the avg diameter model).
-  const double d_left_d = -scales.left_m_per_count / (e_d + 1.0);
-  const double d_right_d = scales.right_m_per_count / (e_d * (e_d + 1.0));
+  const WheelScaleSlopes by_d = WheelScalesByDiameterRatio(scales, e_d);
   const double half_d_per_count = 0.5 / scales.wheelbase_m;
   table->resize(distinct.size());
   for (size_t k = 0; k < table->size(); ++k) {
@@ -140,8 +138,8 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
     // d chord = d ds sinc(h) + ds sinc'(h) d h.
     entry.d_half_b = -arc.half_rad / e_b;
     entry.d_chord_b = arc.ds_m * d_sinc * entry.d_half_b;
-    const double right_d = d_right_d * inc.right;
-    const double left_d = d_left_d * inc.left;
+    const double right_d = by_d.right_m_per_count * inc.right;
+    const double left_d = by_d.left_m_per_count * inc.left;
     const double d_ds_d = 0.5 * (right_d + left_d);
     entry.d_half_d = half_d_per_count * (right_d - left_d);
     entry.d_chord_d =
