@@ -6,70 +6,21 @@
 //
 // Units & frames: as SegmentPoseResidual (metres, radians, frame b0).
 //
-// The analytic Jacobian (IntegrateWithJacobian) carries d(x, y, theta) / d
-// (E_b, E_d) forward through the steps of the one kinematics template
-// (MakeArcIncrement / MidHeadingOf / AdvanceArcState,
-// diff_drive_kinematics.h), in doubles. Per
-// step, with k_L, k_R the wheel scales, b the wheelbase, l, r the counts,
-// h = dtheta / 2, c the chord, phi = theta + h the mid heading:
-//   d ds     / dE_b = 0,     d ds / dE_d = (k_R' r + k_L' l) / 2
-//   d h      / dE_b = -h / E_b,   d h / dE_d = (k_R' r - k_L' l) / (2 b)
-//   k_L' = d k_L / dE_d = -k_L / (E_d + 1),  k_R' = k_R / (E_d (E_d + 1))
-//   d c      = d ds sinc(h) + ds sinc'(h) d h
-//   d x     += d c cos(phi) - c sin(phi) (d theta + d h)
-//   d y     += d c sin(phi) + c cos(phi) (d theta + d h)
-//   d theta += 2 d h
-// E_s scales the wheel arcs as E_b scales the wheelbase, so the pose is
-// homogeneous in (E_s, E_b) (positions of degree 1, heading of degree 0) and
-// Euler's identity gives the third column without carrying it:
-//   d x / dE_s = (x - E_b d x / dE_b) / E_s,  d theta / dE_s = -E_b d theta
-//   / dE_b / E_s.
+// The passes themselves (one table per distinct increment, two logs or
+// grid points per register): indexed_passes.h.
 #ifndef ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 #define ODOCAL_REFINE_SEGMENT_PREDICTIONS_H_
 
-#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "ceres/evaluation_callback.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/refine/indexed_passes.h"
 #include "odocal/refine/residuals/segment_pose_residual.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
-
-using IncrementsPtr = std::shared_ptr<const std::vector<CountIncrement>>;
-
-// Logs with their distinct count increments (over all of them) and, per
-// sample, which one it is. The quantities of a step that depend on the
-// increment alone (its sin/cos pair, sinc, and their derivatives:
-// ArcIncrement) are then made once per distinct increment and pass: the 10
-// jittered 864-sample runs of the benchmark square share ~100 distinct
-// increments; logs with none repeated have one per sample.
-struct IndexedLogs {
-  std::vector<CountIncrement> distinct;
-  // Every log's samples, one log after the other: increments[i] of log j is
-  // distinct[of_sample[begin[j] + i]], begin[j + 1] - begin[j] samples.
-  std::vector<uint32_t> of_sample;
-  std::vector<size_t> begin;  // num_logs() + 1 entries.
-  size_t num_logs() const { return begin.size() - 1; }
-};
-
-IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs);
-
-// IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
-// of every log from the origin, the value in .a (equal to the double pass to
-// the last bit: the same template steps) and d/d[E_b, E_d, E_s] in .v
-// (analytic). errors: [E_b, E_d, E_s] (types.h layout), all > 0.
-void IntegrateWithJacobian(const IndexedLogs& logs,
-                           const RobotParams& nominal,
-                           const double* errors,
-                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses);
-// The same for one log not yet indexed (indexes it first).
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
-    const std::vector<CountIncrement>& increments,
-    const RobotParams& nominal,
-    const double* errors);
 
 // A log compressed for the grid screen: runs of samples in which both
 // wheels travel the same way (forward or backward) merged into one arc each,
