@@ -17,6 +17,18 @@ using Jet = SegmentPrediction::Jet;
 using testing::JitteredLog;
 using testing::RandomLog;
 
+// The independent reference: the template integrated on Jet<3> (autodiff).
+Pose2T<Jet> AutodiffPass(const std::vector<CountIncrement>& log,
+                         const RobotParams& nominal,
+                         const double* errors) {
+  return IntegrateIncrements(
+      log,
+      WheelScalesFromErrors(nominal,
+                            Jet(errors[kWheelbaseRatio], kWheelbaseRatio),
+                            Jet(errors[kDiameterRatio], kDiameterRatio),
+                            Jet(errors[kScale], kScale)));
+}
+
 TEST(IntegrateWithJacobian, MatchesTheJetTemplateOnRandomInputs) {
   const RobotParams nominal = PaperRobot();
   std::mt19937 rng(18);
@@ -27,12 +39,7 @@ TEST(IntegrateWithJacobian, MatchesTheJetTemplateOnRandomInputs) {
     const std::vector<CountIncrement> log = RandomLog(1 + 50 * trial, &rng);
     const double errors[kNumErrorParams] = {e_b(rng), e_d(rng), e_s(rng)};
     const Pose2T<Jet> analytic = IntegrateWithJacobian(log, nominal, errors);
-    const Pose2T<Jet> autodiff = IntegrateIncrements(
-        log,
-        WheelScalesFromErrors(nominal,
-                              Jet(errors[kWheelbaseRatio], kWheelbaseRatio),
-                              Jet(errors[kDiameterRatio], kDiameterRatio),
-                              Jet(errors[kScale], kScale)));
+    const Pose2T<Jet> autodiff = AutodiffPass(log, nominal, errors);
     const Pose2T<double> value =
         IntegrateIncrements(log,
                             WheelScalesFromErrors(nominal,
@@ -102,12 +109,7 @@ TEST(IntegrateWithJacobian, IndexedPassesEqualTheTemplateOnARepetitiveLog) {
   EXPECT_EQ(analytic.x_m.a, value.x_m);
   EXPECT_EQ(analytic.y_m.a, value.y_m);
   EXPECT_EQ(analytic.yaw_rad.a, value.yaw_rad);
-  const Pose2T<Jet> autodiff = IntegrateIncrements(
-      log,
-      WheelScalesFromErrors(nominal,
-                            Jet(errors[kWheelbaseRatio], kWheelbaseRatio),
-                            Jet(errors[kDiameterRatio], kDiameterRatio),
-                            Jet(errors[kScale], kScale)));
+  const Pose2T<Jet> autodiff = AutodiffPass(log, nominal, errors);
   // As MatchesTheJetTemplateOnRandomInputs (3000 steps: 1e-10).
   for (int j = 0; j < kNumErrorParams; ++j) {
     EXPECT_NEAR(analytic.x_m.v[j],
