@@ -12,25 +12,28 @@ StoppingRule::StoppingRule(double x_norm, double parameter_tolerance)
 ceres::CallbackReturnType StoppingRule::operator()(
     const ceres::IterationSummary& summary) {
   if (summary.iteration == 0) return ceres::SOLVER_CONTINUE;
-  const ceres::CallbackReturnType result =
-      summary.step_is_successful ? OnAccepted(summary) : OnRejected(summary);
-  previous_accepted_ = summary.step_is_successful;
-  return result;
+  return summary.step_is_successful ? OnAccepted(summary) : OnRejected(summary);
+}
+
+double StoppingRule::Contraction() const {
+  if (streak_ < 2) return 0.0;
+  const double last = steps_[2] / steps_[1];
+  return streak_ < 3 ? last : std::max(last, steps_[1] / steps_[0]);
 }
 
 ceres::CallbackReturnType StoppingRule::OnAccepted(
     const ceres::IterationSummary& summary) {
   const double step = summary.step_norm;
   if (!(summary.relative_decrease >= kMinModelAgreement) || !(step > 0.0)) {
-    accepted_in_a_row_ = 0;
+    streak_ = 0;
     return ceres::SOLVER_CONTINUE;
   }
-  ratio_before_ = last_ratio_;
-  last_ratio_ = accepted_in_a_row_ > 0 ? step / last_step_ : 0.0;
-  last_step_ = step;
-  ++accepted_in_a_row_;
-  if (accepted_in_a_row_ < 3) return ceres::SOLVER_CONTINUE;
-  const double q = std::max(last_ratio_, ratio_before_);
+  steps_[0] = steps_[1];
+  steps_[1] = steps_[2];
+  steps_[2] = step;
+  ++streak_;
+  if (streak_ < 3) return ceres::SOLVER_CONTINUE;
+  const double q = Contraction();
   if (!(q <= kMaxContraction)) return ceres::SOLVER_CONTINUE;
   const double distance = q * step / (1.0 - q);
   // Ceres' own test: |step| <= tol (|x| + tol).
@@ -42,11 +45,10 @@ ceres::CallbackReturnType StoppingRule::OnAccepted(
 
 ceres::CallbackReturnType StoppingRule::OnRejected(
     const ceres::IterationSummary& summary) {
-  const bool after_accepted = previous_accepted_ && accepted_in_a_row_ > 0;
-  const bool contracting =
-      accepted_in_a_row_ < 2 ||
-      std::max(last_ratio_, ratio_before_) <= kMaxContraction;
-  accepted_in_a_row_ = 0;
+  // A streak means the iteration before was an accepted model step.
+  const bool after_accepted = streak_ > 0;
+  const bool contracting = Contraction() <= kMaxContraction;
+  streak_ = 0;
   if (!after_accepted || !contracting || summary.relative_decrease == 0.0) {
     return ceres::SOLVER_CONTINUE;
   }

@@ -65,16 +65,16 @@ class StoppingRule : public ceres::IterationCallback {
   ceres::CallbackReturnType OnAccepted(const ceres::IterationSummary& summary);
   ceres::CallbackReturnType OnRejected(const ceres::IterationSummary& summary);
   ceres::CallbackReturnType Stop(double distance, const char* why);
+  // The larger ratio of consecutive steps among the last three of the
+  // streak (0 with fewer than two).
+  double Contraction() const;
 
   const double x_norm_;
   const double parameter_tolerance_;
-  // The accepted model steps in a row so far: the last one and the ratios
-  // of the last two pairs (0: none yet).
-  int accepted_in_a_row_ = 0;
-  double last_step_ = 0.0;
-  double last_ratio_ = 0.0;
-  double ratio_before_ = 0.0;
-  bool previous_accepted_ = false;
+  // The accepted model steps in a row so far (reset by a rejected or a poor
+  // step): how many, and the last three, the latest last.
+  int streak_ = 0;
+  double steps_[3] = {0.0, 0.0, 0.0};
   bool stopped_ = false;
   double estimated_distance_ = 0.0;
   std::string message_;
