@@ -106,7 +106,7 @@ ArcState<T> MakeArcState(const Pose2T<T>& pose) {
 
 // The quantities of one exact-arc step that depend on the wheel arcs alone,
 // not on the heading: samples with equal arcs share them (one sin/cos pair
-// per distinct increment of a log, segment_predictions.h).
+// per distinct increment of a log, refine/indexed_passes.h).
 template <typename T>
 struct ArcIncrement {
   T ds_m;        // (d_R + d_L) / 2.
@@ -213,6 +213,15 @@ WheelScales<T> WheelScalesOf(const RobotParams& robot) {
           T(robot.wheelbase_m)};
 }
 
+// The increment parts of the step of count increment 'inc' under 'scales'.
+template <typename T>
+ArcIncrement<T> MakeArcIncrement(const WheelScales<T>& scales,
+                                 const CountIncrement& inc) {
+  return MakeArcIncrement(scales.left_m_per_count * inc.left,
+                          scales.right_m_per_count * inc.right,
+                          scales.wheelbase_m);
+}
+
 // The wheel scales of 'nominal' corrected by the error block
 // errors = [E_b, E_d, E_s] (types.h layout) under the avg diameter model:
 //   D_L = 2 D_a E_s / (E_d + 1),  D_R = 2 D_a E_s E_d / (E_d + 1),  b = E_b
@@ -250,10 +259,7 @@ Pose2T<T> IntegrateIncrements(const std::vector<CountIncrement>& increments,
                               Pose2T<T> start = Pose2T<T>()) {
   ArcState<T> state = MakeArcState(start);
   for (const CountIncrement& inc : increments) {
-    StepArcState(scales.left_m_per_count * inc.left,
-                 scales.right_m_per_count * inc.right,
-                 scales.wheelbase_m,
-                 &state);
+    StepArcState(MakeArcIncrement(scales, inc), &state);
   }
   return state.pose;
 }

@@ -42,18 +42,6 @@ Pose2 ToPose2(const internal::Pose2T<double>& pose) {
 }  // namespace
 
 namespace internal {
-namespace {
-
-void StepArc(const WheelScales<double>& scales,
-             const CountIncrement& arc,
-             ArcState<double>* state) {
-  StepArcState(scales.left_m_per_count * arc.left,
-               scales.right_m_per_count * arc.right,
-               scales.wheelbase_m,
-               state);
-}
-
-}  // namespace
 
 std::vector<CountIncrement> OdometryArcs(
     const std::vector<EncoderSample>& log) {
@@ -67,7 +55,9 @@ Pose2 IntegrateOdometryArcs(const RobotParams& robot,
                             const std::vector<CountIncrement>& arcs) {
   const auto scales = WheelScalesOf<double>(robot);
   ArcState<double> state;
-  for (const CountIncrement& arc : arcs) StepArc(scales, arc, &state);
+  for (const CountIncrement& arc : arcs) {
+    StepArcState(MakeArcIncrement(scales, arc), &state);
+  }
   return ToPose2(state.pose);
 }
 
@@ -80,10 +70,10 @@ Pose2 IntegrateOdometry(const RobotParams& robot,
                         const std::vector<EncoderSample>& log) {
   const auto scales = internal::WheelScalesOf<double>(robot);
   internal::ArcState<double> state;
-  internal::ForEachMergedIncrement(log,
-                                   [&](const internal::CountIncrement& arc) {
-                                     internal::StepArc(scales, arc, &state);
-                                   });
+  internal::ForEachMergedIncrement(
+      log, [&](const internal::CountIncrement& arc) {
+        internal::StepArcState(internal::MakeArcIncrement(scales, arc), &state);
+      });
   return ToPose2(state.pose);
 }
 

@@ -103,9 +103,7 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
   for (size_t k = 0; k < table->size(); ++k) {
     const CountIncrement& inc = distinct[k];
     JacobianIncrement& entry = (*table)[k];
-    entry.arc = MakeArcIncrement(scales.left_m_per_count * inc.left,
-                                 scales.right_m_per_count * inc.right,
-                                 scales.wheelbase_m);
+    entry.arc = MakeArcIncrement(scales, inc);
     const ArcIncrement<double>& arc = entry.arc;
     const double d_sinc =
         SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
@@ -160,7 +158,7 @@ void StepLanes(const JacobianIncrement& a,
 }
 
 // Lane 'i' of 'lanes' as a lane of its own.
-JacobianLane<double> SplitLane(const JacobianLane<Lanes2>& lanes, int i) {
+JacobianLane<double> LaneOf(const JacobianLane<Lanes2>& lanes, int i) {
   JacobianLane<double> lane;
   lane.state = LaneOf(lanes.state, i);
   const auto of = [i](const PoseDerivative<Lanes2>& d) {
@@ -194,15 +192,55 @@ Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
           with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
 }
 
-// The template's steps of every log of 'logs' at 2 kVectors points at once
-// (points[0, that)), values only, into poses[point][log] (flat): points 2v
-// and 2v + 1 in the two lanes of vector v. Every lane is an independent
-// chain of steps; one alone waits on its heading rotation every step.
-template <int kVectors>
-void IntegrateValuesOf(const IndexedLogs& logs,
-                       const RobotParams& nominal,
-                       const double* const* points,
-                       Pose2T<double>* poses) {
+// Runs every log of 'logs' through 'Single' states: logs 2m and 2m + 1 in
+// the two lanes of one 'Pair' over their common length (two chains of steps
+// that overlap in the CPU), then each one's rest alone, and an odd last log
+// alone. step(k, &single) and step_pair(k_a, k_b, &pair) take the step of
+// distinct increment k (k_a in lane 0, k_b in lane 1); done(j, single) gets
+// log j's final state.
+template <typename Single,
+          typename Pair,
+          typename Step,
+          typename StepPair,
+          typename Done>
+void RunInLogPairs(const IndexedLogs& logs,
+                   const Step& step,
+                   const StepPair& step_pair,
+                   const Done& done) {
+  const auto finish = [&](Single single, size_t j, size_t from) {
+    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
+      step(logs.of_sample[i], &single);
+    }
+    done(j, single);
+  };
+  size_t j = 0;
+  for (; j + 1 < logs.num_logs(); j += 2) {
+    const size_t a = logs.begin[j], b = logs.begin[j + 1];
+    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
+    Pair pair;
+    for (size_t i = 0; i < common; ++i) {
+      step_pair(logs.of_sample[a + i], logs.of_sample[b + i], &pair);
+    }
+    finish(LaneOf(pair, 0), j, a + common);
+    finish(LaneOf(pair, 1), j + 1, b + common);
+  }
+  if (j < logs.num_logs()) finish(Single(), j, logs.begin[j]);
+}
+
+// Grid points per pass of IntegrateValuesOfPoints: two registers of two
+// lanes.
+constexpr int kVectors = 2;
+constexpr int kPointsPerPass = 2 * kVectors;
+
+// The template's steps of every log of 'logs' at kPointsPerPass points at
+// once (points[0, kPointsPerPass)), values only, into poses[point][log]
+// (flat): points 2v and 2v + 1 in the two lanes of vector v. Every lane is
+// an independent chain of steps; one alone waits on its heading rotation
+// every step.
+void IntegrateValuesOfPoints(const IndexedLogs& logs,
+                             const RobotParams& nominal,
+                             const double* const* points,
+                             Pose2T<double>* poses) {
   constexpr int kLanes = 2;
   const size_t num_distinct = logs.distinct.size();
   // tables[v * num_distinct + k]: distinct increment k at vector v's points.
@@ -218,9 +256,7 @@ void IntegrateValuesOf(const IndexedLogs& logs,
     ArcIncrement<Lanes2>* table = &tables[(p / kLanes) * num_distinct];
     for (size_t k = 0; k < num_distinct; ++k) {
       const ArcIncrement<double> inc =
-          MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
-                           scales.right_m_per_count * logs.distinct[k].right,
-                           scales.wheelbase_m);
+          MakeArcIncrement(scales, logs.distinct[k]);
       // The fields the steps read (MidHeadingOf, AdvanceArcState).
       table[k].chord_m.v[lane] = inc.chord_m;
       table[k].dtheta_rad.v[lane] = inc.dtheta_rad;
@@ -259,48 +295,32 @@ void IntegrateValuesOfLogPairs(const IndexedLogs& logs,
       nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
   std::vector<ArcIncrement<double>> table(logs.distinct.size());
   for (size_t k = 0; k < table.size(); ++k) {
-    table[k] =
-        MakeArcIncrement(scales.left_m_per_count * logs.distinct[k].left,
-                         scales.right_m_per_count * logs.distinct[k].right,
-                         scales.wheelbase_m);
+    table[k] = MakeArcIncrement(scales, logs.distinct[k]);
   }
-  const auto finish = [&](ArcState<double> state, size_t j, size_t from) {
-    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
-      StepArcState(table[logs.of_sample[i]], &state);
-    }
-    poses[j] = state.pose;
-  };
-  size_t j = 0;
-  for (; j + 1 < logs.num_logs(); j += 2) {
-    const size_t a = logs.begin[j], b = logs.begin[j + 1];
-    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
-    ArcState<Lanes2> lanes = MakeArcState(Pose2T<Lanes2>());
-    for (size_t i = 0; i < common; ++i) {
-      StepArcState(
-          PairOf(table[logs.of_sample[a + i]], table[logs.of_sample[b + i]]),
-          &lanes);
-    }
-    finish(LaneOf(lanes, 0), j, a + common);
-    finish(LaneOf(lanes, 1), j + 1, b + common);
-  }
-  if (j < logs.num_logs()) {
-    finish(MakeArcState(Pose2T<double>()), j, logs.begin[j]);
-  }
+  RunInLogPairs<ArcState<double>, ArcState<Lanes2>>(
+      logs,
+      [&](uint32_t k, ArcState<double>* state) {
+        StepArcState(table[k], state);
+      },
+      [&](uint32_t k_a, uint32_t k_b, ArcState<Lanes2>* pair) {
+        StepArcState(PairOf(table[k_a], table[k_b]), pair);
+      },
+      [&](size_t j, const ArcState<double>& state) { poses[j] = state.pose; });
 }
 
 }  // namespace
 
-// The values of every log at every point of 'points': four points at a time
-// (IntegrateValuesOf), the rest one by one with the logs in pairs.
+// The values of every log at every point of 'points': kPointsPerPass at a
+// time (IntegrateValuesOfPoints), the rest one by one with the logs in
+// pairs.
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
                        std::vector<Pose2T<double>>* poses) {
-  constexpr int kPoints = 4;  // Two vectors of two lanes.
   poses->resize(points.size() * logs.num_logs());
   size_t first = 0;
-  for (; first + kPoints <= points.size(); first += kPoints) {
-    IntegrateValuesOf<2>(
+  for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
+    IntegrateValuesOfPoints(
         logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
@@ -368,26 +388,15 @@ void IntegrateWithJacobian(const IndexedLogs& logs,
   std::vector<JacobianIncrement> table;
   MakeJacobianTable(logs.distinct, nominal, errors, &table);
   poses->resize(logs.num_logs());
-  const auto finish = [&](JacobianLane<double> lane, size_t j, size_t from) {
-    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
-      StepLane(table[logs.of_sample[i]], &lane);
-    }
-    (*poses)[j] = LanePose(lane, errors);
-  };
-  // Two logs in lockstep over their common length, then each one's rest.
-  size_t j = 0;
-  for (; j + 1 < logs.num_logs(); j += 2) {
-    const size_t a = logs.begin[j], b = logs.begin[j + 1];
-    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
-    JacobianLane<Lanes2> lanes;
-    for (size_t i = 0; i < common; ++i) {
-      StepLanes(
-          table[logs.of_sample[a + i]], table[logs.of_sample[b + i]], &lanes);
-    }
-    finish(SplitLane(lanes, 0), j, a + common);
-    finish(SplitLane(lanes, 1), j + 1, b + common);
-  }
-  if (j < logs.num_logs()) finish(JacobianLane<double>(), j, logs.begin[j]);
+  RunInLogPairs<JacobianLane<double>, JacobianLane<Lanes2>>(
+      logs,
+      [&](uint32_t k, JacobianLane<double>* lane) { StepLane(table[k], lane); },
+      [&](uint32_t k_a, uint32_t k_b, JacobianLane<Lanes2>* pair) {
+        StepLanes(table[k_a], table[k_b], pair);
+      },
+      [&](size_t j, const JacobianLane<double>& lane) {
+        (*poses)[j] = LanePose(lane, errors);
+      });
 }
 
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(

@@ -141,15 +141,16 @@ void SegmentPredictions::IntegrateScreenLogs(
     const std::vector<const double*>& points,
     std::vector<Pose2T<double>>* poses,
     std::vector<double>* bounds_m) {
-  if (screen_logs_.empty()) {
+  if (indexed_screen_logs_.begin.empty()) {
     const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
     const double max_factor =
         kMaxScreenArcError_m / ScreenBoundScale(nominal_, unit);
     std::vector<IncrementsPtr> arcs;
     for (const IncrementsPtr& log : logs_) {
-      screen_logs_.push_back(CompressForScreen(*log, max_factor));
+      ScreenLog screen = CompressForScreen(*log, max_factor);
+      screen_bounds_counts2_.push_back(screen.bound_counts2);
       arcs.push_back(std::make_shared<const std::vector<CountIncrement>>(
-          screen_logs_.back().arcs));
+          std::move(screen.arcs)));
     }
     // The turns' samples repeat (kept one by one, and alike across runs).
     indexed_screen_logs_ = IndexLogs(arcs);
@@ -159,7 +160,7 @@ void SegmentPredictions::IntegrateScreenLogs(
   for (size_t p = 0; p < points.size(); ++p) {
     const double scale = ScreenBoundScale(nominal_, points[p]);
     for (size_t i = 0; i < logs_.size(); ++i) {
-      (*bounds_m)[p * logs_.size() + i] = scale * screen_logs_[i].bound_counts2;
+      (*bounds_m)[p * logs_.size() + i] = scale * screen_bounds_counts2_[i];
     }
   }
 }

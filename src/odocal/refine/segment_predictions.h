@@ -97,8 +97,10 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   std::vector<Pose2T<SegmentPrediction::Jet>> previous_poses_;
   double previous_errors_[kNumErrorParams];
   bool has_previous_ = false;
-  std::vector<ScreenLog> screen_logs_;  // Empty until IntegrateScreenLogs.
-  IndexedLogs indexed_screen_logs_;     // Of screen_logs_' arcs.
+  // The ScreenLogs, made at the first IntegrateScreenLogs: their arcs
+  // indexed (begin empty until then) and their bound factors.
+  IndexedLogs indexed_screen_logs_;
+  std::vector<double> screen_bounds_counts2_;
   bool has_value_ = false;
   double last_errors_[kNumErrorParams];  // The point of predictions_.
   int num_passes_ = 0;
