@@ -195,6 +195,38 @@ void BM_PassOverOneRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PassOverOneRun)->ArgName("kind")->Arg(0)->Arg(1)->Arg(2);
 
+// One Jacobian pass over all ten jittered runs of BM_RefineJittered, as a
+// solve's evaluation makes it (items = samples): lanes:2 two logs per SSE2
+// register, lanes:4 four per AVX2 register (where the CPU has AVX2; else
+// two again).
+void BM_JacobianPassAllRuns(benchmark::State& state) {
+  using odocal::internal::CountIncrement;
+  odocal::Dataset dataset = Square(4.0, kPaperErrors, 5, 0.293, 1);
+  JitterReadings(&dataset, kJitterSeed);
+  std::vector<odocal::internal::IncrementsPtr> logs;
+  for (const odocal::DatasetRun& run : dataset.runs) {
+    logs.push_back(std::make_shared<const std::vector<CountIncrement>>(
+        odocal::internal::IncrementsFromLog(run.encoders)));
+  }
+  const odocal::internal::IndexedLogs indexed =
+      odocal::internal::IndexLogs(logs);
+  const odocal::internal::LaneWidth width =
+      state.range(0) == 4 ? odocal::internal::LaneWidth::kWidest
+                          : odocal::internal::LaneWidth::kTwo;
+  std::vector<
+      odocal::internal::Pose2T<odocal::internal::SegmentPrediction::Jet>>
+      poses;
+  const double errors[odocal::kNumErrorParams] = {0.99, 1.01, 1.0};
+  for (auto _ : state) {
+    odocal::internal::IntegrateWithJacobian(
+        indexed, dataset.robot, errors, &poses, width);
+    benchmark::DoNotOptimize(poses.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) *
+                          int64_t(indexed.of_sample.size()));
+}
+BENCHMARK(BM_JacobianPassAllRuns)->ArgName("lanes")->Arg(2)->Arg(4);
+
 void BM_RefineSquare16m(benchmark::State& state) {
   RunRefinement(state,
                 Square(16.0, {0.96, 0.98, 1.0}, 1, 0.0, 1),

@@ -129,25 +129,30 @@ TEST(IntegrateWithJacobian, IndexedPassesEqualTheTemplateOnARepetitiveLog) {
   EXPECT_EQ(poses[0].yaw_rad, value.yaw_rad);
 }
 
-TEST(IntegrateWithJacobian, LogsInLockstepEqualEachLogsOwnPass) {
-  // Three logs of different lengths: the first two run in the two lanes
-  // of one register over their common length, the third alone.
+// Both register widths (four lanes only where this CPU has AVX2; kWidest
+// is two lanes again elsewhere).
+class LaneWidths : public ::testing::TestWithParam<LaneWidth> {};
+
+TEST_P(LaneWidths, LogsInLockstepEqualEachLogsOwnPass) {
+  // More logs than lanes, of different lengths (an empty one, and lengths
+  // on both sides of the resync interval, 256 steps), so that lanes take
+  // new logs mid-pass and resync at different steps of the pass.
   const RobotParams nominal = PaperRobot();
   std::mt19937 rng(5);
   std::vector<IncrementsPtr> logs;
-  for (int n : {700, 1000, 300}) {
+  for (int n : {700, 1000, 300, 0, 257, 513, 90, 256, 1}) {
     std::vector<CountIncrement> log = JitteredLog(&rng);
     log.resize(size_t(n));
     logs.push_back(std::make_shared<const std::vector<CountIncrement>>(log));
   }
   double errors[kNumErrorParams] = {1.04, 0.95, 0.98};
   std::vector<Pose2T<Jet>> poses;
-  IntegrateWithJacobian(IndexLogs(logs), nominal, errors, &poses);
-  ASSERT_EQ(poses.size(), 3u);
-  // The value-only pass pairs the logs the same way: against the template.
+  IntegrateWithJacobian(IndexLogs(logs), nominal, errors, &poses, GetParam());
+  ASSERT_EQ(poses.size(), logs.size());
+  // The value-only pass runs the logs in lanes the same way.
   std::vector<Pose2T<double>> values;
-  IntegrateValuesAt(IndexLogs(logs), nominal, {errors}, &values);
-  ASSERT_EQ(values.size(), 3u);
+  IntegrateValuesAt(IndexLogs(logs), nominal, {errors}, &values, GetParam());
+  ASSERT_EQ(values.size(), logs.size());
   for (size_t j = 0; j < logs.size(); ++j) {
     const Pose2T<double> value = IntegrateIncrements(
         *logs[j],
@@ -169,6 +174,43 @@ TEST(IntegrateWithJacobian, LogsInLockstepEqualEachLogsOwnPass) {
     }
   }
 }
+
+TEST_P(LaneWidths, PointsInLockstepEqualTheTemplate) {
+  // 11 points: passes of 2 N points in lanes, the rest one by one.
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(6);
+  std::vector<IncrementsPtr> logs;
+  for (int n : {400, 0, 650}) {
+    std::vector<CountIncrement> log = JitteredLog(&rng);
+    log.resize(size_t(n));
+    logs.push_back(std::make_shared<const std::vector<CountIncrement>>(log));
+  }
+  std::vector<std::vector<double>> at;
+  for (int p = 0; p < 11; ++p) {
+    at.push_back({0.9 + 0.02 * p, 1.1 - 0.015 * p, 1.0 + 0.001 * p});
+  }
+  std::vector<const double*> points;
+  for (const std::vector<double>& point : at) points.push_back(point.data());
+  std::vector<Pose2T<double>> poses;
+  IntegrateValuesAt(IndexLogs(logs), nominal, points, &poses, GetParam());
+  ASSERT_EQ(poses.size(), points.size() * logs.size());
+  for (size_t p = 0; p < points.size(); ++p) {
+    for (size_t j = 0; j < logs.size(); ++j) {
+      const Pose2T<double> value = IntegrateIncrements(
+          *logs[j],
+          WheelScalesFromErrors(nominal, at[p][0], at[p][1], at[p][2]));
+      const Pose2T<double>& got = poses[p * logs.size() + j];
+      EXPECT_EQ(got.x_m, value.x_m) << p << " " << j;
+      EXPECT_EQ(got.y_m, value.y_m) << p << " " << j;
+      EXPECT_EQ(got.yaw_rad, value.yaw_rad) << p << " " << j;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(IndexedPasses,
+                         LaneWidths,
+                         ::testing::Values(LaneWidth::kWidest,
+                                           LaneWidth::kTwo));
 
 TEST(IntegrateWithJacobian, MatchesCentralDifferencesOfTheDoublePass) {
   // An independent check of the formulas: central differences of the plain

@@ -1,9 +1,11 @@
-// Two doubles operated on together (one SSE2 register, baseline x86-64):
-// a number type for the kinematics template whose two lanes integrate two
-// independent logs in lockstep. Each lane does exactly the double
-// operations of its own pass (no fused multiply-add: baseline x86-64 has
-// none), so it equals that pass to the bit; the two chains of dependent
-// steps run in one instruction stream instead of waiting on each other.
+// N doubles operated on together (Lanes<2>: one SSE2 register, baseline
+// x86-64; Lanes<4>: one AVX2 register, in code compiled for it): a number
+// type for the kinematics template whose lanes integrate independent logs
+// (or parameter points) in lockstep. Each lane does exactly the double
+// operations of its own pass (no fused multiply-add: neither baseline x86-64
+// nor AVX2 has one), so it equals that pass to the bit; the chains of
+// dependent steps run in one instruction stream instead of waiting on each
+// other.
 #ifndef ODOCAL_CORE_LANES_H_
 #define ODOCAL_CORE_LANES_H_
 
@@ -11,40 +13,104 @@
 
 namespace odocal::internal {
 
-struct Lanes2 {
-  using Vector = double __attribute__((vector_size(16)));
+// GCC's vector of N doubles (the attribute takes no template argument),
+// aligned to its size everywhere: without AVX enabled GCC would align a
+// 32-byte vector to 16 bytes only, while code compiled for AVX2 assumes 32
+// (and so does the allocator, which then uses aligned new).
+template <int N>
+struct LaneVector;
+template <>
+struct LaneVector<2> {
+  typedef double Type __attribute__((vector_size(2 * sizeof(double))));
+};
+template <>
+struct LaneVector<4> {
+  typedef double Type
+      __attribute__((vector_size(4 * sizeof(double)), aligned(32)));
+};
+
+template <int N>
+struct Lanes {
+  using Vector = typename LaneVector<N>::Type;
   Vector v;
 
-  Lanes2() : v{0.0, 0.0} {}
-  Lanes2(double x) : v{x, x} {}  // NOLINT: T(1.0) in the template.
-  Lanes2(double a, double b) : v{a, b} {}
-  static Lanes2 Of(Vector v) {
-    Lanes2 lanes;
+  Lanes() : v{} {}
+  Lanes(double x) {  // NOLINT: T(1.0) in the template.
+    for (int i = 0; i < N; ++i) v[i] = x;
+  }
+  static Lanes Of(const Vector& v) {
+    Lanes lanes;
     lanes.v = v;
     return lanes;
   }
   double operator[](int lane) const { return v[lane]; }
-  Lanes2& operator+=(const Lanes2& b) {
+  Lanes& operator+=(const Lanes& b) {
     v += b.v;
     return *this;
   }
 };
 
-inline Lanes2 operator+(const Lanes2& a, const Lanes2& b) {
-  return Lanes2::Of(a.v + b.v);
+using Lanes2 = Lanes<2>;
+using Lanes4 = Lanes<4>;
+
+template <int N>
+Lanes<N> operator+(const Lanes<N>& a, const Lanes<N>& b) {
+  return Lanes<N>::Of(a.v + b.v);
 }
-inline Lanes2 operator-(const Lanes2& a, const Lanes2& b) {
-  return Lanes2::Of(a.v - b.v);
+template <int N>
+Lanes<N> operator-(const Lanes<N>& a, const Lanes<N>& b) {
+  return Lanes<N>::Of(a.v - b.v);
 }
-inline Lanes2 operator*(const Lanes2& a, const Lanes2& b) {
-  return Lanes2::Of(a.v * b.v);
+template <int N>
+Lanes<N> operator*(const Lanes<N>& a, const Lanes<N>& b) {
+  return Lanes<N>::Of(a.v * b.v);
+}
+
+// out[f] = field f of the N rows (rows[i][f] in lane i), f < N: an N x N
+// transposition of N loads, as shuffles instead of one load per lane and
+// field. Every row must be aligned to the vector (16 or 32 bytes): aligned
+// loads are whole loads (GCC splits unaligned 32-byte ones).
+// A row of N doubles read as one vector (may_alias: it reads doubles).
+// (An out-parameter: returning a 32-byte vector by value is an ABI
+// question outside AVX code.)
+template <int N>
+void LoadRow(const double* row, typename LaneVector<N>::Type* out) {
+  typedef typename LaneVector<N>::Type Row __attribute__((may_alias));
+  *out = *static_cast<const Row*>(__builtin_assume_aligned(row, sizeof(Row)));
+}
+
+inline void LoadTransposed(const double* const* rows, Lanes<2>* out) {
+  using Mask = long long __attribute__((vector_size(16)));
+  Lanes<2>::Vector a, b;
+  LoadRow<2>(rows[0], &a);
+  LoadRow<2>(rows[1], &b);
+  out[0].v = __builtin_shuffle(a, b, Mask{0, 2});
+  out[1].v = __builtin_shuffle(a, b, Mask{1, 3});
+}
+
+inline void LoadTransposed(const double* const* rows, Lanes<4>* out) {
+  using V = Lanes<4>::Vector;
+  using Mask = long long __attribute__((vector_size(32)));
+  V r[4];
+  for (int i = 0; i < 4; ++i) LoadRow<4>(rows[i], &r[i]);
+  const V even01 = __builtin_shuffle(r[0], r[1], Mask{0, 4, 2, 6});
+  const V odd01 = __builtin_shuffle(r[0], r[1], Mask{1, 5, 3, 7});
+  const V even23 = __builtin_shuffle(r[2], r[3], Mask{0, 4, 2, 6});
+  const V odd23 = __builtin_shuffle(r[2], r[3], Mask{1, 5, 3, 7});
+  out[0].v = __builtin_shuffle(even01, even23, Mask{0, 1, 4, 5});
+  out[1].v = __builtin_shuffle(odd01, odd23, Mask{0, 1, 4, 5});
+  out[2].v = __builtin_shuffle(even01, even23, Mask{2, 3, 6, 7});
+  out[3].v = __builtin_shuffle(odd01, odd23, Mask{2, 3, 6, 7});
 }
 
 // The template's SinCos, lane by lane (std::sin and std::cos, as for a
 // double).
-inline void SinCos(const Lanes2& u, Lanes2* sin_u, Lanes2* cos_u) {
-  *sin_u = Lanes2(std::sin(u[0]), std::sin(u[1]));
-  *cos_u = Lanes2(std::cos(u[0]), std::cos(u[1]));
+template <int N>
+void SinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
+  for (int i = 0; i < N; ++i) {
+    sin_u->v[i] = std::sin(u[i]);
+    cos_u->v[i] = std::cos(u[i]);
+  }
 }
 
 }  // namespace odocal::internal

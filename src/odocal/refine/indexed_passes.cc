@@ -43,13 +43,24 @@ void StepDerivative(const ArcIncrement<T>& inc,
   d->yaw += T(2.0) * d_half;
 }
 
-// A distinct increment's step quantities and how its chord and half-turn
-// move with E_b and E_d (d ds / dE_b = 0).
-struct JacobianIncrement {
-  ArcIncrement<double> arc;
-  double d_chord_b, d_half_b;
-  double d_chord_d, d_half_d;
+// What a step reads of its increment (MidHeadingOf, AdvanceArcState), in
+// the order the lanes load it (LoadTransposed, N fields at a time).
+struct alignas(32) StepFields {
+  double chord_m, dtheta_rad, cos_half, sin_half;
 };
+static_assert(sizeof(StepFields) == 4 * sizeof(double));
+
+StepFields StepFieldsOf(const ArcIncrement<double>& inc) {
+  return {inc.chord_m, inc.dtheta_rad, inc.cos_half, inc.sin_half};
+}
+
+// A distinct increment's step fields and how its chord and half-turn move
+// with E_b and E_d (d ds / dE_b = 0).
+struct alignas(64) JacobianIncrement {
+  StepFields arc;
+  double d_chord_b, d_half_b, d_chord_d, d_half_d;
+};
+static_assert(sizeof(JacobianIncrement) == 8 * sizeof(double));
 
 uint64_t Bits(double value) {
   uint64_t bits;
@@ -66,26 +77,40 @@ uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits) {
   return h;
 }
 
-// The fields of two increments that a step reads (MidHeadingOf,
-// AdvanceArcState), 'a' in lane 0 and 'b' in lane 1.
-ArcIncrement<Lanes2> PairOf(const ArcIncrement<double>& a,
-                            const ArcIncrement<double>& b) {
-  ArcIncrement<Lanes2> pair;
-  pair.chord_m = Lanes2(a.chord_m, b.chord_m);
-  pair.dtheta_rad = Lanes2(a.dtheta_rad, b.dtheta_rad);
-  pair.cos_half = Lanes2(a.cos_half, b.cos_half);
-  pair.sin_half = Lanes2(a.sin_half, b.sin_half);
-  return pair;
+// The state of N logs in lockstep (ArcState, or JacobianLane below, of
+// Lanes<N>): lane i as a state of its own, reset to the start, and its
+// heading resynchronised as the template's AdvanceArcState does every
+// kArcStateResyncSteps steps of its own log.
+template <int N>
+ArcState<Lanes<N>>& StateOf(ArcState<Lanes<N>>& lanes) {
+  return lanes;
 }
 
-// Lane 'i' of 'lanes' as a state of its own.
-ArcState<double> LaneOf(const ArcState<Lanes2>& lanes, int i) {
+template <int N>
+ArcState<double> LaneOf(const ArcState<Lanes<N>>& lanes, int i) {
   ArcState<double> state;
   state.pose = {lanes.pose.x_m[i], lanes.pose.y_m[i], lanes.pose.yaw_rad[i]};
   state.cos_yaw = lanes.cos_yaw[i];
   state.sin_yaw = lanes.sin_yaw[i];
-  state.steps_since_resync = lanes.steps_since_resync;
   return state;
+}
+
+template <int N>
+void ResetLane(ArcState<Lanes<N>>* lanes, int i) {
+  const ArcState<double> start = MakeArcState(Pose2T<double>());
+  lanes->pose.x_m.v[i] = start.pose.x_m;
+  lanes->pose.y_m.v[i] = start.pose.y_m;
+  lanes->pose.yaw_rad.v[i] = start.pose.yaw_rad;
+  lanes->cos_yaw.v[i] = start.cos_yaw;
+  lanes->sin_yaw.v[i] = start.sin_yaw;
+}
+
+template <int N>
+void ResyncLane(ArcState<Lanes<N>>* lanes, int i) {
+  double sin_yaw, cos_yaw;
+  SinCos(lanes->pose.yaw_rad[i], &sin_yaw, &cos_yaw);
+  lanes->sin_yaw.v[i] = sin_yaw;
+  lanes->cos_yaw.v[i] = cos_yaw;
 }
 
 // The table of the distinct increments at 'errors'.
@@ -103,8 +128,8 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
   for (size_t k = 0; k < table->size(); ++k) {
     const CountIncrement& inc = distinct[k];
     JacobianIncrement& entry = (*table)[k];
-    entry.arc = MakeArcIncrement(scales, inc);
-    const ArcIncrement<double>& arc = entry.arc;
+    const ArcIncrement<double> arc = MakeArcIncrement(scales, inc);
+    entry.arc = StepFieldsOf(arc);
     const double d_sinc =
         SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
     // d chord = d ds sinc(h) + ds sinc'(h) d h.
@@ -140,33 +165,69 @@ void StepLane(const ArcIncrement<T>& arc,
   AdvanceArcState(arc, mid, &lane->state);
 }
 
-void StepLane(const JacobianIncrement& inc, JacobianLane<double>* lane) {
-  StepLane(
-      inc.arc, inc.d_chord_b, inc.d_half_b, inc.d_chord_d, inc.d_half_d, lane);
+// Fields [0, M) of rows[0, N), field f of row i in lane i of fields[f]:
+// M / N transpositions of N x N.
+template <int N, int M>
+void LoadLanes(const double* const* rows, Lanes<N>* fields) {
+  static_assert(M % N == 0);
+  for (int f = 0; f < M; f += N) {
+    const double* at[N];
+    for (int i = 0; i < N; ++i) at[i] = rows[i] + f;
+    LoadTransposed(at, fields + f);
+  }
 }
 
-// Steps two logs at once, 'a' in lane 0 and 'b' in lane 1.
-void StepLanes(const JacobianIncrement& a,
-               const JacobianIncrement& b,
-               JacobianLane<Lanes2>* lanes) {
-  StepLane(PairOf(a.arc, b.arc),
-           Lanes2(a.d_chord_b, b.d_chord_b),
-           Lanes2(a.d_half_b, b.d_half_b),
-           Lanes2(a.d_chord_d, b.d_chord_d),
-           Lanes2(a.d_half_d, b.d_half_d),
-           lanes);
+// A step's fields in lanes.
+template <int N>
+ArcIncrement<Lanes<N>> ArcOfFields(const Lanes<N>* fields) {
+  ArcIncrement<Lanes<N>> arc;
+  arc.chord_m = fields[0];
+  arc.dtheta_rad = fields[1];
+  arc.cos_half = fields[2];
+  arc.sin_half = fields[3];
+  return arc;
 }
 
-// Lane 'i' of 'lanes' as a lane of its own.
-JacobianLane<double> LaneOf(const JacobianLane<Lanes2>& lanes, int i) {
+// Steps N logs at once, distinct increment k[i] in lane i.
+template <int N>
+void StepLanes(const JacobianIncrement* table,
+               const uint32_t* k,
+               JacobianLane<Lanes<N>>* lanes) {
+  const double* rows[N];
+  for (int i = 0; i < N; ++i) rows[i] = &table[k[i]].arc.chord_m;
+  Lanes<N> f[8];
+  LoadLanes<N, 8>(rows, f);
+  StepLane(ArcOfFields(f), f[4], f[5], f[6], f[7], lanes);
+}
+
+template <int N>
+ArcState<Lanes<N>>& StateOf(JacobianLane<Lanes<N>>& lanes) {
+  return lanes.state;
+}
+
+template <int N>
+JacobianLane<double> LaneOf(const JacobianLane<Lanes<N>>& lanes, int i) {
   JacobianLane<double> lane;
   lane.state = LaneOf(lanes.state, i);
-  const auto of = [i](const PoseDerivative<Lanes2>& d) {
+  const auto of = [i](const PoseDerivative<Lanes<N>>& d) {
     return PoseDerivative<double>{d.x[i], d.y[i], d.yaw[i]};
   };
   lane.by_b = of(lanes.by_b);
   lane.by_d = of(lanes.by_d);
   return lane;
+}
+
+template <int N>
+void ResetLane(JacobianLane<Lanes<N>>* lanes, int i) {
+  ResetLane(&lanes->state, i);
+  for (PoseDerivative<Lanes<N>>* d : {&lanes->by_b, &lanes->by_d}) {
+    d->x.v[i] = d->y.v[i] = d->yaw.v[i] = 0.0;
+  }
+}
+
+template <int N>
+void ResyncLane(JacobianLane<Lanes<N>>* lanes, int i) {
+  ResyncLane(&lanes->state, i);
 }
 
 // The lane's pose with d/d[E_b, E_d, E_s].
@@ -192,68 +253,108 @@ Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
           with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
 }
 
-// Runs every log of 'logs' through 'Single' states: logs 2m and 2m + 1 in
-// the two lanes of one 'Pair' over their common length (two chains of steps
-// that overlap in the CPU), then each one's rest alone, and an odd last log
-// alone. step(k, &single) and step_pair(k_a, k_b, &pair) take the step of
-// distinct increment k (k_a in lane 0, k_b in lane 1); done(j, single) gets
-// log j's final state.
-template <typename Single,
-          typename Pair,
-          typename Step,
-          typename StepPair,
-          typename Done>
-void RunInLogPairs(const IndexedLogs& logs,
-                   const Step& step,
-                   const StepPair& step_pair,
-                   const Done& done) {
-  const auto finish = [&](Single single, size_t j, size_t from) {
-    for (size_t i = from; i < logs.begin[j + 1]; ++i) {
-      step(logs.of_sample[i], &single);
+// Runs every log of 'logs' through the N lanes of one 'State' (of
+// Lanes<N>): each lane integrates one log from the origin and, when that
+// log ends, takes the next one, so all lanes stay busy until fewer than N
+// logs are left; lanes without a log step distinct increment 0 and are
+// ignored. The template's shared resync counter is kept from firing: each
+// lane is resynchronised after every kArcStateResyncSteps steps of its own
+// log (ResyncLane), where a pass of that log alone resyncs. The steps run in
+// chunks that end where some lane resyncs or ends. step(k, &state) takes
+// one step of distinct increment k[i] in lane i; done(j, single) gets log
+// j's final state (LaneOf).
+template <int N, typename State, typename Step, typename Done>
+void RunInLanes(const IndexedLogs& logs, const Step& step, const Done& done) {
+  constexpr int kNeverResync = -(1 << 30);
+  static const uint32_t kIdle[kArcStateResyncSteps] = {};
+  State lanes;
+  const uint32_t* cursor[N];
+  size_t remaining[N], log_of[N];
+  int until_resync[N];
+  bool busy[N];
+  size_t next_log = 0;
+  const auto take_next_log = [&](int i) {
+    ResetLane(&lanes, i);
+    for (; next_log < logs.num_logs(); ++next_log) {
+      const size_t begin = logs.begin[next_log];
+      if (logs.begin[next_log + 1] == begin) {
+        done(next_log, LaneOf(lanes, i));  // An empty log: the origin.
+        continue;
+      }
+      busy[i] = true;
+      log_of[i] = next_log;
+      cursor[i] = &logs.of_sample[begin];
+      remaining[i] = logs.begin[next_log + 1] - begin;
+      until_resync[i] = kArcStateResyncSteps;
+      ++next_log;
+      return;
     }
-    done(j, single);
+    busy[i] = false;
+    cursor[i] = kIdle;
   };
-  size_t j = 0;
-  for (; j + 1 < logs.num_logs(); j += 2) {
-    const size_t a = logs.begin[j], b = logs.begin[j + 1];
-    const size_t common = std::min(b - a, logs.begin[j + 2] - b);
-    Pair pair;
-    for (size_t i = 0; i < common; ++i) {
-      step_pair(logs.of_sample[a + i], logs.of_sample[b + i], &pair);
+  for (int i = 0; i < N; ++i) take_next_log(i);
+  while (true) {
+    size_t n = kArcStateResyncSteps;
+    bool any_busy = false;
+    for (int i = 0; i < N; ++i) {
+      if (!busy[i]) continue;
+      any_busy = true;
+      n = std::min({n, remaining[i], size_t(until_resync[i])});
     }
-    finish(LaneOf(pair, 0), j, a + common);
-    finish(LaneOf(pair, 1), j + 1, b + common);
+    if (!any_busy) return;
+    StateOf(lanes).steps_since_resync = kNeverResync;
+    // The chunk on copies that the compiler can keep in registers ('lanes'
+    // is addressed lane by lane above and below).
+    State chunk = lanes;
+    const uint32_t* at[N];
+    std::copy(cursor, cursor + N, at);
+    for (size_t s = 0; s < n; ++s) {
+      uint32_t k[N];
+      for (int i = 0; i < N; ++i) k[i] = at[i][s];
+      step(k, &chunk);
+    }
+    lanes = chunk;
+    for (int i = 0; i < N; ++i) {
+      if (!busy[i]) continue;
+      cursor[i] += n;
+      remaining[i] -= n;
+      until_resync[i] -= int(n);
+      if (until_resync[i] == 0) {
+        ResyncLane(&lanes, i);
+        until_resync[i] = kArcStateResyncSteps;
+      }
+      if (remaining[i] == 0) {
+        done(log_of[i], LaneOf(lanes, i));
+        take_next_log(i);
+      }
+    }
   }
-  if (j < logs.num_logs()) finish(Single(), j, logs.begin[j]);
 }
 
-// Grid points per pass of IntegrateValuesOfPoints: two registers of two
-// lanes.
+// Registers per pass of IntegrateValuesOfPoints: 2 N grid points a pass.
 constexpr int kVectors = 2;
-constexpr int kPointsPerPass = 2 * kVectors;
 
-// The template's steps of every log of 'logs' at kPointsPerPass points at
-// once (points[0, kPointsPerPass)), values only, into poses[point][log]
-// (flat): points 2v and 2v + 1 in the two lanes of vector v. Every lane is
-// an independent chain of steps; one alone waits on its heading rotation
-// every step.
+// The template's steps of every log of 'logs' at kVectors N points at once
+// (points[0, kVectors N)), values only, into poses[point][log] (flat):
+// points N v + i in lane i of vector v. Every lane is an independent chain
+// of steps; one alone waits on its heading rotation every step.
+template <int N>
 void IntegrateValuesOfPoints(const IndexedLogs& logs,
                              const RobotParams& nominal,
                              const double* const* points,
                              Pose2T<double>* poses) {
-  constexpr int kLanes = 2;
   const size_t num_distinct = logs.distinct.size();
   // tables[v * num_distinct + k]: distinct increment k at vector v's points.
-  std::vector<ArcIncrement<Lanes2>> tables(kVectors * num_distinct);
-  for (int p = 0; p < kVectors * kLanes; ++p) {
+  std::vector<ArcIncrement<Lanes<N>>> tables(kVectors * num_distinct);
+  for (int p = 0; p < kVectors * N; ++p) {
     const double* errors = points[p];
     const WheelScales<double> scales =
         WheelScalesFromErrors(nominal,
                               errors[kWheelbaseRatio],
                               errors[kDiameterRatio],
                               errors[kScale]);
-    const int lane = p % kLanes;
-    ArcIncrement<Lanes2>* table = &tables[(p / kLanes) * num_distinct];
+    const int lane = p % N;
+    ArcIncrement<Lanes<N>>* table = &tables[(p / N) * num_distinct];
     for (size_t k = 0; k < num_distinct; ++k) {
       const ArcIncrement<double> inc =
           MakeArcIncrement(scales, logs.distinct[k]);
@@ -265,10 +366,11 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
     }
   }
   for (size_t j = 0; j < logs.num_logs(); ++j) {
-    // IntegrateIncrements' steps, the increments' parts looked up.
-    ArcState<Lanes2> states[kVectors];
-    for (ArcState<Lanes2>& state : states) {
-      state = MakeArcState(Pose2T<Lanes2>());
+    // IntegrateIncrements' steps, the increments' parts looked up; every
+    // lane steps the same log, so the shared resync counter is each one's.
+    ArcState<Lanes<N>> states[kVectors];
+    for (ArcState<Lanes<N>>& state : states) {
+      state = MakeArcState(Pose2T<Lanes<N>>());
     }
     for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
       const size_t k = logs.of_sample[i];
@@ -276,57 +378,127 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
         StepArcState(tables[v * num_distinct + k], &states[v]);
       }
     }
-    for (int p = 0; p < kVectors * kLanes; ++p) {
-      const Pose2T<Lanes2>& pose = states[p / kLanes].pose;
+    for (int p = 0; p < kVectors * N; ++p) {
+      const Pose2T<Lanes<N>>& pose = states[p / N].pose;
       poses[p * logs.num_logs() + j] = {
-          pose.x_m[p % kLanes], pose.y_m[p % kLanes], pose.yaw_rad[p % kLanes]};
+          pose.x_m[p % N], pose.y_m[p % N], pose.yaw_rad[p % N]};
     }
   }
 }
 
 // The template's steps of every log of 'logs' at one point, values only,
-// two logs at a time in the lanes of one register (over their common
-// length, then each one's rest), into poses[log].
-void IntegrateValuesOfLogPairs(const IndexedLogs& logs,
-                               const RobotParams& nominal,
-                               const double* errors,
-                               Pose2T<double>* poses) {
+// N logs at a time in the lanes of one register (RunInLanes), into
+// poses[log].
+template <int N>
+void IntegrateValuesOfLogs(const IndexedLogs& logs,
+                           const RobotParams& nominal,
+                           const double* errors,
+                           Pose2T<double>* poses) {
   const WheelScales<double> scales = WheelScalesFromErrors(
       nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
-  std::vector<ArcIncrement<double>> table(logs.distinct.size());
+  std::vector<StepFields> table(logs.distinct.size());
   for (size_t k = 0; k < table.size(); ++k) {
-    table[k] = MakeArcIncrement(scales, logs.distinct[k]);
+    table[k] = StepFieldsOf(MakeArcIncrement(scales, logs.distinct[k]));
   }
-  RunInLogPairs<ArcState<double>, ArcState<Lanes2>>(
+  RunInLanes<N, ArcState<Lanes<N>>>(
       logs,
-      [&](uint32_t k, ArcState<double>* state) {
-        StepArcState(table[k], state);
-      },
-      [&](uint32_t k_a, uint32_t k_b, ArcState<Lanes2>* pair) {
-        StepArcState(PairOf(table[k_a], table[k_b]), pair);
+      [&](const uint32_t* k, ArcState<Lanes<N>>* lanes) {
+        const double* rows[N];
+        for (int i = 0; i < N; ++i) rows[i] = &table[k[i]].chord_m;
+        Lanes<N> f[4];
+        LoadLanes<N, 4>(rows, f);
+        StepArcState(ArcOfFields(f), lanes);
       },
       [&](size_t j, const ArcState<double>& state) { poses[j] = state.pose; });
 }
 
+// IntegrateValuesAt with N lanes a register: kVectors N points at a time
+// (IntegrateValuesOfPoints), the rest one by one with the logs in lanes.
+template <int N>
+void IntegrateValuesAtWith(const IndexedLogs& logs,
+                           const RobotParams& nominal,
+                           const std::vector<const double*>& points,
+                           Pose2T<double>* poses) {
+  constexpr size_t kPointsPerPass = kVectors * N;
+  size_t first = 0;
+  for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
+    IntegrateValuesOfPoints<N>(
+        logs, nominal, &points[first], &poses[first * logs.num_logs()]);
+  }
+  for (; first < points.size(); ++first) {
+    IntegrateValuesOfLogs<N>(
+        logs, nominal, points[first], &poses[first * logs.num_logs()]);
+  }
+}
+
+// IntegrateWithJacobian with N logs a register.
+template <int N>
+void IntegrateWithJacobianWith(const IndexedLogs& logs,
+                               const JacobianIncrement* table,
+                               const double* errors,
+                               Pose2T<SegmentPrediction::Jet>* poses) {
+  RunInLanes<N, JacobianLane<Lanes<N>>>(
+      logs,
+      [&](const uint32_t* k, JacobianLane<Lanes<N>>* lanes) {
+        StepLanes<N>(table, k, lanes);
+      },
+      [&](size_t j, const JacobianLane<double>& lane) {
+        poses[j] = LanePose(lane, errors);
+      });
+}
+
+// Four lanes (AVX2) where the compiler can target it; the CPU is asked at
+// run time. 'flatten' compiles everything the pass calls into it for AVX2
+// (inline code only: no function compiled for AVX2 is visible elsewhere).
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ODOCAL_FOUR_LANES 1
+__attribute__((target("avx2"), flatten)) void IntegrateValuesAtAvx2(
+    const IndexedLogs& logs,
+    const RobotParams& nominal,
+    const std::vector<const double*>& points,
+    Pose2T<double>* poses) {
+  IntegrateValuesAtWith<4>(logs, nominal, points, poses);
+}
+
+__attribute__((target("avx2"), flatten)) void IntegrateWithJacobianAvx2(
+    const IndexedLogs& logs,
+    const JacobianIncrement* table,
+    const double* errors,
+    Pose2T<SegmentPrediction::Jet>* poses) {
+  IntegrateWithJacobianWith<4>(logs, table, errors, poses);
+}
+#endif
+
+bool UseFourLanes(LaneWidth width) {
+#ifdef ODOCAL_FOUR_LANES
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  return width == LaneWidth::kWidest && has_avx2;
+#else
+  (void)width;
+  return false;
+#endif
+}
+
 }  // namespace
 
-// The values of every log at every point of 'points': kPointsPerPass at a
-// time (IntegrateValuesOfPoints), the rest one by one with the logs in
-// pairs.
+LaneWidth WidestLaneWidth() {
+  return UseFourLanes(LaneWidth::kWidest) ? LaneWidth::kWidest
+                                          : LaneWidth::kTwo;
+}
+
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
-                       std::vector<Pose2T<double>>* poses) {
+                       std::vector<Pose2T<double>>* poses,
+                       LaneWidth width) {
   poses->resize(points.size() * logs.num_logs());
-  size_t first = 0;
-  for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
-    IntegrateValuesOfPoints(
-        logs, nominal, &points[first], &(*poses)[first * logs.num_logs()]);
+#ifdef ODOCAL_FOUR_LANES
+  if (UseFourLanes(width)) {
+    IntegrateValuesAtAvx2(logs, nominal, points, poses->data());
+    return;
   }
-  for (; first < points.size(); ++first) {
-    IntegrateValuesOfLogPairs(
-        logs, nominal, points[first], &(*poses)[first * logs.num_logs()]);
-  }
+#endif
+  IntegrateValuesAtWith<2>(logs, nominal, points, poses->data());
 }
 
 IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
@@ -384,19 +556,18 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
 void IntegrateWithJacobian(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const double* errors,
-                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses) {
+                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses,
+                           LaneWidth width) {
   std::vector<JacobianIncrement> table;
   MakeJacobianTable(logs.distinct, nominal, errors, &table);
   poses->resize(logs.num_logs());
-  RunInLogPairs<JacobianLane<double>, JacobianLane<Lanes2>>(
-      logs,
-      [&](uint32_t k, JacobianLane<double>* lane) { StepLane(table[k], lane); },
-      [&](uint32_t k_a, uint32_t k_b, JacobianLane<Lanes2>* pair) {
-        StepLanes(table[k_a], table[k_b], pair);
-      },
-      [&](size_t j, const JacobianLane<double>& lane) {
-        (*poses)[j] = LanePose(lane, errors);
-      });
+#ifdef ODOCAL_FOUR_LANES
+  if (UseFourLanes(width)) {
+    IntegrateWithJacobianAvx2(logs, table.data(), errors, poses->data());
+    return;
+  }
+#endif
+  IntegrateWithJacobianWith<2>(logs, table.data(), errors, poses->data());
 }
 
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(

@@ -5,10 +5,11 @@
 //
 // The logs are indexed once into their distinct count increments; a pass
 // makes the parts of a step that depend on the increment alone once per
-// distinct increment (a table), and every sample reads them. Two logs (or,
-// for the grid screen's values, two parameter points) share one SSE2
-// register (Lanes2, core/lanes.h), each lane doing its own pass's double
-// operations.
+// distinct increment (a table), and every sample reads them. Four logs (or,
+// for the grid screen's values, four parameter points) share one AVX2
+// register where the CPU has AVX2, two share an SSE2 register elsewhere
+// (Lanes<N>, core/lanes.h), each lane doing its own pass's double
+// operations: both widths are equal to the bit.
 //
 // Units & frames: metres, radians, encoder counts; poses from the origin of
 // each log (frame b0).
@@ -63,6 +64,14 @@ struct IndexedLogs {
 
 IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs);
 
+// The register width of a pass: kWidest is four lanes (AVX2) when this CPU
+// has AVX2 and two otherwise; kTwo is two lanes (SSE2, baseline x86-64)
+// everywhere. The results do not depend on it (to the bit).
+enum class LaneWidth { kWidest, kTwo };
+
+// kWidest when this CPU runs four lanes, else kTwo.
+LaneWidth WidestLaneWidth();
+
 // IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
 // of every log from the origin, the value in .a (equal to the double pass to
 // the last bit: the same template steps) and d/d[E_b, E_d, E_s] in .v
@@ -70,7 +79,8 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs);
 void IntegrateWithJacobian(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const double* errors,
-                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses);
+                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses,
+                           LaneWidth width = LaneWidth::kWidest);
 // The same for one log not yet indexed (indexes it first).
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
@@ -78,13 +88,14 @@ Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
     const double* errors);
 
 // The values of every log of 'logs' at each of 'points' ([E_b, E_d, E_s]
-// each), into poses[point][log] (flat, num_logs() per point): four points at
-// a time (two registers of two lanes), the rest one by one with the logs in
-// pairs.
+// each), into poses[point][log] (flat, num_logs() per point): 2 N points
+// at a time (two registers of N lanes), the rest one by one with the logs in
+// the lanes.
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
-                       std::vector<Pose2T<double>>* poses);
+                       std::vector<Pose2T<double>>* poses,
+                       LaneWidth width = LaneWidth::kWidest);
 
 }  // namespace odocal::internal
 
