@@ -207,6 +207,61 @@ TEST_P(LaneWidths, PointsInLockstepEqualTheTemplate) {
   }
 }
 
+TEST_P(LaneWidths, PolynomialTablesStayWithinTheirBound) {
+  // A jittered drive (half-turns within pi/4) and a random log (some
+  // beyond: libm there), at 11 points: each end within PolynomialTrigBound
+  // of the libm pass, and the same whether the points run in lanes or
+  // alone.
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(8);
+  std::vector<IncrementsPtr> logs = {
+      std::make_shared<const std::vector<CountIncrement>>(JitteredLog(&rng)),
+      std::make_shared<const std::vector<CountIncrement>>(
+          RandomLog(600, &rng))};
+  const IndexedLogs indexed = IndexLogs(logs);
+  std::vector<std::vector<double>> at;
+  for (int p = 0; p < 11; ++p) {
+    at.push_back({0.85 + 0.03 * p, 1.08 - 0.015 * p, 0.97 + 0.005 * p});
+  }
+  std::vector<const double*> points;
+  for (const std::vector<double>& point : at) points.push_back(point.data());
+  std::vector<Pose2T<double>> exact, polynomial;
+  IntegrateValuesAt(indexed, nominal, points, &exact, GetParam());
+  IntegrateValuesAt(indexed,
+                    nominal,
+                    points,
+                    &polynomial,
+                    GetParam(),
+                    Trigonometry::kPolynomial);
+  for (size_t p = 0; p < points.size(); ++p) {
+    const WheelScales<double> scales =
+        WheelScalesFromErrors(nominal, at[p][0], at[p][1], at[p][2]);
+    std::vector<Pose2T<double>> alone;
+    IntegrateValuesAt(indexed,
+                      nominal,
+                      {points[p]},
+                      &alone,
+                      GetParam(),
+                      Trigonometry::kPolynomial);
+    for (size_t j = 0; j < logs.size(); ++j) {
+      double abs_left = 0.0, abs_right = 0.0;
+      for (const CountIncrement& inc : *logs[j]) {
+        abs_left += std::abs(inc.left);
+        abs_right += std::abs(inc.right);
+      }
+      const Pose2T<double>& a = exact[p * logs.size() + j];
+      const Pose2T<double>& b = polynomial[p * logs.size() + j];
+      EXPECT_LE(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m),
+                PolynomialTrigBound(scales, abs_left, abs_right))
+          << p << " " << j;
+      // The heading is a sum of the counts' turns: no sin/cos in it.
+      EXPECT_EQ(a.yaw_rad, b.yaw_rad) << p << " " << j;
+      EXPECT_EQ(alone[j].x_m, b.x_m) << p << " " << j;
+      EXPECT_EQ(alone[j].y_m, b.y_m) << p << " " << j;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(IndexedPasses,
                          LaneWidths,
                          ::testing::Values(LaneWidth::kWidest,

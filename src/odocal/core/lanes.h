@@ -65,6 +65,10 @@ template <int N>
 Lanes<N> operator*(const Lanes<N>& a, const Lanes<N>& b) {
   return Lanes<N>::Of(a.v * b.v);
 }
+template <int N>
+Lanes<N> operator/(const Lanes<N>& a, const Lanes<N>& b) {
+  return Lanes<N>::Of(a.v / b.v);
+}
 
 // out[f] = field f of the N rows (rows[i][f] in lane i), f < N: an N x N
 // transposition of N loads, as shuffles instead of one load per lane and
@@ -110,6 +114,48 @@ void SinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
   for (int i = 0; i < N; ++i) {
     sin_u->v[i] = std::sin(u[i]);
     cos_u->v[i] = std::cos(u[i]);
+  }
+}
+
+// The largest error of PolynomialSinCos: relative for the sine, absolute
+// for the cosine (tests/core/lanes_test.cc measures it against libm: below
+// 3e-16 on [-pi/4, pi/4]).
+constexpr double kPolynomialSinCosError = 1e-15;
+
+// sin and cos of every lane in one pass of vector operations: the Taylor
+// polynomials to degree 15 (sine) and 16 (cosine), whose truncation is below
+// 5e-17 for |u| <= pi/4; lanes outside that (or not finite) from libm. Not
+// equal to std::sin / std::cos to the bit: for the grid screen's tables,
+// whose bound allows for kPolynomialSinCosError.
+template <int N>
+void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
+  const Lanes<N> u2 = u * u;
+  // (-1)^k / (2k + 1)! and (-1)^k / (2k)!, Horner in u^2.
+  Lanes<N> s(-1.0 / 1307674368000.0);
+  for (double c : {1.0 / 6227020800.0,
+                   -1.0 / 39916800.0,
+                   1.0 / 362880.0,
+                   -1.0 / 5040.0,
+                   1.0 / 120.0,
+                   -1.0 / 6.0}) {
+    s = Lanes<N>(c) + u2 * s;
+  }
+  Lanes<N> c(1.0 / 20922789888000.0);
+  for (double k : {-1.0 / 87178291200.0,
+                   1.0 / 479001600.0,
+                   -1.0 / 3628800.0,
+                   1.0 / 40320.0,
+                   -1.0 / 720.0,
+                   1.0 / 24.0}) {
+    c = Lanes<N>(k) + u2 * c;
+  }
+  *sin_u = u + u * u2 * s;
+  *cos_u = (Lanes<N>(1.0) - Lanes<N>(0.5) * u2) + u2 * u2 * c;
+  for (int i = 0; i < N; ++i) {
+    if (!(std::abs(u[i]) <= M_PI / 4.0)) {
+      sin_u->v[i] = std::sin(u[i]);
+      cos_u->v[i] = std::cos(u[i]);
+    }
   }
 }
 

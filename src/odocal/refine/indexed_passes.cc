@@ -334,6 +334,44 @@ void RunInLanes(const IndexedLogs& logs, const Step& step, const Done& done) {
 // Registers per pass of IntegrateValuesOfPoints: 2 N grid points a pass.
 constexpr int kVectors = 2;
 
+// The wheel scales of points[0, N) in lanes.
+template <int N>
+WheelScales<Lanes<N>> ScalesOfPoints(const RobotParams& nominal,
+                                     const double* const* points) {
+  WheelScales<Lanes<N>> lanes;
+  for (int i = 0; i < N; ++i) {
+    const double* errors = points[i];
+    const WheelScales<double> scales =
+        WheelScalesFromErrors(nominal,
+                              errors[kWheelbaseRatio],
+                              errors[kDiameterRatio],
+                              errors[kScale]);
+    lanes.left_m_per_count.v[i] = scales.left_m_per_count;
+    lanes.right_m_per_count.v[i] = scales.right_m_per_count;
+    lanes.wheelbase_m.v[i] = scales.wheelbase_m;
+  }
+  return lanes;
+}
+
+// MakeArcIncrement(scales, inc) in every lane (the same operations), its
+// sin/cos by PolynomialSinCos: one pass of vector operations for N points.
+template <int N>
+ArcIncrement<Lanes<N>> PolynomialArcIncrement(
+    const WheelScales<Lanes<N>>& scales, const CountIncrement& inc) {
+  ArcIncrement<Lanes<N>> arc;
+  const Lanes<N> d_left = scales.left_m_per_count * Lanes<N>(inc.left);
+  const Lanes<N> d_right = scales.right_m_per_count * Lanes<N>(inc.right);
+  arc.ds_m = Lanes<N>(0.5) * (d_right + d_left);
+  arc.dtheta_rad = (d_right - d_left) / scales.wheelbase_m;
+  arc.half_rad = Lanes<N>(0.5) * arc.dtheta_rad;
+  PolynomialSinCos(arc.half_rad, &arc.sin_half, &arc.cos_half);
+  for (int i = 0; i < N; ++i) {
+    arc.sinc_half.v[i] = SincFromSin(arc.half_rad[i], arc.sin_half[i]);
+  }
+  arc.chord_m = arc.ds_m * arc.sinc_half;
+  return arc;
+}
+
 // The template's steps of every log of 'logs' at kVectors N points at once
 // (points[0, kVectors N)), values only, into poses[point][log] (flat):
 // points N v + i in lane i of vector v. Every lane is an independent chain
@@ -342,27 +380,37 @@ template <int N>
 void IntegrateValuesOfPoints(const IndexedLogs& logs,
                              const RobotParams& nominal,
                              const double* const* points,
+                             Trigonometry trig,
                              Pose2T<double>* poses) {
   const size_t num_distinct = logs.distinct.size();
   // tables[v * num_distinct + k]: distinct increment k at vector v's points.
   std::vector<ArcIncrement<Lanes<N>>> tables(kVectors * num_distinct);
-  for (int p = 0; p < kVectors * N; ++p) {
-    const double* errors = points[p];
-    const WheelScales<double> scales =
-        WheelScalesFromErrors(nominal,
-                              errors[kWheelbaseRatio],
-                              errors[kDiameterRatio],
-                              errors[kScale]);
-    const int lane = p % N;
-    ArcIncrement<Lanes<N>>* table = &tables[(p / N) * num_distinct];
-    for (size_t k = 0; k < num_distinct; ++k) {
-      const ArcIncrement<double> inc =
-          MakeArcIncrement(scales, logs.distinct[k]);
-      // The fields the steps read (MidHeadingOf, AdvanceArcState).
-      table[k].chord_m.v[lane] = inc.chord_m;
-      table[k].dtheta_rad.v[lane] = inc.dtheta_rad;
-      table[k].cos_half.v[lane] = inc.cos_half;
-      table[k].sin_half.v[lane] = inc.sin_half;
+  for (int v = 0; v < kVectors; ++v) {
+    ArcIncrement<Lanes<N>>* table = &tables[v * num_distinct];
+    if (trig == Trigonometry::kPolynomial) {
+      const WheelScales<Lanes<N>> scales =
+          ScalesOfPoints<N>(nominal, points + v * N);
+      for (size_t k = 0; k < num_distinct; ++k) {
+        table[k] = PolynomialArcIncrement(scales, logs.distinct[k]);
+      }
+      continue;
+    }
+    for (int lane = 0; lane < N; ++lane) {
+      const double* errors = points[v * N + lane];
+      const WheelScales<double> scales =
+          WheelScalesFromErrors(nominal,
+                                errors[kWheelbaseRatio],
+                                errors[kDiameterRatio],
+                                errors[kScale]);
+      for (size_t k = 0; k < num_distinct; ++k) {
+        const ArcIncrement<double> inc =
+            MakeArcIncrement(scales, logs.distinct[k]);
+        // The fields the steps read (MidHeadingOf, AdvanceArcState).
+        table[k].chord_m.v[lane] = inc.chord_m;
+        table[k].dtheta_rad.v[lane] = inc.dtheta_rad;
+        table[k].cos_half.v[lane] = inc.cos_half;
+        table[k].sin_half.v[lane] = inc.sin_half;
+      }
     }
   }
   for (size_t j = 0; j < logs.num_logs(); ++j) {
@@ -393,12 +441,25 @@ template <int N>
 void IntegrateValuesOfLogs(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const double* errors,
+                           Trigonometry trig,
                            Pose2T<double>* poses) {
   const WheelScales<double> scales = WheelScalesFromErrors(
       nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
   std::vector<StepFields> table(logs.distinct.size());
+  // With kPolynomial: the point in every lane, lane 0 kept (what
+  // IntegrateValuesOfPoints makes for it).
+  const WheelScales<Lanes<N>> same = {Lanes<N>(scales.left_m_per_count),
+                                      Lanes<N>(scales.right_m_per_count),
+                                      Lanes<N>(scales.wheelbase_m)};
   for (size_t k = 0; k < table.size(); ++k) {
-    table[k] = StepFieldsOf(MakeArcIncrement(scales, logs.distinct[k]));
+    if (trig == Trigonometry::kLibm) {
+      table[k] = StepFieldsOf(MakeArcIncrement(scales, logs.distinct[k]));
+      continue;
+    }
+    const ArcIncrement<Lanes<N>> arc =
+        PolynomialArcIncrement(same, logs.distinct[k]);
+    table[k] = {
+        arc.chord_m[0], arc.dtheta_rad[0], arc.cos_half[0], arc.sin_half[0]};
   }
   RunInLanes<N, ArcState<Lanes<N>>>(
       logs,
@@ -418,16 +479,17 @@ template <int N>
 void IntegrateValuesAtWith(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const std::vector<const double*>& points,
+                           Trigonometry trig,
                            Pose2T<double>* poses) {
   constexpr size_t kPointsPerPass = kVectors * N;
   size_t first = 0;
   for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
     IntegrateValuesOfPoints<N>(
-        logs, nominal, &points[first], &poses[first * logs.num_logs()]);
+        logs, nominal, &points[first], trig, &poses[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
     IntegrateValuesOfLogs<N>(
-        logs, nominal, points[first], &poses[first * logs.num_logs()]);
+        logs, nominal, points[first], trig, &poses[first * logs.num_logs()]);
   }
 }
 
@@ -456,8 +518,9 @@ __attribute__((target("avx2"), flatten)) void IntegrateValuesAtAvx2(
     const IndexedLogs& logs,
     const RobotParams& nominal,
     const std::vector<const double*>& points,
+    Trigonometry trig,
     Pose2T<double>* poses) {
-  IntegrateValuesAtWith<4>(logs, nominal, points, poses);
+  IntegrateValuesAtWith<4>(logs, nominal, points, trig, poses);
 }
 
 __attribute__((target("avx2"), flatten)) void IntegrateWithJacobianAvx2(
@@ -481,6 +544,14 @@ bool UseFourLanes(LaneWidth width) {
 
 }  // namespace
 
+double PolynomialTrigBound(const WheelScales<double>& scales,
+                           double abs_left_counts,
+                           double abs_right_counts) {
+  return (2.0 * kArcStateResyncSteps + 4.0) * kPolynomialSinCosError * 0.5 *
+         (scales.left_m_per_count * abs_left_counts +
+          scales.right_m_per_count * abs_right_counts);
+}
+
 LaneWidth WidestLaneWidth() {
   return UseFourLanes(LaneWidth::kWidest) ? LaneWidth::kWidest
                                           : LaneWidth::kTwo;
@@ -490,15 +561,16 @@ void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
                        std::vector<Pose2T<double>>* poses,
-                       LaneWidth width) {
+                       LaneWidth width,
+                       Trigonometry trig) {
   poses->resize(points.size() * logs.num_logs());
 #ifdef ODOCAL_FOUR_LANES
   if (UseFourLanes(width)) {
-    IntegrateValuesAtAvx2(logs, nominal, points, poses->data());
+    IntegrateValuesAtAvx2(logs, nominal, points, trig, poses->data());
     return;
   }
 #endif
-  IntegrateValuesAtWith<2>(logs, nominal, points, poses->data());
+  IntegrateValuesAtWith<2>(logs, nominal, points, trig, poses->data());
 }
 
 IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {

@@ -72,6 +72,24 @@ enum class LaneWidth { kWidest, kTwo };
 // kWidest when this CPU runs four lanes, else kTwo.
 LaneWidth WidestLaneWidth();
 
+// The sin/cos of a value pass's tables: kLibm (std::sin, std::cos: equal to
+// the template to the bit) or kPolynomial (PolynomialSinCos, core/lanes.h:
+// N points' tables in one pass of vector operations, within
+// kPolynomialSinCosError of libm; the grid screen's compressed logs).
+enum class Trigonometry { kLibm, kPolynomial };
+
+// How far kPolynomial can move a log's end position from kLibm's (metres),
+// for a log whose counts sum to abs_left_counts, abs_right_counts in
+// absolute value. Each step's (cos, sin) of its half-turn is off by at most
+// e = kPolynomialSinCosError (and its chord by 2 e relative); the heading,
+// carried by two such rotations a step, by at most 2 m e after m steps
+// since its last resync (m <= kArcStateResyncSteps); so the position by at
+// most (2 kArcStateResyncSteps + 4) e sum |chord|, and
+// sum |chord| <= (k_L abs_left_counts + k_R abs_right_counts) / 2.
+double PolynomialTrigBound(const WheelScales<double>& scales,
+                           double abs_left_counts,
+                           double abs_right_counts);
+
 // IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
 // of every log from the origin, the value in .a (equal to the double pass to
 // the last bit: the same template steps) and d/d[E_b, E_d, E_s] in .v
@@ -90,12 +108,15 @@ Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
 // The values of every log of 'logs' at each of 'points' ([E_b, E_d, E_s]
 // each), into poses[point][log] (flat, num_logs() per point): 2 N points
 // at a time (two registers of N lanes), the rest one by one with the logs in
-// the lanes.
+// the lanes. With kLibm every pose equals the template's to the bit; with
+// kPolynomial every step's sin/cos is within kPolynomialSinCosError of it,
+// and the result is the same in either way of running (to the bit).
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,
                        const std::vector<const double*>& points,
                        std::vector<Pose2T<double>>* poses,
-                       LaneWidth width = LaneWidth::kWidest);
+                       LaneWidth width = LaneWidth::kWidest,
+                       Trigonometry trig = Trigonometry::kLibm);
 
 }  // namespace odocal::internal
 

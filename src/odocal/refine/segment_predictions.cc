@@ -148,19 +148,39 @@ void SegmentPredictions::IntegrateScreenLogs(
     std::vector<IncrementsPtr> arcs;
     for (const IncrementsPtr& log : logs_) {
       ScreenLog screen = CompressForScreen(*log, max_factor);
-      screen_bounds_counts2_.push_back(screen.bound_counts2);
+      ScreenBound bound{screen.bound_counts2, 0.0, 0.0};
+      for (const CountIncrement& arc : screen.arcs) {
+        bound.abs_left_counts += std::abs(arc.left);
+        bound.abs_right_counts += std::abs(arc.right);
+      }
+      screen_bounds_.push_back(bound);
       arcs.push_back(std::make_shared<const std::vector<CountIncrement>>(
           std::move(screen.arcs)));
     }
     // The turns' samples repeat (kept one by one, and alike across runs).
     indexed_screen_logs_ = IndexLogs(arcs);
   }
-  IntegrateValuesAt(indexed_screen_logs_, nominal_, points, poses);
+  IntegrateValuesAt(indexed_screen_logs_,
+                    nominal_,
+                    points,
+                    poses,
+                    LaneWidth::kWidest,
+                    Trigonometry::kPolynomial);
   bounds_m->resize(points.size() * logs_.size());
   for (size_t p = 0; p < points.size(); ++p) {
-    const double scale = ScreenBoundScale(nominal_, points[p]);
+    const double* errors = points[p];
+    const double scale = ScreenBoundScale(nominal_, errors);
+    const WheelScales<double> scales =
+        WheelScalesFromErrors(nominal_,
+                              errors[kWheelbaseRatio],
+                              errors[kDiameterRatio],
+                              errors[kScale]);
     for (size_t i = 0; i < logs_.size(); ++i) {
-      (*bounds_m)[p * logs_.size() + i] = scale * screen_bounds_counts2_[i];
+      const ScreenBound& bound = screen_bounds_[i];
+      (*bounds_m)[p * logs_.size() + i] =
+          scale * bound.counts2 + PolynomialTrigBound(scales,
+                                                      bound.abs_left_counts,
+                                                      bound.abs_right_counts);
     }
   }
 }

@@ -74,9 +74,11 @@ class SegmentPredictions : public ceres::EvaluationCallback {
                        std::vector<Pose2T<double>>* poses) const;
 
   // The cheaper pass: every log's ScreenLog integrated at each of 'points'
-  // ([E_b, E_d, E_s] each), and the bound on each end position's error
-  // (metres), into poses and bounds_m [point][log] (flat, num logs per
-  // point). The screen logs are made at the first call.
+  // ([E_b, E_d, E_s] each) with the polynomial sin/cos
+  // (Trigonometry::kPolynomial), and the bound on each end position's error
+  // against the exact pass (metres: the merging's and the sin/cos's), into
+  // poses and bounds_m [point][log] (flat, num logs per point). The screen
+  // logs are made at the first call.
   void IntegrateScreenLogs(const std::vector<const double*>& points,
                            std::vector<Pose2T<double>>* poses,
                            std::vector<double>* bounds_m);
@@ -98,9 +100,15 @@ class SegmentPredictions : public ceres::EvaluationCallback {
   double previous_errors_[kNumErrorParams];
   bool has_previous_ = false;
   // The ScreenLogs, made at the first IntegrateScreenLogs: their arcs
-  // indexed (begin empty until then) and their bound factors.
+  // indexed (begin empty until then) and, per log, the factors of the
+  // bound: the merging's (ScreenLog::bound_counts2) and the polynomial
+  // sin/cos's (PolynomialTrigBound).
+  struct ScreenBound {
+    double counts2;
+    double abs_left_counts, abs_right_counts;
+  };
   IndexedLogs indexed_screen_logs_;
-  std::vector<double> screen_bounds_counts2_;
+  std::vector<ScreenBound> screen_bounds_;
   bool has_value_ = false;
   double last_errors_[kNumErrorParams];  // The point of predictions_.
   int num_passes_ = 0;

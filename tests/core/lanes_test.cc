@@ -1,0 +1,67 @@
+#include "odocal/core/lanes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "gtest/gtest.h"
+
+namespace odocal::internal {
+namespace {
+
+TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheQuarterTurn) {
+  // libm's sin and cos (within 1 ulp) are the truth; 2e5 random points of
+  // [-pi/4, pi/4] and the ends, four per call.
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> quarter(-M_PI / 4.0, M_PI / 4.0);
+  double worst_sin = 0.0, worst_cos = 0.0;
+  for (int trial = 0; trial < 50000; ++trial) {
+    Lanes4 u;
+    for (int i = 0; i < 4; ++i) u.v[i] = quarter(rng);
+    if (trial == 0) u = Lanes4(M_PI / 4.0);
+    if (trial == 1) u = Lanes4(1e-300);
+    Lanes4 s, c;
+    PolynomialSinCos(u, &s, &c);
+    for (int i = 0; i < 4; ++i) {
+      const double want_sin = std::sin(u[i]);
+      worst_sin =
+          std::max(worst_sin, std::abs(s[i] - want_sin) / std::abs(want_sin));
+      worst_cos = std::max(worst_cos, std::abs(c[i] - std::cos(u[i])));
+    }
+  }
+  EXPECT_LE(worst_sin, kPolynomialSinCosError);
+  EXPECT_LE(worst_cos, kPolynomialSinCosError);
+}
+
+TEST(PolynomialSinCos, TakesLibmOutsideTheQuarterTurn) {
+  Lanes2 u;
+  u.v[0] = 2.0;
+  u.v[1] = -100.0;
+  Lanes2 s, c;
+  PolynomialSinCos(u, &s, &c);
+  EXPECT_EQ(s[0], std::sin(2.0));
+  EXPECT_EQ(c[0], std::cos(2.0));
+  EXPECT_EQ(s[1], std::sin(-100.0));
+  EXPECT_EQ(c[1], std::cos(-100.0));
+}
+
+TEST(LoadTransposed, PutsFieldFOfRowIInLaneIOfOutputF) {
+  alignas(32) const double rows4[4][4] = {
+      {0, 1, 2, 3}, {10, 11, 12, 13}, {20, 21, 22, 23}, {30, 31, 32, 33}};
+  const double* at4[4] = {rows4[0], rows4[1], rows4[2], rows4[3]};
+  Lanes4 out4[4];
+  LoadTransposed(at4, out4);
+  for (int f = 0; f < 4; ++f) {
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(out4[f][i], 10 * i + f);
+  }
+  alignas(16) const double rows2[2][2] = {{0, 1}, {10, 11}};
+  const double* at2[2] = {rows2[0], rows2[1]};
+  Lanes2 out2[2];
+  LoadTransposed(at2, out2);
+  for (int f = 0; f < 2; ++f) {
+    for (int i = 0; i < 2; ++i) EXPECT_EQ(out2[f][i], 10 * i + f);
+  }
+}
+
+}  // namespace
+}  // namespace odocal::internal
