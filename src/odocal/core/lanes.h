@@ -124,7 +124,8 @@ constexpr double kPolynomialSinCosError = 1e-15;
 
 // sin and cos of every lane in one pass of vector operations: the Taylor
 // polynomials to degree 15 (sine) and 16 (cosine), whose truncation is below
-// 5e-17 for |u| <= pi/4; lanes outside that (or not finite) from libm. Not
+// 5e-17 for |u| <= pi/4 (u^2 <= pi^2 / 16); lanes outside that (or not
+// finite) from libm. Not
 // equal to std::sin / std::cos to the bit: for the grid screen's tables,
 // whose bound allows for kPolynomialSinCosError.
 template <int N>
@@ -151,12 +152,34 @@ void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
   }
   *sin_u = u + u * u2 * s;
   *cos_u = (Lanes<N>(1.0) - Lanes<N>(0.5) * u2) + u2 * u2 * c;
+  // Lanes outside the quarter turn (or NaN): a mask of -1 / 0 per lane.
+  const auto inside = u2.v <= Lanes<N>(M_PI * M_PI / 16.0).v;
+  bool all_inside = true;
+  for (int i = 0; i < N; ++i) all_inside &= inside[i] != 0;
+  if (all_inside) return;
   for (int i = 0; i < N; ++i) {
-    if (!(std::abs(u[i]) <= M_PI / 4.0)) {
+    if (inside[i] == 0) {
       sin_u->v[i] = std::sin(u[i]);
       cos_u->v[i] = std::cos(u[i]);
     }
   }
+}
+
+// SincFromSin (diff_drive_kinematics.h) of every lane, with the same
+// operations and branch (Taylor series for |u| < threshold), as vector
+// operations and a select.
+template <int N>
+Lanes<N> SincFromSinLanes(const Lanes<N>& u,
+                          const Lanes<N>& sin_u,
+                          double threshold) {
+  const typename Lanes<N>::Vector zero = {};
+  const auto small = (u.v < zero ? -u.v : u.v) < Lanes<N>(threshold).v;
+  const Lanes<N> u2 = u * u;
+  const Lanes<N> taylor =
+      Lanes<N>(1.0) - u2 / Lanes<N>(6.0) + u2 * u2 / Lanes<N>(120.0);
+  // A denominator of 1 where the Taylor series is taken (u may be 0 there).
+  const Lanes<N> divisor = Lanes<N>::Of(small ? Lanes<N>(1.0).v : u.v);
+  return Lanes<N>::Of(small ? taylor.v : (sin_u / divisor).v);
 }
 
 }  // namespace odocal::internal

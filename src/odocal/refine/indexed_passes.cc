@@ -365,9 +365,8 @@ ArcIncrement<Lanes<N>> PolynomialArcIncrement(
   arc.dtheta_rad = (d_right - d_left) / scales.wheelbase_m;
   arc.half_rad = Lanes<N>(0.5) * arc.dtheta_rad;
   PolynomialSinCos(arc.half_rad, &arc.sin_half, &arc.cos_half);
-  for (int i = 0; i < N; ++i) {
-    arc.sinc_half.v[i] = SincFromSin(arc.half_rad[i], arc.sin_half[i]);
-  }
+  arc.sinc_half =
+      SincFromSinLanes(arc.half_rad, arc.sin_half, kSincTaylorThreshold);
   arc.chord_m = arc.ds_m * arc.sinc_half;
   return arc;
 }

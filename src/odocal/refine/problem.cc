@@ -323,7 +323,7 @@ Minimum SolveFrom(const double* start,
   std::fill_n(problem->marker_offset(), kNumMarkerOffsetParams, 0.0);
   double x_norm = 0.0;
   for (int i = 0; i < kNumErrorParams; ++i) x_norm += start[i] * start[i];
-  StoppingRule rule(std::sqrt(x_norm), solver.parameter_tolerance);
+  StoppingRule rule(std::sqrt(x_norm));
   ceres::Solver::Options options = solver;
   options.callbacks.push_back(&rule);
   ceres::Solver::Summary summary;

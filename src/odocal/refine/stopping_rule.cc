@@ -6,8 +6,7 @@
 
 namespace odocal::internal {
 
-StoppingRule::StoppingRule(double x_norm, double parameter_tolerance)
-    : x_norm_(x_norm), parameter_tolerance_(parameter_tolerance) {}
+StoppingRule::StoppingRule(double x_norm) : x_norm_(x_norm) {}
 
 ceres::CallbackReturnType StoppingRule::operator()(
     const ceres::IterationSummary& summary) {
@@ -35,10 +34,12 @@ ceres::CallbackReturnType StoppingRule::OnAccepted(
   if (streak_ < 3) return ceres::SOLVER_CONTINUE;
   const double q = Contraction();
   if (!(q <= kMaxContraction)) return ceres::SOLVER_CONTINUE;
+  // An estimate (it assumes the contraction holds), not a bound: it must be
+  // within half the stated distance, as the rejected-step rule's bound 2 s
+  // is within all of it.
   const double distance = q * step / (1.0 - q);
-  // Ceres' own test: |step| <= tol (|x| + tol).
-  if (distance <= parameter_tolerance_ * (x_norm_ + parameter_tolerance_)) {
-    return Stop(distance, "within the parameter tolerance");
+  if (2.0 * distance <= kRoundingStopDistance * x_norm_) {
+    return Stop(distance, "the contraction's extrapolation");
   }
   return ceres::SOLVER_CONTINUE;
 }

@@ -11,8 +11,9 @@
 // reported as CONVERGENCE:
 //   - after an accepted step: when the last three accepted steps in a row
 //     contract (q = the larger of the last two ratios, <= kMaxContraction)
-//     and the distance to the optimum q s / (1 - q) is within Ceres'
-//     parameter tolerance (the step Ceres would take next is below it);
+//     and twice the extrapolated distance to the optimum, q s / (1 - q), is
+//     within kRoundingStopDistance |x| (the estimate assumes the contraction
+//     holds, so it gets half the distance the bound below gets);
 //   - after a rejected step that follows an accepted one: when its predicted
 //     decrease is below kCostRounding of the cost (the rejection is rounding)
 //     and twice its length is within kRoundingStopDistance |x|. That step is
@@ -47,9 +48,8 @@ constexpr double kMinModelAgreement = 0.5;
 
 class StoppingRule : public ceres::IterationCallback {
  public:
-  // x_norm: |x| at the start (the scale of the relative distances);
-  // parameter_tolerance: Ceres' Solver::Options::parameter_tolerance.
-  StoppingRule(double x_norm, double parameter_tolerance);
+  // x_norm: |x| at the start (the scale of the relative distances).
+  explicit StoppingRule(double x_norm);
 
   ceres::CallbackReturnType operator()(
       const ceres::IterationSummary& summary) override;
@@ -70,7 +70,6 @@ class StoppingRule : public ceres::IterationCallback {
   double Contraction() const;
 
   const double x_norm_;
-  const double parameter_tolerance_;
   // The accepted model steps in a row so far (reset by a rejected or a poor
   // step): how many, and the last three, the latest last.
   int streak_ = 0;
