@@ -382,15 +382,22 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
                              Trigonometry trig,
                              Pose2T<double>* poses) {
   const size_t num_distinct = logs.distinct.size();
-  // tables[v * num_distinct + k]: distinct increment k at vector v's points.
-  std::vector<ArcIncrement<Lanes<N>>> tables(kVectors * num_distinct);
+  // The fields the steps read (MidHeadingOf, AdvanceArcState): those of
+  // distinct increment k at vector v's points are tables[k * kVectors + v],
+  // chord, dtheta, cos and sin of the half-turn (ArcOfFields).
+  struct Fields {
+    Lanes<N> f[4];
+  };
+  std::vector<Fields> tables(kVectors * num_distinct);
   for (int v = 0; v < kVectors; ++v) {
-    ArcIncrement<Lanes<N>>* table = &tables[v * num_distinct];
     if (trig == Trigonometry::kPolynomial) {
       const WheelScales<Lanes<N>> scales =
           ScalesOfPoints<N>(nominal, points + v * N);
       for (size_t k = 0; k < num_distinct; ++k) {
-        table[k] = PolynomialArcIncrement(scales, logs.distinct[k]);
+        const ArcIncrement<Lanes<N>> arc =
+            PolynomialArcIncrement(scales, logs.distinct[k]);
+        tables[k * kVectors + v] = {
+            {arc.chord_m, arc.dtheta_rad, arc.cos_half, arc.sin_half}};
       }
       continue;
     }
@@ -402,13 +409,13 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
                                 errors[kDiameterRatio],
                                 errors[kScale]);
       for (size_t k = 0; k < num_distinct; ++k) {
-        const ArcIncrement<double> inc =
-            MakeArcIncrement(scales, logs.distinct[k]);
-        // The fields the steps read (MidHeadingOf, AdvanceArcState).
-        table[k].chord_m.v[lane] = inc.chord_m;
-        table[k].dtheta_rad.v[lane] = inc.dtheta_rad;
-        table[k].cos_half.v[lane] = inc.cos_half;
-        table[k].sin_half.v[lane] = inc.sin_half;
+        const StepFields step =
+            StepFieldsOf(MakeArcIncrement(scales, logs.distinct[k]));
+        Lanes<N>* f = tables[k * kVectors + v].f;
+        f[0].v[lane] = step.chord_m;
+        f[1].v[lane] = step.dtheta_rad;
+        f[2].v[lane] = step.cos_half;
+        f[3].v[lane] = step.sin_half;
       }
     }
   }
@@ -420,9 +427,9 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
       state = MakeArcState(Pose2T<Lanes<N>>());
     }
     for (size_t i = logs.begin[j]; i < logs.begin[j + 1]; ++i) {
-      const size_t k = logs.of_sample[i];
+      const Fields* at = &tables[logs.of_sample[i] * kVectors];
       for (int v = 0; v < kVectors; ++v) {
-        StepArcState(tables[v * num_distinct + k], &states[v]);
+        StepArcState(ArcOfFields(at[v].f), &states[v]);
       }
     }
     for (int p = 0; p < kVectors * N; ++p) {

@@ -37,23 +37,27 @@ int TravelSign(const CountIncrement& inc) {
 //                    <= sum_j max(|delta_{j-1}|, |delta_j|) |ds_j|.
 // |ds_j| / |S| <= max(E_d, 1/E_d) w_j, w_j = (|l_j| + |r_j|) / (|L| + |R|)
 // (k_R / k_L = E_d), so the factor is sum_j max(|X_{j-1}|, |X_j|) w_j.
-double ArcBoundFactor(const CountIncrement* inc, size_t n) {
+// 'arc' gets the merged arc (the totals).
+double ArcBoundFactor(const CountIncrement* inc,
+                      size_t n,
+                      CountIncrement* arc) {
   double total_left = 0.0, total_right = 0.0, total_abs = 0.0;
   for (size_t j = 0; j < n; ++j) {
     total_left += inc[j].left;
     total_right += inc[j].right;
     total_abs += std::abs(inc[j].left) + std::abs(inc[j].right);
   }
-  double left = 0.0, right = 0.0, x_before = 0.0, factor = 0.0;
+  *arc = {total_left, total_right};
+  double left = 0.0, right = 0.0, x_before = 0.0, weighted = 0.0;
   for (size_t j = 0; j < n; ++j) {
     left += inc[j].left;
     right += inc[j].right;
     const double x = std::abs(right * total_left - left * total_right);
-    factor += std::max(x_before, x) *
-              (std::abs(inc[j].left) + std::abs(inc[j].right)) / total_abs;
+    weighted += std::max(x_before, x) *
+                (std::abs(inc[j].left) + std::abs(inc[j].right));
     x_before = x;
   }
-  return factor;
+  return weighted / total_abs;
 }
 }  // namespace
 
@@ -68,15 +72,12 @@ ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
            TravelSign(increments[i + run]) == sign) {
       ++run;
     }
-    double factor = run > 1 ? ArcBoundFactor(&increments[i], run) : 0.0;
+    CountIncrement arc = increments[i];
+    double factor = run > 1 ? ArcBoundFactor(&increments[i], run, &arc) : 0.0;
     while (run > 1 && factor > max_arc_bound_counts2) {
       run /= 2;
-      factor = run > 1 ? ArcBoundFactor(&increments[i], run) : 0.0;
-    }
-    CountIncrement arc;
-    for (size_t j = i; j < i + run; ++j) {
-      arc.left += increments[j].left;
-      arc.right += increments[j].right;
+      arc = increments[i];
+      factor = run > 1 ? ArcBoundFactor(&increments[i], run, &arc) : 0.0;
     }
     log.arcs.push_back(arc);
     log.bound_counts2 += factor;

@@ -99,8 +99,15 @@ int EndTermLog(
   for (const auto& [raw, index] : *raw_logs) {
     if (SameCounts(*raw, log)) return index;
   }
-  const int index =
-      AddLog(MergeProportionalIncrements(IncrementsFromLog(log)), terms);
+  // MergeProportionalIncrements(IncrementsFromLog(log)) in one pass over the
+  // samples, exact in integers (ForEachMergedIncrement).
+  std::vector<CountIncrement> merged;
+  merged.reserve(log.size() - 1);
+  ForEachMergedIncrement(
+      log, [&](const CountIncrement& inc) { merged.push_back(inc); });
+  // A commanded square keeps a few increments of hundreds of samples.
+  if (merged.capacity() > 2 * merged.size()) merged.shrink_to_fit();
+  const int index = AddLog(std::move(merged), terms);
   if (&log == &run.encoders) raw_logs->push_back({&log, index});
   return index;
 }
