@@ -2,6 +2,7 @@ target_sources(odocal PRIVATE
   covariance.cc
   global_start.cc
   indexed_passes.cc
+  value_passes.cc
   noise_groups.cc
   problem.cc
   refinement.cc
