@@ -44,11 +44,39 @@ void StepDerivative(const ArcIncrement<T>& inc,
   d->yaw += T(2.0) * d_half;
 }
 
-// A distinct increment's step fields and how its chord and half-turn move
-// with E_b and E_d (d ds / dE_b = 0).
+// The E_b column as sums (indexed_passes.h): at fixed wheel arcs every
+// half-turn h, and so every heading along the path, scales as 1 / E_b, so
+//   d(x, y) / dE_b = -(1 / E_b) sum_k (a_k cos phi_k - phi_k dy_k,
+//                                      a_k sin phi_k + phi_k dx_k),
+// phi_k = theta_k + h_k the step's mid heading, (dx_k, dy_k) its chord
+// vector, a_k = ds_k sinc'(h_k) h_k; and d theta / dE_b = -theta / E_b.
+template <typename T>
+struct WheelbaseSums {
+  T x = T(0.0);
+  T y = T(0.0);
+};
+
+// Adds step 'inc' from heading 'yaw' (before the step) and mid heading 'mid'
+// to 's'; a and half are the step's a_k and h_k.
+template <typename T>
+void StepWheelbaseSums(const ArcIncrement<T>& inc,
+                       const MidHeading<T>& mid,
+                       const T& yaw,
+                       const T& a,
+                       const T& half,
+                       WheelbaseSums<T>* s) {
+  const T phi = yaw + half;
+  const T dx = inc.chord_m * mid.cos_mid;
+  const T dy = inc.chord_m * mid.sin_mid;
+  s->x += a * mid.cos_mid - phi * dy;
+  s->y += a * mid.sin_mid + phi * dx;
+}
+
+// A distinct increment's step fields, its a_k and h_k (WheelbaseSums), and
+// how its chord and half-turn move with E_d.
 struct alignas(64) JacobianIncrement {
   StepFields arc;
-  double d_chord_b, d_half_b, d_chord_d, d_half_d;
+  double a_b, half, d_chord_d, d_half_d;
 };
 static_assert(sizeof(JacobianIncrement) == 8 * sizeof(double));
 
@@ -72,10 +100,9 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
                        const RobotParams& nominal,
                        const double* errors,
                        std::vector<JacobianIncrement>* table) {
-  const double e_b = errors[kWheelbaseRatio];
   const double e_d = errors[kDiameterRatio];
-  const WheelScales<double> scales =
-      WheelScalesFromErrors(nominal, e_b, e_d, errors[kScale]);
+  const WheelScales<double> scales = WheelScalesFromErrors(
+      nominal, errors[kWheelbaseRatio], e_d, errors[kScale]);
   const WheelScaleSlopes by_d = WheelScalesByDiameterRatio(scales, e_d);
   const double half_d_per_count = 0.5 / scales.wheelbase_m;
   table->resize(distinct.size());
@@ -86,9 +113,9 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
     entry.arc = StepFieldsOf(arc);
     const double d_sinc =
         SincDerivative(arc.half_rad, arc.cos_half, arc.sinc_half);
+    entry.a_b = arc.ds_m * d_sinc * arc.half_rad;
+    entry.half = arc.half_rad;
     // d chord = d ds sinc(h) + ds sinc'(h) d h.
-    entry.d_half_b = -arc.half_rad / e_b;
-    entry.d_chord_b = arc.ds_m * d_sinc * entry.d_half_b;
     const double right_d = by_d.right_m_per_count * inc.right;
     const double left_d = by_d.left_m_per_count * inc.left;
     const double d_ds_d = 0.5 * (right_d + left_d);
@@ -98,23 +125,24 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
   }
 }
 
-// One log's integration so far (two logs' with T = Lanes2): the
-// template's state and d/dE_b, d/dE_d.
+// One log's integration so far (N logs' with T = Lanes<N>): the template's
+// state, the E_b sums and d/dE_d.
 template <typename T>
 struct JacobianLane {
   ArcState<T> state = MakeArcState(Pose2T<T>());
-  PoseDerivative<T> by_b, by_d;
+  WheelbaseSums<T> by_b;
+  PoseDerivative<T> by_d;
 };
 
 template <typename T>
 void StepLane(const ArcIncrement<T>& arc,
-              const T& d_chord_b,
-              const T& d_half_b,
+              const T& a_b,
+              const T& half,
               const T& d_chord_d,
               const T& d_half_d,
               JacobianLane<T>* lane) {
   const MidHeading<T> mid = MidHeadingOf(arc, lane->state);
-  StepDerivative(arc, mid, d_chord_b, d_half_b, &lane->by_b);
+  StepWheelbaseSums(arc, mid, lane->state.pose.yaw_rad, a_b, half, &lane->by_b);
   StepDerivative(arc, mid, d_chord_d, d_half_d, &lane->by_d);
   AdvanceArcState(arc, mid, &lane->state);
 }
@@ -140,20 +168,16 @@ template <int N>
 JacobianLane<double> LaneOf(const JacobianLane<Lanes<N>>& lanes, int i) {
   JacobianLane<double> lane;
   lane.state = LaneOf(lanes.state, i);
-  const auto of = [i](const PoseDerivative<Lanes<N>>& d) {
-    return PoseDerivative<double>{d.x[i], d.y[i], d.yaw[i]};
-  };
-  lane.by_b = of(lanes.by_b);
-  lane.by_d = of(lanes.by_d);
+  lane.by_b = {lanes.by_b.x[i], lanes.by_b.y[i]};
+  lane.by_d = {lanes.by_d.x[i], lanes.by_d.y[i], lanes.by_d.yaw[i]};
   return lane;
 }
 
 template <int N>
 void ResetLane(JacobianLane<Lanes<N>>* lanes, int i) {
   ResetLane(&lanes->state, i);
-  for (PoseDerivative<Lanes<N>>* d : {&lanes->by_b, &lanes->by_d}) {
-    d->x.v[i] = d->y.v[i] = d->yaw.v[i] = 0.0;
-  }
+  lanes->by_b.x.v[i] = lanes->by_b.y.v[i] = 0.0;
+  lanes->by_d.x.v[i] = lanes->by_d.y.v[i] = lanes->by_d.yaw.v[i] = 0.0;
 }
 
 template <int N>
@@ -177,11 +201,11 @@ Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
         return jet;
       };
   const Pose2T<double>& pose = lane.state.pose;
-  const PoseDerivative<double>& b = lane.by_b;
+  const WheelbaseSums<double>& b = lane.by_b;
   const PoseDerivative<double>& d = lane.by_d;
-  return {with_derivatives(pose.x_m, b.x, d.x, 1.0),
-          with_derivatives(pose.y_m, b.y, d.y, 1.0),
-          with_derivatives(pose.yaw_rad, b.yaw, d.yaw, 0.0)};
+  return {with_derivatives(pose.x_m, -b.x / e_b, d.x, 1.0),
+          with_derivatives(pose.y_m, -b.y / e_b, d.y, 1.0),
+          with_derivatives(pose.yaw_rad, -pose.yaw_rad / e_b, d.yaw, 0.0)};
 }
 
 // IntegrateWithJacobian with N logs a register.

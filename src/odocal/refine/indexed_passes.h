@@ -14,19 +14,23 @@
 // Units & frames: metres, radians, encoder counts; poses from the origin of
 // each log (frame b0).
 //
-// The analytic Jacobian (IntegrateWithJacobian) carries d(x, y, theta) / d
-// (E_b, E_d) forward through the steps of the one kinematics template
+// The analytic Jacobian (IntegrateWithJacobian) carries d(x, y, theta) /
+// dE_d forward through the steps of the one kinematics template
 // (MakeArcIncrement / MidHeadingOf / AdvanceArcState,
-// diff_drive_kinematics.h), in doubles. Per
-// step, with k_L, k_R the wheel scales, b the wheelbase, l, r the counts,
-// h = dtheta / 2, c the chord, phi = theta + h the mid heading:
-//   d ds     / dE_b = 0,     d ds / dE_d = (k_R' r + k_L' l) / 2
-//   d h      / dE_b = -h / E_b,   d h / dE_d = (k_R' r - k_L' l) / (2 b)
-//   k_L' = d k_L / dE_d = -k_L / (E_d + 1),  k_R' = k_R / (E_d (E_d + 1))
-//   d c      = d ds sinc(h) + ds sinc'(h) d h
-//   d x     += d c cos(phi) - c sin(phi) (d theta + d h)
-//   d y     += d c sin(phi) + c cos(phi) (d theta + d h)
-//   d theta += 2 d h
+// diff_drive_kinematics.h), in doubles. Per step, with k_L, k_R the wheel
+// scales, b the wheelbase, l, r the counts, h = dtheta / 2, c the chord,
+// phi = theta + h the mid heading:
+//   d ds / dE_d = (k_R' r + k_L' l) / 2,  d h / dE_d = (k_R' r - k_L' l) / (2
+//   b) k_L' = d k_L / dE_d = -k_L / (E_d + 1),  k_R' = k_R / (E_d (E_d + 1)) d
+//   c      = d ds sinc(h) + ds sinc'(h) d h d x     += d c cos(phi) - c
+//   sin(phi) (d theta + d h) d y     += d c sin(phi) + c cos(phi) (d theta + d
+//   h) d theta += 2 d h
+// E_b changes no wheel arc (d ds / dE_b = 0) and scales every half-turn, so
+// every heading along the path, as 1 / E_b (d h / dE_b = -h / E_b,
+// d phi / dE_b = -phi / E_b); its column is two sums carried instead:
+//   d x / dE_b = -(1 / E_b) sum (a cos(phi) - phi c sin(phi)),
+//   d y / dE_b = -(1 / E_b) sum (a sin(phi) + phi c cos(phi)),
+//   a = ds sinc'(h) h,   d theta / dE_b = -theta / E_b.
 // E_s scales the wheel arcs as E_b scales the wheelbase, so the pose is
 // homogeneous in (E_s, E_b) (positions of degree 1, heading of degree 0) and
 // Euler's identity gives the third column without carrying it:
