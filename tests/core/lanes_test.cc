@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <random>
 
 #include "gtest/gtest.h"
+#include "odocal/core/diff_drive_kinematics.h"
 
 namespace odocal::internal {
 namespace {
@@ -43,6 +45,34 @@ TEST(PolynomialSinCos, TakesLibmOutsideTheQuarterTurn) {
   EXPECT_EQ(c[0], std::cos(2.0));
   EXPECT_EQ(s[1], std::sin(-100.0));
   EXPECT_EQ(c[1], std::cos(-100.0));
+}
+
+TEST(SincFromSinLanes, EqualsTheTemplatesSincInEveryLane) {
+  // Both branches (the Taylor series below 1e-4, sin / u above), zero and
+  // both signs, against SincFromSin lane by lane, to the bit.
+  const double values[] = {0.0,
+                           -0.0,
+                           1e-300,
+                           -3e-5,
+                           9.99e-5,
+                           1e-4,
+                           -1e-4,
+                           0.3,
+                           -2.0,
+                           1e3,
+                           5e-5,
+                           -0.7};
+  for (size_t first = 0; first + 4 <= std::size(values); first += 4) {
+    Lanes4 u, s;
+    for (int i = 0; i < 4; ++i) {
+      u.v[i] = values[first + i];
+      s.v[i] = std::sin(u[i]);
+    }
+    const Lanes4 sinc = SincFromSinLanes(u, s, kSincTaylorThreshold);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(sinc[i], SincFromSin(u[i], s[i])) << u[i];
+    }
+  }
 }
 
 TEST(LoadTransposed, PutsFieldFOfRowIInLaneIOfOutputF) {

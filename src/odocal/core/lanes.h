@@ -70,19 +70,19 @@ Lanes<N> operator/(const Lanes<N>& a, const Lanes<N>& b) {
   return Lanes<N>::Of(a.v / b.v);
 }
 
-// out[f] = field f of the N rows (rows[i][f] in lane i), f < N: an N x N
-// transposition of N loads, as shuffles instead of one load per lane and
-// field. Every row must be aligned to the vector (16 or 32 bytes): aligned
-// loads are whole loads (GCC splits unaligned 32-byte ones).
-// A row of N doubles read as one vector (may_alias: it reads doubles).
-// (An out-parameter: returning a 32-byte vector by value is an ABI
-// question outside AVX code.)
+// A row of N doubles read as one vector (may_alias: it reads doubles). The
+// row must be aligned to the vector (16 or 32 bytes): aligned loads are
+// whole loads (GCC splits unaligned 32-byte ones). An out-parameter:
+// returning a 32-byte vector by value is an ABI question outside AVX code.
 template <int N>
 void LoadRow(const double* row, typename LaneVector<N>::Type* out) {
   typedef typename LaneVector<N>::Type Row __attribute__((may_alias));
   *out = *static_cast<const Row*>(__builtin_assume_aligned(row, sizeof(Row)));
 }
 
+// out[f] = field f of the N rows (rows[i][f] in lane i), f < N: an N x N
+// transposition of N row loads (LoadRow), as shuffles instead of one load
+// per lane and field.
 inline void LoadTransposed(const double* const* rows, Lanes<2>* out) {
   using Mask = long long __attribute__((vector_size(16)));
   Lanes<2>::Vector a, b;
@@ -125,9 +125,8 @@ constexpr double kPolynomialSinCosError = 1e-15;
 // sin and cos of every lane in one pass of vector operations: the Taylor
 // polynomials to degree 15 (sine) and 16 (cosine), whose truncation is below
 // 5e-17 for |u| <= pi/4 (u^2 <= pi^2 / 16); lanes outside that (or not
-// finite) from libm. Not
-// equal to std::sin / std::cos to the bit: for the grid screen's tables,
-// whose bound allows for kPolynomialSinCosError.
+// finite) from libm. Not equal to std::sin / std::cos to the bit: for the
+// grid screen's tables, whose bound allows for kPolynomialSinCosError.
 template <int N>
 void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
   const Lanes<N> u2 = u * u;

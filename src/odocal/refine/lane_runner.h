@@ -27,7 +27,8 @@ namespace odocal::internal {
 bool UseFourLanes(LaneWidth width);
 
 // What a step reads of its increment (MidHeadingOf, AdvanceArcState), in
-// the order the lanes load it (LoadTransposed, N fields at a time).
+// the order the lanes load it (LoadTransposed, N fields at a time); aligned
+// as LoadRow needs.
 struct alignas(32) StepFields {
   double chord_m, dtheta_rad, cos_half, sin_half;
 };
@@ -60,9 +61,10 @@ ArcIncrement<Lanes<N>> ArcOfFields(const Lanes<N>* fields) {
   return arc;
 }
 
-// The state of N logs in lockstep (ArcState, or JacobianLane below, of
-// Lanes<N>): lane i as a state of its own, reset to the start, and its
-// heading resynchronised as the template's AdvanceArcState does every
+// The state of N logs in lockstep (ArcState of Lanes<N> here; the
+// Jacobian's JacobianLane has the same four functions in
+// indexed_passes.cc): lane i as a state of its own, reset to the start, and
+// its heading resynchronised as the template's AdvanceArcState does every
 // kArcStateResyncSteps steps of its own log.
 template <int N>
 ArcState<Lanes<N>>& StateOf(ArcState<Lanes<N>>& lanes) {
