@@ -16,6 +16,7 @@
 //                                 --jitter_seed); global:0 is the given start.
 //   BM_RefineSquare16m          : issue 8's 16 m case (E_b 0.96, E_d 0.98,
 //                                 one noise-free run per direction).
+//   BM_PassOverOneRun, BM_JacobianPassAllRuns: single passes (below).
 // Counters: passes = integrations of every log with the analytic Jacobian
 // per refinement (one per point Ceres evaluated), grid_points = the global
 // start's value-only passes. BM_Integrate (odometry_benchmark) times one
@@ -224,6 +225,10 @@ void BM_JacobianPassAllRuns(benchmark::State& state) {
   }
   state.SetItemsProcessed(int64_t(state.iterations()) *
                           int64_t(indexed.of_sample.size()));
+  const bool four = width == odocal::internal::LaneWidth::kWidest &&
+                    odocal::internal::WidestLaneWidth() ==
+                        odocal::internal::LaneWidth::kWidest;
+  state.SetLabel(four ? "4 lanes (AVX2)" : "2 lanes (SSE2)");
 }
 BENCHMARK(BM_JacobianPassAllRuns)->ArgName("lanes")->Arg(2)->Arg(4);
 
