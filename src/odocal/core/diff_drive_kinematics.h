@@ -239,6 +239,14 @@ WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
           e_b * T(nominal.wheelbase_m)};
 }
 
+// WheelScalesFromErrors of an error block errors = [E_b, E_d, E_s] (types.h
+// layout).
+template <typename T>
+WheelScales<T> WheelScalesAt(const RobotParams& nominal, const T* errors) {
+  return WheelScalesFromErrors(
+      nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
+}
+
 // d k / dE_d of the two wheel scales of WheelScalesFromErrors at E_d = e_d
 // (metres per count): k_L' = -k_L / (E_d + 1), k_R' = k_R / (E_d (E_d + 1)).
 struct WheelScaleSlopes {

@@ -41,8 +41,7 @@ void HeadingSensitivities(const Terms& terms,
                           double* per_e_d) {
   const double e_b = at[kWheelbaseRatio];
   const double e_d = at[kDiameterRatio];
-  const WheelScales<double> scales =
-      WheelScalesFromErrors(nominal, e_b, e_d, at[kScale]);
+  const WheelScales<double> scales = WheelScalesAt(nominal, at);
   const WheelScaleSlopes by_d = WheelScalesByDiameterRatio(scales, e_d);
   double max_yaw = 0.0;
   *per_e_d = 0.0;

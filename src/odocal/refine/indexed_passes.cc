@@ -100,10 +100,9 @@ void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
                        const RobotParams& nominal,
                        const double* errors,
                        std::vector<JacobianIncrement>* table) {
-  const double e_d = errors[kDiameterRatio];
-  const WheelScales<double> scales = WheelScalesFromErrors(
-      nominal, errors[kWheelbaseRatio], e_d, errors[kScale]);
-  const WheelScaleSlopes by_d = WheelScalesByDiameterRatio(scales, e_d);
+  const WheelScales<double> scales = WheelScalesAt(nominal, errors);
+  const WheelScaleSlopes by_d =
+      WheelScalesByDiameterRatio(scales, errors[kDiameterRatio]);
   const double half_d_per_count = 0.5 / scales.wheelbase_m;
   table->resize(distinct.size());
   for (size_t k = 0; k < table->size(); ++k) {

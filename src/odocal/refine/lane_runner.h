@@ -149,7 +149,8 @@ void RunInLanes(const IndexedLogs& logs, const Step& step, const Done& done) {
     if (!any_busy) return;
     StateOf(lanes).steps_since_resync = kNeverResync;
     // The chunk on copies that the compiler can keep in registers ('lanes'
-    // is addressed lane by lane above and below).
+    // is addressed lane by lane above and below; stepping it in place made
+    // a four-lane Jacobian pass 22.8 us instead of 16.8).
     State chunk = lanes;
     const uint32_t* at[N];
     std::copy(cursor, cursor + N, at);

@@ -88,8 +88,7 @@ ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
 
 double ScreenBoundScale(const RobotParams& nominal, const double* errors) {
   const double e_d = errors[kDiameterRatio];
-  const WheelScales<double> scales = WheelScalesFromErrors(
-      nominal, errors[kWheelbaseRatio], e_d, errors[kScale]);
+  const WheelScales<double> scales = WheelScalesAt(nominal, errors);
   return scales.left_m_per_count * scales.right_m_per_count /
          scales.wheelbase_m * std::max(e_d, 1.0 / e_d);
 }
@@ -171,11 +170,7 @@ void SegmentPredictions::IntegrateScreenLogs(
   for (size_t p = 0; p < points.size(); ++p) {
     const double* errors = points[p];
     const double scale = ScreenBoundScale(nominal_, errors);
-    const WheelScales<double> scales =
-        WheelScalesFromErrors(nominal_,
-                              errors[kWheelbaseRatio],
-                              errors[kDiameterRatio],
-                              errors[kScale]);
+    const WheelScales<double> scales = WheelScalesAt(nominal_, errors);
     for (size_t i = 0; i < logs_.size(); ++i) {
       const ScreenBound& bound = screen_bounds_[i];
       (*bounds_m)[p * logs_.size() + i] =

@@ -18,12 +18,7 @@ WheelScales<Lanes<N>> ScalesOfPoints(const RobotParams& nominal,
                                      const double* const* points) {
   WheelScales<Lanes<N>> lanes;
   for (int i = 0; i < N; ++i) {
-    const double* errors = points[i];
-    const WheelScales<double> scales =
-        WheelScalesFromErrors(nominal,
-                              errors[kWheelbaseRatio],
-                              errors[kDiameterRatio],
-                              errors[kScale]);
+    const WheelScales<double> scales = WheelScalesAt(nominal, points[i]);
     lanes.left_m_per_count.v[i] = scales.left_m_per_count;
     lanes.right_m_per_count.v[i] = scales.right_m_per_count;
     lanes.wheelbase_m.v[i] = scales.wheelbase_m;
@@ -80,12 +75,8 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
       continue;
     }
     for (int lane = 0; lane < N; ++lane) {
-      const double* errors = points[v * N + lane];
       const WheelScales<double> scales =
-          WheelScalesFromErrors(nominal,
-                                errors[kWheelbaseRatio],
-                                errors[kDiameterRatio],
-                                errors[kScale]);
+          WheelScalesAt(nominal, points[v * N + lane]);
       for (size_t k = 0; k < num_distinct; ++k) {
         const StepFields step =
             StepFieldsOf(MakeArcIncrement(scales, logs.distinct[k]));
@@ -127,8 +118,7 @@ void IntegrateValuesOfLogs(const IndexedLogs& logs,
                            const double* errors,
                            Trigonometry trig,
                            Pose2T<double>* poses) {
-  const WheelScales<double> scales = WheelScalesFromErrors(
-      nominal, errors[kWheelbaseRatio], errors[kDiameterRatio], errors[kScale]);
+  const WheelScales<double> scales = WheelScalesAt(nominal, errors);
   std::vector<StepFields> table(logs.distinct.size());
   // With kPolynomial: the point in every lane, lane 0 kept (what
   // IntegrateValuesOfPoints makes for it).

@@ -100,10 +100,7 @@ class SegmentPoseResidual {
   // errors: [E_b, E_d, E_s] (types.h layout).
   template <typename T>
   bool operator()(const T* const errors, T* residuals) const {
-    const WheelScales<T> scales = WheelScalesFromErrors(nominal_,
-                                                        errors[kWheelbaseRatio],
-                                                        errors[kDiameterRatio],
-                                                        errors[kScale]);
+    const WheelScales<T> scales = WheelScalesAt(nominal_, errors);
     ComputeSegmentPoseError(
         IntegrateIncrements(*increments_, scales), measurement_, residuals);
     return true;
