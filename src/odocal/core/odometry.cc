@@ -46,8 +46,11 @@ namespace internal {
 std::vector<CountIncrement> OdometryArcs(
     const std::vector<EncoderSample>& log) {
   std::vector<CountIncrement> arcs;
+  if (log.size() >= 2) arcs.reserve(log.size() - 1);
   ForEachMergedIncrement(
       log, [&](const CountIncrement& arc) { arcs.push_back(arc); });
+  // A commanded square keeps a few arcs of hundreds of samples.
+  if (arcs.capacity() > 2 * arcs.size()) arcs.shrink_to_fit();
   return arcs;
 }
 

@@ -1,5 +1,6 @@
 // A log's odometry arcs stored once, for a log integrated with several
-// robots (the return errors before and after each method's correction).
+// robots (the return errors before and after each method's correction, the
+// refinement's end terms).
 //
 // Units & frames: encoder counts; poses as IntegrateOdometry (odometry.h).
 #ifndef ODOCAL_CORE_ODOMETRY_ARCS_H_

@@ -9,6 +9,7 @@
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/core/odometry_arcs.h"
 #include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segmentation.h"
 #include "odocal/util/fail.h"
@@ -99,15 +100,8 @@ int EndTermLog(
   for (const auto& [raw, index] : *raw_logs) {
     if (SameCounts(*raw, log)) return index;
   }
-  // MergeProportionalIncrements(IncrementsFromLog(log)) in one pass over the
-  // samples, exact in integers (ForEachMergedIncrement).
-  std::vector<CountIncrement> merged;
-  merged.reserve(log.size() - 1);
-  ForEachMergedIncrement(
-      log, [&](const CountIncrement& inc) { merged.push_back(inc); });
-  // A commanded square keeps a few increments of hundreds of samples.
-  if (merged.capacity() > 2 * merged.size()) merged.shrink_to_fit();
-  const int index = AddLog(std::move(merged), terms);
+  // The merged increments in one pass over the samples, exact in integers.
+  const int index = AddLog(OdometryArcs(log), terms);
   if (&log == &run.encoders) raw_logs->push_back({&log, index});
   return index;
 }
