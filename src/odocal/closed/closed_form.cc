@@ -118,6 +118,11 @@ bool DiameterRatioFromBeta(const std::string& name,
   return true;
 }
 
+// A UMBmark square run (CW or CCW), not a general trajectory.
+bool IsSquareRun(const DatasetRun& run) {
+  return run.direction == Direction::kCw || run.direction == Direction::kCcw;
+}
+
 }  // namespace
 
 bool ComputeReturnErrors(const Dataset& dataset,
@@ -141,10 +146,7 @@ RunArcs MakeRunArcs(const Dataset& dataset) {
   arcs.of_run.resize(dataset.runs.size());
   for (size_t i = 0; i < dataset.runs.size(); ++i) {
     const DatasetRun& run = dataset.runs[i];
-    if ((run.direction != Direction::kCw && run.direction != Direction::kCcw) ||
-        !run.has_end) {
-      continue;
-    }
+    if (!IsSquareRun(run) || !run.has_end) continue;
     std::vector<EncoderSample> commanded;
     const std::vector<EncoderSample>* counts =
         RunCounts(dataset, run, &commanded, nullptr);
@@ -172,9 +174,7 @@ bool ComputeReturnErrors(const Dataset& dataset,
   double sum_x_cw = 0.0, sum_y_cw = 0.0, sum_x_ccw = 0.0, sum_y_ccw = 0.0;
   for (size_t i = 0; i < dataset.runs.size(); ++i) {
     const DatasetRun& run = dataset.runs[i];
-    if (run.direction != Direction::kCw && run.direction != Direction::kCcw) {
-      continue;  // Not a square run (general trajectory).
-    }
+    if (!IsSquareRun(run)) continue;
     if (!run.has_end) {
       return Fail(error, "run " + run.id + ": no measured end pose");
     }
