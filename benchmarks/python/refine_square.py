@@ -16,7 +16,12 @@ Solvers (--solver):
   numpy_lm        the fastest numpy version found: Levenberg-Marquardt on the
                   2 x 2 normal equations, one vectorised pass (all runs at
                   once, residuals and analytic Jacobian together) per point;
-                  stops on a relative step below 1e-12 as Ceres does.
+                  stops on a relative step below 1e-12 as Ceres does, or by
+                  odocal's extrapolation rule (docs/refinement.md,
+                  "Stopping"), whichever comes first.
+  numpy_global    the twin of odocal's default (--start=global): numpy_lm,
+                  the grid screen of global_screen.py, numpy_lm again from
+                  the grid's lowest minima; the lowest cost wins.
 The vectorised pass: with per-run cumulative counts the heading before each
 sample is linear in the counts, so it needs no scan per point:
   phi_i = (k_R (R_<i + r_i / 2) - k_L (L_<i + l_i / 2)) / b   (mid heading)
@@ -47,6 +52,8 @@ import time
 import numpy as np
 import yaml
 from scipy.optimize import least_squares
+
+import global_screen
 
 
 GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -239,34 +246,119 @@ def solve_scipy_analytic(data):
     return result.x, result.cost, evaluate.passes
 
 
-def solve_numpy_lm(data):
-    evaluate = VectorisedPass(data)
-    x = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+def levenberg_marquardt(evaluate, x):
+    """Levenberg-Marquardt on the 2 x 2 normal equations from x (in the box):
+    the minimum's (x, cost). Stops as odocal does (docs/refinement.md,
+    "Stopping"): on Ceres' parameter tolerance (1e-12 relative step), on a
+    cost change at the rounding of a sum of 20 squares (1e-14 relative), or
+    when three accepted model steps in a row contract (q <= 1/2) and twice
+    the extrapolated distance q s / (1 - q) is within 1e-9 |x_start|."""
     r, jac = evaluate(x)
     cost = 0.5 * r @ r
+    x_norm = np.linalg.norm(x)
     damping = 0.0  # Gauss-Newton steps; Marquardt damping after a failure.
+    steps = []  # The accepted model steps in a row.
     for _ in range(100):
-        a = jac.T @ jac
-        step = np.linalg.solve(a + damping * np.diag(np.diag(a)), -jac.T @ r)
+        a, g = jac.T @ jac, jac.T @ r
+        step = np.linalg.solve(a + damping * np.diag(np.diag(a)), -g)
         candidate = np.clip(x + step, LOWER, UPPER)
         r_new, jac_new = evaluate(candidate)
         cost_new = 0.5 * r_new @ r_new
-        # Ceres' parameter tolerance (1e-12 relative step), and a cost change
-        # at the rounding of a sum of 20 squares (1e-14 relative).
-        converged = (np.linalg.norm(candidate - x) <= 1e-12 * np.linalg.norm(x)
+        s = np.linalg.norm(candidate - x)
+        converged = (s <= 1e-12 * np.linalg.norm(x)
                      or abs(cost_new - cost) <= 1e-14 * cost)
         if cost_new < cost:
+            d = candidate - x
+            predicted = -(g @ d + 0.5 * d @ a @ d)
+            steps = steps + [s] if cost - cost_new >= 0.5 * predicted else []
             x, r, jac, cost = candidate, r_new, jac_new, cost_new
             damping *= 0.1
+            if len(steps) >= 3:
+                q = max(steps[-1] / steps[-2], steps[-2] / steps[-3])
+                converged |= (q <= 0.5
+                              and 2 * q * s / (1 - q) <= 1e-9 * x_norm)
         else:
             damping = max(10.0 * damping, 1e-6)
+            steps = []
         if converged:
             break
+    return x, cost
+
+
+def solve_numpy_lm(data):
+    evaluate = VectorisedPass(data)
+    x, cost = levenberg_marquardt(
+        evaluate, np.clip(umbmark_xy_start(data), LOWER, UPPER))
     return x, cost, evaluate.passes
 
 
+def solve_numpy_global(data):
+    """The twin of odocal's default (--start=global): numpy_lm from the
+    closed form, the grid screen of global_screen.py, numpy_lm from the
+    lowest grid minima (at most 3) not within 1.5 cells of a minimum already
+    found; the lowest cost wins."""
+    evaluate = VectorisedPass(data)
+    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    minima = [levenberg_marquardt(evaluate, start)]
+    samples = global_screen.Arcs(evaluate.left, evaluate.right, evaluate.starts,
+                                 (evaluate.left_mid, evaluate.right_mid))
+    e_b, e_d = start
+    k_l, k_r, b = scales(data, e_b, e_d)
+    dk_l, dk_r = -k_l / (e_d + 1.0), k_r / (e_d * (e_d + 1.0))
+    per_e_b, per_e_d = global_screen.heading_sensitivities(
+        samples, k_l, k_r, dk_l, dk_r, b, e_b)
+    n_b = global_screen.grid_points(UPPER[0] - LOWER[0], per_e_b)
+    n_d = global_screen.grid_points(UPPER[1] - LOWER[1], per_e_d)
+    exact_passes = 0
+    if n_b > 2 or n_d > 2:
+        axis_b = global_screen.grid_axis(LOWER[0], UPPER[0], n_b)
+        axis_d = global_screen.grid_axis(LOWER[1], UPPER[1], n_d)
+        grid_b, grid_d = (a.ravel() for a in np.meshgrid(axis_b, axis_d,
+                                                          indexing="ij"))
+        m = math.pi * data["d_a"] / data["cpr"]
+        merged, factor = global_screen.merge_arcs(
+            samples, global_screen.MAX_ARC_ERROR_M * data["b"] / (m * m))
+        k_l, k_r, b = scales(data, grid_b, grid_d)
+        ends = evaluate.ends.reshape(-1, 2)
+        r, costs = global_screen.run_costs(
+            merged.end_positions(k_l, k_r, b), ends, data["std"])
+        # Whitened position error bound per point and run, and the cost's.
+        delta = (k_l * k_r / b * np.maximum(grid_d, 1.0 / grid_d))[:, None] \
+            * factor / data["std"]
+        r_xy = np.hypot(r[:, :, 0], r[:, :, 1])
+        bound = np.sum(0.5 * (2.0 * r_xy * delta + delta * delta)
+                       + global_screen.ROUNDING_SLACK * (1.0 + costs), axis=1)
+
+        def exact(points):
+            at = np.array([(axis_b[i], axis_d[j]) for i, j in points])
+            costs = np.sum(global_screen.run_costs(samples.end_positions(
+                *scales(data, at[:, 0], at[:, 1])), ends, data["std"])[1],
+                axis=1)
+            return np.where(np.isfinite(costs), costs, np.nan)
+
+        grid, exact_passes = global_screen.grid_minima(
+            np.sum(costs, axis=1).reshape(n_b, n_d),
+            bound.reshape(n_b, n_d), exact)
+        step = np.array([(UPPER[0] - LOWER[0]) / max(n_b - 1, 1),
+                         (UPPER[1] - LOWER[1]) / max(n_d - 1, 1)])
+        solved = 0
+        for i, j, _ in grid:
+            if solved >= 3:
+                break
+            at = np.array([axis_b[i], axis_d[j]])
+            if any(np.all(np.abs(x - at) <= 1.5 * step) for x, _ in minima):
+                continue
+            found = levenberg_marquardt(evaluate, at)
+            solved += 1
+            if not any(np.all(np.abs(x - found[0]) <= 1e-6) for x, _ in minima):
+                minima.append(found)
+    x, cost = min(minima, key=lambda m: m[1])
+    return x, cost, evaluate.passes + exact_passes
+
+
 SOLVERS = {"scipy": solve_scipy, "scipy_analytic": solve_scipy_analytic,
-           "numpy_lm": solve_numpy_lm}
+           "numpy_lm": solve_numpy_lm,
+           "numpy_global": solve_numpy_global}
 
 
 def keep_freed_memory():
