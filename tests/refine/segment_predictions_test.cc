@@ -133,8 +133,7 @@ TEST(CompressForScreen, BoundsThePositionErrorOfTheMergedArcs) {
   const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
   const ScreenLog screen =
       CompressForScreen(log, 1e-3 / ScreenBoundScale(nominal, unit));
-  // Straights and backwards runs merge 64 samples at a time; the turns in
-  // place do not merge.
+  // Straights and backwards runs merge 64 samples at a time.
   EXPECT_LT(screen.arcs.size(), log.size() / 4);
   std::uniform_real_distribution<double> e_b(0.8, 1.25), e_d(0.9, 1.1),
       e_s(0.8, 1.25);
@@ -156,6 +155,55 @@ TEST(CompressForScreen, BoundsThePositionErrorOfTheMergedArcs) {
     // ~100 sums of ~0.3 rad steps).
     EXPECT_NEAR(exact.yaw_rad, merged.yaw_rad, 1e-12) << trial;
   }
+}
+
+// Turns in place, jittered as JitteredDrive: both ways, one at a rate that
+// changes along the turn (the merged arc's constant ds / dtheta departs most).
+std::vector<CountIncrement> JitteredTurns(std::mt19937* rng) {
+  std::uniform_int_distribution<int> jitter(-1, 1);
+  std::vector<CountIncrement> log;
+  int previous_left = 0, previous_right = 0;
+  const auto add = [&](double left, double right) {
+    const int jl = jitter(*rng), jr = jitter(*rng);
+    log.push_back({left + jl - previous_left, right + jr - previous_right});
+    previous_left = jl;
+    previous_right = jr;
+  };
+  for (int i = 0; i < 60; ++i) add(-300, 300);
+  for (int i = 0; i < 40; ++i) add(-300 + 3 * i, 300 + i);
+  for (int i = 0; i < 30; ++i) add(200, -220);
+  return log;
+}
+
+TEST(CompressForScreen, BoundsThePositionErrorOfMergedTurns) {
+  const RobotParams nominal = PaperRobot();
+  std::mt19937 rng(12);
+  const std::vector<CountIncrement> log = JitteredTurns(&rng);
+  const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
+  const ScreenLog screen =
+      CompressForScreen(log, 1e-3 / ScreenBoundScale(nominal, unit));
+  // 130 samples of turns merge into a few arcs.
+  EXPECT_LT(screen.arcs.size(), log.size() / 8);
+  std::uniform_real_distribution<double> e_b(0.8, 1.25), e_d(0.9, 1.1),
+      e_s(0.8, 1.25);
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const double errors[kNumErrorParams] = {e_b(rng), e_d(rng), e_s(rng)};
+    const auto scales =
+        WheelScalesFromErrors(nominal, errors[0], errors[1], errors[2]);
+    const Pose2T<double> exact = IntegrateIncrements(log, scales);
+    const Pose2T<double> merged = IntegrateIncrements(screen.arcs, scales);
+    const double bound_m =
+        ScreenBoundScale(nominal, errors) * screen.bound_counts2;
+    const double error_m =
+        std::hypot(exact.x_m - merged.x_m, exact.y_m - merged.y_m);
+    EXPECT_LE(error_m, bound_m) << trial;
+    worst = std::max(worst, error_m / bound_m);
+    EXPECT_NEAR(exact.yaw_rad, merged.yaw_rad, 1e-12) << trial;
+  }
+  // Not vacuous: somewhere in the box the merged end moves by a visible
+  // part of the bound (which takes every sample's departure in absolute).
+  EXPECT_GT(worst, 1e-2);
 }
 
 }  // namespace

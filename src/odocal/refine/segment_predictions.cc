@@ -28,6 +28,14 @@ int TravelSign(const CountIncrement& inc) {
   return 0;
 }
 
+// +1: the right wheel forward and the left backward, so the heading rises
+// at any wheel scales; -1: the reverse; 0: otherwise.
+int TurnSign(const CountIncrement& inc) {
+  if (inc.right > 0.0 && inc.left < 0.0) return 1;
+  if (inc.right < 0.0 && inc.left > 0.0) return -1;
+  return 0;
+}
+
 // The bound factor of merging samples [0, n) of 'inc' (one travel sign)
 // into one arc. With L_j, R_j the counts after sample j, L, R the totals,
 // s the arc length and the heading theta linear in the counts, the heading
@@ -59,6 +67,46 @@ double ArcBoundFactor(const CountIncrement* inc,
   }
   return weighted / total_abs;
 }
+
+// The bound factor of merging samples [0, n) of 'inc' (one turn sign) into
+// one arc, in the units of ArcBoundFactor; 'arc' gets the merged arc.
+// Within a sample the exact arc turns at a constant ds / dtheta; with the
+// heading as the parameter (monotone: every sample turns the same way) the
+// run's displacement is int rho(theta) e^(i theta) dtheta, and its merged
+// arc's the same with rho = S / Theta over the same headings. Sample j adds
+// c_j a_j to their difference, with a_j the mean of e^(i theta) over the
+// sample and
+//   c_j = ds_j - (S / Theta) dtheta_j = k_L k_R X_j / (k_R R - k_L L),
+//   X_j = l_j R - r_j L.
+// The c_j sum to zero, so the difference is sum_j c_j (a_j - e^(i theta*))
+// for the mid heading theta* (at counts L/2, R/2), and |a_j - e^(i theta*)|
+// is at most the heading's distance from theta* at either end of sample j,
+// <= max(k_L, k_R) M_j / b with M_j that end's |L_j - L/2| + |R_j - R/2|.
+// With |k_R R - k_L L| >= min(k_L, k_R) (|L| + |R|) (L, R of opposite
+// signs) and k_R / k_L = E_d, the error is at most
+//   k_L k_R / b max(E_d, 1/E_d) sum_j |X_j| M_j / (|L| + |R|).
+double TurnBoundFactor(const CountIncrement* inc,
+                       size_t n,
+                       CountIncrement* arc) {
+  double total_left = 0.0, total_right = 0.0;
+  for (size_t j = 0; j < n; ++j) {
+    total_left += inc[j].left;
+    total_right += inc[j].right;
+  }
+  *arc = {total_left, total_right};
+  const double mid_left = 0.5 * total_left, mid_right = 0.5 * total_right;
+  double left = 0.0, right = 0.0, sum = 0.0;
+  double m_before = std::abs(mid_left) + std::abs(mid_right);
+  for (size_t j = 0; j < n; ++j) {
+    left += inc[j].left;
+    right += inc[j].right;
+    const double m = std::abs(left - mid_left) + std::abs(right - mid_right);
+    sum += std::abs(inc[j].left * total_right - inc[j].right * total_left) *
+           std::max(m_before, m);
+    m_before = m;
+  }
+  return sum / (std::abs(total_left) + std::abs(total_right));
+}
 }  // namespace
 
 ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
@@ -66,18 +114,30 @@ ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
   ScreenLog log;
   const size_t n = increments.size();
   for (size_t i = 0; i < n;) {
-    const int sign = TravelSign(increments[i]);
+    // Runs of one travel sign, else of one turn sign, else one sample.
+    const int travel = TravelSign(increments[i]);
+    const int turn = travel != 0 ? 0 : TurnSign(increments[i]);
+    const auto same_kind = [&](const CountIncrement& inc) {
+      return travel != 0 ? TravelSign(inc) == travel : TurnSign(inc) == turn;
+    };
     size_t run = 1;
-    while (sign != 0 && run < kMaxScreenArcSamples && i + run < n &&
-           TravelSign(increments[i + run]) == sign) {
-      ++run;
+    if (travel != 0 || turn != 0) {
+      while (run < kMaxScreenArcSamples && i + run < n &&
+             same_kind(increments[i + run])) {
+        ++run;
+      }
     }
-    CountIncrement arc = increments[i];
-    double factor = run > 1 ? ArcBoundFactor(&increments[i], run, &arc) : 0.0;
+    const auto factor_of = [&](size_t length, CountIncrement* arc) {
+      *arc = increments[i];
+      if (length == 1) return 0.0;
+      return travel != 0 ? ArcBoundFactor(&increments[i], length, arc)
+                         : TurnBoundFactor(&increments[i], length, arc);
+    };
+    CountIncrement arc;
+    double factor = factor_of(run, &arc);
     while (run > 1 && factor > max_arc_bound_counts2) {
       run /= 2;
-      arc = increments[i];
-      factor = run > 1 ? ArcBoundFactor(&increments[i], run, &arc) : 0.0;
+      factor = factor_of(run, &arc);
     }
     log.arcs.push_back(arc);
     log.bound_counts2 += factor;

@@ -23,12 +23,13 @@
 namespace odocal::internal {
 
 // A log compressed for the grid screen: runs of samples in which both
-// wheels travel the same way (forward or backward) merged into one arc each,
-// and the parameter-free factor of the bound on the end-position error that
-// the merging makes (segment_predictions.cc derives it):
+// wheels travel the same way (forward or backward), and runs in which they
+// turn against each other the same way, merged into one arc each, and the
+// parameter-free factor of the bound on the end-position error that the
+// merging makes (segment_predictions.cc derives both kinds):
 //   |p_compressed - p_exact| <= ScreenBoundScale(nominal, E) * bound_counts2.
-// The heading is exact (linear in the counts). Turns against each other
-// (one wheel forward, one backward) are kept sample by sample.
+// The heading is exact (linear in the counts). Samples without motion stay
+// arcs of their own.
 struct ScreenLog {
   std::vector<CountIncrement> arcs;
   double bound_counts2 = 0.0;

@@ -1,5 +1,6 @@
 // The value passes of indexed_passes.h (IntegrateValuesAt): grid points or
 // logs in the lanes of one register.
+#include <algorithm>
 #include <vector>
 
 #include "odocal/core/lanes.h"
@@ -10,7 +11,7 @@ namespace odocal::internal {
 namespace {
 
 // Registers per pass of IntegrateValuesOfPoints: 2 N grid points a pass.
-constexpr int kVectors = 2;
+constexpr int kVectors = 4;
 
 // The wheel scales of points[0, N) in lanes.
 template <int N>
@@ -48,20 +49,23 @@ ArcIncrement<Lanes<N>> PolynomialArcIncrement(
 // (points[0, kVectors N)), values only, into poses[point][log] (flat):
 // points N v + i in lane i of vector v. Every lane is an independent chain
 // of steps; one alone waits on its heading rotation every step.
+// The fields the steps read (MidHeadingOf, AdvanceArcState): those of
+// distinct increment k at vector v's points are tables[k * kVectors + v],
+// chord, dtheta, cos and sin of the half-turn (ArcOfFields).
+template <int N>
+struct PointFields {
+  Lanes<N> f[4];
+};
+
 template <int N>
 void IntegrateValuesOfPoints(const IndexedLogs& logs,
                              const RobotParams& nominal,
                              const double* const* points,
                              Trigonometry trig,
+                             PointFields<N>* tables,
                              Pose2T<double>* poses) {
   const size_t num_distinct = logs.distinct.size();
-  // The fields the steps read (MidHeadingOf, AdvanceArcState): those of
-  // distinct increment k at vector v's points are tables[k * kVectors + v],
-  // chord, dtheta, cos and sin of the half-turn (ArcOfFields).
-  struct Fields {
-    Lanes<N> f[4];
-  };
-  std::vector<Fields> tables(kVectors * num_distinct);
+  using Fields = PointFields<N>;
   for (int v = 0; v < kVectors; ++v) {
     if (trig == Trigonometry::kPolynomial) {
       const WheelScales<Lanes<N>> scales =
@@ -156,10 +160,18 @@ void IntegrateValuesAtWith(const IndexedLogs& logs,
                            Trigonometry trig,
                            Pose2T<double>* poses) {
   constexpr size_t kPointsPerPass = kVectors * N;
+  static thread_local std::vector<PointFields<N>> tables;
+  if (points.size() >= kPointsPerPass) {
+    tables.resize(std::max(tables.size(), kVectors * logs.distinct.size()));
+  }
   size_t first = 0;
   for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
-    IntegrateValuesOfPoints<N>(
-        logs, nominal, &points[first], trig, &poses[first * logs.num_logs()]);
+    IntegrateValuesOfPoints<N>(logs,
+                               nominal,
+                               &points[first],
+                               trig,
+                               tables.data(),
+                               &poses[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
     IntegrateValuesOfLogs<N>(
