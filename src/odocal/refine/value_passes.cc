@@ -1,6 +1,5 @@
 // The value passes of indexed_passes.h (IntegrateValuesAt): grid points or
 // logs in the lanes of one register.
-#include <algorithm>
 #include <vector>
 
 #include "odocal/core/lanes.h"
@@ -10,7 +9,8 @@
 namespace odocal::internal {
 namespace {
 
-// Registers per pass of IntegrateValuesOfPoints: 2 N grid points a pass.
+// Registers per pass of IntegrateValuesOfPoints: kVectors N grid points a
+// pass (four chains: 48 points took 34 us against 45 with two).
 constexpr int kVectors = 4;
 
 // The wheel scales of points[0, N) in lanes.
@@ -45,10 +45,6 @@ ArcIncrement<Lanes<N>> PolynomialArcIncrement(
   return arc;
 }
 
-// The template's steps of every log of 'logs' at kVectors N points at once
-// (points[0, kVectors N)), values only, into poses[point][log] (flat):
-// points N v + i in lane i of vector v. Every lane is an independent chain
-// of steps; one alone waits on its heading rotation every step.
 // The fields the steps read (MidHeadingOf, AdvanceArcState): those of
 // distinct increment k at vector v's points are tables[k * kVectors + v],
 // chord, dtheta, cos and sin of the half-turn (ArcOfFields).
@@ -57,6 +53,16 @@ struct PointFields {
   Lanes<N> f[4];
 };
 
+// Tables up to this size stay allocated (per thread) from one call to the
+// next: a fresh 128 KB each call made glibc trim its heap and fault the
+// pages in again every call (BM_RefineJittered 311 against 293 us).
+constexpr size_t kKeptTableBytes = size_t(1) << 20;
+
+// The template's steps of every log of 'logs' at kVectors N points at once
+// (points[0, kVectors N)), values only, into poses[point][log] (flat):
+// points N v + i in lane i of vector v, with 'tables' (kVectors entries per
+// distinct increment) as scratch. Every lane is an independent chain of
+// steps; one alone waits on its heading rotation every step.
 template <int N>
 void IntegrateValuesOfPoints(const IndexedLogs& logs,
                              const RobotParams& nominal,
@@ -160,10 +166,13 @@ void IntegrateValuesAtWith(const IndexedLogs& logs,
                            Trigonometry trig,
                            Pose2T<double>* poses) {
   constexpr size_t kPointsPerPass = kVectors * N;
-  static thread_local std::vector<PointFields<N>> tables;
-  if (points.size() >= kPointsPerPass) {
-    tables.resize(std::max(tables.size(), kVectors * logs.distinct.size()));
-  }
+  const size_t needed =
+      points.size() >= kPointsPerPass ? kVectors * logs.distinct.size() : 0;
+  static thread_local std::vector<PointFields<N>> kept;
+  std::vector<PointFields<N>> once;
+  std::vector<PointFields<N>>& tables =
+      needed * sizeof(PointFields<N>) <= kKeptTableBytes ? kept : once;
+  if (tables.size() < needed) tables.resize(needed);
   size_t first = 0;
   for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
     IntegrateValuesOfPoints<N>(logs,
