@@ -27,16 +27,25 @@ MAX_ARC_ERROR_M = 1e-3
 ROUNDING_SLACK = 1e-10
 
 
+def distinct_increments(left, right):
+    """The distinct (left, right) count pairs, ((left, right) arrays), and
+    each sample's index into them. Counts are integers: one int64 key per
+    pair sorts in 0.20 ms for 8640 samples (0.45 ms as a complex key)."""
+    l, r = left.astype(np.int64), right.astype(np.int64)
+    span = int(r.max() - r.min()) + 1
+    keys, index = np.unique((l - l.min()) * span + (r - r.min()),
+                            return_inverse=True)
+    return ((keys // span + l.min()).astype(float),
+            (keys % span + r.min()).astype(float)), index
+
+
 class Arcs:
     """Count increments of all runs, one after the other: run i's are
     [starts[i], starts[i + 1]). The mid counts (counts before an arc plus
     half of it) give the mid heading without a scan."""
 
-    def __init__(self, left, right, starts, mids=None):
+    def __init__(self, left, right, starts):
         self.left, self.right, self.starts = left, right, starts
-        if mids is not None:
-            self.left_mid, self.right_mid = mids
-            return
         lengths = np.diff(np.append(starts, len(left)))
         self.left_mid, self.right_mid = (
             np.cumsum(c) - np.repeat((np.cumsum(c) - c)[starts], lengths)
@@ -46,11 +55,8 @@ class Arcs:
         """Computes each distinct increment's chord once a point: the turns'
         samples repeat within and across runs (a merged 4 m square: 96
         distinct of 800)."""
-        # One complex key per pair (sorted by real, then imaginary part):
-        # merging took 0.45 ms with it, 0.68 ms with np.unique along rows.
-        keys, self._index = np.unique(self.left + 1j * self.right,
-                                      return_inverse=True)
-        self._distinct = keys.real, keys.imag
+        self._distinct, self._index = distinct_increments(self.left,
+                                                          self.right)
         return self
 
     def end_positions(self, k_left, k_right, b):

@@ -134,14 +134,19 @@ def residuals(p, data):
     return np.concatenate(out)
 
 
-def umbmark_xy_start(data):
+def umbmark_xy_start(data, samples=None):
     """CONVENTIONS §4-5: return errors with nominal odometry, mean of the
-    x and y forms' alpha and beta."""
+    x and y forms' alpha and beta. With 'samples' (global_screen.Arcs of
+    every run) the nominal end positions come from one pass over all runs."""
     m = math.pi / data["cpr"]
     k_l, k_r, b = m * data["d_left"], m * data["d_right"], data["b"]
+    if samples is None:
+        ends = [end_position(inc, k_l, k_r, b) for _, inc, _ in data["runs"]]
+    else:
+        ends = samples.end_positions(k_l, k_r, b)[0]
     eps = {"cw": [], "ccw": []}
-    for direction, inc, end in data["runs"]:
-        eps[direction].append(end - end_position(inc, k_l, k_r, b))
+    for (direction, _, end), odometry in zip(data["runs"], ends):
+        eps[direction].append(end - odometry)
     cw, ccw = np.mean(eps["cw"], axis=0), np.mean(eps["ccw"], axis=0)
     L = data["side"]
     alpha = 0.5 * ((cw[0] + ccw[0]) / (-4 * L) + (cw[1] - ccw[1]) / (-4 * L))
@@ -168,13 +173,14 @@ class VectorisedPass:
         inc = np.concatenate(incs)
         self.left, self.right = inc[:, 0].copy(), inc[:, 1].copy()
         # Counts before each sample plus half of it, per run (mid heading).
-        mids = []
-        for i in incs:
-            before = np.cumsum(i, axis=0) - i
-            mids.append(before + 0.5 * i)
-        mid = np.concatenate(mids)
-        self.left_mid, self.right_mid = mid[:, 0].copy(), mid[:, 1].copy()
+        self.samples = global_screen.Arcs(self.left, self.right, self.starts)
+        self.left_mid = self.samples.left_mid
+        self.right_mid = self.samples.right_mid
         self.ends = np.concatenate([end for _, _, end in data["runs"]])
+        # The parts of a step that depend on its increment alone, once per
+        # distinct increment (jittered 4 m square: 91 of 8640 samples).
+        (self.distinct_left, self.distinct_right), self.index = \
+            global_screen.distinct_increments(self.left, self.right)
         self.data = data
         self.passes = 0
 
@@ -184,7 +190,7 @@ class VectorisedPass:
         e_b, e_d = p
         k_l, k_r, b = scales(self.data, e_b, e_d)
         dk_l, dk_r = -k_l / (e_d + 1.0), k_r / (e_d * (e_d + 1.0))
-        l, r = self.left, self.right
+        l, r = self.distinct_left, self.distinct_right
         ds = 0.5 * (k_r * r + k_l * l)
         half = (0.5 / b) * (k_r * r - k_l * l)
         phi = (k_r * self.right_mid - k_l * self.left_mid) / b
@@ -195,16 +201,16 @@ class VectorisedPass:
         sinc = np.where(small, 1.0 - h2 / 6.0 + h2 * h2 / 120.0, sin_h / safe)
         dsinc = np.where(small, half * (h2 / 30.0 - 1.0 / 3.0),
                          (cos_h - sinc) / safe)
-        chord = ds * sinc
-        c, s = np.cos(phi), np.sin(phi)
-        cc, cs = chord * c, chord * s
         # E_b: ds fixed, d half = -half / E_b, d phi = -phi / E_b.
-        dchord_b = ds * dsinc * (-half / e_b)
-        dphi_b = -phi / e_b
         # E_d: through the wheel scales.
         dds_d = 0.5 * (dk_r * r + dk_l * l)
         dhalf_d = (0.5 / b) * (dk_r * r - dk_l * l)
-        dchord_d = dds_d * sinc + ds * dsinc * dhalf_d
+        chord, dchord_b, dchord_d = (np.take(a, self.index) for a in (
+            ds * sinc, ds * dsinc * (-half / e_b),
+            dds_d * sinc + ds * dsinc * dhalf_d))
+        c, s = np.cos(phi), np.sin(phi)
+        cc, cs = chord * c, chord * s
+        dphi_b = -phi / e_b
         dphi_d = (dk_r * self.right_mid - dk_l * self.left_mid) / b
         sums = np.add.reduceat(np.stack([
             cc, cs,
@@ -238,7 +244,7 @@ def solve_scipy_analytic(data):
             memo[key] = evaluate(p)
         return memo[key]
 
-    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    start = np.clip(umbmark_xy_start(data, evaluate.samples), LOWER, UPPER)
     result = least_squares(lambda p: both(p)[0], start,
                            jac=lambda p: both(p)[1], method="trf",
                            bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
@@ -287,8 +293,8 @@ def levenberg_marquardt(evaluate, x):
 
 def solve_numpy_lm(data):
     evaluate = VectorisedPass(data)
-    x, cost = levenberg_marquardt(
-        evaluate, np.clip(umbmark_xy_start(data), LOWER, UPPER))
+    x, cost = levenberg_marquardt(evaluate, np.clip(
+        umbmark_xy_start(data, evaluate.samples), LOWER, UPPER))
     return x, cost, evaluate.passes
 
 
@@ -298,10 +304,9 @@ def solve_numpy_global(data):
     lowest grid minima (at most 3) not within 1.5 cells of a minimum already
     found; the lowest cost wins."""
     evaluate = VectorisedPass(data)
-    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+    samples = evaluate.samples
+    start = np.clip(umbmark_xy_start(data, samples), LOWER, UPPER)
     minima = [levenberg_marquardt(evaluate, start)]
-    samples = global_screen.Arcs(evaluate.left, evaluate.right, evaluate.starts,
-                                 (evaluate.left_mid, evaluate.right_mid))
     e_b, e_d = start
     k_l, k_r, b = scales(data, e_b, e_d)
     dk_l, dk_r = -k_l / (e_d + 1.0), k_r / (e_d * (e_d + 1.0))
