@@ -77,30 +77,36 @@ class Arcs:
         return np.stack([x, y], axis=2)
 
 
-def _travel_sign(left, right):
-    sign = np.zeros(len(left), dtype=np.int8)
-    sign[(left >= 0) & (right >= 0) & (left + right > 0)] = 1
-    sign[(left <= 0) & (right <= 0) & (left + right < 0)] = -1
-    return sign
+def _kind(left, right):
+    """+-1: both wheels travel forward / backward; +-2: they turn against
+    each other (right forward / backward); 0: no motion."""
+    kind = np.zeros(len(left), dtype=np.int8)
+    kind[(left >= 0) & (right >= 0) & (left + right > 0)] = 1
+    kind[(left <= 0) & (right <= 0) & (left + right < 0)] = -1
+    kind[(right > 0) & (left < 0)] = 2
+    kind[(right < 0) & (left > 0)] = -2
+    return kind
 
 
 def merge_arcs(arcs, max_factor):
     """Merged arcs of 'arcs' and, per run, the bound factor (counts^2): the
     end position moves by at most factor * k_L k_R / b * max(E_d, 1/E_d).
-    A block of samples of one travel direction, with L_j, R_j its counts
-    after sample j and L, R its totals, departs from its merged arc by at
-    most sum_j max(X_{j-1}, X_j) (|l_j| + |r_j|) / (|L| + |R|) in these
-    units, X_j = |R_j L - L_j R|; blocks are kept when that is at most
-    max_factor, else split in two."""
+    With L_j, R_j a block's counts after its sample j and L, R its totals,
+    a block of one travel direction departs from its merged arc by at most
+    sum_j max(X_{j-1}, X_j) (|l_j| + |r_j|) / (|L| + |R|) in these units,
+    X_j = |R_j L - L_j R|, and a block of turns in place one way by at most
+    sum_j |l_j R - r_j L| max(M_{j-1}, M_j) / (|L| + |R|), M_j = |L_j - L/2|
+    + |R_j - R/2| (docs/refinement.md, "Global start"); blocks are kept when
+    that is at most max_factor, else split in two."""
     left, right = arcs.left, arcs.right
     n = len(left)
     index = np.arange(n)
-    sign = _travel_sign(left, right)
+    kind = _kind(left, right)
     stretch = np.zeros(n, dtype=bool)
     stretch[arcs.starts] = True
     stretch[0] = True
-    stretch[1:] |= sign[1:] != sign[:-1]
-    stretch |= sign == 0
+    stretch[1:] |= kind[1:] != kind[:-1]
+    stretch |= kind == 0
     pos = index - np.maximum.accumulate(np.where(stretch, index, 0))
     # Samples that may merge: not alone in their stretch. Each level works
     # on the samples no kept block covers (whole blocks of the level).
@@ -123,7 +129,18 @@ def merge_arcs(arcs, max_factor):
         x_before = np.concatenate(([0.0], x[:-1]))
         x_before[start] = 0.0
         weight = np.abs(l) + np.abs(r)
-        factor = (np.add.reduceat(np.maximum(x_before, x) * weight, start)
+        # Turns: the departure of each sample's ds / dtheta, weighted by the
+        # heading's distance from the block's mid heading.
+        m = (np.abs(l_j - 0.5 * total_l[block])
+             + np.abs(r_j - 0.5 * total_r[block]))
+        m_before = np.concatenate(([0.0], m[:-1]))
+        m_before[start] = (np.abs(0.5 * total_l) + np.abs(0.5 * total_r))
+        turn = np.abs(l * total_r[block] - r * total_l[block]) \
+            * np.maximum(m_before, m)
+        is_turn = (np.abs(kind[active]) == 2)[start]
+        factor = (np.add.reduceat(np.where(is_turn[block], turn,
+                                           np.maximum(x_before, x) * weight),
+                                  start)
                   / np.add.reduceat(weight, start))
         keep = (length > 1) & (factor <= max_factor)
         kept_start.append(active[start[keep]])
