@@ -103,7 +103,7 @@ TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
       RefinementState state(dataset, options, terms, ErrorParams());
       std::string reason;
       ASSERT_TRUE(state.Rebuild(&reason)) << reason;
-      const GridScreening grid = ScreenGrid(&state);
+      const GridScreening grid = ScreenGrid(&state, {});
       ASSERT_GT(grid.num_points, 0);
       const std::vector<GridMinimum> expected = BruteForceMinima(&state, grid);
       ASSERT_EQ(grid.minima.size(), expected.size()) << std_m;
@@ -115,6 +115,41 @@ TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
       // The point of the compressed pass: few exact evaluations.
       EXPECT_LT(grid.num_exact_points, grid.num_points / 2) << std_m;
     }
+  }
+}
+
+TEST(ScreenGrid, LeavesOutThePointsNearAKnownMinimum) {
+  // The jittered square with 2 cm noise (the tighter whitened bounds), the
+  // known minimum at a grid minimum of the exact pass: the screen returns
+  // the other minima of the exact pass, those more than 1.5 cells away in
+  // either parameter, and spends no more exact costs than without it.
+  const Dataset dataset = JitteredSquare(0.02, 5);
+  RefinementOptions options;
+  Terms terms;
+  ASSERT_TRUE(BuildTerms(dataset, options.segmentation, &terms, nullptr));
+  RefinementState state(dataset, options, terms, ErrorParams());
+  std::string reason;
+  ASSERT_TRUE(state.Rebuild(&reason)) << reason;
+  const GridScreening all = ScreenGrid(&state, {});
+  const std::vector<GridMinimum> exact = BruteForceMinima(&state, all);
+  ASSERT_FALSE(exact.empty());
+  for (const GridMinimum& k : exact) {
+    const std::vector<Minimum> known = {At(k.e_b, k.e_d, k.cost)};
+    const GridScreening grid = ScreenGrid(&state, known);
+    std::vector<GridMinimum> expected;
+    for (const GridMinimum& g : exact) {
+      if (std::abs(g.e_b - k.e_b) > 1.5 * all.step_b ||
+          std::abs(g.e_d - k.e_d) > 1.5 * all.step_d) {
+        expected.push_back(g);
+      }
+    }
+    ASSERT_EQ(grid.minima.size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(grid.minima[i].e_b, expected[i].e_b) << i;
+      EXPECT_EQ(grid.minima[i].e_d, expected[i].e_d) << i;
+      EXPECT_EQ(grid.minima[i].cost, expected[i].cost) << i;
+    }
+    EXPECT_LE(grid.num_exact_points, all.num_exact_points);
   }
 }
 

@@ -22,6 +22,16 @@ constexpr int kMaxGridStarts = 3;
 // Two converged solutions closer than this (in E_b, E_d, E_s) are one minimum.
 constexpr double kSameMinimum = 1e-6;
 
+// True when grid point (e_b, e_d) lies within 1.5 cells of minimum 'm': a
+// solve from it would most likely find 'm' again, so it is not started.
+bool NearMinimum(const Minimum& m,
+                 double e_b,
+                 double e_d,
+                 const GridScreening& grid) {
+  return std::abs(m.params[kWheelbaseRatio] - e_b) <= 1.5 * grid.step_b &&
+         std::abs(m.params[kDiameterRatio] - e_d) <= 1.5 * grid.step_d;
+}
+
 bool SameMinimum(const Minimum& a, const Minimum& b) {
   for (int i = 0; i < kNumErrorParams; ++i) {
     if (std::abs(a.params[i] - b.params[i]) > kSameMinimum) return false;
@@ -170,7 +180,8 @@ bool IsGridMinimum(GridCosts* costs, int n_b, int n_d, int i, int j) {
 
 }  // namespace
 
-GridScreening ScreenGrid(RefinementState* state) {
+GridScreening ScreenGrid(RefinementState* state,
+                         const std::vector<Minimum>& known) {
   const ParameterBox& box = state->options.box;
   double per_e_b = 0.0, per_e_d = 0.0;
   HeadingSensitivities(
@@ -185,8 +196,13 @@ GridScreening ScreenGrid(RefinementState* state) {
   grid.num_points = n_b * n_d;
   for (int i = 0; i < n_b; ++i) {
     for (int j = 0; j < n_d; ++j) {
-      if (!IsGridMinimum(&costs, n_b, n_d, i, j)) continue;
       const std::vector<double> at = costs.Point(i, j);
+      const bool near_known =
+          std::any_of(known.begin(), known.end(), [&](const Minimum& m) {
+            return NearMinimum(
+                m, at[kWheelbaseRatio], at[kDiameterRatio], grid);
+          });
+      if (near_known || !IsGridMinimum(&costs, n_b, n_d, i, j)) continue;
       grid.minima.push_back(
           {at[kWheelbaseRatio], at[kDiameterRatio], costs.Exact(i, j)});
     }
@@ -207,14 +223,10 @@ void SolveFromGridMinima(RefinementState* state,
   int solved = 0;
   for (const GridMinimum& g : grid.minima) {
     if (solved >= kMaxGridStarts) break;
-    bool near_known = false;
-    for (const Minimum& m : *minima) {
-      if (std::abs(m.params[kWheelbaseRatio] - g.e_b) <= 1.5 * grid.step_b &&
-          std::abs(m.params[kDiameterRatio] - g.e_d) <= 1.5 * grid.step_d) {
-        near_known = true;
-        break;
-      }
-    }
+    const bool near_known =
+        std::any_of(minima->begin(), minima->end(), [&](const Minimum& m) {
+          return NearMinimum(m, g.e_b, g.e_d, grid);
+        });
     if (near_known) continue;
     const double start[kNumErrorParams] = {g.e_b, g.e_d, state->given[kScale]};
     const Minimum found = SolveFrom(

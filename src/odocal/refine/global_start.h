@@ -35,11 +35,15 @@ struct GridScreening {
 // error bound at every point (RefinementProblem::ScreenCostsWithBound), the
 // exact value pass (ScreenCost) only at the points the bounds cannot decide
 // (candidate minima and their close neighbours). The minima and their costs
-// are those of the exact pass at every point.
-GridScreening ScreenGrid(RefinementState* state);
+// are those of the exact pass at every point, less the points within 1.5
+// cells of a 'known' minimum, which SolveFromGridMinima would not start
+// from (they are not examined: no exact cost is spent on them).
+GridScreening ScreenGrid(RefinementState* state,
+                         const std::vector<Minimum>& known);
 
-// Solves from up to kMaxGridStarts grid minima away from the known 'minima'
-// and adds the new ones. Counts the solves in *num_starts.
+// Solves from up to kMaxGridStarts grid minima, lowest first, that are not
+// within 1.5 cells of a minimum in 'minima' (including those it adds), and
+// adds the new ones. Counts the solves in *num_starts.
 void SolveFromGridMinima(RefinementState* state,
                          const GridScreening& grid,
                          std::vector<Minimum>* minima,

@@ -172,7 +172,7 @@ void SolveTerms(const Dataset& dataset,
   }
   out->num_starts = 1;
   if (options.start_strategy == StartStrategy::kGlobal) {
-    const internal::GridScreening grid = internal::ScreenGrid(&state);
+    const internal::GridScreening grid = internal::ScreenGrid(&state, minima);
     out->grid_points = grid.num_points;
     internal::SolveFromGridMinima(&state, grid, &minima, &out->num_starts);
   }
