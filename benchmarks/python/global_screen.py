@@ -202,11 +202,12 @@ def _neighbour_min(values):
     return np.min(shifts, axis=0)
 
 
-def grid_minima(approx, bound, exact):
+def grid_minima(approx, bound, exact, skip):
     """Grid local minima (8-neighbour) as (i, j, cost), lowest first, on
     exact costs, and how many exact costs it took. approx +- bound brackets
     each exact cost (NaN: no bracket); exact(points) gives the exact costs
-    (NaN where not finite) of a list of (i, j), in one pass."""
+    (NaN where not finite) of a list of (i, j), in one pass; points where
+    'skip' is true are not examined (near a minimum already known)."""
     finite = np.isfinite(approx)
     lower = np.where(finite, approx - bound, -np.inf)
     upper = np.where(finite, approx + bound, np.inf)
@@ -223,7 +224,7 @@ def grid_minima(approx, bound, exact):
 
     # Certainly not a minimum: a neighbour certainly lower. The others need
     # their exact cost, and so do their neighbours that may be lower.
-    candidate = ~(_neighbour_min(upper) < lower)
+    candidate = ~(_neighbour_min(upper) < lower) & ~skip
     evaluate(candidate.copy())
     candidate &= np.isfinite(known)
     cost = np.where(candidate, known, np.nan)

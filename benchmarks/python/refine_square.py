@@ -35,7 +35,9 @@ run: bit for bit the JitterReadings of benchmarks/refinement_benchmark.cc.
 Independent of the C++ code: it reads an odocal dataset directory (written by
 `odocal simulate`) and prints one JSON line with the estimate, the cost, the
 passes (integrations of every run) of the last solve and the median wall time
-of one solve over --repeat solves.
+of one solve over --repeat solves. The closed-form start is computed once,
+outside the timing, as BM_RefineJittered computes odocal's; everything else a
+solve needs (the arrays of VectorisedPass, the screen) is timed.
 
 Usage: refine_square.py DATASET_DIR [--repeat N] [--solver S]
                         [--jitter_seed N]
@@ -134,19 +136,14 @@ def residuals(p, data):
     return np.concatenate(out)
 
 
-def umbmark_xy_start(data, samples=None):
+def umbmark_xy_start(data):
     """CONVENTIONS §4-5: return errors with nominal odometry, mean of the
-    x and y forms' alpha and beta. With 'samples' (global_screen.Arcs of
-    every run) the nominal end positions come from one pass over all runs."""
+    x and y forms' alpha and beta."""
     m = math.pi / data["cpr"]
     k_l, k_r, b = m * data["d_left"], m * data["d_right"], data["b"]
-    if samples is None:
-        ends = [end_position(inc, k_l, k_r, b) for _, inc, _ in data["runs"]]
-    else:
-        ends = samples.end_positions(k_l, k_r, b)[0]
     eps = {"cw": [], "ccw": []}
-    for (direction, _, end), odometry in zip(data["runs"], ends):
-        eps[direction].append(end - odometry)
+    for direction, inc, end in data["runs"]:
+        eps[direction].append(end - end_position(inc, k_l, k_r, b))
     cw, ccw = np.mean(eps["cw"], axis=0), np.mean(eps["ccw"], axis=0)
     L = data["side"]
     alpha = 0.5 * ((cw[0] + ccw[0]) / (-4 * L) + (cw[1] - ccw[1]) / (-4 * L))
@@ -224,8 +221,7 @@ class VectorisedPass:
         return res, jac
 
 
-def solve_scipy(data):
-    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
+def solve_scipy(data, start):
     result = least_squares(residuals, start, args=(data,), method="trf",
                            bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
                            gtol=1e-14)
@@ -233,7 +229,7 @@ def solve_scipy(data):
     return result.x, result.cost, int(result.nfev + 2 * result.njev)
 
 
-def solve_scipy_analytic(data):
+def solve_scipy_analytic(data, start):
     evaluate = VectorisedPass(data)
     memo = {}
 
@@ -244,7 +240,6 @@ def solve_scipy_analytic(data):
             memo[key] = evaluate(p)
         return memo[key]
 
-    start = np.clip(umbmark_xy_start(data, evaluate.samples), LOWER, UPPER)
     result = least_squares(lambda p: both(p)[0], start,
                            jac=lambda p: both(p)[1], method="trf",
                            bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
@@ -291,21 +286,19 @@ def levenberg_marquardt(evaluate, x):
     return x, cost
 
 
-def solve_numpy_lm(data):
+def solve_numpy_lm(data, start):
     evaluate = VectorisedPass(data)
-    x, cost = levenberg_marquardt(evaluate, np.clip(
-        umbmark_xy_start(data, evaluate.samples), LOWER, UPPER))
+    x, cost = levenberg_marquardt(evaluate, start)
     return x, cost, evaluate.passes
 
 
-def solve_numpy_global(data):
+def solve_numpy_global(data, start):
     """The twin of odocal's default (--start=global): numpy_lm from the
     closed form, the grid screen of global_screen.py, numpy_lm from the
     lowest grid minima (at most 3) not within 1.5 cells of a minimum already
     found; the lowest cost wins."""
     evaluate = VectorisedPass(data)
     samples = evaluate.samples
-    start = np.clip(umbmark_xy_start(data, samples), LOWER, UPPER)
     minima = [levenberg_marquardt(evaluate, start)]
     e_b, e_d = start
     k_l, k_r, b = scales(data, e_b, e_d)
@@ -341,11 +334,15 @@ def solve_numpy_global(data):
                 axis=1)
             return np.where(np.isfinite(costs), costs, np.nan)
 
-        grid, exact_passes = global_screen.grid_minima(
-            np.sum(costs, axis=1).reshape(n_b, n_d),
-            bound.reshape(n_b, n_d), exact)
         step = np.array([(UPPER[0] - LOWER[0]) / max(n_b - 1, 1),
                          (UPPER[1] - LOWER[1]) / max(n_d - 1, 1)])
+        # Points near the first answer are not examined: no solve would
+        # start from them.
+        near = ((np.abs(grid_b - minima[0][0][0]) <= 1.5 * step[0])
+                & (np.abs(grid_d - minima[0][0][1]) <= 1.5 * step[1]))
+        grid, exact_passes = global_screen.grid_minima(
+            np.sum(costs, axis=1).reshape(n_b, n_d),
+            bound.reshape(n_b, n_d), exact, near.reshape(n_b, n_d))
         solved = 0
         for i, j, _ in grid:
             if solved >= 3:
@@ -389,9 +386,12 @@ def main():
     solve = SOLVERS[args.solver]
     times, cpu_times = [], []
     x, cost, passes = None, None, None
+    # The closed-form start is an input of the timed solve, as of
+    # odocal::RefineCalibration in BM_RefineJittered.
+    start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
     for _ in range(args.repeat):
         t0, c0 = time.perf_counter(), time.process_time()
-        x, cost, passes = solve(data)
+        x, cost, passes = solve(data, start)
         times.append(time.perf_counter() - t0)
         cpu_times.append(time.process_time() - c0)
     print(json.dumps({
