@@ -226,7 +226,8 @@ def solve_scipy(data, start):
                            bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
                            gtol=1e-14)
     # 2-point differences: one pass per parameter per Jacobian.
-    return result.x, result.cost, int(result.nfev + 2 * result.njev)
+    return (result.x, result.cost, int(result.nfev + 2 * result.njev),
+            standard_deviations(result.jac))
 
 
 def solve_scipy_analytic(data, start):
@@ -244,12 +245,13 @@ def solve_scipy_analytic(data, start):
                            jac=lambda p: both(p)[1], method="trf",
                            bounds=(LOWER, UPPER), xtol=1e-14, ftol=1e-14,
                            gtol=1e-14)
-    return result.x, result.cost, evaluate.passes
+    return (result.x, result.cost, evaluate.passes,
+            standard_deviations(result.jac))
 
 
 def levenberg_marquardt(evaluate, x):
     """Levenberg-Marquardt on the 2 x 2 normal equations from x (in the box):
-    the minimum's (x, cost). Stops as odocal does (docs/refinement.md,
+    the minimum's (x, cost, Jacobian). Stops as odocal does (docs/refinement.md,
     "Stopping"): on Ceres' parameter tolerance (1e-12 relative step), on a
     cost change at the rounding of a sum of 20 squares (1e-14 relative), or
     when three accepted model steps in a row contract (q <= 1/2) and twice
@@ -283,13 +285,19 @@ def levenberg_marquardt(evaluate, x):
             steps = []
         if converged:
             break
-    return x, cost
+    return x, cost, jac
+
+
+def standard_deviations(jac):
+    """The std of E_b, E_d from (J^T J)^-1 (residuals whitened by the
+    known position std), as odocal reports beside the estimate."""
+    return np.sqrt(np.diag(np.linalg.inv(jac.T @ jac)))
 
 
 def solve_numpy_lm(data, start):
     evaluate = VectorisedPass(data)
-    x, cost = levenberg_marquardt(evaluate, start)
-    return x, cost, evaluate.passes
+    x, cost, jac = levenberg_marquardt(evaluate, start)
+    return x, cost, evaluate.passes, standard_deviations(jac)
 
 
 def solve_numpy_global(data, start):
@@ -348,14 +356,15 @@ def solve_numpy_global(data, start):
             if solved >= 3:
                 break
             at = np.array([axis_b[i], axis_d[j]])
-            if any(np.all(np.abs(x - at) <= 1.5 * step) for x, _ in minima):
+            if any(np.all(np.abs(m[0] - at) <= 1.5 * step) for m in minima):
                 continue
             found = levenberg_marquardt(evaluate, at)
             solved += 1
-            if not any(np.all(np.abs(x - found[0]) <= 1e-6) for x, _ in minima):
+            if not any(np.all(np.abs(m[0] - found[0]) <= 1e-6)
+                       for m in minima):
                 minima.append(found)
-    x, cost = min(minima, key=lambda m: m[1])
-    return x, cost, evaluate.passes + exact_passes
+    x, cost, jac = min(minima, key=lambda m: m[1])
+    return x, cost, evaluate.passes + exact_passes, standard_deviations(jac)
 
 
 SOLVERS = {"scipy": solve_scipy, "scipy_analytic": solve_scipy_analytic,
@@ -385,17 +394,18 @@ def main():
     data = load(args.dataset, args.jitter_seed)
     solve = SOLVERS[args.solver]
     times, cpu_times = [], []
-    x, cost, passes = None, None, None
+    x, cost, passes, std = None, None, None, None
     # The closed-form start is an input of the timed solve, as of
     # odocal::RefineCalibration in BM_RefineJittered.
     start = np.clip(umbmark_xy_start(data), LOWER, UPPER)
     for _ in range(args.repeat):
         t0, c0 = time.perf_counter(), time.process_time()
-        x, cost, passes = solve(data, start)
+        x, cost, passes, std = solve(data, start)
         times.append(time.perf_counter() - t0)
         cpu_times.append(time.process_time() - c0)
     print(json.dumps({
         "solver": args.solver, "E_b": x[0], "E_d": x[1],
+        "std_E_b": std[0], "std_E_d": std[1],
         "final_cost": float(cost), "passes": passes,
         "median_s": float(np.median(times)),
         "median_cpu_s": float(np.median(cpu_times)), "repeat": args.repeat}))
