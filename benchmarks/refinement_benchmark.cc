@@ -16,7 +16,8 @@
 //                                 --jitter_seed); global:0 is the given start.
 //   BM_RefineSquare16m          : issue 8's 16 m case (E_b 0.96, E_d 0.98,
 //                                 one noise-free run per direction).
-//   BM_PassOverOneRun, BM_JacobianPassAllRuns: single passes (below).
+//   BM_PassOverOneRun, BM_JacobianPassAllRuns, BM_ScreenCompression:
+//                                 single passes (below).
 // Counters: passes = integrations of every log with the analytic Jacobian
 // per refinement (one per point Ceres evaluated), grid_points = the global
 // start's value-only passes. BM_Integrate (odometry_benchmark) times one
@@ -231,6 +232,37 @@ void BM_JacobianPassAllRuns(benchmark::State& state) {
   state.SetLabel(four ? "4 lanes (AVX2)" : "2 lanes (SSE2)");
 }
 BENCHMARK(BM_JacobianPassAllRuns)->ArgName("lanes")->Arg(2)->Arg(4);
+
+// The grid screen's compression of all ten jittered runs of
+// BM_RefineJittered (items = samples), at the 1 mm per merged arc that
+// SegmentPredictions asks for.
+void BM_ScreenCompression(benchmark::State& state) {
+  using odocal::internal::CountIncrement;
+  odocal::Dataset dataset = Square(4.0, kPaperErrors, 5, 0.293, 1);
+  JitterReadings(&dataset, kJitterSeed);
+  std::vector<std::vector<CountIncrement>> logs;
+  int64_t samples = 0;
+  for (const odocal::DatasetRun& run : dataset.runs) {
+    logs.push_back(odocal::internal::IncrementsFromLog(run.encoders));
+    samples += int64_t(logs.back().size());
+  }
+  const double unit[odocal::kNumErrorParams] = {1.0, 1.0, 1.0};
+  const double max_factor =
+      1e-3 / odocal::internal::ScreenBoundScale(dataset.robot, unit);
+  size_t arcs = 0;
+  for (auto _ : state) {
+    arcs = 0;
+    for (const std::vector<CountIncrement>& log : logs) {
+      const odocal::internal::ScreenLog screen =
+          odocal::internal::CompressForScreen(log, max_factor);
+      arcs += screen.arcs.size();
+      benchmark::DoNotOptimize(screen.bound_counts2);
+    }
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * samples);
+  state.counters["arcs"] = double(arcs);
+}
+BENCHMARK(BM_ScreenCompression);
 
 void BM_RefineSquare16m(benchmark::State& state) {
   RunRefinement(state,
