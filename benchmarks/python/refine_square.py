@@ -37,7 +37,8 @@ Independent of the C++ code: it reads an odocal dataset directory (written by
 passes (integrations of every run) of the last solve and the median wall time
 of one solve over --repeat solves. The closed-form start is computed once,
 outside the timing, as BM_RefineJittered computes odocal's; everything else a
-solve needs (the arrays of VectorisedPass, the screen) is timed.
+solve needs is timed, from the runs' readings on (their increments and the
+arrays of VectorisedPass, as odocal's BuildTerms and IndexLogs are timed).
 
 Usage: refine_square.py DATASET_DIR [--repeat N] [--solver S]
                         [--jitter_seed N]
@@ -103,6 +104,7 @@ def load(path, jitter_seed=None):
     return dict(d_a=0.5 * (d_left + d_right), b=robot["wheelbase_m"],
                 cpr=float(robot["counts_per_rev"]),
                 side=float(meta["experiment"]["side_m"]), runs=runs, std=std,
+                readings=readings,
                 d_left=d_left, d_right=d_right)
 
 
@@ -165,9 +167,11 @@ class VectorisedPass:
     """Residuals and their analytic Jacobian for all runs in one pass."""
 
     def __init__(self, data):
-        incs = [inc for _, inc, _ in data["runs"]]
+        # From the readings, as odocal::RefineCalibration starts from the
+        # dataset's counts (its BuildTerms is timed).
+        incs = [np.diff(counts, axis=0) for counts in data["readings"]]
         self.starts = np.cumsum([0] + [len(i) for i in incs[:-1]])
-        inc = np.concatenate(incs)
+        inc = np.concatenate(incs).astype(np.float64)
         self.left, self.right = inc[:, 0].copy(), inc[:, 1].copy()
         # Counts before each sample plus half of it, per run (mid heading).
         self.samples = global_screen.Arcs(self.left, self.right, self.starts)
