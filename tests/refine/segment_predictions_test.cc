@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <utility>
@@ -106,104 +107,103 @@ TEST(SegmentPredictions, CheapPassEqualsTheDoubleIntegrationOfEveryLog) {
   EXPECT_EQ(predictions.num_passes(), 0);
 }
 
-// A drive with bounded reading jitter: straights, arcs of changing
-// curvature, turns in place and a reversal, 424 counts per sample.
-std::vector<CountIncrement> JitteredDrive(std::mt19937* rng) {
+// Increments of readings with an independent -1, 0 or +1 count of jitter
+// per wheel and sample: drive(add) calls add(left, right) with each
+// sample's commanded increments.
+template <typename Drive>
+std::vector<CountIncrement> Jittered(std::mt19937* rng, Drive drive) {
   std::uniform_int_distribution<int> jitter(-1, 1);
   std::vector<CountIncrement> log;
   int previous_left = 0, previous_right = 0;
-  const auto add = [&](double left, double right) {
+  drive([&](double left, double right) {
     const int jl = jitter(*rng), jr = jitter(*rng);
     log.push_back({left + jl - previous_left, right + jr - previous_right});
     previous_left = jl;
     previous_right = jr;
-  };
-  for (int i = 0; i < 200; ++i) add(424, 424);
-  for (int i = 0; i < 16; ++i) add(-300, 300);
-  for (int i = 0; i < 150; ++i) add(424 - i, 424 + i);  // Curvature grows.
-  for (int i = 0; i < 50; ++i) add(-424, -400);         // Backwards.
+  });
   return log;
+}
+
+// A drive with bounded reading jitter: straights, arcs of changing
+// curvature, turns in place and a reversal, 424 counts per sample.
+std::vector<CountIncrement> JitteredDrive(std::mt19937* rng) {
+  return Jittered(rng, [](const auto& add) {
+    for (int i = 0; i < 200; ++i) add(424, 424);
+    for (int i = 0; i < 16; ++i) add(-300, 300);
+    for (int i = 0; i < 150; ++i) add(424 - i, 424 + i);  // Curvature grows.
+    for (int i = 0; i < 50; ++i) add(-424, -400);         // Backwards.
+  });
+}
+
+// Turns in place, jittered as JitteredDrive: both ways, one at a rate that
+// changes along the turn (the merged arc's constant ds / dtheta departs most).
+std::vector<CountIncrement> JitteredTurns(std::mt19937* rng) {
+  return Jittered(rng, [](const auto& add) {
+    for (int i = 0; i < 60; ++i) add(-300, 300);
+    for (int i = 0; i < 40; ++i) add(-300 + 3 * i, 300 + i);
+    for (int i = 0; i < 30; ++i) add(200, -220);
+  });
+}
+
+// CompressForScreen at the nominal factor for 1 mm per arc, as
+// SegmentPredictions uses it.
+ScreenLog CompressAtOneMillimetre(const std::vector<CountIncrement>& log,
+                                  const RobotParams& nominal) {
+  const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
+  return CompressForScreen(log, 1e-3 / ScreenBoundScale(nominal, unit));
+}
+
+// The merged end position against the exact one at 50 random points of the
+// box: within the bound at each (expected), the heading exact up to rounding
+// (~100 sums of ~0.3 rad steps); the least and largest error / bound.
+std::pair<double, double> ErrorOverBound(const std::vector<CountIncrement>& log,
+                                         const ScreenLog& screen,
+                                         const RobotParams& nominal,
+                                         std::mt19937* rng) {
+  std::uniform_real_distribution<double> e_b(0.8, 1.25), e_d(0.9, 1.1),
+      e_s(0.8, 1.25);
+  double least = std::numeric_limits<double>::infinity(), most = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const double errors[kNumErrorParams] = {e_b(*rng), e_d(*rng), e_s(*rng)};
+    const auto scales =
+        WheelScalesFromErrors(nominal, errors[0], errors[1], errors[2]);
+    const Pose2T<double> exact = IntegrateIncrements(log, scales);
+    const Pose2T<double> merged = IntegrateIncrements(screen.arcs, scales);
+    const double bound_m =
+        ScreenBoundScale(nominal, errors) * screen.bound_counts2;
+    const double error_m =
+        std::hypot(exact.x_m - merged.x_m, exact.y_m - merged.y_m);
+    EXPECT_LE(error_m, bound_m) << trial;
+    EXPECT_NEAR(exact.yaw_rad, merged.yaw_rad, 1e-12) << trial;
+    least = std::min(least, error_m / bound_m);
+    most = std::max(most, error_m / bound_m);
+  }
+  return {least, most};
 }
 
 TEST(CompressForScreen, BoundsThePositionErrorOfTheMergedArcs) {
   const RobotParams nominal = PaperRobot();
   std::mt19937 rng(11);
   const std::vector<CountIncrement> log = JitteredDrive(&rng);
-  // The nominal factor for 1 mm per arc, as SegmentPredictions uses it.
-  const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
-  const ScreenLog screen =
-      CompressForScreen(log, 1e-3 / ScreenBoundScale(nominal, unit));
+  const ScreenLog screen = CompressAtOneMillimetre(log, nominal);
   // Straights and backwards runs merge 64 samples at a time.
   EXPECT_LT(screen.arcs.size(), log.size() / 4);
-  std::uniform_real_distribution<double> e_b(0.8, 1.25), e_d(0.9, 1.1),
-      e_s(0.8, 1.25);
-  for (int trial = 0; trial < 50; ++trial) {
-    const double errors[kNumErrorParams] = {e_b(rng), e_d(rng), e_s(rng)};
-    const auto scales =
-        WheelScalesFromErrors(nominal, errors[0], errors[1], errors[2]);
-    const Pose2T<double> exact = IntegrateIncrements(log, scales);
-    const Pose2T<double> merged = IntegrateIncrements(screen.arcs, scales);
-    const double bound_m =
-        ScreenBoundScale(nominal, errors) * screen.bound_counts2;
-    const double error_m =
-        std::hypot(exact.x_m - merged.x_m, exact.y_m - merged.y_m);
-    // A bound, not an estimate: above the error, but not by orders of
-    // magnitude (the error is a signed sum the bound takes in absolute).
-    EXPECT_LE(error_m, bound_m) << trial;
-    EXPECT_GT(error_m, 1e-3 * bound_m) << trial;
-    // The heading is linear in the counts: exact up to rounding (416 vs
-    // ~100 sums of ~0.3 rad steps).
-    EXPECT_NEAR(exact.yaw_rad, merged.yaw_rad, 1e-12) << trial;
-  }
-}
-
-// Turns in place, jittered as JitteredDrive: both ways, one at a rate that
-// changes along the turn (the merged arc's constant ds / dtheta departs most).
-std::vector<CountIncrement> JitteredTurns(std::mt19937* rng) {
-  std::uniform_int_distribution<int> jitter(-1, 1);
-  std::vector<CountIncrement> log;
-  int previous_left = 0, previous_right = 0;
-  const auto add = [&](double left, double right) {
-    const int jl = jitter(*rng), jr = jitter(*rng);
-    log.push_back({left + jl - previous_left, right + jr - previous_right});
-    previous_left = jl;
-    previous_right = jr;
-  };
-  for (int i = 0; i < 60; ++i) add(-300, 300);
-  for (int i = 0; i < 40; ++i) add(-300 + 3 * i, 300 + i);
-  for (int i = 0; i < 30; ++i) add(200, -220);
-  return log;
+  // A bound, not an estimate: above the error, but not by orders of
+  // magnitude anywhere (the error is a signed sum the bound takes in
+  // absolute).
+  EXPECT_GT(ErrorOverBound(log, screen, nominal, &rng).first, 1e-3);
 }
 
 TEST(CompressForScreen, BoundsThePositionErrorOfMergedTurns) {
   const RobotParams nominal = PaperRobot();
   std::mt19937 rng(12);
   const std::vector<CountIncrement> log = JitteredTurns(&rng);
-  const double unit[kNumErrorParams] = {1.0, 1.0, 1.0};
-  const ScreenLog screen =
-      CompressForScreen(log, 1e-3 / ScreenBoundScale(nominal, unit));
+  const ScreenLog screen = CompressAtOneMillimetre(log, nominal);
   // 130 samples of turns merge into a few arcs.
   EXPECT_LT(screen.arcs.size(), log.size() / 8);
-  std::uniform_real_distribution<double> e_b(0.8, 1.25), e_d(0.9, 1.1),
-      e_s(0.8, 1.25);
-  double worst = 0.0;
-  for (int trial = 0; trial < 50; ++trial) {
-    const double errors[kNumErrorParams] = {e_b(rng), e_d(rng), e_s(rng)};
-    const auto scales =
-        WheelScalesFromErrors(nominal, errors[0], errors[1], errors[2]);
-    const Pose2T<double> exact = IntegrateIncrements(log, scales);
-    const Pose2T<double> merged = IntegrateIncrements(screen.arcs, scales);
-    const double bound_m =
-        ScreenBoundScale(nominal, errors) * screen.bound_counts2;
-    const double error_m =
-        std::hypot(exact.x_m - merged.x_m, exact.y_m - merged.y_m);
-    EXPECT_LE(error_m, bound_m) << trial;
-    worst = std::max(worst, error_m / bound_m);
-    EXPECT_NEAR(exact.yaw_rad, merged.yaw_rad, 1e-12) << trial;
-  }
   // Not vacuous: somewhere in the box the merged end moves by a visible
   // part of the bound (which takes every sample's departure in absolute).
-  EXPECT_GT(worst, 1e-2);
+  EXPECT_GT(ErrorOverBound(log, screen, nominal, &rng).second, 1e-2);
 }
 
 }  // namespace
