@@ -6,9 +6,10 @@ the predicted heading by at most 1 rad, a cost at every grid point from
 merged arcs with a bound on its error, exact costs only where the bounds
 cannot decide a local minimum (8-neighbour), and the grid minima as further
 starts. Written from the method's description, not from the C++ code: the
-arcs are merged over aligned blocks of 64, 32, ..., 2 samples of one travel
-direction (the C++ screen merges greedily), and every pass is a numpy pass
-over all grid points and all runs at once.
+arcs are merged over aligned blocks of 64, 32, ..., 2 samples in which both
+wheels travel one way or turn against each other one way (the C++ screen
+merges greedily), and every pass is a numpy pass over all grid points and
+all runs at once.
 
 The avg diameter model (E_s = 1) with the box of refine_square.py.
 """
@@ -53,8 +54,8 @@ class Arcs:
 
     def share_repeats(self):
         """Computes each distinct increment's chord once a point: the turns'
-        samples repeat within and across runs (a merged 4 m square: 96
-        distinct of 800)."""
+        merged turns and straights repeat within and across runs (the
+        jittered 4 m square: 66 distinct of 200)."""
         self._distinct, self._index = distinct_increments(self.left,
                                                           self.right)
         return self
