@@ -22,14 +22,17 @@ constexpr int kMaxGridStarts = 3;
 // Two converged solutions closer than this (in E_b, E_d, E_s) are one minimum.
 constexpr double kSameMinimum = 1e-6;
 
-// True when grid point (e_b, e_d) lies within 1.5 cells of minimum 'm': a
-// solve from it would most likely find 'm' again, so it is not started.
-bool NearMinimum(const Minimum& m,
-                 double e_b,
-                 double e_d,
-                 const GridScreening& grid) {
-  return std::abs(m.params[kWheelbaseRatio] - e_b) <= 1.5 * grid.step_b &&
-         std::abs(m.params[kDiameterRatio] - e_d) <= 1.5 * grid.step_d;
+// True when grid point (e_b, e_d) lies within 1.5 cells of one of 'minima':
+// a solve from it would most likely find that one again, so it is not
+// started.
+bool NearAnyMinimum(const std::vector<Minimum>& minima,
+                    double e_b,
+                    double e_d,
+                    const GridScreening& grid) {
+  return std::any_of(minima.begin(), minima.end(), [&](const Minimum& m) {
+    return std::abs(m.params[kWheelbaseRatio] - e_b) <= 1.5 * grid.step_b &&
+           std::abs(m.params[kDiameterRatio] - e_d) <= 1.5 * grid.step_d;
+  });
 }
 
 bool SameMinimum(const Minimum& a, const Minimum& b) {
@@ -197,12 +200,11 @@ GridScreening ScreenGrid(RefinementState* state,
   for (int i = 0; i < n_b; ++i) {
     for (int j = 0; j < n_d; ++j) {
       const std::vector<double> at = costs.Point(i, j);
-      const bool near_known =
-          std::any_of(known.begin(), known.end(), [&](const Minimum& m) {
-            return NearMinimum(
-                m, at[kWheelbaseRatio], at[kDiameterRatio], grid);
-          });
-      if (near_known || !IsGridMinimum(&costs, n_b, n_d, i, j)) continue;
+      if (NearAnyMinimum(
+              known, at[kWheelbaseRatio], at[kDiameterRatio], grid) ||
+          !IsGridMinimum(&costs, n_b, n_d, i, j)) {
+        continue;
+      }
       grid.minima.push_back(
           {at[kWheelbaseRatio], at[kDiameterRatio], costs.Exact(i, j)});
     }
@@ -223,11 +225,7 @@ void SolveFromGridMinima(RefinementState* state,
   int solved = 0;
   for (const GridMinimum& g : grid.minima) {
     if (solved >= kMaxGridStarts) break;
-    const bool near_known =
-        std::any_of(minima->begin(), minima->end(), [&](const Minimum& m) {
-          return NearMinimum(m, g.e_b, g.e_d, grid);
-        });
-    if (near_known) continue;
+    if (NearAnyMinimum(*minima, g.e_b, g.e_d, grid)) continue;
     const double start[kNumErrorParams] = {g.e_b, g.e_d, state->given[kScale]};
     const Minimum found = SolveFrom(
         start, state->solver, state->options.verbosity, state->problem.get());
