@@ -186,7 +186,7 @@ TEST(CompressForScreen, BoundsThePositionErrorOfTheMergedArcs) {
   std::mt19937 rng(11);
   const std::vector<CountIncrement> log = JitteredDrive(&rng);
   const ScreenLog screen = CompressAtOneMillimetre(log, nominal);
-  // Straights and backwards runs merge 64 samples at a time.
+  // Straights and backwards runs merge up to 256 samples at a time.
   EXPECT_LT(screen.arcs.size(), log.size() / 4);
   // A bound, not an estimate: above the error, but not by orders of
   // magnitude anywhere (the error is a signed sum the bound takes in

@@ -9,8 +9,11 @@
 namespace odocal::internal {
 namespace {
 
-// The screen merges at most this many samples into one arc.
-constexpr size_t kMaxScreenArcSamples = 64;
+// The screen merges at most this many samples into one arc (fewer where the
+// bound would pass kMaxScreenArcError_m). 256, not 64: the ten jittered runs
+// of BM_RefineJittered merge into 82 arcs instead of 162 at the same bound,
+// and no grid point more needs its exact cost there or on the 16 m square.
+constexpr size_t kMaxScreenArcSamples = 256;
 // The bound on one merged arc's position error at the nominal robot (the
 // bound scales with the parameters through ScreenBoundScale; ~1.3x over the
 // default box).
