@@ -1,6 +1,7 @@
 #include "odocal/refine/global_start.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -95,16 +96,20 @@ class GridCosts {
         approx_(size_t(n_b) * n_d),
         bound_(size_t(n_b) * n_d),
         exact_(size_t(n_b) * n_d, kUnknown) {
-    std::vector<std::vector<double>> at;
+    std::vector<Params> at;
+    at.reserve(size_t(n_b) * n_d);
     for (int i = 0; i < n_b; ++i) {
       for (int j = 0; j < n_d; ++j) at.push_back(Point(i, j));  // Index(i, j).
     }
     std::vector<const double*> points;
-    for (const std::vector<double>& point : at) points.push_back(point.data());
+    points.reserve(at.size());
+    for (const Params& point : at) points.push_back(point.data());
     state->problem->ScreenCostsWithBound(points, &approx_, &bound_);
   }
 
-  std::vector<double> Point(int i, int j) const {
+  using Params = std::array<double, kNumErrorParams>;
+
+  Params Point(int i, int j) const {
     const ParameterBox& box = state_->options.box;
     return {GridValue(box.e_b_min, box.e_b_max, n_b_, i),
             GridValue(box.e_d_min, box.e_d_max, n_d_, j),
@@ -115,7 +120,7 @@ class GridCosts {
   double Exact(int i, int j) {
     double& c = exact_[Index(i, j)];
     if (!Known(c)) {
-      const std::vector<double> at = Point(i, j);
+      const Params at = Point(i, j);
       if (!state_->problem->ScreenCost(at.data(), &c)) {
         c = std::numeric_limits<double>::quiet_NaN();
       }
@@ -199,7 +204,7 @@ GridScreening ScreenGrid(RefinementState* state,
   grid.num_points = n_b * n_d;
   for (int i = 0; i < n_b; ++i) {
     for (int j = 0; j < n_d; ++j) {
-      const std::vector<double> at = costs.Point(i, j);
+      const auto at = costs.Point(i, j);
       if (NearAnyMinimum(
               known, at[kWheelbaseRatio], at[kDiameterRatio], grid) ||
           !IsGridMinimum(&costs, n_b, n_d, i, j)) {

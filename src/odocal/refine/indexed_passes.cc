@@ -95,19 +95,19 @@ uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits) {
   return h;
 }
 
-// The table of the distinct increments at 'errors'.
+// The table of the distinct increments at 'errors' (distinct.size()
+// entries).
 void MakeJacobianTable(const std::vector<CountIncrement>& distinct,
                        const RobotParams& nominal,
                        const double* errors,
-                       std::vector<JacobianIncrement>* table) {
+                       JacobianIncrement* table) {
   const WheelScales<double> scales = WheelScalesAt(nominal, errors);
   const WheelScaleSlopes by_d =
       WheelScalesByDiameterRatio(scales, errors[kDiameterRatio]);
   const double half_d_per_count = 0.5 / scales.wheelbase_m;
-  table->resize(distinct.size());
-  for (size_t k = 0; k < table->size(); ++k) {
+  for (size_t k = 0; k < distinct.size(); ++k) {
     const CountIncrement& inc = distinct[k];
-    JacobianIncrement& entry = (*table)[k];
+    JacobianIncrement& entry = table[k];
     const ArcIncrement<double> arc = MakeArcIncrement(scales, inc);
     entry.arc = StepFieldsOf(arc);
     const double d_sinc =
@@ -309,16 +309,17 @@ void IntegrateWithJacobian(const IndexedLogs& logs,
                            const double* errors,
                            std::vector<Pose2T<SegmentPrediction::Jet>>* poses,
                            LaneWidth width) {
-  std::vector<JacobianIncrement> table;
-  MakeJacobianTable(logs.distinct, nominal, errors, &table);
+  std::vector<JacobianIncrement> once;
+  JacobianIncrement* const table = PassTable(logs.distinct.size(), &once);
+  MakeJacobianTable(logs.distinct, nominal, errors, table);
   poses->resize(logs.num_logs());
 #ifdef ODOCAL_FOUR_LANES
   if (UseFourLanes(width)) {
-    IntegrateWithJacobianAvx2(logs, table.data(), errors, poses->data());
+    IntegrateWithJacobianAvx2(logs, table, errors, poses->data());
     return;
   }
 #endif
-  IntegrateWithJacobianWith<2>(logs, table.data(), errors, poses->data());
+  IntegrateWithJacobianWith<2>(logs, table, errors, poses->data());
 }
 
 Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(

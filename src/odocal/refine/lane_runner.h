@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/lanes.h"
@@ -25,6 +26,21 @@ namespace odocal::internal {
 
 // True when a pass of 'width' runs four lanes (kWidest on a CPU with AVX2).
 bool UseFourLanes(LaneWidth width);
+
+// A pass's table of n entries: a buffer of this thread's, kept from one
+// pass to the next while it is at most kKeptTableBytes, else *once (freed
+// with it). A solve makes a pass a step: a fresh 128 KB value table each
+// call made glibc trim its heap and fault the pages in again every call
+// (BM_RefineJittered 311 against 293 us), and the Jacobian's aligned 8.6 KB
+// one cost 247 against 242 us.
+constexpr size_t kKeptTableBytes = size_t(1) << 20;
+template <typename T>
+T* PassTable(size_t n, std::vector<T>* once) {
+  static thread_local std::vector<T> kept;
+  std::vector<T>& table = n * sizeof(T) <= kKeptTableBytes ? kept : *once;
+  if (table.size() < n) table.resize(n);
+  return table.data();
+}
 
 // What a step reads of its increment (MidHeadingOf, AdvanceArcState), in
 // the order the lanes load it (LoadTransposed, N fields at a time); aligned

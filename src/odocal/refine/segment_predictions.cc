@@ -39,6 +39,24 @@ int TurnSign(const CountIncrement& inc) {
   return 0;
 }
 
+// The sums over the samples of a run, added in sample order: the merged
+// arc (left, right) and the sum of |l| + |r| (abs).
+struct RunTotals {
+  double left = 0.0, right = 0.0, abs = 0.0;
+
+  void Add(const CountIncrement& inc) {
+    left += inc.left;
+    right += inc.right;
+    abs += std::abs(inc.left) + std::abs(inc.right);
+  }
+};
+
+RunTotals TotalsOf(const CountIncrement* inc, size_t n) {
+  RunTotals totals;
+  for (size_t j = 0; j < n; ++j) totals.Add(inc[j]);
+  return totals;
+}
+
 // The bound factor of merging samples [0, n) of 'inc' (one travel sign)
 // into one arc. With L_j, R_j the counts after sample j, L, R the totals,
 // s the arc length and the heading theta linear in the counts, the heading
@@ -48,31 +66,24 @@ int TurnSign(const CountIncrement& inc) {
 //                    <= sum_j max(|delta_{j-1}|, |delta_j|) |ds_j|.
 // |ds_j| / |S| <= max(E_d, 1/E_d) w_j, w_j = (|l_j| + |r_j|) / (|L| + |R|)
 // (k_R / k_L = E_d), so the factor is sum_j max(|X_{j-1}|, |X_j|) w_j.
-// 'arc' gets the merged arc (the totals).
+// 'totals' are those of the n samples (RunTotals).
 double ArcBoundFactor(const CountIncrement* inc,
                       size_t n,
-                      CountIncrement* arc) {
-  double total_left = 0.0, total_right = 0.0, total_abs = 0.0;
-  for (size_t j = 0; j < n; ++j) {
-    total_left += inc[j].left;
-    total_right += inc[j].right;
-    total_abs += std::abs(inc[j].left) + std::abs(inc[j].right);
-  }
-  *arc = {total_left, total_right};
+                      const RunTotals& totals) {
   double left = 0.0, right = 0.0, x_before = 0.0, weighted = 0.0;
   for (size_t j = 0; j < n; ++j) {
     left += inc[j].left;
     right += inc[j].right;
-    const double x = std::abs(right * total_left - left * total_right);
+    const double x = std::abs(right * totals.left - left * totals.right);
     weighted += std::max(x_before, x) *
                 (std::abs(inc[j].left) + std::abs(inc[j].right));
     x_before = x;
   }
-  return weighted / total_abs;
+  return weighted / totals.abs;
 }
 
 // The bound factor of merging samples [0, n) of 'inc' (one turn sign) into
-// one arc, in the units of ArcBoundFactor; 'arc' gets the merged arc.
+// one arc, in the units of ArcBoundFactor, from the samples' totals.
 // Within a sample the exact arc turns at a constant ds / dtheta; with the
 // heading as the parameter (monotone: every sample turns the same way) the
 // run's displacement is int rho(theta) e^(i theta) dtheta, and its merged
@@ -90,13 +101,8 @@ double ArcBoundFactor(const CountIncrement* inc,
 //   k_L k_R / b max(E_d, 1/E_d) sum_j |X_j| M_j / (|L| + |R|).
 double TurnBoundFactor(const CountIncrement* inc,
                        size_t n,
-                       CountIncrement* arc) {
-  double total_left = 0.0, total_right = 0.0;
-  for (size_t j = 0; j < n; ++j) {
-    total_left += inc[j].left;
-    total_right += inc[j].right;
-  }
-  *arc = {total_left, total_right};
+                       const RunTotals& totals) {
+  const double total_left = totals.left, total_right = totals.right;
   const double mid_left = 0.5 * total_left, mid_right = 0.5 * total_right;
   double left = 0.0, right = 0.0, sum = 0.0;
   double m_before = std::abs(mid_left) + std::abs(mid_right);
@@ -123,26 +129,31 @@ ScreenLog CompressForScreen(const std::vector<CountIncrement>& increments,
     const auto same_kind = [&](const CountIncrement& inc) {
       return travel != 0 ? TravelSign(inc) == travel : TurnSign(inc) == turn;
     };
+    // The run and its totals in one pass (the halves' totals, when the
+    // bound asks for them, in another).
+    const CountIncrement* const first = &increments[i];
     size_t run = 1;
+    RunTotals totals;
+    totals.Add(first[0]);
     if (travel != 0 || turn != 0) {
       while (run < kMaxScreenArcSamples && i + run < n &&
-             same_kind(increments[i + run])) {
-        ++run;
+             same_kind(first[run])) {
+        totals.Add(first[run++]);
       }
     }
-    const auto factor_of = [&](size_t length, CountIncrement* arc) {
-      *arc = increments[i];
+    const auto factor_of = [&](size_t length) {
       if (length == 1) return 0.0;
-      return travel != 0 ? ArcBoundFactor(&increments[i], length, arc)
-                         : TurnBoundFactor(&increments[i], length, arc);
+      return travel != 0 ? ArcBoundFactor(first, length, totals)
+                         : TurnBoundFactor(first, length, totals);
     };
-    CountIncrement arc;
-    double factor = factor_of(run, &arc);
+    double factor = factor_of(run);
     while (run > 1 && factor > max_arc_bound_counts2) {
       run /= 2;
-      factor = factor_of(run, &arc);
+      totals = TotalsOf(first, run);
+      factor = factor_of(run);
     }
-    log.arcs.push_back(arc);
+    log.arcs.push_back(run == 1 ? *first
+                                : CountIncrement{totals.left, totals.right});
     log.bound_counts2 += factor;
     i += run;
   }

@@ -53,11 +53,6 @@ struct PointFields {
   Lanes<N> f[4];
 };
 
-// Tables up to this size stay allocated (per thread) from one call to the
-// next: a fresh 128 KB each call made glibc trim its heap and fault the
-// pages in again every call (BM_RefineJittered 311 against 293 us).
-constexpr size_t kKeptTableBytes = size_t(1) << 20;
-
 // The template's steps of every log of 'logs' at kVectors N points at once
 // (points[0, kVectors N)), values only, into poses[point][log] (flat):
 // points N v + i in lane i of vector v, with 'tables' (kVectors entries per
@@ -168,18 +163,15 @@ void IntegrateValuesAtWith(const IndexedLogs& logs,
   constexpr size_t kPointsPerPass = kVectors * N;
   const size_t needed =
       points.size() >= kPointsPerPass ? kVectors * logs.distinct.size() : 0;
-  static thread_local std::vector<PointFields<N>> kept;
   std::vector<PointFields<N>> once;
-  std::vector<PointFields<N>>& tables =
-      needed * sizeof(PointFields<N>) <= kKeptTableBytes ? kept : once;
-  if (tables.size() < needed) tables.resize(needed);
+  PointFields<N>* const tables = PassTable(needed, &once);
   size_t first = 0;
   for (; first + kPointsPerPass <= points.size(); first += kPointsPerPass) {
     IntegrateValuesOfPoints<N>(logs,
                                nominal,
                                &points[first],
                                trig,
-                               tables.data(),
+                               tables,
                                &poses[first * logs.num_logs()]);
   }
   for (; first < points.size(); ++first) {
