@@ -112,9 +112,14 @@ void ForEachMergedIncrement(const std::vector<EncoderSample>& log, Step step) {
           double(log[i].right_ticks) - double(log[i - 1].right_ticks)});
       continue;
     }
-    const bool parallel = (left == 0 && right == 0) || (dl == 0 && dr == 0) ||
-                          (__int128{left} * dr == __int128{right} * dl &&
-                           __int128{left} * dl + __int128{right} * dr > 0);
+    // Products unequal in their low 64 bits (wrapped) are unequal: the
+    // 128-bit test only where those agree (a jittered log's samples are
+    // almost never parallel).
+    const bool parallel =
+        (left == 0 && right == 0) || (dl == 0 && dr == 0) ||
+        (uint64_t(left) * uint64_t(dr) == uint64_t(right) * uint64_t(dl) &&
+         __int128{left} * dr == __int128{right} * dl &&
+         __int128{left} * dl + __int128{right} * dr > 0);
     int64_t sum_left = 0;
     int64_t sum_right = 0;
     if (parallel && !__builtin_add_overflow(left, dl, &sum_left) &&

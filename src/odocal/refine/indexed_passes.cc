@@ -86,13 +86,13 @@ uint64_t Bits(double value) {
   return bits;
 }
 
-// A 64-bit mix (the MurmurHash3 finaliser) of an increment's bit patterns.
-uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits) {
-  uint64_t h = left_bits ^ (right_bits * 0x9e3779b97f4a7c15ULL);
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  return h;
+// The slot of an increment's bit patterns in a table of 2^(64 - shift):
+// the top bits of a multiplicative (Fibonacci) hash, which depend on every
+// bit of the key (a double's low mantissa bits are zero for small counts).
+uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits, int shift) {
+  return ((left_bits ^ (right_bits * 0x9e3779b97f4a7c15ULL)) *
+          0xff51afd7ed558ccdULL) >>
+         shift;
 }
 
 // The table of the distinct increments at 'errors' (distinct.size()
@@ -266,9 +266,10 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
   // inputs).
   constexpr uint32_t kEmpty = ~uint32_t(0);
   std::vector<uint32_t> slots;
+  int shift = 64;
   const auto find_slot = [&](uint64_t left, uint64_t right) {
     const size_t mask = slots.size() - 1;
-    size_t slot = HashIncrement(left, right) & mask;
+    size_t slot = HashIncrement(left, right, shift);
     while (slots[slot] != kEmpty &&
            !(Bits(indexed.distinct[slots[slot]].left) == left &&
              Bits(indexed.distinct[slots[slot]].right) == right)) {
@@ -278,6 +279,7 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
   };
   const auto grow = [&](size_t capacity) {
     slots.assign(capacity, kEmpty);
+    shift = 64 - __builtin_ctzll(capacity);
     for (size_t k = 0; k < indexed.distinct.size(); ++k) {
       const CountIncrement& d = indexed.distinct[k];
       slots[find_slot(Bits(d.left), Bits(d.right))] = uint32_t(k);
