@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <random>
+#include <utility>
 
 #include "gtest/gtest.h"
 #include "odocal/core/diff_drive_kinematics.h"
@@ -11,17 +12,19 @@
 namespace odocal::internal {
 namespace {
 
-TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheQuarterTurn) {
-  // libm's sin and cos (within 1 ulp) are the truth; 2e5 random points of
-  // [-pi/4, pi/4] and the ends, four per call.
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> quarter(-M_PI / 4.0, M_PI / 4.0);
+// The worst error of PolynomialSinCos against libm (within 1 ulp: the
+// truth) over 2e5 random points of [-limit, limit] and the ends, four per
+// call: relative for the sine, absolute for the cosine.
+std::pair<double, double> WorstPolynomialError(double limit, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> range(-limit, limit);
   double worst_sin = 0.0, worst_cos = 0.0;
   for (int trial = 0; trial < 50000; ++trial) {
     Lanes4 u;
-    for (int i = 0; i < 4; ++i) u.v[i] = quarter(rng);
-    if (trial == 0) u = Lanes4(M_PI / 4.0);
+    for (int i = 0; i < 4; ++i) u.v[i] = range(rng);
+    if (trial == 0) u = Lanes4(limit);
     if (trial == 1) u = Lanes4(1e-300);
+    if (trial == 2) u.v[0] = -limit;
     Lanes4 s, c;
     PolynomialSinCos(u, &s, &c);
     for (int i = 0; i < 4; ++i) {
@@ -31,11 +34,38 @@ TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheQuarterTurn) {
       worst_cos = std::max(worst_cos, std::abs(c[i] - std::cos(u[i])));
     }
   }
+  return {worst_sin, worst_cos};
+}
+
+TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheQuarterTurn) {
+  // Every lane inside: the polynomials alone.
+  const auto [worst_sin, worst_cos] = WorstPolynomialError(M_PI / 4.0, 1);
   EXPECT_LE(worst_sin, kPolynomialSinCosError);
   EXPECT_LE(worst_cos, kPolynomialSinCosError);
 }
 
-TEST(PolynomialSinCos, TakesLibmOutsideTheQuarterTurn) {
+TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheHalfTurn) {
+  // Most calls have a lane beyond pi/4: the double angle there, and the
+  // lanes inside unchanged (the test above holds them).
+  const auto [worst_sin, worst_cos] = WorstPolynomialError(M_PI / 2.0, 2);
+  EXPECT_LE(worst_sin, kPolynomialSinCosError);
+  EXPECT_LE(worst_cos, kPolynomialSinCosError);
+}
+
+TEST(PolynomialSinCos, KeepsTheQuarterTurnLanesOfAMixedCall) {
+  // A lane inside pi/4 gets the polynomials' value whether or not another
+  // lane of its call needs the double angle.
+  Lanes2 alone(0.3), mixed;
+  mixed.v[0] = 0.3;
+  mixed.v[1] = 1.2;
+  Lanes2 s_alone, c_alone, s_mixed, c_mixed;
+  PolynomialSinCos(alone, &s_alone, &c_alone);
+  PolynomialSinCos(mixed, &s_mixed, &c_mixed);
+  EXPECT_EQ(s_mixed[0], s_alone[0]);
+  EXPECT_EQ(c_mixed[0], c_alone[0]);
+}
+
+TEST(PolynomialSinCos, TakesLibmOutsideTheHalfTurn) {
   Lanes2 u;
   u.v[0] = 2.0;
   u.v[1] = -100.0;

@@ -119,17 +119,17 @@ void SinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
 
 // The largest error of PolynomialSinCos: relative for the sine, absolute
 // for the cosine (tests/core/lanes_test.cc measures it against libm: below
-// 3e-16 on [-pi/4, pi/4]).
+// 3e-16 on [-pi/4, pi/4] and 3.5e-16 on [-pi/2, pi/2]).
 constexpr double kPolynomialSinCosError = 1e-15;
 
-// sin and cos of every lane in one pass of vector operations: the Taylor
-// polynomials to degree 15 (sine) and 16 (cosine), whose truncation is below
-// 5e-17 for |u| <= pi/4 (u^2 <= pi^2 / 16); lanes outside that (or not
-// finite) from libm. Not equal to std::sin / std::cos to the bit: for the
-// grid screen's tables, whose bound allows for kPolynomialSinCosError.
+// The Taylor polynomials of sin and cos to degree 15 (sine) and 16
+// (cosine), whose truncation is below 5e-17 for |u| <= pi/4 (u^2 <= pi^2 /
+// 16), in every lane; u2 = u * u.
 template <int N>
-void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
-  const Lanes<N> u2 = u * u;
+void QuarterTurnSinCos(const Lanes<N>& u,
+                       const Lanes<N>& u2,
+                       Lanes<N>* sin_u,
+                       Lanes<N>* cos_u) {
   // (-1)^k / (2k + 1)! and (-1)^k / (2k)!, Horner in u^2.
   Lanes<N> s(-1.0 / 1307674368000.0);
   for (double c : {1.0 / 6227020800.0,
@@ -151,13 +151,36 @@ void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
   }
   *sin_u = u + u * u2 * s;
   *cos_u = (Lanes<N>(1.0) - Lanes<N>(0.5) * u2) + u2 * u2 * c;
-  // Lanes outside the quarter turn (or NaN): a mask of -1 / 0 per lane.
-  const auto inside = u2.v <= Lanes<N>(M_PI * M_PI / 16.0).v;
-  bool all_inside = true;
-  for (int i = 0; i < N; ++i) all_inside &= inside[i] != 0;
-  if (all_inside) return;
+}
+
+// sin and cos of every lane in one pass of vector operations: the
+// polynomials of QuarterTurnSinCos for |u| <= pi/4, and at u / 2 with the
+// double angle (sin u = 2 s c, cos u = (c - s)(c + s)) for pi/4 < |u| <=
+// pi/2 (a merged turn of the grid screen); lanes beyond that (or not
+// finite) from libm. Not equal to std::sin / std::cos to the bit: for the
+// grid screen's tables, whose bound allows for kPolynomialSinCosError.
+template <int N>
+void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
+  using Vector = typename Lanes<N>::Vector;
+  const Lanes<N> u2 = u * u;
+  // Masks of -1 / 0 per lane.
+  const auto quarter = u2.v <= Lanes<N>(M_PI * M_PI / 16.0).v;
+  bool all_quarter = true;
+  for (int i = 0; i < N; ++i) all_quarter &= quarter[i] != 0;
+  if (all_quarter) {
+    QuarterTurnSinCos(u, u2, sin_u, cos_u);
+    return;
+  }
+  const Lanes<N> v = Lanes<N>::Of(quarter ? u.v : (Lanes<N>(0.5) * u).v);
+  Lanes<N> s, c;
+  QuarterTurnSinCos(v, v * v, &s, &c);
+  const Vector doubled_sin = (Lanes<N>(2.0) * s * c).v;
+  const Vector doubled_cos = ((c - s) * (c + s)).v;
+  sin_u->v = quarter ? s.v : doubled_sin;
+  cos_u->v = quarter ? c.v : doubled_cos;
+  const auto half = u2.v <= Lanes<N>(M_PI * M_PI / 4.0).v;
   for (int i = 0; i < N; ++i) {
-    if (inside[i] == 0) {
+    if (half[i] == 0) {
       sin_u->v[i] = std::sin(u[i]);
       cos_u->v[i] = std::cos(u[i]);
     }
