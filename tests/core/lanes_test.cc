@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <utility>
 
@@ -45,8 +47,8 @@ TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheQuarterTurn) {
 }
 
 TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheHalfTurn) {
-  // Most calls have a lane beyond pi/4: the double angle there, and the
-  // lanes inside unchanged (the test above holds them).
+  // Most calls have a lane beyond pi/4: the double angle there (the lanes
+  // inside keep their values: KeepsTheQuarterTurnLanesOfAMixedCall).
   const auto [worst_sin, worst_cos] = WorstPolynomialError(M_PI / 2.0, 2);
   EXPECT_LE(worst_sin, kPolynomialSinCosError);
   EXPECT_LE(worst_cos, kPolynomialSinCosError);
@@ -54,27 +56,48 @@ TEST(PolynomialSinCos, IsWithinItsStatedErrorOfLibmOnTheHalfTurn) {
 
 TEST(PolynomialSinCos, KeepsTheQuarterTurnLanesOfAMixedCall) {
   // A lane inside pi/4 gets the polynomials' value whether or not another
-  // lane of its call needs the double angle.
-  Lanes2 alone(0.3), mixed;
-  mixed.v[0] = 0.3;
-  mixed.v[1] = 1.2;
-  Lanes2 s_alone, c_alone, s_mixed, c_mixed;
-  PolynomialSinCos(alone, &s_alone, &c_alone);
-  PolynomialSinCos(mixed, &s_mixed, &c_mixed);
-  EXPECT_EQ(s_mixed[0], s_alone[0]);
-  EXPECT_EQ(c_mixed[0], c_alone[0]);
+  // lane of its call needs the double angle or libm, in any lane.
+  const double inside[4] = {0.3, -0.7, 1e-300, M_PI / 4.0};
+  const double outside[2] = {1.2, 2.5};
+  for (int lane = 0; lane < 4; ++lane) {
+    for (double other : outside) {
+      Lanes4 alone(inside[lane]), mixed(inside[lane]);
+      mixed.v[(lane + 1) % 4] = other;
+      Lanes4 s_alone, c_alone, s_mixed, c_mixed;
+      PolynomialSinCos(alone, &s_alone, &c_alone);
+      PolynomialSinCos(mixed, &s_mixed, &c_mixed);
+      EXPECT_EQ(s_mixed[lane], s_alone[lane]) << inside[lane] << " " << other;
+      EXPECT_EQ(c_mixed[lane], c_alone[lane]) << inside[lane] << " " << other;
+    }
+  }
 }
 
 TEST(PolynomialSinCos, TakesLibmOutsideTheHalfTurn) {
-  Lanes2 u;
+  // Beyond pi/2, infinite or NaN, beside a lane inside pi/4 and one that
+  // takes the double angle.
+  Lanes4 u;
   u.v[0] = 2.0;
   u.v[1] = -100.0;
-  Lanes2 s, c;
+  u.v[2] = 0.5;
+  u.v[3] = 1.3;
+  Lanes4 s, c;
   PolynomialSinCos(u, &s, &c);
   EXPECT_EQ(s[0], std::sin(2.0));
   EXPECT_EQ(c[0], std::cos(2.0));
   EXPECT_EQ(s[1], std::sin(-100.0));
   EXPECT_EQ(c[1], std::cos(-100.0));
+  // The other two lanes within the stated error (not libm's bits).
+  EXPECT_NEAR(s[2], std::sin(0.5), kPolynomialSinCosError);
+  EXPECT_NEAR(c[3], std::cos(1.3), kPolynomialSinCosError);
+  Lanes2 bad;
+  bad.v[0] = std::numeric_limits<double>::infinity();
+  bad.v[1] = std::numeric_limits<double>::quiet_NaN();
+  Lanes2 s_bad, c_bad;
+  PolynomialSinCos(bad, &s_bad, &c_bad);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(std::isnan(s_bad[i]));
+    EXPECT_TRUE(std::isnan(c_bad[i]));
+  }
 }
 
 TEST(SincFromSinLanes, EqualsTheTemplatesSincInEveryLane) {

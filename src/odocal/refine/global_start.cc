@@ -89,6 +89,10 @@ double GridValue(double lo, double hi, int n, int i) {
 // point, the exact value pass (ScreenCost) only where a decision needs it.
 class GridCosts {
  public:
+  // A grid point, [E_b, E_d, E_s] (types.h layout).
+  using Params = std::array<double, kNumErrorParams>;
+  static_assert(kNumErrorParams == 3);
+
   GridCosts(RefinementState* state, int n_b, int n_d)
       : state_(state),
         n_b_(n_b),
@@ -106,8 +110,6 @@ class GridCosts {
     for (const Params& point : at) points.push_back(point.data());
     state->problem->ScreenCostsWithBound(points, &approx_, &bound_);
   }
-
-  using Params = std::array<double, kNumErrorParams>;
 
   Params Point(int i, int j) const {
     const ParameterBox& box = state_->options.box;
@@ -204,7 +206,7 @@ GridScreening ScreenGrid(RefinementState* state,
   grid.num_points = n_b * n_d;
   for (int i = 0; i < n_b; ++i) {
     for (int j = 0; j < n_d; ++j) {
-      const auto at = costs.Point(i, j);
+      const GridCosts::Params at = costs.Point(i, j);
       if (NearAnyMinimum(
               known, at[kWheelbaseRatio], at[kDiameterRatio], grid) ||
           !IsGridMinimum(&costs, n_b, n_d, i, j)) {

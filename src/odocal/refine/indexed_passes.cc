@@ -86,7 +86,7 @@ uint64_t Bits(double value) {
   return bits;
 }
 
-// The slot of an increment's bit patterns in a table of 2^(64 - shift):
+// The slot of an increment's bit patterns in a table of 2^(64 - shift) slots:
 // the top bits of a multiplicative (Fibonacci) hash, which depend on every
 // bit of the key (a double's low mantissa bits are zero for small counts).
 uint64_t HashIncrement(uint64_t left_bits, uint64_t right_bits, int shift) {
@@ -266,7 +266,7 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
   // inputs).
   constexpr uint32_t kEmpty = ~uint32_t(0);
   std::vector<uint32_t> slots;
-  int shift = 64;
+  int shift = 0;  // Set by grow(): 64 - log2(slots.size()).
   const auto find_slot = [&](uint64_t left, uint64_t right) {
     const size_t mask = slots.size() - 1;
     size_t slot = HashIncrement(left, right, shift);
@@ -278,6 +278,7 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
     return slot;
   };
   const auto grow = [&](size_t capacity) {
+    DCHECK_EQ(capacity & (capacity - 1), 0u);
     slots.assign(capacity, kEmpty);
     shift = 64 - __builtin_ctzll(capacity);
     for (size_t k = 0; k < indexed.distinct.size(); ++k) {
