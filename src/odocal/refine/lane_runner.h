@@ -31,10 +31,9 @@ bool UseFourLanes(LaneWidth width);
 // pass to the next while it is at most kKeptTableBytes, else *once (freed
 // with it). Valid until the next PassTable<T> on this thread (a pass calls
 // no other pass: not reentrant). A solve runs a pass every step: a fresh
-// 128 KB value table each
-// call made glibc trim its heap and fault the pages in again every call
-// (BM_RefineJittered 311 against 293 us), and the Jacobian's aligned 8.6 KB
-// one cost 247 against 242 us.
+// 128 KB value table each call made glibc trim its heap and fault the pages
+// in again every call (BM_RefineJittered 311 against 293 us), and the
+// Jacobian's aligned 8.6 KB one cost 247 against 242 us.
 constexpr size_t kKeptTableBytes = size_t(1) << 20;
 template <typename T>
 T* PassTable(size_t n, std::vector<T>* once) {
