@@ -167,6 +167,21 @@ def merge_arcs(arcs, max_factor):
                                minlength=len(arcs.starts))
 
 
+def bound_scale(k_l, k_r, b, e_d):
+    """k_L k_R / b max(E_d, 1/E_d) (m/count^2) at points with these wheel
+    scales: the parameter part of merge_arcs' bound (odocal's
+    ScreenBoundScale)."""
+    return k_l * k_r / b * np.maximum(e_d, 1.0 / e_d)
+
+
+def near_any(minima, e_b, e_d, step):
+    """True where (e_b, e_d) lies within 1.5 grid steps of one of 'minima'
+    (their [E_b, E_d] first) in both parameters: no solve starts there."""
+    return np.any([(np.abs(e_b - m[0][0]) <= 1.5 * step[0])
+                   & (np.abs(e_d - m[0][1]) <= 1.5 * step[1])
+                   for m in minima], axis=0)
+
+
 def heading_sensitivities(arcs, k_l, k_r, dk_l, dk_r, b, e_b):
     """Max over every run's path of |d yaw / d E_b| and |d yaw / d E_d|
     (rad per unit), with the heading after a sample linear in its counts."""

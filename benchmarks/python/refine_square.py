@@ -325,15 +325,15 @@ def solve_numpy_global(data, start):
         axis_d = global_screen.grid_axis(LOWER[1], UPPER[1], n_d)
         grid_b, grid_d = (a.ravel() for a in np.meshgrid(axis_b, axis_d,
                                                           indexing="ij"))
-        m = math.pi * data["d_a"] / data["cpr"]
         merged, factor = global_screen.merge_arcs(
-            samples, global_screen.MAX_ARC_ERROR_M * data["b"] / (m * m))
+            samples, global_screen.MAX_ARC_ERROR_M
+            / global_screen.bound_scale(*scales(data, 1.0, 1.0), 1.0))
         k_l, k_r, b = scales(data, grid_b, grid_d)
         ends = evaluate.ends.reshape(-1, 2)
         r, costs = global_screen.run_costs(
             merged.end_positions(k_l, k_r, b), ends, data["std"])
         # Whitened position error bound per point and run, and the cost's.
-        delta = (k_l * k_r / b * np.maximum(grid_d, 1.0 / grid_d))[:, None] \
+        delta = global_screen.bound_scale(k_l, k_r, b, grid_d)[:, None] \
             * factor / data["std"]
         r_xy = np.hypot(r[:, :, 0], r[:, :, 1])
         bound = np.sum(0.5 * (2.0 * r_xy * delta + delta * delta)
@@ -350,8 +350,7 @@ def solve_numpy_global(data, start):
                          (UPPER[1] - LOWER[1]) / max(n_d - 1, 1)])
         # Points near the first answer are not examined: no solve would
         # start from them.
-        near = ((np.abs(grid_b - minima[0][0][0]) <= 1.5 * step[0])
-                & (np.abs(grid_d - minima[0][0][1]) <= 1.5 * step[1]))
+        near = global_screen.near_any(minima, grid_b, grid_d, step)
         grid, exact_passes = global_screen.grid_minima(
             np.sum(costs, axis=1).reshape(n_b, n_d),
             bound.reshape(n_b, n_d), exact, near.reshape(n_b, n_d))
@@ -359,10 +358,10 @@ def solve_numpy_global(data, start):
         for i, j, _ in grid:
             if solved >= 3:
                 break
-            at = np.array([axis_b[i], axis_d[j]])
-            if any(np.all(np.abs(m[0] - at) <= 1.5 * step) for m in minima):
+            if global_screen.near_any(minima, axis_b[i], axis_d[j], step):
                 continue
-            found = levenberg_marquardt(evaluate, at)
+            found = levenberg_marquardt(evaluate, np.array([axis_b[i],
+                                                            axis_d[j]]))
             solved += 1
             if not any(np.all(np.abs(m[0] - found[0]) <= 1e-6)
                        for m in minima):
