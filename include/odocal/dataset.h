@@ -34,6 +34,20 @@ struct DatasetRun {
 };
 
 enum class ExperimentType { kUmbmark, kTrajectories };
+
+// How the ground truth relates to the robot (CONTRACT, "Ground truth from a
+// sensor mounted anywhere, on its own clock"). The ground truth is the pose
+// of a sensor s (a motion-capture body, a lidar) rigidly mounted at
+// S = T_b_s in the base frame b: lever arm (x_m, y_m) in b, yaw_rad the yaw
+// of s relative to b (CCW positive, any value in [-pi, pi)). The refinement
+// estimates what is not fixed, where the data observe it.
+struct GroundTruthSensor {
+  bool mount_fixed = false;
+  Pose2 mount;  // T_b_s; used when mount_fixed.
+  // The truth's stamp minus the wheels' stamp of the same instant, seconds.
+  bool clock_offset_fixed = false;
+  double clock_offset_s = 0.0;  // Used when clock_offset_fixed.
+};
 const char* ExperimentTypeName(ExperimentType type);  // "umbmark", ...
 
 // Standard deviations of the end-pose measurement; <= 0 means unknown.
@@ -56,6 +70,11 @@ struct Dataset {
   double dt_s = 0.1;
   bool has_measurement = false;
   MeasurementNoise measurement;
+  // The ground-truth sensor's mount and clock (trajectory experiments).
+  GroundTruthSensor ground_truth_sensor;
+  // A skid-steer or tracked robot: its effective wheelbase may reach
+  // kSkidSteerMaxWheelbaseRatio times the nominal one (docs/ros.md).
+  bool skid_steer = false;
   std::vector<DatasetRun> runs;
   // Known systematic errors (simulated data): reported, never used.
   bool has_truth = false;
