@@ -49,11 +49,17 @@ DEFINE_double(segment_distance_m,
               0.0,
               "refined: trajectory segments end at the first rest after this "
               "distance (0: one segment per run, rest to rest)");
-DEFINE_bool(estimate_marker_offset,
-            kRefinement.estimate_marker_offset,
-            "refined: also estimate the constant pose of the ground-truth "
-            "marker in the base frame (x_m, y_m, yaw_rad) per dataset; held "
-            "at 0 with a reason when the trajectories do not separate it");
+DEFINE_bool(estimate_sensor_mount,
+            kRefinement.estimate_sensor_mount,
+            "refined: estimate the pose of the ground-truth sensor in the "
+            "base frame (x_m, y_m, yaw_rad, any yaw) where the dataset does "
+            "not fix it; held with a reason where the trajectories do not "
+            "separate it (--noestimate_sensor_mount: the identity)");
+DEFINE_double(max_clock_offset_s,
+              kRefinement.max_clock_offset_s,
+              "refined: estimate the ground truth's clock offset within +- "
+              "this many seconds where the dataset does not fix it (0: held "
+              "at 0)");
 DEFINE_bool(allow_outside,
             odocal::LoadOptions().allow_outside,
             "read run files that dataset.yaml names outside the dataset "
@@ -179,7 +185,8 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
   refinement.segmentation.max_turn_rad =
       FLAGS_segment_turn_rad > 0.0 ? FLAGS_segment_turn_rad
                                    : std::numeric_limits<double>::infinity();
-  refinement.estimate_marker_offset = FLAGS_estimate_marker_offset;
+  refinement.estimate_sensor_mount = FLAGS_estimate_sensor_mount;
+  refinement.max_clock_offset_s = FLAGS_max_clock_offset_s;
   refinement.verbosity = FLAGS_v;
   if (FLAGS_v > 0) FLAGS_minloglevel = google::GLOG_INFO;
   std::string message;

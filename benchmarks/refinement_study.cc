@@ -10,7 +10,7 @@
 //     authors' published OptiOdom figure of that recording.
 //
 //   refinement_study marker DATASETS_DIR SEGMENT_DISTANCE_M
-//     The marker offset (RefinementOptions::estimate_marker_offset): per
+//     The marker offset (RefinementOptions::estimate_sensor_mount): per
 //     recording the offset fitted to it alone, then leave-one-recording-out
 //     (segments of SEGMENT_DISTANCE_M, 0 = rest to rest) without and with the
 //     option: the left-out max final position error, its ratio to the
@@ -184,6 +184,18 @@ int Segmentation(const std::string& dir) {
                       : std::to_string(c.turn_rad).substr(0, 4).c_str());
     print_row(label, errors);
   }
+  // The default before the sensor mount and clock were estimated: the
+  // ground truth taken as the base itself, on the wheels' clock.
+  std::vector<double> errors;
+  for (size_t out = 0; out < recordings.size(); ++out) {
+    odocal::RefinementOptions options;
+    options.estimate_sensor_mount = false;
+    options.max_clock_offset_s = 0.0;
+    odocal::RefinementResult result;
+    if (!LeaveOneOut(recordings, out, options, &result)) return 4;
+    errors.push_back(MaxFinalPositionError(recordings[out], result.corrected));
+  }
+  print_row("inf, identity, 0 s", errors);
   return 0;
 }
 
@@ -293,7 +305,7 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-int MarkerOffset(const std::string& dir, double distance_m) {
+int SensorMount(const std::string& dir, double distance_m) {
   const std::vector<odocal::Dataset> recordings = LoadRecordings(dir);
   if (recordings.empty()) return 3;
   const auto published = Published(dir + "/optiodom/published-results.csv");
@@ -302,18 +314,18 @@ int MarkerOffset(const std::string& dir, double distance_m) {
   std::printf("in-sample offset per recording (x_m, y_m, yaw_deg +- std):\n");
   for (const auto& r : recordings) {
     odocal::RefinementOptions options = base;
-    options.estimate_marker_offset = true;
+    options.estimate_sensor_mount = true;
     odocal::RefinementResult result;
     std::string error;
     odocal::RefineCalibration(
         Merge({r}), options, odocal::ErrorParams(), &result, &error);
-    const auto& o = result.marker_offset;
-    const auto& s = result.marker_offset_std;
+    const auto& o = result.sensor_mount;
+    const auto& s = result.sensor_mount_std;
     std::printf(
         "  %s: %s (%.4f +- %.4f, %.4f +- %.4f, %.3f +- %.3f deg) E_b %.6f "
         "E_d %.6f %s\n",
         r.name.c_str(),
-        result.marker_offset_estimated ? "estimated" : "held",
+        result.sensor_mount_estimated ? "estimated" : "held",
         o.x_m,
         s.x_m,
         o.y_m,
@@ -322,7 +334,7 @@ int MarkerOffset(const std::string& dir, double distance_m) {
         s.yaw_rad * 180.0 / M_PI,
         result.e_b,
         result.e_d,
-        result.marker_offset_reason.c_str());
+        result.sensor_mount_reason.c_str());
   }
   for (bool with : {false, true}) {
     std::printf("leave-one-out, %s the marker offset:\n",
@@ -330,7 +342,7 @@ int MarkerOffset(const std::string& dir, double distance_m) {
     std::vector<double> ratios;
     for (size_t out = 0; out < recordings.size(); ++out) {
       odocal::RefinementOptions options = base;
-      options.estimate_marker_offset = with;
+      options.estimate_sensor_mount = with;
       odocal::RefinementResult result;
       if (!LeaveOneOut(recordings, out, options, &result)) return 4;
       const double err =
@@ -347,11 +359,11 @@ int MarkerOffset(const std::string& dir, double distance_m) {
           err / paper,
           result.e_b,
           result.e_d,
-          result.marker_offset_estimated ? "estimated" : "held",
-          result.marker_offset.x_m,
-          result.marker_offset.y_m,
-          result.marker_offset.yaw_rad * 180.0 / M_PI,
-          result.marker_offset_reason.c_str());
+          result.sensor_mount_estimated ? "estimated" : "held",
+          result.sensor_mount.x_m,
+          result.sensor_mount.y_m,
+          result.sensor_mount.yaw_rad * 180.0 / M_PI,
+          result.sensor_mount_reason.c_str());
     }
     std::printf("  median ratio %.3f, worst %.3f\n",
                 Median(ratios),
@@ -368,7 +380,7 @@ int main(int argc, char** argv) {
     return Segmentation(argv[2]);
   }
   if (argc == 4 && std::string(argv[1]) == "marker") {
-    return MarkerOffset(argv[2], std::stod(argv[3]));
+    return SensorMount(argv[2], std::stod(argv[3]));
   }
   if (argc == 4 && std::string(argv[1]) == "transfer") {
     return Transfer(argv[2], std::stod(argv[3]));

@@ -15,11 +15,17 @@
 //  - Trajectory runs with ground truth: predicted minus measured relative
 //    pose over consecutive segments of the ground truth.
 //
-// Marker offset (RefinementOptions::estimate_marker_offset): the ground
-// truth is read as the pose T_o_m of a motion-capture marker frame m, and
-// T_b_m = (x_m, y_m, yaw_rad) is the constant pose of m in the base frame b
-// (the wheel-axis centre, x forward, y left), one per dataset. The measured
-// base motion of a segment is then T_b_m * T_m0_m1 * T_b_m^-1.
+// Sensor mount and clock (CONTRACT, "Ground truth from a sensor mounted
+// anywhere, on its own clock"; docs/refinement.md): the ground truth of a
+// trajectory is the pose of a sensor s rigidly mounted at S = T_b_s =
+// (x_m, y_m, yaw_rad) in the base frame b (the wheel-axis centre, x forward,
+// y left; any yaw), stamped clock_offset_s ahead of the wheels. The measured
+// base motion of a segment is S * T_s0_s1 * S^-1, its counts those between
+// the truth's stamps minus the offset. Unless the dataset fixes them
+// (Dataset::ground_truth_sensor), S is estimated from a closed-form start
+// (windows of motion, ground_truth_alignment.h) refined in the NLS, and the
+// offset from the cross-correlation of the yaw rates refined on the profile
+// likelihood.
 #ifndef ODOCAL_REFINEMENT_H_
 #define ODOCAL_REFINEMENT_H_
 
@@ -59,14 +65,16 @@ struct ParameterBox {
   double e_s_min = 0.8, e_s_max = 1.25;
 };
 
-// The pose T_b_m of the ground-truth marker frame m in the base frame b:
-// lever arm (x_m, y_m) in metres in b, yaw_rad the yaw of m relative to b
-// (CCW positive). Its stds use the same layout.
-using MarkerOffset = Pose2;
+// The pose S = T_b_s of the ground-truth sensor s in the base frame b:
+// lever arm (x_m, y_m) in metres in b, yaw_rad the yaw of s relative to b
+// (CCW positive, [-pi, pi)). Its stds use the same layout.
+using SensorMount = Pose2;
 
-// The plausible marker offsets; also the Ceres bounds of the offset block
-// (|x_m|, |y_m| <= max_lever_arm_m, |yaw_rad| <= max_yaw_rad).
-struct MarkerOffsetBox {
+// The Ceres bounds of the NLS correction of the mount around its closed-form
+// start (|x_m|, |y_m| <= max_lever_arm_m, |yaw_rad| <= max_yaw_rad, relative
+// to the start): the start is within a few degrees where the data observe
+// the mount, so an estimate on this box means they do not.
+struct SensorMountBox {
   double max_lever_arm_m = 0.5;
   double max_yaw_rad = 0.1;
 };
@@ -87,9 +95,16 @@ constexpr double kSkidSteerMaxWheelbaseRatio = 2.5;
 // nearest to that point within max_distance_m / 4 of travel before or after
 // it, else at the slowest sample in that stretch; a tail shorter than
 // max_distance_m / 2 is joined to the segment before it.
+//
+// A drive that never rests is never one end pose: when the default gives
+// fewer than min_segments segments in all, every run is cut as above at
+// max_distance_m = (the dataset's ground-truth travel) / rest_free_windows
+// (docs/refinement.md, "Rest-free drives").
 struct SegmentationOptions {
   double max_distance_m = std::numeric_limits<double>::infinity();
   double max_turn_rad = std::numeric_limits<double>::infinity();
+  int min_segments = 8;
+  int rest_free_windows = 64;
 };
 
 // Whether the refinement estimates the mean wheel scale E_s (trajectories
@@ -119,14 +134,19 @@ struct RefinementOptions {
   // A parameter pair whose |correlation| exceeds this is reported as a weak
   // direction (RefinementResult::weak_direction).
   double weak_correlation = 0.99;
-  // Estimate the constant marker offset T_b_m of the ground truth as a
-  // nuisance parameter block (trajectory segments only; docs/refinement.md,
-  // "Marker offset"). It is held at 0, with the reason, when the data cannot
-  // separate it: a correlation above weak_correlation with E_b, E_d, E_s or
-  // between its own components, a singular or unusable fit with it, an
-  // estimate on the bound of marker_box or a std above a quarter of it.
-  bool estimate_marker_offset = false;
-  MarkerOffsetBox marker_box;
+  // Estimate the sensor mount S of the ground truth (trajectory segments
+  // only, and only where Dataset::ground_truth_sensor does not fix it;
+  // docs/refinement.md, "Sensor mount and clock"). It is held, with the
+  // reason, when the data cannot separate it: a correlation above
+  // weak_correlation with E_b, E_d, E_s or between its own components, a
+  // singular or unusable fit with it, a correction on the bound of mount_box
+  // or a std above a quarter of it. Held at the identity when its closed form
+  // is within mount_box of it, else the result is not usable.
+  bool estimate_sensor_mount = true;
+  SensorMountBox mount_box;
+  // The clock offset of the ground truth is estimated within
+  // +-max_clock_offset_s where the dataset does not fix it; 0: held at 0.
+  double max_clock_offset_s = 5.0;
   // 0: silent. >= 1: per-iteration Ceres logging and one line per solve,
   // under glog VLOG(1) (visible with --v=1). >= 2: the Ceres full report.
   int verbosity = 0;
@@ -138,7 +158,7 @@ struct RefinementOptions {
 // `odocal calibrate` and `batch`, and the keywords of the Python package's
 // calibrate() (loss, loss_scale_m, max_iterations, start, the box bounds
 // e_b_min ... e_s_max, segment_distance_m, segment_turn_rad,
-// estimate_marker_offset).
+// estimate_sensor_mount).
 const std::vector<std::string>& RefinementOptionNames();
 
 // A second local minimum of the cost over the box.
@@ -167,6 +187,10 @@ struct RefinementResult {
   double e_s_std = 0.0;  // 0 unless estimated_scale.
   // Covariance of (E_b, E_d) or, with estimated_scale, (E_b, E_d, E_s).
   Eigen::MatrixXd covariance;
+  // The covariance is the sandwich estimate of the segments' scores (many
+  // trajectory segments: docs/refinement.md, "Covariance"), not sigma2
+  // times the inverse information.
+  bool sandwich_covariance = false;
   RobotParams corrected;  // The nominal robot with e_b, e_d, e_s applied.
 
   double initial_cost = 0.0;  // At the given start.
@@ -200,19 +224,28 @@ struct RefinementResult {
   double max_correlation = 0.0;
   std::string weak_direction;
 
-  // The marker offset (RefinementOptions::estimate_marker_offset). With
-  // marker_offset_estimated: the estimate, its stds, its 3 x 3 covariance
+  // The sensor mount S (RefinementOptions::estimate_sensor_mount). With
+  // sensor_mount_estimated: the estimate, its stds, its 3 x 3 covariance
   // (x_m, y_m, yaw_rad; m^2, m rad, rad^2) and its cross-covariance with the
   // estimated error parameters (rows as 'covariance', columns x_m, y_m,
   // yaw_rad), from the same inverse information as 'covariance' (which is
-  // marginal over the offset). Otherwise all zero and empty, and
-  // marker_offset_reason says why it was held at 0 when it was asked for.
-  bool marker_offset_estimated = false;
-  std::string marker_offset_reason;
-  MarkerOffset marker_offset;
-  MarkerOffset marker_offset_std;
-  Eigen::MatrixXd marker_offset_covariance;
-  Eigen::MatrixXd marker_offset_cross_covariance;
+  // marginal over the mount). Otherwise sensor_mount is the mount used (the
+  // dataset's, or the identity) with zero stds, and sensor_mount_reason says
+  // why it was not estimated.
+  bool sensor_mount_estimated = false;
+  std::string sensor_mount_reason;
+  SensorMount sensor_mount;
+  SensorMount sensor_mount_std;
+  Eigen::MatrixXd sensor_mount_covariance;
+  Eigen::MatrixXd sensor_mount_cross_covariance;
+
+  // The clock offset of the ground truth (truth stamp minus wheel stamp),
+  // seconds: estimated with its std (the curvature of the profile
+  // likelihood), or the one used (the dataset's, or 0) and the reason.
+  bool clock_offset_estimated = false;
+  double clock_offset_s = 0.0;
+  double clock_offset_s_std = 0.0;
+  std::string clock_offset_reason;
 
   // Goodness of fit, only when every noise group's std is known and there is
   // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile

@@ -60,7 +60,7 @@ def calibrate(dataset, methods=None, *, ros_method="", **refinement_options):
     the "refined" method, with the CLI's flag names: loss ("none", "huber",
     "cauchy"), loss_scale_m, max_iterations, start ("global", "given"),
     e_b_min, e_b_max, e_d_min, e_d_max, e_s_min, e_s_max, segment_distance_m,
-    segment_turn_rad (0: no limit), estimate_marker_offset (bool). Raises
+    segment_turn_rad (0: no limit), estimate_sensor_mount (bool). Raises
     UsageError for a bad option and EstimationError ("estimation failed:
     ...", with the partial result as ``.result``) when a method gives no usable estimate, where the CLI exits 4.
     """

@@ -92,7 +92,8 @@ RefinementOptions ParseRefinement(const py::dict& kwargs) {
   TakeOption(kwargs, "e_s_max", &r.box.e_s_max);
   TakeOption(kwargs, "segment_distance_m", &r.segmentation.max_distance_m);
   TakeOption(kwargs, "segment_turn_rad", &segment_turn_rad);
-  TakeOption(kwargs, "estimate_marker_offset", &r.estimate_marker_offset);
+  TakeOption(kwargs, "estimate_sensor_mount", &r.estimate_sensor_mount);
+  TakeOption(kwargs, "max_clock_offset_s", &r.max_clock_offset_s);
   if (!ParseLossType(loss, &r.loss)) {
     RaiseUsage("loss: expected none, huber or cauchy, got \"" + loss + "\"");
   }

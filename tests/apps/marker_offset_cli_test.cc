@@ -1,4 +1,4 @@
-// `odocal calibrate --estimate_marker_offset` through the real binary, on the
+// `odocal calibrate --estimate_sensor_mount` through the real binary, on the
 // bundled OptiOdom recordings (docs/refinement.md, "Marker offset").
 #include <cmath>
 #include <string>
@@ -29,10 +29,10 @@ nlohmann::json Refined(const std::string& dataset,
 TEST(CalibrateMarkerOffset, ReportsTheOffsetWithItsStdAndCovariance) {
   CliResult cli;
   const nlohmann::json refined = Refined(
-      Recording("circular/250620202104"), "--estimate_marker_offset", &cli);
+      Recording("circular/250620202104"), "--estimate_sensor_mount", &cli);
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  ASSERT_TRUE(refined["marker_offset_estimated"].get<bool>()) << refined;
-  const nlohmann::json& offset = refined["marker_offset"];
+  ASSERT_TRUE(refined["sensor_mount_estimated"].get<bool>()) << refined;
+  const nlohmann::json& offset = refined["sensor_mount"];
   ASSERT_EQ(offset["covariance"].size(), 3u);
   const char* keys[3] = {"x_m", "y_m", "yaw_rad"};
   for (int i = 0; i < 3; ++i) {
@@ -43,24 +43,24 @@ TEST(CalibrateMarkerOffset, ReportsTheOffsetWithItsStdAndCovariance) {
     EXPECT_NEAR(
         std * std, offset["covariance"][i][i].get<double>(), 1e-12 * std * std);
   }
-  EXPECT_NE(cli.out.find("marker offset x ="), std::string::npos) << cli.out;
+  EXPECT_NE(cli.out.find("sensor mount x ="), std::string::npos) << cli.out;
 }
 
 TEST(CalibrateMarkerOffset, SaysWhyItIsHeldAndIsAbsentWithoutTheFlag) {
   CliResult cli;
   // One run: 3 residuals cannot estimate 2 errors and 3 offset parameters.
   const nlohmann::json held =
-      Refined(Recording("free/020120212354"), "--estimate_marker_offset", &cli);
+      Refined(Recording("free/020120212354"), "--estimate_sensor_mount", &cli);
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  EXPECT_FALSE(held["marker_offset_estimated"].get<bool>());
-  EXPECT_TRUE(held["marker_offset"].is_null());
-  EXPECT_NE(held["marker_offset_reason"].get<std::string>().find("held at 0"),
+  EXPECT_FALSE(held["sensor_mount_estimated"].get<bool>());
+  EXPECT_TRUE(held["sensor_mount"].is_null());
+  EXPECT_NE(held["sensor_mount_reason"].get<std::string>().find("held at 0"),
             std::string::npos);
   const nlohmann::json plain =
       Refined(Recording("circular/250620202104"), "", &cli);
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  EXPECT_FALSE(plain.contains("marker_offset"));
-  EXPECT_FALSE(plain.contains("marker_offset_estimated"));
+  EXPECT_FALSE(plain.contains("sensor_mount"));
+  EXPECT_FALSE(plain.contains("sensor_mount_estimated"));
 }
 
 }  // namespace

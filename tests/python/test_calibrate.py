@@ -77,17 +77,17 @@ def test_refinement_options_reach_the_solver():
     assert not caught.value.result["refined"].usable
 
 
-def test_estimate_marker_offset_reaches_the_solver():
+def test_estimate_sensor_mount_reaches_the_solver():
     dataset = odocal.load_dataset(DATASETS / "optiodom" / "circular" /
                                   "250620202104")
     refined = odocal.calibrate(dataset, ["refined"],
-                               estimate_marker_offset=True)
+                               estimate_sensor_mount=True)
     as_json = refined.to_dict()["estimates"]["refined"]
-    assert as_json["marker_offset_estimated"] is True
+    assert as_json["sensor_mount_estimated"] is True
     assert {"x_m", "y_m", "yaw_rad", "yaw_rad_std"} <= set(
-        as_json["marker_offset"])
+        as_json["sensor_mount"])
     plain = odocal.calibrate(dataset, ["refined"]).to_dict()
-    assert "marker_offset" not in plain["estimates"]["refined"]
+    assert "sensor_mount" not in plain["estimates"]["refined"]
 
 
 def test_result_views_match_the_library_outputs(noiseless):

@@ -99,7 +99,7 @@ TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
       RefinementOptions options;
       options.loss = loss;
       Terms terms;
-      ASSERT_TRUE(BuildTerms(dataset, options.segmentation, &terms, nullptr));
+      ASSERT_TRUE(BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
       RefinementState state(dataset, options, terms, ErrorParams());
       std::string reason;
       ASSERT_TRUE(state.Rebuild(&reason)) << reason;
@@ -126,7 +126,7 @@ TEST(ScreenGrid, LeavesOutThePointsNearAKnownMinimum) {
   const Dataset dataset = JitteredSquare(0.02, 5);
   RefinementOptions options;
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, options.segmentation, &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
   RefinementState state(dataset, options, terms, ErrorParams());
   std::string reason;
   ASSERT_TRUE(state.Rebuild(&reason)) << reason;

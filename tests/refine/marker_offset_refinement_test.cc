@@ -1,4 +1,4 @@
-// RefineCalibration with RefinementOptions::estimate_marker_offset on
+// RefineCalibration with RefinementOptions::estimate_sensor_mount on
 // simulated recordings whose ground truth is a marker at a known offset
 // T_b_m from the wheel axis (docs/refinement.md, "Marker offset").
 #include <algorithm>
@@ -70,7 +70,7 @@ std::vector<std::vector<Leg>> ClosedCircles(const ErrorParams& truth) {
 // wheel arcs slip by a multiplicative N(0, slip_std) per sample and wheel.
 Dataset SimulateMarkerRecording(const std::vector<std::vector<Leg>>& runs,
                                 const ErrorParams& truth,
-                                const MarkerOffset& T_b_m,
+                                const SensorMount& T_b_m,
                                 double slip_std,
                                 uint64_t seed) {
   Dataset dataset;
@@ -113,9 +113,14 @@ Dataset SimulateMarkerRecording(const std::vector<std::vector<Leg>>& runs,
   return dataset;
 }
 
-RefinementResult Refine(const Dataset& dataset, bool estimate_marker_offset) {
+// These recordings rest between runs and share one clock: rest-to-rest
+// segments only (min_segments 1), no clock offset; the rest-free windows and
+// the clock are tested in sensor_mount_refinement_test.cc.
+RefinementResult Refine(const Dataset& dataset, bool estimate_sensor_mount) {
   RefinementOptions options;
-  options.estimate_marker_offset = estimate_marker_offset;
+  options.estimate_sensor_mount = estimate_sensor_mount;
+  options.segmentation.min_segments = 1;
+  options.max_clock_offset_s = 0.0;
   RefinementResult result;
   std::string error;
   EXPECT_TRUE(
@@ -126,7 +131,7 @@ RefinementResult Refine(const Dataset& dataset, bool estimate_marker_offset) {
 
 // The issue-13 offset: 0.5 degrees of yaw (OptiOdom) and a 5 cm / -2 cm
 // lever arm.
-const MarkerOffset kOffset{0.05, -0.02, 0.5 * M_PI / 180.0};
+const SensorMount kOffset{0.05, -0.02, 0.5 * M_PI / 180.0};
 const ErrorParams kTruth{1.012, 0.9985, 1.0};
 
 TEST(RefineMarkerOffset, RecoversTheOffsetAndTheErrorsWithoutNoise) {
@@ -139,20 +144,22 @@ TEST(RefineMarkerOffset, RecoversTheOffsetAndTheErrorsWithoutNoise) {
       SimulateMarkerRecording(MixedRuns(), kTruth, kOffset, 0.0, 1);
   const RefinementResult with = Refine(dataset, true);
   ASSERT_TRUE(with.usable) << with.reason;
-  ASSERT_TRUE(with.marker_offset_estimated) << with.marker_offset_reason;
-  EXPECT_TRUE(with.marker_offset_reason.empty());
+  ASSERT_TRUE(with.sensor_mount_estimated) << with.sensor_mount_reason;
+  EXPECT_TRUE(with.sensor_mount_reason.empty());
   EXPECT_NEAR(with.e_b, kTruth.e_b, kRecoveryTolerance);
   EXPECT_NEAR(with.e_d, kTruth.e_d, kRecoveryTolerance);
-  EXPECT_NEAR(with.marker_offset.x_m, kOffset.x_m, kRecoveryTolerance);
-  EXPECT_NEAR(with.marker_offset.y_m, kOffset.y_m, kRecoveryTolerance);
-  EXPECT_NEAR(with.marker_offset.yaw_rad, kOffset.yaw_rad, kRecoveryTolerance);
-  EXPECT_EQ(with.marker_offset_covariance.rows(), 3);
-  EXPECT_EQ(with.marker_offset_cross_covariance.rows(), with.covariance.rows());
-  EXPECT_NE(with.BriefReport().find("marker offset"), std::string::npos);
+  EXPECT_NEAR(with.sensor_mount.x_m, kOffset.x_m, kRecoveryTolerance);
+  EXPECT_NEAR(with.sensor_mount.y_m, kOffset.y_m, kRecoveryTolerance);
+  EXPECT_NEAR(with.sensor_mount.yaw_rad, kOffset.yaw_rad, kRecoveryTolerance);
+  EXPECT_EQ(with.sensor_mount_covariance.rows(), 3);
+  EXPECT_EQ(with.sensor_mount_cross_covariance.rows(), with.covariance.rows());
+  EXPECT_NE(with.BriefReport().find("sensor mount"), std::string::npos);
   const RefinementResult without = Refine(dataset, false);
-  EXPECT_FALSE(without.marker_offset_estimated);
-  EXPECT_TRUE(without.marker_offset_reason.empty());
-  EXPECT_EQ(without.marker_offset_covariance.size(), 0);
+  EXPECT_FALSE(without.sensor_mount_estimated);
+  EXPECT_NE(without.sensor_mount_reason.find("not estimated"),
+            std::string::npos)
+      << without.sensor_mount_reason;
+  EXPECT_EQ(without.sensor_mount_covariance.size(), 0);
 }
 
 // Monte Carlo over seeded slip: errors of E_b, E_d against the truth and
@@ -165,20 +172,20 @@ struct TrialStats {
   double rms_z[3] = {0.0, 0.0, 0.0};  // x_m, y_m, yaw_rad.
   double mean_z[3] = {0.0, 0.0, 0.0};
 
-  void Add(const RefinementResult& r, const MarkerOffset& truth) {
+  void Add(const RefinementResult& r, const SensorMount& truth) {
     ++trials;
     const double e[2] = {r.e_b - kTruth.e_b, r.e_d - kTruth.e_d};
     for (int i = 0; i < 2; ++i) {
       mean_error[i] += e[i];
       rmse[i] += e[i] * e[i];
     }
-    if (!r.marker_offset_estimated) return;
+    if (!r.sensor_mount_estimated) return;
     ++offset_estimated;
     const double z[3] = {
-        (r.marker_offset.x_m - truth.x_m) / r.marker_offset_std.x_m,
-        (r.marker_offset.y_m - truth.y_m) / r.marker_offset_std.y_m,
-        (r.marker_offset.yaw_rad - truth.yaw_rad) /
-            r.marker_offset_std.yaw_rad};
+        (r.sensor_mount.x_m - truth.x_m) / r.sensor_mount_std.x_m,
+        (r.sensor_mount.y_m - truth.y_m) / r.sensor_mount_std.y_m,
+        (r.sensor_mount.yaw_rad - truth.yaw_rad) /
+            r.sensor_mount_std.yaw_rad};
     for (int i = 0; i < 3; ++i) {
       mean_z[i] += z[i];
       rms_z[i] += z[i] * z[i];
@@ -201,7 +208,7 @@ struct TrialStats {
 constexpr int kTrials = 100;
 constexpr double kSlipStd = 0.01;
 
-void RunTrials(const MarkerOffset& truth,
+void RunTrials(const SensorMount& truth,
                TrialStats* with,
                TrialStats* without) {
   for (int t = 0; t < kTrials; ++t) {
@@ -247,7 +254,7 @@ TEST(RefineMarkerOffset, RecoversAKnownOffsetWithinItsStdAndRemovesTheBias) {
 
 TEST(RefineMarkerOffset, AZeroOffsetComesBackNearZeroAndCostsLittle) {
   TrialStats with, without;
-  RunTrials(MarkerOffset(), &with, &without);
+  RunTrials(SensorMount(), &with, &without);
   EXPECT_EQ(with.offset_estimated, kTrials);
   const double n = std::sqrt(double(kTrials));
   for (int i = 0; i < 3; ++i) {
@@ -271,17 +278,19 @@ TEST(RefineMarkerOffset, ClosedCirclesDoNotSeparateItAndHoldItAtZero) {
   const Dataset dataset = SimulateMarkerRecording(
       ClosedCircles(kTruth), kTruth, kOffset, kSlipStd, 1);
   const RefinementResult result = Refine(dataset, true);
-  EXPECT_FALSE(result.marker_offset_estimated) << result.BriefReport();
+  EXPECT_FALSE(result.sensor_mount_estimated) << result.BriefReport();
   // Measured: "the marker offset x_m is not determined: its std 0.337 is
-  // more than a quarter of its box (1 wide); held at 0".
-  EXPECT_NE(result.marker_offset_reason.find("not determined"),
+  // more than a quarter of its box (1 wide); held at 0 (closed form: ...);
+  // held at the identity".
+  EXPECT_NE(result.sensor_mount_reason.find("not determined"),
             std::string::npos)
-      << result.marker_offset_reason;
-  EXPECT_NE(result.marker_offset_reason.find("held at 0"), std::string::npos)
-      << result.marker_offset_reason;
-  EXPECT_EQ(result.marker_offset.x_m, 0.0);
-  EXPECT_EQ(result.marker_offset.yaw_rad, 0.0);
-  EXPECT_EQ(result.marker_offset_covariance.size(), 0);
+      << result.sensor_mount_reason;
+  EXPECT_NE(result.sensor_mount_reason.find("held at the identity"),
+            std::string::npos)
+      << result.sensor_mount_reason;
+  EXPECT_EQ(result.sensor_mount.x_m, 0.0);
+  EXPECT_EQ(result.sensor_mount.yaw_rad, 0.0);
+  EXPECT_EQ(result.sensor_mount_covariance.size(), 0);
   // The answer is the one without the option.
   const RefinementResult without = Refine(dataset, false);
   EXPECT_EQ(result.e_b, without.e_b);
@@ -298,21 +307,21 @@ TEST(RefineMarkerOffset, UmbmarkSquaresHaveNoSegmentsToApplyItTo) {
     run.end = run.ground_truth.back().T_o_b;
     run.direction = run.id.back() % 2 ? Direction::kCw : Direction::kCcw;
   }
+  // End poses are measured in the run frame: no mount to estimate or report.
   const RefinementResult result = Refine(dataset, true);
-  EXPECT_FALSE(result.marker_offset_estimated);
-  EXPECT_NE(result.marker_offset_reason.find("no ground-truth trajectory"),
-            std::string::npos)
-      << result.marker_offset_reason;
+  EXPECT_FALSE(result.sensor_mount_estimated);
+  EXPECT_TRUE(result.sensor_mount_reason.empty()) << result.sensor_mount_reason;
+  EXPECT_TRUE(result.clock_offset_reason.empty()) << result.clock_offset_reason;
 }
 
 TEST(RefinementOptions, RejectsAnEmptyMarkerBox) {
   RefinementOptions options;
-  options.marker_box.max_lever_arm_m = 0.0;
+  options.mount_box.max_lever_arm_m = 0.0;
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("marker_box"), std::string::npos) << error;
+  EXPECT_NE(error.find("mount_box"), std::string::npos) << error;
   options = RefinementOptions();
-  options.marker_box.max_yaw_rad = 4.0;
+  options.mount_box.max_yaw_rad = 4.0;
   EXPECT_FALSE(options.IsValid(&error));
 }
 

@@ -26,7 +26,7 @@ Dataset NoisySquare() {
 TEST(RefinementProblem, RawResidualsAreTheWhitenedOnesTimesTheirStd) {
   const Dataset dataset = NoisySquare();
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   Weights weights = InitialWeights(dataset, terms);
   weights.end_position_std_m = 0.5;
   double params[kNumErrorParams] = {0.99, 1.0, 1.0};
@@ -51,7 +51,7 @@ TEST(RefinementProblem, RawResidualsAreTheWhitenedOnesTimesTheirStd) {
 TEST(RefinementProblem, JacobianMatchesCentralDifferencesOfTheCost) {
   const Dataset dataset = NoisySquare();
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   double params[kNumErrorParams] = {0.99, 1.0, 1.0};
   RefinementProblem problem(terms,
                             InitialWeights(dataset, terms),
@@ -84,7 +84,7 @@ TEST(RefinementProblem, JacobianMatchesCentralDifferencesOfTheCost) {
 TEST(RefinementProblem, ScreenCostEqualsTheCeresCostWithAndWithoutLoss) {
   const Dataset dataset = NoisySquare();
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   LossSpec huber;
   huber.type = LossType::kHuber;
   huber.end_scale = 0.5;  // Whitened: some residuals beyond it.
@@ -111,7 +111,7 @@ TEST(RefinementProblem, ScreenCostEqualsTheCeresCostWithAndWithoutLoss) {
 TEST(RefinementProblem, JacobianFailsWhereTheHeadingsOverflow) {
   const Dataset dataset = NoisySquare();
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   double params[kNumErrorParams] = {1e-200, 1.0, 1.0};
   ParameterBox box;
   box.e_b_min = 1e-300;
@@ -130,7 +130,7 @@ TEST(SolveFrom, StopsWithinTheDocumentedDistanceOfCeresOwnOptimum) {
   Dataset dataset = NoisySquare();
   testing::JitterReadings(18, &dataset);  // Real logs: nothing merges.
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   const ceres::Solver::Options solver = SolverOptions(RefinementOptions());
   const double start[kNumErrorParams] = {1.0, 1.0, 1.0};
   double params[kNumErrorParams];

@@ -582,8 +582,12 @@ TEST(RefineCalibrationTrajectories, RecoversAllThreeErrorsWithoutNoise) {
   const ErrorParams truth{1.03, 0.985, 0.97};
   const Dataset dataset = SimulatedTrajectories(truth, true);
   // 4 m segments: E_s is observable apart from E_b and recovered exactly.
+  // The truth shares the wheels' clock: its offset is held at 0 (estimated,
+  // the noise-free profile pins it to ~1e-6 s only, see
+  // sensor_mount_refinement_test.cc).
   RefinementOptions options;
   options.segmentation.max_distance_m = 4.0;
+  options.max_clock_offset_s = 0.0;
   const RefinementResult result = Refine(dataset, ErrorParams(), options);
   EXPECT_TRUE(result.usable) << result.reason;
   EXPECT_TRUE(result.estimated_scale);
@@ -593,16 +597,25 @@ TEST(RefineCalibrationTrajectories, RecoversAllThreeErrorsWithoutNoise) {
   EXPECT_NEAR(result.e_s, truth.e_s, kRecoveryTolerance);
   EXPECT_EQ(result.covariance.rows(), 3);
   EXPECT_GT(result.num_residual_blocks, 3);  // Cut into segments.
-  // The default, one segment per run (3 residual blocks): these three runs
-  // see E_b and E_s only together (|corr| > 0.99), so E_s is held at 1 and
-  // the result says why.
-  const RefinementResult whole = Refine(dataset, ErrorParams());
+  // One segment per run (3 residual blocks): these three runs see E_b and
+  // E_s only together (|corr| > 0.99); noise-free, E_s is determined all the
+  // same (its std is ~0) and estimated exactly.
+  RefinementOptions rest_to_rest;
+  rest_to_rest.segmentation.min_segments = 1;
+  rest_to_rest.max_clock_offset_s = 0.0;
+  const RefinementResult whole = Refine(dataset, ErrorParams(), rest_to_rest);
   EXPECT_EQ(whole.num_residual_blocks, 3);
-  EXPECT_FALSE(whole.estimated_scale);
-  EXPECT_FALSE(whole.e_s_observable);
-  EXPECT_EQ(whole.e_s, 1.0);
-  EXPECT_NE(whole.e_s_reason.find("corr(E_b, E_s)"), std::string::npos)
-      << whole.e_s_reason;
+  EXPECT_TRUE(whole.e_s_observable) << whole.e_s_reason;
+  EXPECT_NEAR(whole.e_s, truth.e_s, 1e-6);
+  // The default: fewer than 8 rest-to-rest segments, so the runs are cut
+  // into rest-free windows (1/64 of the travel each).
+  RefinementOptions windows;
+  windows.max_clock_offset_s = 0.0;
+  const RefinementResult windowed = Refine(dataset, ErrorParams(), windows);
+  EXPECT_GT(windowed.num_residual_blocks, 48);
+  EXPECT_TRUE(windowed.e_s_observable) << windowed.e_s_reason;
+  EXPECT_NEAR(windowed.e_b, truth.e_b, kRecoveryTolerance);
+  EXPECT_NEAR(windowed.e_s, truth.e_s, kRecoveryTolerance);
 }
 
 TEST(RefineCalibrationTrajectories, WithoutTurningIsNotUsable) {
@@ -765,6 +778,7 @@ TEST(RefineCalibrationScale, HoldModeHoldsTheScaleOnTrajectories) {
   const Dataset dataset = SimulatedTrajectories(truth, true);
   RefinementOptions options;
   options.scale = ScaleMode::kHold;
+  options.max_clock_offset_s = 0.0;  // One clock (see above).
   const RefinementResult result = Refine(dataset, ErrorParams(), options);
   EXPECT_TRUE(result.usable) << result.reason;
   EXPECT_FALSE(result.estimated_scale);
@@ -776,9 +790,10 @@ TEST(RefineCalibrationScale, HoldModeHoldsTheScaleOnTrajectories) {
 }
 
 TEST(RefineCalibrationOptiOdom, EveryCircularAndFreeRecordingIsCalibrated) {
-  // None refused: the free recording has one run (one rest-to-rest segment,
-  // 3 residuals), too few to estimate position and yaw slip apart; their
-  // ratio is fixed instead (docs/refinement.md, "Noise groups").
+  // None refused: the free recording has one run, cut into rest-free
+  // windows (docs/refinement.md, "Rest-free drives"), enough to estimate
+  // position and yaw slip apart; with one segment it could not (its ratio is
+  // fixed then: "Noise groups").
   for (const char* name : {"circular/231220200121",
                            "circular/250620202104",
                            "free/020120212354"}) {
@@ -796,8 +811,14 @@ TEST(RefineCalibrationOptiOdom, EveryCircularAndFreeRecordingIsCalibrated) {
       EXPECT_FALSE(result.e_s_reason.empty()) << name;
     }
   }
-  const RefinementResult free_run =
+  const RefinementResult windowed =
       Refine(LoadOptiOdom("free/020120212354"), ErrorParams());
+  EXPECT_FALSE(windowed.segment_noise_ratio_fixed);
+  EXPECT_GT(windowed.num_residual_blocks, 48);
+  RefinementOptions rest_to_rest;
+  rest_to_rest.segmentation.min_segments = 1;
+  const RefinementResult free_run =
+      Refine(LoadOptiOdom("free/020120212354"), ErrorParams(), rest_to_rest);
   EXPECT_TRUE(free_run.segment_noise_ratio_fixed);
   EXPECT_NEAR(free_run.segment_yaw_std_rad / free_run.segment_position_std_m,
               kFixedSegmentYawPerPosition_rad_per_m,

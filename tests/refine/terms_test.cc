@@ -32,7 +32,7 @@ TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
   std::string error;
   ASSERT_TRUE(SimulateUmbmark(options, &dataset, &error)) << error;
   Terms terms;
-  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   EXPECT_EQ(terms.end_terms.size(), 6u);
   EXPECT_EQ(terms.num_cw, 3);
   EXPECT_EQ(terms.num_ccw, 3);
@@ -49,10 +49,10 @@ TEST(BuildTerms, RejectsARunWithoutAMeasuredEnd) {
   ASSERT_TRUE(SimulateUmbmark(options, &dataset, nullptr));
   dataset.runs[0].has_end = false;
   Terms terms;
-  EXPECT_FALSE(BuildTerms(dataset, SegmentationOptions(), &terms, nullptr));
+  EXPECT_FALSE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   std::string error;
   Terms again;
-  EXPECT_FALSE(BuildTerms(dataset, SegmentationOptions(), &again, &error));
+  EXPECT_FALSE(BuildTerms(dataset, SegmentationOptions(), {}, &again, &error));
   EXPECT_NE(error.find("no measured end pose"), std::string::npos) << error;
 }
 

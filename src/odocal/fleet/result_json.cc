@@ -52,26 +52,32 @@ Json CovarianceToJson(const Eigen::MatrixXd& covariance) {
   return rows;
 }
 
-// The marker offset T_b_m when it was asked for (docs/refinement.md,
-// "Marker offset"): estimated, or null with the reason.
-void AddMarkerOffsetToJson(const RefinementResult& r, Json* json) {
-  if (!r.marker_offset_estimated && r.marker_offset_reason.empty()) return;
-  (*json)["marker_offset_estimated"] = r.marker_offset_estimated;
-  if (!r.marker_offset_estimated) {
-    (*json)["marker_offset"] = nullptr;
-    (*json)["marker_offset_reason"] = r.marker_offset_reason;
-    return;
+// The ground truth's sensor mount S = T_b_s and clock offset (CONTRACT,
+// "Ground truth from a sensor mounted anywhere"): estimated with their
+// stds, or null with the reason; absent for end-pose datasets.
+void AddGroundTruthAlignmentToJson(const RefinementResult& r, Json* json) {
+  if (r.sensor_mount_estimated) {
+    Json mount = Json{{"x_m", r.sensor_mount.x_m},
+                      {"y_m", r.sensor_mount.y_m},
+                      {"yaw_rad", r.sensor_mount.yaw_rad},
+                      {"x_m_std", r.sensor_mount_std.x_m},
+                      {"y_m_std", r.sensor_mount_std.y_m},
+                      {"yaw_rad_std", r.sensor_mount_std.yaw_rad}};
+    if (r.sensor_mount_covariance.size() > 0) {
+      mount["covariance"] = CovarianceToJson(r.sensor_mount_covariance);
+    }
+    (*json)["sensor_mount"] = mount;
+  } else if (!r.sensor_mount_reason.empty()) {
+    (*json)["sensor_mount"] = nullptr;
+    (*json)["sensor_mount_reason"] = r.sensor_mount_reason;
   }
-  Json offset = Json{{"x_m", r.marker_offset.x_m},
-                     {"y_m", r.marker_offset.y_m},
-                     {"yaw_rad", r.marker_offset.yaw_rad},
-                     {"x_m_std", r.marker_offset_std.x_m},
-                     {"y_m_std", r.marker_offset_std.y_m},
-                     {"yaw_rad_std", r.marker_offset_std.yaw_rad}};
-  if (r.marker_offset_covariance.size() > 0) {
-    offset["covariance"] = CovarianceToJson(r.marker_offset_covariance);
+  if (r.clock_offset_estimated) {
+    (*json)["clock_offset_s"] = r.clock_offset_s;
+    (*json)["clock_offset_s_std"] = r.clock_offset_s_std;
+  } else if (!r.clock_offset_reason.empty()) {
+    (*json)["clock_offset_s"] = r.clock_offset_s;
+    (*json)["clock_offset_reason"] = r.clock_offset_reason;
   }
-  (*json)["marker_offset"] = offset;
 }
 
 // The refinement's fields of an estimate's JSON (CONTRACT).
@@ -104,7 +110,7 @@ void AddRefinementToJson(const RefinementRecord& record, Json* json) {
     (*json)["chi_square"] = r.chi_square;
     (*json)["chi_square_quantile"] = r.chi_square_quantile;
   }
-  AddMarkerOffsetToJson(r, json);
+  AddGroundTruthAlignmentToJson(r, json);
 }
 
 Json EstimateToJson(const MethodEstimate& estimate,

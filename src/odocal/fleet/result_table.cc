@@ -108,15 +108,19 @@ std::string RefinementTableNote(const RefinementResult& r) {
     out << ", E_s = " << Fixed(r.e_s, 8);
     if (r.usable) out << " +- " << Fixed(r.e_s_std, 8);
   }
-  if (r.marker_offset_estimated) {
+  if (r.sensor_mount_estimated) {
     const double kDegPerRad = 180.0 / M_PI;  // Degrees at the output only.
-    out << ", marker offset x = " << Fixed(r.marker_offset.x_m, 4) << " +- "
-        << Fixed(r.marker_offset_std.x_m, 4)
-        << " m, y = " << Fixed(r.marker_offset.y_m, 4) << " +- "
-        << Fixed(r.marker_offset_std.y_m, 4)
-        << " m, yaw = " << Fixed(kDegPerRad * r.marker_offset.yaw_rad, 3)
-        << " +- " << Fixed(kDegPerRad * r.marker_offset_std.yaw_rad, 3)
+    out << ", sensor mount x = " << Fixed(r.sensor_mount.x_m, 4) << " +- "
+        << Fixed(r.sensor_mount_std.x_m, 4)
+        << " m, y = " << Fixed(r.sensor_mount.y_m, 4) << " +- "
+        << Fixed(r.sensor_mount_std.y_m, 4)
+        << " m, yaw = " << Fixed(kDegPerRad * r.sensor_mount.yaw_rad, 3)
+        << " +- " << Fixed(kDegPerRad * r.sensor_mount_std.yaw_rad, 3)
         << " deg";
+  }
+  if (r.clock_offset_estimated) {
+    out << ", clock offset = " << Fixed(r.clock_offset_s, 4) << " +- "
+        << Fixed(r.clock_offset_s_std, 4) << " s";
   }
   return out.str();
 }

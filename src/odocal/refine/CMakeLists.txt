@@ -6,6 +6,9 @@ target_sources(odocal PRIVATE
   noise_groups.cc
   problem.cc
   refinement.cc
+  solve_cascade.cc
+  aligned_solve.cc
+  ground_truth_alignment.cc
   segment_predictions.cc
   segmentation.cc
   stopping_rule.cc

@@ -14,6 +14,13 @@
 namespace odocal::internal {
 namespace {
 
+// Trajectories with at least this many segments (and no end terms or
+// robust loss) get the sandwich covariance: their one std for x and y is
+// only an approximation of the slip (lateral error grows with the heading's
+// random walk, longitudinal error does not), and enough segments estimate
+// the spread of the score directly (docs/refinement.md, "Covariance").
+constexpr int kMinSandwichSegments = 32;
+
 // Reciprocal condition number of J^T J below which the problem is singular.
 constexpr double kMinReciprocalCondition = 1e-12;
 // Two minima closer than 0.01 std (Mahalanobis distance) are one.
@@ -112,14 +119,14 @@ bool CeresCovariance(RefinementState* state,
 // The covariance of every estimated parameter: 'covariance', then the
 // marker offset when estimated.
 Eigen::MatrixXd JointCovariance(const RefinementResult& out) {
-  if (out.marker_offset_covariance.size() == 0) return out.covariance;
+  if (out.sensor_mount_covariance.size() == 0) return out.covariance;
   const int p = int(out.covariance.rows());
   const int q = kNumMarkerOffsetParams;
   Eigen::MatrixXd joint(p + q, p + q);
   joint.topLeftCorner(p, p) = out.covariance;
-  joint.topRightCorner(p, q) = out.marker_offset_cross_covariance;
-  joint.bottomLeftCorner(q, p) = out.marker_offset_cross_covariance.transpose();
-  joint.bottomRightCorner(q, q) = out.marker_offset_covariance;
+  joint.topRightCorner(p, q) = out.sensor_mount_cross_covariance;
+  joint.bottomLeftCorner(q, p) = out.sensor_mount_cross_covariance.transpose();
+  joint.bottomRightCorner(q, q) = out.sensor_mount_covariance;
   return joint;
 }
 
@@ -204,6 +211,50 @@ double Mahalanobis2(const Minimum& a,
   return d.dot(covariance.ldlt().solve(d));
 }
 
+// The sandwich covariance C B C n / (n - k) of the segments' fit: C =
+// (J^T J)^-1 the unscaled 'bread' (whitened J, tangent space), B the
+// covariance of the score sum_s g_s, g_s = J_s^T r_s over the three rows of
+// segment s (whitened), estimated with the lag-one terms of segments that
+// share a ground-truth sample (their measurement noise enters both, with
+// opposite signs):
+//   B = sum_s g_s g_s^T + sum_{s continues s-1} (g_s g_{s-1}^T + g_{s-1} g_s^T)
+// n segments, k parameters. False when the residuals or the Jacobian cannot
+// be evaluated, or B is not positive definite.
+bool SandwichCovariance(RefinementState* state,
+                        const Eigen::MatrixXd& bread,
+                        Eigen::MatrixXd* covariance) {
+  Eigen::MatrixXd jacobian;
+  std::vector<double> raw;
+  if (!state->problem->EvaluateJacobian(&jacobian) ||
+      !state->problem->EvaluateRawResiduals(&raw)) {
+    return false;
+  }
+  const Terms& terms = state->terms;
+  const Weights& weights = state->weights;
+  const std::vector<int> groups = RowGroups(terms);
+  const int k = int(bread.rows());
+  const int n = int(terms.segments.size());
+  if (jacobian.cols() != k || int(raw.size()) != 3 * n) return false;
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(k, k);
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(k);
+  for (int segment = 0; segment < n; ++segment) {
+    Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
+    for (int row = 3 * segment; row < 3 * segment + 3; ++row) {
+      score += jacobian.row(row).transpose() *
+               (raw[row] / weights.Std(groups[row]));
+    }
+    meat += score * score.transpose();
+    if (terms.segments[segment].continues_previous) {
+      meat += score * previous.transpose() + previous * score.transpose();
+    }
+    previous = score;
+  }
+  Eigen::LDLT<Eigen::MatrixXd> check(meat);
+  if (check.info() != Eigen::Success || !check.isPositive()) return false;
+  *covariance = double(n) / double(n - k) * bread * meat * bread;
+  return covariance->allFinite();
+}
+
 }  // namespace
 
 std::string UsabilityReason(const Minimum& best,
@@ -241,7 +292,17 @@ void EstimateCovariance(RefinementState* state,
         "the Jacobian at the answer";
     return;
   }
-  covariance *= out->sigma2;
+  const Terms& terms = state->terms;
+  Eigen::MatrixXd sandwich;
+  if (terms.end_terms.empty() &&
+      int(terms.segments.size()) >= kMinSandwichSegments &&
+      state->options.loss == LossType::kNone &&
+      SandwichCovariance(state, covariance, &sandwich)) {
+    covariance = 0.5 * (sandwich + sandwich.transpose());
+    out->sandwich_covariance = true;
+  } else {
+    covariance *= out->sigma2;
+  }
   const int p = num_parameters;
   out->covariance = covariance.topLeftCorner(p, p);
   out->e_b_std = std::sqrt(out->covariance(0, 0));
@@ -249,10 +310,10 @@ void EstimateCovariance(RefinementState* state,
   if (num_parameters == 3) out->e_s_std = std::sqrt(out->covariance(2, 2));
   if (covariance.rows() > p) {
     const int q = kNumMarkerOffsetParams;
-    out->marker_offset_covariance = covariance.bottomRightCorner(q, q);
-    out->marker_offset_cross_covariance = covariance.topRightCorner(p, q);
-    const Eigen::MatrixXd& c = out->marker_offset_covariance;
-    out->marker_offset_std = {std::sqrt(c(kLeverArmX, kLeverArmX)),
+    out->sensor_mount_covariance = covariance.bottomRightCorner(q, q);
+    out->sensor_mount_cross_covariance = covariance.topRightCorner(p, q);
+    const Eigen::MatrixXd& c = out->sensor_mount_covariance;
+    out->sensor_mount_std = {std::sqrt(c(kLeverArmX, kLeverArmX)),
                               std::sqrt(c(kLeverArmY, kLeverArmY)),
                               std::sqrt(c(kMarkerYaw, kMarkerYaw))};
   }
@@ -279,30 +340,30 @@ void FindWeakDirection(int num_parameters,
 
 std::string MarkerOffsetNotSeparable(const RefinementResult& fit,
                                      int num_parameters,
-                                     const MarkerOffsetBox& box,
+                                     const SensorMountBox& box,
                                      double weak_correlation) {
   const std::string held = "; held at 0";
   if (!fit.usable) {
     return "the fit with the marker offset is not usable (" + fit.reason + ")" +
            held;
   }
-  if (fit.marker_offset_covariance.size() == 0) {
+  if (fit.sensor_mount_covariance.size() == 0) {
     return "the fit with the marker offset has no covariance" + held;
   }
   const struct {
     const char* name;
     double value, std, limit;
   } parts[] = {{"x_m",
-                fit.marker_offset.x_m,
-                fit.marker_offset_std.x_m,
+                fit.sensor_mount.x_m,
+                fit.sensor_mount_std.x_m,
                 box.max_lever_arm_m},
                {"y_m",
-                fit.marker_offset.y_m,
-                fit.marker_offset_std.y_m,
+                fit.sensor_mount.y_m,
+                fit.sensor_mount_std.y_m,
                 box.max_lever_arm_m},
                {"yaw_rad",
-                fit.marker_offset.yaw_rad,
-                fit.marker_offset_std.yaw_rad,
+                fit.sensor_mount.yaw_rad,
+                fit.sensor_mount_std.yaw_rad,
                 box.max_yaw_rad}};
   char buffer[240];
   for (const auto& part : parts) {
@@ -312,7 +373,7 @@ std::string MarkerOffsetNotSeparable(const RefinementResult& fit,
       std::snprintf(buffer,
                     sizeof(buffer),
                     "the marker offset %s = %.6g lies on the bound of "
-                    "RefinementOptions::marker_box (+-%.3g)",
+                    "RefinementOptions::mount_box (+-%.3g)",
                     part.name,
                     part.value,
                     part.limit);

@@ -28,7 +28,7 @@ std::string UsabilityReason(const Minimum& best,
 
 // out->covariance (scaled by out->sigma2) and the stds at the problem's
 // current point; with the problem's marker offset block also
-// out->marker_offset_covariance, _cross_covariance and _std (the same
+// out->sensor_mount_covariance, _cross_covariance and _std (the same
 // inverse information, so out->covariance is marginal over the offset). Clears
 // out->usable with the reason when Ceres finds the Jacobian rank deficient
 // (reciprocal condition number of J^T J below 1e-12), cannot evaluate it, or a
@@ -53,7 +53,7 @@ void FindWeakDirection(int num_parameters,
 // at 0".
 std::string MarkerOffsetNotSeparable(const RefinementResult& fit,
                                      int num_parameters,
-                                     const MarkerOffsetBox& box,
+                                     const SensorMountBox& box,
                                      double weak_correlation);
 
 // The 99.9 % quantile of chi-square with 'dof' >= 1 degrees of freedom:

@@ -59,7 +59,7 @@ void SetBounds(const ParameterBox& box,
   }
 }
 
-void SetMarkerOffsetBounds(const MarkerOffsetBox& box,
+void SetMarkerOffsetBounds(const SensorMountBox& box,
                            double* marker_offset,
                            ceres::Problem* problem) {
   const double limits[kNumMarkerOffsetParams] = {
@@ -151,12 +151,12 @@ RefinementProblem::RefinementProblem(const Terms& terms,
         weights.segment_position_std_m,
         weights.segment_yaw_std_rad,
         loss.segment_scale,
-        terms.estimate_marker_offset);
+        terms.estimate_sensor_mount);
   }
   SetBounds(box, terms.estimate_scale, params, problem_.get());
-  has_marker_offset_ = terms.estimate_marker_offset && !terms.segments.empty();
+  has_marker_offset_ = terms.estimate_sensor_mount && !terms.segments.empty();
   if (has_marker_offset_) {
-    SetMarkerOffsetBounds(terms.marker_box, marker_offset_, problem_.get());
+    SetMarkerOffsetBounds(terms.mount_box, marker_offset_, problem_.get());
   }
 }
 

@@ -35,9 +35,9 @@ class RefinementProblem {
  public:
   // 'params' is the parameter block the solves move (not owned; it must
   // outlive this object). E_s is held constant unless terms.estimate_scale.
-  // With terms.estimate_marker_offset every segment term also takes the
+  // With terms.estimate_sensor_mount every segment term also takes the
   // marker offset block marker_offset() (MarkerOffsetSegmentCostFunction),
-  // bounded by terms.marker_box.
+  // bounded by terms.mount_box.
   RefinementProblem(const Terms& terms,
                     const Weights& weights,
                     const LossSpec& loss,
@@ -49,7 +49,7 @@ class RefinementProblem {
   double* params() { return params_; }
   // The marker offset block T_b_m (residuals/marker_offset_residual.h
   // layout), owned here; in the problem only with
-  // Terms::estimate_marker_offset, else it stays 0.
+  // Terms::estimate_sensor_mount, else it stays 0.
   double* marker_offset() { return marker_offset_; }
   bool has_marker_offset() const { return has_marker_offset_; }
 

@@ -62,15 +62,38 @@ bool IsSorted(const std::vector<EncoderSample>& log) {
   return true;
 }
 
+// The samples of 'gt' whose wheel time (stamp - clock_offset_s) lies inside
+// 'counts': all of them at a zero offset.
+std::vector<TrajectorySample> InsideWheelLog(
+    const std::vector<TrajectorySample>& gt,
+    const std::vector<EncoderSample>& counts,
+    double clock_offset_s) {
+  if (clock_offset_s == 0.0) return gt;
+  std::vector<TrajectorySample> inside;
+  for (const TrajectorySample& sample : gt) {
+    const double t_s = sample.t_s - clock_offset_s;
+    if (t_s >= counts.front().t_s && t_s <= counts.back().t_s) {
+      inside.push_back(sample);
+    }
+  }
+  return inside;
+}
+
 // Cuts one ground-truth trajectory into segments (SegmentBounds).
 void AddSegments(const DatasetRun& run,
                  const std::vector<EncoderSample>& counts,
                  const SegmentationOptions& segmentation,
+                 const GroundTruthAlignment& alignment,
                  Terms* terms) {
-  const auto& gt = run.ground_truth;
+  const double offset_s = alignment.clock_offset_s;
+  const std::vector<TrajectorySample> gt =
+      InsideWheelLog(run.ground_truth, counts, offset_s);
+  if (gt.size() < 2) return;
+  bool continues_previous = false;
   for (const auto& [first, last] : SegmentBounds(gt, segmentation)) {
-    std::vector<CountIncrement> increments = MergeProportionalIncrements(
-        IncrementsBetween(counts, gt[first].t_s, gt[last].t_s));
+    std::vector<CountIncrement> increments =
+        MergeProportionalIncrements(IncrementsBetween(
+            counts, gt[first].t_s - offset_s, gt[last].t_s - offset_s));
     if (increments.empty()) continue;
     double distance_m = 0.0, turn_rad = 0.0;
     for (size_t i = first + 1; i <= last; ++i) {
@@ -80,10 +103,13 @@ void AddSegments(const DatasetRun& run,
           NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
     }
     SegmentTerm segment;
-    segment.measured_T_b0_b1 = RelativePose(gt[first].T_o_b, gt[last].T_o_b);
+    segment.measured_T_b0_b1 = BaseMotionFromSensorMotion(
+        alignment.T_b_s, RelativePose(gt[first].T_o_b, gt[last].T_o_b));
     terms->logs.push_back(std::make_shared<const std::vector<CountIncrement>>(
         std::move(increments)));
     segment.log = int(terms->logs.size()) - 1;
+    segment.continues_previous = continues_previous;
+    continues_previous = true;
     terms->segments.push_back(segment);
     terms->total_turn_rad += turn_rad;
     terms->total_distance_m += distance_m;
@@ -120,6 +146,7 @@ Pose2 RelativePose(const Pose2& T_a_b0, const Pose2& T_a_b1) {
 
 bool BuildTerms(const Dataset& dataset,
                 const SegmentationOptions& segmentation,
+                const GroundTruthAlignment& alignment,
                 Terms* terms,
                 std::string* error) {
   // Logs already converted, to skip converting identical ones again.
@@ -145,7 +172,7 @@ bool BuildTerms(const Dataset& dataset,
                   "run " + run.id + ": encoder times are not increasing");
     }
     if (trajectory) {
-      AddSegments(run, *log, segmentation, terms);
+      AddSegments(run, *log, segmentation, alignment, terms);
       continue;
     }
     EndTerm term;
@@ -163,6 +190,18 @@ bool BuildTerms(const Dataset& dataset,
                     : "no run with a measured end pose");
   }
   terms->estimate_scale = !terms->segments.empty();
+  const bool rest_to_rest = !std::isfinite(segmentation.max_distance_m) &&
+                            !std::isfinite(segmentation.max_turn_rad);
+  if (rest_to_rest && !terms->segments.empty() &&
+      int(terms->segments.size()) < segmentation.min_segments &&
+      terms->total_distance_m > 0.0) {
+    // Too few rests: windows of 1 / rest_free_windows of the travel.
+    SegmentationOptions windows = segmentation;
+    windows.max_distance_m =
+        terms->total_distance_m / double(segmentation.rest_free_windows);
+    *terms = Terms();
+    return BuildTerms(dataset, windows, alignment, terms, error);
+  }
   return true;
 }
 
@@ -199,7 +238,7 @@ int NumErrorParameters(const Terms& terms) {
 
 int NumEstimatedParameters(const Terms& terms) {
   return NumErrorParameters(terms) +
-         (terms.estimate_marker_offset ? kNumMarkerOffsetParams : 0);
+         (terms.estimate_sensor_mount ? kNumMarkerOffsetParams : 0);
 }
 
 int NumResiduals(const Terms& terms) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "odocal/dataset.h"
+#include "odocal/refine/ground_truth_alignment.h"
 #include "odocal/refine/segment_predictions.h"
 #include "odocal/refinement.h"
 #include "odocal/types.h"
@@ -32,6 +33,9 @@ struct EndTerm {
 struct SegmentTerm {
   int log = 0;
   Pose2 measured_T_b0_b1;
+  // Starts at the ground-truth sample where the previous segment ended (the
+  // same run): the two share that sample's measurement noise.
+  bool continues_previous = false;
 };
 
 struct Terms {
@@ -41,8 +45,8 @@ struct Terms {
   bool estimate_scale = false;
   // The segments are compared through the marker offset block T_b_m
   // (residuals/marker_offset_residual.h); never with end terms alone.
-  bool estimate_marker_offset = false;
-  MarkerOffsetBox marker_box;  // Its bounds (RefinementOptions::marker_box).
+  bool estimate_sensor_mount = false;
+  SensorMountBox mount_box;  // Its bounds (RefinementOptions::mount_box).
   int num_cw = 0;
   int num_ccw = 0;
   double total_turn_rad = 0.0;    // Ground truth, over all segments.
@@ -53,11 +57,15 @@ struct Terms {
 Pose2 RelativePose(const Pose2& T_a_b0, const Pose2& T_a_b1);
 
 // The end terms of the runs with a measured end and the segment terms of the
-// trajectories with ground truth. Returns false and fills 'error' (may be
-// null) for invalid input: a run without counts, too short or unsorted logs,
-// no usable run at all.
+// trajectories with ground truth, the latter through 'alignment': a segment
+// measures the base motion BaseMotionFromSensorMotion(alignment.T_b_s, the
+// truth's motion), its counts taken between the truth's stamps minus
+// alignment.clock_offset_s, inside the wheel log only. Returns false and
+// fills 'error' (may be null) for invalid input: a run without counts, too
+// short or unsorted logs, no usable run at all.
 bool BuildTerms(const Dataset& dataset,
                 const SegmentationOptions& segmentation,
+                const GroundTruthAlignment& alignment,
                 Terms* terms,
                 std::string* error);
 
@@ -68,7 +76,7 @@ std::string StructuralDeficiency(const Dataset& dataset, const Terms& terms);
 // Estimated error parameters (E_b, E_d[, E_s]): 2 or 3.
 int NumErrorParameters(const Terms& terms);
 // All estimated parameters: the error parameters and, with
-// estimate_marker_offset, the 3 of the marker offset.
+// estimate_sensor_mount, the 3 of the marker offset.
 int NumEstimatedParameters(const Terms& terms);
 
 // Residual rows: end terms x, y[, yaw], then segments x, y, yaw.

@@ -1,0 +1,247 @@
+#include "odocal/refine/aligned_solve.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "Eigen/Core"
+#include "odocal/core/normalize_angle.h"
+#include "odocal/refine/covariance.h"
+#include "odocal/refine/ground_truth_alignment.h"
+#include "odocal/refine/residuals/marker_offset_residual.h"
+#include "odocal/refine/solve_cascade.h"
+#include "odocal/refine/terms.h"
+
+namespace odocal::internal {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+// The profile search spans the coarse offset +- this: the coarse peak is
+// interpolated on a 20 ms grid, and its error is a fraction of that.
+constexpr double kClockBracket_s = 0.06;
+// Golden-section steps: the bracket shrinks by 0.618 a step, to 10 us.
+constexpr int kGoldenSteps = 18;
+// The step of the profile's second difference (its curvature gives the std).
+constexpr double kCurvatureStep_s = 0.005;
+// The profile determines the offset when its std is below this fraction of
+// the bracket: a flatter profile means the fit hardly depends on it.
+constexpr double kMaxClockStdOfBracket = 1.0 / 3.0;
+
+std::string MountText(const Pose2& T_b_s) {
+  char buffer[160];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "x %.4g m, y %.4g m, yaw %.4g deg",
+                T_b_s.x_m,
+                T_b_s.y_m,
+                kDegPerRad * T_b_s.yaw_rad);
+  return buffer;
+}
+
+bool WithinBox(const Pose2& T_b_s, const SensorMountBox& box) {
+  return std::abs(T_b_s.x_m) <= box.max_lever_arm_m &&
+         std::abs(T_b_s.y_m) <= box.max_lever_arm_m &&
+         std::abs(T_b_s.yaw_rad) <= box.max_yaw_rad;
+}
+
+// out->sensor_mount holds the NLS correction D of the start S_c: the mount
+// is S = D * S_c, and its covariance J cov(D) J^T with J = dS/dD.
+void ComposeMount(const Pose2& start, RefinementResult* out) {
+  const Pose2 correction = out->sensor_mount;
+  out->sensor_mount = ComposePoses(correction, start);
+  const double c = std::cos(correction.yaw_rad);
+  const double s = std::sin(correction.yaw_rad);
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity();
+  jacobian(0, 2) = -s * start.x_m - c * start.y_m;
+  jacobian(1, 2) = c * start.x_m - s * start.y_m;
+  out->sensor_mount_covariance =
+      jacobian * out->sensor_mount_covariance * jacobian.transpose();
+  out->sensor_mount_cross_covariance =
+      out->sensor_mount_cross_covariance * jacobian.transpose();
+  const Eigen::MatrixXd& cov = out->sensor_mount_covariance;
+  out->sensor_mount_std = {std::sqrt(cov(kLeverArmX, kLeverArmX)),
+                           std::sqrt(cov(kLeverArmY, kLeverArmY)),
+                           std::sqrt(cov(kMarkerYaw, kMarkerYaw))};
+}
+
+// One solve through 'alignment'; 'estimate_mount' frees the correction.
+bool SolveThrough(const Dataset& dataset,
+                  const RefinementOptions& options,
+                  const ErrorParams& start,
+                  const GroundTruthAlignment& alignment,
+                  bool estimate_mount,
+                  RefinementResult* out,
+                  std::string* error) {
+  Terms terms;
+  if (!BuildTerms(dataset, options.segmentation, alignment, &terms, error)) {
+    return false;
+  }
+  terms.mount_box = options.mount_box;
+  terms.estimate_sensor_mount = estimate_mount && !terms.segments.empty();
+  SolveWithScaleRule(dataset, options, start, &terms, out);
+  return true;
+}
+
+// -2 log of the segments' profile likelihood, up to a constant, with the
+// noise re-estimated: sum over the groups of rows_g log(std_g^2).
+double ProfileObjective(const RefinementResult& fit) {
+  const double segments = fit.num_residuals / 3.0;
+  const double p = fit.segment_position_std_m, y = fit.segment_yaw_std_rad;
+  if (!(p > 0.0) || !(y > 0.0)) return std::nan("");
+  return 2.0 * segments * std::log(p * p) + segments * std::log(y * y);
+}
+
+}  // namespace
+
+bool HasTrajectories(const Dataset& dataset) {
+  if (dataset.type != ExperimentType::kTrajectories) return false;
+  for (const DatasetRun& run : dataset.runs) {
+    if (run.ground_truth.size() >= 2) return true;
+  }
+  return false;
+}
+
+bool SolveAligned(const Dataset& dataset,
+                  const RefinementOptions& options,
+                  const ErrorParams& start,
+                  double clock_offset_s,
+                  RefinementResult* out,
+                  std::string* error) {
+  GroundTruthAlignment alignment;
+  alignment.clock_offset_s = clock_offset_s;
+  const GroundTruthSensor& sensor = dataset.ground_truth_sensor;
+  std::string reason;
+  bool estimate = false;
+  if (!HasTrajectories(dataset)) {
+    // End poses are measured in the run frame: no mount.
+  } else if (sensor.mount_fixed) {
+    alignment.T_b_s = sensor.mount;
+    reason = "fixed by the dataset (" + MountText(sensor.mount) + ")";
+  } else if (!options.estimate_sensor_mount) {
+    reason = "not estimated (estimate_sensor_mount = false): the identity";
+  } else {
+    MountStart mount;
+    if (ClosedFormMount(dataset, clock_offset_s, &mount, &reason)) {
+      alignment.T_b_s = mount.T_b_s;
+      estimate = true;
+    } else {
+      reason += "; held at the identity";
+    }
+  }
+  if (!SolveThrough(
+          dataset, options, start, alignment, estimate, out, error)) {
+    return false;
+  }
+  if (estimate) {
+    const int num_errors = out->estimated_scale ? 3 : 2;
+    const std::string why = MarkerOffsetNotSeparable(
+        *out, num_errors, options.mount_box, options.weak_correlation);
+    if (why.empty()) {
+      out->sensor_mount_estimated = true;
+      ComposeMount(alignment.T_b_s, out);
+      return true;
+    }
+    // Held: at the identity where the closed form is within the box of it
+    // (as good as the data can tell), else at the closed form, unusable.
+    const Pose2 closed_form = alignment.T_b_s;
+    const bool near_identity = WithinBox(closed_form, options.mount_box);
+    if (near_identity) alignment.T_b_s = Pose2();
+    if (!SolveThrough(
+            dataset, options, start, alignment, false, out, error)) {
+      return false;
+    }
+    reason = why + " (closed form: " + MountText(closed_form) + "); held at " +
+             (near_identity ? "the identity" : "the closed form");
+    if (!near_identity && out->usable) {
+      out->usable = false;
+      out->reason =
+          "the ground truth's sensor mount is needed (closed form: " +
+          MountText(closed_form) + ") but these drives do not determine it: " +
+          why;
+    }
+  }
+  out->sensor_mount_estimated = false;
+  out->sensor_mount = alignment.T_b_s;
+  out->sensor_mount_std = Pose2{};
+  out->sensor_mount_covariance.resize(0, 0);
+  out->sensor_mount_cross_covariance.resize(0, 0);
+  out->sensor_mount_reason = reason;
+  return true;
+}
+
+bool RefineClockOffset(const Dataset& dataset,
+                       const RefinementOptions& options,
+                       const ErrorParams& start,
+                       double coarse_s,
+                       RefinementResult* out,
+                       std::string* error) {
+  // The profile's solves start from the coarse offset's answer, locally.
+  RefinementResult at_coarse;
+  if (!SolveAligned(dataset, options, start, coarse_s, &at_coarse, error)) {
+    return false;
+  }
+  RefinementOptions local = options;
+  local.start_strategy = StartStrategy::kGiven;
+  const ErrorParams from{at_coarse.e_b, at_coarse.e_d, at_coarse.e_s};
+  bool failed = false;
+  const auto objective = [&](double offset_s) {
+    RefinementResult fit;
+    if (!SolveAligned(dataset, local, from, offset_s, &fit, error)) {
+      failed = true;
+      return std::nan("");
+    }
+    return ProfileObjective(fit);
+  };
+  constexpr double kGolden = 0.6180339887498949;
+  double a = coarse_s - kClockBracket_s, b = coarse_s + kClockBracket_s;
+  double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
+  double f1 = objective(x1), f2 = objective(x2);
+  for (int step = 0; step < kGoldenSteps && !failed; ++step) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = b - kGolden * (b - a);
+      f1 = objective(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = a + kGolden * (b - a);
+      f2 = objective(x2);
+    }
+  }
+  if (failed) return false;
+  const double best_s = f1 < f2 ? x1 : x2;
+  const double h = kCurvatureStep_s;
+  const double curvature =
+      (objective(best_s + h) - 2.0 * objective(best_s) + objective(best_s - h)) /
+      (h * h);
+  if (failed) return false;
+  const double std_s =
+      curvature > 0.0 ? std::sqrt(2.0 / curvature) : std::nan("");
+  const bool determined = std::isfinite(std_s) &&
+                          std_s < kMaxClockStdOfBracket * kClockBracket_s &&
+                          std::abs(best_s - coarse_s) < 0.99 * kClockBracket_s;
+  const double offset_s = determined ? best_s : coarse_s;
+  if (!SolveAligned(dataset, options, start, offset_s, out, error)) {
+    return false;
+  }
+  out->clock_offset_s = offset_s;
+  if (determined) {
+    // -log L = objective / 2: var = 1 / (curvature / 2).
+    out->clock_offset_estimated = true;
+    out->clock_offset_s_std = std_s;
+    return true;
+  }
+  // The yaw rates show the offset, the fit hardly depends on it within the
+  // bracket: the coarse value stands, without a std.
+  char buffer[240];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "the fit hardly depends on the clock offset near the yaw "
+                "rates' %.4g s (profile std %.3g s): held there, no std",
+                coarse_s,
+                std_s);
+  out->clock_offset_reason = buffer;
+  return true;
+}
+
+}  // namespace odocal::internal

@@ -1,0 +1,291 @@
+#include "odocal/refine/ground_truth_alignment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "Eigen/Dense"
+#include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/core/normalize_angle.h"
+#include "odocal/refine/residuals/marker_offset_residual.h"
+
+namespace odocal::internal {
+namespace {
+
+// A window of the closed-form mount ends once the truth travelled this far or
+// turned this much: short enough that the nominal odometry's heading error
+// (about the E_b error times the window's turn) stays small, long enough
+// that the motion-capture noise does not dominate the direction.
+constexpr double kMountWindow_m = 0.2;
+constexpr double kMountWindow_rad = 0.2;
+// The yaw needs this much squared translation over all windows (m^2).
+constexpr double kMinMountTranslation_m2 = 0.01;
+// The lever arm needs this much information from rotation (Schur complement
+// of the lever-arm block, dimensionless: sum of |I - R(yaw)|^2 / 2 ~ sum of
+// yaw^2 over the windows): four windows turning 0.2 rad each.
+constexpr double kMinLeverArmInformation = 0.16;
+
+// The clock grid, the half window of its yaw rates (a central difference
+// over +-0.1 s: motion-capture yaw noise over one 20 ms step would swamp
+// the rate), and the least normalised correlation that shows a peak.
+constexpr double kClockGrid_s = 0.02;
+constexpr int kRateHalfWindow = 5;
+constexpr double kMinClockCorrelation = 0.5;
+
+// The nominal odometry pose of 'log' at each of the increasing times 'at_s'
+// (the run frame; before the first sample: the origin, past the last: the
+// last pose), the counts interpolated linearly inside a sample. One pass.
+std::vector<Pose2> NominalPosesAt(const std::vector<EncoderSample>& log,
+                                  const WheelScales<double>& scales,
+                                  const std::vector<double>& at_s) {
+  std::vector<Pose2> poses;
+  poses.reserve(at_s.size());
+  ArcState<double> state = MakeArcState(Pose2T<double>());
+  size_t i = 0;  // state is the pose at log[i].
+  for (double t_s : at_s) {
+    while (i + 1 < log.size() && log[i + 1].t_s <= t_s) {
+      StepArcState(scales.left_m_per_count *
+                       double(log[i + 1].left_ticks - log[i].left_ticks),
+                   scales.right_m_per_count *
+                       double(log[i + 1].right_ticks - log[i].right_ticks),
+                   scales.wheelbase_m,
+                   &state);
+      ++i;
+    }
+    ArcState<double> at = state;
+    if (i + 1 < log.size() && t_s > log[i].t_s) {
+      const double f = (t_s - log[i].t_s) / (log[i + 1].t_s - log[i].t_s);
+      StepArcState(
+          f * scales.left_m_per_count *
+              double(log[i + 1].left_ticks - log[i].left_ticks),
+          f * scales.right_m_per_count *
+              double(log[i + 1].right_ticks - log[i].right_ticks),
+          scales.wheelbase_m,
+          &at);
+    }
+    poses.push_back({at.pose.x_m, at.pose.y_m, at.pose.yaw_rad});
+  }
+  return poses;
+}
+
+bool UsableRun(const Dataset& dataset, const DatasetRun& run) {
+  return dataset.type == ExperimentType::kTrajectories &&
+         run.ground_truth.size() >= 2 && run.encoders.size() >= 2;
+}
+
+// Pose2 relative motion T_a_b0^-1 T_a_b1.
+Pose2 Between(const Pose2& T_a_b0, const Pose2& T_a_b1) {
+  return ComposePoses(InversePose(T_a_b0), T_a_b1);
+}
+
+// Samples of the unwrapped heading of a run's truth and of its nominal
+// odometry on a common grid t = k * kClockGrid_s, as yaw rates.
+struct YawRates {
+  long first_k = 0;  // Grid index of rates[0].
+  std::vector<double> rates;
+};
+
+YawRates GridRates(const std::vector<double>& times_s,
+                   const std::vector<double>& yaws_rad) {
+  YawRates out;
+  if (times_s.size() < 2) return out;
+  out.first_k = long(std::ceil(times_s.front() / kClockGrid_s));
+  const long last_k = long(std::floor(times_s.back() / kClockGrid_s));
+  std::vector<double> yaw;
+  size_t i = 0;
+  for (long k = out.first_k; k <= last_k; ++k) {
+    const double t_s = k * kClockGrid_s;
+    while (i + 2 < times_s.size() && times_s[i + 1] <= t_s) ++i;
+    const double span_s = times_s[i + 1] - times_s[i];
+    const double f = span_s > 0.0 ? (t_s - times_s[i]) / span_s : 0.0;
+    yaw.push_back(yaws_rad[i] + f * (yaws_rad[i + 1] - yaws_rad[i]));
+  }
+  const size_t w = kRateHalfWindow;
+  out.first_k += long(w);
+  for (size_t k = w; k + w < yaw.size(); ++k) {
+    out.rates.push_back((yaw[k + w] - yaw[k - w]) / (2.0 * w * kClockGrid_s));
+  }
+  // Centred: a constant turn rate (a circle) shows no shift.
+  double mean = 0.0;
+  for (double r : out.rates) mean += r;
+  if (!out.rates.empty()) mean /= double(out.rates.size());
+  for (double& r : out.rates) r -= mean;
+  return out;
+}
+
+}  // namespace
+
+Pose2 ComposePoses(const Pose2& T_a_b, const Pose2& T_b_c) {
+  const double c = std::cos(T_a_b.yaw_rad), s = std::sin(T_a_b.yaw_rad);
+  return {T_a_b.x_m + c * T_b_c.x_m - s * T_b_c.y_m,
+          T_a_b.y_m + s * T_b_c.x_m + c * T_b_c.y_m,
+          NormalizeAngle(T_a_b.yaw_rad + T_b_c.yaw_rad)};
+}
+
+Pose2 InversePose(const Pose2& T_a_b) {
+  const double c = std::cos(T_a_b.yaw_rad), s = std::sin(T_a_b.yaw_rad);
+  return {-c * T_a_b.x_m - s * T_a_b.y_m,
+          s * T_a_b.x_m - c * T_a_b.y_m,
+          NormalizeAngle(-T_a_b.yaw_rad)};
+}
+
+Pose2 BaseMotionFromSensorMotion(const Pose2& T_b_s, const Pose2& T_s0_s1) {
+  const double block[kNumMarkerOffsetParams] = {
+      T_b_s.x_m, T_b_s.y_m, T_b_s.yaw_rad};
+  const Pose2T<double> base = BaseMotionFromMarkerMotion(T_s0_s1, block);
+  return {base.x_m, base.y_m, base.yaw_rad};
+}
+
+bool ClosedFormMount(const Dataset& dataset,
+                     double clock_offset_s,
+                     MountStart* start,
+                     std::string* reason) {
+  const WheelScales<double> scales = WheelScalesOf<double>(dataset.robot);
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+  start->num_windows = 0;
+  for (const DatasetRun& run : dataset.runs) {
+    if (!UsableRun(dataset, run)) continue;
+    const auto& gt = run.ground_truth;
+    std::vector<double> wheel_times_s;
+    wheel_times_s.reserve(gt.size());
+    for (const TrajectorySample& sample : gt) {
+      wheel_times_s.push_back(sample.t_s - clock_offset_s);
+    }
+    const std::vector<Pose2> odometry =
+        NominalPosesAt(run.encoders, scales, wheel_times_s);
+    size_t first = 0;
+    double travelled_m = 0.0, turned_rad = 0.0;
+    for (size_t i = 1; i < gt.size(); ++i) {
+      travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
+                                gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+      turned_rad += std::abs(
+          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+      if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
+        continue;
+      }
+      // Outside the wheel log the odometry is extrapolated as a rest.
+      if (wheel_times_s[first] >= run.encoders.front().t_s &&
+          wheel_times_s[i] <= run.encoders.back().t_s) {
+        const Pose2 m = Between(gt[first].T_o_b, gt[i].T_o_b);
+        const Pose2 o = Between(odometry[first], odometry[i]);
+        const double c = std::cos(m.yaw_rad), s = std::sin(m.yaw_rad);
+        Eigen::Matrix<double, 2, 4> a;
+        a << m.x_m, -m.y_m, 1.0 - c, s, m.y_m, m.x_m, -s, 1.0 - c;
+        normal += a.transpose() * a;
+        rhs += a.transpose() * Eigen::Vector2d(o.x_m, o.y_m);
+        ++start->num_windows;
+      }
+      first = i;
+      travelled_m = turned_rad = 0.0;
+    }
+  }
+  // normal(0, 0) = normal(1, 1) = the windows' summed squared translation.
+  if (!(normal(0, 0) >= kMinMountTranslation_m2)) {
+    char buffer[200];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "the ground truth moves too little to align its frame "
+                  "with the wheels (%d windows, %.3g m^2 of translation)",
+                  start->num_windows,
+                  normal(0, 0));
+    *reason = buffer;
+    return false;
+  }
+  const Eigen::Matrix2d lever = normal.bottomRightCorner<2, 2>() -
+                                normal.bottomLeftCorner<2, 2>() *
+                                    normal.topLeftCorner<2, 2>().inverse() *
+                                    normal.topRightCorner<2, 2>();
+  const double lever_information =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(lever).eigenvalues()(0);
+  start->lever_arm_observed = lever_information >= kMinLeverArmInformation;
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();
+  if (start->lever_arm_observed) {
+    u = normal.ldlt().solve(rhs);
+  } else {
+    u.head<2>() = normal.topLeftCorner<2, 2>().ldlt().solve(rhs.head<2>());
+  }
+  start->T_b_s = {u(2), u(3), std::atan2(u(1), u(0))};
+  return true;
+}
+
+bool CoarseClockOffset(const Dataset& dataset,
+                       double max_abs_s,
+                       ClockStart* start,
+                       std::string* reason) {
+  const WheelScales<double> scales = WheelScalesOf<double>(dataset.robot);
+  const long max_lag = long(std::floor(max_abs_s / kClockGrid_s));
+  // Per lag: sum of products and of both squares over the overlaps.
+  std::vector<double> products(2 * max_lag + 1, 0.0);
+  std::vector<double> wheel_squares(products.size(), 0.0);
+  std::vector<double> truth_squares(products.size(), 0.0);
+  for (const DatasetRun& run : dataset.runs) {
+    if (!UsableRun(dataset, run)) continue;
+    std::vector<double> truth_t_s, truth_yaw_rad, wheel_t_s, wheel_yaw_rad;
+    double unwrapped = run.ground_truth.front().T_o_b.yaw_rad;
+    for (size_t i = 0; i < run.ground_truth.size(); ++i) {
+      const TrajectorySample& sample = run.ground_truth[i];
+      if (i > 0) {
+        unwrapped += NormalizeAngle(sample.T_o_b.yaw_rad -
+                                    run.ground_truth[i - 1].T_o_b.yaw_rad);
+      }
+      truth_t_s.push_back(sample.t_s);
+      truth_yaw_rad.push_back(unwrapped);
+    }
+    for (const EncoderSample& sample : run.encoders) {
+      wheel_t_s.push_back(sample.t_s);
+    }
+    for (const Pose2& pose : NominalPosesAt(run.encoders, scales, wheel_t_s)) {
+      wheel_yaw_rad.push_back(pose.yaw_rad);
+    }
+    const YawRates truth = GridRates(truth_t_s, truth_yaw_rad);
+    const YawRates wheel = GridRates(wheel_t_s, wheel_yaw_rad);
+    for (long lag = -max_lag; lag <= max_lag; ++lag) {
+      double p = 0.0, w2 = 0.0, t2 = 0.0;
+      for (size_t k = 0; k < wheel.rates.size(); ++k) {
+        const long j = wheel.first_k + long(k) + lag - truth.first_k;
+        if (j < 0 || j >= long(truth.rates.size())) continue;
+        p += wheel.rates[k] * truth.rates[j];
+        w2 += wheel.rates[k] * wheel.rates[k];
+        t2 += truth.rates[j] * truth.rates[j];
+      }
+      products[lag + max_lag] += p;
+      wheel_squares[lag + max_lag] += w2;
+      truth_squares[lag + max_lag] += t2;
+    }
+  }
+  std::vector<double> correlation(products.size(), 0.0);
+  size_t best = 0;
+  for (size_t i = 0; i < products.size(); ++i) {
+    const double norm = std::sqrt(wheel_squares[i] * truth_squares[i]);
+    correlation[i] = norm > 0.0 ? products[i] / norm : 0.0;
+    if (correlation[i] > correlation[best]) best = i;
+  }
+  start->peak_correlation = correlation[best];
+  if (!(correlation[best] >= kMinClockCorrelation)) {
+    char buffer[200];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "the yaw rates of the wheels and the ground truth do not "
+                  "correlate within +-%.3g s (peak %.3g < %.3g): the clock "
+                  "offset is not observable",
+                  max_abs_s,
+                  correlation[best],
+                  kMinClockCorrelation);
+    *reason = buffer;
+    return false;
+  }
+  double shift = 0.0;
+  if (best > 0 && best + 1 < correlation.size()) {
+    const double a = correlation[best - 1], b = correlation[best],
+                 c = correlation[best + 1];
+    const double curvature = a - 2.0 * b + c;
+    if (curvature < 0.0) shift = 0.5 * (a - c) / curvature;
+  }
+  start->clock_offset_s =
+      (double(long(best) - max_lag) + shift) * kClockGrid_s;
+  return true;
+}
+
+}  // namespace odocal::internal
