@@ -35,8 +35,9 @@ const CommandSpec kSpec = {
     "with the calibration (E_b, E_d, E_s of one estimate of a calibrate "
     "--json result, applied to each dataset's nominal robot) and prints, per "
     "dataset, the mean and max final position error over its runs before "
-    "(nominal) and after. A DATASET may be a ROS bag read with --config "
-    "(docs/ros.md).",
+    "(nominal) and after. The estimate's sensor_mount and clock_offset_s "
+    "align the ground truth where a DATASET does not fix its own. A DATASET "
+    "may be a ROS bag read with --config (docs/ros.md).",
     {"method", "config"},
     {}};
 
@@ -65,10 +66,46 @@ bool ReadRatio(const nlohmann::json& estimate,
   return true;
 }
 
+// The estimate's ground-truth alignment: its sensor_mount {x_m, y_m,
+// yaw_rad} (absent or null: the identity) and clock_offset_s (absent: 0).
+bool ReadAlignment(const nlohmann::json& estimate,
+                   const std::string& prefix,
+                   GroundTruthSensor* alignment,
+                   std::string* error) {
+  const auto finite = [](const nlohmann::json& value) {
+    return value.is_number() && std::isfinite(value.get<double>());
+  };
+  const auto mount = estimate.find("sensor_mount");
+  if (mount != estimate.end() && !mount->is_null()) {
+    double* fields[3] = {&alignment->mount.x_m,
+                         &alignment->mount.y_m,
+                         &alignment->mount.yaw_rad};
+    const char* names[3] = {"x_m", "y_m", "yaw_rad"};
+    for (int i = 0; i < 3; ++i) {
+      const auto it = mount->is_object() ? mount->find(names[i]) : mount->end();
+      if (it == mount->end() || !finite(*it)) {
+        return Fail(
+            prefix + "sensor_mount." + names[i] + ": expected a finite number",
+            error);
+      }
+      *fields[i] = it->get<double>();
+    }
+  }
+  const auto clock = estimate.find("clock_offset_s");
+  if (clock != estimate.end()) {
+    if (!finite(*clock)) {
+      return Fail(prefix + "clock_offset_s: expected a finite number", error);
+    }
+    alignment->clock_offset_s = clock->get<double>();
+  }
+  return true;
+}
+
 // Reads the chosen estimate of an odocal-result/1 file.
 bool ReadCalibration(const std::string& path,
                      std::string* method,
                      ErrorParams* errors,
+                     GroundTruthSensor* alignment,
                      std::string* error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Fail(path + ": cannot be read", error);
@@ -105,7 +142,8 @@ bool ReadCalibration(const std::string& path,
   const std::string prefix = path + ": estimates." + *method + ".";
   return ReadRatio(*estimate, prefix, "E_b", false, &errors->e_b, error) &&
          ReadRatio(*estimate, prefix, "E_d", false, &errors->e_d, error) &&
-         ReadRatio(*estimate, prefix, "E_s", true, &errors->e_s, error);
+         ReadRatio(*estimate, prefix, "E_s", true, &errors->e_s, error) &&
+         ReadAlignment(*estimate, prefix, alignment, error);
 }
 
 std::string Millimetres(double metres) {
@@ -129,7 +167,8 @@ int RunValidate(int argc, char** argv) {
   }
   std::string method = FLAGS_method, error;
   ErrorParams errors;
-  if (!ReadCalibration(positionals[0], &method, &errors, &error)) {
+  GroundTruthSensor alignment;
+  if (!ReadCalibration(positionals[0], &method, &errors, &alignment, &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
@@ -140,7 +179,7 @@ int RunValidate(int argc, char** argv) {
     Dataset dataset;
     DatasetValidation validation;
     if (!inputs.Load(positionals[i], &dataset, nullptr, &error) ||
-        !ValidateCalibration(dataset, errors, &validation, &error)) {
+        !ValidateCalibration(dataset, errors, alignment, &validation, &error)) {
       std::cerr << "odocal: " << error << "\n";
       return kExitInput;
     }

@@ -184,23 +184,37 @@ int Segmentation(const std::string& dir) {
                       : std::to_string(c.turn_rad).substr(0, 4).c_str());
     print_row(label, errors);
   }
-  // The default before the sensor mount and clock were estimated: the
-  // ground truth taken as the base itself, on the wheels' clock.
-  std::vector<double> errors;
-  for (size_t out = 0; out < recordings.size(); ++out) {
-    odocal::RefinementOptions options;
-    options.estimate_sensor_mount = false;
-    options.max_clock_offset_s = 0.0;
-    odocal::RefinementResult result;
-    if (!LeaveOneOut(recordings, out, options, &result)) return 4;
-    errors.push_back(MaxFinalPositionError(recordings[out], result.corrected));
+  // The default before the sensor mount and clock were estimated (the
+  // ground truth taken as the base itself, on the wheels' clock), and each
+  // of the two alone.
+  const struct {
+    const char* label;
+    bool mount;
+    double max_clock_offset_s;
+  } alignments[] = {{"inf, identity, 0 s", false, 0.0},
+                    {"inf, mount, 0 s", true, 0.0},
+                    {"inf, identity, clock", false, 5.0}};
+  for (const auto& a : alignments) {
+    std::vector<double> errors;
+    for (size_t out = 0; out < recordings.size(); ++out) {
+      odocal::RefinementOptions options;
+      options.estimate_sensor_mount = a.mount;
+      options.max_clock_offset_s = a.max_clock_offset_s;
+      odocal::RefinementResult result;
+      if (!LeaveOneOut(recordings, out, options, &result)) return 4;
+      errors.push_back(
+          MaxFinalPositionError(recordings[out], result.corrected));
+    }
+    print_row(a.label, errors);
   }
-  print_row("inf, identity, 0 s", errors);
   return 0;
 }
 
 // Train on each recording alone (rows), evaluate on each (columns).
-int CrossMatrix(const std::string& dir, double distance_m, double turn_rad) {
+int CrossMatrix(const std::string& dir,
+                double distance_m,
+                double turn_rad,
+                int min_segments) {
   const std::vector<odocal::Dataset> recordings = LoadRecordings(dir);
   if (recordings.empty()) return 3;
   std::printf("%-14s", "train \\ test");
@@ -210,6 +224,7 @@ int CrossMatrix(const std::string& dir, double distance_m, double turn_rad) {
     odocal::RefinementOptions options;
     options.segmentation.max_distance_m = distance_m;
     options.segmentation.max_turn_rad = turn_rad;
+    options.segmentation.min_segments = min_segments;
     odocal::RefinementResult result;
     std::string error;
     if (!odocal::RefineCalibration(
@@ -385,8 +400,12 @@ int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "transfer") {
     return Transfer(argv[2], std::stod(argv[3]));
   }
-  if (argc == 5 && std::string(argv[1]) == "cross") {
-    return CrossMatrix(argv[2], std::stod(argv[3]), std::stod(argv[4]));
+  if ((argc == 5 || argc == 6) && std::string(argv[1]) == "cross") {
+    return CrossMatrix(argv[2],
+                       std::stod(argv[3]),
+                       std::stod(argv[4]),
+                       argc == 6 ? std::stoi(argv[5])
+                                 : odocal::SegmentationOptions().min_segments);
   }
   std::fprintf(stderr, "usage: refinement_study segmentation DATASETS_DIR\n");
   return 2;

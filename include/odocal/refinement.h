@@ -103,7 +103,7 @@ constexpr double kSkidSteerMaxWheelbaseRatio = 2.5;
 struct SegmentationOptions {
   double max_distance_m = std::numeric_limits<double>::infinity();
   double max_turn_rad = std::numeric_limits<double>::infinity();
-  int min_segments = 8;
+  int min_segments = 4;
   int rest_free_windows = 64;
 };
 

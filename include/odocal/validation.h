@@ -41,6 +41,19 @@ bool ValidateCalibration(const Dataset& dataset,
                          DatasetValidation* validation,
                          std::string* error);
 
+// The same with the ground-truth alignment the calibration was fitted with
+// (RefinementResult::sensor_mount, clock_offset_s; refinement.h), used where
+// the dataset does not fix its own (Dataset::ground_truth_sensor): a run's
+// measured final position is then that of the base, S * M * S^-1 with M the
+// truth's motion from its first to its last sample inside the wheel log
+// (stamps minus the offset), against the odometry over the same interval.
+// With the identity mount and a zero offset this is the overload above.
+bool ValidateCalibration(const Dataset& dataset,
+                         const ErrorParams& errors,
+                         const GroundTruthSensor& calibration_alignment,
+                         DatasetValidation* validation,
+                         std::string* error);
+
 }  // namespace odocal
 
 #endif  // ODOCAL_VALIDATION_H_

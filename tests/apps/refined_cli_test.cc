@@ -72,10 +72,11 @@ TEST(CalibrateRefined, ReportsTheContractFieldsAndRecoversTheTruth) {
 
 TEST(CalibrateRefined, TrajectoryDatasetsHoldTheScaleWhenNotObservable) {
   // One rest-to-rest segment per circular run: E_s is not observable apart
-  // from E_b (docs/refinement.md), so it is held at 1 and not reported.
+  // from E_b on this recording (|corr| > 0.99 and a std above 0.5 %,
+  // docs/refinement.md), so it is held at 1 and not reported.
   CliResult cli;
   const nlohmann::json json = CalibrateJson(
-      std::string(ODOCAL_DATASETS_DIR) + "/optiodom/circular/250620202104",
+      std::string(ODOCAL_DATASETS_DIR) + "/optiodom/circular/231220200121",
       "",
       &cli);
   ASSERT_EQ(cli.exit_code, 0) << cli.err;

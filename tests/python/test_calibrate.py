@@ -78,16 +78,19 @@ def test_refinement_options_reach_the_solver():
 
 
 def test_estimate_sensor_mount_reaches_the_solver():
-    dataset = odocal.load_dataset(DATASETS / "optiodom" / "circular" /
-                                  "250620202104")
-    refined = odocal.calibrate(dataset, ["refined"],
-                               estimate_sensor_mount=True)
+    # The free recording's windows determine its mount (estimated by
+    # default); estimate_sensor_mount=False holds it at the identity.
+    dataset = odocal.load_dataset(DATASETS / "optiodom" / "free" /
+                                  "020120212354")
+    refined = odocal.calibrate(dataset, ["refined"])
     as_json = refined.to_dict()["estimates"]["refined"]
-    assert as_json["sensor_mount_estimated"] is True
     assert {"x_m", "y_m", "yaw_rad", "yaw_rad_std"} <= set(
         as_json["sensor_mount"])
-    plain = odocal.calibrate(dataset, ["refined"]).to_dict()
-    assert "sensor_mount" not in plain["estimates"]["refined"]
+    held = odocal.calibrate(dataset, ["refined"],
+                            estimate_sensor_mount=False).to_dict()
+    assert held["estimates"]["refined"]["sensor_mount"] is None
+    assert "not estimated" in held["estimates"]["refined"][
+        "sensor_mount_reason"]
 
 
 def test_result_views_match_the_library_outputs(noiseless):

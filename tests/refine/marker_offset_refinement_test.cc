@@ -184,8 +184,7 @@ struct TrialStats {
     const double z[3] = {
         (r.sensor_mount.x_m - truth.x_m) / r.sensor_mount_std.x_m,
         (r.sensor_mount.y_m - truth.y_m) / r.sensor_mount_std.y_m,
-        (r.sensor_mount.yaw_rad - truth.yaw_rad) /
-            r.sensor_mount_std.yaw_rad};
+        (r.sensor_mount.yaw_rad - truth.yaw_rad) / r.sensor_mount_std.yaw_rad};
     for (int i = 0; i < 3; ++i) {
       mean_z[i] += z[i];
       rms_z[i] += z[i] * z[i];
@@ -252,20 +251,18 @@ TEST(RefineMarkerOffset, RecoversAKnownOffsetWithinItsStdAndRemovesTheBias) {
   EXPECT_GT(without.rmse[0], 5.0 * with.rmse[0]);
 }
 
-TEST(RefineMarkerOffset, AZeroOffsetComesBackNearZeroAndCostsLittle) {
+TEST(RefineMarkerOffset, AZeroOffsetIsHeldAtTheIdentityAndCostsNothing) {
   TrialStats with, without;
   RunTrials(SensorMount(), &with, &without);
-  EXPECT_EQ(with.offset_estimated, kTrials);
-  const double n = std::sqrt(double(kTrials));
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_LT(with.rms_z[i], 1.0 + 3.0 / std::sqrt(2.0 * kTrials));
-    EXPECT_LT(std::abs(with.mean_z[i]), 3.0 / n);
-  }
-  // Three more parameters cost E_b 10 % of RMSE here (1.14e-3 against
-  // 1.04e-3, the same 100 seeds) and E_d nothing (4.66e-4 against 4.70e-4):
-  // bounded at 1.15 and 1.05.
-  EXPECT_LT(with.rmse[0], 1.15 * without.rmse[0]);
+  // A true identity mount is kept only when the likelihood ratio against the
+  // identity passes its 99 % quantile: about 1 % of the trials by chance;
+  // at most 5 of 100 (binomial: P(> 5) = 0.06 %).
+  EXPECT_LE(with.offset_estimated, 5);
+  // Held, the answer is the one without the option: the same RMSE within
+  // what the few kept trials can move (5 %).
+  EXPECT_LT(with.rmse[0], 1.05 * without.rmse[0]);
   EXPECT_LT(with.rmse[1], 1.05 * without.rmse[1]);
+  const double n = std::sqrt(double(kTrials));
   for (int i = 0; i < 2; ++i) {
     EXPECT_LT(std::abs(with.mean_error[i]), 3.0 * with.rmse[i] / n);
   }

@@ -607,7 +607,7 @@ TEST(RefineCalibrationTrajectories, RecoversAllThreeErrorsWithoutNoise) {
   EXPECT_EQ(whole.num_residual_blocks, 3);
   EXPECT_TRUE(whole.e_s_observable) << whole.e_s_reason;
   EXPECT_NEAR(whole.e_s, truth.e_s, 1e-6);
-  // The default: fewer than 8 rest-to-rest segments, so the runs are cut
+  // The default: fewer than 4 rest-to-rest segments, so the runs are cut
   // into rest-free windows (1/64 of the travel each).
   RefinementOptions windows;
   windows.max_clock_offset_s = 0.0;

@@ -11,6 +11,7 @@
 
 #include "gtest/gtest.h"
 #include "odocal/dataset.h"
+#include "odocal/refine/ground_truth_alignment.h"
 #include "odocal/refinement.h"
 #include "test_util/sensor_session.h"
 
@@ -20,7 +21,8 @@ namespace {
 const ErrorParams kTruth{1.03, 0.995, 1.01};
 
 // Two recordings of one rest-free figure-8 drive (never at rest inside).
-SensorSession Session(double mount_yaw_rad, double clock_offset_s,
+SensorSession Session(double mount_yaw_rad,
+                      double clock_offset_s,
                       uint64_t seed) {
   SensorSession session;
   session.runs = {FigureEight(3), FigureEight(3)};
@@ -71,15 +73,20 @@ TEST(RefineSensorMount, AnyMountAndClockWithinThreeStdOnRestFreeDrives) {
       SCOPED_TRACE("mount yaw " + std::to_string(yaw) + " rad, clock " +
                    std::to_string(offset) + " s");
       const SensorSession session = Session(yaw, offset, 7);
-      const RefinementResult r =
-          RefineDefault(SimulateSensorSession(session));
+      const RefinementResult r = RefineDefault(SimulateSensorSession(session));
       ASSERT_TRUE(r.usable) << r.reason;
       ASSERT_TRUE(r.estimated_scale) << r.e_s_reason;
       ASSERT_TRUE(r.sensor_mount_estimated) << r.sensor_mount_reason;
-      ASSERT_TRUE(r.clock_offset_estimated) << r.clock_offset_reason;
       const ZScores z = Scores(r, session);
-      for (double score : {z.e_b, z.e_d, z.e_s, z.x, z.y, z.yaw, z.clock}) {
+      for (double score : {z.e_b, z.e_d, z.e_s, z.x, z.y, z.yaw}) {
         EXPECT_LT(std::abs(score), 3.0) << r.BriefReport();
+      }
+      // A true offset of 0 may be held at 0 as not significant: exact.
+      if (offset == 0.0 && !r.clock_offset_estimated) {
+        EXPECT_EQ(r.clock_offset_s, 0.0) << r.clock_offset_reason;
+      } else {
+        ASSERT_TRUE(r.clock_offset_estimated) << r.clock_offset_reason;
+        EXPECT_LT(std::abs(z.clock), 3.0) << r.BriefReport();
       }
     }
   }
@@ -150,10 +157,65 @@ TEST(RefineSensorMount, AMountHeldWrongIsNotTheDefault) {
   const RefinementResult r = RefineDefault(dataset);
   ASSERT_TRUE(r.usable) << r.reason;
   // Held at the identity, E_b is far off (or the fit is refused).
-  EXPECT_TRUE(!wrong.usable || std::abs(wrong.e_b - kTruth.e_b) >
-                                   10.0 * r.e_b_std)
+  EXPECT_TRUE(!wrong.usable ||
+              std::abs(wrong.e_b - kTruth.e_b) > 10.0 * r.e_b_std)
       << wrong.BriefReport();
   EXPECT_LT(std::abs(r.e_b - kTruth.e_b), 3.0 * r.e_b_std);
+}
+
+// A differential drive moves along its arcs' chords; a mecanum base driving
+// sideways does not, and is refused rather than calibrated.
+TEST(RefineSensorMount, RefusesARecordingThatMovesSideways) {
+  SensorSession session = Session(2.5, 0.0, 17);
+  internal::GroundTruthAlignment truth;
+  truth.T_b_s = session.T_b_s;
+  const double diff_drive =
+      internal::SidewaysFraction(SimulateSensorSession(session), truth);
+  EXPECT_LT(diff_drive, 0.05);  // Slip and truth noise only.
+  std::printf("sideways fraction of the figure-8: %.4f\n", diff_drive);
+  // Strafing 0.05 m per 0.02 m forward sample on the straights (20 of each
+  // loop's 160 samples): ~25 % of the travel sideways.
+  session.sideways_m_per_sample = 0.05;
+  const RefinementResult r = RefineDefault(SimulateSensorSession(session));
+  EXPECT_FALSE(r.usable) << r.BriefReport();
+  EXPECT_NE(r.reason.find("sideways"), std::string::npos) << r.reason;
+}
+
+// A two-run recording (issue 26: 6 residuals re-weighted into a
+// position-only fit, sigma_yaw drifting 10 -> 27 mrad): by default its two
+// rest-to-rest runs are cut into rest-free windows, whose noise groups are
+// estimable, and the stds hold over seeds. One segment per run keeps the
+// noise in the fixed ratio instead (too little redundancy per group).
+TEST(RefineNoiseGroups, TwoRunRecordingsDoNotRunAway) {
+  constexpr int kSeeds = 30;
+  double z2_b = 0.0, z2_d = 0.0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    SensorSession session = Session(0.0, 0.0, 200 + seed);
+    session.runs = {
+        {{40, 424, 424}, {60, 300, 548}, {20, 424, 424}, {25, 300, -300}},
+        {{40, 424, 424}, {60, 548, 300}, {20, 424, 424}, {25, -300, 300}}};
+    const Dataset dataset = SimulateSensorSession(session);
+    const RefinementResult r = RefineDefault(dataset);
+    ASSERT_TRUE(r.usable) << r.BriefReport();
+    EXPECT_FALSE(r.segment_noise_ratio_fixed);
+    z2_b += std::pow((r.e_b - kTruth.e_b) / r.e_b_std, 2);
+    z2_d += std::pow((r.e_d - kTruth.e_d) / r.e_d_std, 2);
+    RefinementOptions whole;
+    whole.segmentation.min_segments = 1;
+    RefinementResult rest_to_rest;
+    std::string error;
+    ASSERT_TRUE(RefineCalibration(
+        dataset, whole, ErrorParams(), &rest_to_rest, &error));
+    EXPECT_EQ(rest_to_rest.num_residual_blocks, 2);
+    EXPECT_TRUE(rest_to_rest.segment_noise_ratio_fixed);
+  }
+  const double rms_b = std::sqrt(z2_b / kSeeds),
+               rms_d = std::sqrt(z2_d / kSeeds);
+  std::printf("two runs: z RMS E_b %.3f, E_d %.3f\n", rms_b, rms_d);
+  EXPECT_GE(rms_b, 0.8);
+  EXPECT_LE(rms_b, 1.25);
+  EXPECT_GE(rms_d, 0.8);
+  EXPECT_LE(rms_d, 1.25);
 }
 
 }  // namespace

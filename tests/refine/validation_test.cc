@@ -4,6 +4,7 @@
 #include <string>
 
 #include "gtest/gtest.h"
+#include "test_util/sensor_session.h"
 
 namespace odocal {
 namespace {
@@ -95,6 +96,43 @@ TEST(ValidateCalibration, RejectsBadErrorsAndDatasetsWithoutFinalPositions) {
   EXPECT_FALSE(
       ValidateCalibration(dataset, {1.0, 1.0, 1.0}, &validation, &error));
   EXPECT_NE(error.find("straights"), std::string::npos) << error;
+}
+
+// A calibration fitted through a sensor mount and a clock offset validates
+// through them: noise-free, the true errors leave no final position error,
+// while the same truth read as the base on the wheels' clock leaves metres.
+TEST(ValidateCalibration, AppliesTheCalibrationsMountAndClockOffset) {
+  testing::SensorSession session;
+  session.runs = {testing::FigureEight(2), testing::FigureEight(1)};
+  session.truth = {1.03, 0.995, 1.01};
+  session.T_b_s = {0.1, -0.05, 2.5};
+  session.clock_offset_s = 1.4;
+  const Dataset dataset = testing::SimulateSensorSession(session);
+  GroundTruthSensor fitted;
+  fitted.mount = session.T_b_s;
+  fitted.clock_offset_s = session.clock_offset_s;
+  DatasetValidation aligned, plain;
+  std::string error;
+  ASSERT_TRUE(
+      ValidateCalibration(dataset, session.truth, fitted, &aligned, &error))
+      << error;
+  ASSERT_TRUE(ValidateCalibration(dataset, session.truth, &plain, &error));
+  ASSERT_EQ(aligned.runs.size(), 2u);
+  // Noise-free: the truth's interval inside the log is integrated exactly
+  // (1e-9 m: rounding over ~1000 exact arcs).
+  EXPECT_LT(aligned.calibrated_max_m, 1e-9);
+  EXPECT_GT(aligned.nominal_max_m, 0.01);  // The nominal robot is off.
+  EXPECT_GT(plain.calibrated_max_m, 0.5);
+  // A dataset that fixes its own alignment uses it, not the calibration's.
+  Dataset fixed = dataset;
+  fixed.ground_truth_sensor.mount_fixed = true;
+  fixed.ground_truth_sensor.mount = session.T_b_s;
+  fixed.ground_truth_sensor.clock_offset_fixed = true;
+  fixed.ground_truth_sensor.clock_offset_s = session.clock_offset_s;
+  DatasetValidation own;
+  ASSERT_TRUE(ValidateCalibration(
+      fixed, session.truth, GroundTruthSensor(), &own, &error));
+  EXPECT_LT(own.calibrated_max_m, 1e-9);
 }
 
 }  // namespace

@@ -38,8 +38,12 @@ struct SensorSession {
   double slip_std = 0.0;        // Multiplicative, per wheel sample and wheel.
   double truth_position_std_m = 0.0;
   double truth_yaw_std_rad = 0.0;
-  int truth_per_sample = 5;  // Truth samples per wheel sample.
+  int truth_per_sample = 5;      // Truth samples per wheel sample.
   Pose2 T_w_b0{1.5, -0.7, 0.4};  // The robot's start in the truth's world.
+  // A mecanum base strafing on the straights: there the base also moves
+  // this far sideways (+y of b) per wheel sample, which no differential
+  // drive does (and no mount explains, as it does not happen on the arcs).
+  double sideways_m_per_sample = 0.0;
   uint64_t seed = 1;
 };
 
@@ -69,10 +73,8 @@ inline Dataset SimulateSensorSession(const SensorSession& session) {
   dataset.name = "sensor-session";
   dataset.type = ExperimentType::kTrajectories;
   dataset.robot = PaperRobot();
-  const auto scales = internal::WheelScalesFromErrors(dataset.robot,
-                                                      session.truth.e_b,
-                                                      session.truth.e_d,
-                                                      session.truth.e_s);
+  const auto scales = internal::WheelScalesFromErrors(
+      dataset.robot, session.truth.e_b, session.truth.e_d, session.truth.e_s);
   std::mt19937_64 rng(session.seed);
   std::normal_distribution<double> unit(0.0, 1.0);
   const auto truth_sample = [&](double t_s, const internal::Pose2T<double>& b) {
@@ -105,6 +107,10 @@ inline Dataset SimulateSensorSession(const SensorSession& session) {
         for (int j = 1; j <= n; ++j) {
           internal::StepExactArc(
               left_m / n, right_m / n, scales.wheelbase_m, &T_b0_b);
+          const double side_m =
+              leg.left == leg.right ? session.sideways_m_per_sample / n : 0.0;
+          T_b0_b.x_m -= std::sin(T_b0_b.yaw_rad) * side_m;
+          T_b0_b.y_m += std::cos(T_b0_b.yaw_rad) * side_m;
           run.ground_truth.push_back(
               truth_sample(last.t_s + 0.1 * j / n, T_b0_b));
         }

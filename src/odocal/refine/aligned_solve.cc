@@ -24,6 +24,19 @@ constexpr double kClockBracket_s = 0.06;
 constexpr int kGoldenSteps = 18;
 // The step of the profile's second difference (its curvature gives the std).
 constexpr double kCurvatureStep_s = 0.005;
+// More of the truth's travel sideways than this (in the robot frame, after
+// the mount) and a differential drive cannot explain the recording: with
+// 1 % slip and 1 mm truth noise the simulated figure-8s show 0.2-2 %.
+constexpr double kMaxSidewaysFraction = 0.15;
+
+// The likelihood ratio (the profile objective's drop) that a mount or a
+// clock offset must reach against the identity or 0 to be kept: the 99 %
+// quantiles of chi-square with 3 and 1 degrees of freedom. A nuisance the
+// data do not ask for costs the error parameters variance (the OptiOdom
+// leave-one-recording-out, docs/refinement.md).
+constexpr double kMountLikelihoodRatio = 11.345;
+constexpr double kClockLikelihoodRatio = 6.635;
+
 // The profile determines the offset when its std is below this fraction of
 // the bracket: a flatter profile means the fit hardly depends on it.
 constexpr double kMaxClockStdOfBracket = 1.0 / 3.0;
@@ -92,6 +105,25 @@ double ProfileObjective(const RefinementResult& fit) {
   return 2.0 * segments * std::log(p * p) + segments * std::log(y * y);
 }
 
+// Not usable when the truth moves sideways in the robot frame.
+void RefuseSideways(const Dataset& dataset,
+                    const GroundTruthAlignment& alignment,
+                    RefinementResult* out) {
+  if (!HasTrajectories(dataset) || !out->usable) return;
+  const double fraction = SidewaysFraction(dataset, alignment);
+  if (fraction <= kMaxSidewaysFraction) return;
+  char buffer[240];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "the ground truth moves sideways in the robot frame (%.0f %% "
+                "of its travel, > %.0f %%): a differential drive cannot "
+                "explain it (an omnidirectional or mecanum base?)",
+                100.0 * fraction,
+                100.0 * kMaxSidewaysFraction);
+  out->usable = false;
+  out->reason = buffer;
+}
+
 }  // namespace
 
 bool HasTrajectories(const Dataset& dataset) {
@@ -129,38 +161,67 @@ bool SolveAligned(const Dataset& dataset,
       reason += "; held at the identity";
     }
   }
-  if (!SolveThrough(
-          dataset, options, start, alignment, estimate, out, error)) {
+  if (!SolveThrough(dataset, options, start, alignment, estimate, out, error)) {
     return false;
   }
   if (estimate) {
+    const Pose2 closed_form = alignment.T_b_s;
+    const bool near_identity = WithinBox(closed_form, options.mount_box);
     const int num_errors = out->estimated_scale ? 3 : 2;
-    const std::string why = MarkerOffsetNotSeparable(
+    std::string why = MarkerOffsetNotSeparable(
         *out, num_errors, options.mount_box, options.weak_correlation);
+    RefinementResult at_identity;
+    if (why.empty() && near_identity) {
+      // Estimated only where the data reject the identity.
+      if (!SolveThrough(dataset,
+                        options,
+                        start,
+                        {Pose2(), clock_offset_s},
+                        false,
+                        &at_identity,
+                        error)) {
+        return false;
+      }
+      const double ratio =
+          ProfileObjective(at_identity) - ProfileObjective(*out);
+      if (!(ratio >= kMountLikelihoodRatio)) {
+        char buffer[200];
+        std::snprintf(buffer,
+                      sizeof(buffer),
+                      "the mount is not significant: likelihood ratio %.3g "
+                      "against the identity < %.3g (chi-square, 3 degrees of "
+                      "freedom, 99 %%)",
+                      ratio,
+                      kMountLikelihoodRatio);
+        why = buffer;
+      }
+    }
     if (why.empty()) {
       out->sensor_mount_estimated = true;
       ComposeMount(alignment.T_b_s, out);
+      alignment.T_b_s = out->sensor_mount;
+      RefuseSideways(dataset, alignment, out);
       return true;
     }
     // Held: at the identity where the closed form is within the box of it
     // (as good as the data can tell), else at the closed form, unusable.
-    const Pose2 closed_form = alignment.T_b_s;
-    const bool near_identity = WithinBox(closed_form, options.mount_box);
     if (near_identity) alignment.T_b_s = Pose2();
-    if (!SolveThrough(
-            dataset, options, start, alignment, false, out, error)) {
+    if (at_identity.num_residuals > 0) {
+      *out = std::move(at_identity);
+    } else if (!SolveThrough(
+                   dataset, options, start, alignment, false, out, error)) {
       return false;
     }
     reason = why + " (closed form: " + MountText(closed_form) + "); held at " +
              (near_identity ? "the identity" : "the closed form");
     if (!near_identity && out->usable) {
       out->usable = false;
-      out->reason =
-          "the ground truth's sensor mount is needed (closed form: " +
-          MountText(closed_form) + ") but these drives do not determine it: " +
-          why;
+      out->reason = "the ground truth's sensor mount is needed (closed form: " +
+                    MountText(closed_form) +
+                    ") but these drives do not determine it: " + why;
     }
   }
+  RefuseSideways(dataset, alignment, out);
   out->sensor_mount_estimated = false;
   out->sensor_mount = alignment.T_b_s;
   out->sensor_mount_std = Pose2{};
@@ -211,15 +272,33 @@ bool RefineClockOffset(const Dataset& dataset,
   if (failed) return false;
   const double best_s = f1 < f2 ? x1 : x2;
   const double h = kCurvatureStep_s;
-  const double curvature =
-      (objective(best_s + h) - 2.0 * objective(best_s) + objective(best_s - h)) /
-      (h * h);
+  const double curvature = (objective(best_s + h) - 2.0 * objective(best_s) +
+                            objective(best_s - h)) /
+                           (h * h);
   if (failed) return false;
   const double std_s =
       curvature > 0.0 ? std::sqrt(2.0 / curvature) : std::nan("");
   const bool determined = std::isfinite(std_s) &&
                           std_s < kMaxClockStdOfBracket * kClockBracket_s &&
                           std::abs(best_s - coarse_s) < 0.99 * kClockBracket_s;
+  // Kept only where the data reject the wheels' own clock.
+  const double ratio = objective(0.0) - objective(best_s);
+  if (failed) return false;
+  if (!(ratio >= kClockLikelihoodRatio)) {
+    if (!SolveAligned(dataset, options, start, 0.0, out, error)) return false;
+    char buffer[240];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "the clock offset %.4g s is not significant: likelihood "
+                  "ratio %.3g against 0 < %.3g (chi-square, 1 degree of "
+                  "freedom, 99 %%); held at 0",
+                  best_s,
+                  ratio,
+                  kClockLikelihoodRatio);
+    out->clock_offset_s = 0.0;
+    out->clock_offset_reason = buffer;
+    return true;
+  }
   const double offset_s = determined ? best_s : coarse_s;
   if (!SolveAligned(dataset, options, start, offset_s, out, error)) {
     return false;

@@ -240,8 +240,8 @@ bool SandwichCovariance(RefinementState* state,
   for (int segment = 0; segment < n; ++segment) {
     Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
     for (int row = 3 * segment; row < 3 * segment + 3; ++row) {
-      score += jacobian.row(row).transpose() *
-               (raw[row] / weights.Std(groups[row]));
+      score +=
+          jacobian.row(row).transpose() * (raw[row] / weights.Std(groups[row]));
     }
     meat += score * score.transpose();
     if (terms.segments[segment].continues_previous) {
@@ -314,8 +314,8 @@ void EstimateCovariance(RefinementState* state,
     out->sensor_mount_cross_covariance = covariance.topRightCorner(p, q);
     const Eigen::MatrixXd& c = out->sensor_mount_covariance;
     out->sensor_mount_std = {std::sqrt(c(kLeverArmX, kLeverArmX)),
-                              std::sqrt(c(kLeverArmY, kLeverArmY)),
-                              std::sqrt(c(kMarkerYaw, kMarkerYaw))};
+                             std::sqrt(c(kLeverArmY, kLeverArmY)),
+                             std::sqrt(c(kMarkerYaw, kMarkerYaw))};
   }
   if (!out->usable) return;
   const std::string undetermined =

@@ -56,13 +56,12 @@ std::vector<Pose2> NominalPosesAt(const std::vector<EncoderSample>& log,
     ArcState<double> at = state;
     if (i + 1 < log.size() && t_s > log[i].t_s) {
       const double f = (t_s - log[i].t_s) / (log[i + 1].t_s - log[i].t_s);
-      StepArcState(
-          f * scales.left_m_per_count *
-              double(log[i + 1].left_ticks - log[i].left_ticks),
-          f * scales.right_m_per_count *
-              double(log[i + 1].right_ticks - log[i].right_ticks),
-          scales.wheelbase_m,
-          &at);
+      StepArcState(f * scales.left_m_per_count *
+                       double(log[i + 1].left_ticks - log[i].left_ticks),
+                   f * scales.right_m_per_count *
+                       double(log[i + 1].right_ticks - log[i].right_ticks),
+                   scales.wheelbase_m,
+                   &at);
     }
     poses.push_back({at.pose.x_m, at.pose.y_m, at.pose.yaw_rad});
   }
@@ -210,6 +209,35 @@ bool ClosedFormMount(const Dataset& dataset,
   return true;
 }
 
+double SidewaysFraction(const Dataset& dataset,
+                        const GroundTruthAlignment& alignment) {
+  double sideways_m = 0.0, travel_m = 0.0;
+  for (const DatasetRun& run : dataset.runs) {
+    if (!UsableRun(dataset, run)) continue;
+    const auto& gt = run.ground_truth;
+    size_t first = 0;
+    double travelled_m = 0.0, turned_rad = 0.0;
+    for (size_t i = 1; i < gt.size(); ++i) {
+      travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
+                                gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+      turned_rad += std::abs(
+          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+      if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
+        continue;
+      }
+      const Pose2 base = BaseMotionFromSensorMotion(
+          alignment.T_b_s, Between(gt[first].T_o_b, gt[i].T_o_b));
+      const double half = 0.5 * base.yaw_rad;
+      sideways_m +=
+          std::abs(base.y_m * std::cos(half) - base.x_m * std::sin(half));
+      travel_m += std::hypot(base.x_m, base.y_m);
+      first = i;
+      travelled_m = turned_rad = 0.0;
+    }
+  }
+  return travel_m > 0.0 ? sideways_m / travel_m : 0.0;
+}
+
 bool CoarseClockOffset(const Dataset& dataset,
                        double max_abs_s,
                        ClockStart* start,
@@ -283,8 +311,7 @@ bool CoarseClockOffset(const Dataset& dataset,
     const double curvature = a - 2.0 * b + c;
     if (curvature < 0.0) shift = 0.5 * (a - c) / curvature;
   }
-  start->clock_offset_s =
-      (double(long(best) - max_lag) + shift) * kClockGrid_s;
+  start->clock_offset_s = (double(long(best) - max_lag) + shift) * kClockGrid_s;
   return true;
 }
 

@@ -67,6 +67,16 @@ bool CoarseClockOffset(const Dataset& dataset,
                        ClockStart* start,
                        std::string* reason);
 
+// The fraction of the ground truth's travel that is sideways in the robot
+// frame, over windows as ClosedFormMount's: per window the base motion
+// S * M * S^-1, its component perpendicular to the chord direction
+// yaw_M / 2 (a constant-curvature arc moves along it, whatever E), summed
+// and divided by the summed translation. ~0 for a differential drive up to
+// slip and noise; an omnidirectional or mecanum base driving sideways is
+// not. 0 when nothing moves.
+double SidewaysFraction(const Dataset& dataset,
+                        const GroundTruthAlignment& alignment);
+
 }  // namespace odocal::internal
 
 #endif  // ODOCAL_REFINE_GROUND_TRUTH_ALIGNMENT_H_

@@ -20,6 +20,12 @@ constexpr int kMaxVarianceComponentPasses = 10;
 constexpr double kVarianceComponentTolerance = 1e-3;
 // A group with less redundancy than this cannot estimate its own noise.
 constexpr double kMinGroupRedundancy = 0.5;
+// The two segment groups are estimated apart only when each has at least
+// this much redundancy; below it their stds are held in the fixed ratio.
+// A variance from r degrees of freedom has a relative std of sqrt(2 / r):
+// 71 % at 4, and a 2-run recording (6 residuals) re-weighted on ~1 degree
+// of freedom per group drifts into a position-only fit (issue 26).
+constexpr double kMinSeparateSegmentRedundancy = 4.0;
 
 }  // namespace
 
@@ -111,12 +117,13 @@ bool IterateVarianceComponents(RefinementState* state,
   return true;
 }
 
-// An unknown segment group with too little redundancy of its own.
+// An unknown segment group with too little redundancy of its own to be
+// estimated apart from the other.
 bool SegmentGroupUnderdetermined(const Weights& weights,
                                  const NoiseGroupRedundancy& redundancy) {
   for (int g : {kSegmentPosition, kSegmentYaw}) {
     if (weights.present[g] && !weights.known[g] &&
-        !(redundancy.of_group[g] > kMinGroupRedundancy)) {
+        !(redundancy.of_group[g] >= kMinSeparateSegmentRedundancy)) {
       return true;
     }
   }

@@ -66,8 +66,8 @@ void FillSolution(const RefinementState& state,
       ApplyErrors(state.dataset.robot, {out->e_b, out->e_d, out->e_s});
   if (state.problem->has_marker_offset()) {
     out->sensor_mount = {best.marker_offset[kLeverArmX],
-                          best.marker_offset[kLeverArmY],
-                          best.marker_offset[kMarkerYaw]};
+                         best.marker_offset[kLeverArmY],
+                         best.marker_offset[kMarkerYaw]};
   }
   out->noise_estimated = !state.weights.noise_known;
   // Every present group unknown: the common scale of the weights is free and
@@ -160,8 +160,7 @@ void SolveTerms(const Dataset& dataset,
   std::vector<Minimum> minima(1);
   NoiseGroupRedundancy redundancy;
   std::string reason;
-  if (!SolveWithNoiseGroups(
-          &state, &minima.front(), &redundancy, &reason)) {
+  if (!SolveWithNoiseGroups(&state, &minima.front(), &redundancy, &reason)) {
     NotUsable(reason, "not solved", out);
     return;
   }
@@ -182,21 +181,19 @@ void SolveTerms(const Dataset& dataset,
     SolveFromGridMinima(&state, grid, &minima, &out->num_starts);
   }
 
-  const std::vector<Minimum> distinct =
-      DistinctMinima(std::move(minima));
+  const std::vector<Minimum> distinct = DistinctMinima(std::move(minima));
   const Minimum& best = distinct.front();
   std::copy(best.params, best.params + kNumErrorParams, state.params);
   std::copy(best.marker_offset,
             best.marker_offset + kNumMarkerOffsetParams,
             state.problem->marker_offset());
   FillSolution(state, best, num_estimated, out);
-  out->reason = UsabilityReason(
-      best,
-      options.box,
-      terms.estimate_scale,
-      out->noise_estimated,
-      out->num_residuals - num_estimated,
-      NoRedundancyReason(state.weights, redundancy));
+  out->reason = UsabilityReason(best,
+                                options.box,
+                                terms.estimate_scale,
+                                out->noise_estimated,
+                                out->num_residuals - num_estimated,
+                                NoRedundancyReason(state.weights, redundancy));
   out->usable = out->reason.empty();
   EstimateCovariance(&state, num_parameters, out);
   FindWeakDirection(num_parameters, options.weak_correlation, out);

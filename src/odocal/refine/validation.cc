@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odocal/core/count_increments.h"
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/odometry.h"
+#include "odocal/refine/ground_truth_alignment.h"
+#include "odocal/refine/terms.h"
 #include "odocal/util/fail.h"
 
 namespace odocal {
@@ -17,6 +21,35 @@ double FinalError_m(const RobotParams& robot,
   const Pose2 T_o_b = IntegrateOdometry(robot, counts);
   return std::hypot(T_o_b.x_m - measured_T_o_b.x_m,
                     T_o_b.y_m - measured_T_o_b.y_m);
+}
+
+// The final position error of a trajectory run through 'alignment': the
+// odometry of 'robot' over the truth's first-to-last interval inside the
+// wheel log, against the base motion of the truth over it. False when fewer
+// than two truth samples fall inside the log.
+bool AlignedFinalError_m(const RobotParams& robot,
+                         const std::vector<EncoderSample>& counts,
+                         const std::vector<TrajectorySample>& gt,
+                         const internal::GroundTruthAlignment& alignment,
+                         double* error_m) {
+  const double offset_s = alignment.clock_offset_s;
+  size_t first = gt.size(), last = 0;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    const double t_s = gt[i].t_s - offset_s;
+    if (t_s < counts.front().t_s || t_s > counts.back().t_s) continue;
+    first = std::min(first, i);
+    last = i;
+  }
+  if (first >= last) return false;
+  const Pose2 measured = internal::BaseMotionFromSensorMotion(
+      alignment.T_b_s, internal::RelativePose(gt[first].T_o_b, gt[last].T_o_b));
+  const internal::Pose2T<double> odometry = internal::IntegrateIncrements(
+      internal::IncrementsBetween(
+          counts, gt[first].t_s - offset_s, gt[last].t_s - offset_s),
+      internal::WheelScalesOf<double>(robot));
+  *error_m =
+      std::hypot(odometry.x_m - measured.x_m, odometry.y_m - measured.y_m);
+  return true;
 }
 
 void Summarise(DatasetValidation* out) {
@@ -38,6 +71,24 @@ bool ValidateCalibration(const Dataset& dataset,
                          const ErrorParams& errors,
                          DatasetValidation* validation,
                          std::string* error) {
+  return ValidateCalibration(
+      dataset, errors, GroundTruthSensor(), validation, error);
+}
+
+bool ValidateCalibration(const Dataset& dataset,
+                         const ErrorParams& errors,
+                         const GroundTruthSensor& calibration_alignment,
+                         DatasetValidation* validation,
+                         std::string* error) {
+  const GroundTruthSensor& own = dataset.ground_truth_sensor;
+  internal::GroundTruthAlignment alignment;
+  alignment.T_b_s = own.mount_fixed ? own.mount : calibration_alignment.mount;
+  alignment.clock_offset_s = own.clock_offset_fixed
+                                 ? own.clock_offset_s
+                                 : calibration_alignment.clock_offset_s;
+  const bool aligned =
+      alignment.clock_offset_s != 0.0 || alignment.T_b_s.x_m != 0.0 ||
+      alignment.T_b_s.y_m != 0.0 || alignment.T_b_s.yaw_rad != 0.0;
   for (double value : {errors.e_b, errors.e_d, errors.e_s}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
       return Fail(error, "calibration: E_b, E_d, E_s must be finite and > 0");
@@ -53,11 +104,29 @@ bool ValidateCalibration(const Dataset& dataset,
     const std::vector<EncoderSample>* counts =
         RunCounts(dataset, run, &storage, error);
     if (counts == nullptr) return false;
-    const Pose2& measured =
-        has_trajectory ? run.ground_truth.back().T_o_b : run.end;
-    out.runs.push_back({run.id,
-                        FinalError_m(dataset.robot, *counts, measured),
-                        FinalError_m(calibrated, *counts, measured)});
+    RunValidation validated{run.id, 0.0, 0.0};
+    if (has_trajectory && aligned) {
+      if (!AlignedFinalError_m(dataset.robot,
+                               *counts,
+                               run.ground_truth,
+                               alignment,
+                               &validated.nominal_error_m) ||
+          !AlignedFinalError_m(calibrated,
+                               *counts,
+                               run.ground_truth,
+                               alignment,
+                               &validated.calibrated_error_m)) {
+        continue;  // No truth inside the wheel log at this offset.
+      }
+    } else {
+      const Pose2& measured =
+          has_trajectory ? run.ground_truth.back().T_o_b : run.end;
+      validated.nominal_error_m =
+          FinalError_m(dataset.robot, *counts, measured);
+      validated.calibrated_error_m =
+          FinalError_m(calibrated, *counts, measured);
+    }
+    out.runs.push_back(validated);
   }
   if (out.runs.empty()) {
     return Fail(
