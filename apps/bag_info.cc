@@ -8,6 +8,7 @@
 #include "apps/command_flags.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
+#include "odocal/files.h"
 #include "odocal/ros_import.h"
 
 namespace odocal::apps {
@@ -28,7 +29,7 @@ int RunBagInfo(int argc, char** argv) {
   BagInfo info;
   std::string error;
   if (!DescribeBag(bag, &info, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   std::cout << FormatBagInfo(info);

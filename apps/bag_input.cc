@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/command_flags.h"
+#include "odocal/files.h"
 #include "odocal/refinement.h"
 
 DEFINE_string(config,
@@ -18,7 +19,7 @@ bool InputLoader::Init(const LoadOptions& load) {
   if (!has_config_) return true;
   std::string error;
   if (!LoadImportConfig(FLAGS_config, &config_, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return false;
   }
   return true;

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,26 +83,25 @@ std::string ProgressMessage(const BatchItem& item) {
   return buffer;
 }
 
+// A manifest of a million dataset paths is a few tens of MiB.
+constexpr uint64_t kMaxManifestBytes = uint64_t{256} << 20;
+
 // Reads a manifest: one dataset path per line; blank lines and lines that
 // start with '#' are skipped, surrounding white space is trimmed.
 bool ReadManifest(const std::string& path,
                   std::vector<std::string>* datasets,
                   std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot read: " + std::strerror(errno);
-    return false;
-  }
+  // The one open of user files (odocal/files.h): a FIFO or a device is
+  // refused, not read forever.
+  std::string text;
+  if (!ReadInputFile(path, kMaxManifestBytes, &text, error)) return false;
+  std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
     const size_t begin = line.find_first_not_of(" \t\r");
     if (begin == std::string::npos || line[begin] == '#') continue;
     const size_t end = line.find_last_not_of(" \t\r");
     datasets->push_back(line.substr(begin, end - begin + 1));
-  }
-  if (in.bad()) {
-    *error = path + ": read error: " + std::strerror(errno);
-    return false;
   }
   if (datasets->empty()) {
     *error = path + ": no dataset paths (one per line expected)";
@@ -239,7 +239,7 @@ bool ParseBatchCommand(int argc,
       };
   if (!manifest_path.empty() &&
       !ReadManifest(manifest_path, &datasets, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     *exit_code = kExitInput;
     return false;
   }
@@ -299,7 +299,7 @@ int RunBatch(int argc, char** argv) {
   if (FLAGS_resume &&
       !ReadResumableLines(
           command.jsonl_path, command.datasets, &kept, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   const size_t n = command.datasets.size();
@@ -314,7 +314,7 @@ int RunBatch(int argc, char** argv) {
   size_t failed = 0;
   if (!writer.Open(command.jsonl_path, &error) ||
       !WriteKeptLines(kept, &writer, &failed, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   InstallStopHandlers();
@@ -326,14 +326,14 @@ int RunBatch(int argc, char** argv) {
       command.options,
       [&](const BatchItem& item) {
         for (const std::string& warning : item.warnings) {
-          std::cerr << "odocal: " << item.input << ": warning: " << warning
-                    << "\n";
+          std::cerr << "odocal: " << PrintableText(item.input)
+                    << ": warning: " << PrintableText(warning) << "\n";
         }
         if (!item.ok) ++failed;
         if (progress) {
           std::cerr << "odocal batch: [" << kept.size() + item.index + 1 << "/"
-                    << n << "] " << item.input << ": " << ProgressMessage(item)
-                    << "\n";
+                    << n << "] " << PrintableText(item.input) << ": "
+                    << ProgressMessage(item) << "\n";
         }
         return writer.Append(item.json_line + "\n", &write_error) &&
                (!writer.streams() || std::fflush(stdout) == 0);
@@ -347,7 +347,8 @@ int RunBatch(int argc, char** argv) {
   }
   if (!all_written || !writer.Commit(&error)) {
     writer.Abort();
-    std::cerr << "odocal: " << (write_error.empty() ? error : write_error)
+    std::cerr << "odocal: "
+              << PrintableText(write_error.empty() ? error : write_error)
               << "\n";
     return kExitInput;
   }

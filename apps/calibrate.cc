@@ -208,23 +208,24 @@ int WriteOutputs(const CalibrateCommand& command,
                        &yaml,
                        &warning,
                        &ros_error)) {
-      std::cerr << "odocal: --ros_params: " << ros_error << "\n";
+      std::cerr << "odocal: --ros_params: " << PrintableText(ros_error) << "\n";
       return kExitUsage;
     }
     outputs.push_back({command.ros_params_path, std::move(yaml)});
-    if (!warning.empty()) std::cerr << "odocal: warning: " << warning << "\n";
+    if (!warning.empty())
+      std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   std::string error;
   if (!command.report_path.empty()) {
     std::string svg;
     if (!RenderCalibrationReportSvg(dataset, result, &svg, &error)) {
-      std::cerr << "odocal: --report: " << error << "\n";
+      std::cerr << "odocal: --report: " << PrintableText(error) << "\n";
       return kExitInput;
     }
     outputs.push_back({command.report_path, std::move(svg)});
   }
   if (!WriteFilesAtomically(outputs, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   if (!command.report_path.empty() && command.report_path != "-") {
@@ -259,7 +260,7 @@ int RunCalibrate(int argc, char** argv) {
   ImportReport segmentation;
   std::string error;
   if (!inputs.Load(command.dataset, &dataset, &segmentation, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   if (!segmentation.runs.empty()) {
@@ -268,15 +269,15 @@ int RunCalibrate(int argc, char** argv) {
   std::cerr << "odocal: loaded " << dataset.runs.size() << " runs from "
             << command.dataset << "\n";
   for (const std::string& warning : dataset.warnings) {
-    std::cerr << "odocal: warning: " << warning << "\n";
+    std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   CalibrationResult result;
   const bool calibrated = Calibrate(dataset, command.options, &result, &error);
   for (const std::string& warning : result.warnings) {  // Plausibility.
-    std::cerr << "odocal: warning: " << warning << "\n";
+    std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   if (!calibrated || !result.IsUsable(&error)) {
-    std::cerr << "odocal: estimation failed: " << error << "\n";
+    std::cerr << "odocal: estimation failed: " << PrintableText(error) << "\n";
     return kExitEstimation;
   }
   return WriteOutputs(command, dataset, result);

@@ -172,11 +172,11 @@ int TakeRobotFromDataset(DesignOptions* options) {
   Dataset dataset;
   std::string error;
   if (!LoadDataset(FLAGS_robot, &dataset, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   for (const std::string& warning : dataset.warnings) {
-    std::cerr << "odocal: warning: " << warning << "\n";
+    std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   options->robot = dataset.robot;
   if (!FlagWasSet("speed_mps")) options->speed_mps = dataset.speed_mps;
@@ -247,7 +247,7 @@ int DesignFromFlags(DesignOptions* options) {
   if (!ParseNoiseModel(FLAGS_noise, &options->noise, &error)) {
     // A table file that cannot be read or parsed is bad input (exit 3).
     if (FLAGS_noise.rfind("table:", 0) == 0) {
-      std::cerr << "odocal: " << error << "\n";
+      std::cerr << "odocal: " << PrintableText(error) << "\n";
       return kExitInput;
     }
     return usage_error("--" + error);
@@ -274,7 +274,7 @@ int WriteDesignOutputs(const DesignOptions& options,
   }
   std::string error;
   if (!WriteFilesAtomically(outputs, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   if (FLAGS_json != "-" && FLAGS_report != "-") {
@@ -302,11 +302,11 @@ int RunDesignTrack(int argc, char** argv) {
       });
   bar.Finish();
   if (!ok) {
-    std::cerr << "odocal: design-track: " << error << "\n";
+    std::cerr << "odocal: design-track: " << PrintableText(error) << "\n";
     return kExitEstimation;
   }
   for (const std::string& warning : DesignFailureWarnings(result)) {
-    std::cerr << "odocal: " << warning << "\n";
+    std::cerr << "odocal: " << PrintableText(warning) << "\n";
   }
   if (result.recommended.empty()) {
     // No method succeeded in any trial of any side: nothing to recommend.

@@ -11,6 +11,7 @@
 #include "apps/output_paths.h"
 #include "gflags/gflags.h"
 #include "odocal/dataset.h"
+#include "odocal/files.h"
 #include "odocal/refinement.h"
 #include "odocal/ros_import.h"
 
@@ -79,11 +80,11 @@ int RunImport(int argc, char** argv) {
     return kExitInput;
   }
   if (!inputs.Load(bag, &dataset, &report, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   for (const std::string& warning : dataset.warnings) {
-    std::cerr << "odocal: warning: " << warning << "\n";
+    std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   (FLAGS_dry_run ? std::cout : std::cerr) << FormatImportReport(report);
   if (FLAGS_dry_run) return kExitOk;

@@ -179,11 +179,11 @@ int RunInfo(int argc, char** argv) {
   }
   Dataset dataset;
   if (!LoadDataset(dataset_path, LoadOptionsFromFlags(), &dataset, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   for (const std::string& warning : dataset.warnings) {
-    std::cerr << "odocal: warning: " << warning << "\n";
+    std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
   if (!json_path.empty() &&
       !WriteFileAtomically(
@@ -192,7 +192,7 @@ int RunInfo(int argc, char** argv) {
               2, ' ', false, nlohmann::json::error_handler_t::replace) +
               "\n",
           &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   if (json_path != "-") PrintSummary(dataset, std::cout);

@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "glog/logging.h"
+#include "odocal/files.h"
 #include "odocal/version.h"
 
 namespace {
@@ -73,7 +74,8 @@ int RunGuarded(const Command& command, int argc, char** argv) {
               << ": out of memory (the input or a size flag is too large)\n";
     return odocal::apps::kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "odocal " << command.name << ": internal error: " << e.what()
+    std::cerr << "odocal " << command.name
+              << ": internal error: " << odocal::PrintableText(e.what())
               << "\n";
     return odocal::apps::kExitEstimation;
   } catch (...) {

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <system_error>
 
+#include "odocal/files.h"
+
 namespace odocal::apps {
 namespace {
 
@@ -91,7 +93,7 @@ bool WriteDatasetDirectory(const Dataset& dataset, const std::string& out) {
               << "\n";
     return true;
   }
-  std::cerr << "odocal: " << error << "\n";
+  std::cerr << "odocal: " << PrintableText(error) << "\n";
   return false;
 }
 

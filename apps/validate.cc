@@ -16,6 +16,7 @@
 #include "gflags/gflags.h"
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
+#include "odocal/files.h"
 #include "odocal/validation.h"
 
 DEFINE_string(method,
@@ -27,7 +28,7 @@ namespace odocal::apps {
 namespace {
 
 // The most bytes a calibration JSON may have (a result is a few kB).
-constexpr std::streamsize kMaxCalibrationBytes = 16 << 20;
+constexpr uint64_t kMaxCalibrationBytes = uint64_t{16} << 20;
 
 const CommandSpec kSpec = {
     "validate CALIBRATION.json DATASET... [flags]",
@@ -70,16 +71,14 @@ bool ReadCalibration(const std::string& path,
                      std::string* method,
                      ErrorParams* errors,
                      std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path + ": cannot be read", error);
-  in.seekg(0, std::ios::end);
-  if (in.tellg() > kMaxCalibrationBytes) {
-    return Fail(path + ": larger than 16 MiB, not a calibration", error);
+  // The one open of user files (odocal/files.h): a FIFO or /dev/zero is
+  // refused before a byte is read, a file over 16 MiB from its size.
+  std::string text;
+  std::string read_error;
+  if (!ReadInputFile(path, kMaxCalibrationBytes, &text, &read_error)) {
+    return Fail(read_error, error);
   }
-  in.seekg(0);
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json json = nlohmann::json::parse(text.str(), nullptr, false);
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
   if (json.is_discarded() || !json.is_object()) {
     return Fail(path + ": not a JSON object", error);
   }
@@ -130,7 +129,7 @@ int RunValidate(int argc, char** argv) {
   std::string method = FLAGS_method, error;
   ErrorParams errors;
   if (!ReadCalibration(positionals[0], &method, &errors, &error)) {
-    std::cerr << "odocal: " << error << "\n";
+    std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
   InputLoader inputs;
@@ -141,7 +140,7 @@ int RunValidate(int argc, char** argv) {
     DatasetValidation validation;
     if (!inputs.Load(positionals[i], &dataset, nullptr, &error) ||
         !ValidateCalibration(dataset, errors, &validation, &error)) {
-      std::cerr << "odocal: " << error << "\n";
+      std::cerr << "odocal: " << PrintableText(error) << "\n";
       return kExitInput;
     }
     validations.push_back(std::move(validation));

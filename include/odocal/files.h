@@ -8,6 +8,7 @@
 #ifndef ODOCAL_FILES_H_
 #define ODOCAL_FILES_H_
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -74,6 +75,50 @@ struct FileContent {
 };
 bool WriteFilesAtomically(const std::vector<FileContent>& files,
                           std::string* error);
+
+// Reading a file named by the user (a dataset's files, a bag, metadata.yaml,
+// an import config, a calibration, a batch manifest): the one way odocal
+// opens one. The open is non-blocking (a FIFO without a writer does not
+// block it), then fstat on the descriptor refuses anything but a regular
+// file (a FIFO, a device such as /dev/zero, a socket; a directory unless
+// 'directory_allowed') and a file larger than 'max_bytes', before a byte is
+// read. Errors, one line each: "<path>: cannot open file: no such file",
+// "<path>: cannot open file: Permission denied (the file exists but is not
+// readable)", "<path>: cannot open file: not a regular file (a FIFO)",
+// "<path>: file too large (N bytes; the limit is 16 MiB)".
+struct InputFile {
+  int fd = -1;              // Blocking again, close-on-exec; the caller's.
+  uint64_t size_bytes = 0;  // From fstat.
+  bool is_directory = false;
+};
+bool OpenInputFile(const std::string& path,
+                   uint64_t max_bytes,
+                   bool directory_allowed,
+                   InputFile* file,
+                   std::string* error);
+// OpenInputFile (no directory), then reads the whole file into '*content':
+// also "<path>: file too large (more than 16 MiB)" when it grew past the
+// limit while being read, "<path>: cannot read file: <reason>".
+bool ReadInputFile(const std::string& path,
+                   uint64_t max_bytes,
+                   std::string* content,
+                   std::string* error);
+// "1 GiB", "16 MiB" or "N bytes" (whole GiB and MiB only).
+std::string FormatByteSize(uint64_t bytes);
+
+// The one sanitiser of text from files, used by every printer (the text
+// table, bag-info, the SVG report, the ROS 2 parameter file, and the error
+// lines of the odocal binary): names, topics, joints, storage ids and
+// definitions come from user files and may hold any bytes.
+// 'text' (a dataset name, a run id, a topic, a message quoting them) as one
+// printable line: each invalid UTF-8 sequence becomes U+FFFD, and every control
+// character becomes visible text that a terminal does not act on: C0
+// (U+0000-U+001F: ESC, CR, LF, tab, ...) and DEL as "\x1b", C1
+// (U+0080-U+009F, e.g. CSI U+009B and NEL U+0085) and the line and
+// paragraph separators U+2028/U+2029 as "\u009b". So a name can neither
+// move the cursor, recolour the terminal, nor start a new line (or a new
+// YAML key: YAML 1.1 counts NEL, U+2028 and U+2029 as line breaks).
+std::string PrintableText(const std::string& text);
 
 // Formats a double with the fewest significant digits that read back to the
 // same value (std::to_chars), in printf %g layout with at least 15 digits of

@@ -221,6 +221,26 @@ TEST_F(McapFixture, RefusesCorruptCompressedData) {
   EXPECT_THAT(testing::ReadError(path), HasSubstr("chunk: lz4"));
 }
 
+// MCAP stores log times as u64; a time of 2^63 ns or more (2^64 - 1 from a
+// writer's -1) is beyond int64 and beyond 2262: refused with the time, not
+// read as a negative time.
+TEST_F(McapFixture, RefusesALogTimeBeyondInt64) {
+  for (const std::string time :
+       {"9223372036854775808", "18446744073709551615"}) {
+    SCOPED_TRACE(time);
+    testing::json spec = testing::MakeSpec(testing::MakeWheelSamples(4),
+                                           testing::MakePoseSamples(2),
+                                           /*ros2=*/true);
+    spec["messages"].back()["log_time_ns"] = time;
+    const std::filesystem::path path = dir_.path() / "late.mcap";
+    std::string log;
+    ASSERT_TRUE(testing::WriteMcapFixture(spec, path, "", &log)) << log;
+    EXPECT_THAT(
+        testing::ReadError(path),
+        HasSubstr("late.mcap: log time " + time + " ns is beyond 2262-04-11"));
+  }
+}
+
 int64_t PeakRssBytes() {
   struct rusage usage {};
   getrusage(RUSAGE_SELF, &usage);

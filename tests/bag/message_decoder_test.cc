@@ -1,5 +1,9 @@
 #include "odocal/bag/message_decoder.h"
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstring>
 #include <string>
 #include <vector>
@@ -163,10 +167,12 @@ TEST_P(ShortAndLongMessages, AreRefusedNamingTheField) {
       payload.bytes.data(), payload.bytes.size(), &value, &error))
       << error;
   // The last 12 bytes hold effort's and velocity's empty lengths and the
-  // end of position: cut there, the decoder stops inside position.
+  // end of position: cut there, position's two float64 (16 bytes) no
+  // longer fit in the bytes left, which the decoder sees from the count.
   EXPECT_FALSE(decoder->Decode(
       payload.bytes.data(), payload.bytes.size() - 12, &value, &error));
-  EXPECT_THAT(error, HasSubstr("field 'position[1]'"));
+  EXPECT_THAT(error,
+              HasSubstr("field 'position': 2 elements, more than the rest"));
   EXPECT_THAT(error, HasSubstr("JointState"));
   std::vector<uint8_t> longer = payload.bytes;
   longer.resize(longer.size() + 8, 0);
@@ -217,6 +223,137 @@ TEST(MessageDecoder, RefusesAnArrayLengthBeyondTheMessage) {
   std::string error;
   EXPECT_FALSE(c.decoder->Decode(bytes.data(), bytes.size(), &value, &error));
   EXPECT_THAT(error, HasSubstr("more than the rest of the message can hold"));
+}
+
+// A decoder for 'definition' (ros1msg when 'ros1', else ros2msg).
+std::unique_ptr<MessageDecoder> DecoderFor(const std::string& definition,
+                                           bool ros1) {
+  Connection connection;
+  connection.topic = "/big";
+  connection.type = "acme_msgs/Big";
+  connection.message_encoding = ros1 ? "ros1" : "cdr";
+  connection.schema_encoding = ros1 ? "ros1msg" : "ros2msg";
+  connection.schema = definition;
+  std::unique_ptr<MessageDecoder> decoder;
+  std::string error;
+  EXPECT_TRUE(MessageDecoder::Create(connection, &decoder, &error)) << error;
+  return decoder;
+}
+
+// A message of one sequence, written here from the wire format (CDR: the
+// 4-byte encapsulation header 0,1 (little endian) and two option bytes, then
+// the u32 count; ROS 1: the u32 count), with 'count' elements of
+// 'element_bytes' zero bytes each.
+std::vector<uint8_t> SequenceMessage(bool ros1,
+                                     uint32_t count,
+                                     size_t element_bytes) {
+  std::vector<uint8_t> bytes;
+  if (!ros1) bytes = {0, 1, 0, 0};
+  for (int i = 0; i < 4; ++i) bytes.push_back((count >> (8 * i)) & 0xFF);
+  bytes.resize(bytes.size() + count * element_bytes, 0);
+  return bytes;
+}
+
+// The peak resident memory (bytes) a child process reaches decoding
+// 'bytes': the decode runs in a fork so that its peak is its own.
+int64_t PeakBytesOfDecode(const MessageDecoder& decoder,
+                          const std::vector<uint8_t>& bytes,
+                          std::string* error) {
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) return -1;
+  const pid_t child = fork();
+  if (child == 0) {
+    close(pipe_fds[0]);
+    Value value;
+    std::string what;
+    decoder.Decode(bytes.data(), bytes.size(), &value, &what);
+    const ssize_t ignored = write(pipe_fds[1], what.data(), what.size());
+    (void)ignored;
+    _exit(0);
+  }
+  close(pipe_fds[1]);
+  char buffer[512];
+  ssize_t got = 0;
+  while ((got = read(pipe_fds[0], buffer, sizeof(buffer))) > 0) {
+    error->append(buffer, static_cast<size_t>(got));
+  }
+  close(pipe_fds[0]);
+  int status = 0;
+  struct rusage usage {};
+  if (wait4(child, &status, 0, &usage) != child) return -1;
+  return int64_t{usage.ru_maxrss} * 1024;  // ru_maxrss is in KiB.
+}
+
+// A uint8[] of 3 million elements in a 3 MB message (an MCAP chunk
+// compresses such zeros 1000:1, so a 25 KB bag can hold it): fewer bytes
+// than the message holds, but each element would become a Value of
+// sizeof(Value) bytes: 3e6 * sizeof(Value) is about 400 MB. The count is
+// refused before the array is sized, so the child's peak stays near the
+// parent's plus the message.
+TEST(MessageDecoder, RefusesAnArrayOfMoreValuesThanTheBudgetBeforeSizingIt) {
+  constexpr uint32_t kCount = 3000000;
+  for (const bool ros1 : {false, true}) {
+    const std::unique_ptr<MessageDecoder> decoder =
+        DecoderFor("uint8[] data\n", ros1);
+    ASSERT_NE(decoder, nullptr);
+    const std::vector<uint8_t> bytes = SequenceMessage(ros1, kCount, 1);
+    struct rusage self {};
+    getrusage(RUSAGE_SELF, &self);
+    const int64_t parent_bytes = int64_t{self.ru_maxrss} * 1024;
+    std::string error;
+    const int64_t peak_bytes = PeakBytesOfDecode(*decoder, bytes, &error);
+    EXPECT_THAT(error, HasSubstr("more than 1048576 values in one message"));
+    // Sizing the array would take kCount * sizeof(Value) (about 400 MB);
+    // a third of that admits the allocator's and the sanitizer's overhead
+    // and the copy of the message, and still fails when the array is sized.
+    const int64_t kAllowedBytes = kCount * int64_t{sizeof(Value)} / 3;
+    EXPECT_LT(peak_bytes - parent_bytes, kAllowedBytes)
+        << (ros1 ? "ros1" : "cdr");
+  }
+}
+
+// An array's count is bounded by the bytes left divided by the bytes one
+// element takes: a float64[] declaring 1000 elements in 4000 bytes (room for
+// 500) is refused before anything is allocated.
+TEST(MessageDecoder, BoundsAnArrayByTheWireSizeOfItsElements) {
+  for (const bool ros1 : {false, true}) {
+    const std::unique_ptr<MessageDecoder> decoder =
+        DecoderFor("float64[] data\n", ros1);
+    ASSERT_NE(decoder, nullptr);
+    std::vector<uint8_t> bytes = SequenceMessage(ros1, 500, 8);
+    bytes[ros1 ? 0 : 4] = 0xE8;  // 1000 = 0x3E8, little endian.
+    bytes[ros1 ? 1 : 5] = 0x03;
+    Value value;
+    std::string error;
+    EXPECT_FALSE(decoder->Decode(bytes.data(), bytes.size(), &value, &error));
+    EXPECT_THAT(error,
+                HasSubstr("1000 elements, more than the rest of the message"));
+  }
+}
+
+// Fixed arrays nested 3 deep, 2^24 elements each: the fewest bytes of L3
+// would be 2^72, which wraps a 64-bit count to 0 and would let an array of a
+// million L3 pass as an array of empty messages (and be sized before its
+// first element fails). It saturates instead, so the outer array is refused
+// by the bytes left.
+TEST(MessageDecoder, RefusesNestedFixedArraysWhoseSizeOverflows) {
+  const std::string separator =
+      "================================================\n";
+  const std::string definition =
+      "L3[1000000] x\n" + separator + "MSG: acme_msgs/L3\nL2[16777216] x\n" +
+      separator + "MSG: acme_msgs/L2\nL1[16777216] x\n" + separator +
+      "MSG: acme_msgs/L1\nuint8[16777216] v\n";
+  for (const bool ros1 : {false, true}) {
+    const std::unique_ptr<MessageDecoder> decoder =
+        DecoderFor(definition, ros1);
+    ASSERT_NE(decoder, nullptr);
+    std::vector<uint8_t> bytes = SequenceMessage(ros1, 0, 0);
+    Value value;
+    std::string error;
+    EXPECT_FALSE(decoder->Decode(bytes.data(), bytes.size(), &value, &error));
+    EXPECT_THAT(error,
+                HasSubstr("field 'x': 1000000 elements, more than the rest"));
+  }
 }
 
 TEST(MessageDecoder, RefusesXcdr2Encapsulation) {

@@ -1,5 +1,7 @@
 #include "odocal/bag/rosbag2_directory.h"
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <string>
 #include <vector>
@@ -155,7 +157,7 @@ TEST_F(Ros2SqliteFixture, RefusesMetadataNamingAMissingFileOrAnotherStorage) {
   fs::remove(path / "recording_0.db3");
   std::string error;
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
-  EXPECT_THAT(error, HasSubstr("listed in metadata.yaml but missing"));
+  EXPECT_THAT(error, HasSubstr("no such file (listed in metadata.yaml)"));
   std::string other = yaml;
   other.replace(other.find("sqlite3"), 7, "rosbag_v2");
   testing::WriteFileBytes(path / "metadata.yaml", other);
@@ -165,6 +167,117 @@ TEST_F(Ros2SqliteFixture, RefusesMetadataNamingAMissingFileOrAnotherStorage) {
                           "rosbag2_bagfile_information: [1, 2\n");
   EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
   EXPECT_THAT(error, HasSubstr("metadata.yaml: line"));
+}
+
+// metadata.yaml with its relative_file_paths list replaced by 'files'.
+std::string WithFiles(std::string yaml, const std::vector<std::string>& files) {
+  yaml = yaml.substr(0, yaml.find("  relative_file_paths:"));
+  yaml += "  relative_file_paths:\n";
+  for (const std::string& file : files) yaml += "    - " + file + "\n";
+  return yaml;
+}
+
+// The path guard of the dataset loader (util/paths.h) holds for bags: a
+// listed file must lie inside the recording's directory. The same storage
+// file outside it (a copy beside the recording) would read fine.
+TEST_F(Ros2SqliteFixture, RefusesListedFilesOutsideTheRecordingsDirectory) {
+  const fs::path path = Write("jazzy", "none");
+  fs::copy_file(path / "recording_0.db3", dir_.path() / "outside.db3");
+  const std::string yaml = testing::ReadFileBytes(path / "metadata.yaml");
+  const std::string absolute = (dir_.path() / "outside.db3").string();
+  fs::create_symlink(dir_.path() / "outside.db3", path / "link.db3");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"../outside.db3", "(\"..\")"},
+      {absolute, "(an absolute path)"},
+      {"link.db3", "(a symbolic link)"}};
+  for (const auto& [listed, how] : cases) {
+    SCOPED_TRACE(listed);
+    testing::WriteFileBytes(path / "metadata.yaml", WithFiles(yaml, {listed}));
+    std::string error;
+    EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+    EXPECT_THAT(error,
+                HasSubstr("metadata.yaml: relative_file_paths[0]: '" + listed +
+                          "' leads outside the recording's directory " + how));
+  }
+}
+
+// One file listed twice (also as ./name) would count every message twice.
+TEST_F(Ros2SqliteFixture, RefusesAFileListedTwice) {
+  const fs::path path = Write("jazzy", "none");
+  const std::string yaml = testing::ReadFileBytes(path / "metadata.yaml");
+  testing::WriteFileBytes(
+      path / "metadata.yaml",
+      WithFiles(yaml, {"recording_0.db3", "./recording_0.db3"}));
+  std::string error;
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error,
+              HasSubstr("relative_file_paths[1]: './recording_0.db3' is "
+                        "listed twice"));
+}
+
+// Two compressed split files of one base name in two folders: each is
+// decompressed to its own temporary file, and every message is read.
+TEST_F(Ros2SqliteFixture, ReadsTwoSplitFilesOfOneBaseName) {
+  const fs::path path = Write("jazzy", "file", /*files=*/2);
+  fs::create_directory(path / "b");
+  fs::rename(path / "recording_1.db3.zstd",
+             path / "b" / "recording_0.db3.zstd");
+  const std::string yaml = testing::ReadFileBytes(path / "metadata.yaml");
+  testing::WriteFileBytes(
+      path / "metadata.yaml",
+      WithFiles(yaml, {"recording_0.db3.zstd", "b/recording_0.db3.zstd"}));
+  std::vector<testing::DecodedMessage> messages;
+  std::string error;
+  ASSERT_TRUE(testing::ReadAndDecode(path, &messages, &error)) << error;
+  testing::ExpectSpecValues(messages, wheels_, poses_, /*ros2=*/true);
+}
+
+// A FIFO as metadata.yaml or as a listed file is refused at once (opening
+// it to read would wait for a writer forever).
+TEST_F(Ros2SqliteFixture, RefusesAFifoAsMetadataOrAsAListedFile) {
+  const fs::path path = Write("jazzy", "none");
+  const std::string yaml = testing::ReadFileBytes(path / "metadata.yaml");
+  ASSERT_EQ(mkfifo((path / "fifo.db3").c_str(), 0600), 0);
+  testing::WriteFileBytes(path / "metadata.yaml",
+                          WithFiles(yaml, {"fifo.db3"}));
+  std::string error;
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error,
+              HasSubstr("fifo.db3: cannot open file: not a regular "
+                        "file (a FIFO)"));
+  fs::remove(path / "metadata.yaml");
+  ASSERT_EQ(mkfifo((path / "metadata.yaml").c_str(), 0600), 0);
+  EXPECT_EQ(OpenRosbag2Directory(path, &error), nullptr);
+  EXPECT_THAT(error,
+              HasSubstr("metadata.yaml: cannot open file: not a "
+                        "regular file (a FIFO)"));
+}
+
+// metadata.yaml that parses as YAML but not as rosbag2's layout (a scalar
+// root, a map where a list belongs, a list of maps) is refused with one line
+// naming the file, never an exception (the CLI's internal error, exit 4).
+TEST_F(Ros2SqliteFixture, RefusesMangledMetadataWithOneLine) {
+  const fs::path path = Write("jazzy", "none");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"just a scalar\n", "no 'rosbag2_bagfile_information' map"},
+      {"- 1\n- 2\n", "no 'rosbag2_bagfile_information' map"},
+      {"rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n"
+       "  relative_file_paths: {a: 1}\n",
+       "no relative_file_paths"},
+      {"rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n"
+       "  relative_file_paths:\n    - {a: 1}\n",
+       "relative_file_paths[0]: expected a file name"},
+      {"rosbag2_bagfile_information:\n  storage_identifier: [sqlite3]\n",
+       "storage_identifier ''"}};
+  for (const auto& [yaml, expected] : cases) {
+    SCOPED_TRACE(yaml);
+    testing::WriteFileBytes(path / "metadata.yaml", yaml);
+    std::string error;
+    std::unique_ptr<BagReader> reader;
+    EXPECT_NO_THROW(reader = OpenRosbag2Directory(path, &error));
+    EXPECT_EQ(reader, nullptr);
+    EXPECT_THAT(error, HasSubstr("metadata.yaml: " + expected));
+  }
 }
 
 TEST(Rosbag2Directory, RefusesADirectoryWithoutABag) {

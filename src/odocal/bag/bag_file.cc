@@ -1,17 +1,14 @@
 #include "odocal/bag/bag_file.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
-#include "odocal/util/fail.h"
+#include "odocal/files.h"
 
 namespace odocal::bag {
-
-using internal::Fail;
 
 BagFile::~BagFile() {
   if (fd_ >= 0) close(fd_);
@@ -19,16 +16,19 @@ BagFile::~BagFile() {
 
 bool BagFile::Open(const std::filesystem::path& path, std::string* error) {
   name_ = path.string();
-  fd_ = open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd_ < 0) {
-    return Fail(error, name_ + ": cannot open: " + std::strerror(errno));
+  // util's open: a FIFO, a device or a directory is refused before a read
+  // could block or never end. Bags may be any size: the readers bound what
+  // they allocate (bag_limits.h), not the file.
+  InputFile file;
+  if (!OpenInputFile(name_,
+                     std::numeric_limits<uint64_t>::max(),
+                     /*directory_allowed=*/false,
+                     &file,
+                     error)) {
+    return false;
   }
-  struct stat info {};
-  if (fstat(fd_, &info) != 0) {
-    return Fail(error, name_ + ": cannot stat: " + std::strerror(errno));
-  }
-  if (S_ISDIR(info.st_mode)) return Fail(error, name_ + ": is a directory");
-  size_ = static_cast<uint64_t>(info.st_size);
+  fd_ = file.fd;
+  size_ = file.size_bytes;
   return true;
 }
 

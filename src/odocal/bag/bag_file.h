@@ -19,7 +19,8 @@ class BagFile {
   BagFile(const BagFile&) = delete;
   BagFile& operator=(const BagFile&) = delete;
 
-  // False + "<file>: cannot open: <reason>" (or "is a directory").
+  // False + one line (OpenInputFile in odocal/files.h): missing,
+  // unreadable, or not a regular file (a FIFO, a device, a directory).
   bool Open(const std::filesystem::path& path, std::string* error);
   uint64_t size() const { return size_; }
   // The name used in error messages.

@@ -22,6 +22,12 @@ bool StartsWith(const uint8_t* bytes, size_t size, const char* prefix) {
 
 }  // namespace
 
+std::string LogTimeBeyondInt64(uint64_t log_time_ns) {
+  return "log time " + std::to_string(log_time_ns) +
+         " ns is beyond 2262-04-11 (2^63 - 1 ns since 1970), not a receive "
+         "time";
+}
+
 const char* BagFormatName(BagFormat format) {
   switch (format) {
     case BagFormat::kMcap:

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,9 +45,16 @@ struct Connection {
   std::string schema;
 };
 
+// Log times are nanoseconds since 1970 in [0, kMaxLogTimeNs]: the readers
+// refuse a message stamped outside (MCAP stores u64, rosbag2 i64), so a
+// time never prints negative.
+constexpr int64_t kMaxLogTimeNs = std::numeric_limits<int64_t>::max();
+// "log time N ns is beyond 2262-04-11 (2^63 - 1 ns since 1970)".
+std::string LogTimeBeyondInt64(uint64_t log_time_ns);
+
 struct Message {
   int connection_id = 0;
-  // The recorder's receive time.
+  // The recorder's receive time, in [0, kMaxLogTimeNs].
   int64_t log_time_ns = 0;
   // Serialized payload; valid only during the visit call.
   const uint8_t* data = nullptr;

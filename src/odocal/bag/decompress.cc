@@ -2,12 +2,15 @@
 
 #include <bzlib.h>
 #include <lz4frame.h>
+#include <unistd.h>
 #include <zstd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
+#include "odocal/files.h"
 #include "odocal/util/fail.h"
 
 namespace odocal::bag {
@@ -281,8 +284,21 @@ bool DecompressZstdFile(const std::filesystem::path& input,
                         const std::filesystem::path& output,
                         uint64_t max_size,
                         std::string* error) {
-  File in(std::fopen(input.c_str(), "rb"));
-  if (in == nullptr) return Fail(error, "cannot open for reading");
+  // util's open: a FIFO or a device is refused, not read forever.
+  InputFile input_file;
+  std::string open_error;
+  if (!OpenInputFile(input.string(),
+                     std::numeric_limits<uint64_t>::max(),
+                     /*directory_allowed=*/false,
+                     &input_file,
+                     &open_error)) {
+    return Fail(error, open_error.substr(input.string().size() + 2));
+  }
+  File in(::fdopen(input_file.fd, "rb"));
+  if (in == nullptr) {
+    ::close(input_file.fd);
+    return Fail(error, "cannot open for reading");
+  }
   File out(std::fopen(output.c_str(), "wb"));
   if (out == nullptr) {
     return Fail(error, "cannot write the temporary file " + output.string());

@@ -362,6 +362,10 @@ bool McapReader::ReadMessages(const std::function<bool(const Message&)>& visit,
                       std::to_string(channel) +
                       ", which the file does not define");
     }
+    if (log_time > uint64_t{kMaxLogTimeNs}) {
+      return Fail(&scan_error,
+                  file_.name() + ": " + LogTimeBeyondInt64(log_time));
+    }
     Message message;
     message.connection_id = channel;
     message.log_time_ns = static_cast<int64_t>(log_time);

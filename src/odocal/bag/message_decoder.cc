@@ -15,7 +15,7 @@ using internal::Fail;
 // Most values one message may decode into (a Value takes about 150 bytes):
 // wheel and pose messages hold tens; this bounds the memory a decoded
 // message takes to about 150 MB whatever its size on the wire.
-constexpr int64_t kMaxDecodedValues = int64_t{1} << 20;
+constexpr uint64_t kMaxDecodedValues = uint64_t{1} << 20;
 // CDR writers may pad a payload to a multiple of 4 bytes.
 constexpr size_t kMaxCdrTrailingPadding = 3;
 
@@ -116,24 +116,39 @@ bool DecodePrimitive(Primitive primitive, WireReader* reader, Value* out) {
   return false;
 }
 
+// Decodes a message into a tree of Values with bounds by construction: every
+// Value is paid for from 'budget_' before it is allocated (a struct's fields
+// when the struct is entered, an array's elements before the array is
+// sized), and an array's count is checked against the bytes left first (each
+// element takes at least FieldDef::element_min_bytes on the wire). So a
+// decoded message holds at most kMaxDecodedValues Values, whatever counts
+// its bytes declare.
 class TreeDecoder {
  public:
   TreeDecoder(const MessageSchema& schema, WireReader* reader)
       : schema_(schema), reader_(reader) {}
 
-  // On failure '*what' says what went wrong and '*path' where.
-  bool Struct(int type, Value* out, std::string* path, std::string* what);
+  // The root: one Value, then its fields.
+  bool Root(Value* out, std::string* path, std::string* what) {
+    return Take(1, what) && Struct(0, out, path, what);
+  }
 
  private:
-  bool One(const FieldDef& field,
-           Value* out,
-           std::string* path,
-           std::string* what) {
-    if (--budget_ < 0) {
+  // Pays for 'n' Values before they are allocated.
+  bool Take(uint64_t n, std::string* what) {
+    if (n > budget_) {
       *what = "more than " + std::to_string(kMaxDecodedValues) +
               " values in one message";
       return false;
     }
+    budget_ -= n;
+    return true;
+  }
+  // One value of the field's type, already paid for.
+  bool One(const FieldDef& field,
+           Value* out,
+           std::string* path,
+           std::string* what) {
     if (field.primitive == Primitive::kStruct) {
       return Struct(field.type, out, path, what);
     }
@@ -143,6 +158,7 @@ class TreeDecoder {
     }
     return true;
   }
+  bool Struct(int type, Value* out, std::string* path, std::string* what);
   bool Field(const FieldDef& field,
              Value* out,
              std::string* path,
@@ -150,7 +166,7 @@ class TreeDecoder {
 
   const MessageSchema& schema_;
   WireReader* reader_;
-  int64_t budget_ = kMaxDecodedValues;
+  uint64_t budget_ = kMaxDecodedValues;
 };
 
 bool TreeDecoder::Field(const FieldDef& field,
@@ -167,10 +183,7 @@ bool TreeDecoder::Field(const FieldDef& field,
     }
     count = n;
   }
-  const uint64_t element_bytes =
-      field.primitive == Primitive::kStruct
-          ? schema_.types[field.type].min_bytes
-          : (field.primitive == Primitive::kString ? 4 : 1);
+  const uint64_t element_bytes = field.element_min_bytes;
   const bool too_many = element_bytes == 0
                             ? count > kMaxEmptyElements
                             : count > reader_->remaining() / element_bytes;
@@ -179,6 +192,7 @@ bool TreeDecoder::Field(const FieldDef& field,
             " elements, more than the rest of the message can hold";
     return false;
   }
+  if (!Take(count, what)) return false;
   out->kind = Value::Kind::kArray;
   out->elements.resize(static_cast<size_t>(count));
   for (uint64_t i = 0; i < count; ++i) {
@@ -198,6 +212,7 @@ bool TreeDecoder::Struct(int type,
   const TypeDef& definition = schema_.types[type];
   out->kind = Value::Kind::kStruct;
   out->type = definition.name;
+  if (!Take(definition.fields.size(), what)) return false;
   out->fields.resize(definition.fields.size());
   if (definition.fields.empty() && reader_->cdr()) {
     // ROS 2 gives an empty message one uint8 member.
@@ -291,7 +306,7 @@ bool MessageDecoder::Decode(const uint8_t* data,
   std::string path;
   std::string what;
   *out = Value();
-  if (!tree.Struct(0, out, &path, &what)) {
+  if (!tree.Root(out, &path, &what)) {
     return Fail(error,
                 type_ + ": message of " + std::to_string(size) +
                     " bytes: field '" + path + "': " + what);

@@ -1,5 +1,6 @@
 #include "odocal/bag/message_schema.h"
 
+#include <algorithm>
 #include <cctype>
 #include <deque>
 #include <map>
@@ -20,6 +21,10 @@ using internal::Fail;
 // Largest fixed array length a definition may declare (float64[36] is the
 // largest in the common messages).
 constexpr uint64_t kMaxFixedLength = uint64_t{1} << 24;
+// TypeDef::min_bytes saturates here: more than any message may hold
+// (kMaxMessageBytes), and small enough that min_bytes * kMaxFixedLength and
+// a sum of two never overflow 64 bits.
+constexpr uint64_t kMaxMinBytes = uint64_t{1} << 32;
 
 struct Section {
   std::string name;
@@ -328,9 +333,13 @@ bool SchemaBuilder::ParseLine(std::string_view line,
   const uint64_t element = field.primitive == Primitive::kStruct
                                ? schema_->types[field.type].min_bytes
                                : PrimitiveBytes(field.primitive);
-  type->min_bytes += !field.is_array           ? element
-                     : field.fixed_length == 0 ? 4
-                                               : element * field.fixed_length;
+  field.element_min_bytes = element;
+  // Both factors are at most 2^24 and 2^32 (kMaxMinBytes): no overflow.
+  const uint64_t bytes = !field.is_array ? element
+                         : field.fixed_length == 0
+                             ? 4
+                             : element * field.fixed_length;
+  type->min_bytes = std::min(kMaxMinBytes, type->min_bytes + bytes);
   type->fields.push_back(std::move(field));
   return true;
 }

@@ -40,6 +40,11 @@ struct FieldDef {
   // Arrays: > 0 for a fixed-size array T[N] (no length on the wire),
   // 0 for a sequence T[] or T[<=N] (a u32 count first).
   uint64_t fixed_length = 0;
+  // Fewest bytes one value of the field's type (one element of an array)
+  // takes on the wire: a primitive's size (4 for a string, its length), a
+  // struct's TypeDef::min_bytes. Bounds an array's count by the bytes left
+  // before anything is allocated.
+  uint64_t element_min_bytes = 0;
 };
 
 struct TypeDef {
@@ -47,6 +52,8 @@ struct TypeDef {
   std::vector<FieldDef> fields;
   // Fewest bytes one value takes on the wire (ROS 1; CDR adds padding):
   // bounds the element count of an array before anything is allocated.
+  // Saturates at 2^32, beyond any message (nested fixed arrays would
+  // otherwise overflow it).
   uint64_t min_bytes = 0;
 };
 

@@ -1,10 +1,13 @@
 #include "odocal/bag/rosbag2_directory.h"
 
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <map>
+#include <set>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -13,7 +16,9 @@
 #include "odocal/bag/decompress.h"
 #include "odocal/bag/mcap_reader.h"
 #include "odocal/bag/sqlite_reader.h"
+#include "odocal/files.h"
 #include "odocal/util/fail.h"
+#include "odocal/util/paths.h"
 #include "yaml-cpp/yaml.h"
 
 namespace odocal::bag {
@@ -41,19 +46,40 @@ std::string Scalar(const YAML::Node& node, const char* key) {
   return value && value.IsScalar() ? value.as<std::string>() : std::string();
 }
 
+// metadata.yaml is small (a few KiB; one line per topic): more is no
+// metadata.
+constexpr uint64_t kMaxMetadataBytes = uint64_t{16} << 20;
+
+bool ParseMetadataYaml(const fs::path& yaml_path,
+                       const YAML::Node& root,
+                       Metadata* metadata,
+                       std::string* error);
+
+// Reads metadata.yaml through util's open (a FIFO or a device is refused)
+// and walks it; any YAML exception, at load or in the walk, is bad input
+// with its line.
 bool ParseMetadata(const fs::path& yaml_path,
                    Metadata* metadata,
                    std::string* error) {
   const std::string name = yaml_path.string();
-  YAML::Node root;
+  std::string text;
+  if (!ReadInputFile(name, kMaxMetadataBytes, &text, error)) return false;
   try {
-    root = YAML::LoadFile(name);
+    return ParseMetadataYaml(yaml_path, YAML::Load(text), metadata, error);
   } catch (const YAML::Exception& e) {
-    return Fail(
-        error,
-        name + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    const std::string where =
+        e.mark.is_null() ? "" : ": line " + std::to_string(e.mark.line + 1);
+    return Fail(error, name + where + ": " + e.msg);
   }
-  const YAML::Node info = root["rosbag2_bagfile_information"];
+}
+
+bool ParseMetadataYaml(const fs::path& yaml_path,
+                       const YAML::Node& root,
+                       Metadata* metadata,
+                       std::string* error) {
+  const std::string name = yaml_path.string();
+  const YAML::Node info =
+      root.IsMap() ? root["rosbag2_bagfile_information"] : YAML::Node();
   if (!info || !info.IsMap()) {
     return Fail(error, name + ": no 'rosbag2_bagfile_information' map");
   }
@@ -67,10 +93,31 @@ bool ParseMetadata(const fs::path& yaml_path,
   if (!paths || !paths.IsSequence() || paths.size() == 0) {
     return Fail(error, name + ": no relative_file_paths");
   }
-  for (const YAML::Node& path : paths) {
-    if (!path.IsScalar())
-      return Fail(error, name + ": bad relative_file_paths");
-    metadata->files.push_back(yaml_path.parent_path() / path.as<std::string>());
+  // The path guard of the dataset loader (util/paths.h): a listed file
+  // must lie inside the recording's directory, and be listed once.
+  const std::string dir = yaml_path.parent_path().string();
+  std::set<std::string> seen;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const YAML::Node path = paths[i];
+    const std::string key = "relative_file_paths[" + std::to_string(i) + "]";
+    if (!path.IsScalar()) {
+      return Fail(error, name + ": " + key + ": expected a file name");
+    }
+    const std::string listed = path.as<std::string>();
+    const internal::NamedFile file =
+        internal::ResolveNamedFile(dir.empty() ? "." : dir, listed);
+    if (!file.inside) {
+      return Fail(error,
+                  name + ": " + key + ": '" + listed +
+                      "' leads outside the recording's directory (" +
+                      file.escape + ")");
+    }
+    if (!seen.insert(file.canonical).second) {
+      return Fail(error,
+                  name + ": " + key + ": '" + listed +
+                      "' is listed twice (its messages would count twice)");
+    }
+    metadata->files.push_back(file.path);
   }
   const std::string format = Lower(Scalar(info, "compression_format"));
   const std::string mode = Lower(Scalar(info, "compression_mode"));
@@ -110,21 +157,19 @@ class MultiFileReader : public BagReader {
     }
   }
 
+  // Topics of the same name and type are one connection: found by a map,
+  // so adding a file of T topics costs O(T log T), not O(T^2).
   void Add(std::unique_ptr<BagReader> reader, const std::string& name) {
     std::map<int, int> to_global;
     for (const Connection& connection : reader->connections()) {
-      int global = -1;
-      for (const Connection& known : connections_) {
-        if (known.topic == connection.topic && known.type == connection.type) {
-          global = known.id;
-        }
-      }
-      if (global < 0) {
-        global = static_cast<int>(connections_.size());
+      const auto [known, added] =
+          by_name_.emplace(std::make_pair(connection.topic, connection.type),
+                           static_cast<int>(connections_.size()));
+      if (added) {
         connections_.push_back(connection);
-        connections_.back().id = global;
+        connections_.back().id = known->second;
       }
-      to_global[connection.id] = global;
+      to_global[connection.id] = known->second;
     }
     readers_.push_back(std::move(reader));
     to_global_.push_back(std::move(to_global));
@@ -170,6 +215,7 @@ class MultiFileReader : public BagReader {
   std::vector<std::unique_ptr<BagReader>> readers_;
   std::vector<std::map<int, int>> to_global_;
   std::vector<Connection> connections_;
+  std::map<std::pair<std::string, std::string>, int> by_name_;
   std::vector<std::string> file_names_;
 };
 
@@ -187,22 +233,32 @@ bool MakeTemporaryDirectory(fs::path* directory, std::string* error) {
 
 // Opens one storage file of a rosbag2 directory (decompressing it first
 // into 'temporary_directory' when compression_mode is file).
+// into 'temporary_directory' when compression_mode is file, under a name
+// that starts with its position 'index' in the list: two files of one base
+// name in different folders stay two files).
 std::unique_ptr<BagReader> OpenStorageFile(const Metadata& metadata,
                                            const fs::path& path,
+                                           size_t index,
                                            const fs::path& temporary_directory,
                                            std::string* error) {
-  std::error_code code;
-  if (!fs::is_regular_file(path, code)) {
-    Fail(error, path.string() + ": listed in metadata.yaml but missing");
+  InputFile file;
+  if (!OpenInputFile(path.string(),
+                     std::numeric_limits<uint64_t>::max(),
+                     /*directory_allowed=*/false,
+                     &file,
+                     error)) {
+    if (error != nullptr) *error += " (listed in metadata.yaml)";
     return nullptr;
   }
+  ::close(file.fd);
   fs::path storage = path;
   if (metadata.zstd_files) {
-    storage = temporary_directory / path.filename().replace_extension("");
-    const uint64_t compressed = fs::file_size(path, code);
+    storage =
+        temporary_directory / (std::to_string(index) + "-" +
+                               path.filename().replace_extension("").string());
     std::string codec_error;
     if (!DecompressZstdFile(
-            path, storage, compressed * kMaxFileExpansion, &codec_error)) {
+            path, storage, file.size_bytes * kMaxFileExpansion, &codec_error)) {
       Fail(error, path.string() + ": " + codec_error);
       return nullptr;
     }
@@ -259,9 +315,10 @@ std::unique_ptr<BagReader> OpenRosbag2Directory(const fs::path& directory,
   auto reader = std::make_unique<MultiFileReader>(
       metadata.storage == "mcap" ? BagFormat::kMcap : BagFormat::kRos2Sqlite,
       temporary);
-  for (const fs::path& file : metadata.files) {
+  for (size_t i = 0; i < metadata.files.size(); ++i) {
+    const fs::path& file = metadata.files[i];
     std::unique_ptr<BagReader> part =
-        OpenStorageFile(metadata, file, temporary, error);
+        OpenStorageFile(metadata, file, i, temporary, error);
     if (part == nullptr) return nullptr;
     reader->Add(std::move(part), file.string());
   }

@@ -43,11 +43,17 @@ class SqliteReader : public BagReader {
   SqliteReader() = default;
   bool ReadTopics(std::string* error);
   bool HasTable(const char* table, bool* has, std::string* error);
+  // Refuses a generated or hidden column in 'table'.
+  bool CheckLayout(const char* table, std::string* error);
+  // SQLite's progress callback: interrupts a query past max_steps_.
+  static int OnProgress(void* reader);
   std::string SqliteError(const std::string& what) const;
 
   sqlite3* db_ = nullptr;
   std::string name_;
   bool zstd_messages_ = false;
+  uint64_t steps_ = 0;
+  uint64_t max_steps_ = 0;
   std::vector<Connection> connections_;
   std::vector<uint8_t> buffer_;
 };

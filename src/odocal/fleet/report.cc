@@ -59,7 +59,7 @@ void StartDocument(const std::string& dataset_name,
   svg->Open("g", {{"id", "title"}});
   svg->Text(
       {{"x", "20"}, {"y", "32"}, {"font-size", "20"}, {"font-weight", "bold"}},
-      "odocal calibration report: " + internal::PrintableText(dataset_name));
+      "odocal calibration report: " + PrintableText(dataset_name));
   svg->Close("g");
 }
 

@@ -16,7 +16,6 @@ namespace odocal {
 namespace {
 
 using internal::FormatFloat;
-using internal::PrintableText;
 
 constexpr size_t kColumnWidth = 12;
 constexpr size_t kEMaxColumnWidth = 14;

@@ -18,7 +18,6 @@ namespace {
 
 using internal::Fail;
 using internal::FormatFloat;
-using internal::PrintableText;
 
 // The controller's type as controller_manager names it.
 constexpr char kControllerType[] = "diff_drive_controller/DiffDriveController";

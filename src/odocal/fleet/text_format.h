@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "odocal/files.h"  // PrintableText.
+
 namespace odocal::internal {
 
 // 'value' with 'decimals' digits after the point, as printf "%.*f" writes it
@@ -29,15 +31,8 @@ std::string FormatSignificant(double value, int digits);
 // 0.9999999999 to 9 digits, shows one digit more.)
 std::string FormatFloat(double value, int digits);
 
-// 'text' (a dataset name, a run id, a message quoting them) as one printable
-// line: each invalid UTF-8 sequence becomes U+FFFD, and every control
-// character becomes visible text that a terminal does not act on: C0
-// (U+0000-U+001F: ESC, CR, LF, tab, ...) and DEL as "\x1b", C1
-// (U+0080-U+009F, e.g. CSI U+009B and NEL U+0085) and the line and
-// paragraph separators U+2028/U+2029 as "\u009b". So a name can neither
-// move the cursor, recolour the terminal, nor start a new line (or a new
-// YAML key: YAML 1.1 counts NEL, U+2028 and U+2029 as line breaks).
-std::string PrintableText(const std::string& text);
+// PrintableText (one printable line of text from a file) is util's:
+// odocal/files.h.
 
 }  // namespace odocal::internal
 

@@ -1,5 +1,7 @@
 #include "odocal/io/csv.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -14,6 +16,7 @@
 #include <system_error>
 #include <utility>
 
+#include "odocal/files.h"
 #include "odocal/io/csv_scan.h"
 
 namespace odocal::internal {
@@ -102,51 +105,25 @@ bool ParseCsv(std::string_view content,
   return ScanCsv(content, file, options, &builder, error);
 }
 
-std::string SizeInWords(uint64_t bytes) {
-  if (bytes >= (uint64_t{1} << 30) && bytes % (uint64_t{1} << 30) == 0) {
-    return std::to_string(bytes >> 30) + " GiB";
-  }
-  if (bytes >= (uint64_t{1} << 20) && bytes % (uint64_t{1} << 20) == 0) {
-    return std::to_string(bytes >> 20) + " MiB";
-  }
-  return std::to_string(bytes) + " bytes";
-}
+std::string SizeInWords(uint64_t bytes) { return FormatByteSize(bytes); }
 
 bool OpenBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::FILE** file,
                      uint64_t* size,
                      std::string* error) {
-  std::error_code status_error;
-  const std::filesystem::file_status status =
-      std::filesystem::status(path, status_error);
-  if (status.type() == std::filesystem::file_type::not_found) {
-    *error = path + ": cannot open file: no such file";
+  // The refusals (missing, not a regular file, unreadable, too large) are
+  // util's, shared by every reader of user files.
+  InputFile input;
+  if (!OpenInputFile(
+          path, max_bytes, /*directory_allowed=*/false, &input, error)) {
     return false;
   }
-  if (status_error) {
-    *error = path + ": cannot open file: " + status_error.message();
-    return false;
-  }
-  // Not a device, FIFO or directory: reading /dev/zero or a pipe would not end.
-  if (!std::filesystem::is_regular_file(status)) {
-    *error = path + ": cannot open file: not a regular file";
-    return false;
-  }
-  // The size is checked before reading: a huge file is refused, not read.
-  const uintmax_t file_size = std::filesystem::file_size(path, status_error);
-  if (!status_error && file_size > max_bytes) {
-    *error = path + ": file too large (" + std::to_string(file_size) +
-             " bytes; the limit is " + SizeInWords(max_bytes) + ")";
-    return false;
-  }
-  *size = status_error ? 0 : file_size;
-  *file = std::fopen(path.c_str(), "rb");
+  *size = input.size_bytes;
+  *file = ::fdopen(input.fd, "rb");
   if (*file == nullptr) {
-    const int open_errno = errno;
-    *error =
-        path + ": cannot open file: " + std::strerror(open_errno) +
-        (open_errno == EACCES ? " (the file exists but is not readable)" : "");
+    *error = path + ": cannot open file: " + std::strerror(errno);
+    ::close(input.fd);
     return false;
   }
   return true;

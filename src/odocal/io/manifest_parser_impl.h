@@ -10,32 +10,16 @@
 
 #include "odocal/dataset.h"
 #include "odocal/io/yaml_fields.h"
+#include "odocal/util/paths.h"
 #include "yaml-cpp/yaml.h"
 
 namespace odocal::internal {
 
 namespace fs = std::filesystem;
 
-// A run file named in dataset.yaml, resolved.
-struct RunFile {
-  std::string path;       // As messages name it: <dir>/<file>, or absolute.
-  std::string canonical;  // Symbolic links and ".." resolved: the cache key.
-  bool inside = true;     // Whether it lies inside the dataset directory.
-};
-
-// 'path' with symbolic links and ".." resolved as far as it exists.
-inline fs::path Canonical(const fs::path& path) {
-  std::error_code error;
-  fs::path canonical = fs::weakly_canonical(path, error);
-  if (error) canonical = fs::absolute(path, error).lexically_normal();
-  return canonical;
-}
-
-// Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
-inline bool IsInside(const fs::path& path, const fs::path& dir) {
-  const fs::path relative = path.lexically_relative(dir);
-  return !relative.empty() && *relative.begin() != ".." && relative != ".";
-}
+// A run file named in dataset.yaml, resolved (util/paths.h, the path guard
+// the bag readers share).
+using RunFile = NamedFile;
 
 class ManifestParser {
  public:

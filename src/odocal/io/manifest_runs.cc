@@ -120,17 +120,9 @@ bool ManifestParser::Resolve(const YAML::Node& node,
                              const std::string& key,
                              const std::string& file,
                              RunFile* run_file) const {
-  const fs::path named(file);
-  const fs::path full = named.is_absolute() ? named : fs::path(dir_) / named;
-  run_file->path = full.string();
-  run_file->canonical = Canonical(full).string();
-  run_file->inside = IsInside(run_file->canonical, Canonical(dir_));
+  *run_file = ResolveNamedFile(dir_, file);
   if (run_file->inside || options_.allow_outside) return true;
-  const char* how =
-      named.is_absolute() ? "an absolute path"
-      : IsInside(Canonical(dir_) / named.lexically_normal(), Canonical(dir_))
-          ? "a symbolic link"
-          : "\"..\"";
+  const std::string& how = run_file->escape;
   return fields_.Fail(key,
                       QuoteForMessage(file) +
                           " leads outside the dataset "

@@ -15,6 +15,7 @@
 #include "odocal/ros/wheel_logs.h"
 #include "odocal/ros_import.h"
 #include "odocal/util/fail.h"
+#include "odocal/util/time_span.h"
 
 namespace odocal {
 namespace {
@@ -336,7 +337,7 @@ bool LogsFromReadings(const ImportConfig& config,
   const int64_t t0_ns =
       by_pose ? readings->wheel_poses[0].t_ns : readings->wheels[0].t_ns;
   for (const StampedPose& pose : readings->truth) {
-    truth_w->push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
+    truth_w->push_back({internal::SpanSeconds(t0_ns, pose.t_ns), pose.T_w_b});
   }
   switch (config.wheels.source) {
     case WheelSource::kJointState:
@@ -443,16 +444,21 @@ bool DescribeBag(const std::string& path, BagInfo* info, std::string* error) {
   BagInfo out;
   out.path = path;
   out.format = bag::BagFormatName(reader->format());
+  // Maps, not nested loops: a bag of T topics costs O(T log T).
   std::map<std::string, size_t> by_topic;
+  std::multimap<int, size_t> topic_of_connection;
   for (const bag::Connection& c : reader->connections()) {
-    if (by_topic.count(c.topic) != 0) continue;
-    by_topic[c.topic] = out.topics.size();
-    out.topics.push_back({c.topic, c.type, 0, 0, 0, TopicRoles(c.type)});
+    const auto [known, added] = by_topic.emplace(c.topic, out.topics.size());
+    if (added) {
+      out.topics.push_back({c.topic, c.type, 0, 0, 0, TopicRoles(c.type)});
+    }
+    topic_of_connection.emplace(c.id, known->second);
   }
   for (const bag::TopicSummary& s : summary) {
-    for (const bag::Connection& c : reader->connections()) {
-      if (c.id != s.connection_id) continue;
-      BagTopic& topic = out.topics[by_topic[c.topic]];
+    const auto range = topic_of_connection.equal_range(s.connection_id);
+    for (auto it = range.first; it != range.second; ++it) {
+      BagTopic& topic = out.topics[it->second];
+      if (s.count == 0) continue;
       topic.first_ns = topic.messages == 0
                            ? s.first_ns
                            : std::min(topic.first_ns, s.first_ns);

@@ -1,17 +1,21 @@
 // What the ros part prints and decides without reading a bag: the names of
 // the sources, the segmentation table, the bag-info text, the roles a
 // message type can play, whether a path is a bag, and the config's checks.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "odocal/files.h"
 #include "odocal/ros_import.h"
 #include "odocal/util/fail.h"
+#include "odocal/util/time_span.h"
 
 namespace odocal {
 namespace {
@@ -109,12 +113,12 @@ bool ImportConfig::IsValid(std::string* error) const {
 
 std::string FormatImportReport(const ImportReport& report) {
   std::string out = Line("wheels: %s (%s), %lld messages",
-                         report.wheel_topic.c_str(),
-                         report.wheel_type.c_str(),
+                         PrintableText(report.wheel_topic).c_str(),
+                         PrintableText(report.wheel_type).c_str(),
                          static_cast<long long>(report.wheel_messages));
   if (!report.truth_topic.empty()) {
     out += Line("; ground truth: %s, %lld poses",
-                report.truth_topic.c_str(),
+                PrintableText(report.truth_topic).c_str(),
                 static_cast<long long>(report.truth_messages));
   }
   out += Line("\n%zu runs (%d short motions dropped):\n",
@@ -125,7 +129,7 @@ std::string FormatImportReport(const ImportReport& report) {
       "end_x_m\tend_y_m\tend_from\n";
   for (const ImportedRun& run : report.runs) {
     out += Line("%s\t%s\t%.2f\t%.2f\t%d\t%.3f\t%.1f\t",
-                run.id.c_str(),
+                PrintableText(run.id).c_str(),
                 DirectionName(run.direction),
                 run.start_s,
                 run.end_s,
@@ -153,7 +157,10 @@ std::vector<std::string> TopicRoles(const std::string& type) {
 }
 
 std::string FormatBagInfo(const BagInfo& info) {
-  std::string out = info.path + ": " + info.format + ", " +
+  // Topic and type names come from the file: PrintableText keeps each
+  // topic on its one line (a tab, a newline or ESC in a name is shown, not
+  // acted on).
+  std::string out = PrintableText(info.path) + ": " + info.format + ", " +
                     std::to_string(info.topics.size()) + " topics\n" +
                     "topic\ttype\tmessages\tfirst_s\tlast_s\tcan serve as\n";
   int64_t first = 0, last = 0;
@@ -164,8 +171,8 @@ std::string FormatBagInfo(const BagInfo& info) {
       roles += (roles.empty() ? "" : ", ") + role;
     }
     out += Line("%s\t%s\t%lld\t%.3f\t%.3f\t%s\n",
-                topic.topic.c_str(),
-                topic.type.c_str(),
+                PrintableText(topic.topic).c_str(),
+                PrintableText(topic.type).c_str(),
                 static_cast<long long>(topic.messages),
                 topic.first_ns * 1e-9,
                 topic.last_ns * 1e-9,
@@ -176,7 +183,7 @@ std::string FormatBagInfo(const BagInfo& info) {
     any = true;
   }
   out += any ? Line("time span: %.3f s (%.3f .. %.3f)\n",
-                    (last - first) * 1e-9,
+                    internal::SpanSeconds(first, last),
                     first * 1e-9,
                     last * 1e-9)
              : std::string("no messages\n");
@@ -190,10 +197,19 @@ bool IsBagPath(const std::string& path) {
     return std::filesystem::exists(p / "metadata.yaml", ec) &&
            !std::filesystem::exists(p / "dataset.yaml", ec);
   }
-  std::ifstream in(path, std::ios::binary);
+  // util's open: a FIFO or a device is no bag, and is not read.
+  InputFile file;
+  if (!OpenInputFile(path,
+                     std::numeric_limits<uint64_t>::max(),
+                     /*directory_allowed=*/false,
+                     &file,
+                     nullptr)) {
+    return false;
+  }
   char magic[16] = {};
-  in.read(magic, sizeof(magic));
-  const std::string head(magic, size_t(in.gcount()));
+  const ssize_t got = ::pread(file.fd, magic, sizeof(magic), 0);
+  ::close(file.fd);
+  const std::string head(magic, got > 0 ? size_t(got) : 0);
   return head.rfind("\x89MCAP0\r\n", 0) == 0 ||
          head.rfind(std::string("SQLite format 3\0", 16), 0) == 0 ||
          head.rfind("#ROSBAG V2.0\n", 0) == 0;

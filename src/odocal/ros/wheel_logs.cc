@@ -6,12 +6,13 @@
 
 #include "odocal/core/normalize_angle.h"
 #include "odocal/io/run_logs.h"
+#include "odocal/util/time_span.h"
 
 namespace odocal::internal {
 namespace {
 
 double SecondsSince(int64_t t_ns, int64_t t0_ns) {
-  return double(t_ns - t0_ns) * 1e-9;
+  return SpanSeconds(t0_ns, t_ns);
 }
 
 bool AddWithoutOverflow(int64_t a, int64_t b, int64_t* sum) {

@@ -227,6 +227,116 @@ bool WriteFilesAtomically(const std::vector<FileContent>& files,
   return true;
 }
 
+std::string FormatByteSize(uint64_t bytes) {
+  if (bytes >= (uint64_t{1} << 30) && bytes % (uint64_t{1} << 30) == 0) {
+    return std::to_string(bytes >> 30) + " GiB";
+  }
+  if (bytes >= (uint64_t{1} << 20) && bytes % (uint64_t{1} << 20) == 0) {
+    return std::to_string(bytes >> 20) + " MiB";
+  }
+  return std::to_string(bytes) + " bytes";
+}
+
+namespace {
+
+const char* FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+}  // namespace
+
+bool OpenInputFile(const std::string& path,
+                   uint64_t max_bytes,
+                   bool directory_allowed,
+                   InputFile* file,
+                   std::string* error) {
+  *file = InputFile();
+  // O_NONBLOCK: opening a FIFO that has no writer returns at once (it
+  // would block until one came); O_NOCTTY: a terminal never becomes ours.
+  const int fd =
+      ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) {
+    const int open_errno = errno;
+    if (error != nullptr) {
+      *error = path + ": cannot open file: " +
+               (open_errno == ENOENT ? std::string("no such file")
+                                     : std::string(std::strerror(open_errno)));
+      if (open_errno == EACCES)
+        *error += " (the file exists but is not readable)";
+    }
+    return false;
+  }
+  struct stat info {};
+  std::string problem;
+  if (::fstat(fd, &info) != 0) {
+    problem = path + ": cannot open file: " + std::strerror(errno);
+  } else if (S_ISDIR(info.st_mode) && directory_allowed) {
+    file->is_directory = true;
+  } else if (!S_ISREG(info.st_mode)) {
+    problem = path + ": cannot open file: not a regular file (" +
+              FileKind(info.st_mode) + ")";
+  } else if (static_cast<uint64_t>(info.st_size) > max_bytes) {
+    problem = path + ": file too large (" + std::to_string(info.st_size) +
+              " bytes; the limit is " + FormatByteSize(max_bytes) + ")";
+  } else {
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+      problem = path + ": cannot open file: " + std::strerror(errno);
+    }
+  }
+  if (!problem.empty()) {
+    ::close(fd);
+    if (error != nullptr) *error = problem;
+    return false;
+  }
+  file->fd = fd;
+  file->size_bytes =
+      file->is_directory ? 0 : static_cast<uint64_t>(info.st_size);
+  return true;
+}
+
+bool ReadInputFile(const std::string& path,
+                   uint64_t max_bytes,
+                   std::string* content,
+                   std::string* error) {
+  content->clear();
+  InputFile file;
+  if (!OpenInputFile(
+          path, max_bytes, /*directory_allowed=*/false, &file, error)) {
+    return false;
+  }
+  content->reserve(static_cast<size_t>(file.size_bytes));
+  // Reads until the end, at most one block past the limit (the file may
+  // have grown since fstat).
+  char buffer[1 << 16];
+  std::string problem;
+  for (;;) {
+    const ssize_t got = ::read(file.fd, buffer, sizeof(buffer));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      problem = path + ": cannot read file: " + std::strerror(errno);
+      break;
+    }
+    if (got == 0) break;
+    content->append(buffer, static_cast<size_t>(got));
+    if (content->size() > max_bytes) {
+      problem = path + ": file too large (more than " +
+                FormatByteSize(max_bytes) + ")";
+      break;
+    }
+  }
+  ::close(file.fd);
+  if (problem.empty()) return true;
+  content->clear();
+  if (error != nullptr) *error = problem;
+  return false;
+}
+
 std::string FormatDouble(double value) {
   // The shortest digits that read back to 'value' (std::to_chars without a
   // precision), then laid out as printf's %g with that many significant

@@ -1,0 +1,65 @@
+// The one path guard for files that a description in a directory names
+// (dataset.yaml's run files, a rosbag2 metadata.yaml's relative_file_paths):
+// a name is resolved against the directory, symbolic links and ".." are
+// resolved, and the result must lie inside the directory. Shared by the
+// dataset loader (io) and the bag readers (bag).
+#ifndef ODOCAL_UTIL_PATHS_H_
+#define ODOCAL_UTIL_PATHS_H_
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+namespace odocal::internal {
+
+// 'path' with symbolic links and ".." resolved as far as it exists.
+inline std::filesystem::path Canonical(const std::filesystem::path& path) {
+  std::error_code error;
+  std::filesystem::path canonical =
+      std::filesystem::weakly_canonical(path, error);
+  if (error) {
+    canonical = std::filesystem::absolute(path, error).lexically_normal();
+  }
+  return canonical;
+}
+
+// Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
+inline bool IsInside(const std::filesystem::path& path,
+                     const std::filesystem::path& dir) {
+  const std::filesystem::path relative = path.lexically_relative(dir);
+  return !relative.empty() && *relative.begin() != ".." && relative != ".";
+}
+
+// A file named in a description inside 'dir', resolved.
+struct NamedFile {
+  std::string path;       // As messages name it: <dir>/<name>, or absolute.
+  std::string canonical;  // Symbolic links and ".." resolved: an identity.
+  bool inside = true;     // Whether it lies inside 'dir'.
+  // When outside: how it leads there ("an absolute path", "a symbolic
+  // link", "\"..\"").
+  std::string escape;
+};
+
+inline NamedFile ResolveNamedFile(const std::string& dir,
+                                  const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path named(name);
+  const fs::path full = named.is_absolute() ? named : fs::path(dir) / named;
+  NamedFile file;
+  file.path = full.string();
+  const fs::path canonical_dir = Canonical(dir);
+  file.canonical = Canonical(full).string();
+  file.inside = IsInside(file.canonical, canonical_dir);
+  if (!file.inside) {
+    file.escape =
+        named.is_absolute() ? "an absolute path"
+        : IsInside(canonical_dir / named.lexically_normal(), canonical_dir)
+            ? "a symbolic link"
+            : "\"..\"";
+  }
+  return file;
+}
+
+}  // namespace odocal::internal
+
+#endif  // ODOCAL_UTIL_PATHS_H_
