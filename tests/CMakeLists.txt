@@ -44,6 +44,10 @@ odocal_set_warnings(bag_read_throughput)
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
 find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
 set(ODOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
+# The five bag fuzzers run a shorter time each (CI's budget; docs/testing.md
+# gives their executions per second and coverage).
+set(ODOCAL_BAG_FUZZ_SECONDS 8 CACHE STRING
+    "Seconds each bag fuzzer runs under ctest")
 if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
   include(ExternalProject)
   ExternalProject_Add(odocal_fuzzers
@@ -61,6 +65,17 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
                      ${PROJECT_BINARY_DIR}/fuzz/work/${fuzzer}
                      ${PROJECT_SOURCE_DIR}/fuzz/${fuzzer}.dict)
     set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600)
+  endforeach()
+  foreach(fuzzer mcap_fuzzer sqlite_fuzzer ros1_fuzzer decoder_fuzzer
+                 import_config_fuzzer)
+    add_test(NAME fuzz.${fuzzer}
+             COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh
+                     ${PROJECT_BINARY_DIR}/fuzz/${fuzzer}
+                     ${PROJECT_SOURCE_DIR}/fuzz/corpus/${fuzzer}
+                     ${ODOCAL_BAG_FUZZ_SECONDS}
+                     ${PROJECT_BINARY_DIR}/fuzz/work/${fuzzer}
+                     ${PROJECT_SOURCE_DIR}/fuzz/${fuzzer}.dict)
+    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
 

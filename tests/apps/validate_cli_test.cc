@@ -126,7 +126,8 @@ TEST(ValidateCli, ArgumentsAndBadCalibrationsAreRefused) {
   const CliResult missing =
       RunOdocal("validate " + ShellQuote(dir + "/none.json") + " " + dataset);
   EXPECT_EQ(missing.exit_code, 3);
-  EXPECT_NE(missing.err.find("cannot be read"), std::string::npos);
+  EXPECT_NE(missing.err.find("cannot open file: no such file"),
+            std::string::npos);
   // A good calibration on a dataset that does not load: exit 3, no table.
   const std::string good =
       WriteText(dir,

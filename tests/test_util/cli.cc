@@ -63,11 +63,17 @@ std::string MakeTempDir(const std::string& tag) {
 }
 
 CliResult RunOdocal(const std::string& args) {
+  return RunOdocalWithin(0, args);
+}
+
+CliResult RunOdocalWithin(int seconds, const std::string& args) {
   const std::string dir = MakeTempDir("cli");
   const std::string out_path = dir + "/stdout";
   const std::string err_path = dir + "/stderr";
-  const std::string command = ShellQuote(ODOCAL_BINARY) + " " + args + " >" +
-                              ShellQuote(out_path) + " 2>" +
+  const std::string limit =
+      seconds > 0 ? "timeout -k 5 " + std::to_string(seconds) + " " : "";
+  const std::string command = limit + ShellQuote(ODOCAL_BINARY) + " " + args +
+                              " >" + ShellQuote(out_path) + " 2>" +
                               ShellQuote(err_path) + " </dev/null";
   const int status = std::system(command.c_str());
   CliResult result;

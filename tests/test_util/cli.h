@@ -15,6 +15,9 @@ struct CliResult {
 
 // Runs "odocal <args>" (args is a shell-quoted argument string).
 CliResult RunOdocal(const std::string& args);
+// RunOdocal, killed after 'seconds' (coreutils timeout): exit_code 124
+// when it did not end in time (a hang is a failure, not a stuck test).
+CliResult RunOdocalWithin(int seconds, const std::string& args);
 
 // A fresh empty directory under the test temp dir, named after 'tag'.
 std::string MakeTempDir(const std::string& tag);
