@@ -56,11 +56,13 @@ TEST(Cli, SimulateWritesADatasetWithTruthAndNoise) {
                 " --endpoint_std_m=0.05 --yaw_std_rad=0.01 --seed=3");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string yaml = ReadFile(dir + "/dataset.yaml");
-  EXPECT_NE(yaml.find("truth: {E_b: 0.98999999999999999, E_d: 1.01"),
+  // The numbers as given on the command line: the shortest that read back
+  // (issue 29), not %.17g's 0.98999999999999999 and 0.050000000000000003.
+  EXPECT_NE(yaml.find("truth: {E_b: 0.99, E_d: 1.01, diameter_model: avg}"),
             std::string::npos)
       << yaml;
-  EXPECT_NE(yaml.find("position_std_m: 0.050000000000000003"),
-            std::string::npos);
+  EXPECT_NE(yaml.find("position_std_m: 0.05\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("yaw_std_rad: 0.01\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("yaw_rad"), std::string::npos);
   EXPECT_NE(yaml.find("side_m: 2"), std::string::npos);
   EXPECT_TRUE(FileExists(dir + "/cw-03.csv"));

@@ -97,6 +97,68 @@ TEST(RosParamsYaml, CarriesTheAskedMethodsMultipliersWithSixToNineDigits) {
             RosParamsYaml(result, "coupled", nullptr));
 }
 
+// The comment's method line for 'method' with E_b, E_d (and the refined
+// stds) replaced.
+std::string MethodLine(CalibrationResult result,
+                       const std::string& method,
+                       double e_b,
+                       double e_b_std,
+                       double e_d,
+                       double e_d_std) {
+  for (MethodEstimate& estimate : result.estimates) {
+    if (estimate.method != method) continue;
+    estimate.e_b = e_b;
+    estimate.e_d = e_d;
+    if (estimate.refinement) {
+      estimate.refinement->result.e_b_std = e_b_std;
+      estimate.refinement->result.e_d_std = e_d_std;
+    }
+  }
+  const std::string yaml = RosParamsYaml(result, method, nullptr);
+  const size_t begin = yaml.find("# method: ");
+  return begin == std::string::npos
+             ? yaml
+             : yaml.substr(begin, yaml.find('\n', begin) - begin);
+}
+
+// Issue 29: the comment gives E_b and E_d to the decimal of their std's
+// second significant digit (the std is shown with two), at most 9
+// significant digits (a std near 0), 9 without a std. Expected texts worked
+// out by hand from those rules.
+TEST(RosParamsYaml, TheCommentRoundsEbAndEdToTheDigitsTheirStdSupports) {
+  const CalibrationResult result = CalibratedSquare();
+  const std::string kStdNote =
+      " (std: 1 sigma from the refinement's covariance)";
+  // docs/methods.md's sim-noisy-2m values: std 5.1e-4 -> 5 decimals.
+  EXPECT_EQ(MethodLine(result,
+                       "refined",
+                       1.0104783150734304,
+                       0.00051,
+                       0.9948074772193254,
+                       0.00015),
+            "# method: refined; E_b = 1.01048 +- 0.00051, E_d = 0.99481 +- "
+            "0.00015" +
+                kStdNote);
+  // Noise-free runs: a std of rounding size; the floor of 9 digits.
+  EXPECT_EQ(MethodLine(
+                result, "refined", 0.9900000000000008, 6.1e-16, 1.006, 2.3e-15),
+            "# method: refined; E_b = 0.990000000 +- 6.1e-16, E_d = "
+            "1.00600000 +- 2.3e-15" +
+                kStdNote);
+  // 9.96e-4 is shown as 0.001 (two digits: 0.0010): 4 decimals, not 5; a
+  // std above the value's unit leaves one decimal.
+  EXPECT_EQ(MethodLine(result, "refined", 1.2345678, 0.000996, 0.97, 0.35),
+            "# method: refined; E_b = 1.2346 +- 0.001, E_d = 0.97 +- 0.35" +
+                kStdNote);
+  EXPECT_EQ(MethodLine(result, "refined", 1.04, 3.5, 0.96, 12.0),
+            "# method: refined; E_b = 1.0 +- 3.5, E_d = 1.0 +- 12" + kStdNote);
+  // A closed form has no std: 9 significant digits.
+  EXPECT_EQ(
+      MethodLine(result, "umbmark", 0.9900000000000008, 0.0, 1.0123456789, 0.0),
+      "# method: umbmark; E_b = 0.990000000, E_d = 1.01234568 (closed "
+      "form: no std; see E_max,syst after in the result)");
+}
+
 TEST(RosParamsYaml, HasTheControllerManagerNestingOfRos2Control) {
   const CalibrationResult result = CalibratedSquare();
   RosParamsOptions options;

@@ -1,7 +1,12 @@
 // Tests of WriteDataset: what it writes loads back bit for bit, texts of any
 // shape included.
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -125,6 +130,128 @@ TEST(WriteDataset, RoundTripsTrajectoriesWithTwoDiametersAndCounterBits) {
   Dataset loaded;
   ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
   ExpectSameDataset(dataset, loaded);
+}
+
+// The numbers of a manifest, by key: "key: value" lines and the entries of
+// "{x_m: a, y_m: b}" maps, in file order.
+std::vector<std::pair<std::string, std::string>> ManifestNumbers(
+    const std::string& yaml) {
+  std::vector<std::pair<std::string, std::string>> numbers;
+  std::string text = yaml;
+  for (char& c : text) {
+    if (c == '{' || c == '}' || c == ',') c = '\n';
+  }
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const size_t colon = line.find(": ");
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(line.find_first_not_of(" -"),
+                                        colon - line.find_first_not_of(" -"));
+    const std::string value = line.substr(colon + 2);
+    if (!value.empty() && (std::isdigit(static_cast<unsigned char>(value[0])) ||
+                           value[0] == '-')) {
+      numbers.emplace_back(key, value);
+    }
+  }
+  return numbers;
+}
+
+// Issue 29: the numbers people read are the shortest that read back. The
+// expected texts are the decimal literals the values were made from (the
+// shortest text of a literal's double is the literal itself when it has at
+// most 15 significant digits); "1.0e-07" keeps a point so that YAML 1.1
+// readers (PyYAML) see a float.
+TEST(WriteDataset, WritesTheShortestNumbersThatReadBack) {
+  SimulationOptions options;
+  options.nominal = {0.15, 0.15, 0.385, 10000.0};
+  options.side_m = 4.0;
+  options.speed_mps = 0.2;
+  options.dt_s = 0.1;
+  options.runs_per_direction = 1;
+  options.errors = {0.99, 1.006, 1.0};
+  options.endpoint_std_m = 1e-7;
+  options.seed = 3;
+  Dataset dataset;
+  std::string error;
+  ASSERT_TRUE(SimulateUmbmark(options, &dataset, &error)) << error;
+  dataset.measurement.position_std_m = 1e-7;
+  const std::string dir = MakeTempDir("shortest") + "/data";
+  ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+  const std::string yaml = testing::ReadFile(dir + "/dataset.yaml");
+  for (const char* line : {"\n  counts_per_rev: 10000\n",
+                           "\n  wheel_diameter_m: 0.15\n",
+                           "\n  wheelbase_m: 0.385\n",
+                           "\n  side_m: 4\n",
+                           "\n  speed_mps: 0.2\n",
+                           "\n  dt_s: 0.1\n",
+                           "\n  position_std_m: 1.0e-07\n",
+                           "{E_b: 0.99, E_d: 1.006, diameter_model: avg}"}) {
+    EXPECT_NE(yaml.find(line), std::string::npos) << line << " in\n" << yaml;
+  }
+}
+
+// Every number of simulated manifests with awkward values (0.1 + 0.2,
+// thirds, 1e-9 offsets, tiny and huge stds) reads back to the same double,
+// and no shorter decimal would: printf's rounding to one significant digit
+// fewer reads back to another double (an independent check of "shortest").
+TEST(WriteDataset, EveryManifestNumberIsTheShortestThatReadsBackBitForBit) {
+  std::mt19937_64 random(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int numbers_checked = 0;
+  for (int k = 0; k < 24; ++k) {
+    SimulationOptions options;
+    const double diameter_m =
+        k % 3 == 0 ? 0.1 + 0.2 : 0.05 + 0.1 * unit(random);
+    options.nominal = {diameter_m,
+                       diameter_m,
+                       0.2 + unit(random) / 3.0,
+                       k % 2 == 0 ? 4096.0 : 2000.0 + k};
+    options.side_m = k % 4 == 0 ? 2.1 : 1.0 + 3.0 * unit(random);
+    options.speed_mps = k % 5 == 0 ? 0.35 : 0.1 + 0.3 * unit(random);
+    options.dt_s = k % 2 == 0 ? 0.1 : 0.05 + 0.1 * unit(random);
+    options.runs_per_direction = 1;
+    options.errors = {1.0 + 1e-9 * k, 1.0 / 3.0 + 0.5, 1.0};
+    options.diameter_model =
+        k % 2 ? DiameterModel::kRight : DiameterModel::kAvg;
+    options.endpoint_std_m = std::pow(10.0, -9.0 + k % 10);
+    options.yaw_std_rad = k % 3 == 1 ? 1e-12 * (k + 1) : -1.0;
+    options.seed = static_cast<uint64_t>(k + 1);
+    Dataset dataset;
+    std::string error;
+    ASSERT_TRUE(SimulateUmbmark(options, &dataset, &error)) << error;
+    const std::string dir = MakeTempDir("shortest-sweep") + "/data";
+    ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+    Dataset loaded;
+    ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
+    ExpectSameDataset(dataset, loaded);
+    for (const auto& [key, text] :
+         ManifestNumbers(testing::ReadFile(dir + "/dataset.yaml"))) {
+      SCOPED_TRACE(key + ": " + text);
+      const double value = std::strtod(text.c_str(), nullptr);
+      // The significant digits: leading and trailing zeros do not count
+      // ("0.0120" and "1.0e-07" hold 2 and 1).
+      std::string mantissa;
+      for (char c : text.substr(0, text.find('e'))) {
+        if (std::isdigit(static_cast<unsigned char>(c))) mantissa += c;
+      }
+      const size_t first = mantissa.find_first_not_of('0');
+      mantissa = first == std::string::npos
+                     ? ""
+                     : mantissa.substr(
+                           first, mantissa.find_last_not_of('0') + 1 - first);
+      const int digits = static_cast<int>(mantissa.size());
+      EXPECT_LE(digits, 17);
+      if (digits > 1) {
+        char shorter[512];  // %g of any double fits.
+        std::snprintf(shorter, sizeof(shorter), "%.*g", digits - 1, value);
+        EXPECT_NE(std::strtod(shorter, nullptr), value) << shorter;
+      }
+      ++numbers_checked;
+    }
+  }
+  // Robot 3, experiment 3, ends 2 x 2 runs, truth 2, stds: well over 200.
+  EXPECT_GT(numbers_checked, 200);
 }
 
 // Names and ids are texts whatever they look like: YAML null, a number, a

@@ -3,7 +3,9 @@
 // goes through PrintableText: no byte of a dataset name can add a key).
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -74,11 +76,40 @@ std::string OutsideRangeWarning(const std::string& method,
          "measurements before using these values";
 }
 
-// "E_b = 0.99 +- 1.2e-05" (std with two digits), or "E_b = 0.99".
+// Significant digits of E_b, E_d, E_s in the comment: the value rounded at
+// the place of the std's second significant digit (the std is shown with
+// two), so that both end at the same decimal: 1.0104783150734304 +-
+// 0.00051 reads "1.01048 +- 0.00051". At least 1 digit; at most
+// kMaxMultiplierDigits, the floor for a std near 0 (noise-free runs: 6e-16)
+// that no solver reaches: the refinement finds its optimum to ~1e-9
+// (refine/problem.cc), and without a std (closed forms) the value has the
+// multipliers' 9 digits as well.
+int CommentDigits(double value, double std) {
+  if (!(std > 0.0) || !std::isfinite(std) || !std::isfinite(value) ||
+      value == 0.0) {
+    return kMaxMultiplierDigits;
+  }
+  // The place of the std's leading digit as two significant digits round
+  // it (9.96e-4 is 1.0e-03), read from the text: exact at powers of ten.
+  char text[32];
+  const std::to_chars_result end = std::to_chars(
+      text, std::end(text), std, std::chars_format::scientific, 1);
+  int std_exponent = 0;
+  const char* e = std::find(text, end.ptr, 'e');
+  std::from_chars(e + (e[1] == '+' ? 2 : 1), end.ptr, std_exponent);
+  const int digits = static_cast<int>(std::floor(std::log10(std::abs(value)))) -
+                     std_exponent + 2;
+  return std::clamp(digits, 1, kMaxMultiplierDigits);
+}
+
+// "E_b = 0.99000 +- 0.00012" (std with two digits, the value to the same
+// decimal: CommentDigits), or "E_b = 0.990000000" without a std.
 std::string ValueWithStd(const char* name, double value, double std) {
-  std::string text = std::string(name) + " = " + FormatFloat(value);
-  if (std > 0.0 && std::isfinite(std))
-    text += " +- " + internal::FormatSignificant(std, 2);
+  const bool has_std = std > 0.0 && std::isfinite(std);
+  std::string text =
+      std::string(name) + " = " +
+      FormatFloat(value, CommentDigits(value, has_std ? std : 0.0));
+  if (has_std) text += " +- " + internal::FormatSignificant(std, 2);
   return text;
 }
 
@@ -94,8 +125,8 @@ std::string HeaderComment(const CalibrationResult& result,
     if (r.estimated_scale) stds += ", " + ValueWithStd("E_s", r.e_s, r.e_s_std);
     stds += " (std: 1 sigma from the refinement's covariance)";
   } else {
-    stds = "E_b = " + FormatFloat(estimate.e_b) +
-           ", E_d = " + FormatFloat(estimate.e_d) +
+    stds = ValueWithStd("E_b", estimate.e_b, 0.0) + ", " +
+           ValueWithStd("E_d", estimate.e_d, 0.0) +
            " (closed form: no std; see E_max,syst after in the result)";
   }
   const RobotParams& corrected = estimate.corrected;

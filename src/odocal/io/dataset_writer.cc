@@ -1,9 +1,9 @@
 // WriteDataset: the odocal dataset format of CONTRACT (dataset.yaml + CSVs),
-// the YAML written by yaml-cpp's emitter, every file all or nothing
-// (odocal/files.h).
+// the YAML written by yaml-cpp's emitter with its numbers as FormatDouble
+// text, every file all or nothing (odocal/files.h).
 #include <cctype>
+#include <cmath>
 #include <filesystem>
-#include <limits>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -57,6 +57,24 @@ std::string FileStem(const std::string& id,
 template <typename T>
 void Emit(const char* key, const T& value, YAML::Emitter* yaml) {
   *yaml << YAML::Key << key << YAML::Value << value;
+}
+
+// A finite double as the shortest text that reads back to it (FormatDouble:
+// 0.15 -> "0.15", not the emitter's "0.14999999999999999"), with ".0" before
+// an exponent that has no point ("1e-07" -> "1.0e-07"): YAML 1.1 readers
+// (PyYAML, libyaml) take a float only with a point. Infinities and NaN go
+// through the emitter (".inf", ".nan").
+void Emit(const char* key, double value, YAML::Emitter* yaml) {
+  if (!std::isfinite(value)) {
+    *yaml << YAML::Key << key << YAML::Value << value;
+    return;
+  }
+  std::string text = FormatDouble(value);
+  const size_t exponent = text.find('e');
+  if (exponent != std::string::npos && text.find('.') == std::string::npos) {
+    text.insert(exponent, ".0");
+  }
+  *yaml << YAML::Key << key << YAML::Value << text;
 }
 
 // Emits "key: "text"": names, ids and file names are always quoted, so that
@@ -202,8 +220,6 @@ bool WriteDataset(const Dataset& dataset,
     return false;
   }
   YAML::Emitter yaml;
-  // Enough digits that every double reads back bit for bit (%.17g).
-  yaml.SetDoublePrecision(std::numeric_limits<double>::max_digits10);
   yaml << YAML::BeginMap;
   Emit("format", "odocal/1", &yaml);
   EmitText("name", dataset.name, &yaml);
