@@ -5,8 +5,10 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "apps/shell_util.h"
 #include "gtest/gtest.h"
@@ -110,6 +112,45 @@ TEST(OutputPaths, TwoOutputsMayNotShareAPathNorOverwriteAnInput) {
                                     " --jsonl=" + ShellQuote(manifest));
   EXPECT_EQ(batch.exit_code, 2) << batch.err;
   EXPECT_EQ(ReadFile(manifest), kDatasetDir + "\n");
+}
+
+// The batch check resolves a dataset directory once and the files under it
+// from that (docs/performance.md, "Issue 29"): a run log reached through a
+// symbolic link to the directory, through "missing/..", in a subdirectory,
+// or itself a symbolic link is still an input, whether the output exists
+// (same inode) or not (same resolved path).
+TEST(OutputPaths, BatchRefusesAnInputReachedThroughLinksOrDotDot) {
+  const std::string dir = MakeTempDir("batch-inputs");
+  const std::string data = dir + "/data";
+  std::filesystem::copy(kDatasetDir, data);
+  std::filesystem::create_directory(data + "/logs");
+  std::filesystem::copy_file(data + "/cw-05.csv", data + "/logs/cw-05.csv");
+  std::filesystem::create_directory_symlink(data, dir + "/alias");
+  std::filesystem::create_symlink(dir + "/target.csv", data + "/linked.csv");
+  std::ofstream(dir + "/target.csv") << "t_s\n";
+  struct Case {
+    std::string jsonl;  // The output.
+    std::string input;  // The dataset argument.
+  };
+  for (const Case& c : std::vector<Case>{
+           {dir + "/alias/cw-01.csv", data},  // Exists: same inode.
+           {data + "/missing/../cw-02.csv", dir + "/alias"},  // Resolved path.
+           {data + "/logs/missing/../cw-05.csv", dir + "/alias"},
+           {dir + "/target.csv", data},  // A linked run file, existing.
+           {dir + "/alias/dataset.yaml", dir + "/alias"}}) {
+    const std::string before = ReadFile(c.jsonl);
+    const CliResult result = RunOdocal("batch --jsonl=" + ShellQuote(c.jsonl) +
+                                       " " + ShellQuote(c.input) + kFast);
+    EXPECT_EQ(result.exit_code, 2) << c.jsonl << "\n" << result.err;
+    EXPECT_NE(result.err.find("would overwrite the input"), std::string::npos)
+        << result.err;
+    EXPECT_EQ(ReadFile(c.jsonl), before) << c.jsonl;
+  }
+  // A new file beside the inputs is no input.
+  const CliResult ok =
+      RunOdocal("batch --jsonl=" + ShellQuote(dir + "/alias/../out.jsonl") +
+                " " + ShellQuote(dir + "/alias") + kFast);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
 TEST(OutputPaths, OutputsAreAllOrNothingWhenTheLastRenameFails) {

@@ -1,8 +1,10 @@
 // Tests of the strict CSV reader (io/csv.h) and its number parsers.
 #include "odocal/io/csv.h"
 
+#include <charconv>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,58 @@ TEST(ParseNumbers, AreStrict) {
   for (const char* bad :
        {"", "12a", "1.0", "1e3", "9223372036854775808", "0x1", "--1", " 3"}) {
     EXPECT_FALSE(internal::ParseInt64(bad, &integer)) << bad;
+  }
+}
+
+// ParseInt64 reads short counts digit by digit (issue 29): it agrees with
+// std::from_chars (the reference) on every length of digits up to 20, with
+// and without a sign, leading zeros, the int64 limits and non-digits.
+TEST(ParseInt64, AgreesWithFromCharsOnEveryLengthAndSign) {
+  std::mt19937_64 random(29);
+  std::vector<std::string> texts = {"0",
+                                    "-0",
+                                    "-",
+                                    "007",
+                                    "-007",
+                                    "9223372036854775807",
+                                    "-9223372036854775808",
+                                    "9223372036854775808",
+                                    "999999999999999999",
+                                    "-999999999999999999",
+                                    "1/",
+                                    "1:",
+                                    "12 ",
+                                    "1-2",
+                                    "+5",
+                                    "+-5"};
+  for (int length = 1; length <= 20; ++length) {
+    for (int k = 0; k < 20; ++k) {
+      std::string digits;
+      for (int i = 0; i < length; ++i) digits += char('0' + random() % 10);
+      texts.push_back(digits);
+      texts.push_back("-" + digits);
+    }
+  }
+  for (const std::string& text : texts) {
+    int64_t expected = 0;
+    const char* begin =
+        text.data() +
+        (text.rfind("+", 0) == 0 && text.rfind("+-", 0) != 0 ? 1 : 0);
+    const auto reference =
+        std::from_chars(begin, text.data() + text.size(), expected);
+    const bool expected_ok = reference.ec == std::errc() &&
+                             reference.ptr == text.data() + text.size();
+    int64_t got = 0;
+    bool out_of_range = false;
+    EXPECT_EQ(internal::ParseInt64(text, &got, &out_of_range), expected_ok)
+        << text;
+    if (expected_ok) {
+      EXPECT_EQ(got, expected) << text;
+    }
+    EXPECT_EQ(out_of_range,
+              reference.ec == std::errc::result_out_of_range &&
+                  reference.ptr == text.data() + text.size())
+        << text;
   }
 }
 

@@ -1,17 +1,17 @@
 #include "odocal/io/csv.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
 #include "odocal/io/csv_scan.h"
@@ -117,30 +117,30 @@ bool OpenBoundedFile(const std::string& path,
                      std::FILE** file,
                      uint64_t* size,
                      std::string* error) {
-  std::error_code status_error;
-  const std::filesystem::file_status status =
-      std::filesystem::status(path, status_error);
-  if (status.type() == std::filesystem::file_type::not_found) {
-    *error = path + ": cannot open file: no such file";
-    return false;
-  }
-  if (status_error) {
-    *error = path + ": cannot open file: " + status_error.message();
+  // One stat for the type and the size (a fleet reads thousands of small
+  // files: each system call counts, docs/performance.md).
+  struct stat info;
+  if (::stat(path.c_str(), &info) != 0) {
+    const int stat_errno = errno;
+    *error = path + ": cannot open file: " +
+             (stat_errno == ENOENT || stat_errno == ENOTDIR
+                  ? std::string("no such file")
+                  : std::string(std::strerror(stat_errno)));
     return false;
   }
   // Not a device, FIFO or directory: reading /dev/zero or a pipe would not end.
-  if (!std::filesystem::is_regular_file(status)) {
+  if (!S_ISREG(info.st_mode)) {
     *error = path + ": cannot open file: not a regular file";
     return false;
   }
   // The size is checked before reading: a huge file is refused, not read.
-  const uintmax_t file_size = std::filesystem::file_size(path, status_error);
-  if (!status_error && file_size > max_bytes) {
+  const uint64_t file_size = static_cast<uint64_t>(info.st_size);
+  if (file_size > max_bytes) {
     *error = path + ": file too large (" + std::to_string(file_size) +
              " bytes; the limit is " + SizeInWords(max_bytes) + ")";
     return false;
   }
-  *size = status_error ? 0 : file_size;
+  *size = file_size;
   *file = std::fopen(path.c_str(), "rb");
   if (*file == nullptr) {
     const int open_errno = errno;
@@ -149,6 +149,9 @@ bool OpenBoundedFile(const std::string& path,
         (open_errno == EACCES ? " (the file exists but is not readable)" : "");
     return false;
   }
+  // Every read of odocal asks for large blocks: without a stdio buffer they
+  // go straight to the caller's memory (no copy, no fstat to size a buffer).
+  std::setvbuf(*file, nullptr, _IONBF, 0);
   return true;
 }
 
@@ -159,17 +162,22 @@ bool ReadOpenFile(const std::string& path,
                   std::string* content,
                   std::string* error) {
   content->clear();
-  content->reserve(static_cast<size_t>(std::min(size, max_bytes)) + 1);
-  // Read at most one block past the limit, in case the file grew.
-  char buffer[1 << 16];
-  size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
-    content->append(buffer, got);
+  // The expected size and one byte more, so that a file that did not change
+  // is read in one request (which also meets its end); then blocks of 64
+  // KiB, at most one past the limit, in case the file grew.
+  size_t request = static_cast<size_t>(std::min(size, max_bytes)) + 1;
+  for (;;) {
+    const size_t old_size = content->size();
+    content->resize(old_size + request);
+    const size_t got = std::fread(content->data() + old_size, 1, request, file);
+    content->resize(old_size + got);
     if (content->size() > max_bytes) {
       *error =
           path + ": file too large (more than " + SizeInWords(max_bytes) + ")";
       return false;
     }
+    if (got < request) break;  // The end, or an error.
+    request = size_t{1} << 16;
   }
   if (std::ferror(file)) {
     *error = path + ": cannot read file";
@@ -302,6 +310,25 @@ bool ParseFiniteDouble(std::string_view text, double* value) {
 }
 
 bool ParseInt64(std::string_view text, int64_t* value, bool* out_of_range) {
+  // The counts of a log: an optional '-' and at most 18 digits, which cannot
+  // overflow, read digit by digit (a third of from_chars' instructions);
+  // anything else (a '+', 19 digits, not a number) goes to from_chars.
+  const bool negative = !text.empty() && text[0] == '-';
+  const std::string_view digits = text.substr(negative ? 1 : 0);
+  if (!digits.empty() && digits.size() <= 18) {
+    int64_t magnitude = 0;
+    size_t i = 0;
+    for (; i < digits.size(); ++i) {
+      const unsigned digit = static_cast<unsigned>(digits[i]) - '0';
+      if (digit > 9) break;
+      magnitude = 10 * magnitude + static_cast<int64_t>(digit);
+    }
+    if (i == digits.size()) {
+      *value = negative ? -magnitude : magnitude;
+      if (out_of_range != nullptr) *out_of_range = false;
+      return true;
+    }
+  }
   const NumberParse parse = ParseNumber(text, value);
   if (out_of_range != nullptr) {
     *out_of_range = parse == NumberParse::kOutOfRange;

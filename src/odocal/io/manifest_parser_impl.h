@@ -31,6 +31,26 @@ inline fs::path Canonical(const fs::path& path) {
   return canonical;
 }
 
+// Canonical(full) for full = dir / named, with 'canonical_dir' =
+// Canonical(dir) made once per dataset: a plain file name (one component, not
+// "." or "..") that is no symbolic link (or does not exist) resolves to
+// canonical_dir / named, found with one lstat instead of a walk over every
+// component of 'full'; anything else goes to Canonical(full).
+inline fs::path CanonicalInDir(const fs::path& canonical_dir,
+                               const fs::path& full,
+                               const fs::path& named) {
+  if (!named.has_parent_path() && !named.has_root_path() &&
+      named.has_filename() && named != "." && named != "..") {
+    std::error_code error;
+    const fs::file_status status = fs::symlink_status(full, error);
+    if (status.type() == fs::file_type::not_found ||
+        (!error && status.type() != fs::file_type::symlink)) {
+      return canonical_dir / named;
+    }
+  }
+  return Canonical(full);
+}
+
 // Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
 inline bool IsInside(const fs::path& path, const fs::path& dir) {
   const fs::path relative = path.lexically_relative(dir);
@@ -45,6 +65,7 @@ class ManifestParser {
                  Dataset* dataset,
                  std::string* error)
       : dir_(std::move(dir)),
+        canonical_dir_(Canonical(dir_)),
         options_(options),
         fields_(std::move(manifest_name), error, &dataset->warnings),
         dataset_(dataset),
@@ -90,6 +111,7 @@ class ManifestParser {
                        DatasetRun* run);
 
   const std::string dir_;
+  const fs::path canonical_dir_;  // Canonical(dir_), made once.
   const LoadOptions options_;
   const YamlFieldReader fields_;
   Dataset* dataset_;

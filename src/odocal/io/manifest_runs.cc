@@ -123,12 +123,12 @@ bool ManifestParser::Resolve(const YAML::Node& node,
   const fs::path named(file);
   const fs::path full = named.is_absolute() ? named : fs::path(dir_) / named;
   run_file->path = full.string();
-  run_file->canonical = Canonical(full).string();
-  run_file->inside = IsInside(run_file->canonical, Canonical(dir_));
+  run_file->canonical = CanonicalInDir(canonical_dir_, full, named).string();
+  run_file->inside = IsInside(run_file->canonical, canonical_dir_);
   if (run_file->inside || options_.allow_outside) return true;
   const char* how =
       named.is_absolute() ? "an absolute path"
-      : IsInside(Canonical(dir_) / named.lexically_normal(), Canonical(dir_))
+      : IsInside(canonical_dir_ / named.lexically_normal(), canonical_dir_)
           ? "a symbolic link"
           : "\"..\"";
   return fields_.Fail(key,
