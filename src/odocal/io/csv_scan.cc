@@ -1,6 +1,7 @@
 #include "odocal/io/csv_scan.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -56,6 +57,35 @@ std::string RaggedRowError(const std::string& file,
          std::to_string(num_columns) + ")";
 }
 
+// What a byte is to SplitAndCheck: a separator, a control character (other
+// than tab) or DEL that no text CSV holds, or anything else.
+enum class ByteClass : unsigned char { kPlain, kComma, kControl };
+
+constexpr std::array<ByteClass, 256> MakeByteClasses() {
+  std::array<ByteClass, 256> classes{};
+  for (int c = 0; c < 0x20; ++c) {
+    classes[c] = c == '\t' ? ByteClass::kPlain : ByteClass::kControl;
+  }
+  classes[0x7f] = ByteClass::kControl;
+  classes[','] = ByteClass::kComma;
+  return classes;
+}
+constexpr std::array<ByteClass, 256> kByteClasses = MakeByteClasses();
+
+// Whether 'text' holds a byte that SplitAndCheck looks at one by one: a
+// control character other than tab and LF, or DEL. Branch-free, so that the
+// compiler can vectorise it.
+bool HasControlByte(std::string_view text) {
+  // Byte-wide lanes: 16 or 32 bytes per vector step.
+  uint8_t found = 0;
+  for (const char byte : text) {
+    const uint8_t c = static_cast<uint8_t>(byte);
+    const bool control = (c < 0x20) & (c != '\t') & (c != '\n');
+    found |= static_cast<uint8_t>(control | (c == 0x7f));
+  }
+  return found != 0;
+}
+
 // The scan of one file, line by line. Errors are kept by precedence: kText
 // (binary data, CR alone: checked over the whole file first) over kStructure
 // (the first line, blank lines, ragged rows: checked over all lines next) over
@@ -77,6 +107,9 @@ class Scanner {
   // one without its "\n"); returns the bytes handled. After a text error it
   // handles nothing more.
   size_t Feed(std::string_view window, bool at_eof) {
+    // A window without a control byte (most files) is split at its commas
+    // with memchr; one with any (CR LF ends, binary data) byte by byte.
+    clean_ = !HasControlByte(window);
     size_t start = 0;
     while (start < window.size() && level_ != Level::kText) {
       const void* found =
@@ -128,13 +161,29 @@ class Scanner {
   // text error.
   bool SplitAndCheck(std::string_view line) {
     fields_.clear();
+    if (clean_) {
+      const char* const end = line.data() + line.size();
+      const char* field = line.data();
+      for (;;) {
+        const void* comma = std::memchr(field, ',', end - field);
+        if (comma == nullptr) break;
+        const char* const field_end = static_cast<const char*>(comma);
+        fields_.push_back(Trim(std::string_view(field, field_end - field)));
+        field = field_end + 1;
+      }
+      fields_.push_back(Trim(std::string_view(field, end - field)));
+      return true;
+    }
     size_t field_start = 0;
     for (size_t i = 0; i < line.size(); ++i) {
       const unsigned char c = static_cast<unsigned char>(line[i]);
-      if (c == ',') {
+      // One table look-up per byte: most bytes are neither.
+      const ByteClass byte_class = kByteClasses[c];
+      if (byte_class == ByteClass::kPlain) continue;
+      if (byte_class == ByteClass::kComma) {
         fields_.push_back(Trim(line.substr(field_start, i - field_start)));
         field_start = i + 1;
-      } else if ((c < 0x20 && c != '\t') || c == 0x7f) {
+      } else {
         Keep(Level::kText, TextError(c, i));
         return false;
       }
@@ -251,6 +300,7 @@ class Scanner {
   std::vector<std::string> names_;  // Column names for ragged-row messages.
   std::vector<std::string_view> fields_;
   int line_number_ = 0;
+  bool clean_ = false;        // The window being fed holds no control byte.
   int first_blank_line_ = 0;  // 0: no blank line waiting.
   bool started_ = false;      // The first non-blank line was handled.
   Level level_ = Level::kNone;
