@@ -29,6 +29,7 @@ class ManifestParser {
                  Dataset* dataset,
                  std::string* error)
       : dir_(std::move(dir)),
+        canonical_dir_(Canonical(dir_)),
         options_(options),
         fields_(std::move(manifest_name), error, &dataset->warnings),
         dataset_(dataset),
@@ -74,6 +75,7 @@ class ManifestParser {
                        DatasetRun* run);
 
   const std::string dir_;
+  const fs::path canonical_dir_;  // Canonical(dir_), made once.
   const LoadOptions options_;
   const YamlFieldReader fields_;
   Dataset* dataset_;
