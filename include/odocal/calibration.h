@@ -33,6 +33,10 @@ struct CalibrationOptions {
   std::string ros_method;
   // Options of the "refined" method (docs/refinement.md).
   RefinementOptions refinement;
+  // A skid-steer dataset (Dataset::skid_steer) raises refinement.box.e_b_max
+  // to kSkidSteerMaxWheelbaseRatio, unless the bound was chosen by the user
+  // (--e_b_max, e_b_max=): then it is kept as given.
+  bool keep_e_b_max = false;
 
   bool IsValid(std::string* error) const;
 };

@@ -127,6 +127,56 @@ TEST(WriteDataset, RoundTripsTrajectoriesWithTwoDiametersAndCounterBits) {
   ExpectSameDataset(dataset, loaded);
 }
 
+// skid_steer and a fixed ground-truth sensor (mount, clock offset) are
+// written to dataset.yaml and read back bit for bit; what is not fixed stays
+// estimated (no key written).
+TEST(WriteDataset, RoundTripsSkidSteerAndTheGroundTruthSensor) {
+  Dataset dataset;
+  dataset.name = "husky";
+  dataset.type = ExperimentType::kTrajectories;
+  dataset.robot = {0.33, 0.33, 0.555, 1048576.0};
+  dataset.skid_steer = true;
+  DatasetRun run;
+  run.id = "figure-8";
+  run.encoders = {{0.0, 0, 0}, {0.1, 50, 70}, {0.2, 100, 150}};
+  run.ground_truth = {{0.0, {0, 0, 0}}, {0.2, {0.01, 0.0, 0.001}}};
+  dataset.runs.push_back(run);
+  // Mount yaw 142 degrees: a motion-capture body set up at an angle.
+  const GroundTruthSensor cases[] = {
+      {true, {-0.1, 0.0311, 142.0 * M_PI / 180.0}, true, 1.38},
+      {true, {0.2, -0.3, -M_PI}, false, 0.0},
+      {false, {}, true, -0.025},
+  };
+  for (const GroundTruthSensor& sensor : cases) {
+    dataset.ground_truth_sensor = sensor;
+    const std::string dir = MakeTempDir("roundtrip-sensor") + "/data";
+    std::string error;
+    ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+    Dataset loaded;
+    ASSERT_TRUE(LoadDataset(dir, &loaded, &error)) << error;
+    EXPECT_TRUE(loaded.skid_steer);
+    const GroundTruthSensor& got = loaded.ground_truth_sensor;
+    EXPECT_EQ(got.mount_fixed, sensor.mount_fixed);
+    EXPECT_EQ(got.mount.x_m, sensor.mount.x_m);
+    EXPECT_EQ(got.mount.y_m, sensor.mount.y_m);
+    EXPECT_EQ(got.mount.yaw_rad, sensor.mount.yaw_rad);
+    EXPECT_EQ(got.clock_offset_fixed, sensor.clock_offset_fixed);
+    EXPECT_EQ(got.clock_offset_s, sensor.clock_offset_s);
+    const std::string yaml = testing::ReadFile(dir + "/dataset.yaml");
+    EXPECT_EQ(yaml.find("mount:") != std::string::npos, sensor.mount_fixed);
+    EXPECT_EQ(yaml.find("clock_offset_s:") != std::string::npos,
+              sensor.clock_offset_fixed);
+  }
+  dataset.skid_steer = false;
+  dataset.ground_truth_sensor = {};
+  const std::string dir = MakeTempDir("roundtrip-sensor") + "/plain";
+  std::string error;
+  ASSERT_TRUE(WriteDataset(dataset, dir, &error)) << error;
+  const std::string yaml = testing::ReadFile(dir + "/dataset.yaml");
+  EXPECT_EQ(yaml.find("skid_steer"), std::string::npos);
+  EXPECT_EQ(yaml.find("ground_truth_sensor"), std::string::npos);
+}
+
 // Names and ids are texts whatever they look like: YAML null, a number, a
 // quote, a colon, a backslash. Ids that are no plain file name get CSVs named
 // run-<index>.

@@ -149,5 +149,72 @@ TEST(ParseManifest, NamesTheFileTheKeyAndTheLine) {
   EXPECT_EQ(error.rfind("d.yaml:1: YAML syntax error: ", 0), 0u) << error;
 }
 
+// skid_steer and ground_truth_sensor: "estimate" is the default; a bad value
+// is one line naming the key and its line.
+TEST(ParseManifest, ReadsSkidSteerAndTheGroundTruthSensor) {
+  const std::string head =
+      "format: odocal/1\n"
+      "robot: {counts_per_rev: 4096, wheel_diameter_m: 0.33, "
+      "wheelbase_m: 0.555, skid_steer: true}\n"
+      "experiment: {type: umbmark, side_m: 1}\n";
+  const std::string runs =
+      "runs: [{id: a, direction: cw, end: {x_m: 0, y_m: 0}}]\n";
+  Dataset dataset;
+  std::string error;
+  ASSERT_TRUE(internal::ParseManifest(
+      head + "ground_truth_sensor: {mount: estimate, clock_offset_s: 2.5}\n" +
+          runs,
+      "/data",
+      "d.yaml",
+      &dataset,
+      &error))
+      << error;
+  EXPECT_TRUE(dataset.skid_steer);
+  EXPECT_FALSE(dataset.ground_truth_sensor.mount_fixed);
+  EXPECT_TRUE(dataset.ground_truth_sensor.clock_offset_fixed);
+  EXPECT_EQ(dataset.ground_truth_sensor.clock_offset_s, 2.5);
+  // A yaw of 3 pi / 2 written as such is the mount at -pi / 2.
+  ASSERT_TRUE(internal::ParseManifest(
+      head +
+          "ground_truth_sensor:\n  mount: {x_m: 0.1, y_m: 0, yaw_rad: "
+          "4.71238898038469}\n" +
+          runs,
+      "/data",
+      "d.yaml",
+      &dataset,
+      &error))
+      << error;
+  EXPECT_TRUE(dataset.ground_truth_sensor.mount_fixed);
+  EXPECT_NEAR(dataset.ground_truth_sensor.mount.yaw_rad, -M_PI / 2, 1e-14);
+  EXPECT_FALSE(dataset.ground_truth_sensor.clock_offset_fixed);
+  const std::pair<std::string, std::string> bad[] = {
+      {"ground_truth_sensor: {clock_offset_s: .nan}\n",
+       "d.yaml: ground_truth_sensor.clock_offset_s: expected estimate or a "
+       "finite number of seconds, got \".nan\" (line 4)"},
+      {"ground_truth_sensor: {mount: {x_m: 0, y_m: 0}}\n",
+       "d.yaml: ground_truth_sensor.mount.yaw_rad: missing (line 4)"},
+      {"ground_truth_sensor: {offset_s: 1}\n",
+       "d.yaml: ground_truth_sensor.offset_s: unknown key"},
+      {"ground_truth_sensor: fixed\n",
+       "d.yaml: ground_truth_sensor: expected a map, got \"fixed\" (line 4)"},
+  };
+  for (const auto& [text, message] : bad) {
+    EXPECT_FALSE(internal::ParseManifest(
+        head + text + runs, "/data", "d.yaml", &dataset, &error));
+    EXPECT_EQ(error.substr(0, message.size()), message) << text;
+  }
+  EXPECT_FALSE(internal::ParseManifest(
+      "format: odocal/1\n"
+      "robot: {counts_per_rev: 4096, wheel_diameter_m: 0.33, "
+      "wheelbase_m: 0.555, skid_steer: 1}\n",
+      "/data",
+      "d.yaml",
+      &dataset,
+      &error));
+  EXPECT_EQ(error,
+            "d.yaml: robot.skid_steer: expected true or false, got \"1\" "
+            "(line 2)");
+}
+
 }  // namespace
 }  // namespace odocal

@@ -163,6 +163,11 @@ bool Calibrate(const Dataset& dataset,
                          ? std::string("it has no UMBmark runs")
                          : inputs.no_return_errors_reason));
   }
+  RefinementOptions refinement = options.refinement;
+  if (dataset.skid_steer && !options.keep_e_b_max) {
+    refinement.box.e_b_max =
+        std::max(refinement.box.e_b_max, kSkidSteerMaxWheelbaseRatio);
+  }
   internal::PlausibilityFindings findings =
       internal::CheckPlausibility(dataset);
   out.warnings = std::move(findings.warnings);
@@ -181,8 +186,8 @@ bool Calibrate(const Dataset& dataset,
       out.estimates.push_back(std::move(refused));
       continue;
     }
-    out.estimates.push_back(EstimateWithResidualErrors(
-        method, dataset, inputs, options.refinement, &out));
+    out.estimates.push_back(
+        EstimateWithResidualErrors(method, dataset, inputs, refinement, &out));
   }
   out.ros_method = ChooseRosMethod(out, options.ros_method);
   *result = std::move(out);

@@ -8,4 +8,5 @@ target_sources(odocal PRIVATE
   optiodom_reader.cc
   run_counts.cc
   run_logs.cc
+  truth_sensor_fields.cc
   yaml_fields.cc)

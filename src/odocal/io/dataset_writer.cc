@@ -11,6 +11,7 @@
 
 #include "odocal/dataset.h"
 #include "odocal/files.h"
+#include "odocal/io/truth_sensor_fields.h"
 #include "yaml-cpp/yaml.h"
 
 namespace odocal {
@@ -79,6 +80,7 @@ void EmitRobot(const Dataset& dataset, YAML::Emitter* yaml) {
   if (dataset.counter_bits > 0) {
     Emit("counter_bits", dataset.counter_bits, yaml);
   }
+  if (dataset.skid_steer) Emit("skid_steer", true, yaml);
   *yaml << YAML::EndMap;
 }
 
@@ -210,6 +212,7 @@ bool WriteDataset(const Dataset& dataset,
   EmitRobot(dataset, &yaml);
   EmitExperiment(dataset, &yaml);
   EmitMeasurement(dataset, &yaml);
+  internal::EmitGroundTruthSensor(dataset.ground_truth_sensor, &yaml);
   std::vector<FileContent> files;
   yaml << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
   std::set<std::string> used_stems;

@@ -12,6 +12,7 @@
 #include "odocal/io/csv.h"
 #include "odocal/io/manifest_parser_impl.h"
 #include "odocal/io/run_logs.h"
+#include "odocal/io/truth_sensor_fields.h"
 #include "odocal/io/yaml_fields.h"
 #include "odocal/odometry.h"
 #include "yaml-cpp/yaml.h"
@@ -32,6 +33,7 @@ bool ManifestParser::Parse(const YAML::Node& root) {
                           "robot",
                           "experiment",
                           "measurement",
+                          "ground_truth_sensor",
                           "runs",
                           "truth"},
                          /*warn_unknown=*/true)) {
@@ -51,7 +53,7 @@ bool ManifestParser::Parse(const YAML::Node& root) {
     return false;
   }
   return ParseRobot(root) && ParseExperiment(root) && ParseMeasurement(root) &&
-         ParseTruth(root) && ParseRuns(root);
+         ParseGroundTruthSensor(root) && ParseTruth(root) && ParseRuns(root);
 }
 
 bool ManifestParser::ParseRobot(const YAML::Node& root) {
@@ -64,7 +66,8 @@ bool ManifestParser::ParseRobot(const YAML::Node& root) {
                           "wheel_diameter_left_m",
                           "wheel_diameter_right_m",
                           "wheelbase_m",
-                          "counter_bits"},
+                          "counter_bits",
+                          "skid_steer"},
                          false)) {
     return false;
   }
@@ -82,7 +85,41 @@ bool ManifestParser::ParseRobot(const YAML::Node& root) {
           robot, "robot", "wheelbase_m", true, true, &params.wheelbase_m)) {
     return false;
   }
-  return ParseCounterBits(robot);
+  return ParseCounterBits(robot) && ParseSkidSteer(robot);
+}
+
+// robot.skid_steer: true | false (absent: false).
+bool ManifestParser::ParseSkidSteer(const YAML::Node& robot) {
+  const YAML::Node node = robot["skid_steer"];
+  dataset_->skid_steer = false;
+  if (!node.IsDefined() || node.IsNull()) return true;
+  if (!node.IsScalar() ||
+      (node.Scalar() != "true" && node.Scalar() != "false")) {
+    return fields_.Fail(
+        "robot.skid_steer",
+        "expected true or false, got " + YamlFieldReader::Describe(node),
+        node);
+  }
+  dataset_->skid_steer = node.Scalar() == "true";
+  return true;
+}
+
+// ground_truth_sensor: {mount, clock_offset_s} (docs/datasets.md); absent:
+// both estimated.
+bool ManifestParser::ParseGroundTruthSensor(const YAML::Node& root) {
+  YAML::Node map;
+  bool present = false;
+  dataset_->ground_truth_sensor = GroundTruthSensor{};
+  if (!fields_.GetMap(root, "", "ground_truth_sensor", false, &map, &present)) {
+    return false;
+  }
+  if (!present) return true;
+  return fields_.CheckKeys(
+             map, "ground_truth_sensor", {"mount", "clock_offset_s"}, false) &&
+         ParseGroundTruthSensorKeys(fields_,
+                                    map,
+                                    "ground_truth_sensor",
+                                    &dataset_->ground_truth_sensor);
 }
 
 // Either wheel_diameter_m or both wheel_diameter_left_m and

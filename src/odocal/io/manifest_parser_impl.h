@@ -56,6 +56,8 @@ class ManifestParser {
   bool ParseRobot(const YAML::Node& root);
   bool ParseWheelDiameters(const YAML::Node& robot);
   bool ParseCounterBits(const YAML::Node& robot);
+  bool ParseSkidSteer(const YAML::Node& robot);
+  bool ParseGroundTruthSensor(const YAML::Node& root);
   bool ParseExperiment(const YAML::Node& root);
   bool ParseMeasurement(const YAML::Node& root);
   bool ParseTruth(const YAML::Node& root);
