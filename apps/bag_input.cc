@@ -28,6 +28,15 @@ bool InputLoader::Load(const std::string& path,
                        Dataset* dataset,
                        ImportReport* report,
                        std::string* error) const {
+  if (has_config_ && path == config_.path) {
+    if (config_.bags.empty()) {
+      *error = config_.path +
+               ": bags: missing: give a BAG argument or list the recordings "
+               "in the config (bags: [PATH, ...], docs/ros.md)";
+      return false;
+    }
+    return ImportBags(config_.bags, config_, dataset, report, error);
+  }
   if (!IsBagPath(path)) {
     if (has_config_) {
       *error = path +
@@ -48,9 +57,9 @@ bool InputLoader::Load(const std::string& path,
 }
 
 void InputLoader::ApplySkidSteer(CalibrationOptions* options) const {
-  if (has_config_ && config_.skid_steer && !FlagWasSet("e_b_max")) {
-    options->refinement.box.e_b_max = kSkidSteerMaxWheelbaseRatio;
-  }
+  // ImportBag carries skid_steer into Dataset::skid_steer; Calibrate widens
+  // the bound for such a dataset unless the user chose it.
+  options->keep_e_b_max = FlagWasSet("e_b_max");
 }
 
 }  // namespace odocal::apps

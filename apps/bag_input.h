@@ -26,16 +26,26 @@ class InputLoader {
   bool Init(const LoadOptions& load);
 
   // Loads 'path': a bag through ImportBag (needs --config; its
-  // segmentation into 'report', which may be null) or a dataset. False with
-  // 'error' set (one line) when it does not load. Thread-safe.
+  // segmentation into 'report', which may be null), the config's own bags
+  // (bags: [...]) when 'path' is the config file itself (ConfigInput()), or
+  // a dataset. False with 'error' set (one line) when it does not load.
+  // Thread-safe.
   bool Load(const std::string& path,
             Dataset* dataset,
             ImportReport* report,
             std::string* error) const;
 
-  // skid_steer: true in the config widens the refinement's E_b bound to
+  // A skid-steer dataset (skid_steer: true in the config or in
+  // dataset.yaml) widens the refinement's E_b bound to
   // kSkidSteerMaxWheelbaseRatio, unless --e_b_max was given.
   void ApplySkidSteer(CalibrationOptions* options) const;
+
+  // The input that stands for the config's bags (the config file's path,
+  // so that messages and batch lines name it); "" without --config.
+  // Commands take it when no DATASET or BAG is given.
+  std::string ConfigInput() const { return has_config_ ? config_.path : ""; }
+  // Whether the config lists bags (bags: [...]).
+  bool has_bags() const { return has_config_ && !config_.bags.empty(); }
 
   bool has_config() const { return has_config_; }
   const ImportConfig& config() const { return config_; }

@@ -160,7 +160,8 @@ const CommandSpec& BatchSpec() {
       "and the others go on. SIGINT/SIGTERM remove the temporary\nfile (exit "
       "130/143). Exit status: 0 all succeeded, 4 some failed, 3 unusable\n"
       "manifest or output, 2 usage. See docs/fleet.md. ROS bags are read\n"
-      "with --config (docs/ros.md).",
+      "with --config (docs/ros.md); without DATASET or --manifest, the bags "
+      "the\n--config lists (bags: [...]) are one input.",
       Concat({"jsonl",
               "manifest",
               "jobs",
@@ -201,6 +202,9 @@ bool ParseBatchCommand(int argc,
     return usage_error(
         "give DATASET arguments or --manifest, not both (unexpected '" +
         datasets[0] + "')");
+  }
+  if (manifest_path.empty() && datasets.empty() && !FLAGS_config.empty()) {
+    datasets.push_back(FLAGS_config);  // The config's bags (bag_input.h).
   }
   if (manifest_path.empty() && datasets.empty()) {
     return usage_error("no datasets: give DATASET... or --manifest=FILE");

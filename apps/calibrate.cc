@@ -83,7 +83,8 @@ const CommandSpec& CalibrateSpec() {
           JoinNames(KnownMethodNames()) +
           ". An output given as - goes to stdout instead of the table.\nA "
           "ROS bag is read with --config (docs/ros.md); its runs are "
-          "printed on stderr first.",
+          "printed on stderr first.\nWithout an argument, the bags the "
+          "--config lists (bags: [...]) are read.",
       Concat(MethodFlagNames(),
              {"report",
               "json",
@@ -149,16 +150,18 @@ bool ParseCalibrateCommand(int argc,
     return false;
   }
   *exit_code = kExitUsage;
-  if (positionals.empty()) {
+  if (positionals.empty() && FLAGS_config.empty()) {
     PrintUsageError(spec,
-                    "a DATASET directory (or a BAG with --config) is required");
+                    "a DATASET directory (or a BAG with --config, or "
+                    "--config listing bags) is required");
     return false;
   }
   if (positionals.size() > 1) {
     PrintUsageError(spec, "unexpected argument '" + positionals[1] + "'");
     return false;
   }
-  command->dataset = positionals[0];
+  // Without a positional the config's bags are the input (InputLoader).
+  command->dataset = positionals.empty() ? FLAGS_config : positionals[0];
   command->report_path = FLAGS_report;
   command->json_path = FLAGS_json;
   command->ros_params_path = FLAGS_ros_params;

@@ -11,7 +11,6 @@
 #include "apps/output_paths.h"
 #include "gflags/gflags.h"
 #include "odocal/dataset.h"
-#include "odocal/refinement.h"
 #include "odocal/ros_import.h"
 
 DECLARE_string(out);
@@ -25,12 +24,13 @@ namespace {
 
 const CommandSpec& ImportSpec() {
   static const CommandSpec spec{
-      "import BAG --config=FILE (--out=DIR | --dry_run)",
+      "import [BAG] --config=FILE (--out=DIR | --dry_run)",
       "Reads a ROS bag (MCAP, rosbag2 directory or .db3, ROS 1 .bag) with the "
       "import config\n(wheels, ground truth, robot, run rules; docs/ros.md), "
       "cuts it into runs at rests and\nwrites an odocal dataset that "
       "'odocal calibrate' reads. The runs are printed on stderr\n(on stdout "
-      "with --dry_run).",
+      "with --dry_run). Without BAG, the bags the config lists (bags: [...]) "
+      "are read.",
       {"config", "out", "dry_run"},
       {}};
   return spec;
@@ -39,7 +39,8 @@ const CommandSpec& ImportSpec() {
 // Parses the command line into 'bag'; false with 'exit_code' set.
 bool ParseImport(int argc, char** argv, std::string* bag, int* exit_code) {
   const CommandSpec& spec = ImportSpec();
-  if (!ParseOneArgument(spec, argc, argv, "a BAG", bag, exit_code)) {
+  std::vector<std::string> positionals;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
     return false;
   }
   *exit_code = kExitUsage;
@@ -48,6 +49,12 @@ bool ParseImport(int argc, char** argv, std::string* bag, int* exit_code) {
     PrintUsageError(spec, "--config=FILE is required (docs/ros.md)");
     return false;
   }
+  if (positionals.size() > 1) {
+    PrintUsageError(spec, "unexpected argument '" + positionals[1] + "'");
+    return false;
+  }
+  // Without BAG, the config's bags (InputLoader::ConfigInput).
+  *bag = positionals.empty() ? FLAGS_config : positionals[0];
   if (FLAGS_dry_run == !FLAGS_out.empty()) {
     PrintUsageError(spec, "give --out=DIR or --dry_run (one of them)");
     return false;
@@ -72,7 +79,7 @@ int RunImport(int argc, char** argv) {
   Dataset dataset;
   ImportReport report;
   std::string error;
-  if (!IsBagPath(bag)) {
+  if (bag != inputs.ConfigInput() && !IsBagPath(bag)) {
     std::cerr << "odocal: " << bag
               << ": not a ROS bag (.mcap, rosbag2 directory with "
                  "metadata.yaml, .db3, ROS 1 .bag)\n";
@@ -87,13 +94,9 @@ int RunImport(int argc, char** argv) {
   }
   (FLAGS_dry_run ? std::cout : std::cerr) << FormatImportReport(report);
   if (FLAGS_dry_run) return kExitOk;
+  // dataset.yaml carries robot.skid_steer: calibrate widens the E_b bound
+  // for it as for the config.
   if (!WriteDatasetDirectory(dataset, FLAGS_out)) return kExitInput;
-  if (inputs.config().skid_steer) {
-    std::cerr << "odocal: robot.skid_steer: calibrate the dataset with "
-                 "--e_b_max="
-              << kSkidSteerMaxWheelbaseRatio
-              << " (calibrate BAG --config widens the bound itself)\n";
-  }
   return kExitOk;
 }
 

@@ -36,7 +36,7 @@ const CommandSpec kSpec = {
     "--json result, applied to each dataset's nominal robot) and prints, per "
     "dataset, the mean and max final position error over its runs before "
     "(nominal) and after. A DATASET may be a ROS bag read with --config "
-    "(docs/ros.md).",
+    "(docs/ros.md); without a DATASET, the bags the --config lists are read.",
     {"method", "config"},
     {}};
 
@@ -121,6 +121,9 @@ int RunValidate(int argc, char** argv) {
   int exit_code = kExitOk;
   if (!ParseCommandLine(kSpec, argc, argv, &positionals, &exit_code)) {
     return exit_code;
+  }
+  if (positionals.size() == 1 && !FLAGS_config.empty()) {
+    positionals.push_back(FLAGS_config);  // The config's bags.
   }
   if (positionals.size() < 2) {
     PrintUsageError(kSpec,

@@ -1,6 +1,7 @@
 // From a ROS recording (an MCAP file, a rosbag2 directory or .db3 file, a
 // ROS 1 .bag) to an odocal Dataset: the wheels from sensor_msgs/JointState
-// positions, an integer tick field of any message or nav_msgs/Odometry; the
+// positions, an integer tick field or a float angle field of any message, or
+// nav_msgs/Odometry; the
 // ground truth from geometry_msgs/PoseStamped, TF or nav_msgs/Odometry; the
 // continuous recording cut into runs at rests. What `odocal import`,
 // `odocal bag-info` and `calibrate BAG --config=FILE` run (docs/ros.md).
@@ -30,8 +31,10 @@ enum class WheelSource {
   kJointState,  // sensor_msgs/JointState: position[] of two joints, rad.
   kTicks,       // Two integer fields (field paths) of any message, counts.
   kOdometry,    // nav_msgs/Odometry poses inverted with the nominal robot.
+  kAngle,       // Two float fields (field paths) of any message: cumulative
+                // wheel angles, rad, stored at counts_per_rev (default 2^20).
 };
-// "joint_state", "ticks", "odometry".
+// "joint_state", "ticks", "odometry", "angle".
 const char* WheelSourceName(WheelSource source);
 
 // Where the ground-truth poses come from.
@@ -56,8 +59,9 @@ struct WheelConfig {
   std::string topic;
   std::string left_joint;   // kJointState.
   std::string right_joint;  // kJointState.
-  std::string left_field;   // kTicks: a field path, "drivers[0].ticks".
-  std::string right_field;  // kTicks.
+  // kTicks: a field path, "drivers[0].ticks"; kAngle: "drivers[0].travel".
+  std::string left_field;
+  std::string right_field;  // kTicks, kAngle.
   int counter_bits = 0;     // kTicks: counters wrap at 2^bits; 0: never.
   StampSource stamp = StampSource::kHeader;
 };
@@ -69,6 +73,12 @@ struct TruthConfig {
   std::string child_frame;   // kTf: child_frame_id (the robot's base).
   UpAxis up_axis = UpAxis::kZ;
   StampSource stamp = StampSource::kHeader;
+  // ground_truth: mount and clock_offset_s; what is not fixed is estimated
+  // by the refinement. A fixed clock offset is applied at import: the
+  // truth's stamps minus clock_offset_s are the wheels' times, so the
+  // imported dataset holds the truth on the wheels' clock (and a fixed
+  // offset of 0).
+  GroundTruthSensor sensor;
 };
 
 // How the continuous recording is cut into runs (docs/ros.md, "Runs").
@@ -89,8 +99,9 @@ struct RunRules {
 struct ImportConfig {
   std::string name;   // Dataset name; "" = the bag's file name.
   RobotParams robot;  // Nominal parameters.
-  // counts_per_rev given in the config; for JointState (radians) it is the
-  // resolution the angles are stored at, else kDefaultAngleCountsPerRev.
+  // counts_per_rev given in the config; for JointState and angle (radians) it
+  // is the resolution the angles are stored at, else
+  // kDefaultAngleCountsPerRev.
   bool has_counts_per_rev = false;
   // Skid-steer or tracked robot: the effective wheelbase may be up to 2.5
   // times the geometric one; calibrate widens the refinement's E_b bound to
@@ -103,14 +114,20 @@ struct ImportConfig {
   WheelConfig wheels;
   TruthConfig truth;
   RunRules runs;
+  // bags: the recordings of one drive (e.g. the wheels in one, the motion
+  // capture in another), their messages merged by time; relative paths are
+  // resolved against the config's directory. Empty: the bag is given on the
+  // command line (which also replaces these).
+  std::vector<std::string> bags;
   std::string path;  // The config file it was read from.
 
   bool IsValid(std::string* error) const;
 };
 
-// Counts per revolution at which JointState angles are stored when the
-// config gives no counts_per_rev: 2^20, a resolution of 6e-6 rad, far below
-// any wheel encoder's.
+// Counts per revolution at which JointState and angle-field angles are
+// stored when the config gives no counts_per_rev: 2^20, a resolution of
+// 6e-6 rad (0.23 um of arc on a 0.075 m wheel radius), far below any wheel
+// encoder's and below a float32 angle's own rounding beyond 50 rad.
 constexpr double kDefaultAngleCountsPerRev = 1048576.0;
 
 // Reads and validates an import config (YAML, docs/ros.md). Errors are one
@@ -166,13 +183,30 @@ bool ImportBag(const std::string& path,
                ImportReport* report,
                std::string* error);
 
+// The same for several recordings of one drive: every bag is read, each
+// topic's messages taken from whichever bags hold it and merged by stamp
+// (a message in two bags counts once). The dataset is named after the first
+// bag unless the config names it.
+bool ImportBags(const std::vector<std::string>& paths,
+                const ImportConfig& config,
+                Dataset* dataset,
+                ImportReport* report,
+                std::string* error);
+
 // One topic of a bag, for `odocal bag-info`.
 struct BagTopic {
   std::string topic;
   std::string type;
   int64_t messages = 0;
-  int64_t first_ns = 0;  // Log time.
+  int64_t first_ns = 0;  // Log time (the recorder's clock).
   int64_t last_ns = 0;
+  // Messages with a std_msgs/Header: the span of their header stamps (the
+  // sender's clock), over the messages whose header decoded.
+  bool has_header = false;
+  int64_t stamped_messages = 0;
+  int64_t unstamped_messages = 0;  // Header did not decode.
+  int64_t first_stamp_ns = 0;
+  int64_t last_stamp_ns = 0;
   // What it can serve as: "wheels (joint_state)", "wheels (odometry,
   // inverted)", "ground truth (pose)", "ground truth (tf)", "" (nothing).
   std::vector<std::string> roles;
@@ -184,12 +218,20 @@ struct BagInfo {
   std::vector<BagTopic> topics;
 };
 
+// Lists the topics of the bag at 'path'; reads every message once for the
+// header stamps (only the header of each message is decoded).
 bool DescribeBag(const std::string& path, BagInfo* info, std::string* error);
+
+// The bag-info as JSON ("format": "odocal-bag-info/1"; times as int64 ns:
+// first_log_ns / last_log_ns, and first_stamp_ns / last_stamp_ns where the
+// topic has header stamps). No trailing newline.
+std::string BagInfoToJson(const BagInfo& info);
 
 // What a message type can serve as (BagTopic::roles).
 std::vector<std::string> TopicRoles(const std::string& type);
 
-// The bag-info text: one line per topic, then the time span.
+// The bag-info text: one line per topic (log times and header stamps in
+// seconds; "-" where the topic has no header), then the time spans.
 std::string FormatBagInfo(const BagInfo& info);
 
 }  // namespace odocal

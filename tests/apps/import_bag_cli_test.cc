@@ -105,11 +105,10 @@ void RunCase(const Case& c) {
   const CliResult import =
       RunOdocal("import " + bag + " --out=" + ShellQuote(imported));
   ASSERT_EQ(import.exit_code, 0) << import.err;
-  // A skid-steer dataset is calibrated with the bound import prints.
-  const std::string bound =
-      std::string(c.robot_extra).empty() ? "" : " --e_b_max=2.5";
+  // A skid-steer dataset carries robot.skid_steer: calibrate widens the
+  // E_b bound for it as for the config, without --e_b_max.
   ExpectTruth(RunOdocal("calibrate " + ShellQuote(imported) +
-                        " --methods=refined --json=-" + bound),
+                        " --methods=refined --json=-"),
               c,
               "import, then calibrate the dataset");
   ExpectTruth(RunOdocal("calibrate " + bag + " --methods=refined --json=-"),

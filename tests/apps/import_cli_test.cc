@@ -81,7 +81,7 @@ TEST(ImportCli, ConfigErrorsNameFileKeyAndLine) {
                              " --config=" + ShellQuote(files.config) +
                              " --out=" + ShellQuote(out)),
                    "import.yaml: ground_truth.frame: unknown key (expected "
-                   "one of: child_frame, parent_frame,",
+                   "one of: child_frame, clock_offset_s, mount, parent_frame,",
                    out);
   ExpectInputError(
       RunOdocal("import " + ShellQuote(files.bag) + " --config=" +

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -106,7 +107,7 @@ TEST(LoadImportConfig, EachMistakeIsNamedWithItsKeyAndLine) {
       {"unknown source",
        "source: joint_state",
        "source: joints",
-       "wheels.source: expected joint_state | ticks | odometry, got "
+       "wheels.source: expected joint_state | ticks | odometry | angle, got "
        "\"joints\""},
       {"tf without child",
        "  child_frame: jackal\n",
@@ -128,6 +129,61 @@ TEST(LoadImportConfig, EachMistakeIsNamedWithItsKeyAndLine) {
        "skid_steer: true",
        "skid_steer: yes",
        "robot.skid_steer: expected false | true"},
+      {"mount not a map",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: fixed\n",
+       "ground_truth.mount: expected estimate or a map {x_m, y_m, yaw_rad}, "
+       "got \"fixed\""},
+      {"mount without its yaw",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: {x_m: 0.1, y_m: 0}\n",
+       "ground_truth.mount.yaw_rad: missing"},
+      {"mount yaw NaN",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: {x_m: 0.1, y_m: 0, yaw_rad: .nan}\n",
+       "ground_truth.mount.yaw_rad:"},
+      {"mount yaw in degrees",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: {x_m: 0.1, y_m: 0, yaw_rad: 142}\n",
+       "ground_truth.mount.yaw_rad: expected radians within [-2 pi, 2 pi], "
+       "got \"142\""},
+      {"mount lever arm in millimetres",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: {x_m: 100, y_m: 0, yaw_rad: 0}\n",
+       "ground_truth.mount.x_m: a lever arm beyond 10 m"},
+      {"mount unknown key",
+       "  stamp: log\n",
+       "  stamp: log\n  mount: {x_m: 0, y_m: 0, yaw_rad: 0, z_m: 1}\n",
+       "ground_truth.mount.z_m: unknown key"},
+      {"clock offset text",
+       "  stamp: log\n",
+       "  stamp: log\n  clock_offset_s: soon\n",
+       "ground_truth.clock_offset_s: expected estimate or a finite number of "
+       "seconds, got \"soon\""},
+      {"clock offset infinite",
+       "  stamp: log\n",
+       "  stamp: log\n  clock_offset_s: .inf\n",
+       "ground_truth.clock_offset_s: expected estimate or a finite number"},
+      {"clock offset in nanoseconds",
+       "  stamp: log\n",
+       "  stamp: log\n  clock_offset_s: 1380000000\n",
+       "ground_truth.clock_offset_s: beyond a day (86400 s)"},
+      {"bags not a list",
+       "name: jackal-07\n",
+       "name: jackal-07\nbags: session.mcap\n",
+       "bags: expected a list of bag paths, got \"session.mcap\""},
+      {"bags empty",
+       "name: jackal-07\n",
+       "name: jackal-07\nbags: []\n",
+       "bags: expected a list of bag paths, got an empty list"},
+      {"bags with a map",
+       "name: jackal-07\n",
+       "name: jackal-07\nbags: [a.mcap, {path: b.mcap}]\n",
+       "bags[1]: expected a path, got a map"},
+      {"angle fields with joint_state",
+       "  left_joint: front_left_wheel\n",
+       "  left_joint: front_left_wheel\n  left_field: drivers[0].travel\n",
+       "wheels.left_field: only with source ticks or angle"},
       {"umbmark without ends",
        "ground_truth:",
        "ground_truth_off:",
@@ -171,6 +227,82 @@ runs: {ends_file: e.csv}
   EXPECT_THAT(error,
               HasSubstr("robot.counts_per_rev: required with wheels.source "
                         "ticks"));
+}
+
+TEST(LoadImportConfig, MountAndClockOffsetDefaultToEstimate) {
+  ImportConfig config;
+  std::string error;
+  ASSERT_TRUE(Load(kJointStateConfig, &config, &error)) << error;
+  EXPECT_FALSE(config.truth.sensor.mount_fixed);
+  EXPECT_FALSE(config.truth.sensor.clock_offset_fixed);
+  std::string text = kJointStateConfig;
+  text.replace(text.find("  stamp: log\n"),
+               13,
+               "  stamp: log\n  mount: estimate\n  clock_offset_s: estimate\n");
+  ASSERT_TRUE(Load(text, &config, &error)) << error;
+  EXPECT_FALSE(config.truth.sensor.mount_fixed);
+  EXPECT_FALSE(config.truth.sensor.clock_offset_fixed);
+}
+
+TEST(LoadImportConfig, ReadsAFixedMountAndClockOffset) {
+  std::string text = kJointStateConfig;
+  // 142 degrees as a mocap body is often mounted; -3.5 rad is the same yaw
+  // as 2 pi - 3.5 = 2.7832 rad, stored within [-pi, pi).
+  text.replace(text.find("  stamp: log\n"),
+               13,
+               "  stamp: log\n  mount: {x_m: -0.12, y_m: 0.05, yaw_rad: -3.5}\n"
+               "  clock_offset_s: -1.38\n");
+  ImportConfig config;
+  std::string error;
+  ASSERT_TRUE(Load(text, &config, &error)) << error;
+  const GroundTruthSensor& sensor = config.truth.sensor;
+  EXPECT_TRUE(sensor.mount_fixed);
+  EXPECT_EQ(sensor.mount.x_m, -0.12);
+  EXPECT_EQ(sensor.mount.y_m, 0.05);
+  EXPECT_NEAR(sensor.mount.yaw_rad, 2.0 * M_PI - 3.5, 1e-15);
+  EXPECT_TRUE(sensor.clock_offset_fixed);
+  EXPECT_EQ(sensor.clock_offset_s, -1.38);
+}
+
+TEST(LoadImportConfig, BagsAreRelativeToTheConfig) {
+  const std::string dir = ::odocal::testing::MakeTempDir("ros_config_bags");
+  std::string text = kJointStateConfig;
+  text = "bags: [wheels/session_0.db3, /data/mocap.mcap]\n" + text;
+  std::ofstream(dir + "/import.yaml") << text;
+  ImportConfig config;
+  std::string error;
+  ASSERT_TRUE(LoadImportConfig(dir + "/import.yaml", &config, &error)) << error;
+  EXPECT_THAT(config.bags,
+              ::testing::ElementsAre(dir + "/wheels/session_0.db3",
+                                     "/data/mocap.mcap"));
+}
+
+TEST(LoadImportConfig, AngleSourceReadsFieldsWithoutCountsPerRev) {
+  ImportConfig config;
+  std::string error;
+  ASSERT_TRUE(Load(R"(robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385}
+experiment: {type: trajectories}
+wheels: {source: angle, topic: /drivers, left_field: "drivers[0].measured_travel",
+         right_field: "drivers[1].measured_travel"}
+ground_truth: {source: pose, topic: /mocap}
+)",
+                   &config,
+                   &error))
+      << error;
+  EXPECT_EQ(config.wheels.source, WheelSource::kAngle);
+  EXPECT_EQ(config.wheels.left_field, "drivers[0].measured_travel");
+  EXPECT_EQ(config.wheels.right_field, "drivers[1].measured_travel");
+  // The angles are stored at 2^20 counts per revolution.
+  EXPECT_EQ(config.robot.counts_per_rev, 1048576.0);
+  EXPECT_FALSE(Load(R"(robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385}
+experiment: {type: trajectories}
+wheels: {source: angle, topic: /drivers, left_field: a, right_field: b,
+         counter_bits: 16}
+ground_truth: {source: pose, topic: /mocap}
+)",
+                    &config,
+                    &error));
+  EXPECT_THAT(error, HasSubstr("wheels.counter_bits: only with source ticks"));
 }
 
 TEST(LoadImportConfig, YamlSyntaxErrorNamesTheLine) {

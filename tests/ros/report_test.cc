@@ -72,19 +72,36 @@ TEST(FormatBagInfo, ListsTopicsRolesAndTheTimeSpan) {
   BagInfo info;
   info.path = "session.mcap";
   info.format = "mcap";
-  info.topics.push_back({"/joint_states",
-                         "sensor_msgs/msg/JointState",
-                         100,
-                         1'000'000'000,
-                         11'000'000'000,
-                         {"wheels (joint_state)"}});
-  info.topics.push_back({"/rosout", "rcl_interfaces/msg/Log", 0, 0, 0, {}});
+  BagTopic wheels;
+  wheels.topic = "/joint_states";
+  wheels.type = "sensor_msgs/msg/JointState";
+  wheels.messages = 100;
+  wheels.first_ns = 1'000'000'000;
+  wheels.last_ns = 11'000'000'000;
+  wheels.roles = {"wheels (joint_state)"};
+  // Header stamps 1.38 s ahead of the log times: the sender's clock.
+  wheels.has_header = true;
+  wheels.stamped_messages = 100;
+  wheels.first_stamp_ns = 2'380'000'000;
+  wheels.last_stamp_ns = 12'380'000'000;
+  info.topics.push_back(wheels);
+  BagTopic log;
+  log.topic = "/rosout";
+  log.type = "rcl_interfaces/msg/Log";
+  info.topics.push_back(log);
   const std::string text = FormatBagInfo(info);
   EXPECT_THAT(text, HasSubstr("session.mcap: mcap, 2 topics"));
   EXPECT_THAT(text,
+              HasSubstr("topic\ttype\tmessages\tfirst_s\tlast_s\t"
+                        "stamp_first_s\tstamp_last_s\tcan serve as\n"));
+  EXPECT_THAT(text,
               HasSubstr("/joint_states\tsensor_msgs/msg/JointState\t100\t1.000"
-                        "\t11.000\twheels (joint_state)\n"));
-  EXPECT_THAT(text, HasSubstr("time span: 10.000 s"));
+                        "\t11.000\t2.380\t12.380\twheels (joint_state)\n"));
+  EXPECT_THAT(text,
+              HasSubstr("/rosout\trcl_interfaces/msg/Log\t0\t0.000\t"
+                        "0.000\t-\t-\t-\n"));
+  EXPECT_THAT(text, HasSubstr("time span: 10.000 s (1.000 .. 11.000)"));
+  EXPECT_THAT(text, HasSubstr("header stamps: 10.000 s (2.380 .. 12.380)"));
 }
 
 }  // namespace

@@ -123,6 +123,10 @@ class TreeDecoder {
 
   // On failure '*what' says what went wrong and '*path' where.
   bool Struct(int type, Value* out, std::string* path, std::string* what);
+  bool Field(const FieldDef& field,
+             Value* out,
+             std::string* path,
+             std::string* what);
 
  private:
   bool One(const FieldDef& field,
@@ -143,10 +147,6 @@ class TreeDecoder {
     }
     return true;
   }
-  bool Field(const FieldDef& field,
-             Value* out,
-             std::string* path,
-             std::string* what);
 
   const MessageSchema& schema_;
   WireReader* reader_;
@@ -304,6 +304,54 @@ bool MessageDecoder::Decode(const uint8_t* data,
                     " bytes after its last field (not a " + type_ + "?)");
   }
   out->type = type_;
+  return true;
+}
+
+}  // namespace odocal::bag
+
+namespace odocal::bag {
+
+bool MessageDecoder::has_header() const {
+  const TypeDef& root = schema_->types[0];
+  if (root.fields.empty()) return false;
+  const FieldDef& first = root.fields[0];
+  if (first.name != "header" || first.primitive != Primitive::kStruct ||
+      first.is_array) {
+    return false;
+  }
+  const std::string& type = schema_->types[first.type].name;
+  return type == "std_msgs/Header" || type == "std_msgs/msg/Header" ||
+         type == "Header";
+}
+
+bool MessageDecoder::DecodeHeader(const uint8_t* data,
+                                  size_t size,
+                                  Value* out,
+                                  std::string* error) const {
+  if (!has_header()) return Fail(error, type_ + ": no std_msgs/Header");
+  bool big_endian = false;
+  if (cdr_) {
+    if (size < 4 || data[0] != 0 || data[1] > 1) {
+      return Fail(error, type_ + ": no CDR encapsulation header");
+    }
+    big_endian = data[1] == 0;
+    data += 4;
+    size -= 4;
+  }
+  WireReader reader(data, size, cdr_, big_endian);
+  TreeDecoder tree(*schema_, &reader);
+  std::string path, what;
+  *out = Value();
+  out->kind = Value::Kind::kStruct;
+  out->type = type_;
+  out->fields.resize(1);
+  out->fields[0].first = "header";
+  if (!tree.Field(
+          schema_->types[0].fields[0], &out->fields[0].second, &path, &what)) {
+    return Fail(error,
+                type_ + ": message of " + std::to_string(size) +
+                    " bytes: field 'header." + path + "': " + what);
+  }
   return true;
 }
 

@@ -71,6 +71,16 @@ class MessageDecoder {
               Value* out,
               std::string* error) const;
   const std::string& type() const;
+  // Whether the message's first field is 'header' of type std_msgs/Header
+  // (ROS 1 "Header"), as the stamped messages have it.
+  bool has_header() const;
+  // Decodes only that header into '*out' (a struct with the one field
+  // "header"): cheap for large messages (an image's pixels are not read).
+  // False + error when the message has no header or it does not decode.
+  bool DecodeHeader(const uint8_t* data,
+                    size_t size,
+                    Value* out,
+                    std::string* error) const;
 
  private:
   std::string type_;

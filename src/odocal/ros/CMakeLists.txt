@@ -1,5 +1,6 @@
 target_sources(odocal PRIVATE
   bag_import.cc
+  bag_info.cc
   config.cc
   messages.cc
   report.cc

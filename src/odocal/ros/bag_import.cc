@@ -1,7 +1,8 @@
-// ImportBag and DescribeBag: one streaming pass over the bag (bag part),
+// ImportBag(s): one streaming pass over each bag (bag part),
 // the wheel and ground-truth messages decoded and reduced to readings
 // (messages.h), then the readings into a Dataset (wheel_logs.h, runs.h).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -38,6 +39,7 @@ std::string ExpectedType(WheelSource source) {
     case WheelSource::kOdometry:
       return "nav_msgs/Odometry";
     case WheelSource::kTicks:
+    case WheelSource::kAngle:
       return "";
   }
   return "";
@@ -121,7 +123,10 @@ class MessageSink {
       : config_(config), readings_(readings) {}
 
   bool Init(std::string* error) {
-    if (config_.wheels.source != WheelSource::kTicks) return true;
+    if (config_.wheels.source != WheelSource::kTicks &&
+        config_.wheels.source != WheelSource::kAngle) {
+      return true;
+    }
     return bag::FieldPath::Parse(config_.wheels.left_field, &left_, error) &&
            bag::FieldPath::Parse(config_.wheels.right_field, &right_, error);
   }
@@ -145,6 +150,12 @@ class MessageSink {
       case WheelSource::kTicks:
         if (!Tick(message, left_, &reading.left_ticks, error) ||
             !Tick(message, right_, &reading.right_ticks, error)) {
+          return false;
+        }
+        break;
+      case WheelSource::kAngle:
+        if (!Angle(message, left_, &reading.left_rad, error) ||
+            !Angle(message, right_, &reading.right_rad, error)) {
           return false;
         }
         break;
@@ -226,6 +237,26 @@ class MessageSink {
     return true;
   }
 
+  static bool Angle(const bag::Value& message,
+                    const bag::FieldPath& path,
+                    double* rad,
+                    std::string* error) {
+    const bag::Value* value = path.Resolve(message, error);
+    if (value == nullptr) return false;
+    if (value->kind != bag::Value::Kind::kNumber || value->is_integer) {
+      return Fail(error,
+                  path.text() +
+                      ": not a float field (wheels.source angle reads "
+                      "float32/float64 radians; integer counters are "
+                      "source ticks)");
+    }
+    if (!std::isfinite(value->number)) {
+      return Fail(error, path.text() + ": not a finite angle");
+    }
+    *rad = value->number;
+    return true;
+  }
+
   const ImportConfig& config_;
   Readings* const readings_;
   bag::FieldPath left_, right_;
@@ -277,10 +308,10 @@ bool ReadStreams(const std::string& path,
   return read;
 }
 
-// Refuses too few wheel readings or no truth, naming what the bag has.
+// Refuses too few wheel readings or no truth, naming what the bags have.
 bool CheckReadings(const std::string& path,
                    const ImportConfig& config,
-                   const bag::BagReader& reader,
+                   const std::vector<bag::Connection>& connections,
                    const Stream& wheels,
                    const Stream& truth,
                    const Readings& readings,
@@ -292,7 +323,7 @@ bool CheckReadings(const std::string& path,
     return Fail(error,
                 path + ": " + std::to_string(wheels.messages) +
                     " messages on " + wheels.topic + "; " +
-                    TopicsOfType(reader.connections(), wheels.type));
+                    TopicsOfType(connections, wheels.type));
   }
   if (config.truth.source == TruthSource::kNone || !readings.truth.empty()) {
     return true;
@@ -303,15 +334,14 @@ bool CheckReadings(const std::string& path,
       pairs += (pairs.empty() ? "" : ", ") + pair;
     }
   }
-  return Fail(
-      error,
-      path + ": " + std::to_string(truth.messages) + " messages on " +
-          truth.topic +
-          (config.truth.source == TruthSource::kTf
-               ? ", none with " + config.truth.parent_frame + " -> " +
-                     config.truth.child_frame +
-                     "; transforms there: " + (pairs.empty() ? "none" : pairs)
-               : "; " + TopicsOfType(reader.connections(), truth.type)));
+  return Fail(error,
+              path + ": " + std::to_string(truth.messages) + " messages on " +
+                  truth.topic +
+                  (config.truth.source == TruthSource::kTf
+                       ? ", none with " + config.truth.parent_frame + " -> " +
+                             config.truth.child_frame + "; transforms there: " +
+                             (pairs.empty() ? "none" : pairs)
+                       : "; " + TopicsOfType(connections, truth.type)));
 }
 
 // The readings in time order as one encoder log and the truth on its clock
@@ -335,11 +365,18 @@ bool LogsFromReadings(const ImportConfig& config,
   }
   const int64_t t0_ns =
       by_pose ? readings->wheel_poses[0].t_ns : readings->wheels[0].t_ns;
+  // A fixed clock offset (the truth's stamp minus the wheels') puts the
+  // truth on the wheels' clock here, before the runs are cut at rests.
+  const GroundTruthSensor& sensor = config.truth.sensor;
+  const double offset_s =
+      sensor.clock_offset_fixed ? sensor.clock_offset_s : 0.0;
   for (const StampedPose& pose : readings->truth) {
-    truth_w->push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
+    truth_w->push_back(
+        {double(pose.t_ns - t0_ns) * 1e-9 - offset_s, pose.T_w_b});
   }
   switch (config.wheels.source) {
     case WheelSource::kJointState:
+    case WheelSource::kAngle:
       return internal::CountsFromAngles(
           readings->wheels, config.robot.counts_per_rev, t0_ns, log, error);
     case WheelSource::kTicks:
@@ -384,36 +421,66 @@ bool ImportBag(const std::string& path,
                Dataset* dataset,
                ImportReport* report,
                std::string* error) {
+  return ImportBags({path}, config, dataset, report, error);
+}
+
+bool ImportBags(const std::vector<std::string>& paths,
+                const ImportConfig& config,
+                Dataset* dataset,
+                ImportReport* report,
+                std::string* error) {
   std::string message;
   std::string* out = error != nullptr ? error : &message;
   if (!config.IsValid(out)) return Fail(error, config.path + ": " + *out);
+  if (paths.empty()) {
+    return Fail(error,
+                config.path +
+                    ": no bag: give a BAG or bags: [PATH, ...] "
+                    "in the config");
+  }
+  std::string label;  // The bags as messages name them.
+  for (const std::string& path : paths) {
+    label += (label.empty() ? "" : " + ") + path;
+  }
   ImportConfig resolved;
   std::vector<internal::MeasuredEnd> ends;
-  if (!ResolveConfig(path, config, &resolved, &ends, out)) return false;
-  std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, out);
-  if (reader == nullptr) return false;
+  if (!ResolveConfig(paths[0], config, &resolved, &ends, out)) return false;
   ImportReport summary;
-  summary.format = bag::BagFormatName(reader->format());
   Stream wheels{
       "wheels", config.wheels.topic, ExpectedType(config.wheels.source)};
   Stream truth{
       "ground_truth", config.truth.topic, ExpectedType(config.truth.source)};
   Readings readings;
+  std::vector<bag::Connection> connections;  // Of every bag.
+  for (const std::string& path : paths) {
+    std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, out);
+    if (reader == nullptr) return false;
+    const std::string format = bag::BagFormatName(reader->format());
+    if (summary.format.find(format) == std::string::npos) {
+      summary.format += (summary.format.empty() ? "" : "+") + format;
+    }
+    if (!ReadStreams(path,
+                     reader.get(),
+                     config,
+                     &wheels,
+                     &truth,
+                     &readings,
+                     &summary,
+                     out)) {
+      return false;
+    }
+    connections.insert(connections.end(),
+                       reader->connections().begin(),
+                       reader->connections().end());
+  }
   std::vector<EncoderSample> log;
   std::vector<TrajectorySample> truth_w;
-  if (!ReadStreams(path,
-                   reader.get(),
-                   config,
-                   &wheels,
-                   &truth,
-                   &readings,
-                   &summary,
-                   out) ||
-      !CheckReadings(path, config, *reader, wheels, truth, readings, out)) {
+  if (!CheckReadings(
+          label, config, connections, wheels, truth, readings, out)) {
     return false;
   }
   if (!LogsFromReadings(config, &readings, &log, &truth_w, &summary, out)) {
-    return Fail(error, path + ": " + wheels.topic + ": " + *out);
+    return Fail(error, label + ": " + wheels.topic + ": " + *out);
   }
   if (!internal::AssembleDataset(resolved,
                                  log,
@@ -422,9 +489,15 @@ bool ImportBag(const std::string& path,
                                  dataset,
                                  &summary,
                                  out)) {
-    return Fail(error, path + ": " + *out);
+    return Fail(error, label + ": " + *out);
   }
-  dataset->source_path = path;
+  dataset->source_path = paths[0];
+  dataset->skid_steer = config.skid_steer;
+  dataset->ground_truth_sensor = config.truth.sensor;
+  if (config.truth.sensor.clock_offset_fixed) {
+    // Applied above: the dataset's truth is on the wheels' clock.
+    dataset->ground_truth_sensor.clock_offset_s = 0.0;
+  }
   summary.wheel_topic = wheels.topic;
   summary.wheel_messages = wheels.messages;
   const bool has_truth = config.truth.source != TruthSource::kNone;
@@ -432,36 +505,6 @@ bool ImportBag(const std::string& path,
   summary.truth_messages = int64_t(readings.truth.size());
   dataset->warnings = summary.warnings;
   if (report != nullptr) *report = std::move(summary);
-  return true;
-}
-
-bool DescribeBag(const std::string& path, BagInfo* info, std::string* error) {
-  std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, error);
-  if (reader == nullptr) return false;
-  std::vector<bag::TopicSummary> summary;
-  if (!bag::SummarizeBag(reader.get(), &summary, error)) return false;
-  BagInfo out;
-  out.path = path;
-  out.format = bag::BagFormatName(reader->format());
-  std::map<std::string, size_t> by_topic;
-  for (const bag::Connection& c : reader->connections()) {
-    if (by_topic.count(c.topic) != 0) continue;
-    by_topic[c.topic] = out.topics.size();
-    out.topics.push_back({c.topic, c.type, 0, 0, 0, TopicRoles(c.type)});
-  }
-  for (const bag::TopicSummary& s : summary) {
-    for (const bag::Connection& c : reader->connections()) {
-      if (c.id != s.connection_id) continue;
-      BagTopic& topic = out.topics[by_topic[c.topic]];
-      topic.first_ns = topic.messages == 0
-                           ? s.first_ns
-                           : std::min(topic.first_ns, s.first_ns);
-      topic.last_ns =
-          topic.messages == 0 ? s.last_ns : std::max(topic.last_ns, s.last_ns);
-      topic.messages += s.count;
-    }
-  }
-  *info = std::move(out);
   return true;
 }
 

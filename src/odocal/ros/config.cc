@@ -2,11 +2,13 @@
 // nominal robot and the run rules. Every key is checked: an unknown key, or
 // a key the chosen source does not use, is an error, never ignored.
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "odocal/io/csv.h"
+#include "odocal/io/truth_sensor_fields.h"
 #include "odocal/io/yaml_fields.h"
 #include "odocal/ros_import.h"
 #include "yaml-cpp/yaml.h"
@@ -30,6 +32,7 @@ class ConfigParser {
     return reader_.CheckKeys(root,
                              "",
                              {"name",
+                              "bags",
                               "robot",
                               "experiment",
                               "measurement",
@@ -38,7 +41,7 @@ class ConfigParser {
                               "runs"},
                              false) &&
            reader_.GetString(root, "", "name", false, &config_->name) &&
-           ParseRobot(root) && ParseExperiment(root) &&
+           ParseBags(root) && ParseRobot(root) && ParseExperiment(root) &&
            ParseMeasurement(root) && ParseWheels(root) && ParseTruth(root) &&
            ParseRuns(root);
   }
@@ -77,6 +80,36 @@ class ConfigParser {
               const std::string& why) const {
     if (used || !map[key].IsDefined()) return true;
     return reader_.Fail(YamlFieldReader::Join(path, key), why, map[key]);
+  }
+
+  // bags: [PATH, ...], each relative to the config's directory.
+  bool ParseBags(const YAML::Node& root) {
+    const YAML::Node list = root["bags"];
+    if (!list.IsDefined() || list.IsNull()) return true;
+    if (!list.IsSequence() || list.size() == 0) {
+      return reader_.Fail(
+          "bags",
+          "expected a list of bag paths, got " +
+              (list.IsSequence() ? std::string("an empty list")
+                                 : YamlFieldReader::Describe(list)),
+          list);
+    }
+    const std::filesystem::path dir =
+        std::filesystem::path(reader_.file()).parent_path();
+    for (size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node item = list[i];
+      const std::string key = "bags[" + std::to_string(i) + "]";
+      if (!item.IsScalar() || item.Scalar().empty()) {
+        return reader_.Fail(
+            key,
+            "expected a path, got " + YamlFieldReader::Describe(item),
+            item);
+      }
+      const std::filesystem::path bag(item.Scalar());
+      config_->bags.push_back(bag.is_relative() ? (dir / bag).string()
+                                                : bag.string());
+    }
+    return true;
   }
 
   bool ParseRobot(const YAML::Node& root) {
@@ -231,7 +264,7 @@ class ConfigParser {
         !GetChoice(map,
                    "wheels",
                    "source",
-                   {"joint_state", "ticks", "odometry"},
+                   {"joint_state", "ticks", "odometry", "angle"},
                    &source) ||
         !reader_.GetString(map, "wheels", "topic", true, &wheels.topic) ||
         !GetChoice(map, "wheels", "stamp", {"header", "log"}, &stamp)) {
@@ -241,12 +274,13 @@ class ConfigParser {
     wheels.stamp = static_cast<StampSource>(stamp);
     const bool joints = wheels.source == WheelSource::kJointState;
     const bool ticks = wheels.source == WheelSource::kTicks;
+    const bool angle = wheels.source == WheelSource::kAngle;
+    const char* fields_why = "only with source ticks or angle";
     if (!Unused(map, "wheels", "left_joint", joints, "only with joint_state") ||
         !Unused(
             map, "wheels", "right_joint", joints, "only with joint_state") ||
-        !Unused(map, "wheels", "left_field", ticks, "only with source ticks") ||
-        !Unused(
-            map, "wheels", "right_field", ticks, "only with source ticks") ||
+        !Unused(map, "wheels", "left_field", ticks || angle, fields_why) ||
+        !Unused(map, "wheels", "right_field", ticks || angle, fields_why) ||
         !Unused(
             map, "wheels", "counter_bits", ticks, "only with source ticks")) {
       return false;
@@ -256,6 +290,12 @@ class ConfigParser {
                  map, "wheels", "left_joint", true, &wheels.left_joint) &&
              reader_.GetString(
                  map, "wheels", "right_joint", true, &wheels.right_joint);
+    }
+    if (angle) {
+      return reader_.GetString(
+                 map, "wheels", "left_field", true, &wheels.left_field) &&
+             reader_.GetString(
+                 map, "wheels", "right_field", true, &wheels.right_field);
     }
     if (!ticks) return true;
     if (!config_->has_counts_per_rev) {
@@ -300,8 +340,12 @@ class ConfigParser {
                             "parent_frame",
                             "child_frame",
                             "up_axis",
-                            "stamp"},
+                            "stamp",
+                            "mount",
+                            "clock_offset_s"},
                            false) ||
+        !internal::ParseGroundTruthSensorKeys(
+            reader_, map, "ground_truth", &truth.sensor) ||
         !GetChoice(map,
                    "ground_truth",
                    "source",

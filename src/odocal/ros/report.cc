@@ -45,6 +45,8 @@ const char* WheelSourceName(WheelSource source) {
       return "ticks";
     case WheelSource::kOdometry:
       return "odometry";
+    case WheelSource::kAngle:
+      return "angle";
   }
   return "?";
 }
@@ -74,7 +76,8 @@ bool ImportConfig::IsValid(std::string* error) const {
       (wheels.left_joint.empty() || wheels.right_joint.empty())) {
     return Fail(error, "wheels.left_joint / right_joint: missing");
   }
-  if (wheels.source == WheelSource::kTicks &&
+  if ((wheels.source == WheelSource::kTicks ||
+       wheels.source == WheelSource::kAngle) &&
       (wheels.left_field.empty() || wheels.right_field.empty())) {
     return Fail(error, "wheels.left_field / right_field: missing");
   }
@@ -155,21 +158,35 @@ std::vector<std::string> TopicRoles(const std::string& type) {
 std::string FormatBagInfo(const BagInfo& info) {
   std::string out = info.path + ": " + info.format + ", " +
                     std::to_string(info.topics.size()) + " topics\n" +
-                    "topic\ttype\tmessages\tfirst_s\tlast_s\tcan serve as\n";
-  int64_t first = 0, last = 0;
-  bool any = false;
+                    "topic\ttype\tmessages\tfirst_s\tlast_s\tstamp_first_s\t"
+                    "stamp_last_s\tcan serve as\n";
+  int64_t first = 0, last = 0, stamp_first = 0, stamp_last = 0;
+  bool any = false, any_stamp = false;
   for (const BagTopic& topic : info.topics) {
     std::string roles;
     for (const std::string& role : topic.roles) {
       roles += (roles.empty() ? "" : ", ") + role;
     }
-    out += Line("%s\t%s\t%lld\t%.3f\t%.3f\t%s\n",
+    const bool stamped = topic.stamped_messages > 0;
+    const std::string stamps = stamped ? Line("%.3f\t%.3f",
+                                              topic.first_stamp_ns * 1e-9,
+                                              topic.last_stamp_ns * 1e-9)
+                                       : std::string("-\t-");
+    out += Line("%s\t%s\t%lld\t%.3f\t%.3f\t%s\t%s\n",
                 topic.topic.c_str(),
                 topic.type.c_str(),
                 static_cast<long long>(topic.messages),
                 topic.first_ns * 1e-9,
                 topic.last_ns * 1e-9,
+                stamps.c_str(),
                 roles.empty() ? "-" : roles.c_str());
+    if (stamped) {
+      stamp_first = any_stamp ? std::min(stamp_first, topic.first_stamp_ns)
+                              : topic.first_stamp_ns;
+      stamp_last = any_stamp ? std::max(stamp_last, topic.last_stamp_ns)
+                             : topic.last_stamp_ns;
+      any_stamp = true;
+    }
     if (topic.messages == 0) continue;
     first = any ? std::min(first, topic.first_ns) : topic.first_ns;
     last = any ? std::max(last, topic.last_ns) : topic.last_ns;
@@ -180,6 +197,12 @@ std::string FormatBagInfo(const BagInfo& info) {
                     first * 1e-9,
                     last * 1e-9)
              : std::string("no messages\n");
+  if (any_stamp) {
+    out += Line("header stamps: %.3f s (%.3f .. %.3f)\n",
+                (stamp_last - stamp_first) * 1e-9,
+                stamp_first * 1e-9,
+                stamp_last * 1e-9);
+  }
   return out;
 }
 
