@@ -40,7 +40,7 @@ __all__ = [
     "BatchItem", "BatchIterator", "Dataset", "DesignResult", "Error",
     "Estimate", "EstimationError", "InputError", "Result", "Robot", "Run",
     "UsageError", "calibrate", "calibrate_many", "design_track",
-    "known_methods", "load_dataset", "paper_robot", "simulate",
+    "import_bag", "known_methods", "load_dataset", "paper_robot", "simulate",
 ]
 
 
@@ -49,6 +49,18 @@ def load_dataset(path):
     recording, detected automatically; ``path`` may also name the dataset.yaml
     or the metadata file. Raises InputError naming the file, line or key."""
     return _odocal.load_dataset(path)
+
+
+def import_bag(paths, config):
+    """Reads ROS recordings with an import config like ``odocal import`` and
+    returns the Dataset (docs/ros.md).
+
+    ``paths``: one bag (an MCAP file, a rosbag2 directory or .db3, a ROS 1
+    .bag), a list of bags (several recordings of one drive, merged by time),
+    or None for the bags the config lists (``bags: [...]``). ``config``: the
+    import config (YAML). Raises InputError with the CLI's one-line message.
+    """
+    return _odocal.import_bag(paths, config)
 
 
 def calibrate(dataset, methods=None, *, ros_method="", **refinement_options):

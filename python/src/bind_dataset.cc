@@ -128,6 +128,25 @@ py::object TruthDict(const Dataset& d) {
   return out;
 }
 
+// {"mount": None | {x_m, y_m, yaw_rad}, "clock_offset_s": None | float}:
+// None where the refinement estimates it.
+py::dict GroundTruthSensorDict(const Dataset& d) {
+  const GroundTruthSensor& sensor = d.ground_truth_sensor;
+  py::dict out;
+  out["mount"] = py::none();
+  if (sensor.mount_fixed) {
+    py::dict mount;
+    mount["x_m"] = sensor.mount.x_m;
+    mount["y_m"] = sensor.mount.y_m;
+    mount["yaw_rad"] = sensor.mount.yaw_rad;
+    out["mount"] = mount;
+  }
+  out["clock_offset_s"] = sensor.clock_offset_fixed
+                              ? py::object(py::float_(sensor.clock_offset_s))
+                              : py::object(py::none());
+  return out;
+}
+
 }  // namespace
 
 void BindDataset(py::module_& m) {
@@ -182,6 +201,9 @@ of known errors (reported, never used).)")
             return d.has_measurement ? d.measurement.yaw_std_rad : 0.0;
           })
       .def_property_readonly("truth", &TruthDict)
+      .def_property_readonly("skid_steer",
+                             [](const Dataset& d) { return d.skid_steer; })
+      .def_property_readonly("ground_truth_sensor", &GroundTruthSensorDict)
       .def_property_readonly("warnings",
                              [](const Dataset& d) { return d.warnings; })
       .def_property_readonly("runs",

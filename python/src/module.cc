@@ -14,6 +14,7 @@
 #include "odocal/dataset.h"
 #include "odocal/methods.h"
 #include "odocal/refinement.h"
+#include "odocal/ros_import.h"
 #include "odocal/simulation.h"
 #include "odocal/version.h"
 #include "pybind11/stl.h"
@@ -118,6 +119,38 @@ Dataset LoadDatasetOrRaise(const py::object& path) {
   {
     py::gil_scoped_release release;
     ok = LoadDataset(dir, &dataset, &error);
+  }
+  if (!ok) RaiseInput(error);
+  return dataset;
+}
+
+// paths: None (the config's bags: [...]), one path, or a list of paths.
+Dataset ImportBagOrRaise(const py::object& paths, const py::object& config) {
+  const std::string config_path = PathArg(config);
+  std::vector<std::string> bags;
+  if (!paths.is_none()) {
+    if (py::isinstance<py::str>(paths) || py::isinstance<py::bytes>(paths) ||
+        py::hasattr(paths, "__fspath__")) {
+      bags.push_back(PathArg(paths));
+    } else {
+      for (const py::handle& path : paths) bags.push_back(PathArg(path));
+    }
+  }
+  ImportConfig import_config;
+  Dataset dataset;
+  std::string error;
+  bool ok = false;
+  {
+    py::gil_scoped_release release;
+    ok = LoadImportConfig(config_path, &import_config, &error);
+    if (ok && bags.empty()) bags = import_config.bags;
+    if (ok && bags.empty()) {
+      error = config_path +
+              ": bags: missing: give paths or list the recordings in the "
+              "config (bags: [PATH, ...])";
+      ok = false;
+    }
+    ok = ok && ImportBags(bags, import_config, &dataset, nullptr, &error);
   }
   if (!ok) RaiseInput(error);
   return dataset;
@@ -242,6 +275,8 @@ CalibrationOptions ParseCalibrationOptions(const py::object& methods,
                                            const py::dict& refinement) {
   CalibrationOptions options;
   options.methods = ParseMethods(methods);
+  // An explicit e_b_max holds for a skid-steer dataset too.
+  options.keep_e_b_max = refinement.contains("e_b_max");
   options.refinement = ParseRefinement(refinement);
   return options;
 }
@@ -266,6 +301,12 @@ PYBIND11_MODULE(_odocal, m) {
         py::arg("path"),
         "Loads an odocal dataset directory (dataset.yaml) or an OptiOdom "
         "recording; raises InputError with the CLI's message.");
+  m.def("import_bag",
+        &ImportBagOrRaise,
+        py::arg("paths"),
+        py::arg("config"),
+        "Reads ROS bags with an import config like `odocal import`; see "
+        "odocal.import_bag.");
   m.def("calibrate",
         &CalibrateOrRaise,
         py::arg("dataset"),
