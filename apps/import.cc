@@ -79,6 +79,12 @@ int RunImport(int argc, char** argv) {
   Dataset dataset;
   ImportReport report;
   std::string error;
+  // The config's bags are inputs too: --out must not be one of them.
+  if (bag == inputs.ConfigInput() && !FLAGS_out.empty() &&
+      !CheckOutputPaths({{"out", FLAGS_out}}, inputs.config().bags, &error)) {
+    PrintUsageError(ImportSpec(), error);
+    return kExitUsage;
+  }
   if (bag != inputs.ConfigInput() && !IsBagPath(bag)) {
     std::cerr << "odocal: " << bag
               << ": not a ROS bag (.mcap, rosbag2 directory with "

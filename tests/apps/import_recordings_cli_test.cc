@@ -175,6 +175,11 @@ TEST(ImportRecordingsCli,
   };
   EXPECT_EQ(first_stamp(dir + "/robot_bag"), 1'700'000'000'000'000'000);
   EXPECT_EQ(first_stamp(dir + "/mocap.mcap"), 1'700'000'001'383'000'000);
+  // --out onto one of the config's bags is refused before anything is read.
+  const CliResult onto = RunOdocal("import --config=" + ShellQuote(config) +
+                                   " --out=" + ShellQuote(dir + "/robot_bag"));
+  EXPECT_EQ(onto.exit_code, 2);
+  EXPECT_THAT(onto.err, HasSubstr("would overwrite the input"));
   // A positional replaces the config's bags: the robot's bag alone has no
   // mocap.
   const CliResult alone =
