@@ -175,6 +175,23 @@ TEST(ImportRecordingsCli,
   };
   EXPECT_EQ(first_stamp(dir + "/robot_bag"), 1'700'000'000'000'000'000);
   EXPECT_EQ(first_stamp(dir + "/mocap.mcap"), 1'700'000'001'383'000'000);
+  // The float travel read as ticks is refused, naming the field (docs/ros.md
+  // once showed it as a ticks example).
+  std::string ticks = head;
+  ticks.replace(ticks.find("source: angle"), 13, "source: ticks");
+  // ticks need counts_per_rev: the robot line with it.
+  std::string robot = head.substr(0, head.find('\n'));
+  robot.replace(robot.find('}'), 1, ", counts_per_rev: 1000}");
+  std::ofstream(dir + "/ticks.yaml")
+      << robot << "\n"
+      << ticks.substr(ticks.find('\n') + 1)
+      << "experiment: {type: umbmark, side_m: 2}\n";
+  const CliResult as_ticks = RunOdocal(
+      "import --config=" + ShellQuote(dir + "/ticks.yaml") + " --dry_run");
+  EXPECT_EQ(as_ticks.exit_code, 3);
+  EXPECT_THAT(as_ticks.err,
+              HasSubstr("/vendor/driver_states message 1: "
+                        "drivers[0].measured_travel: not an integer field"));
   // --out onto one of the config's bags is refused before anything is read.
   const CliResult onto = RunOdocal("import --config=" + ShellQuote(config) +
                                    " --out=" + ShellQuote(dir + "/robot_bag"));
