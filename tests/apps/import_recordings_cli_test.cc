@@ -230,6 +230,49 @@ TEST(ImportRecordingsCli,
   EXPECT_NEAR(std::fmod(lag_s + 1.0, 0.1), 0.003, 1e-9) << lag_s;
 }
 
+// float64 travel in one MCAP file given as the BAG argument (the config has
+// no bags:): the angles are exact to the 2^20 counts per revolution they are
+// stored at (6e-6 rad, a relative 1e-9 of a square's travel), so the
+// refinement is exact as for JointState angles (1e-6, import_bag_cli_test).
+TEST(ImportRecordingsCli, Float64TravelInOneBagRecoversTheTruth) {
+  const std::string dir = MakeTempDir("bag_float64");
+  const std::string dataset = dir + "/simulated";
+  ASSERT_EQ(RunOdocal("simulate --out=" + ShellQuote(dataset) +
+                      " --side_m=2 --runs_per_direction=2 --e_b=0.99 "
+                      "--e_d=1.006")
+                .exit_code,
+            0);
+  std::string log = dir + "/writer.log";
+  ASSERT_TRUE(
+      RunShell(kPython + " " + ShellQuote(kRosFixtures + "/session_spec.py") +
+                   " " + ShellQuote(dataset) + " " +
+                   ShellQuote(dir + "/spec.json") + " --wheels=angle64 && " +
+                   kNode + " " + ShellQuote(kBagFixtures + "/write_mcap.js") +
+                   " " + ShellQuote(dir + "/spec.json") + " " +
+                   ShellQuote(dir + "/s.mcap") + " --compression=zstd",
+               &log))
+      << log;
+  std::ofstream(dir + "/import.yaml")
+      << "robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385}\n"
+         "experiment: {type: umbmark, side_m: 2}\n"
+         "wheels: {source: angle, topic: /vendor/driver_states, "
+         "left_field: 'drivers[0].measured_travel', "
+         "right_field: 'drivers[1].measured_travel'}\n"
+      << kMocap;
+  const CliResult result =
+      RunOdocal("calibrate " + ShellQuote(dir + "/s.mcap") +
+                " --config=" + ShellQuote(dir + "/import.yaml") +
+                " --methods=refined --json=-");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out, nullptr, false);
+  ASSERT_FALSE(json.is_discarded()) << result.out;
+  constexpr double kExact = 1e-6;
+  EXPECT_NEAR(
+      json["estimates"]["refined"]["E_b"].get<double>(), kTrueEb, kExact);
+  EXPECT_NEAR(
+      json["estimates"]["refined"]["E_d"].get<double>(), kTrueEd, kExact);
+}
+
 void ExpectStampsInJson(const CliResult& result, const std::string& path);
 
 TEST(ImportRecordingsCli, BagInfoShowsHeaderStampsBesideLogTimes) {
