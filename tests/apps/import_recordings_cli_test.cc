@@ -210,6 +210,19 @@ TEST(ImportRecordingsCli,
       RunOdocal("validate " + ShellQuote(dir + "/calibration.json") +
                 " --config=" + ShellQuote(config));
   EXPECT_EQ(validated.exit_code, 0) << validated.err;
+  // batch with the config's bags as its one input, named by the config.
+  const std::string jsonl = dir + "/out.jsonl";
+  const CliResult batch =
+      RunOdocal("batch --methods=refined --jsonl=" + ShellQuote(jsonl) +
+                " --config=" + ShellQuote(config));
+  EXPECT_EQ(batch.exit_code, 0) << batch.err;
+  const nlohmann::json line =
+      nlohmann::json::parse(ReadFile(jsonl), nullptr, false);
+  ASSERT_FALSE(line.is_discarded());
+  EXPECT_EQ(line["input"], config);
+  EXPECT_NEAR(line["estimates"]["refined"]["E_b"].get<double>(),
+              kTrueEb,
+              kFloat32Tolerance);
   // Trajectories: the truth's samples lie 3 ms after the wheels' (the
   // writer's mocap delay) once the 1.38 s are taken off; without the offset
   // they would lie 1.383 s after, 83 ms past a 100 ms sample.
