@@ -186,8 +186,8 @@ bool ImportBag(const std::string& path,
 // The same for several recordings of one drive: every bag is read, each
 // topic's messages taken from whichever bags hold it and merged by stamp
 // (a reading whose stamp repeats another, e.g. a topic recorded in both
-// bags, is dropped with a warning, as within one bag). The dataset is named after the first
-// bag unless the config names it.
+// bags, is dropped with a warning, as within one bag). The dataset is named
+// after the first bag unless the config names it.
 bool ImportBags(const std::vector<std::string>& paths,
                 const ImportConfig& config,
                 Dataset* dataset,

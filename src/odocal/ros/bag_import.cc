@@ -2,7 +2,6 @@
 // the wheel and ground-truth messages decoded and reduced to readings
 // (messages.h), then the readings into a Dataset (wheel_logs.h, runs.h).
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -148,14 +147,15 @@ class MessageSink {
         }
         break;
       case WheelSource::kTicks:
-        if (!Tick(message, left_, &reading.left_ticks, error) ||
-            !Tick(message, right_, &reading.right_ticks, error)) {
+        if (!internal::TickField(message, left_, &reading.left_ticks, error) ||
+            !internal::TickField(
+                message, right_, &reading.right_ticks, error)) {
           return false;
         }
         break;
       case WheelSource::kAngle:
-        if (!Angle(message, left_, &reading.left_rad, error) ||
-            !Angle(message, right_, &reading.right_rad, error)) {
+        if (!internal::AngleField(message, left_, &reading.left_rad, error) ||
+            !internal::AngleField(message, right_, &reading.right_rad, error)) {
           return false;
         }
         break;
@@ -219,42 +219,6 @@ class MessageSink {
     if (internal::HeaderStampNs(message, t_ns, error)) return true;
     if (error != nullptr) *error += " (stamp: log uses the recorder's time)";
     return false;
-  }
-
-  static bool Tick(const bag::Value& message,
-                   const bag::FieldPath& path,
-                   int64_t* ticks,
-                   std::string* error) {
-    const bag::Value* value = path.Resolve(message, error);
-    if (value == nullptr) return false;
-    if (value->kind != bag::Value::Kind::kNumber || !value->is_integer) {
-      return Fail(error,
-                  path.text() +
-                      ": not an integer field (wheels.source ticks "
-                      "reads integer counters)");
-    }
-    *ticks = value->integer;
-    return true;
-  }
-
-  static bool Angle(const bag::Value& message,
-                    const bag::FieldPath& path,
-                    double* rad,
-                    std::string* error) {
-    const bag::Value* value = path.Resolve(message, error);
-    if (value == nullptr) return false;
-    if (value->kind != bag::Value::Kind::kNumber || value->is_integer) {
-      return Fail(error,
-                  path.text() +
-                      ": not a float field (wheels.source angle reads "
-                      "float32/float64 radians; integer counters are "
-                      "source ticks)");
-    }
-    if (!std::isfinite(value->number)) {
-      return Fail(error, path.text() + ": not a finite angle");
-    }
-    *rad = value->number;
-    return true;
   }
 
   const ImportConfig& config_;

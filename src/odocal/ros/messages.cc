@@ -247,4 +247,40 @@ bool TfPoses(const Value& message,
   return true;
 }
 
+bool TickField(const bag::Value& message,
+               const bag::FieldPath& path,
+               int64_t* ticks,
+               std::string* error) {
+  const bag::Value* value = path.Resolve(message, error);
+  if (value == nullptr) return false;
+  if (value->kind != bag::Value::Kind::kNumber || !value->is_integer) {
+    return Fail(error,
+                path.text() +
+                    ": not an integer field (wheels.source ticks "
+                    "reads integer counters)");
+  }
+  *ticks = value->integer;
+  return true;
+}
+
+bool AngleField(const bag::Value& message,
+                const bag::FieldPath& path,
+                double* rad,
+                std::string* error) {
+  const bag::Value* value = path.Resolve(message, error);
+  if (value == nullptr) return false;
+  if (value->kind != bag::Value::Kind::kNumber || value->is_integer) {
+    return Fail(error,
+                path.text() +
+                    ": not a float field (wheels.source angle reads "
+                    "float32/float64 radians; integer counters are "
+                    "source ticks)");
+  }
+  if (!std::isfinite(value->number)) {
+    return Fail(error, path.text() + ": not a finite angle");
+  }
+  *rad = value->number;
+  return true;
+}
+
 }  // namespace odocal::internal

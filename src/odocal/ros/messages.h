@@ -1,6 +1,7 @@
 // Reading the standard ROS messages out of decoded values (bag::Value):
 // stamps, sensor_msgs/JointState joint positions, and planar poses from
-// geometry_msgs/PoseStamped, nav_msgs/Odometry and tf2_msgs/TFMessage. ROS 2
+// geometry_msgs/PoseStamped, nav_msgs/Odometry and tf2_msgs/TFMessage, and
+// integer or float wheel fields of any message by field path. ROS 2
 // and ROS 1 layouts alike (builtin_interfaces/Time {sec, nanosec} or ROS 1
 // time {secs, nsecs}).
 //
@@ -72,6 +73,21 @@ bool TfPoses(const bag::Value& message,
              std::vector<StampedPose>* poses,
              std::vector<std::string>* frame_pairs,
              std::string* error);
+
+// The integer field at 'path' of any message (wheels: source: ticks):
+// refused, naming the field, when it is not an integer.
+bool TickField(const bag::Value& message,
+               const bag::FieldPath& path,
+               int64_t* ticks,
+               std::string* error);
+
+// The float field at 'path' of any message, a wheel angle in radians
+// (wheels: source: angle): refused, naming the field, when it is an integer
+// or not finite.
+bool AngleField(const bag::Value& message,
+                const bag::FieldPath& path,
+                double* rad,
+                std::string* error);
 
 }  // namespace odocal::internal
 
