@@ -38,7 +38,8 @@ const CommandSpec kSpec = {
     "dataset, the mean and max final position error over its runs before "
     "(nominal) and after. The estimate's sensor_mount and clock_offset_s "
     "align the ground truth where a DATASET does not fix its own. A DATASET "
-    "may be a ROS bag read with --config (docs/ros.md).",
+    "may be a ROS bag read with --config (docs/ros.md); without a DATASET, "
+    "the bags the --config lists are read.",
     {"method", "config"},
     {}};
 
@@ -158,6 +159,9 @@ int RunValidate(int argc, char** argv) {
   int exit_code = kExitOk;
   if (!ParseCommandLine(kSpec, argc, argv, &positionals, &exit_code)) {
     return exit_code;
+  }
+  if (positionals.size() == 1 && !FLAGS_config.empty()) {
+    positionals.push_back(FLAGS_config);  // The config's bags.
   }
   if (positionals.size() < 2) {
     PrintUsageError(kSpec,
