@@ -16,6 +16,7 @@
 #include "gflags/gflags.h"
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
+#include "odocal/files.h"
 #include "odocal/validation.h"
 
 DEFINE_string(method,
@@ -45,7 +46,8 @@ bool Fail(const std::string& message, std::string* error) {
   return false;
 }
 
-// A positive finite number at json[key], or false with the key named.
+// A number in [kMinCalibrationRatio, kMaxCalibrationRatio] at json[key], or
+// false with the key named.
 bool ReadRatio(const nlohmann::json& estimate,
                const std::string& prefix,
                const char* key,
@@ -57,11 +59,20 @@ bool ReadRatio(const nlohmann::json& estimate,
     *value = 1.0;
     return true;
   }
-  if (it == estimate.end() || !it->is_number() || !(it->get<double>() > 0.0) ||
-      !std::isfinite(it->get<double>())) {
-    return Fail(prefix + key + ": expected a positive number", error);
+  const std::string range = "[" + FormatDouble(kMinCalibrationRatio) + ", " +
+                            FormatDouble(kMaxCalibrationRatio) + "]";
+  if (it == estimate.end() || !it->is_number()) {
+    return Fail(prefix + key + ": expected a number in " + range, error);
   }
-  *value = it->get<double>();
+  const double number = it->get<double>();
+  if (!(number >= kMinCalibrationRatio && number <= kMaxCalibrationRatio)) {
+    return Fail(prefix + key + ": " + FormatDouble(number) + " is outside " +
+                    range +
+                    " (a ratio of actual to nominal; no real robot is that "
+                    "far off)",
+                error);
+  }
+  *value = number;
   return true;
 }
 

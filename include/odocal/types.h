@@ -40,6 +40,21 @@ struct TrajectorySample {
   Pose2 T_o_b;
 };
 
+// The physical range of a robot's wheel diameters and wheelbase: a
+// millimetre (below any wheel a robot rolls on; a denormal such as 1e-320
+// is a corrupt file) to 100 m (beyond any vehicle). And of its counts per
+// revolution: at least one count, at most 2^40 (a 32-bit absolute encoder
+// behind a 256:1 gear).
+constexpr double kMinRobotLength_m = 1e-3;
+constexpr double kMaxRobotLength_m = 100.0;
+constexpr double kMinCountsPerRev = 1.0;
+constexpr double kMaxCountsPerRev = 1099511627776.0;  // 2^40.
+
+// Empty when 'value' of the robot field 'field' ("wheelbase_m",
+// "counts_per_rev", "wheel_diameter_m", ...) is finite and within its range
+// above; else what is wrong ("1e-320 is outside [0.001, 100] m").
+std::string RobotFieldProblem(const std::string& field, double value);
+
 // The kinematic parameters of a differential-drive robot.
 // Every field starts at 0, "never set": IsValid refuses such a robot, so no
 // default robot is ever calibrated by accident (PaperRobot() names one).
@@ -55,9 +70,10 @@ struct RobotParams {
   double MeanDiameterM() const {
     return 0.5 * (wheel_diameter_left_m + wheel_diameter_right_m);
   }
-  // True when every field is finite and positive; otherwise fills 'error'
-  // (may be null) with the first offending field, or says that the robot was
-  // never set when every field is still 0.
+  // True when every field is finite and within its physical range
+  // (RobotFieldProblem); otherwise fills 'error' (may be null) with the first
+  // offending field, or says that the robot was never set when every field
+  // is still 0.
   bool IsValid(std::string* error) const;
 };
 

@@ -17,6 +17,13 @@
 
 namespace odocal {
 
+// The range a calibration's E_b, E_d and E_s must lie in to be validated:
+// twice beyond the widest box odocal estimates in (E_b up to 2.5 for skid
+// steer, kSkidSteerMaxWheelbaseRatio) on either side. A ratio outside it is
+// no calibration of a real robot (a corrupt or hand-edited file).
+constexpr double kMinCalibrationRatio = 0.2;
+constexpr double kMaxCalibrationRatio = 5.0;
+
 struct RunValidation {
   std::string id;
   double nominal_error_m = 0.0;     // Final position error, nominal robot.
@@ -33,9 +40,9 @@ struct DatasetValidation {
 
 // Validates 'errors' (applied to dataset.robot with ApplyErrors) on every run
 // of 'dataset' with a ground-truth trajectory or a measured end. Returns
-// false and fills 'error' (when not null) when the errors are not positive
-// and finite, a run's counts cannot be formed, or no run has a measured
-// final position.
+// false and fills 'error' (when not null) when an error is not finite or
+// outside [kMinCalibrationRatio, kMaxCalibrationRatio] (naming it), a run's
+// counts cannot be formed, or no run has a measured final position.
 bool ValidateCalibration(const Dataset& dataset,
                          const ErrorParams& errors,
                          DatasetValidation* validation,

@@ -112,6 +112,26 @@ TEST(ValidateCli, ArgumentsAndBadCalibrationsAreRefused) {
       {R"({"format": "odocal-result/1", "estimates": {"refined":
           {"E_b": 1, "E_d": "x"}}})",
        "estimates.refined.E_d"},
+      // Absurd ratios: no robot's wheelbase is 1e308 times its nominal one,
+      // nor its wheels 1e-300 or 100 times each other, nor its scale 0.
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1e308, "E_d": 1}}})",
+       "estimates.refined.E_b: 1e+308 is outside [0.2, 5]"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1e400, "E_d": 1}}})",
+       "not a JSON object"},  // The parser refuses a number beyond a double.
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1e-300}}})",
+       "estimates.refined.E_d: 1e-300 is outside"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 100}}})",
+       "estimates.refined.E_d: 100 is outside"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "E_s": 0}}})",
+       "estimates.refined.E_s: 0 is outside"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "E_s": -1.01}}})",
+       "estimates.refined.E_s: -1.01 is outside"},
   };
   int k = 0;
   for (const auto& c : cases) {

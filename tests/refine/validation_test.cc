@@ -91,6 +91,13 @@ TEST(ValidateCalibration, RejectsBadErrorsAndDatasetsWithoutFinalPositions) {
   EXPECT_NE(error.find("E_b"), std::string::npos) << error;
   EXPECT_FALSE(
       ValidateCalibration(dataset, {1.0, NAN, 1.0}, &validation, nullptr));
+  // Finite but absurd: no real robot is 1e308 or 10 times off its nominal.
+  EXPECT_FALSE(
+      ValidateCalibration(dataset, {1e308, 1.0, 1.0}, &validation, &error));
+  EXPECT_NE(error.find("E_b: 1e+308 is outside"), std::string::npos) << error;
+  EXPECT_FALSE(
+      ValidateCalibration(dataset, {1.0, 1.0, 10.0}, &validation, &error));
+  EXPECT_NE(error.find("E_s: 10 is outside"), std::string::npos) << error;
   for (DatasetRun& run : dataset.runs) run.ground_truth.clear();
   EXPECT_FALSE(
       ValidateCalibration(dataset, {1.0, 1.0, 1.0}, &validation, &error));

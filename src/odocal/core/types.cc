@@ -1,8 +1,24 @@
 #include "odocal/types.h"
 
 #include <cmath>
+#include <string>
+
+#include "odocal/files.h"
 
 namespace odocal {
+
+std::string RobotFieldProblem(const std::string& field, double value) {
+  const bool counts = field == "counts_per_rev";
+  const double low = counts ? kMinCountsPerRev : kMinRobotLength_m;
+  const double high = counts ? kMaxCountsPerRev : kMaxRobotLength_m;
+  if (std::isfinite(value) && value >= low && value <= high) return "";
+  if (!std::isfinite(value) || value <= 0.0) {
+    return "must be a positive finite number, got " + FormatDouble(value);
+  }
+  return FormatDouble(value) + " is outside [" + FormatDouble(low) + ", " +
+         FormatDouble(high) + "]" + (counts ? "" : " m") +
+         (counts ? "" : " (a wheel or wheelbase of a real robot)");
+}
 
 bool RobotParams::IsValid(std::string* error) const {
   if (wheel_diameter_left_m == 0.0 && wheel_diameter_right_m == 0.0 &&
@@ -21,10 +37,9 @@ bool RobotParams::IsValid(std::string* error) const {
                 {"wheelbase_m", wheelbase_m},
                 {"counts_per_rev", counts_per_rev}};
   for (const auto& field : fields) {
-    if (!std::isfinite(field.value) || field.value <= 0.0) {
-      if (error != nullptr) {
-        *error = std::string(field.name) + ": must be a positive finite number";
-      }
+    const std::string problem = RobotFieldProblem(field.name, field.value);
+    if (!problem.empty()) {
+      if (error != nullptr) *error = std::string(field.name) + ": " + problem;
       return false;
     }
   }

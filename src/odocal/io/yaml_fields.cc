@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "odocal/io/csv.h"
+#include "odocal/types.h"
 
 namespace odocal::internal {
 
@@ -163,6 +164,12 @@ bool YamlFieldReader::GetNumber(const YAML::Node& map,
     return Fail(Join(path, key),
                 "must be positive, got " + QuoteForMessage(node.Scalar()),
                 node);
+  }
+  if (path == "robot" && (key == "wheelbase_m" || key == "counts_per_rev" ||
+                          key.rfind("wheel_diameter", 0) == 0)) {
+    const std::string problem =
+        RobotFieldProblem(key == "counts_per_rev" ? key : "length", *value);
+    if (!problem.empty()) return Fail(Join(path, key), problem, node);
   }
   return true;
 }

@@ -54,7 +54,10 @@ class YamlFieldReader {
                  bool required,
                  std::string* value,
                  bool* present = nullptr) const;
-  // A finite number; 'positive' also requires > 0.
+  // A finite number; 'positive' also requires > 0. Under "robot" (dataset.yaml
+  // and the import config alike) the wheel diameters, wheelbase_m and
+  // counts_per_rev must also lie in their physical range
+  // (RobotFieldProblem, types.h): a denormal wheelbase is refused here.
   bool GetNumber(const YAML::Node& map,
                  const std::string& path,
                  const std::string& key,

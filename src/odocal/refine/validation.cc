@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
+#include "odocal/files.h"
 #include "odocal/odometry.h"
 #include "odocal/util/fail.h"
 
@@ -38,9 +41,15 @@ bool ValidateCalibration(const Dataset& dataset,
                          const ErrorParams& errors,
                          DatasetValidation* validation,
                          std::string* error) {
-  for (double value : {errors.e_b, errors.e_d, errors.e_s}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      return Fail(error, "calibration: E_b, E_d, E_s must be finite and > 0");
+  const std::pair<const char*, double> ratios[] = {
+      {"E_b", errors.e_b}, {"E_d", errors.e_d}, {"E_s", errors.e_s}};
+  for (const auto& [name, value] : ratios) {
+    if (!(value >= kMinCalibrationRatio && value <= kMaxCalibrationRatio)) {
+      return Fail(error,
+                  std::string("calibration: ") + name + ": " +
+                      FormatDouble(value) + " is outside [" +
+                      FormatDouble(kMinCalibrationRatio) + ", " +
+                      FormatDouble(kMaxCalibrationRatio) + "]");
     }
   }
   const RobotParams calibrated = ApplyErrors(dataset.robot, errors);

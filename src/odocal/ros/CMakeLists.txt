@@ -4,4 +4,5 @@ target_sources(odocal PRIVATE
   messages.cc
   report.cc
   runs.cc
+  truth_checks.cc
   wheel_logs.cc)

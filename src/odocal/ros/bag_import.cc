@@ -12,6 +12,7 @@
 #include "odocal/bag/message_decoder.h"
 #include "odocal/ros/messages.h"
 #include "odocal/ros/runs.h"
+#include "odocal/ros/truth_checks.h"
 #include "odocal/ros/wheel_logs.h"
 #include "odocal/ros_import.h"
 #include "odocal/util/fail.h"
@@ -187,8 +188,12 @@ class MessageSink {
     }
     StampedPose pose;
     if (!Stamp(message, truth.stamp, log_ns, &pose.t_ns, error) ||
-        !internal::MessagePose(
-            message, truth.source, truth.up_axis, &pose.T_w_b, error)) {
+        !internal::MessagePose(message,
+                               truth.source,
+                               truth.up_axis,
+                               &pose.T_w_b,
+                               error,
+                               &pose.up_m)) {
       return false;
     }
     readings_->truth.push_back(pose);
@@ -320,6 +325,7 @@ bool LogsFromReadings(const ImportConfig& config,
                       Readings* readings,
                       std::vector<EncoderSample>* log,
                       std::vector<TrajectorySample>* truth_w,
+                      std::vector<double>* truth_up_m,
                       ImportReport* summary,
                       std::string* error) {
   const bool by_pose = config.wheels.source == WheelSource::kOdometry;
@@ -337,6 +343,7 @@ bool LogsFromReadings(const ImportConfig& config,
       by_pose ? readings->wheel_poses[0].t_ns : readings->wheels[0].t_ns;
   for (const StampedPose& pose : readings->truth) {
     truth_w->push_back({double(pose.t_ns - t0_ns) * 1e-9, pose.T_w_b});
+    truth_up_m->push_back(pose.up_m);
   }
   switch (config.wheels.source) {
     case WheelSource::kJointState:
@@ -401,6 +408,7 @@ bool ImportBag(const std::string& path,
   Readings readings;
   std::vector<EncoderSample> log;
   std::vector<TrajectorySample> truth_w;
+  std::vector<double> truth_up_m;
   if (!ReadStreams(path,
                    reader.get(),
                    config,
@@ -412,7 +420,8 @@ bool ImportBag(const std::string& path,
       !CheckReadings(path, config, *reader, wheels, truth, readings, out)) {
     return false;
   }
-  if (!LogsFromReadings(config, &readings, &log, &truth_w, &summary, out)) {
+  if (!LogsFromReadings(
+          config, &readings, &log, &truth_w, &truth_up_m, &summary, out)) {
     return Fail(error, path + ": " + wheels.topic + ": " + *out);
   }
   if (!internal::AssembleDataset(resolved,
@@ -422,6 +431,12 @@ bool ImportBag(const std::string& path,
                                  dataset,
                                  &summary,
                                  out)) {
+    return Fail(error, path + ": " + *out);
+  }
+  // Ends taken from the truth: the truth must be the robot's pose.
+  if (ends.empty() && config.truth.source != TruthSource::kNone &&
+      !internal::CheckTruthAgainstWheels(
+          resolved, truth_w, truth_up_m, *dataset, summary.runs, out)) {
     return Fail(error, path + ": " + *out);
   }
   dataset->source_path = path;

@@ -80,6 +80,7 @@ bool PlanarFromVectors(const Value& position,
                        const Value& rotation,
                        UpAxis up_axis,
                        Pose2* T_w_b,
+                       double* up_m,
                        std::string* error) {
   double p[3], q[4];
   const char* p_names[] = {"x", "y", "z"};
@@ -104,6 +105,7 @@ bool PlanarFromVectors(const Value& position,
   } else {
     *T_w_b = {p[0], -p[2], std::atan2(-az, ax)};
   }
+  if (up_m != nullptr) *up_m = up_axis == UpAxis::kZ ? p[2] : p[1];
   return true;
 }
 
@@ -183,26 +185,29 @@ bool JointStateAngles(const Value& message,
 bool PlanarPose(const Value& pose,
                 UpAxis up_axis,
                 Pose2* T_w_b,
-                std::string* error) {
+                std::string* error,
+                double* up_m) {
   const Value* position = nullptr;
   const Value* orientation = nullptr;
   return Child(pose, "position", &position, error) &&
          Child(pose, "orientation", &orientation, error) &&
-         PlanarFromVectors(*position, *orientation, up_axis, T_w_b, error);
+         PlanarFromVectors(
+             *position, *orientation, up_axis, T_w_b, up_m, error);
 }
 
 bool MessagePose(const Value& message,
                  TruthSource source,
                  UpAxis up_axis,
                  Pose2* T_w_b,
-                 std::string* error) {
+                 std::string* error,
+                 double* up_m) {
   const Value* pose = nullptr;
   if (!Child(message, "pose", &pose, error)) return false;
   if (source == TruthSource::kOdometry &&
       !Child(*pose, "pose", &pose, error)) {  // PoseWithCovariance.
     return false;
   }
-  return PlanarPose(*pose, up_axis, T_w_b, error);
+  return PlanarPose(*pose, up_axis, T_w_b, error, up_m);
 }
 
 bool TfPoses(const Value& message,
@@ -239,7 +244,7 @@ bool TfPoses(const Value& message,
         !Child(*transform, "translation", &translation, error) ||
         !Child(*transform, "rotation", &rotation, error) ||
         !PlanarFromVectors(
-            *translation, *rotation, up_axis, &pose.T_w_b, error)) {
+            *translation, *rotation, up_axis, &pose.T_w_b, &pose.up_m, error)) {
       return false;
     }
     poses->push_back(pose);

@@ -28,6 +28,7 @@ namespace odocal::internal {
 struct StampedPose {
   int64_t t_ns = 0;
   Pose2 T_w_b;
+  double up_m = 0.0;  // The position along the up axis (z, or y when Y up).
 };
 
 // A stamp {sec, nanosec} or {secs, nsecs} in nanoseconds.
@@ -47,11 +48,13 @@ bool JointStateAngles(const bag::Value& message,
                       double* right_rad,
                       std::string* error);
 
-// A geometry_msgs/Pose {position, orientation} on the ground plane.
+// A geometry_msgs/Pose {position, orientation} on the ground plane; the
+// position along the up axis into 'up_m' when not null.
 bool PlanarPose(const bag::Value& pose,
                 UpAxis up_axis,
                 Pose2* T_w_b,
-                std::string* error);
+                std::string* error,
+                double* up_m = nullptr);
 
 // The pose of a geometry_msgs/PoseStamped (pose) or nav_msgs/Odometry
 // (pose.pose), by 'source' (kPoseStamped or kOdometry).
@@ -59,7 +62,8 @@ bool MessagePose(const bag::Value& message,
                  TruthSource source,
                  UpAxis up_axis,
                  Pose2* T_w_b,
-                 std::string* error);
+                 std::string* error,
+                 double* up_m = nullptr);
 
 // The transforms parent_frame -> child_frame of a tf2_msgs/TFMessage,
 // appended to 'poses' with their header stamps (frame names compared without
