@@ -14,6 +14,7 @@ add_executable(odocal_cli
   bag_input.cc
   bag_info.cc
   import.cc
+  stop_signals.cc
 )
 set_target_properties(odocal_cli PROPERTIES OUTPUT_NAME odocal
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,5 +1,6 @@
 // odocal import BAG --config=FILE --out=DIR: a ROS bag to an odocal dataset
 // (docs/ros.md). --dry_run prints the runs found and writes nothing.
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/output_paths.h"
+#include "apps/stop_signals.h"
 #include "gflags/gflags.h"
 #include "odocal/dataset.h"
 #include "odocal/refinement.h"
@@ -53,7 +55,8 @@ bool ParseImport(int argc, char** argv, std::string* bag, int* exit_code) {
     return false;
   }
   if (!FLAGS_out.empty() &&
-      !CheckOutputPaths({{"out", FLAGS_out}}, {*bag, FLAGS_config}, &error)) {
+      (!CheckOutputPaths({{"out", FLAGS_out}}, {*bag, FLAGS_config}, &error) ||
+       !CheckDatasetOutput(FLAGS_out, {*bag, FLAGS_config}, &error))) {
     PrintUsageError(spec, error);
     return false;
   }
@@ -67,8 +70,22 @@ int RunImport(int argc, char** argv) {
   std::string bag;
   int exit_code = kExitOk;
   if (!ParseImport(argc, argv, &bag, &exit_code)) return exit_code;
+  // A stop signal removes the temporaries (a half-written dataset, a bag's
+  // decompressed copy) and leaves --out as it was.
+  RemoveTemporariesOnStopSignals();
   InputLoader inputs;
   if (!inputs.Init(LoadOptions())) return kExitInput;
+  std::string ends_file = inputs.config().runs.ends_file;
+  if (!ends_file.empty() && std::filesystem::path(ends_file).is_relative()) {
+    ends_file = (std::filesystem::path(FLAGS_config).parent_path() / ends_file)
+                    .string();
+  }
+  std::string out_error;
+  if (!FLAGS_out.empty() &&
+      !CheckDatasetOutput(FLAGS_out, {ends_file}, &out_error)) {
+    PrintUsageError(ImportSpec(), out_error);
+    return kExitUsage;
+  }
   Dataset dataset;
   ImportReport report;
   std::string error;

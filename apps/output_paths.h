@@ -28,9 +28,22 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
                       std::string* error);
 
-// Writes 'dataset' as the directory 'out' (simulate --out, import --out),
-// creating its parents; says "wrote N runs to OUT" on stderr, or the error
-// ("<parent>: cannot create: <why>", or WriteDataset's) and returns false.
+// Returns false with 'error' when 'out' cannot take a dataset directory
+// (simulate --out, import --out): "-" or a stream path (a dataset is a
+// directory of files), an existing path that is no directory, or a
+// directory that holds one of 'inputs' (the config, the ends file, the bag:
+// writing the dataset would overwrite them).
+bool CheckDatasetOutput(const std::string& out,
+                        const std::vector<std::string>& inputs,
+                        std::string* error);
+
+// Writes 'dataset' as the directory 'out', creating its parents, whole or
+// not at all: into a new directory "<out>.tmp.XXXXXX" beside it, then
+// renamed onto 'out' (an existing 'out' is exchanged with it atomically and
+// removed), so two writers never mix and a stop signal leaves 'out' as it
+// was. An existing 'out' is replaced only when it is empty or holds an
+// odocal dataset (dataset.yaml, *.csv) and nothing else. Says "wrote N runs
+// to OUT" on stderr, or the error, and returns false.
 bool WriteDatasetDirectory(const Dataset& dataset, const std::string& out);
 
 }  // namespace odocal::apps

@@ -61,6 +61,10 @@ bool SimulationFromFlags(SimulationOptions* options) {
     PrintUsageError(spec, "--out is required");
     return false;
   }
+  if (!CheckDatasetOutput(FLAGS_out, {}, &error)) {
+    PrintUsageError(spec, error);
+    return false;
+  }
   if (!CheckCount("runs_per_direction",
                   FLAGS_runs_per_direction,
                   kMaxRunsPerDirection,

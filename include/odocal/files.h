@@ -9,6 +9,7 @@
 #define ODOCAL_FILES_H_
 
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,6 +75,23 @@ struct FileContent {
 };
 bool WriteFilesAtomically(const std::vector<FileContent>& files,
                           std::string* error);
+
+// Temporaries (AtomicFileWriter's "<path>.tmp.XXXXXX", a dataset directory
+// being written, a bag reader's decompressed copies) are registered while
+// they exist, so that a command stopped by a signal can remove them
+// (apps/stop_signals.h). CreateTemporary runs 'create' (which makes the file
+// or directory 'path' and returns true) under the registry's lock and
+// registers 'path' (as it reads after 'create': a mkdtemp pattern is
+// registered with its final name) when it succeeds; once RemoveTemporaries has
+// run it never returns (the process is exiting). ForgetTemporary drops a path
+// that was renamed into place or removed.
+bool CreateTemporary(const std::string& path,
+                     const std::function<bool()>& create);
+void ForgetTemporary(const std::string& path);
+// Removes every registered temporary (recursively for a directory) and
+// blocks every later CreateTemporary. Returns with the lock held: call it
+// only right before the process exits (_exit).
+void RemoveTemporaries();
 
 // Formats a double with the fewest significant digits that read back to the
 // same value (std::to_chars), in printf %g layout with at least 15 digits of

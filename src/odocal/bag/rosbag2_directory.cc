@@ -13,6 +13,7 @@
 #include "odocal/bag/decompress.h"
 #include "odocal/bag/mcap_reader.h"
 #include "odocal/bag/sqlite_reader.h"
+#include "odocal/files.h"
 #include "odocal/util/fail.h"
 #include "yaml-cpp/yaml.h"
 
@@ -107,6 +108,7 @@ class MultiFileReader : public BagReader {
     if (!temporary_directory_.empty()) {
       std::error_code ignored;
       fs::remove_all(temporary_directory_, ignored);
+      ForgetTemporary(temporary_directory_.string());
     }
   }
 
@@ -178,7 +180,10 @@ bool MakeTemporaryDirectory(fs::path* directory, std::string* error) {
   std::error_code code;
   std::string pattern =
       (fs::temp_directory_path(code) / "odocal-bag-XXXXXX").string();
-  if (code || mkdtemp(pattern.data()) == nullptr) {
+  // Registered (odocal/files.h) so that a stop signal removes it.
+  if (code || !CreateTemporary(pattern, [&pattern]() {
+        return mkdtemp(pattern.data()) != nullptr;
+      })) {
     return Fail(error, "cannot create a temporary directory in " + pattern);
   }
   *directory = pattern;

@@ -1,1 +1,1 @@
-target_sources(odocal PRIVATE files.cc svg_plot.cc)
+target_sources(odocal PRIVATE files.cc svg_plot.cc temporaries.cc)

@@ -24,7 +24,7 @@ namespace {
 // Creates a new file "<path>.tmp.XXXXXX" (6 random letters and digits)
 // with O_EXCL and mode 0666, which the kernel reduces by the umask (mkstemp
 // would give 0600). Returns the descriptor, or -1 with errno set.
-int CreateTemporary(const std::string& path, std::string* tmp_path) {
+int CreateTemporaryFile(const std::string& path, std::string* tmp_path) {
   static constexpr char kChars[] =
       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
   thread_local std::mt19937_64 rng(std::random_device{}() ^
@@ -33,9 +33,13 @@ int CreateTemporary(const std::string& path, std::string* tmp_path) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     std::string candidate = path + ".tmp.";
     for (int i = 0; i < 6; ++i) candidate += kChars[pick(rng)];
-    const int fd = ::open(
-        candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0) {
+    int fd = -1;
+    // Registered (files.h) so that a stop signal removes it.
+    if (CreateTemporary(candidate, [&candidate, &fd]() {
+          fd = ::open(
+              candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+          return fd >= 0;
+        })) {
       *tmp_path = candidate;
       return fd;
     }
@@ -94,7 +98,7 @@ bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
       ::realpath(path.c_str(), resolved) != nullptr) {
     path_ = resolved;
   }
-  const int fd = CreateTemporary(path_, &tmp_path_);
+  const int fd = CreateTemporaryFile(path_, &tmp_path_);
   if (fd < 0) return Fail(error);
   if ((file_ = ::fdopen(fd, "wb")) == nullptr) {
     ::close(fd);
@@ -142,6 +146,7 @@ bool AtomicFileWriter::Commit(std::string* error) {
   if (!streams_ && std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
     return Fail(error);
   }
+  if (!tmp_path_.empty()) ForgetTemporary(tmp_path_);
   tmp_path_.clear();
   return true;
 }
@@ -150,7 +155,10 @@ void AtomicFileWriter::Abort() {
   if (file_ != nullptr && file_ != stdout) std::fclose(file_);
   if (file_ == stdout) std::fflush(stdout);
   file_ = nullptr;
-  if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
+  if (!tmp_path_.empty()) {
+    std::remove(tmp_path_.c_str());
+    ForgetTemporary(tmp_path_);
+  }
   tmp_path_.clear();
 }
 
@@ -169,7 +177,9 @@ bool RenameAll(std::vector<AtomicFileWriter*>& files, std::string* error) {
   std::vector<std::string> backups(files.size());
   const auto drop_backups = [&backups]() {
     for (const std::string& backup : backups) {
-      if (!backup.empty()) std::remove(backup.c_str());
+      if (backup.empty()) continue;
+      std::remove(backup.c_str());
+      ForgetTemporary(backup);
     }
   };
   for (size_t i = 0; i < files.size(); ++i) {
@@ -177,7 +187,11 @@ bool RenameAll(std::vector<AtomicFileWriter*>& files, std::string* error) {
     if (::lstat(files[i]->path().c_str(), &info) != 0) continue;
     if (!S_ISREG(info.st_mode)) continue;  // A rename onto it fails anyway.
     backups[i] = files[i]->temporary_path() + ".orig";
-    if (::link(files[i]->path().c_str(), backups[i].c_str()) != 0) {
+    const std::string& target = files[i]->path();
+    const std::string& backup = backups[i];
+    if (!CreateTemporary(backup, [&target, &backup]() {
+          return ::link(target.c_str(), backup.c_str()) == 0;
+        })) {
       backups[i].clear();
       drop_backups();
       return ErrnoFail(files[i]->path(), error);
@@ -190,6 +204,7 @@ bool RenameAll(std::vector<AtomicFileWriter*>& files, std::string* error) {
         std::remove(files[j]->path().c_str());
       } else if (std::rename(backups[j].c_str(), files[j]->path().c_str()) ==
                  0) {
+        ForgetTemporary(backups[j]);
         backups[j].clear();
       }
     }
