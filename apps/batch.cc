@@ -296,15 +296,23 @@ int RunBatch(int argc, char** argv) {
   if (!ParseBatchCommand(argc, argv, &command, &exit_code)) return exit_code;
   std::vector<std::string> kept;
   std::string error;
-  if (FLAGS_resume &&
-      !ReadResumableLines(
-          command.jsonl_path, command.datasets, &kept, &error)) {
+  const std::string options_fingerprint = OptionsFingerprint();
+  if (FLAGS_resume && !ReadResumableLines(command.jsonl_path,
+                                          command.datasets,
+                                          options_fingerprint,
+                                          &kept,
+                                          &error)) {
     std::cerr << "odocal: " << error << "\n";
     return kExitInput;
   }
   const size_t n = command.datasets.size();
   const std::vector<std::string> todo(command.datasets.begin() + kept.size(),
                                       command.datasets.end());
+  // Each input's identity as it is before it is read (--resume, later).
+  std::vector<std::string> input_fingerprints;
+  for (const std::string& input : todo) {
+    input_fingerprints.push_back(InputFingerprint(input));
+  }
   const bool progress = ShowProgress();
   if (FLAGS_resume) {
     std::cerr << "odocal batch: resume: kept " << kept.size() << " of " << n
@@ -335,7 +343,10 @@ int RunBatch(int argc, char** argv) {
                     << n << "] " << item.input << ": " << ProgressMessage(item)
                     << "\n";
         }
-        return writer.Append(item.json_line + "\n", &write_error) &&
+        const std::string line = WithResumeKey(item.json_line,
+                                               options_fingerprint,
+                                               input_fingerprints[item.index]);
+        return writer.Append(line + "\n", &write_error) &&
                (!writer.streams() || std::fflush(stdout) == 0);
       },
       &error);

@@ -82,6 +82,97 @@ TEST_F(BatchResumeTest, LinesOfAnotherInputAreRecomputed) {
   EXPECT_EQ(ReadFile(dir + "/swapped.jsonl"), expected);
 }
 
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  for (size_t begin = 0, end;
+       (end = text.find('\n', begin)) != std::string::npos;
+       begin = end + 1) {
+    lines.push_back(text.substr(begin, end - begin));
+  }
+  return lines;
+}
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+TEST_F(BatchResumeTest, KeepsOnlyLinesAFreshRunWithTheSameOptionsWrites) {
+  // Each previous file below differs from the fresh output in one line (or
+  // in the options it was computed with); --resume must keep the lines
+  // before it and recompute from it on, giving the fresh output exactly.
+  const std::string dir = MakeTempDir("resume-doctored");
+  ASSERT_EQ(RunOdocal(Batch(dir + "/fresh.jsonl")).exit_code, 4);
+  const std::string expected = ReadFile(dir + "/fresh.jsonl");
+  const std::vector<std::string> fresh = SplitLines(expected);
+  ASSERT_EQ(fresh.size(), 7u);
+  ASSERT_NE(fresh[3].find("\"error\""), std::string::npos);  // The missing.
+  const std::string missing = *root_ + "/missing";
+  const auto resume = [&](const std::string& name,
+                          std::vector<std::string> lines,
+                          const std::string& kept) {
+    SCOPED_TRACE(name);
+    const std::string path = dir + "/" + name + ".jsonl";
+    std::ofstream(path) << JoinLines(lines);
+    const CliResult resumed = RunOdocal(Batch(path) + " --resume");
+    EXPECT_EQ(resumed.exit_code, 4) << resumed.err;
+    EXPECT_NE(resumed.err.find("kept " + kept + " of 7 lines"),
+              std::string::npos)
+        << resumed.err;
+    EXPECT_EQ(ReadFile(path), expected);
+  };
+  // A success claimed for the input that fails: robot-2's result (with its
+  // fingerprints) relabelled as the missing dataset's.
+  std::vector<std::string> lines = fresh;
+  const std::string robot_2 = *root_ + "/robot-2";
+  lines[3] = lines[2];
+  lines[3].replace(lines[3].find(robot_2), robot_2.size(), missing);
+  resume("doctored", lines, "3");
+  // A bare {"input": X} line.
+  lines = fresh;
+  lines[0] = "{\"input\": \"" + *root_ + "/robot-0\"}";
+  resume("bare", lines, "0");
+  // A line of another result format, fingerprints and all.
+  lines = fresh;
+  lines[1].replace(lines[1].find("odocal-result/1"), 15, "odocal-result/2");
+  resume("format", lines, "1");
+  // An estimate that is not usable in a line that claims success.
+  lines = fresh;
+  lines[4].replace(lines[4].find("\"usable\":true"), 13, "\"usable\":false");
+  resume("unusable", lines, "4");
+  // The fresh lines without their fingerprints (an older odocal's output).
+  lines = fresh;
+  for (std::string& line : lines) {
+    const size_t at = line.rfind(",\"resume\":");
+    line.erase(at, line.size() - 1 - at);
+  }
+  ASSERT_EQ(lines[0].back(), '}');
+  resume("unfingerprinted", lines, "0");
+  // Computed with other --methods, or other refinement options.
+  for (const std::string& flags :
+       {std::string("--methods=umbmark"),
+        std::string("--methods=umbmark,coupled --loss=huber")}) {
+    const std::string path = dir + "/other.jsonl";
+    ASSERT_EQ(RunOdocal(Batch(path) + " " + flags).exit_code, 4);
+    const CliResult resumed = RunOdocal(Batch(path) + " --resume");
+    EXPECT_NE(resumed.err.find("kept 0 of 7 lines"), std::string::npos)
+        << flags << "\n"
+        << resumed.err;
+    EXPECT_EQ(ReadFile(path), expected) << flags;
+  }
+  // An input changed since its line was written (a new modification time).
+  std::ofstream(dir + "/changed.jsonl") << expected;
+  const std::string yaml = *root_ + "/robot-5/dataset.yaml";
+  const std::string content = ReadFile(yaml);
+  std::ofstream(yaml, std::ios::app) << "# edited\n";
+  const CliResult changed =
+      RunOdocal(Batch(dir + "/changed.jsonl") + " --resume");
+  EXPECT_NE(changed.err.find("kept 6 of 7 lines"), std::string::npos)
+      << changed.err;
+  std::ofstream(yaml) << content;
+}
+
 TEST_F(BatchResumeTest, SigintAndSigtermRemoveTheTemporaryAndKeepTheTarget) {
   // A long batch (the manifest 300 times, one job: several seconds even on an
   // idle machine, at a few hundred datasets a second) is signalled once its

@@ -3,6 +3,7 @@
 // line), in input order whatever --jobs; failures are isolated (exit 4).
 #include <algorithm>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,17 @@ std::string BatchLine(const std::string& calibrate_json,
   return line.insert(end, ",\"input\":\"" + input + "\"");
 }
 
+// 'line' without the "resume" key batch appends to every line (the
+// fingerprints of apps/batch_resume.h, tested in batch_resume_test.cc); a
+// line without it, or with another shape, is returned whole (to fail).
+std::string WithoutResumeKey(const std::string& line) {
+  static const std::regex kResume(
+      R"(,"resume":\{"options":"[0-9a-f]{16}","input":"([0-9a-f]{16})?"\}\}$)");
+  std::smatch match;
+  if (!std::regex_search(line, match, kResume)) return line;
+  return line.substr(0, size_t(match.position(0))) + "}";
+}
+
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   size_t begin = 0;
@@ -60,7 +72,7 @@ std::vector<std::string> Lines(const std::string& text) {
       lines.push_back(text.substr(begin));  // Unterminated: kept to fail.
       break;
     }
-    lines.push_back(text.substr(begin, end - begin));
+    lines.push_back(WithoutResumeKey(text.substr(begin, end - begin)));
     begin = end + 1;
   }
   return lines;

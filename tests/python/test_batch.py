@@ -24,6 +24,12 @@ def test_items_come_in_input_order_and_equal_the_cli_jsonl(jobs, tmp_path):
     out = tmp_path / "fleet.jsonl"
     run_cli("batch", *paths, f"--jsonl={out}", "--jobs=2")
     lines = [json.loads(line) for line in out.read_text().splitlines()]
+    # The CLI appends its --resume fingerprints (docs/fleet.md); the rest is
+    # the library's line.
+    for line in lines:
+        resume = line.pop("resume")
+        assert sorted(resume) == ["input", "options"]
+        assert all(len(value) == 16 for value in resume.values())
     assert [item.to_dict() for item in items] == lines
 
 
