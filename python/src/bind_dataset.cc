@@ -4,6 +4,7 @@
 // A Dataset is immutable once built (every property is read-only and returns
 // a copy), so that calibrate() can release the GIL and read it from C++
 // while other Python threads hold the same object.
+#include <cmath>
 #include <set>
 #include <string>
 #include <utility>
@@ -38,19 +39,57 @@ ExperimentType ParseType(const std::string& name,
   RaiseInput("type: expected umbmark or trajectories, got \"" + name + "\"");
 }
 
+// A truth ratio: a real Python or numpy number (not a bool), finite and
+// positive; InputError naming the key otherwise.
+double TruthRatio(const std::string& name, const py::handle& value) {
+  const bool number =
+      (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
+       py::hasattr(value, "__float__")) &&
+      !py::isinstance<py::bool_>(value) && !py::isinstance<py::str>(value) &&
+      !PyComplex_Check(value.ptr());
+  const std::string type =
+      py::str(value.get_type().attr("__name__")).cast<std::string>();
+  if (!number) {
+    RaiseInput("truth: " + name + ": expected a number, got " + type);
+  }
+  double ratio = 0.0;
+  try {
+    ratio = py::float_(py::reinterpret_borrow<py::object>(value));
+  } catch (const py::error_already_set&) {
+    RaiseInput("truth: " + name + ": expected a number, got " + type);
+  }
+  if (!(ratio > 0.0) || !std::isfinite(ratio)) {
+    RaiseInput("truth: " + name + ": expected a positive finite number, got " +
+               FormatDouble(ratio));
+  }
+  return ratio;
+}
+
 void SetTruth(const py::object& truth, Dataset* dataset) {
   if (truth.is_none()) return;
+  if (!py::isinstance<py::dict>(truth)) {
+    RaiseInput(
+        "truth: expected a dict {\"E_b\", \"E_d\", \"E_s\", "
+        "\"diameter_model\"}, got " +
+        py::str(truth.get_type().attr("__name__")).cast<std::string>());
+  }
   const py::dict dict = truth.cast<py::dict>();
   dataset->has_truth = true;
   for (const auto& [key, value] : dict) {
+    if (!py::isinstance<py::str>(key)) {
+      RaiseInput("truth: keys must be str (E_b, E_d, E_s, diameter_model)");
+    }
     const std::string name = key.cast<std::string>();
     if (name == "E_b") {
-      dataset->truth.e_b = value.cast<double>();
+      dataset->truth.e_b = TruthRatio(name, value);
     } else if (name == "E_d") {
-      dataset->truth.e_d = value.cast<double>();
+      dataset->truth.e_d = TruthRatio(name, value);
     } else if (name == "E_s") {
-      dataset->truth.e_s = value.cast<double>();
+      dataset->truth.e_s = TruthRatio(name, value);
     } else if (name == "diameter_model") {
+      if (!py::isinstance<py::str>(value)) {
+        RaiseInput("truth: diameter_model: expected avg, left or right");
+      }
       if (!ParseDiameterModel(value.cast<std::string>(),
                               &dataset->truth_model)) {
         RaiseInput("truth: diameter_model: expected avg, left or right");

@@ -25,8 +25,23 @@ constexpr double kTwoPi = 6.283185307179586;
 // Counts are exact in a double below 2^53.
 constexpr double kMaxExactCount = 9007199254740992.0;
 
+// 'value' as an array of doubles, refusing what is not real numbers: a
+// complex array would lose its imaginary part, a datetime64 or timedelta64
+// array become its raw ticks, a bool array 0/1 and text any number
+// forcecast makes of it.
+DoubleArray RealArray(const std::string& what, const py::object& value) {
+  const py::array any = py::array::ensure(value);
+  if (!any) RaiseInput(what + ": expected an array of real numbers");
+  const char kind = any.dtype().kind();
+  if (kind != 'i' && kind != 'u' && kind != 'f') {
+    RaiseInput(what + ": expected real numbers, got an array of dtype " +
+               py::str(any.dtype()).cast<std::string>());
+  }
+  return DoubleArray::ensure(any);
+}
+
 std::vector<double> ToVector(const std::string& what, const py::object& value) {
-  const DoubleArray array = DoubleArray::ensure(value);
+  const DoubleArray array = RealArray(what, value);
   if (!array || array.ndim() != 1) RaiseInput(what + ": expected a 1-D array");
   std::vector<double> out(array.data(), array.data() + array.size());
   for (size_t i = 0; i < out.size(); ++i) {
@@ -77,8 +92,8 @@ void SetEncoders(const std::string& id,
 void SetGroundTruth(const std::string& id,
                     const py::object& value,
                     DatasetRun* run) {
-  const DoubleArray array = DoubleArray::ensure(value);
   const std::string prefix = "run " + id + ": ground_truth";
+  const DoubleArray array = RealArray(prefix, value);
   if (!array || array.ndim() != 2 || array.shape(1) != 4) {
     RaiseInput(prefix + ": expected an (N, 4) array of t_s, x_m, y_m, yaw_rad");
   }

@@ -29,7 +29,9 @@ def test_items_come_in_input_order_and_equal_the_cli_jsonl(jobs, tmp_path):
     for line in lines:
         resume = line.pop("resume")
         assert sorted(resume) == ["input", "options"]
-        assert all(len(value) == 16 for value in resume.values())
+        # 16 hex digits; an input that does not exist has no fingerprint.
+        assert len(resume["options"]) == 16
+        assert len(resume["input"]) in (0, 16)
     assert [item.to_dict() for item in items] == lines
 
 
