@@ -136,6 +136,17 @@ TEST(ImportTruthCli, MocapLosingTrackIsRefused) {
                  "is exactly (0, 0, 0) after"});
 }
 
+TEST(ImportTruthCli, ABackwardsBodyFrameIsRefused) {
+  // The body's x axis points backwards (yaw + pi): turns and distances
+  // agree with the wheels, but every straight drives against the heading,
+  // and each run's end would be taken in a frame turned by pi.
+  ExpectRefused({"backwards",
+                 "--mocap_fault=backwards",
+                 std::string(kJoints) + kMocap,
+                 "the wheels drive against or across the truth's heading "
+                 "(cosine -1.00)"});
+}
+
 TEST(ImportTruthCli, ZUpDataReadAsYUpIsRefused) {
   ExpectRefused({"z_as_y",
                  "--up=z",

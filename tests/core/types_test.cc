@@ -71,6 +71,33 @@ TEST(RobotParams, IsValidNamesTheFirstNonPositiveOrNonFiniteField) {
   EXPECT_NE(error.find("counts_per_rev"), std::string::npos) << error;
 }
 
+TEST(RobotParams, IsValidRefusesLengthsAndCountsNoRobotHas) {
+  // A denormal wheelbase, a 0.1 mm wheel, a 1 km wheelbase, half a count.
+  const struct {
+    double RobotParams::*field;
+    double value;
+    const char* message;
+  } cases[] = {
+      {&RobotParams::wheelbase_m, 1e-320, "wheelbase_m: 9.99"},
+      {&RobotParams::wheel_diameter_left_m, 1e-4, "wheel_diameter_left_m: "},
+      {&RobotParams::wheelbase_m, 1000.0, "wheelbase_m: 1000 is outside"},
+      {&RobotParams::counts_per_rev, 0.5, "counts_per_rev: 0.5 is outside"},
+  };
+  for (const auto& c : cases) {
+    RobotParams robot = PaperRobot();
+    robot.*c.field = c.value;
+    std::string error;
+    EXPECT_FALSE(robot.IsValid(&error)) << c.message;
+    EXPECT_NE(error.find(c.message), std::string::npos) << error;
+  }
+  // The ends of the ranges are robots.
+  RobotParams robot = PaperRobot();
+  robot.wheel_diameter_left_m = kMinRobotLength_m;
+  robot.wheelbase_m = kMaxRobotLength_m;
+  robot.counts_per_rev = kMinCountsPerRev;
+  EXPECT_TRUE(robot.IsValid(nullptr));
+}
+
 TEST(Names, DiameterModelsAndDirectionsRoundTrip) {
   for (DiameterModel model :
        {DiameterModel::kAvg, DiameterModel::kLeft, DiameterModel::kRight}) {

@@ -144,6 +144,18 @@ TEST(ParseManifest, NamesTheFileTheKeyAndTheLine) {
       &error));
   EXPECT_EQ(error,
             "d.yaml: robot.wheelbase_m: must be positive, got \"-1\" (line 3)");
+  // Positive but no robot: a denormal wheelbase (a corrupt file).
+  EXPECT_FALSE(internal::ParseManifest(
+      "format: odocal/1\nrobot: {counts_per_rev: 10000, wheel_diameter_m: "
+      "0.15,\n        wheelbase_m: 1e-320}\n",
+      "/data",
+      "d.yaml",
+      &dataset,
+      &error));
+  EXPECT_EQ(error.rfind("d.yaml: robot.wheelbase_m: ", 0), 0u) << error;
+  EXPECT_NE(error.find("is outside [0.001, 100] m"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(line 3)"), std::string::npos) << error;
   EXPECT_FALSE(internal::ParseManifest(
       "format: [", "/data", "d.yaml", &dataset, &error));
   EXPECT_EQ(error.rfind("d.yaml:1: YAML syntax error: ", 0), 0u) << error;

@@ -240,13 +240,14 @@ bool CheckRun(const ImportConfig& config,
                     end,
                     run.encoders,
                     WheelDistances(config.robot, run.encoders));
-  if (cosine < 0.0) {
+  if (cosine < kMinForwardCosine) {
     return Fail(error,
                 truth_label + ": in " + label +
-                    " the wheels drive against the truth's heading (cosine " +
+                    " the wheels drive against or across the truth's heading "
+                    "(cosine " +
                     Format("%.2f", cosine) +
                     "): both wheel joints count backwards, or the tracked "
-                    "body's x axis points backwards");
+                    "body's x axis is not the robot's forward axis");
   }
   return true;
 }

@@ -45,9 +45,11 @@ constexpr double kMinTurnToCompare_rad = 1.5707963267948966;  // pi/2.
 constexpr double kMaxTurnRatio = 3.0;
 // The truth's forward motion (along its heading) and the wheels' signed
 // distance are compared on kForwardWindows equal windows of each run that
-// drives at least kMinExcursion_m; a negative cosine means the two drive
-// opposite ways.
+// drives at least kMinExcursion_m; a cosine below kMinForwardCosine means
+// the two drive opposite ways (-1) or the body's x axis is turned more
+// than 60 degrees from the robot's forward axis (the cosine of the turn).
 constexpr int kForwardWindows = 16;
+constexpr double kMinForwardCosine = 0.5;
 
 // Refuses (false, 'error' naming the key) a ground truth that cannot be the
 // robot's pose during the runs of 'dataset' (rows: their time spans), from
