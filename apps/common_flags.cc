@@ -9,6 +9,7 @@
 #include "apps/command_flags.h"
 #include "glog/logging.h"
 #include "odocal/refinement.h"
+#include "odocal/refinement_options.h"
 #include "odocal/simulation.h"
 
 namespace {
@@ -16,51 +17,50 @@ namespace {
 const odocal::RefinementOptions kRefinement;
 const odocal::SimulationOptions kSimulation;
 
+const char* RefinementHelp(const char* name) {
+  for (const odocal::RefinementOptionInfo& info :
+       odocal::RefinementOptionTable()) {
+    if (std::string(name) == info.name) return info.help;
+  }
+  return "";
+}
+
 }  // namespace
 
 DEFINE_int32(jobs, 1, "worker threads (0 = one per hardware thread; <= 256)");
 DEFINE_string(methods,
               "",
               "comma-separated methods to run (empty: all that apply)");
-DEFINE_string(loss, "none", "refined: robust loss none|huber|cauchy");
+// The refinement flags: names, help and parsing from the library's table
+// (refinement_options.h); the defaults are the library's.
+DEFINE_string(loss,
+              odocal::LossTypeName(kRefinement.loss),
+              RefinementHelp("loss"));
 DEFINE_double(loss_scale_m,
               kRefinement.loss_scale_m,
-              "refined: scale of the robust loss in metres (<= 0: automatic "
-              "from the position std)");
+              RefinementHelp("loss_scale_m"));
 DEFINE_int32(max_iterations,
              kRefinement.max_iterations,
-             "refined: maximum Ceres iterations per solve (<= 100000)");
+             RefinementHelp("max_iterations"));
 DEFINE_string(start,
-              "global",
-              "refined: start strategy global (grid over the box, then the "
-              "best minima) or given (the closed-form start only)");
-DEFINE_double(e_b_min, kRefinement.box.e_b_min, "refined: lower bound of E_b");
-DEFINE_double(e_b_max, kRefinement.box.e_b_max, "refined: upper bound of E_b");
-DEFINE_double(e_d_min, kRefinement.box.e_d_min, "refined: lower bound of E_d");
-DEFINE_double(e_d_max, kRefinement.box.e_d_max, "refined: upper bound of E_d");
-DEFINE_double(e_s_min,
-              kRefinement.box.e_s_min,
-              "refined: lower bound of E_s (trajectories)");
-DEFINE_double(e_s_max,
-              kRefinement.box.e_s_max,
-              "refined: upper bound of E_s (trajectories)");
+              odocal::StartStrategyName(kRefinement.start_strategy),
+              RefinementHelp("start"));
+DEFINE_double(e_b_min, kRefinement.box.e_b_min, RefinementHelp("e_b_min"));
+DEFINE_double(e_b_max, kRefinement.box.e_b_max, RefinementHelp("e_b_max"));
+DEFINE_double(e_d_min, kRefinement.box.e_d_min, RefinementHelp("e_d_min"));
+DEFINE_double(e_d_max, kRefinement.box.e_d_max, RefinementHelp("e_d_max"));
+DEFINE_double(e_s_min, kRefinement.box.e_s_min, RefinementHelp("e_s_min"));
+DEFINE_double(e_s_max, kRefinement.box.e_s_max, RefinementHelp("e_s_max"));
 // 0 stands for the library default, one segment per run (rest to rest).
-DEFINE_double(segment_distance_m,
-              0.0,
-              "refined: trajectory segments end at the first rest after this "
-              "distance (0: one segment per run, rest to rest)");
+DEFINE_double(segment_distance_m, 0.0, RefinementHelp("segment_distance_m"));
 DEFINE_bool(estimate_marker_offset,
             kRefinement.estimate_marker_offset,
-            "refined: also estimate the constant pose of the ground-truth "
-            "marker in the base frame (x_m, y_m, yaw_rad) per dataset; held "
-            "at 0 with a reason when the trajectories do not separate it");
+            RefinementHelp("estimate_marker_offset"));
 DEFINE_bool(allow_outside,
             odocal::LoadOptions().allow_outside,
             "read run files that dataset.yaml names outside the dataset "
             "directory (refused by default)");
-DEFINE_double(segment_turn_rad,
-              0.0,
-              "refined: ... or after this absolute turn (0: no limit)");
+DEFINE_double(segment_turn_rad, 0.0, RefinementHelp("segment_turn_rad"));
 // The robot flags default to the seed paper's robot, by name: the library's
 // RobotParams has no default robot.
 const odocal::RobotParams kPaperRobot = odocal::PaperRobot();
@@ -140,58 +140,27 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
     return false;
   }
   RefinementOptions& refinement = options->refinement;
-  if (!ParseLossType(FLAGS_loss, &refinement.loss)) {
-    *error =
-        "--loss: expected none, huber or cauchy, got \"" + FLAGS_loss + "\"";
-    return false;
-  }
-  if (!ParseStartStrategy(FLAGS_start, &refinement.start_strategy)) {
-    *error = "--start: expected global or given, got \"" + FLAGS_start + "\"";
-    return false;
-  }
-  if (!CheckCount(
-          "max_iterations", FLAGS_max_iterations, kMaxIterations, error)) {
-    return false;
-  }
-  if (FLAGS_segment_turn_rad < 0.0) {
-    *error = "--segment_turn_rad: must be >= 0 (0: no limit)";
-    return false;
+  // Each flag through the library's one setter (its rules: 0 = unlimited
+  // segments, NaN and infinities refused), by its current value as text.
+  for (const RefinementOptionInfo& info : RefinementOptionTable()) {
+    std::string value;
+    gflags::GetCommandLineOption(info.name, &value);
+    if (!SetRefinementOption(info.name, value, &refinement, error)) {
+      *error = "--" + *error;
+      return false;
+    }
   }
   if (FLAGS_v < 0) {
     *error = "--v: must be >= 0";
     return false;
   }
-  refinement.loss_scale_m = FLAGS_loss_scale_m;
-  refinement.max_iterations = FLAGS_max_iterations;
-  refinement.box = {FLAGS_e_b_min,
-                    FLAGS_e_b_max,
-                    FLAGS_e_d_min,
-                    FLAGS_e_d_max,
-                    FLAGS_e_s_min,
-                    FLAGS_e_s_max};
-  if (FLAGS_segment_distance_m < 0.0) {
-    *error = "--segment_distance_m: must be >= 0 (0: one segment per run)";
-    return false;
-  }
-  refinement.segmentation.max_distance_m =
-      FLAGS_segment_distance_m > 0.0 ? FLAGS_segment_distance_m
-                                     : kRefinement.segmentation.max_distance_m;
-  refinement.segmentation.max_turn_rad =
-      FLAGS_segment_turn_rad > 0.0 ? FLAGS_segment_turn_rad
-                                   : std::numeric_limits<double>::infinity();
-  refinement.estimate_marker_offset = FLAGS_estimate_marker_offset;
   refinement.verbosity = FLAGS_v;
   if (FLAGS_v > 0) FLAGS_minloglevel = google::GLOG_INFO;
+  // What is left is across options (the box's min < max); IsValid names
+  // the options, which are the flags.
   std::string message;
   if (!refinement.IsValid(&message)) {
-    // Name the flag: the option names match the flags.
-    const std::string prefix =
-        message.rfind("box: ", 0) == 0
-            ? "--" + message.substr(5, 3) + "_min/max"
-        : message.rfind("segmentation", 0) == 0
-            ? "--segment_distance_m"
-            : "--" + message.substr(0, message.find(':'));
-    *error = prefix + ": " + message;
+    *error = "--" + message;
     return false;
   }
   return true;

@@ -17,6 +17,7 @@
 #include "gflags/gflags.h"
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
+#include "odocal/refinement_options.h"
 #include "odocal/types.h"
 
 DECLARE_bool(allow_outside);
@@ -55,7 +56,7 @@ namespace odocal::apps {
 // anything is allocated (docs/cli.md, "Limits").
 constexpr int kMaxJobs = 256;
 constexpr int kMaxRunsPerDirection = 1000;
-constexpr int kMaxIterations = 100000;
+constexpr int kMaxIterations = odocal::kMaxRefinementIterations;
 constexpr double kMaxSideM = 1000.0;
 
 // The flag names of a group, for a CommandSpec.

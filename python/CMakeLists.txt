@@ -46,7 +46,7 @@ if(ODOCAL_BUILD_TESTS AND ODOCAL_BUILD_APPS)
     # One ctest per test file; -p no:cacheprovider keeps the source tree clean.
     foreach(test_file IN ITEMS test_dataset test_calibrate test_cli_equality
                                test_errors test_simulate_design test_batch
-                               test_threads test_input_types)
+                               test_threads test_input_types test_stub)
       add_test(NAME python.${test_file}
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                        ${PROJECT_SOURCE_DIR}/tests/python/${test_file}.py)

@@ -44,6 +44,7 @@
 #include "odocal/methods.h"       // The methods and Estimate().
 #include "odocal/odometry.h"      // Dead reckoning from encoder counts.
 #include "odocal/refinement.h"    // Ceres refinement of E_b, E_d (, E_s).
+#include "odocal/refinement_options.h"  // Its options by name, as text.
 #include "odocal/report.h"        // The SVG calibration report.
 #include "odocal/ros_import.h"    // ROS bags into a Dataset.
 #include "odocal/simulation.h"    // Simulated UMBmark runs.

@@ -33,6 +33,7 @@ from odocal._odocal import (
     __version__,
     known_methods,
     paper_robot,
+    refinement_defaults,
 )
 from odocal import _odocal
 
@@ -40,7 +41,8 @@ __all__ = [
     "BatchItem", "BatchIterator", "Dataset", "DesignResult", "Error",
     "Estimate", "EstimationError", "InputError", "Result", "Robot", "Run",
     "UsageError", "calibrate", "calibrate_many", "design_track",
-    "known_methods", "load_dataset", "paper_robot", "simulate",
+    "known_methods", "load_dataset", "paper_robot", "refinement_defaults",
+    "simulate",
 ]
 
 
@@ -59,8 +61,10 @@ def calibrate(dataset, methods=None, *, ros_method="", **refinement_options):
     method Result.ros_params() defaults to. ``refinement_options`` configure
     the "refined" method, with the CLI's flag names: loss ("none", "huber",
     "cauchy"), loss_scale_m, max_iterations, start ("global", "given"),
-    e_b_min, e_b_max, e_d_min, e_d_max, e_s_min, e_s_max, segment_distance_m,
-    segment_turn_rad (0: no limit), estimate_marker_offset (bool). Raises
+    e_b_min, e_b_max, e_d_min, e_d_max, e_s_min, e_s_max, segment_distance_m
+    (0: one segment per run), segment_turn_rad (0: no limit),
+    estimate_marker_offset (bool); parsed by the library's one setter, as the
+    flags are, from the defaults refinement_defaults() lists. Raises
     UsageError for a bad option and EstimationError ("estimation failed:
     ...", with the partial result as ``.result``) when a method gives no usable estimate, where the CLI exits 4.
     """

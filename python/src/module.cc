@@ -14,6 +14,7 @@
 #include "odocal/dataset.h"
 #include "odocal/methods.h"
 #include "odocal/refinement.h"
+#include "odocal/refinement_options.h"
 #include "odocal/simulation.h"
 #include "odocal/version.h"
 #include "pybind11/stl.h"
@@ -26,22 +27,6 @@ namespace py = pybind11;
 namespace {
 
 Exceptions g_exceptions;
-
-// Reads keyword 'name' of 'kwargs' as T, raising UsageError on a bad type.
-template <typename T>
-void TakeOption(const py::dict& kwargs, const char* name, T* value) {
-  if (!kwargs.contains(name)) return;
-  try {
-    *value = kwargs[name].cast<T>();
-  } catch (const py::cast_error&) {
-    RaiseUsage(std::string(name) + ": expected " +
-               (std::is_same_v<T, std::string> ? "a str"
-                : std::is_same_v<T, int>       ? "an int"
-                : std::is_same_v<T, bool>      ? "a bool"
-                                               : "a number") +
-               ", got " + py::repr(kwargs[name]).cast<std::string>());
-  }
-}
 
 void CheckKeys(const py::dict& kwargs) {
   for (const auto& item : kwargs) {
@@ -74,38 +59,51 @@ std::vector<std::string> ParseMethods(const py::object& methods) {
   return out;
 }
 
+// A keyword's value as the text SetRefinementOption reads, checked for
+// the option's kind (a str, a number but not a bool, an int, a bool).
+std::string OptionText(const RefinementOptionInfo& info,
+                       const py::handle& value) {
+  const std::string name = info.name;
+  const auto refuse = [&](const char* expected) {
+    RaiseUsage(name + ": expected " + expected + ", got " +
+               py::repr(value).cast<std::string>());
+  };
+  const bool is_bool = py::isinstance<py::bool_>(value);
+  switch (info.kind) {
+    case RefinementOptionKind::kText:
+      if (!py::isinstance<py::str>(value)) refuse("a str");
+      return value.cast<std::string>();
+    case RefinementOptionKind::kBool:
+      if (!is_bool) refuse("a bool");
+      return value.cast<bool>() ? "true" : "false";
+    case RefinementOptionKind::kInteger:
+      if (is_bool || !py::isinstance<py::int_>(value)) refuse("an int");
+      return py::str(value).cast<std::string>();
+    case RefinementOptionKind::kNumber:
+      break;
+  }
+  if (is_bool ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))) {
+    refuse("a number");
+  }
+  // repr of a float reads back exactly (the shortest round-trip digits).
+  return py::repr(py::float_(py::reinterpret_borrow<py::object>(value)))
+      .cast<std::string>();
+}
+
+// The keywords through the library's one setter, from the library's
+// defaults (refinement_options.h): they mean what the CLI flags mean.
 RefinementOptions ParseRefinement(const py::dict& kwargs) {
   CheckKeys(kwargs);
   RefinementOptions r;
-  std::string loss = LossTypeName(r.loss);
-  std::string start = StartStrategyName(r.start_strategy);
-  double segment_turn_rad = 0.0;
-  TakeOption(kwargs, "loss", &loss);
-  TakeOption(kwargs, "start", &start);
-  TakeOption(kwargs, "loss_scale_m", &r.loss_scale_m);
-  TakeOption(kwargs, "max_iterations", &r.max_iterations);
-  TakeOption(kwargs, "e_b_min", &r.box.e_b_min);
-  TakeOption(kwargs, "e_b_max", &r.box.e_b_max);
-  TakeOption(kwargs, "e_d_min", &r.box.e_d_min);
-  TakeOption(kwargs, "e_d_max", &r.box.e_d_max);
-  TakeOption(kwargs, "e_s_min", &r.box.e_s_min);
-  TakeOption(kwargs, "e_s_max", &r.box.e_s_max);
-  TakeOption(kwargs, "segment_distance_m", &r.segmentation.max_distance_m);
-  TakeOption(kwargs, "segment_turn_rad", &segment_turn_rad);
-  TakeOption(kwargs, "estimate_marker_offset", &r.estimate_marker_offset);
-  if (!ParseLossType(loss, &r.loss)) {
-    RaiseUsage("loss: expected none, huber or cauchy, got \"" + loss + "\"");
-  }
-  if (!ParseStartStrategy(start, &r.start_strategy)) {
-    RaiseUsage("start: expected global or given, got \"" + start + "\"");
-  }
-  if (segment_turn_rad < 0.0) {
-    RaiseUsage("segment_turn_rad: must be >= 0 (0: no limit)");
-  }
-  r.segmentation.max_turn_rad = segment_turn_rad > 0.0
-                                    ? segment_turn_rad
-                                    : std::numeric_limits<double>::infinity();
   std::string error;
+  for (const RefinementOptionInfo& info : RefinementOptionTable()) {
+    if (!kwargs.contains(info.name)) continue;
+    if (!SetRefinementOption(
+            info.name, OptionText(info, kwargs[info.name]), &r, &error)) {
+      RaiseUsage(error);
+    }
+  }
   if (!r.IsValid(&error)) RaiseUsage(error);
   return r;
 }
@@ -258,6 +256,33 @@ PYBIND11_MODULE(_odocal, m) {
         &PaperRobot,
         "The seed paper's robot: 0.150 m wheels, b = 0.385 m, 10000 "
         "counts/rev. Robot() has no defaults: a robot is always stated.");
+  m.def(
+      "refinement_defaults",
+      []() {
+        // The library's defaults, as the keywords take them (0 = unlimited).
+        const RefinementOptions defaults;
+        py::dict out;
+        for (const RefinementOptionInfo& info : RefinementOptionTable()) {
+          const std::string text = RefinementOptionValue(defaults, info.name);
+          switch (info.kind) {
+            case RefinementOptionKind::kText:
+              out[info.name] = text;
+              break;
+            case RefinementOptionKind::kBool:
+              out[info.name] = text == "true";
+              break;
+            case RefinementOptionKind::kInteger:
+              out[info.name] = std::stoi(text);
+              break;
+            case RefinementOptionKind::kNumber:
+              out[info.name] = std::stod(text);
+              break;
+          }
+        }
+        return out;
+      },
+      "The refinement keywords of calibrate() and their defaults, from the "
+      "library (segment_distance_m and segment_turn_rad: 0 = unlimited).");
   m.def("known_methods",
         &KnownMethodNames,
         "Every method odocal knows, in report order.");

@@ -46,6 +46,7 @@ PUBLIC = {
     'simulation.h': 'sim',
     'closed_form.h': 'closed',
     'refinement.h': 'refine',
+    'refinement_options.h': 'refine',
     'validation.h': 'refine',
     'methods.h': 'methods',
     'track_design.h': 'design',

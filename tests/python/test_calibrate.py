@@ -111,7 +111,7 @@ def test_result_views_match_the_library_outputs(noiseless):
     (dict(start="best"), 'start: expected global or given, got "best"'),
     (dict(max_iterations="many"), "max_iterations: expected an int"),
     (dict(segment_turn_rad=-1.0), "segment_turn_rad: must be >= 0 (0: no limit)"),
-    (dict(e_b_min=1.3), "box: "),
+    (dict(e_b_min=1.3), "e_b_min: must be finite, > 0 and below e_b_max"),
     (dict(tolerance=1.0), 'unknown option "tolerance"'),
     (dict(ros_method="nope"), "ros_method: "),
 ])

@@ -6,6 +6,7 @@ target_sources(odocal PRIVATE
   noise_groups.cc
   problem.cc
   refinement.cc
+  options.cc
   segment_predictions.cc
   segmentation.cc
   stopping_rule.cc

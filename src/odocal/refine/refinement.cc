@@ -328,15 +328,20 @@ bool RefinementOptions::IsValid(std::string* error) const {
   for (const auto& range : ranges) {
     if (!(range.lo > 0.0) || !std::isfinite(range.lo) ||
         !std::isfinite(range.hi) || !(range.hi > range.lo)) {
-      return fail(std::string("box: ") + range.name +
-                  " bounds must be finite with 0 < min < max");
+      return fail(std::string(range.name) +
+                  "_min: must be finite, > 0 and "
+                  "below " +
+                  range.name + "_max (box." + range.name + "_min, box." +
+                  range.name + "_max)");
     }
   }
   if (!(segmentation.max_distance_m > 0.0) ||
       !(segmentation.max_turn_rad > 0.0) ||
       std::isnan(segmentation.max_distance_m) ||
       std::isnan(segmentation.max_turn_rad)) {
-    return fail("segmentation: max_distance_m and max_turn_rad must be > 0");
+    return fail(
+        "segment_distance_m, segment_turn_rad: must be > 0 "
+        "(segmentation.max_distance_m, segmentation.max_turn_rad)");
   }
   if (!(max_scale_correlation > 0.0 && max_scale_correlation <= 1.0) ||
       !(weak_correlation > 0.0 && weak_correlation <= 1.0)) {
