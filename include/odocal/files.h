@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -119,6 +120,23 @@ std::string FormatByteSize(uint64_t bytes);
 // move the cursor, recolour the terminal, nor start a new line (or a new
 // YAML key: YAML 1.1 counts NEL, U+2028 and U+2029 as line breaks).
 std::string PrintableText(const std::string& text);
+
+// Temporaries (AtomicFileWriter's "<path>.tmp.XXXXXX", a dataset directory
+// being written, a bag reader's decompressed copies) are registered while
+// they exist, so that a command stopped by a signal can remove them
+// (apps/stop_signals.h). CreateTemporary runs 'create' (which makes the file
+// or directory 'path' and returns true) under the registry's lock and
+// registers 'path' (as it reads after 'create': a mkdtemp pattern is
+// registered with its final name) when it succeeds; once RemoveTemporaries has
+// run it never returns (the process is exiting). ForgetTemporary drops a path
+// that was renamed into place or removed.
+bool CreateTemporary(const std::string& path,
+                     const std::function<bool()>& create);
+void ForgetTemporary(const std::string& path);
+// Removes every registered temporary (recursively for a directory) and
+// blocks every later CreateTemporary. Returns with the lock held: call it
+// only right before the process exits (_exit).
+void RemoveTemporaries();
 
 // Formats a double with the fewest significant digits that read back to the
 // same value (std::to_chars), in printf %g layout with at least 15 digits of

@@ -154,6 +154,7 @@ class MultiFileReader : public BagReader {
     if (!temporary_directory_.empty()) {
       std::error_code ignored;
       fs::remove_all(temporary_directory_, ignored);
+      ForgetTemporary(temporary_directory_.string());
     }
   }
 
@@ -224,7 +225,10 @@ bool MakeTemporaryDirectory(fs::path* directory, std::string* error) {
   std::error_code code;
   std::string pattern =
       (fs::temp_directory_path(code) / "odocal-bag-XXXXXX").string();
-  if (code || mkdtemp(pattern.data()) == nullptr) {
+  // Registered (odocal/files.h) so that a stop signal removes it.
+  if (code || !CreateTemporary(pattern, [&pattern]() {
+        return mkdtemp(pattern.data()) != nullptr;
+      })) {
     return Fail(error, "cannot create a temporary directory in " + pattern);
   }
   *directory = pattern;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/files.h"
 #include "odocal/odometry.h"
 #include "odocal/refine/ground_truth_alignment.h"
 #include "odocal/refine/terms.h"
@@ -89,9 +92,15 @@ bool ValidateCalibration(const Dataset& dataset,
   const bool aligned =
       alignment.clock_offset_s != 0.0 || alignment.T_b_s.x_m != 0.0 ||
       alignment.T_b_s.y_m != 0.0 || alignment.T_b_s.yaw_rad != 0.0;
-  for (double value : {errors.e_b, errors.e_d, errors.e_s}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      return Fail(error, "calibration: E_b, E_d, E_s must be finite and > 0");
+  const std::pair<const char*, double> ratios[] = {
+      {"E_b", errors.e_b}, {"E_d", errors.e_d}, {"E_s", errors.e_s}};
+  for (const auto& [name, value] : ratios) {
+    if (!(value >= kMinCalibrationRatio && value <= kMaxCalibrationRatio)) {
+      return Fail(error,
+                  std::string("calibration: ") + name + ": " +
+                      FormatDouble(value) + " is outside [" +
+                      FormatDouble(kMinCalibrationRatio) + ", " +
+                      FormatDouble(kMaxCalibrationRatio) + "]");
     }
   }
   const RobotParams calibrated = ApplyErrors(dataset.robot, errors);

@@ -12,6 +12,7 @@
 #include "odocal/bag/message_decoder.h"
 #include "odocal/ros/messages.h"
 #include "odocal/ros/runs.h"
+#include "odocal/ros/truth_checks.h"
 #include "odocal/ros/wheel_logs.h"
 #include "odocal/ros_import.h"
 #include "odocal/util/fail.h"
@@ -199,8 +200,12 @@ class MessageSink {
     }
     StampedPose pose;
     if (!Stamp(message, truth.stamp, log_ns, &pose.t_ns, error) ||
-        !internal::MessagePose(
-            message, truth.source, truth.up_axis, &pose.T_w_b, error)) {
+        !internal::MessagePose(message,
+                               truth.source,
+                               truth.up_axis,
+                               &pose.T_w_b,
+                               error,
+                               &pose.up_m)) {
       return false;
     }
     readings_->truth.push_back(pose);
@@ -315,6 +320,7 @@ bool LogsFromReadings(const ImportConfig& config,
                       Readings* readings,
                       std::vector<EncoderSample>* log,
                       std::vector<TrajectorySample>* truth_w,
+                      std::vector<double>* truth_up_m,
                       ImportReport* summary,
                       std::string* error) {
   const bool by_pose = config.wheels.source == WheelSource::kOdometry;
@@ -338,6 +344,7 @@ bool LogsFromReadings(const ImportConfig& config,
   for (const StampedPose& pose : readings->truth) {
     truth_w->push_back(
         {internal::SpanSeconds(t0_ns, pose.t_ns) - offset_s, pose.T_w_b});
+    truth_up_m->push_back(pose.up_m);
   }
   switch (config.wheels.source) {
     case WheelSource::kJointState:
@@ -440,11 +447,13 @@ bool ImportBags(const std::vector<std::string>& paths,
   }
   std::vector<EncoderSample> log;
   std::vector<TrajectorySample> truth_w;
+  std::vector<double> truth_up_m;
   if (!CheckReadings(
           label, config, connections, wheels, truth, readings, out)) {
     return false;
   }
-  if (!LogsFromReadings(config, &readings, &log, &truth_w, &summary, out)) {
+  if (!LogsFromReadings(
+          config, &readings, &log, &truth_w, &truth_up_m, &summary, out)) {
     return Fail(error, label + ": " + wheels.topic + ": " + *out);
   }
   if (!internal::AssembleDataset(resolved,
@@ -462,6 +471,12 @@ bool ImportBags(const std::vector<std::string>& paths,
   if (config.truth.sensor.clock_offset_fixed) {
     // Applied above: the dataset's truth is on the wheels' clock.
     dataset->ground_truth_sensor.clock_offset_s = 0.0;
+  }
+  // Ends taken from the truth: the truth must be the robot's pose.
+  if (ends.empty() && config.truth.source != TruthSource::kNone &&
+      !internal::CheckTruthAgainstWheels(
+          resolved, truth_w, truth_up_m, *dataset, summary.runs, out)) {
+    return Fail(error, label + ": " + *out);
   }
   summary.wheel_topic = wheels.topic;
   summary.wheel_messages = wheels.messages;
