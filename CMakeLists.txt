@@ -6,9 +6,31 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(ODOCAL_TOP_LEVEL OFF)
 endif()
-option(ODOCAL_BUILD_TESTS "Build the tests" ${ODOCAL_TOP_LEVEL})
+# The tests and benchmarks are on by default when their packages are there
+# (GoogleTest, Google Benchmark), so that a machine with only the command's
+# packages (`scripts/setup --cli`, `scripts/demo`) configures; `scripts/build`
+# asks for them explicitly, and a missing package is then an error.
+find_package(GTest QUIET)
+find_package(benchmark QUIET)
+set(odocal_tests_default OFF)
+if(ODOCAL_TOP_LEVEL AND GTest_FOUND)
+  set(odocal_tests_default ON)
+endif()
+set(odocal_benchmarks_default OFF)
+if(ODOCAL_TOP_LEVEL AND benchmark_FOUND)
+  set(odocal_benchmarks_default ON)
+endif()
+option(ODOCAL_BUILD_TESTS "Build the tests" ${odocal_tests_default})
 option(ODOCAL_BUILD_APPS "Build the odocal command" ${ODOCAL_TOP_LEVEL})
-option(ODOCAL_BUILD_BENCHMARKS "Build the benchmarks" ${ODOCAL_TOP_LEVEL})
+option(ODOCAL_BUILD_BENCHMARKS "Build the benchmarks" ${odocal_benchmarks_default})
+if(ODOCAL_TOP_LEVEL AND NOT GTest_FOUND)
+  message(STATUS "GoogleTest not found: ODOCAL_BUILD_TESTS defaults to OFF "
+                 "(scripts/setup installs it)")
+endif()
+if(ODOCAL_TOP_LEVEL AND NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: ODOCAL_BUILD_BENCHMARKS defaults to OFF "
+                 "(scripts/setup installs it)")
+endif()
 option(ODOCAL_WERROR "Treat warnings as errors" OFF)
 option(ODOCAL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 

@@ -21,3 +21,29 @@ target_link_libraries(odocal
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE glog::glog yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal)
+# A precompiled Ceres header (ceres/ceres.h, with Eigen) for the parts whose
+# sources include Ceres, directly or through core/diff_drive_kinematics.h
+# (docs/performance.md, "Build time"). On by default only without a compiler
+# launcher: ccache declines sources compiled with a precompiled header (unless
+# told sloppiness=pch_defines,time_macros), and a warm cache saves far more.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(odocal_pch_default OFF)
+else()
+  set(odocal_pch_default ON)
+endif()
+option(ODOCAL_PCH "Precompile ceres/ceres.h for the Ceres-heavy parts" ${odocal_pch_default})
+if(ODOCAL_PCH)
+  target_precompile_headers(odocal PRIVATE <ceres/ceres.h>)
+  get_target_property(odocal_sources odocal SOURCES)
+  foreach(source IN LISTS odocal_sources)
+    if(NOT source MATCHES "/odocal/(refine|design|methods|closed|sim)/")
+      set_source_files_properties(${source} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+    endif()
+  endforeach()
+endif()
+# Position-independent outside the sanitizer build, whether or not the Python
+# module (a shared object) is built: a build/ configured first by scripts/demo
+# (no Python packages) and then by scripts/test (Python on) keeps its objects.
+if(NOT ODOCAL_SANITIZE)
+  set_target_properties(odocal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
