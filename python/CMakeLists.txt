@@ -28,8 +28,8 @@ set_target_properties(odocal_python PROPERTIES
 target_include_directories(odocal_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(odocal_python PRIVATE odocal)
 odocal_set_warnings(odocal_python)
-# The static library goes into a shared object.
-set_target_properties(odocal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The static library goes into a shared object: src/CMakeLists.txt builds it
+# position-independent outside the sanitizer build.
 
 set(odocal_python_files __init__.py __init__.pyi py.typed)
 foreach(file ${odocal_python_files})
@@ -57,6 +57,22 @@ if(ODOCAL_BUILD_TESTS AND ODOCAL_BUILD_APPS)
   else()
     message(STATUS "python3-pytest not found: the Python tests are not registered")
   endif()
+  # `pip install .` into a fresh venv (--system-site-packages) from this
+  # source tree, offline; the installed package is imported and calibrates.
+  add_test(NAME python.pip_install
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/python/pip_install_test.sh
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:odocal_cli>
+                   ${PROJECT_BINARY_DIR}/pip-test)
+  # The first run compiles the library (~200 CPU s; 23 min under the load
+  # average of 18 of a shared machine): a generous limit.
+  set_tests_properties(python.pip_install PROPERTIES
+    LABELS "python;install" TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  # The marked examples of README.md and docs/*.md (tests/docs/run_snippets.py),
+  # run against this build: the command, the Python package, the bag fixtures.
+  add_test(NAME docs.snippets
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/run_snippets.py
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(docs.snippets PROPERTIES LABELS "docs" TIMEOUT 900)
 endif()
 
 # The C++ side of python/bench/overhead.py (docs/python.md); built on demand.
