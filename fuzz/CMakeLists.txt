@@ -26,10 +26,12 @@ function(odocal_add_fuzzer name)
   target_link_libraries(${name} PRIVATE Eigen3::Eigen Ceres::ceres glog::glog yaml-cpp)
 endfunction()
 
-# util's files.cc: the one open of user files (OpenInputFile).
+# util's files.cc: the one open of user files (OpenInputFile), and the
+# registry of temporaries it uses.
 odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/io/csv.cc
                   ${ODOCAL_ROOT}/src/odocal/io/csv_scan.cc
-                  ${ODOCAL_ROOT}/src/odocal/util/files.cc)
+                  ${ODOCAL_ROOT}/src/odocal/util/files.cc
+                  ${ODOCAL_ROOT}/src/odocal/util/temporaries.cc)
 # The manifest fuzzer links the parts below io and io itself, no more: that
 # it links at all shows io needs nothing above it (docs/architecture.md).
 file(GLOB ODOCAL_IO_SOURCES CONFIGURE_DEPENDS ${ODOCAL_ROOT}/src/odocal/util/*.cc
