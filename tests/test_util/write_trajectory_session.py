@@ -7,7 +7,7 @@ sample is an exact arc of the true wheel arcs, and the truth's pose is
 T_w_b(t) * S, stamped t + clock_offset_s. Used by docs/performance.md
 ("A long trajectory") to time `odocal calibrate` on a 1 h, 50 Hz session:
 
-  /usr/bin/python3 benchmarks/python/write_trajectory_session.py OUT_DIR \
+  /usr/bin/python3 tests/test_util/write_trajectory_session.py OUT_DIR \
       --hours=1 --rate_hz=50
 """
 import argparse
