@@ -68,6 +68,26 @@ std::vector<Pose2> NominalPosesAt(const std::vector<EncoderSample>& log,
   return poses;
 }
 
+// Calls visit(first, last) for consecutive windows of 'gt' that each end
+// once the truth travelled kMountWindow_m or turned kMountWindow_rad.
+template <typename Visit>
+void ForEachWindow(const std::vector<TrajectorySample>& gt, Visit visit) {
+  size_t first = 0;
+  double travelled_m = 0.0, turned_rad = 0.0;
+  for (size_t i = 1; i < gt.size(); ++i) {
+    travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
+                              gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+    turned_rad +=
+        std::abs(NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+    if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
+      continue;
+    }
+    visit(first, i);
+    first = i;
+    travelled_m = turned_rad = 0.0;
+  }
+}
+
 bool UsableRun(const Dataset& dataset, const DatasetRun& run) {
   return dataset.type == ExperimentType::kTrajectories &&
          run.ground_truth.size() >= 2 && run.encoders.size() >= 2;
@@ -154,31 +174,21 @@ bool ClosedFormMount(const Dataset& dataset,
     }
     const std::vector<Pose2> odometry =
         NominalPosesAt(run.encoders, scales, wheel_times_s);
-    size_t first = 0;
-    double travelled_m = 0.0, turned_rad = 0.0;
-    for (size_t i = 1; i < gt.size(); ++i) {
-      travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                                gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
-      turned_rad += std::abs(
-          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
-      if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
-        continue;
-      }
+    ForEachWindow(gt, [&](size_t first, size_t last) {
       // Outside the wheel log the odometry is extrapolated as a rest.
-      if (wheel_times_s[first] >= run.encoders.front().t_s &&
-          wheel_times_s[i] <= run.encoders.back().t_s) {
-        const Pose2 m = Between(gt[first].T_o_b, gt[i].T_o_b);
-        const Pose2 o = Between(odometry[first], odometry[i]);
-        const double c = std::cos(m.yaw_rad), s = std::sin(m.yaw_rad);
-        Eigen::Matrix<double, 2, 4> a;
-        a << m.x_m, -m.y_m, 1.0 - c, s, m.y_m, m.x_m, -s, 1.0 - c;
-        normal += a.transpose() * a;
-        rhs += a.transpose() * Eigen::Vector2d(o.x_m, o.y_m);
-        ++start->num_windows;
+      if (wheel_times_s[first] < run.encoders.front().t_s ||
+          wheel_times_s[last] > run.encoders.back().t_s) {
+        return;
       }
-      first = i;
-      travelled_m = turned_rad = 0.0;
-    }
+      const Pose2 m = Between(gt[first].T_o_b, gt[last].T_o_b);
+      const Pose2 o = Between(odometry[first], odometry[last]);
+      const double c = std::cos(m.yaw_rad), s = std::sin(m.yaw_rad);
+      Eigen::Matrix<double, 2, 4> a;
+      a << m.x_m, -m.y_m, 1.0 - c, s, m.y_m, m.x_m, -s, 1.0 - c;
+      normal += a.transpose() * a;
+      rhs += a.transpose() * Eigen::Vector2d(o.x_m, o.y_m);
+      ++start->num_windows;
+    });
   }
   // normal(0, 0) = normal(1, 1) = the windows' summed squared translation.
   if (!(normal(0, 0) >= kMinMountTranslation_m2)) {
@@ -215,25 +225,14 @@ double SidewaysFraction(const Dataset& dataset,
   for (const DatasetRun& run : dataset.runs) {
     if (!UsableRun(dataset, run)) continue;
     const auto& gt = run.ground_truth;
-    size_t first = 0;
-    double travelled_m = 0.0, turned_rad = 0.0;
-    for (size_t i = 1; i < gt.size(); ++i) {
-      travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                                gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
-      turned_rad += std::abs(
-          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
-      if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
-        continue;
-      }
+    ForEachWindow(gt, [&](size_t first, size_t last) {
       const Pose2 base = BaseMotionFromSensorMotion(
-          alignment.T_b_s, Between(gt[first].T_o_b, gt[i].T_o_b));
+          alignment.T_b_s, Between(gt[first].T_o_b, gt[last].T_o_b));
       const double half = 0.5 * base.yaw_rad;
       sideways_m +=
           std::abs(base.y_m * std::cos(half) - base.x_m * std::sin(half));
       travel_m += std::hypot(base.x_m, base.y_m);
-      first = i;
-      travelled_m = turned_rad = 0.0;
-    }
+    });
   }
   return travel_m > 0.0 ? sideways_m / travel_m : 0.0;
 }

@@ -138,9 +138,9 @@ bool SetRefinementOption(const std::string& name,
   }
   const bool segment = name.rfind("segment_", 0) == 0;
   if (segment && value < 0.0) {
-    return Fail(error,
-                name + ": must be >= 0 (0: no limit), got " +
-                    FormatDouble(value));
+    return Fail(
+        error,
+        name + ": must be >= 0 (0: no limit), got " + FormatDouble(value));
   }
   if (name == "max_clock_offset_s" && !(value >= 0.0 && value <= 60.0)) {
     return Fail(error,
