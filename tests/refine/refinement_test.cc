@@ -599,7 +599,7 @@ TEST(RefineCalibrationTrajectories, RecoversAllThreeErrorsWithoutNoise) {
   EXPECT_GT(result.num_residual_blocks, 3);  // Cut into segments.
   // One segment per run (3 residual blocks): these three runs see E_b and
   // E_s only together (|corr| > 0.99); noise-free, E_s is determined all the
-  // same (its std is ~0) and estimated exactly.
+  // same (its std is ~0, below 0.5 %) and estimated exactly.
   RefinementOptions rest_to_rest;
   rest_to_rest.segmentation.min_segments = 1;
   rest_to_rest.max_clock_offset_s = 0.0;

@@ -16,9 +16,16 @@ namespace odocal::internal {
 namespace {
 
 // E_s with a std at most this (0.5 %: finer than a tape-measured wheel
-// diameter) is estimated even when it correlates with E_b; a lidar's
-// motions determine it to 0.2-0.3 % at |corr| 0.99 (Censi et al. 2013).
+// diameter) is estimated even when it correlates with E_b above
+// max_scale_correlation: held at 1, a true E_s of 0.97 moves E_b by 3 % on
+// noise-free windows (tests/refine/refinement_test.cc); a lidar's motions
+// determine E_s to 0.2-0.3 % at |corr| 0.989-0.996 (Censi et al. 2013).
+// Above kDegenerateScaleCorrelation the two are one direction, whatever the
+// std says: a closed square (CONVENTIONS §3), where a free E_s ran to its
+// bound with a tiny std (tests/apps/import_sensor_cli_test.cc).
 constexpr double kMaxHeldScaleStd = 0.005;
+constexpr double kDegenerateScaleCorrelation = 0.9999;
+
 
 constexpr const char* kSquareScaleReason =
     "a closed square does not observe the mean wheel scale (CONVENTIONS "
@@ -120,11 +127,13 @@ std::string ScaleNotObservable(const RefinementResult& fit,
                                const RefinementOptions& options) {
   const Eigen::MatrixXd& c = fit.covariance;
   const double scale = std::sqrt(c(0, 0) * c(2, 2));
-  // A correlated E_s is held only when it is also imprecise: a well
-  // determined one (std <= kMaxHeldScaleStd) is estimated however much it
-  // correlates with E_b (information, not one correlation, decides).
-  if (scale > 0.0 && std::sqrt(c(2, 2)) > kMaxHeldScaleStd &&
-      std::abs(c(0, 2) / scale) > options.max_scale_correlation) {
+  // A correlated E_s is held only when it is also imprecise or the two are
+  // one direction: a well determined one (std <= kMaxHeldScaleStd) is
+  // estimated at |corr| up to kDegenerateScaleCorrelation.
+  const double correlation = scale > 0.0 ? std::abs(c(0, 2) / scale) : 0.0;
+  if (correlation > options.max_scale_correlation &&
+      (std::sqrt(c(2, 2)) > kMaxHeldScaleStd ||
+       correlation > kDegenerateScaleCorrelation)) {
     char buffer[200];
     std::snprintf(buffer,
                   sizeof(buffer),
