@@ -3,7 +3,6 @@
 // line), in input order whatever --jobs; failures are isolated (exit 4).
 #include <algorithm>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -56,11 +55,27 @@ std::string BatchLine(const std::string& calibrate_json,
 // fingerprints of apps/batch_resume.h, tested in batch_resume_test.cc); a
 // line without it, or with another shape, is returned whole (to fail).
 std::string WithoutResumeKey(const std::string& line) {
-  static const std::regex kResume(
-      R"(,"resume":\{"options":"[0-9a-f]{16}","input":"([0-9a-f]{16})?"\}\}$)");
-  std::smatch match;
-  if (!std::regex_search(line, match, kResume)) return line;
-  return line.substr(0, size_t(match.position(0))) + "}";
+  // ,"resume":{"options":"<16 hex>","input":"<16 hex or empty>"}} at the
+  // end (no <regex>: GCC 12's trips -Wmaybe-uninitialized in the sanitizer
+  // build).
+  const std::string head = ",\"resume\":{\"options\":\"";
+  const size_t at = line.rfind(head);
+  if (at == std::string::npos) return line;
+  const auto hex = [](const std::string& text) {
+    return text.find_first_not_of("0123456789abcdef") == std::string::npos;
+  };
+  const std::string rest = line.substr(at + head.size());
+  const std::string middle = "\",\"input\":\"";
+  const std::string tail = "\"}}";
+  if (rest.size() < 16 + middle.size() + tail.size() ||
+      !hex(rest.substr(0, 16)) || rest.compare(16, middle.size(), middle) ||
+      rest.compare(rest.size() - tail.size(), tail.size(), tail)) {
+    return line;
+  }
+  const std::string input = rest.substr(
+      16 + middle.size(), rest.size() - tail.size() - 16 - middle.size());
+  if (!(input.empty() || (input.size() == 16 && hex(input)))) return line;
+  return line.substr(0, at) + "}";
 }
 
 std::vector<std::string> Lines(const std::string& text) {
