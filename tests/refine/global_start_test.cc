@@ -99,7 +99,8 @@ TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
       RefinementOptions options;
       options.loss = loss;
       Terms terms;
-      ASSERT_TRUE(BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
+      ASSERT_TRUE(
+          BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
       RefinementState state(dataset, options, terms, ErrorParams());
       std::string reason;
       ASSERT_TRUE(state.Rebuild(&reason)) << reason;

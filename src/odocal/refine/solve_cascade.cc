@@ -26,7 +26,6 @@ namespace {
 constexpr double kMaxHeldScaleStd = 0.005;
 constexpr double kDegenerateScaleCorrelation = 0.9999;
 
-
 constexpr const char* kSquareScaleReason =
     "a closed square does not observe the mean wheel scale (CONVENTIONS "
     "§3): held at 1";
