@@ -17,6 +17,22 @@
 
 namespace odocal {
 
+// One interval of a relative-motions run (CONTRACT, "Relative motions"): what
+// the wheels turned and what a sensor mounted on the robot (a scan matcher's
+// lidar, a visual odometry's camera, a gyro) measured over the same interval.
+struct RelativeMotion {
+  double t_s = 0.0;   // Start of the interval, s (0 when the file has no t_s).
+  double dt_s = 0.0;  // Duration, s (> 0).
+  // Wheel rotations over the interval, radians, forward positive
+  // (fractional; a wheel angle, not a count).
+  double left_rad = 0.0;
+  double right_rad = 0.0;
+  // The sensor's motion T_s0_s1 over the interval, in the sensor's frame at
+  // its start (x forward, y left, yaw CCW). Yaw-only datasets
+  // (Dataset::motions_yaw_only: an integrated gyro) leave x_m, y_m at 0.
+  Pose2 sensor_motion;
+};
+
 struct DatasetRun {
   std::string id;
   Direction direction = Direction::kNone;  // kCw / kCcw for UMBmark runs.
@@ -31,9 +47,12 @@ struct DatasetRun {
   Pose2 end;
   // Ground-truth trajectory (trajectory experiments; OptiOdom recordings).
   std::vector<TrajectorySample> ground_truth;
+  // The intervals of a relative-motions run, in time order; 'encoders' and
+  // 'ground_truth' are empty.
+  std::vector<RelativeMotion> motions;
 };
 
-enum class ExperimentType { kUmbmark, kTrajectories };
+enum class ExperimentType { kUmbmark, kTrajectories, kRelativeMotions };
 
 // How the ground truth relates to the robot (CONTRACT, "Ground truth from a
 // sensor mounted anywhere, on its own clock"). The ground truth is the pose
@@ -48,7 +67,8 @@ struct GroundTruthSensor {
   bool clock_offset_fixed = false;
   double clock_offset_s = 0.0;  // Used when clock_offset_fixed.
 };
-const char* ExperimentTypeName(ExperimentType type);  // "umbmark", ...
+// "umbmark", "trajectories", "relative_motions".
+const char* ExperimentTypeName(ExperimentType type);
 
 // Standard deviations of the end-pose measurement; <= 0 means unknown.
 struct MeasurementNoise {
@@ -60,8 +80,10 @@ struct Dataset {
   std::string name;
   std::string source_path;  // Directory it was loaded from.
   std::string format;       // "odocal/1" or "optiodom".
-  RobotParams robot;        // Nominal parameters.
-  int counter_bits = 0;     // 0: counters do not wrap.
+  // Nominal parameters. A relative-motions dataset counts wheel rotation in
+  // radians: its counts_per_rev is 2 pi (CONTRACT: the file needs none).
+  RobotParams robot;
+  int counter_bits = 0;  // 0: counters do not wrap.
   ExperimentType type = ExperimentType::kUmbmark;
   double side_m = 0.0;  // UMBmark square side.
   // Commanded speed and sample period, used only to generate the commanded
@@ -75,6 +97,9 @@ struct Dataset {
   // A skid-steer or tracked robot: its effective wheelbase may reach
   // kSkidSteerMaxWheelbaseRatio times the nominal one (docs/ros.md).
   bool skid_steer = false;
+  // Relative motions only: the sensor measures yaw alone (no dx_m, dy_m
+  // columns: an integrated gyro), with an unknown constant yaw-rate bias.
+  bool motions_yaw_only = false;
   std::vector<DatasetRun> runs;
   // Known systematic errors (simulated data): reported, never used.
   bool has_truth = false;

@@ -251,6 +251,15 @@ struct RefinementResult {
   // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile
   // with num_residuals - num_parameters degrees of freedom. Above it the fit
   // leaves more error than the stated noise explains: not usable.
+  // Relative motions (Dataset::kRelativeMotions): the intervals dropped as
+  // gross outliers (scan-matcher failures) before the final fit, and, for a
+  // yaw-only sensor (a gyro), its constant yaw-rate bias (rad/s, the
+  // sensor's rate minus the robot's) with its std.
+  int num_outliers = 0;
+  bool gyro_bias_estimated = false;
+  double gyro_bias_rad_s = 0.0;
+  double gyro_bias_rad_s_std = 0.0;
+
   bool fit_tested = false;
   double chi_square = 0.0;
   double chi_square_quantile = 0.0;  // 99.9 %.

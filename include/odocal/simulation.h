@@ -47,6 +47,46 @@ bool SimulateUmbmark(const SimulationOptions& options,
                      Dataset* dataset,
                      std::string* error);
 
+// The drive of a relative-motions session: arcs of random speed and turn
+// rate, turns on the spot only, or straight lines only (docs/methods.md,
+// "Relative motions": what each observes).
+enum class MotionPath { kMixed, kTurnsOnly, kStraightsOnly };
+
+// A relative-motions session (CONTRACT, "Relative motions"): each interval
+// records the wheels' rotations (commanded from the nominal robot) and the
+// motion of a sensor mounted at sensor_mount that the actual robot made
+// (core/relative_motion_model.h), measured with noise; a fraction of the
+// intervals are gross outliers (a scan matcher's failures). yaw_only: the
+// sensor is a gyro (yaw alone, with a constant rate bias).
+struct MotionSimulationOptions {
+  RobotParams nominal;  // Must be set; counts_per_rev is ignored.
+  ErrorParams errors;   // True systematic errors, E_s included.
+  Pose2 sensor_mount;   // T_b_s, any yaw.
+  MotionPath path = MotionPath::kMixed;
+  int runs = 1;
+  int intervals_per_run = 1000;
+  double interval_s = 0.8;
+  double max_speed_mps = 0.3;
+  double max_yaw_rate_rad_s = 0.8;
+  // Std of the multiplicative slip on each wheel's true arc, per interval.
+  double slip_std = 0.0;
+  // Stds of the sensor's measured motion per interval: each position axis
+  // (m) and yaw (rad).
+  double motion_position_std_m = 0.002;
+  double motion_yaw_std_rad = 0.002;
+  double outlier_fraction = 0.0;  // [0, 1): intervals with a gross error.
+  bool yaw_only = false;
+  double gyro_bias_rad_s = 0.0;  // yaw_only: the gyro's rate bias.
+  uint64_t seed = 1;
+  std::string name = "simulated";
+
+  bool IsValid(std::string* error) const;
+};
+
+bool SimulateRelativeMotions(const MotionSimulationOptions& options,
+                             Dataset* dataset,
+                             std::string* error);
+
 }  // namespace odocal
 
 #endif  // ODOCAL_SIMULATION_H_

@@ -176,7 +176,15 @@ void EmitTruth(const Dataset& dataset, YAML::Emitter* yaml) {
 }  // namespace
 
 const char* ExperimentTypeName(ExperimentType type) {
-  return type == ExperimentType::kUmbmark ? "umbmark" : "trajectories";
+  switch (type) {
+    case ExperimentType::kUmbmark:
+      return "umbmark";
+    case ExperimentType::kTrajectories:
+      return "trajectories";
+    case ExperimentType::kRelativeMotions:
+      return "relative_motions";
+  }
+  return "umbmark";
 }
 
 namespace {
