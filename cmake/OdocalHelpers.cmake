@@ -19,6 +19,10 @@ function(odocal_add_test name)
     ODOCAL_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
     ODOCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     ODOCAL_BINARY="$<TARGET_FILE:odocal_cli>")
+  if(ODOCAL_SANITIZE)
+    # tests/test_util/study.h: statistical studies run in the plain build.
+    target_compile_definitions(${name} PRIVATE ODOCAL_SANITIZED=1)
+  endif()
   odocal_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

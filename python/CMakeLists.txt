@@ -66,8 +66,11 @@ if(ODOCAL_BUILD_TESTS AND ODOCAL_BUILD_APPS)
                    ${PROJECT_BINARY_DIR}/pip-test)
   # The first run compiles the library (~200 CPU s; 23 min under the load
   # average of 18 of a shared machine): a generous limit.
+  # COST: ctest -j starts the longest tests first, so that this one (a
+  # compile of the library) does not start last and set the suite's wall time.
   set_tests_properties(python.pip_install PROPERTIES
-    LABELS "python;install" TIMEOUT 3600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+    LABELS "python;install" TIMEOUT 3600 COST 1000
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
   # The marked examples of README.md and docs/*.md (tests/docs/run_snippets.py),
   # run against this build: the command, the Python package, the bag fixtures.
   add_test(NAME docs.snippets

@@ -64,7 +64,8 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
                      ${ODOCAL_FUZZ_SECONDS}
                      ${PROJECT_BINARY_DIR}/fuzz/work/${fuzzer}
                      ${PROJECT_SOURCE_DIR}/fuzz/${fuzzer}.dict)
-    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600)
+    # COST: started among the first (python/CMakeLists.txt, pip_install).
+    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600 COST 100)
   endforeach()
   foreach(fuzzer mcap_fuzzer sqlite_fuzzer ros1_fuzzer decoder_fuzzer
                  import_config_fuzzer)
@@ -75,7 +76,7 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
                      ${ODOCAL_BAG_FUZZ_SECONDS}
                      ${PROJECT_BINARY_DIR}/fuzz/work/${fuzzer}
                      ${PROJECT_SOURCE_DIR}/fuzz/${fuzzer}.dict)
-    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 300)
+    set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 300 COST 50)
   endforeach()
 endif()
 

@@ -14,6 +14,7 @@
 #include "odocal/refine/ground_truth_alignment.h"
 #include "odocal/refinement.h"
 #include "test_util/sensor_session.h"
+#include "test_util/study.h"
 
 namespace odocal::testing {
 namespace {
@@ -68,6 +69,7 @@ ZScores Scores(const RefinementResult& r, const SensorSession& session) {
 }
 
 TEST(RefineSensorMount, AnyMountAndClockWithinThreeStdOnRestFreeDrives) {
+  ODOCAL_SKIP_STUDY_IF_SANITIZED();
   for (double yaw : {0.0, 2.5, -2.5, M_PI}) {
     for (double offset : {-2.0, 0.0, 1.4}) {
       SCOPED_TRACE("mount yaw " + std::to_string(yaw) + " rad, clock " +
@@ -98,6 +100,7 @@ TEST(RefineSensorMount, AnyMountAndClockWithinThreeStdOnRestFreeDrives) {
 // the mount is held to what a user relies on, never overconfident (z RMS
 // <= 1.25), and the lower bound is left to the documented measurement.
 TEST(RefineSensorMount, ReportedStdsAreCalibratedOverSeeds) {
+  ODOCAL_SKIP_STUDY_IF_SANITIZED();
   constexpr int kSeeds = 50;
   double z2[7] = {0, 0, 0, 0, 0, 0, 0};
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -187,6 +190,7 @@ TEST(RefineSensorMount, RefusesARecordingThatMovesSideways) {
 // estimable, and the stds hold over seeds. One segment per run keeps the
 // noise in the fixed ratio instead (too little redundancy per group).
 TEST(RefineNoiseGroups, TwoRunRecordingsDoNotRunAway) {
+  ODOCAL_SKIP_STUDY_IF_SANITIZED();
   constexpr int kSeeds = 30;
   double z2_b = 0.0, z2_d = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
