@@ -21,6 +21,15 @@ target_link_libraries(odocal
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE glog::glog yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal)
+# The lanes of the refinement's passes (core/lanes.h): GCC's vector
+# extensions where the compiler is g++, portable C++ elsewhere (clang++
+# builds the sanitizer tree, scripts/build) or with this option. Defined for
+# every target that includes the library's internal headers (tests,
+# benchmarks), so that all see one definition.
+option(ODOCAL_PORTABLE_LANES "The passes' lanes in portable C++ also with g++" OFF)
+if(ODOCAL_PORTABLE_LANES)
+  target_compile_definitions(odocal PUBLIC $<BUILD_INTERFACE:ODOCAL_PORTABLE_LANES>)
+endif()
 # A precompiled Ceres header (ceres/ceres.h, with Eigen) for the parts whose
 # sources include Ceres, directly or through core/diff_drive_kinematics.h
 # (docs/performance.md, "Build time"). On by default only without a compiler

@@ -6,12 +6,28 @@
 // nor AVX2 has one), so it equals that pass to the bit; the chains of
 // dependent steps run in one instruction stream instead of waiting on each
 // other.
+//
+// Two implementations of the same operations: GCC's vector extensions where
+// the compiler is g++, and portable C++ (an array of N doubles, a loop per
+// operation) elsewhere or when CMake's ODOCAL_PORTABLE_LANES asks for it
+// (src/CMakeLists.txt). clang++ (the sanitizer build, scripts/build) defines
+// __GNUC__ too but lacks GCC's __builtin_shuffle: it takes the portable
+// path. Both do the same double operations in every lane, so both equal the
+// scalar passes to the bit (tests/core/lanes_test.cc,
+// tests/refine/*_passes_test.cc).
 #ifndef ODOCAL_CORE_LANES_H_
 #define ODOCAL_CORE_LANES_H_
 
 #include <cmath>
+#include <initializer_list>
+
+#if defined(__GNUC__) && !defined(__clang__) && !defined(ODOCAL_PORTABLE_LANES)
+#define ODOCAL_VECTOR_LANES 1
+#endif
 
 namespace odocal::internal {
+
+#if defined(ODOCAL_VECTOR_LANES)
 
 // GCC's vector of N doubles (the attribute takes no template argument),
 // aligned to its size everywhere: without AVX enabled GCC would align a
@@ -107,6 +123,135 @@ inline void LoadTransposed(const double* const* rows, Lanes<4>* out) {
   out[3].v = __builtin_shuffle(odd01, odd23, Mask{2, 3, 6, 7});
 }
 
+// Per-lane comparisons (a vector of -1 / 0 per lane, in a struct: a
+// 32-byte vector returned by value is an ABI question outside AVX code),
+// their test and the select.
+template <int N>
+struct LaneMask {
+  using Vector =
+      decltype(typename Lanes<N>::Vector() < typename Lanes<N>::Vector());
+  Vector m;
+};
+template <int N>
+LaneMask<N> LessThan(const Lanes<N>& a, const Lanes<N>& b) {
+  return {a.v < b.v};
+}
+template <int N>
+LaneMask<N> LessOrEqual(const Lanes<N>& a, const Lanes<N>& b) {
+  return {a.v <= b.v};
+}
+template <int N>
+bool IsSet(const LaneMask<N>& mask, int lane) {
+  return mask.m[lane] != 0;
+}
+template <int N>
+Lanes<N> Select(const LaneMask<N>& mask, const Lanes<N>& a, const Lanes<N>& b) {
+  return Lanes<N>::Of(mask.m ? a.v : b.v);
+}
+template <int N>
+Lanes<N> operator-(const Lanes<N>& a) {
+  return Lanes<N>::Of(-a.v);
+}
+
+#else  // !ODOCAL_VECTOR_LANES
+
+// The portable lanes: an array of N doubles, each operation a loop over
+// the lanes (which the compiler may vectorise: the lanes are independent,
+// and every lane still does its one double operation).
+template <int N>
+struct alignas(N * sizeof(double)) Lanes {
+  struct Vector {
+    double x[N];
+    double& operator[](int lane) { return x[lane]; }
+    double operator[](int lane) const { return x[lane]; }
+  };
+  Vector v;
+
+  Lanes() : v{} {}
+  Lanes(double x) {  // NOLINT: T(1.0) in the template.
+    for (int i = 0; i < N; ++i) v[i] = x;
+  }
+  double operator[](int lane) const { return v[lane]; }
+  Lanes& operator+=(const Lanes& b) {
+    for (int i = 0; i < N; ++i) v[i] += b.v[i];
+    return *this;
+  }
+};
+
+using Lanes2 = Lanes<2>;
+using Lanes4 = Lanes<4>;
+
+template <int N>
+Lanes<N> operator+(const Lanes<N>& a, const Lanes<N>& b) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] + b.v[i];
+  return r;
+}
+template <int N>
+Lanes<N> operator-(const Lanes<N>& a, const Lanes<N>& b) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] - b.v[i];
+  return r;
+}
+template <int N>
+Lanes<N> operator*(const Lanes<N>& a, const Lanes<N>& b) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] * b.v[i];
+  return r;
+}
+template <int N>
+Lanes<N> operator/(const Lanes<N>& a, const Lanes<N>& b) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = a.v[i] / b.v[i];
+  return r;
+}
+
+template <int N>
+Lanes<N> operator-(const Lanes<N>& a) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = -a.v[i];
+  return r;
+}
+
+// out[f] = field f of the N rows (rows[i][f] in lane i), f < N.
+template <int N>
+void LoadTransposed(const double* const* rows, Lanes<N>* out) {
+  for (int f = 0; f < N; ++f) {
+    for (int i = 0; i < N; ++i) out[f].v[i] = rows[i][f];
+  }
+}
+
+// Per-lane comparisons, their test and the select.
+template <int N>
+struct LaneMask {
+  bool set[N];
+  bool operator[](int lane) const { return set[lane]; }
+};
+template <int N>
+LaneMask<N> LessThan(const Lanes<N>& a, const Lanes<N>& b) {
+  LaneMask<N> m;
+  for (int i = 0; i < N; ++i) m.set[i] = a.v[i] < b.v[i];
+  return m;
+}
+template <int N>
+LaneMask<N> LessOrEqual(const Lanes<N>& a, const Lanes<N>& b) {
+  LaneMask<N> m;
+  for (int i = 0; i < N; ++i) m.set[i] = a.v[i] <= b.v[i];
+  return m;
+}
+template <int N>
+bool IsSet(const LaneMask<N>& mask, int lane) {
+  return mask[lane];
+}
+template <int N>
+Lanes<N> Select(const LaneMask<N>& mask, const Lanes<N>& a, const Lanes<N>& b) {
+  Lanes<N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = mask[i] ? a.v[i] : b.v[i];
+  return r;
+}
+
+#endif  // ODOCAL_VECTOR_LANES
+
 // The template's SinCos, lane by lane (std::sin and std::cos, as for a
 // double).
 template <int N>
@@ -161,26 +306,24 @@ void QuarterTurnSinCos(const Lanes<N>& u,
 // grid screen's tables, whose bound allows for kPolynomialSinCosError.
 template <int N>
 void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
-  using Vector = typename Lanes<N>::Vector;
   const Lanes<N> u2 = u * u;
-  // Masks of -1 / 0 per lane.
-  const auto quarter = u2.v <= Lanes<N>(M_PI * M_PI / 16.0).v;
+  const auto quarter = LessOrEqual(u2, Lanes<N>(M_PI * M_PI / 16.0));
   bool all_quarter = true;
-  for (int i = 0; i < N; ++i) all_quarter &= quarter[i] != 0;
+  for (int i = 0; i < N; ++i) all_quarter &= IsSet(quarter, i);
   if (all_quarter) {
     QuarterTurnSinCos(u, u2, sin_u, cos_u);
     return;
   }
-  const Lanes<N> v = Lanes<N>::Of(quarter ? u.v : (Lanes<N>(0.5) * u).v);
+  const Lanes<N> v = Select(quarter, u, Lanes<N>(0.5) * u);
   Lanes<N> s, c;
   QuarterTurnSinCos(v, v * v, &s, &c);
-  const Vector doubled_sin = (Lanes<N>(2.0) * s * c).v;
-  const Vector doubled_cos = ((c - s) * (c + s)).v;
-  sin_u->v = quarter ? s.v : doubled_sin;
-  cos_u->v = quarter ? c.v : doubled_cos;
-  const auto half = u2.v <= Lanes<N>(M_PI * M_PI / 4.0).v;
+  const Lanes<N> doubled_sin = Lanes<N>(2.0) * s * c;
+  const Lanes<N> doubled_cos = (c - s) * (c + s);
+  *sin_u = Select(quarter, s, doubled_sin);
+  *cos_u = Select(quarter, c, doubled_cos);
+  const auto half = LessOrEqual(u2, Lanes<N>(M_PI * M_PI / 4.0));
   for (int i = 0; i < N; ++i) {
-    if (half[i] == 0) {
+    if (!IsSet(half, i)) {
       sin_u->v[i] = std::sin(u[i]);
       cos_u->v[i] = std::cos(u[i]);
     }
@@ -194,14 +337,15 @@ template <int N>
 Lanes<N> SincFromSinLanes(const Lanes<N>& u,
                           const Lanes<N>& sin_u,
                           double threshold) {
-  const typename Lanes<N>::Vector zero = {};
-  const auto small = (u.v < zero ? -u.v : u.v) < Lanes<N>(threshold).v;
+  const Lanes<N> zero;
+  const auto small =
+      LessThan(Select(LessThan(u, zero), -u, u), Lanes<N>(threshold));
   const Lanes<N> u2 = u * u;
   const Lanes<N> taylor =
       Lanes<N>(1.0) - u2 / Lanes<N>(6.0) + u2 * u2 / Lanes<N>(120.0);
   // A denominator of 1 where the Taylor series is taken (u may be 0 there).
-  const Lanes<N> divisor = Lanes<N>::Of(small ? Lanes<N>(1.0).v : u.v);
-  return Lanes<N>::Of(small ? taylor.v : (sin_u / divisor).v);
+  const Lanes<N> divisor = Select(small, Lanes<N>(1.0), u);
+  return Select(small, taylor, sin_u / divisor);
 }
 
 }  // namespace odocal::internal

@@ -316,12 +316,12 @@ void IntegrateWithJacobian(const IndexedLogs& logs,
   JacobianIncrement* const table = PassTable(logs.distinct.size(), &once);
   MakeJacobianTable(logs.distinct, nominal, errors, table);
   poses->resize(logs.num_logs());
+  if (UseFourLanes(width)) {  // Never without ODOCAL_FOUR_LANES.
 #ifdef ODOCAL_FOUR_LANES
-  if (UseFourLanes(width)) {
     IntegrateWithJacobianAvx2(logs, table, errors, poses->data());
     return;
-  }
 #endif
+  }
   IntegrateWithJacobianWith<2>(logs, table, errors, poses->data());
 }
 

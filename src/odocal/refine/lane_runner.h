@@ -16,9 +16,9 @@
 #include "odocal/core/lanes.h"
 #include "odocal/refine/indexed_passes.h"
 
-// Four lanes (AVX2) where the compiler can target it; the CPU is asked at
-// run time (UseFourLanes).
-#if defined(__x86_64__) && defined(__GNUC__)
+// Four lanes (AVX2) with the vector lanes (core/lanes.h) on x86-64; the CPU
+// is asked at run time (UseFourLanes). The portable lanes run two.
+#if defined(__x86_64__) && defined(ODOCAL_VECTOR_LANES)
 #define ODOCAL_FOUR_LANES 1
 #endif
 

@@ -211,12 +211,12 @@ void IntegrateValuesAt(const IndexedLogs& logs,
                        LaneWidth width,
                        Trigonometry trig) {
   poses->resize(points.size() * logs.num_logs());
+  if (UseFourLanes(width)) {  // Never without ODOCAL_FOUR_LANES.
 #ifdef ODOCAL_FOUR_LANES
-  if (UseFourLanes(width)) {
     IntegrateValuesAtAvx2(logs, nominal, points, trig, poses->data());
     return;
-  }
 #endif
+  }
   IntegrateValuesAtWith<2>(logs, nominal, points, trig, poses->data());
 }
 
