@@ -119,16 +119,16 @@ bool ValidateOutputFlags(const CalibrateCommand& command) {
     PrintUsageError(spec, error);
     return false;
   }
-  if (!command.options.IsValid(&error)) {
-    PrintUsageError(spec, "--ros_method: " + error);
+  std::string field;
+  if (!command.options.IsValid(&error, &field)) {
+    // The refinement's errors start with their option's name already.
+    const bool named = field != "methods" && field != "ros_method";
+    PrintUsageError(spec, "--" + (named ? error : field + ": " + error));
     return false;
   }
   // Without --ros_method the default must be among explicit --methods.
-  const std::vector<std::string>& methods = command.options.methods;
   if (!command.ros_params_path.empty() && command.options.ros_method.empty() &&
-      !methods.empty() &&
-      std::find(methods.begin(), methods.end(), "refined") == methods.end() &&
-      std::find(methods.begin(), methods.end(), "umbmark") == methods.end()) {
+      DefaultRosMethod(command.options.methods).empty()) {
     PrintUsageError(spec,
                     "--ros_params: the default method (refined, else "
                     "umbmark) is not among --methods; give --ros_method");

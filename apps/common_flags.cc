@@ -159,11 +159,12 @@ bool ApplyMethodFlags(CalibrationOptions* options, std::string* error) {
   }
   refinement.verbosity = FLAGS_v;
   if (FLAGS_v > 0) FLAGS_minloglevel = google::GLOG_INFO;
-  // What is left is across options (the box's min < max); IsValid names
-  // the options, which are the flags.
-  std::string message;
-  if (!refinement.IsValid(&message)) {
-    *error = "--" + message;
+  // What is left is across options (the box's min < max). IsValid names
+  // the field; where it is one of the table's options it is a flag.
+  std::string message, field;
+  if (!refinement.IsValid(&message, &field)) {
+    const bool is_flag = !RefinementOptionValue(refinement, field).empty();
+    *error = (is_flag ? "--" : "") + message;
     return false;
   }
   return true;

@@ -38,7 +38,13 @@ struct CalibrationOptions {
   // (--e_b_max, e_b_max=): then it is kept as given.
   bool keep_e_b_max = false;
 
-  bool IsValid(std::string* error) const;
+  // False with 'error' (may be null; one line) for an unknown method or ros
+  // method, a ros method not among 'methods', or refinement options that
+  // are not RefinementOptions::IsValid (the error then starts with the
+  // option's name, as RefinementOptions::IsValid gives it). 'field' (may be
+  // null; cleared when valid) names what is wrong: "methods", "ros_method",
+  // or the refinement's field (RefinementOptions::IsValid).
+  bool IsValid(std::string* error, std::string* field = nullptr) const;
 };
 
 struct CalibrationResult {
@@ -89,8 +95,13 @@ struct CalibrationResult {
   bool IsUsable(std::string* reason = nullptr) const;
 };
 
+// The method of the ros2_control file when CalibrationOptions::ros_method
+// is empty, among the methods run ('methods'; empty: every method the
+// dataset supports): "refined", else "umbmark", else "" (none of them).
+std::string DefaultRosMethod(const std::vector<std::string>& methods);
+
 // Runs the methods of 'options' on 'dataset'. Returns false and fills
-// 'error' (may be null; one line) when 'result' is null, the options or the
+// 'error' (may be null; one line) when the options (options.IsValid) or the
 // nominal robot are invalid, or no method can calibrate the dataset. A
 // method that cannot estimate from this data (a requested method the
 // dataset does not support, a degenerate estimate) is not an error: its
@@ -149,8 +160,9 @@ struct RosParamsOptions {
 // every control character and line break made visible, so no name can add a
 // key. Sets 'warning' (may be null; cleared otherwise) when a multiplier
 // lies outside [0.5, 1.5]. Returns false and fills 'error' (may be null)
-// when 'yaml' is null, 'options' are invalid, 'method' is not in 'result' or
-// not usable, or the nominal robot has no positive wheelbase and diameters.
+// when 'options' are invalid, 'method' is not in 'result' or not usable, or
+// the nominal robot has no positive wheelbase and diameters. 'yaml' must not
+// be null.
 bool RosParamsYaml(const CalibrationResult& result,
                    const std::string& method,
                    const RosParamsOptions& options,
@@ -158,11 +170,12 @@ bool RosParamsYaml(const CalibrationResult& result,
                    std::string* warning,
                    std::string* error);
 
-// The same with default options; returns "" on failure, with the error in
-// 'warning' (may be null).
-std::string RosParamsYaml(const CalibrationResult& result,
-                          const std::string& method,
-                          std::string* warning);
+// The same with default options (RosParamsOptions()).
+bool RosParamsYaml(const CalibrationResult& result,
+                   const std::string& method,
+                   std::string* yaml,
+                   std::string* warning,
+                   std::string* error);
 
 // A human-readable comparison table of the methods (and their estimation
 // errors when the dataset has a truth block), for stdout.

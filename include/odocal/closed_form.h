@@ -35,7 +35,7 @@ struct ReturnErrors {
 
 // Computes the return errors of every UMBmark run of 'dataset' (each needs a
 // measured end). Returns false when a run has no end or no CW or no CCW run
-// exists.
+// exists. 'errors' must not be null.
 bool ComputeReturnErrors(const Dataset& dataset,
                          ReturnErrors* errors,
                          std::string* error);
@@ -90,11 +90,23 @@ struct ClosedFormEstimate {
   double e_b = 1.0;
   double e_d = 1.0;
   RobotParams corrected;  // b = E_b b_n; diameters from E_d (avg model).
+  // False when the return errors admit no estimate (the error contract's
+  // "cannot estimate", odocal.h): |alpha| >= pi/2 (E_b undefined), beta a
+  // multiple of 2 pi or a curvature radius |R| <= b_n/2 (no positive E_d).
+  // Then 'reason' says which, E_b = E_d = 1, 'corrected' is the nominal
+  // robot, and alpha_rad, beta_rad hold what the return errors gave.
+  bool usable = true;
+  std::string reason;
 };
 
 // Estimates E_b and E_d with 'method' from return errors of squares of side
-// 'side_m' driven with 'nominal'. Returns false (never NaN) on degenerate
-// input: no CW or no CCW runs, |alpha| >= pi/2, or R <= b_n/2.
+// 'side_m' driven with 'nominal'. Returns false with 'error' (may be null;
+// "<method>: <what>") on invalid input: no CW or no CCW runs (return errors
+// that ComputeReturnErrors cannot give), return errors that are not finite,
+// a side_m that is not positive and finite, or an invalid nominal robot.
+// Valid return errors that admit no estimate return true with
+// estimate->usable = false and the reason (never NaN). 'estimate' must not
+// be null.
 bool EstimateClosedForm(ClosedFormMethod method,
                         const ReturnErrors& errors,
                         double side_m,

@@ -8,7 +8,7 @@
 //   odocal::CalibrationResult result;
 //   odocal::Calibrate(dataset, options, &result, &error);
 //   std::string json = odocal::ResultToJson(result);  // CONTRACT result JSON
-//   std::string ros = odocal::RosParamsYaml(result, result.ros_method, &warn);
+//   odocal::RosParamsYaml(result, result.ros_method, &ros, &warn, &error);
 //   odocal::RenderCalibrationReportSvg(dataset, result, &svg, &error);
 //
 // The error contract, the same for every public function of odocal:

@@ -151,7 +151,13 @@ struct RefinementOptions {
   // under glog VLOG(1) (visible with --v=1). >= 2: the Ceres full report.
   int verbosity = 0;
 
-  bool IsValid(std::string* error) const;
+  // False with 'error' (may be null) "<field>: <what is wrong>" for the
+  // first invalid field, and that field's name alone in 'field' (may be
+  // null; cleared when valid): the option's name where a front end sets it
+  // (RefinementOptionTable: "e_b_min", "segment_turn_rad"), else its path
+  // in this struct ("segmentation.min_segments", "mount_box.max_yaw_rad",
+  // "verbosity").
+  bool IsValid(std::string* error, std::string* field = nullptr) const;
 };
 
 // The names by which the front ends set RefinementOptions: the flags of
@@ -276,7 +282,7 @@ struct RefinementResult {
 // end or ground truth, a run without counts). A problem that cannot determine
 // the parameters (only CW or only CCW runs; trajectories without turning;
 // a singular Jacobian) returns true with result->usable == false and the
-// reason.
+// reason. 'result' must not be null.
 bool RefineCalibration(const Dataset& dataset,
                        const RefinementOptions& options,
                        const ErrorParams& start,

@@ -57,7 +57,7 @@ std::string ReportMethod(const CalibrationResult& result,
 // A square run without a log is drawn with its commanded counts (RunCounts).
 // Returns false and fills 'error' when the dataset has no run with an
 // encoder log or a commanded square, or 'options.method' names a method
-// that is not in 'result' or not usable.
+// that is not in 'result' or not usable. 'svg' must not be null.
 bool RenderCalibrationReportSvg(const Dataset& dataset,
                                 const CalibrationResult& result,
                                 const ReportOptions& options,

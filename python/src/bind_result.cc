@@ -154,11 +154,19 @@ JSON `odocal calibrate --json` writes (format odocal-result/1), as a dict.)")
             if (name.empty() || r.Find(name) == nullptr) {
               RaiseUsage("ros_params: no estimate of method \"" + name + "\"");
             }
-            return RosParamsYaml(r, name, nullptr);
+            std::string yaml, error;
+            if (!RosParamsYaml(r, name, &yaml, nullptr, &error)) {
+              // The method was estimated but is not usable (the CLI's
+              // --ros_params then exits 4).
+              Raise(GetExceptions().estimation, "ros_params: " + error);
+            }
+            return yaml;
           },
           py::arg("method") = "",
           "A ros2_control diff_drive_controller parameter file (YAML) with "
-          "the corrected parameters of 'method' (default: ros_method).")
+          "the corrected parameters of 'method' (default: ros_method). "
+          "Raises UsageError for a method that was not estimated and "
+          "EstimationError for one that is not usable.")
       .def("__repr__", [](const CalibrationResult& r) {
         return "Result(dataset='" + r.dataset_name +
                "', methods=" + std::to_string(r.estimates.size()) + ")";

@@ -161,7 +161,13 @@ CalibrationResult CalibrateOrRaise(const Dataset& dataset,
   CalibrationOptions options = ParseCalibrationOptions(methods, refinement);
   options.ros_method = ros_method;
   std::string error;
-  if (!options.IsValid(&error)) RaiseUsage("ros_method: " + error);
+  std::string field;
+  if (!options.IsValid(&error, &field)) {
+    // The refinement's errors start with their keyword already.
+    RaiseUsage(field == "ros_method" || field == "methods"
+                   ? field + ": " + error
+                   : error);
+  }
   CalibrationResult result;
   bool ok = false;
   {

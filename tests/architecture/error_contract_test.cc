@@ -181,7 +181,110 @@ TEST(ErrorContractTest, MethodListsAndCalibrationOptionsRefuseUnknownNames) {
   EXPECT_FALSE(Calibrate(dataset, CalibrationOptions(), &result, nullptr));
   // Outputs: a method that is not in the result.
   ASSERT_TRUE(Calibrate(SmallSquare(), CalibrationOptions(), &result, nullptr));
-  EXPECT_EQ(RosParamsYaml(result, "nonsense", nullptr), "");
+  std::string yaml = "old";
+  EXPECT_FALSE(RosParamsYaml(result, "nonsense", &yaml, nullptr, nullptr));
+  EXPECT_EQ(yaml, "old");
+}
+
+TEST(ErrorContractTest, InvalidRefinementOptionsAreRefusedNotUnusable) {
+  // Before any method runs: an option out of its range is invalid input
+  // (false, naming the option), not a "refined" record that cannot
+  // estimate from valid data.
+  const Dataset dataset = SmallSquare();
+  CalibrationOptions options;
+  options.refinement.max_iterations = 0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(nullptr));
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error.rfind("max_iterations: ", 0), 0u) << error;
+  CalibrationResult result;
+  EXPECT_FALSE(Calibrate(dataset, options, &result, nullptr));
+  EXPECT_TRUE(result.estimates.empty());
+  options = CalibrationOptions();
+  options.methods = {"umbmark"};  // Even where "refined" is not asked for.
+  options.refinement.box.e_d_max = kNan;
+  EXPECT_FALSE(Calibrate(dataset, options, &result, &error));
+  EXPECT_EQ(error.rfind("e_d_max: ", 0), 0u) << error;
+  // IsValid names the field apart from the message: a front-end option by
+  // its table name, any other field by its path in the struct.
+  std::string field;
+  EXPECT_FALSE(options.refinement.IsValid(nullptr, &field));
+  EXPECT_EQ(field, "e_d_max");
+  RefinementOptions refinement;
+  refinement.segmentation.max_turn_rad = 0.0;
+  EXPECT_FALSE(refinement.IsValid(nullptr, &field));
+  EXPECT_EQ(field, "segment_turn_rad");
+  refinement = RefinementOptions();
+  refinement.mount_box.max_yaw_rad = 4.0;  // Above pi.
+  EXPECT_FALSE(refinement.IsValid(&error, &field));
+  EXPECT_EQ(field, "mount_box.max_yaw_rad");
+  EXPECT_EQ(error, "mount_box.max_yaw_rad: must be in (0, pi]");
+  EXPECT_TRUE(RefinementOptions().IsValid(nullptr, &field));
+  EXPECT_EQ(field, "");
+}
+
+TEST(ErrorContractTest, ClosedFormsOfDegenerateReturnErrorsAreNotUsable) {
+  // UMBmark's x form, alpha = -(x_cw + x_ccw) / (4 L) (CONVENTIONS §5): on
+  // a 2 m square x_cw = x_ccw = -7 m give alpha = 14 / 8 = 1.75 rad, past
+  // pi/2, where E_b = (pi/2) / (pi/2 - alpha) is undefined. Valid data
+  // that admit no estimate: true, usable = false, the reason.
+  ReturnErrors errors;
+  errors.num_cw = errors.num_ccw = 1;
+  errors.x_cw_m = errors.x_ccw_m = -7.0;
+  ClosedFormEstimate estimate;
+  ASSERT_TRUE(EstimateClosedForm(ClosedFormMethod::kUmbmark,
+                                 errors,
+                                 2.0,
+                                 PaperRobot(),
+                                 &estimate,
+                                 nullptr));
+  EXPECT_FALSE(estimate.usable);
+  EXPECT_NE(estimate.reason.find("pi/2"), std::string::npos) << estimate.reason;
+  EXPECT_EQ(estimate.e_b, 1.0);  // No NaN, no inf leaks out.
+  EXPECT_EQ(estimate.corrected.wheelbase_m, PaperRobot().wheelbase_m);
+  // The same through Calibrate: every run's measured end 3.5 m behind its
+  // start on a 1 m square gives alpha ~ 7 / 4 > pi/2 (the simulated
+  // odometry ends are centimetres from the start).
+  Dataset dataset = SmallSquare();
+  for (DatasetRun& run : dataset.runs) run.end.x_m = -3.5;
+  CalibrationOptions options;
+  options.methods = {"umbmark", "coupled"};
+  CalibrationResult result;
+  ASSERT_TRUE(Calibrate(dataset, options, &result, nullptr));
+  ASSERT_EQ(result.estimates.size(), 2u);
+  for (const MethodEstimate& method : result.estimates) {
+    EXPECT_FALSE(method.usable) << method.method;
+    EXPECT_NE(method.reason.find("pi/2"), std::string::npos) << method.reason;
+  }
+  EXPECT_FALSE(result.IsUsable(nullptr));
+}
+
+// A null output is a programmer error (odocal.h, rule 5): CHECK, not false.
+TEST(ErrorContractDeathTest, NullOutputsStopTheProgram) {
+  const Dataset dataset = SmallSquare();
+  CalibrationResult result;
+  ASSERT_TRUE(Calibrate(dataset, CalibrationOptions(), &result, nullptr));
+  ReturnErrors errors;
+  ASSERT_TRUE(ComputeReturnErrors(dataset, &errors, nullptr));
+  EXPECT_DEATH(Calibrate(dataset, CalibrationOptions(), nullptr, nullptr),
+               "Calibrate: null result");
+  EXPECT_DEATH(ComputeReturnErrors(dataset, nullptr, nullptr),
+               "ComputeReturnErrors: null output");
+  EXPECT_DEATH(EstimateClosedForm(ClosedFormMethod::kUmbmark,
+                                  errors,
+                                  dataset.side_m,
+                                  dataset.robot,
+                                  nullptr,
+                                  nullptr),
+               "EstimateClosedForm: null output");
+  EXPECT_DEATH(
+      RefineCalibration(
+          dataset, RefinementOptions(), ErrorParams(), nullptr, nullptr),
+      "RefineCalibration: null result");
+  EXPECT_DEATH(RosParamsYaml(result, "umbmark", nullptr, nullptr, nullptr),
+               "RosParamsYaml: null yaml");
+  EXPECT_DEATH(RenderCalibrationReportSvg(dataset, result, nullptr, nullptr),
+               "RenderCalibrationReportSvg: null svg");
 }
 
 TEST(ErrorContractTest, ReportAcceptsANullError) {

@@ -233,6 +233,25 @@ void ExpectFailure(ClosedFormMethod method,
   EXPECT_EQ(estimate.e_b, 7.0);
 }
 
+// Valid return errors that admit no estimate: true, usable = false with the
+// reason, E_b = E_d = 1 and the nominal robot (no NaN leaks out).
+void ExpectUnusable(ClosedFormMethod method,
+                    const ReturnErrors& errors,
+                    double side_m,
+                    const std::string& reason_part) {
+  ClosedFormEstimate estimate;
+  std::string error;
+  ASSERT_TRUE(EstimateClosedForm(
+      method, errors, side_m, HandRobot(), &estimate, &error))
+      << ClosedFormMethodName(method) << ": " << error;
+  EXPECT_FALSE(estimate.usable) << ClosedFormMethodName(method);
+  EXPECT_NE(estimate.reason.find(reason_part), std::string::npos)
+      << estimate.reason;
+  EXPECT_EQ(estimate.e_b, 1.0);
+  EXPECT_EQ(estimate.e_d, 1.0);
+  EXPECT_EQ(estimate.corrected.wheelbase_m, HandRobot().wheelbase_m);
+}
+
 TEST(EstimateClosedForm, RejectsMissingDirections) {
   for (ClosedFormMethod method : AllClosedFormMethods()) {
     ReturnErrors errors = HandErrors();
@@ -244,21 +263,21 @@ TEST(EstimateClosedForm, RejectsMissingDirections) {
   }
 }
 
-TEST(EstimateClosedForm, RejectsAlphaOfAQuarterTurnOrMore) {
+TEST(EstimateClosedForm, AlphaOfAQuarterTurnOrMoreIsNotUsable) {
   // x form: alpha = (x_cw + x_ccw)/-8 = pi/2 exactly needs x_cw + x_ccw = -4
   // pi; take -7 and -7: alpha = 1.75 > pi/2, beta = 0.
   ReturnErrors errors = HandErrors();
   errors.x_cw_m = -7.0;
   errors.x_ccw_m = -7.0;
-  ExpectFailure(ClosedFormMethod::kUmbmark, errors, kHandSide_m, "pi/2");
-  ExpectFailure(ClosedFormMethod::kCoupled, errors, kHandSide_m, "pi/2");
+  ExpectUnusable(ClosedFormMethod::kUmbmark, errors, kHandSide_m, "pi/2");
+  ExpectUnusable(ClosedFormMethod::kCoupled, errors, kHandSide_m, "pi/2");
   // Negative side: alpha = -1.75.
   errors.x_cw_m = 7.0;
   errors.x_ccw_m = 7.0;
-  ExpectFailure(ClosedFormMethod::kUmbmark, errors, kHandSide_m, "pi/2");
+  ExpectUnusable(ClosedFormMethod::kUmbmark, errors, kHandSide_m, "pi/2");
 }
 
-TEST(EstimateClosedForm, RejectsCurvatureRadiusInsideTheWheelbase) {
+TEST(EstimateClosedForm, CurvatureRadiusInsideTheWheelbaseIsNotUsable) {
   // beta = (x_cw - x_ccw)/-8; x_cw = -4, x_ccw = 4: beta = 1 rad, alpha = 0.
   // R = 1/sin(0.5) = 2.09 m > b/2: fine. With L = 0.2 m, x_cw = -0.4,
   // x_ccw = 0.4: beta = 0.8/0.8 = 1 rad, R = 0.1/sin(0.5) = 0.2086 m > 0.2 m;
@@ -270,11 +289,11 @@ TEST(EstimateClosedForm, RejectsCurvatureRadiusInsideTheWheelbase) {
   // y form: beta = (y_cw + y_ccw)/-0.8 = 1.25 rad too, alpha = 0.
   errors.y_cw_m = -0.5;
   errors.y_ccw_m = -0.5;
-  ExpectFailure(ClosedFormMethod::kUmbmark, errors, 0.2, "b/2");
-  ExpectFailure(ClosedFormMethod::kUmbmarkXy, errors, 0.2, "b/2");
+  ExpectUnusable(ClosedFormMethod::kUmbmark, errors, 0.2, "b/2");
+  ExpectUnusable(ClosedFormMethod::kUmbmarkXy, errors, 0.2, "b/2");
   errors.x_cw_m = 0.5;
   errors.x_ccw_m = -0.5;  // beta = -1.25: R = -0.171 m, |R| <= b/2.
-  ExpectFailure(ClosedFormMethod::kUmbmark, errors, 0.2, "b/2");
+  ExpectUnusable(ClosedFormMethod::kUmbmark, errors, 0.2, "b/2");
   errors.x_cw_m = -0.4;
   errors.x_ccw_m = 0.4;
   ClosedFormEstimate estimate;
@@ -282,6 +301,7 @@ TEST(EstimateClosedForm, RejectsCurvatureRadiusInsideTheWheelbase) {
   EXPECT_TRUE(EstimateClosedForm(
       ClosedFormMethod::kUmbmark, errors, 0.2, HandRobot(), &estimate, &error))
       << error;
+  EXPECT_TRUE(estimate.usable) << estimate.reason;
   // E_d = (0.20857 + 0.2)/(0.20857 - 0.2) = 47.7 (absurd but defined).
   EXPECT_NEAR(estimate.e_d,
               (0.1 / std::sin(0.5) + 0.2) / (0.1 / std::sin(0.5) - 0.2),

@@ -209,8 +209,6 @@ TEST(Calibrate, FailsWithoutCcwRunsAndNamesTheMethod) {
 TEST(Calibrate, InvalidInputIsFalseWithAMessageEvenWithoutAnErrorString) {
   const Dataset dataset = SimulateSquare(1.0, 1.0, 1.0);
   std::string error;
-  EXPECT_FALSE(Calibrate(dataset, CalibrationOptions(), nullptr, &error));
-  EXPECT_FALSE(error.empty());
   CalibrationOptions options;
   options.methods = {"nonsense"};
   CalibrationResult result;

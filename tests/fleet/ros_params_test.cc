@@ -37,6 +37,16 @@ std::set<std::string> Keys(const YAML::Node& map) {
   return keys;
 }
 
+// The parameter file of 'method' with default options; a failure fails the
+// test (and gives "").
+std::string Yaml(const CalibrationResult& result,
+                 const std::string& method,
+                 std::string* warning) {
+  std::string yaml, error;
+  EXPECT_TRUE(RosParamsYaml(result, method, &yaml, warning, &error)) << error;
+  return yaml;
+}
+
 CalibrationResult CalibratedSquare() {
   CalibrationResult result;
   std::string error;
@@ -51,7 +61,7 @@ TEST(RosParamsYaml, CarriesTheAskedMethodsMultipliersWithSixToNineDigits) {
   for (const std::string method : {"umbmark", "coupled", "refined"}) {
     SCOPED_TRACE(method);
     std::string warning = "stale";
-    const std::string text = RosParamsYaml(result, method, &warning);
+    const std::string text = Yaml(result, method, &warning);
     EXPECT_EQ(warning, "");
     const YAML::Node params =
         YAML::Load(text)["diff_drive_controller"]["ros__parameters"];
@@ -84,17 +94,15 @@ TEST(RosParamsYaml, CarriesTheAskedMethodsMultipliersWithSixToNineDigits) {
   }
   // Without a std (closed forms) 9 digits; the refinement of noise-free
   // runs has a std, and its comment states it.
-  const std::string umbmark = RosParamsYaml(result, "umbmark", nullptr);
+  const std::string umbmark = Yaml(result, "umbmark", nullptr);
   EXPECT_EQ(SignificantDigits(
                 YAML::Load(umbmark)["diff_drive_controller"]["ros__parameters"]
                                    ["left_wheel_radius_multiplier"]
                                        .Scalar()),
             9);
   EXPECT_NE(umbmark.find("closed form: no std"), std::string::npos);
-  EXPECT_NE(RosParamsYaml(result, "refined", nullptr).find("E_b = "),
-            std::string::npos);
-  EXPECT_NE(RosParamsYaml(result, "umbmark", nullptr),
-            RosParamsYaml(result, "coupled", nullptr));
+  EXPECT_NE(Yaml(result, "refined", nullptr).find("E_b = "), std::string::npos);
+  EXPECT_NE(Yaml(result, "umbmark", nullptr), Yaml(result, "coupled", nullptr));
 }
 
 // The comment's method line for 'method' with E_b, E_d (and the refined
@@ -114,7 +122,7 @@ std::string MethodLine(CalibrationResult result,
       estimate.refinement->result.e_d_std = e_d_std;
     }
   }
-  const std::string yaml = RosParamsYaml(result, method, nullptr);
+  const std::string yaml = Yaml(result, method, nullptr);
   const size_t begin = yaml.find("# method: ");
   return begin == std::string::npos
              ? yaml
@@ -213,7 +221,7 @@ TEST(RosParamsYaml, ANameWithLineBreaksOrQuotesAddsNoKey) {
                                   std::string("x\xff\xfe\nfoo: 1")}) {
     SCOPED_TRACE(name);
     result.dataset_name = name;
-    const std::string yaml = RosParamsYaml(result, "umbmark", nullptr);
+    const std::string yaml = Yaml(result, "umbmark", nullptr);
     const YAML::Node root = YAML::Load(yaml);
     EXPECT_EQ(
         Keys(root),
@@ -247,7 +255,7 @@ TEST(RosParamsYaml, WarnsWhenAMultiplierLeavesHalfToOneAndAHalf) {
   estimate.corrected.wheel_diameter_right_m = 0.15;
   result.estimates.push_back(estimate);
   std::string warning;
-  const YAML::Node params = YAML::Load(RosParamsYaml(
+  const YAML::Node params = YAML::Load(Yaml(
       result, "umbmark", &warning))["diff_drive_controller"]["ros__parameters"];
   EXPECT_NE(warning.find("wheel_separation_multiplier = 1.6"),
             std::string::npos)
@@ -260,13 +268,16 @@ TEST(RosParamsYaml, WarnsWhenAMultiplierLeavesHalfToOneAndAHalf) {
 
   result.estimates[0].e_b = 1.5;  // On the boundary: inside.
   result.estimates[0].corrected.wheel_diameter_left_m = 0.06;  // 0.4 D_a.
-  RosParamsYaml(result, "umbmark", &warning);
+  Yaml(result, "umbmark", &warning);
   EXPECT_EQ(warning.find("wheel_separation_multiplier"), std::string::npos);
   EXPECT_NE(warning.find("left_wheel_radius_multiplier = 0.400000000 "),
             std::string::npos)
       << warning;
-  EXPECT_EQ(RosParamsYaml(result, "coupled", &warning), "");
-  EXPECT_NE(warning.find("coupled"), std::string::npos);
+  std::string yaml = "old", error;
+  EXPECT_FALSE(RosParamsYaml(result, "coupled", &yaml, &warning, &error));
+  EXPECT_EQ(warning, "");
+  EXPECT_NE(error.find("coupled"), std::string::npos) << error;
+  EXPECT_EQ(yaml, "old");
 }
 
 TEST(RosParamsYaml, RefusesBadOptionsUnusableMethodsAndAnUnsetRobot) {
@@ -309,8 +320,10 @@ TEST(RosParamsYaml, RefusesBadOptionsUnusableMethodsAndAnUnsetRobot) {
   unset.nominal.wheelbase_m = 0.0;
   EXPECT_FALSE(RosParamsYaml(
       unset, "umbmark", RosParamsOptions(), &yaml, nullptr, &error));
-  EXPECT_FALSE(RosParamsYaml(
-      result, "umbmark", RosParamsOptions(), nullptr, nullptr, nullptr));
+  EXPECT_DEATH(
+      RosParamsYaml(
+          result, "umbmark", RosParamsOptions(), nullptr, nullptr, nullptr),
+      "null yaml");
 }
 
 }  // namespace

@@ -75,6 +75,10 @@ def test_refinement_options_reach_the_solver():
         odocal.calibrate(dataset, ["refined"], e_b_max=1.0, start="given")
     assert "bound E_b = 1" in str(caught.value)
     assert not caught.value.result["refined"].usable
+    # Its parameter file is refused as the CLI refuses it, not "" (exit 4).
+    with pytest.raises(odocal.EstimationError) as ros:
+        caught.value.result.ros_params("refined")
+    assert "refined is not usable" in str(ros.value)
 
 
 def test_estimate_sensor_mount_reaches_the_solver():

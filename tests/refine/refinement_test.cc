@@ -725,8 +725,7 @@ TEST(RefineCalibration, ErrorMayBeNull) {
   RefinementResult result;
   EXPECT_FALSE(
       RefineCalibration(dataset, options, ErrorParams(), &result, nullptr));
-  EXPECT_FALSE(RefineCalibration(
-      dataset, RefinementOptions(), ErrorParams(), nullptr, nullptr));
+  // A null result is a programmer error: ErrorContractDeathTest.
 }
 
 TEST(RefineCalibrationFit, AFitWithinTheStatedNoisePassesTheChiSquareTest) {

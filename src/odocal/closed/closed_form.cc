@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "glog/logging.h"
 #include "odocal/closed/run_arcs.h"
@@ -87,35 +89,30 @@ AlphaBeta ComputeAlphaBeta(ClosedFormMethod method,
 
 // The curvature radius of a straight side from beta, and E_d from it
 // (CONVENTIONS §5): R = (L/2) / sin(beta/2), E_d = (R + b/2) / (R - b/2).
-bool DiameterRatioFromBeta(const std::string& name,
-                           double beta_rad,
-                           double side_m,
-                           double b_n,
-                           ClosedFormEstimate* out,
-                           std::string* error) {
+// Returns "" or why no positive E_d explains beta.
+std::string DiameterRatioFromBeta(double beta_rad,
+                                  double side_m,
+                                  double b_n,
+                                  ClosedFormEstimate* out) {
   if (beta_rad == 0.0) {
     // A straight side is straight: no curvature, equal wheels.
     out->radius_m = std::numeric_limits<double>::infinity();
     out->e_d = 1.0;
-  } else {
-    const double sin_half_beta = std::sin(0.5 * beta_rad);
-    if (sin_half_beta == 0.0) {
-      // beta a non-zero multiple of 2 pi: a full circle per side.
-      return Fail(
-          error,
-          name + ": beta = " + Num(beta_rad) + " rad is a multiple of 2 pi");
-    }
-    out->radius_m = (0.5 * side_m) / sin_half_beta;
-    if (std::abs(out->radius_m) <= 0.5 * b_n) {
-      return Fail(
-          error,
-          name + ": curvature radius |R| = " + Num(std::abs(out->radius_m)) +
-              " m <= b/2 = " + Num(0.5 * b_n) + " m (beta = " + Num(beta_rad) +
-              " rad): no positive E_d explains it");
-    }
-    out->e_d = (out->radius_m + 0.5 * b_n) / (out->radius_m - 0.5 * b_n);
+    return "";
   }
-  return true;
+  const double sin_half_beta = std::sin(0.5 * beta_rad);
+  if (sin_half_beta == 0.0) {
+    // beta a non-zero multiple of 2 pi: a full circle per side.
+    return "beta = " + Num(beta_rad) + " rad is a multiple of 2 pi";
+  }
+  out->radius_m = (0.5 * side_m) / sin_half_beta;
+  if (std::abs(out->radius_m) <= 0.5 * b_n) {
+    return "curvature radius |R| = " + Num(std::abs(out->radius_m)) +
+           " m <= b/2 = " + Num(0.5 * b_n) + " m (beta = " + Num(beta_rad) +
+           " rad): no positive E_d explains it";
+  }
+  out->e_d = (out->radius_m + 0.5 * b_n) / (out->radius_m - 0.5 * b_n);
+  return "";
 }
 
 // A UMBmark square run (CW or CCW), not a general trajectory.
@@ -160,7 +157,7 @@ bool ComputeReturnErrors(const Dataset& dataset,
                          const RobotParams& odometry_robot,
                          ReturnErrors* errors,
                          std::string* error) {
-  if (errors == nullptr) return Fail(error, "ComputeReturnErrors: null output");
+  CHECK(errors != nullptr) << "ComputeReturnErrors: null output";
   CHECK(arcs == nullptr || arcs->of_run.size() == dataset.runs.size())
       << "ComputeReturnErrors: arcs of another dataset";
   std::string robot_error;
@@ -265,7 +262,7 @@ bool EstimateClosedForm(ClosedFormMethod method,
                         ClosedFormEstimate* estimate,
                         std::string* error) {
   const std::string name = ClosedFormMethodName(method);
-  if (estimate == nullptr) return Fail(error, name + ": null output");
+  CHECK(estimate != nullptr) << "EstimateClosedForm: null output";
   if (errors.num_cw == 0) return Fail(error, name + ": no CW runs");
   if (errors.num_ccw == 0) return Fail(error, name + ": no CCW runs");
   if (!(side_m > 0.0) || !std::isfinite(side_m)) {
@@ -280,28 +277,36 @@ bool EstimateClosedForm(ClosedFormMethod method,
   if (!std::isfinite(ab.alpha_rad) || !std::isfinite(ab.beta_rad)) {
     return Fail(error, name + ": return errors are not finite");
   }
-  if (std::abs(ab.alpha_rad) >= 0.5 * M_PI) {
-    return Fail(error,
-                name + ": |alpha| = " + Num(std::abs(ab.alpha_rad)) +
-                    " rad >= pi/2: the return errors are too large for the "
-                    "closed form (E_b would be undefined)");
-  }
   ClosedFormEstimate out;
   out.alpha_rad = ab.alpha_rad;
   out.beta_rad = ab.beta_rad;
-  out.e_b = (0.5 * M_PI) / (0.5 * M_PI - ab.alpha_rad);
-  if (!DiameterRatioFromBeta(name, ab.beta_rad, side_m, b_n, &out, error)) {
-    return false;
+  if (std::abs(ab.alpha_rad) >= 0.5 * M_PI) {
+    out.reason = "|alpha| = " + Num(std::abs(ab.alpha_rad)) +
+                 " rad >= pi/2: the return errors are too large for the "
+                 "closed form (E_b would be undefined)";
+  } else {
+    out.e_b = (0.5 * M_PI) / (0.5 * M_PI - ab.alpha_rad);
+    out.reason = DiameterRatioFromBeta(ab.beta_rad, side_m, b_n, &out);
   }
-  if (!std::isfinite(out.e_b) || !std::isfinite(out.e_d) || out.e_b <= 0.0 ||
-      out.e_d <= 0.0) {
-    return Fail(error, name + ": E_b or E_d is not a positive finite number");
+  if (out.reason.empty() &&
+      (!std::isfinite(out.e_b) || !std::isfinite(out.e_d) || out.e_b <= 0.0 ||
+       out.e_d <= 0.0)) {
+    out.reason = "E_b or E_d is not a positive finite number";
+  }
+  if (!out.reason.empty()) {
+    out.usable = false;
+    out.e_b = 1.0;
+    out.e_d = 1.0;
+    out.radius_m = 0.0;
+    out.corrected = nominal;
+    *estimate = std::move(out);
+    return true;
   }
   ErrorParams corrected_errors;
   corrected_errors.e_b = out.e_b;
   corrected_errors.e_d = out.e_d;
   out.corrected = ApplyErrors(nominal, corrected_errors, DiameterModel::kAvg);
-  *estimate = out;
+  *estimate = std::move(out);
   return true;
 }
 

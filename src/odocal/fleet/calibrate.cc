@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "glog/logging.h"
 #include "odocal/calibration.h"
 #include "odocal/closed/run_arcs.h"
 #include "odocal/methods/plausibility.h"
@@ -77,36 +78,54 @@ std::string ImplausibleReason(const std::vector<std::string>& fatal) {
   return reason;
 }
 
-// The option, else "refined" when estimated, else "umbmark" when estimated.
+// The option, else the default among the methods estimated.
 std::string ChooseRosMethod(const CalibrationResult& result,
                             const std::string& requested) {
   if (!requested.empty()) return requested;
-  for (const char* method : {"refined", "umbmark"}) {
-    if (result.Find(method) != nullptr) return method;
+  std::vector<std::string> estimated;
+  for (const MethodEstimate& estimate : result.estimates) {
+    estimated.push_back(estimate.method);
   }
-  return "";
+  return estimated.empty() ? "" : DefaultRosMethod(estimated);
 }
 
 }  // namespace
 
-bool CalibrationOptions::IsValid(std::string* error) const {
+std::string DefaultRosMethod(const std::vector<std::string>& methods) {
+  for (const char* method : {"refined", "umbmark"}) {
+    if (methods.empty() ||
+        std::find(methods.begin(), methods.end(), method) != methods.end()) {
+      return method;
+    }
+  }
+  return "";
+}
+
+bool CalibrationOptions::IsValid(std::string* error, std::string* field) const {
+  if (field != nullptr) field->clear();
+  const auto fail = [error, field](const char* name, const std::string& what) {
+    if (field != nullptr) *field = name;
+    return Fail(error, what);
+  };
   for (const std::string& method : methods) {
     if (!IsKnownMethod(method)) {
-      return Fail(error, "unknown method \"" + method + "\"");
+      return fail("methods", "unknown method \"" + method + "\"");
     }
   }
   if (!ros_method.empty()) {
     if (!IsKnownMethod(ros_method)) {
-      return Fail(error, "unknown ros method \"" + ros_method + "\"");
+      return fail("ros_method", "unknown ros method \"" + ros_method + "\"");
     }
     if (!methods.empty() &&
         std::find(methods.begin(), methods.end(), ros_method) ==
             methods.end()) {
-      return Fail(error,
+      return fail("ros_method",
                   "ros method \"" + ros_method + "\" is not among the methods");
     }
   }
-  return true;
+  // Refused here rather than by the refinement, where an invalid option
+  // would read as "cannot estimate" (usable = false) on valid data.
+  return refinement.IsValid(error, field);
 }
 
 const MethodEstimate* CalibrationResult::Find(const std::string& method) const {
@@ -135,7 +154,7 @@ bool Calibrate(const Dataset& dataset,
                const CalibrationOptions& options,
                CalibrationResult* result,
                std::string* error) {
-  if (result == nullptr) return Fail(error, "Calibrate: null result");
+  CHECK(result != nullptr) << "Calibrate: null result";
   if (!options.IsValid(error)) return false;
   std::string robot_error;
   if (!dataset.robot.IsValid(&robot_error)) {

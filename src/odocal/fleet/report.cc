@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "glog/logging.h"
 #include "odocal/fleet/report_legend.h"
 #include "odocal/fleet/report_panels.h"
 #include "odocal/fleet/report_runs.h"
@@ -85,7 +86,7 @@ bool RenderCalibrationReportSvg(const Dataset& dataset,
                                 const ReportOptions& options,
                                 std::string* svg,
                                 std::string* error) {
-  if (svg == nullptr) return Fail(error, "report: null svg");
+  CHECK(svg != nullptr) << "RenderCalibrationReportSvg: null svg";
   const std::string method = ReportMethod(result, options);
   if (!options.method.empty() && method.empty()) {
     return Fail(error,

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "glog/logging.h"
 #include "odocal/calibration.h"
 #include "odocal/fleet/text_format.h"
 #include "odocal/util/fail.h"
@@ -222,7 +223,7 @@ bool RosParamsYaml(const CalibrationResult& result,
                    std::string* warning,
                    std::string* error) {
   if (warning != nullptr) warning->clear();
-  if (yaml == nullptr) return Fail(error, "RosParamsYaml: null yaml");
+  CHECK(yaml != nullptr) << "RosParamsYaml: null yaml";
   if (!options.IsValid(error)) return false;
   const MethodEstimate* estimate = result.Find(method);
   if (estimate == nullptr) {
@@ -280,16 +281,13 @@ bool RosParamsYaml(const CalibrationResult& result,
   return true;
 }
 
-std::string RosParamsYaml(const CalibrationResult& result,
-                          const std::string& method,
-                          std::string* warning) {
-  std::string yaml, error;
-  if (!RosParamsYaml(
-          result, method, RosParamsOptions(), &yaml, warning, &error)) {
-    if (warning != nullptr) *warning = error;
-    return "";
-  }
-  return yaml;
+bool RosParamsYaml(const CalibrationResult& result,
+                   const std::string& method,
+                   std::string* yaml,
+                   std::string* warning,
+                   std::string* error) {
+  return RosParamsYaml(
+      result, method, RosParamsOptions(), yaml, warning, error);
 }
 
 }  // namespace odocal

@@ -35,11 +35,16 @@ MethodEstimate EstimateClosedFormMethod(ClosedFormMethod method,
                           inputs.dataset->robot,
                           &closed_form,
                           &error)) {
+    // Return errors from ComputeReturnErrors are finite with both
+    // directions, and Calibrate checked side_m and the robot: still, what
+    // is refused is not estimated.
     estimate.usable = false;
-    // The closed form's message starts with the method's name already.
-    const std::string prefix = estimate.method + ": ";
-    estimate.reason =
-        error.rfind(prefix, 0) == 0 ? error.substr(prefix.size()) : error;
+    estimate.reason = error;
+    return estimate;
+  }
+  if (!closed_form.usable) {
+    estimate.usable = false;
+    estimate.reason = closed_form.reason;
     return estimate;
   }
   estimate.e_b = closed_form.e_b;
@@ -63,6 +68,9 @@ bool StartFromReturnErrors(const Dataset& dataset,
                           &estimate,
                           error)) {
     return false;
+  }
+  if (!estimate.usable) {
+    return Fail(error, "umbmark_xy: " + estimate.reason);
   }
   start->e_b = estimate.e_b;
   start->e_d = estimate.e_d;

@@ -26,7 +26,7 @@ bool ValidateInput(const Dataset& dataset,
                    const ErrorParams& start,
                    RefinementResult* result,
                    std::string* error) {
-  if (result == nullptr) return Fail(error, "refinement: no result to fill");
+  CHECK(result != nullptr) << "RefineCalibration: null result";
   std::string message;
   if (!options.IsValid(&message)) {
     return Fail(error, "refinement options: " + message);
@@ -100,15 +100,19 @@ const std::vector<std::string>& RefinementOptionNames() {
   return names;
 }
 
-bool RefinementOptions::IsValid(std::string* error) const {
-  const auto fail = [error](const std::string& message) {
-    if (error != nullptr) *error = message;
+bool RefinementOptions::IsValid(std::string* error, std::string* field) const {
+  if (field != nullptr) field->clear();
+  // "<name>: <what>", and the name alone in 'field'.
+  const auto fail = [error, field](const std::string& name,
+                                   const std::string& what) {
+    if (error != nullptr) *error = name + ": " + what;
+    if (field != nullptr) *field = name;
     return false;
   };
   if (std::isnan(loss_scale_m) || std::isinf(loss_scale_m)) {
-    return fail("loss_scale_m: must be a finite number (<= 0: automatic)");
+    return fail("loss_scale_m", "must be a finite number (<= 0: automatic)");
   }
-  if (max_iterations < 1) return fail("max_iterations: must be >= 1");
+  if (max_iterations < 1) return fail("max_iterations", "must be >= 1");
   const struct {
     const char* name;
     double lo, hi;
@@ -116,43 +120,51 @@ bool RefinementOptions::IsValid(std::string* error) const {
                 {"e_d", box.e_d_min, box.e_d_max},
                 {"e_s", box.e_s_min, box.e_s_max}};
   for (const auto& range : ranges) {
+    const std::string name = range.name;
+    if (!std::isfinite(range.hi)) {
+      return fail(name + "_max", "must be finite (box." + name + "_max)");
+    }
     if (!(range.lo > 0.0) || !std::isfinite(range.lo) ||
-        !std::isfinite(range.hi) || !(range.hi > range.lo)) {
-      return fail(std::string(range.name) +
-                  "_min: must be finite, > 0 and "
-                  "below " +
-                  range.name + "_max (box." + range.name + "_min, box." +
-                  range.name + "_max)");
+        !(range.hi > range.lo)) {
+      return fail(name + "_min",
+                  "must be finite, > 0 and below " + name + "_max (box." +
+                      name + "_min, box." + name + "_max)");
     }
   }
-  if (!(segmentation.max_distance_m > 0.0) ||
-      !(segmentation.max_turn_rad > 0.0) ||
-      std::isnan(segmentation.max_distance_m) ||
-      std::isnan(segmentation.max_turn_rad)) {
-    return fail(
-        "segment_distance_m, segment_turn_rad: must be > 0 "
-        "(segmentation.max_distance_m, segmentation.max_turn_rad)");
+  const struct {
+    const char* name;
+    double value;
+  } segment_limits[] = {{"segment_distance_m", segmentation.max_distance_m},
+                        {"segment_turn_rad", segmentation.max_turn_rad}};
+  for (const auto& limit : segment_limits) {
+    if (!(limit.value > 0.0)) {  // Refuses NaN too; +inf is no limit.
+      return fail(limit.name, "must be > 0 (+inf: no limit)");
+    }
   }
-  if (segmentation.min_segments < 1 || segmentation.rest_free_windows < 1) {
-    return fail(
-        "segmentation: min_segments and rest_free_windows must be >= 1");
+  if (segmentation.min_segments < 1) {
+    return fail("segmentation.min_segments", "must be >= 1");
   }
-  if (!(max_scale_correlation > 0.0 && max_scale_correlation <= 1.0) ||
-      !(weak_correlation > 0.0 && weak_correlation <= 1.0)) {
-    return fail("max_scale_correlation, weak_correlation: must be in (0, 1]");
+  if (segmentation.rest_free_windows < 1) {
+    return fail("segmentation.rest_free_windows", "must be >= 1");
+  }
+  if (!(max_scale_correlation > 0.0 && max_scale_correlation <= 1.0)) {
+    return fail("max_scale_correlation", "must be in (0, 1]");
+  }
+  if (!(weak_correlation > 0.0 && weak_correlation <= 1.0)) {
+    return fail("weak_correlation", "must be in (0, 1]");
   }
   if (!(max_clock_offset_s >= 0.0) || !std::isfinite(max_clock_offset_s) ||
       max_clock_offset_s > kMaxClockOffsetLimit_s) {
-    return fail("max_clock_offset_s: must be in [0, 60] s");
+    return fail("max_clock_offset_s", "must be in [0, 60] s");
   }
   if (!(mount_box.max_lever_arm_m > 0.0) ||
-      !std::isfinite(mount_box.max_lever_arm_m) ||
-      !(mount_box.max_yaw_rad > 0.0) || !(mount_box.max_yaw_rad <= M_PI)) {
-    return fail(
-        "mount_box: max_lever_arm_m must be finite and > 0, max_yaw_rad in "
-        "(0, pi]");
+      !std::isfinite(mount_box.max_lever_arm_m)) {
+    return fail("mount_box.max_lever_arm_m", "must be finite and > 0");
   }
-  if (verbosity < 0) return fail("verbosity: must be >= 0");
+  if (!(mount_box.max_yaw_rad > 0.0) || !(mount_box.max_yaw_rad <= M_PI)) {
+    return fail("mount_box.max_yaw_rad", "must be in (0, pi]");
+  }
+  if (verbosity < 0) return fail("verbosity", "must be >= 0");
   return true;
 }
 
