@@ -4,6 +4,7 @@
 
 #include "apps/command_flags.h"
 #include "odocal/files.h"
+#include "odocal/input.h"
 #include "odocal/refinement.h"
 
 DEFINE_string(config,
@@ -29,32 +30,11 @@ bool InputLoader::Load(const std::string& path,
                        Dataset* dataset,
                        ImportReport* report,
                        std::string* error) const {
-  if (has_config_ && path == config_.path) {
-    if (config_.bags.empty()) {
-      *error = config_.path +
-               ": bags: missing: give a BAG argument or list the recordings "
-               "in the config (bags: [PATH, ...], docs/ros.md)";
-      return false;
-    }
-    return ImportBags(config_.bags, config_, dataset, report, error);
-  }
-  if (!IsBagPath(path)) {
-    if (has_config_) {
-      *error = path +
-               ": not a ROS bag (.mcap, rosbag2 directory or .db3, "
-               "ROS 1 .bag), and --config applies to bags only";
-      return false;
-    }
-    return LoadDataset(path, load_, dataset, error);
-  }
-  if (!has_config_) {
-    *error = path +
-             ": a ROS bag; give --config=FILE to say which topics are the "
-             "wheels and the ground truth (docs/ros.md; 'odocal bag-info " +
-             path + "' lists them)";
-    return false;
-  }
-  return ImportBag(path, config_, dataset, report, error);
+  // The library's one detector and loader (odocal/input.h).
+  InputOptions options;
+  options.load = load_;
+  options.config = has_config_ ? &config_ : nullptr;
+  return LoadInput(path, options, dataset, report, error);
 }
 
 void InputLoader::ApplySkidSteer(CalibrationOptions* options) const {

@@ -1,8 +1,7 @@
-// ROS bags as inputs of calibrate, batch and validate (docs/ros.md): a bag
-// is read with the import config of --config (odocal/ros_import.h), its
-// segmentation printed on stderr before any estimate; any other input is a
-// dataset (LoadDataset). --config is defined here, once, for every command
-// that reads bags.
+// The inputs of calibrate, batch and validate: --config (defined here,
+// once, for every command that reads bags) read once, and each input
+// loaded by the library's LoadInput (odocal/input.h), which detects a
+// dataset, an OptiOdom recording or a ROS bag (docs/ros.md).
 #ifndef ODOCAL_APPS_BAG_INPUT_H_
 #define ODOCAL_APPS_BAG_INPUT_H_
 

@@ -41,6 +41,7 @@
 #include "odocal/closed_form.h"   // UMBmark and coupled closed forms.
 #include "odocal/dataset.h"       // Dataset, LoadDataset, WriteDataset.
 #include "odocal/files.h"         // Atomic file writing, FormatDouble.
+#include "odocal/input.h"         // LoadInput: a dataset or a bag, detected.
 #include "odocal/methods.h"       // The methods and Estimate().
 #include "odocal/odometry.h"      // Dead reckoning from encoder counts.
 #include "odocal/refinement.h"    // Ceres refinement of E_b, E_d (, E_s).

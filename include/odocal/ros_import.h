@@ -168,8 +168,9 @@ struct ImportReport {
 std::string FormatImportReport(const ImportReport& report);
 
 // True when 'path' looks like a ROS recording: a file starting with the MCAP,
-// SQLite or ROS 1 bag magic bytes, or a directory with metadata.yaml (a
-// rosbag2 bag) and no dataset.yaml.
+// SQLite or ROS 1 bag ("#ROSBAG V", any version) magic bytes, or a
+// directory with metadata.yaml (a rosbag2 bag) and no dataset.yaml:
+// IsBagFormat(DetectInputFormat(path)) (input.h).
 bool IsBagPath(const std::string& path);
 
 // Reads the bag at 'path' with 'config' into 'dataset' (an odocal/1 dataset

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "odocal/batch.h"
+#include "odocal/input.h"
 #include "pybind11/stl.h"
 #include "python/src/binding.h"
 
@@ -108,6 +109,14 @@ BatchStream* StartBatch(const py::iterable& paths,
   options.calibration.ros_method = ros_method;
   options.jobs = jobs;
   options.window = window;
+  // The library's one input loader, as load_dataset() and `odocal batch`:
+  // a bag is named as a bag.
+  options.loader =
+      [](const std::string& path, Dataset* dataset, std::string* error) {
+        InputOptions input;
+        input.config_hint = "read it with odocal.import_bag(path, config)";
+        return LoadInput(path, input, dataset, nullptr, error);
+      };
   std::string error;
   if (!options.IsValid(&error)) RaiseUsage(error);
   std::vector<std::string> inputs;

@@ -12,6 +12,7 @@
 
 #include "odocal/calibration.h"
 #include "odocal/dataset.h"
+#include "odocal/input.h"
 #include "odocal/methods.h"
 #include "odocal/refinement.h"
 #include "odocal/refinement_options.h"
@@ -116,7 +117,10 @@ Dataset LoadDatasetOrRaise(const py::object& path) {
   bool ok = false;
   {
     py::gil_scoped_release release;
-    ok = LoadDataset(dir, &dataset, &error);
+    // The library's detector: a bag gets the reason, not "no dataset".
+    InputOptions options;
+    options.config_hint = "read it with odocal.import_bag(path, config)";
+    ok = LoadInput(dir, options, &dataset, nullptr, &error);
   }
   if (!ok) RaiseInput(error);
   return dataset;

@@ -197,6 +197,28 @@ TEST(CalibrateCli, BadInputExitsThreeWithoutOutput) {
   EXPECT_FALSE(FileExists(out + "/r.json"));
 }
 
+TEST(CalibrateCli, AnOldRosBagGetsTheReasonBagInfoGives) {
+  // A ROS 1 bag of format 1.2 (first line "#ROSBAG V1.2"), named without an
+  // extension: calibrate reads its contents and says what bag-info says,
+  // not "not a dataset directory".
+  const std::string dir = MakeTempDir("cal-rosbag-v12");
+  const std::string bag = dir + "/recording";
+  std::ofstream(bag, std::ios::binary) << "#ROSBAG V1.2\n\x01\x02\x03";
+  const std::string reason = "a ROS 1 bag of a version other than 2.0";
+  const CliResult calibrate =
+      RunOdocal("calibrate " + ShellQuote(bag) +
+                " --json=" + ShellQuote(dir + "/r.json"));
+  EXPECT_EQ(calibrate.exit_code, 3) << calibrate.err;
+  EXPECT_NE(calibrate.err.find(bag + ": " + reason), std::string::npos)
+      << calibrate.err;
+  EXPECT_EQ(calibrate.err.find("not a dataset"), std::string::npos)
+      << calibrate.err;
+  EXPECT_FALSE(FileExists(dir + "/r.json"));
+  const CliResult info = RunOdocal("bag-info " + ShellQuote(bag));
+  EXPECT_EQ(info.exit_code, 3) << info.err;
+  EXPECT_NE(info.err.find(reason), std::string::npos) << info.err;
+}
+
 TEST(CalibrateCli, DegenerateEstimatesExitFourAndLeaveOldOutputAlone) {
   const std::string out = MakeTempDir("cal-degenerate-out");
   const std::string json_path = out + "/r.json";

@@ -54,6 +54,7 @@ PUBLIC = {
     'report.h': 'fleet',
     'batch.h': 'fleet',
     'ros_import.h': 'ros',
+    'input.h': 'ros',
     'odocal.h': 'umbrella',
 }
 

@@ -49,6 +49,19 @@ def test_failed_items_carry_the_message_and_the_exception_class():
     assert good.result.to_dict() == direct.to_dict()
 
 
+def test_a_bag_among_the_inputs_fails_as_load_dataset_fails(tmp_path):
+    # One input loader for load_dataset() and calibrate_many() (input.h): a
+    # ROS 1 bag of format 1.2 is named as such by both, by its contents.
+    old = tmp_path / "recording"
+    old.write_bytes(b"#ROSBAG V1.2\n\x01")
+    items = list(odocal.calibrate_many([old, bundled_datasets()[0]], jobs=1))
+    assert not items[0].ok and items[1].ok
+    assert "a ROS 1 bag of a version other than 2.0" in items[0].error
+    with pytest.raises(odocal.InputError) as caught:
+        odocal.load_dataset(old)
+    assert items[0].error == str(caught.value)
+
+
 def test_closing_early_stops_the_batch():
     paths = [DATASETS / "sim-paper-4m"] * 40
     with odocal.calibrate_many(paths, jobs=2, methods="umbmark") as batch:

@@ -67,6 +67,20 @@ def test_load_dataset_accepts_path_objects_and_optiodom_recordings():
     np.testing.assert_allclose(gt[0, 1:], 0.0, atol=1e-12)
 
 
+def test_load_dataset_of_a_bag_says_what_the_bag_is(tmp_path):
+    # The library's detector (odocal/input.h), as calibrate uses it: a bag
+    # is named as a bag, by its contents, not "not a dataset directory".
+    old = tmp_path / "old"
+    old.write_bytes(b"#ROSBAG V1.2\n\x01\x02")
+    with pytest.raises(odocal.InputError,
+                       match="a ROS 1 bag of a version other than 2.0"):
+        odocal.load_dataset(old)
+    mcap = tmp_path / "s.mcap"
+    mcap.write_bytes(b"\x89MCAP0\r\n....")
+    with pytest.raises(odocal.InputError, match="odocal.import_bag"):
+        odocal.load_dataset(mcap)
+
+
 def test_numpy_built_dataset_writes_and_loads_back_unchanged(tmp_path):
     loaded = odocal.load_dataset(DATASETS / "sim-noisy-2m")
     built = copy_dataset(loaded)

@@ -40,6 +40,39 @@ const char* BagFormatName(BagFormat format) {
   return "unknown";
 }
 
+BagMagic DetectBagMagic(const uint8_t* bytes, size_t size) {
+  if (size >= 5 && bytes[0] == 0x89 &&
+      StartsWith(bytes + 1, size - 1, "MCAP")) {
+    return BagMagic::kMcap;
+  }
+  if (StartsWith(bytes, size, "#ROSBAG V2.0\n")) return BagMagic::kRos1;
+  if (StartsWith(bytes, size, "#ROSBAG V")) return BagMagic::kRos1OtherVersion;
+  if (StartsWith(bytes, size, "SQLite format 3")) return BagMagic::kSqlite3;
+  if (size >= 4 && bytes[0] == 0x28 && bytes[1] == 0xB5 && bytes[2] == 0x2F &&
+      bytes[3] == 0xFD) {
+    return BagMagic::kZstd;
+  }
+  return BagMagic::kNone;
+}
+
+std::string BagMagicProblem(BagMagic magic) {
+  switch (magic) {
+    case BagMagic::kRos1OtherVersion:
+      return "a ROS 1 bag of a version other than 2.0 (only bag format 2.0 "
+             "is supported)";
+    case BagMagic::kZstd:
+      return "a zstd-compressed file; open the rosbag2 directory, whose "
+             "metadata.yaml says how it is compressed";
+    case BagMagic::kNone:
+      return "not a bag (neither MCAP, rosbag2 sqlite3, nor ROS 1 bag 2.0)";
+    case BagMagic::kMcap:
+    case BagMagic::kRos1:
+    case BagMagic::kSqlite3:
+      break;
+  }
+  return "";
+}
+
 std::unique_ptr<BagReader> OpenBag(const std::filesystem::path& path,
                                    std::string* error) {
   std::error_code code;
@@ -51,32 +84,20 @@ std::unique_ptr<BagReader> OpenBag(const std::filesystem::path& path,
   uint8_t magic[16] = {};
   const size_t n = file.size() < sizeof(magic) ? file.size() : sizeof(magic);
   file.ReadAt(0, n, magic);
-  if (n >= 5 && magic[0] == 0x89 && StartsWith(magic + 1, n - 1, "MCAP")) {
-    return McapReader::Open(path, error);
+  const BagMagic kind = DetectBagMagic(magic, n);
+  switch (kind) {
+    case BagMagic::kMcap:
+      return McapReader::Open(path, error);
+    case BagMagic::kRos1:
+      return Ros1Reader::Open(path, error);
+    case BagMagic::kSqlite3:
+      return OpenDb3File(path, error);
+    case BagMagic::kRos1OtherVersion:
+    case BagMagic::kZstd:
+    case BagMagic::kNone:
+      break;
   }
-  if (StartsWith(magic, n, "#ROSBAG V2.0\n")) {
-    return Ros1Reader::Open(path, error);
-  }
-  if (StartsWith(magic, n, "#ROSBAG V")) {
-    Fail(error,
-         file.name() +
-             ": a ROS 1 bag of a version other than 2.0 (only bag "
-             "format 2.0 is supported)");
-    return nullptr;
-  }
-  if (StartsWith(magic, n, "SQLite format 3")) return OpenDb3File(path, error);
-  if (n >= 4 && magic[0] == 0x28 && magic[1] == 0xB5 && magic[2] == 0x2F &&
-      magic[3] == 0xFD) {
-    Fail(error,
-         file.name() +
-             ": a zstd-compressed file; open the rosbag2 directory, "
-             "whose metadata.yaml says how it is compressed");
-    return nullptr;
-  }
-  Fail(error,
-       file.name() +
-           ": not a bag (neither MCAP, rosbag2 sqlite3, nor ROS 1 bag "
-           "2.0)");
+  Fail(error, file.name() + ": " + BagMagicProblem(kind));
   return nullptr;
 }
 

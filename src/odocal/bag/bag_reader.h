@@ -81,6 +81,16 @@ class BagReader {
                             std::string* error) = 0;
 };
 
+// What the first bytes of a file say it is, as a recording: the one reading
+// of the magic bytes, for OpenBag and for the input detector
+// (odocal/input.h). kRos1OtherVersion: "#ROSBAG V" but not 2.0; kZstd: a
+// zstd frame (a compressed file of a rosbag2 directory).
+enum class BagMagic { kNone, kMcap, kRos1, kRos1OtherVersion, kSqlite3, kZstd };
+BagMagic DetectBagMagic(const uint8_t* bytes, size_t size);
+// The one line OpenBag gives for kRos1OtherVersion, kZstd and kNone, after
+// "<file>: ".
+std::string BagMagicProblem(BagMagic magic);
+
 // Opens a .mcap file, a rosbag2 directory (metadata.yaml + .db3 files, or
 // .mcap files), a single .db3 file, or a ROS 1 .bag (format from the magic
 // bytes / directory). nullptr + error when not a bag or corrupt header.

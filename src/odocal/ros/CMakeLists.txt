@@ -2,6 +2,7 @@ target_sources(odocal PRIVATE
   bag_import.cc
   bag_info.cc
   config.cc
+  input.cc
   messages.cc
   report.cc
   runs.cc

@@ -1,18 +1,16 @@
 // What the ros part prints and decides without reading a bag: the names of
 // the sources, the segmentation table, the bag-info text, the roles a
 // message type can play, whether a path is a bag, and the config's checks.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <filesystem>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include "odocal/files.h"
+#include "odocal/input.h"
 #include "odocal/ros_import.h"
 #include "odocal/util/fail.h"
 #include "odocal/util/time_span.h"
@@ -214,28 +212,7 @@ std::string FormatBagInfo(const BagInfo& info) {
 }
 
 bool IsBagPath(const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::path p(path);
-  if (std::filesystem::is_directory(p, ec)) {
-    return std::filesystem::exists(p / "metadata.yaml", ec) &&
-           !std::filesystem::exists(p / "dataset.yaml", ec);
-  }
-  // util's open: a FIFO or a device is no bag, and is not read.
-  InputFile file;
-  if (!OpenInputFile(path,
-                     std::numeric_limits<uint64_t>::max(),
-                     /*directory_allowed=*/false,
-                     &file,
-                     nullptr)) {
-    return false;
-  }
-  char magic[16] = {};
-  const ssize_t got = ::pread(file.fd, magic, sizeof(magic), 0);
-  ::close(file.fd);
-  const std::string head(magic, got > 0 ? size_t(got) : 0);
-  return head.rfind("\x89MCAP0\r\n", 0) == 0 ||
-         head.rfind(std::string("SQLite format 3\0", 16), 0) == 0 ||
-         head.rfind("#ROSBAG V2.0\n", 0) == 0;
+  return IsBagFormat(DetectInputFormat(path, nullptr));
 }
 
 }  // namespace odocal
