@@ -122,6 +122,18 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(architecture.include_directions
                        architecture.include_directions_self_test
                        PROPERTIES LABELS "architecture" TIMEOUT 60)
+  # The paths and identifiers the docs name exist, and docs/architecture.md's
+  # table is the tree (tests/docs/check_references.py); a self-test that
+  # planted faults are caught.
+  add_test(NAME docs.references
+           COMMAND ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs.references_self_test
+           COMMAND ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py --self-test)
+  set_tests_properties(docs.references docs.references_self_test
+                       PROPERTIES LABELS "docs" TIMEOUT 60)
   add_test(NAME independent_cross_check
            COMMAND ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/tests/independent/check_conventions.py
