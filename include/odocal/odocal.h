@@ -8,7 +8,7 @@
 //   odocal::CalibrationResult result;
 //   odocal::Calibrate(dataset, options, &result, &error);
 //   std::string json = odocal::ResultToJson(result);  // CONTRACT result JSON
-//   std::string ros = odocal::RosParamsYaml(result, result.ros_method, &warn);
+//   odocal::RosParamsYaml(result, result.ros_method, &ros, &warn, &error);
 //   odocal::RenderCalibrationReportSvg(dataset, result, &svg, &error);
 //
 // The error contract, the same for every public function of odocal:
@@ -41,6 +41,7 @@
 #include "odocal/closed_form.h"   // UMBmark and coupled closed forms.
 #include "odocal/dataset.h"       // Dataset, LoadDataset, WriteDataset.
 #include "odocal/files.h"         // Atomic file writing, FormatDouble.
+#include "odocal/input.h"         // LoadInput: a dataset or a bag, detected.
 #include "odocal/methods.h"       // The methods and Estimate().
 #include "odocal/odometry.h"      // Dead reckoning from encoder counts.
 #include "odocal/refinement.h"    // Ceres refinement of E_b, E_d (, E_s).
