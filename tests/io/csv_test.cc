@@ -2,6 +2,7 @@
 #include "odocal/io/csv.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -253,6 +254,113 @@ TEST(FindCsvColumns, MatchesByNameInAnyOrderAndListsUnknownColumns) {
   EXPECT_FALSE(
       internal::FindCsvColumns(table, {"a", "b"}, &columns, &unknown, &error));
   EXPECT_EQ(error, "f.csv:1: header: column 3 \"a\" repeats column 1");
+}
+
+// ParseDouble reads "[-]digits[.digits]" of at most 19 digits, exact in a
+// double, itself (m / 10^k, one rounding); std::from_chars is the reference
+// for every text: random decimals of 1 to 21 digits with the point
+// anywhere, signs, leading zeros, the 2^53 and 10^22 limits, the forms that
+// go to from_chars ("1.", ".5", exponents, '+') and non-numbers.
+TEST(ParseDouble, AgreesWithFromCharsOnShortAndLongDecimals) {
+  std::mt19937_64 random(2929);
+  std::vector<std::string> texts = {"0",
+                                    "-0",
+                                    "0.0",
+                                    "-0.0",
+                                    "00.10",
+                                    "1.",
+                                    ".5",
+                                    "-.5",
+                                    "1e3",
+                                    "+2",
+                                    "+-2",
+                                    "1.5.",
+                                    "1..5",
+                                    "-",
+                                    ".",
+                                    "",
+                                    "0.1x",
+                                    "1,5",
+                                    " 1",
+                                    "1 ",
+                                    "nan",
+                                    "inf",
+                                    "9007199254740992",
+                                    "9007199254740993",
+                                    "-9007199254740993",
+                                    "0.9007199254740993",
+                                    "1.0000000000000000000000",
+                                    "0.0000000000000000000001",
+                                    "0.00000000000000000000001",
+                                    "19.900000000000002",
+                                    "0.30000000000000004",
+                                    "1234567890123456789",
+                                    "12345678901234567890"};
+  for (int length = 1; length <= 21; ++length) {
+    for (int k = 0; k < 30; ++k) {
+      std::string digits;
+      for (int i = 0; i < length; ++i) digits += char('0' + random() % 10);
+      const size_t point = random() % (digits.size() + 1);
+      std::string decimal = digits;
+      if (point > 0 && point < digits.size()) decimal.insert(point, ".");
+      texts.push_back(decimal);
+      texts.push_back("-" + decimal);
+    }
+  }
+  for (const std::string& text : texts) {
+    double expected = 0.0;
+    const char* begin =
+        text.data() +
+        (text.rfind("+", 0) == 0 && text.rfind("+-", 0) != 0 ? 1 : 0);
+    const auto reference =
+        std::from_chars(begin, text.data() + text.size(), expected);
+    const bool expected_ok = reference.ec == std::errc() &&
+                             reference.ptr == text.data() + text.size();
+    double got = 0.0;
+    EXPECT_EQ(internal::ParseDouble(text, &got), expected_ok) << text;
+    if (expected_ok) {
+      // The same double, sign of zero included.
+      EXPECT_EQ(std::signbit(got), std::signbit(expected)) << text;
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(got)) << text;
+      } else {
+        EXPECT_EQ(got, expected) << text;
+      }
+    }
+  }
+}
+
+// The field parsers of the encoder rows stop at the field's ',' and read it
+// as ParseDouble / ParseInt64 read the field alone; null for no number.
+TEST(ParseDoubleField, ReadsUpToTheCommaAsTheWholeFieldWouldBeRead) {
+  const std::string row = "0.1,-42,1e-3,+7, 8,9 ,x,";
+  const char* const end = row.data() + row.size();
+  double t = 0.0;
+  int64_t count = 0;
+  const char* p = internal::ParseDoubleField(row.data(), end, &t);
+  ASSERT_EQ(p, row.data() + 3);
+  EXPECT_EQ(t, 0.1);
+  p = internal::ParseInt64Field(p + 1, end, &count);
+  ASSERT_EQ(p, row.data() + 7);
+  EXPECT_EQ(count, -42);
+  p = internal::ParseDoubleField(p + 1, end, &t);  // Through from_chars.
+  ASSERT_EQ(p, row.data() + 12);
+  EXPECT_EQ(t, 1e-3);
+  p = internal::ParseInt64Field(p + 1, end, &count);  // '+': from_chars.
+  ASSERT_EQ(p, row.data() + 15);
+  EXPECT_EQ(count, 7);
+  // Blanks around a field, text, an empty field: no number.
+  EXPECT_EQ(internal::ParseInt64Field(p + 1, end, &count), nullptr);
+  EXPECT_EQ(internal::ParseInt64Field(row.data() + 19, end, &count), nullptr);
+  EXPECT_EQ(internal::ParseDoubleField(row.data() + 22, end, &t), nullptr);
+  EXPECT_EQ(internal::ParseDoubleField(row.data() + 21, end, &t), nullptr);
+  EXPECT_EQ(internal::ParseDoubleField(end, end, &t), nullptr);
+  // The last field ends at 'end'.
+  const std::string last = "123";
+  EXPECT_EQ(
+      internal::ParseInt64Field(last.data(), last.data() + last.size(), &count),
+      last.data() + last.size());
+  EXPECT_EQ(count, 123);
 }
 
 }  // namespace

@@ -190,6 +190,32 @@ TEST(LoadDataset, FollowsASymbolicLinkThatStaysInsideTheDirectory) {
   EXPECT_TRUE(LoadDataset(dir, &dataset, &error)) << error;
 }
 
+// A plain run-file name is resolved with one lstat (util/paths.h,
+// CanonicalInDir): a name that is a symbolic link out of the directory is
+// still refused as one, and a dataset reached through a linked directory
+// still reads its plain names as inside.
+TEST(LoadDataset, RefusesAPlainNameThatLinksOutAndReadsThroughALinkedDir) {
+  const std::string root = MakeTempDir("plain-link");
+  WriteTwoRunDataset(root + "/data", "cw.csv", "ccw.csv");
+  const std::string log = "t_s,left_ticks,right_ticks\n0,0,0\n1,5,6\n";
+  testing::WriteText(root + "/shared.csv", log);
+  testing::WriteText(root + "/data/ccw.csv", log);
+  std::filesystem::create_symlink("../shared.csv", root + "/data/cw.csv");
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(LoadDataset(root + "/data", &dataset, &error));
+  EXPECT_NE(error.find("runs[0].encoders: \"cw.csv\" leads outside the "
+                       "dataset directory (a symbolic link)"),
+            std::string::npos)
+      << error;
+
+  std::filesystem::remove(root + "/data/cw.csv");
+  testing::WriteText(root + "/data/cw.csv", log);
+  std::filesystem::create_directory_symlink("data", root + "/linked");
+  ASSERT_TRUE(LoadDataset(root + "/linked", &dataset, &error)) << error;
+  EXPECT_EQ(dataset.runs[0].encoders[1].right_ticks, 6);
+}
+
 // Refused from its size (a sparse 2 GiB file: no disk space, and no 2 GiB
 // read).
 TEST(LoadDataset, RefusesAHugeManifestBeforeReadingIt) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -190,6 +191,54 @@ TEST(ReadEncoderLog, RefusesAFileAboveTheSizeLimitFromItsSize) {
   EXPECT_FALSE(internal::ReadEncoderLog(path, {}, &log, nullptr, &error));
   EXPECT_EQ(error,
             path + ": file too large (268435457 bytes; the limit is 256 MiB)");
+}
+
+// Rows of three numbers are parsed as they are split (EncoderLogReader's
+// fast path), any other row field by field: both give the values written
+// here by hand, in any column order, through CR LF ends, blanks, '+' and
+// exponents, and the same errors at the same lines.
+TEST(ReadEncoderLog, ReadsPlainAndUnusualRowsAlike) {
+  const std::string dir = MakeTempDir("row-forms");
+  WriteText(dir + "/a.csv",
+            "right_ticks,t_s,left_ticks\r\n"
+            "-3,0,4\r\n"
+            "5, 0.1 ,6\r\n"
+            "+7,2e-1,8\r\n"
+            "9,0.30000000000000004,-10\r\n"
+            "11,\t0.4,12\r\n");
+  std::vector<EncoderSample> log;
+  std::string error;
+  ASSERT_TRUE(
+      internal::ReadEncoderLog(dir + "/a.csv", {}, &log, nullptr, &error))
+      << error;
+  const std::vector<double> times_s = {0.0, 0.1, 0.2, 0.30000000000000004, 0.4};
+  const std::vector<int64_t> left = {4, 6, 8, -10, 12};
+  const std::vector<int64_t> right = {-3, 5, 7, 9, 11};
+  ASSERT_EQ(log.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(log[k].t_s, times_s[k]) << k;
+    EXPECT_EQ(log[k].left_ticks, left[k]) << k;
+    EXPECT_EQ(log[k].right_ticks, right[k]) << k;
+  }
+
+  // Each line: a file of a good row and then one bad row; the error names
+  // the bad line, as the field-by-field reading always did.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0.1,1,2,3", "3: column 4: extra field (row has 4 fields, expected 3)"},
+      {"0.1,1", "3: right_ticks: missing (row has 2 fields, expected 3)"},
+      {"0.1,1,x", "3: right_ticks: expected an integer, got \"x\""},
+      {"nan,1,2", "3: t_s: expected a finite number, got \"nan\""},
+      {"0,1,2", "3: t_s: time does not increase (0 after 0)"},
+      {"0.1,9223372036854775807,2",
+       "3: left_ticks/right_ticks: count jumps beyond the int64 range"}};
+  for (const auto& [row, message] : cases) {
+    WriteText(dir + "/b.csv",
+              "t_s,left_ticks,right_ticks\n0,-5,0\n" + row + "\n");
+    EXPECT_FALSE(
+        internal::ReadEncoderLog(dir + "/b.csv", {}, &log, nullptr, &error))
+        << row;
+    EXPECT_EQ(error, dir + "/b.csv:" + message) << row;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 target_sources(odocal PRIVATE
   csv.cc
+  csv_number.cc
   csv_scan.cc
   dataset_loader.cc
   dataset_writer.cc

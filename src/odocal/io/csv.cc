@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -22,16 +21,6 @@ namespace {
 
 std::string Location(const std::string& file, int line) {
   return file + ":" + std::to_string(line) + ": ";
-}
-
-// from_chars takes no '+': skip one, but not "+-1" or "++1". False when
-// nothing is left.
-bool SkipPlusSign(const char** begin, const char* end) {
-  if (*begin != end && **begin == '+') {
-    ++*begin;
-    if (*begin != end && (**begin == '+' || **begin == '-')) return false;
-  }
-  return *begin != end;
 }
 
 }  // namespace
@@ -251,64 +240,6 @@ std::string UnknownColumnsWarning(const CsvTable& table,
   return Location(table.file, table.header_line) + "header: " +
          (unknown.size() == 1 ? "unknown column " : "unknown columns ") +
          names + " ignored";
-}
-
-namespace {
-
-enum class NumberParse { kOk, kNotANumber, kOutOfRange };
-
-template <typename Number>
-NumberParse ParseNumber(std::string_view text, Number* value) {
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (!SkipPlusSign(&begin, end)) return NumberParse::kNotANumber;
-  const auto result = std::from_chars(begin, end, *value);
-  if (result.ptr != end) return NumberParse::kNotANumber;
-  if (result.ec == std::errc::result_out_of_range) {
-    return NumberParse::kOutOfRange;
-  }
-  return result.ec == std::errc() ? NumberParse::kOk : NumberParse::kNotANumber;
-}
-
-}  // namespace
-
-bool ParseDouble(std::string_view text, double* value, bool* out_of_range) {
-  const NumberParse parse = ParseNumber(text, value);
-  if (out_of_range != nullptr) {
-    *out_of_range = parse == NumberParse::kOutOfRange;
-  }
-  return parse == NumberParse::kOk;
-}
-
-bool ParseFiniteDouble(std::string_view text, double* value) {
-  return ParseDouble(text, value) && std::isfinite(*value);
-}
-
-bool ParseInt64(std::string_view text, int64_t* value, bool* out_of_range) {
-  // The counts of a log: an optional '-' and at most 18 digits, which cannot
-  // overflow, read digit by digit (a third of from_chars' instructions);
-  // anything else (a '+', 19 digits, not a number) goes to from_chars.
-  const bool negative = !text.empty() && text[0] == '-';
-  const std::string_view digits = text.substr(negative ? 1 : 0);
-  if (!digits.empty() && digits.size() <= 18) {
-    int64_t magnitude = 0;
-    size_t i = 0;
-    for (; i < digits.size(); ++i) {
-      const unsigned digit = static_cast<unsigned>(digits[i]) - '0';
-      if (digit > 9) break;
-      magnitude = 10 * magnitude + static_cast<int64_t>(digit);
-    }
-    if (i == digits.size()) {
-      *value = negative ? -magnitude : magnitude;
-      if (out_of_range != nullptr) *out_of_range = false;
-      return true;
-    }
-  }
-  const NumberParse parse = ParseNumber(text, value);
-  if (out_of_range != nullptr) {
-    *out_of_range = parse == NumberParse::kOutOfRange;
-  }
-  return parse == NumberParse::kOk;
 }
 
 std::string CsvLocation(const CsvTable& table, const CsvRow& row) {

@@ -86,6 +86,23 @@ bool HasControlByte(std::string_view text) {
   return found != 0;
 }
 
+// The number of "\n" in 'text': byte-wide counts over blocks of 255 bytes,
+// which the compiler vectorises (std::count compares one byte at a time).
+size_t CountNewlines(std::string_view text) {
+  size_t count = 0;
+  const char* p = text.data();
+  size_t left = text.size();
+  while (left > 0) {
+    const size_t block = std::min<size_t>(left, 255);
+    uint8_t in_block = 0;
+    for (size_t i = 0; i < block; ++i) in_block += p[i] == '\n' ? 1 : 0;
+    count += in_block;
+    p += block;
+    left -= block;
+  }
+  return count;
+}
+
 // The scan of one file, line by line. Errors are kept by precedence: kText
 // (binary data, CR alone: checked over the whole file first) over kStructure
 // (the first line, blank lines, ragged rows: checked over all lines next) over
@@ -206,6 +223,19 @@ class Scanner {
   }
 
   void HandleLine(std::string_view line) {
+    if (started_ && level_ == Level::kNone && first_blank_line_ == 0 &&
+        !line.empty()) {
+      std::string message;
+      switch (visitor_->OnLine(table_, line_number_, line, &message)) {
+        case CsvVisitor::LineOutcome::kAccepted:
+          return;
+        case CsvVisitor::LineOutcome::kRefused:
+          Keep(Level::kVisitor, std::move(message));
+          return;
+        case CsvVisitor::LineOutcome::kNotHandled:
+          break;
+      }
+    }
     if (!SplitAndCheck(line)) return;
     if (level_ >= Level::kStructure) return;  // Only text errors matter now.
     const std::string_view trimmed = Trim(line);
@@ -374,8 +404,7 @@ size_t CountLines(std::FILE* file) {
   size_t lines = 0;
   size_t got = 0;
   while ((got = std::fread(buffer.get(), 1, kBlockBytes, file)) > 0) {
-    lines +=
-        static_cast<size_t>(std::count(buffer.get(), buffer.get() + got, '\n'));
+    lines += CountNewlines(std::string_view(buffer.get(), got));
   }
   std::clearerr(file);
   std::rewind(file);
@@ -395,8 +424,7 @@ bool ScanCsv(std::string_view content,
       HasUtf8Bom(content) ? content.substr(3) : content;
   size_t max_rows = 0;
   if (options.count_rows) {
-    max_rows = static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
-    max_rows += 1;
+    max_rows = CountNewlines(text) + 1;
   }
   Scanner scanner(file, options, visitor, max_rows);
   scanner.Feed(text, /*at_eof=*/true);

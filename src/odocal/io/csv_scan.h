@@ -39,6 +39,23 @@ class CsvVisitor {
                      std::string* error) = 0;
   // After the last row, when the file and every row were accepted.
   virtual bool OnEnd(const CsvTable& table, std::string* error) = 0;
+
+  // What OnLine did with a line.
+  enum class LineOutcome { kNotHandled, kAccepted, kRefused };
+  // An optional fast path: offered each non-empty line (without its line
+  // end) after the first one while no error has been found, before it is
+  // split. A visitor may return kAccepted, or kRefused with 'error', only
+  // for a line that is a row (not blank, no comment), that splits at its
+  // commas into the header's number of fields with no blank around them
+  // and no control byte, and only with the outcome and effect OnRow would
+  // have for those fields; kNotHandled (the default) sends the line the
+  // usual way: split, checked, OnRow.
+  virtual LineOutcome OnLine(const CsvTable& /*table*/,
+                             int /*line*/,
+                             std::string_view /*text*/,
+                             std::string* /*error*/) {
+    return LineOutcome::kNotHandled;
+  }
 };
 
 // Scans 'content' (the bytes of the file called 'file').

@@ -120,7 +120,7 @@ bool ManifestParser::Resolve(const YAML::Node& node,
                              const std::string& key,
                              const std::string& file,
                              RunFile* run_file) const {
-  *run_file = ResolveNamedFile(dir_, file);
+  *run_file = ResolveNamedFile(dir_, canonical_dir_, file);
   if (run_file->inside || options_.allow_outside) return true;
   const std::string& how = run_file->escape;
   return fields_.Fail(key,

@@ -218,8 +218,43 @@ class EncoderLogReader : public CsvVisitor {
     counts_per_rev_ = columns_.radians ? options_.counts_per_rev : 0.0;
     // Angles do not wrap.
     counter_bits_ = columns_.radians ? 0 : options_.counter_bits;
+    three_count_columns_ = !columns_.radians && table.header.size() == 3;
     log_->reserve(max_rows);
     return true;
+  }
+
+  // The common row "t_s,left_ticks,right_ticks" (the three in any order, no
+  // blanks), parsed as it is split; anything else goes to OnRow.
+  LineOutcome OnLine(const CsvTable& table,
+                     int line,
+                     std::string_view text,
+                     std::string* error) override {
+    if (!three_count_columns_) return LineOutcome::kNotHandled;
+    EncoderSample sample;
+    int64_t counts[3] = {0, 0, 0};  // By column; the t_s one is unused.
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    for (int column = 0; column < 3; ++column) {
+      if (column > 0) {
+        if (p == end) return LineOutcome::kNotHandled;  // Too few fields.
+        ++p;                                            // The ','.
+      }
+      p = column == columns_.t_s ? ParseDoubleField(p, end, &sample.t_s)
+                                 : ParseInt64Field(p, end, &counts[column]);
+      // No number (blanks, a control byte, text): OnRow gives the error.
+      if (p == nullptr) return LineOutcome::kNotHandled;
+    }
+    if (p != end || !std::isfinite(sample.t_s)) {
+      return LineOutcome::kNotHandled;  // More fields, or nan/inf.
+    }
+    return AcceptRow(table,
+                     line,
+                     counts[columns_.left],
+                     counts[columns_.right],
+                     sample,
+                     error)
+               ? LineOutcome::kAccepted
+               : LineOutcome::kRefused;
   }
 
   bool OnRow(const CsvTable& table,
@@ -248,8 +283,25 @@ class EncoderLogReader : public CsvVisitor {
                         columns_.right,
                         counts_per_rev_,
                         &right,
-                        error) ||
-        !AppendCounts(table,
+                        error)) {
+      return false;
+    }
+    return AcceptRow(table, line, left, right, sample, error);
+  }
+
+  bool OnEnd(const CsvTable& table, std::string* error) override {
+    return times_.Check(table, error);
+  }
+
+ private:
+  // Appends the sample of the parsed row and checks its time.
+  bool AcceptRow(const CsvTable& table,
+                 int line,
+                 int64_t left,
+                 int64_t right,
+                 EncoderSample sample,
+                 std::string* error) {
+    if (!AppendCounts(table,
                       line,
                       counter_bits_,
                       left,
@@ -265,18 +317,14 @@ class EncoderLogReader : public CsvVisitor {
     return true;
   }
 
-  bool OnEnd(const CsvTable& table, std::string* error) override {
-    return times_.Check(table, error);
-  }
-
- private:
   const RunLogOptions& options_;
   std::vector<EncoderSample>* const log_;
   std::vector<std::string>* const warnings_;
   EncoderColumns columns_;
   double counts_per_rev_ = 0.0;
   int counter_bits_ = 0;
-  int64_t raw_left_ = 0;  // The last raw counts, before unwrapping.
+  bool three_count_columns_ = false;  // Header t_s and the ticks only.
+  int64_t raw_left_ = 0;              // The last raw counts, before unwrapping.
   int64_t raw_right_ = 0;
   RowTimes times_;
 };

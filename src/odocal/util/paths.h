@@ -40,15 +40,39 @@ struct NamedFile {
   std::string escape;
 };
 
+// Canonical(full) for full = dir / named, with 'canonical_dir' =
+// Canonical(dir) made once per directory: a plain file name (one component,
+// not "." or "..") that is no symbolic link (or does not exist) resolves to
+// canonical_dir / named, found with one lstat instead of a stat and a
+// readlink per component of 'full'; anything else goes to Canonical(full).
+inline std::filesystem::path CanonicalInDir(
+    const std::filesystem::path& canonical_dir,
+    const std::filesystem::path& full,
+    const std::filesystem::path& named) {
+  namespace fs = std::filesystem;
+  if (!named.has_parent_path() && !named.has_root_path() &&
+      named.has_filename() && named != "." && named != "..") {
+    std::error_code error;
+    const fs::file_status status = fs::symlink_status(full, error);
+    if (status.type() == fs::file_type::not_found ||
+        (!error && status.type() != fs::file_type::symlink)) {
+      return canonical_dir / named;
+    }
+  }
+  return Canonical(full);
+}
+
+// 'name' resolved in 'dir', whose Canonical(dir) is 'canonical_dir' (made
+// once for the many files one description names).
 inline NamedFile ResolveNamedFile(const std::string& dir,
+                                  const std::filesystem::path& canonical_dir,
                                   const std::string& name) {
   namespace fs = std::filesystem;
   const fs::path named(name);
   const fs::path full = named.is_absolute() ? named : fs::path(dir) / named;
   NamedFile file;
   file.path = full.string();
-  const fs::path canonical_dir = Canonical(dir);
-  file.canonical = Canonical(full).string();
+  file.canonical = CanonicalInDir(canonical_dir, full, named).string();
   file.inside = IsInside(file.canonical, canonical_dir);
   if (!file.inside) {
     file.escape =
@@ -58,6 +82,11 @@ inline NamedFile ResolveNamedFile(const std::string& dir,
             : "\"..\"";
   }
   return file;
+}
+
+inline NamedFile ResolveNamedFile(const std::string& dir,
+                                  const std::string& name) {
+  return ResolveNamedFile(dir, Canonical(dir), name);
 }
 
 }  // namespace odocal::internal
