@@ -105,7 +105,17 @@ TEST(ParseInt64, AgreesWithFromCharsOnEveryLengthAndSign) {
                                     "12 ",
                                     "1-2",
                                     "+5",
-                                    "+-5"};
+                                    "+-5",
+                                    // The first non-digit just below '0',
+                                    // above '9' or not ASCII, late.
+                                    "1234567/",
+                                    "123:45678",
+                                    "12345678\xff"
+                                    "9",
+                                    "1\x80"
+                                    "2345678",
+                                    "-1234567\xb0",
+                                    "12345678901234567:"};
   for (int length = 1; length <= 20; ++length) {
     for (int k = 0; k < 20; ++k) {
       std::string digits;

@@ -54,7 +54,7 @@ BatchItem ErrorItem(BatchItem item,
 // ResultToJson writes those two first, as strings without escapes, so the
 // path goes in after them as text; any other shape is parsed and written
 // again (the same line, slower: a parse of the result per dataset).
-std::string WithInput(const std::string& result_json, const std::string& path) {
+std::string WithInput(std::string result_json, const std::string& path) {
   const std::string input =
       ",\"input\":" +
       Json(path).dump(-1, ' ', false, Json::error_handler_t::replace);
@@ -70,8 +70,8 @@ std::string WithInput(const std::string& result_json, const std::string& path) {
             : result_json.find('"', format_end + version_key.size());
     if (version_end != std::string::npos &&
         result_json.find('\\', head.size()) > version_end) {
-      std::string line = result_json;
-      return line.insert(version_end + 1, input);
+      result_json.insert(version_end + 1, input);
+      return result_json;
     }
   }
   const Json parsed = Json::parse(result_json);
