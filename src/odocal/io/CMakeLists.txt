@@ -10,4 +10,5 @@ target_sources(odocal PRIVATE
   run_counts.cc
   run_logs.cc
   truth_sensor_fields.cc
-  yaml_fields.cc)
+  yaml_fields.cc
+  yaml_subset.cc)

@@ -14,6 +14,7 @@
 #include "odocal/io/run_logs.h"
 #include "odocal/io/truth_sensor_fields.h"
 #include "odocal/io/yaml_fields.h"
+#include "odocal/io/yaml_subset.h"
 #include "odocal/odometry.h"
 #include "yaml-cpp/yaml.h"
 
@@ -326,6 +327,20 @@ bool ParseManifest(const std::string& yaml_text,
     *error = manifest_name + ": binary data (NUL byte), expected YAML text";
     return false;
   }
+  // The plain YAML of odocal's own writers is read without yaml-cpp's
+  // scanner (io/yaml_subset.h); its tree has no line numbers, so a dataset
+  // that it does not load is read again below for the messages.
+  try {
+    YAML::Node root;
+    if (ParseYamlSubset(yaml_text, &root)) {
+      std::string ignored;
+      ManifestParser parser(dir, manifest_name, options, dataset, &ignored);
+      if (parser.Parse(root)) return true;
+    }
+  } catch (const std::exception&) {
+  }
+  *dataset = Dataset{};
+  dataset->source_path = dir;
   // Deep nesting needs no guard here: yaml-cpp 0.7 limits its recursion
   // (DepthGuard) and throws a ParserException, reported below.
   try {
