@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "odocal/io/csv_number.h"
 
 namespace odocal {
 namespace {

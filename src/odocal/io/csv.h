@@ -148,13 +148,6 @@ bool ParseInt64(std::string_view text,
                 int64_t* value,
                 bool* out_of_range = nullptr);
 
-// The field that starts at 'begin' and ends at the next ',' or 'end', read
-// as ParseDouble / ParseInt64 read it (so a field with blanks around it is
-// no number); returns the position after it (its ',' or 'end'), or null
-// when it is no number. For rows split while they are parsed (run logs).
-const char* ParseDoubleField(const char* begin, const char* end, double* value);
-const char* ParseInt64Field(const char* begin, const char* end, int64_t* value);
-
 // Field accessors that produce "<file>:<line>: <column>: expected ..., got
 // \"<text>\"" errors ("number out of range of a double" for 1e400; "(out of
 // range of int64)" after an integer beyond int64).

@@ -6,6 +6,7 @@
 
 #include "odocal/files.h"
 #include "odocal/io/csv.h"
+#include "odocal/io/csv_number.h"
 #include "odocal/io/csv_scan.h"
 
 namespace odocal::internal {
