@@ -29,6 +29,7 @@ endfunction()
 # util's files.cc: the one open of user files (OpenInputFile), and the
 # registry of temporaries it uses.
 odocal_add_fuzzer(csv_fuzzer csv_fuzzer.cc ${ODOCAL_ROOT}/src/odocal/io/csv.cc
+                  ${ODOCAL_ROOT}/src/odocal/io/csv_number.cc
                   ${ODOCAL_ROOT}/src/odocal/io/csv_scan.cc
                   ${ODOCAL_ROOT}/src/odocal/util/files.cc
                   ${ODOCAL_ROOT}/src/odocal/util/temporaries.cc)
