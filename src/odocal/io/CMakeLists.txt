@@ -1,5 +1,6 @@
 target_sources(odocal PRIVATE
   csv.cc
+  csv_number.cc
   csv_scan.cc
   dataset_loader.cc
   dataset_writer.cc
@@ -9,4 +10,5 @@ target_sources(odocal PRIVATE
   run_counts.cc
   run_logs.cc
   truth_sensor_fields.cc
-  yaml_fields.cc)
+  yaml_fields.cc
+  yaml_subset.cc)
