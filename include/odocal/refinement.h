@@ -259,6 +259,24 @@ struct RefinementResult {
   bool gyro_bias_estimated = false;
   double gyro_bias_rad_s = 0.0;
   double gyro_bias_rad_s_std = 0.0;
+  // Relative motions: the intervals fitted (num_intervals - num_outliers
+  // inliers). E_b and E_d may go unobserved too (straights alone never see
+  // the axle, turns alone never E_d): then they are held at the start, with
+  // zero std, and reported null with the reason (docs/methods.md,
+  // "Relative motions"). Always observable for the other kinds.
+  int num_intervals = 0;
+  bool e_b_observable = true;
+  std::string e_b_reason;
+  bool e_d_observable = true;
+  std::string e_d_reason;
+  // Relative motions: the closed-form start (Censi's linear step; for a
+  // yaw-only sensor E_s = 1 and the gyro bias instead of the mount),
+  // reported beside the refinement, or why there is none.
+  bool closed_form_usable = false;
+  std::string closed_form_reason;
+  ErrorParams closed_form;
+  SensorMount closed_form_sensor_mount;
+  double closed_form_gyro_bias_rad_s = 0.0;
 
   bool fit_tested = false;
   double chi_square = 0.0;

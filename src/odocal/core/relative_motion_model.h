@@ -15,7 +15,6 @@
 #define ODOCAL_CORE_RELATIVE_MOTION_MODEL_H_
 
 #include "odocal/core/diff_drive_kinematics.h"
-#include "odocal/dataset.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
@@ -61,15 +60,32 @@ Pose2T<T> BaseArcMotion(const T& d_left_m,
 // (left_rad, right_rad) under wheel scales 'radii' (metres per radian, from
 // WheelScalesFromErrors of a robot with counts_per_rev = kRadiansPerRev) and
 // mount S = T_b_s.
+//
+// Evaluated as the same product written out, with two sin/cos pairs instead
+// of four (the residuals evaluate it for every interval at every
+// iteration): with o = (t_o, dtheta), S = (l, psi),
+//   t_s = R(-psi) (t_o + (R(dtheta) - I) l),   yaw_s = dtheta,
+// R(dtheta) from the half angle h = dtheta / 2 of the arc
+// (cos dtheta = 1 - 2 sin^2 h, sin dtheta = 2 sin h cos h).
 template <typename T>
 Pose2T<T> PredictSensorMotion(const WheelScales<T>& radii,
                               const T& left_rad,
                               const T& right_rad,
                               const Pose2T<T>& T_b_s) {
-  const Pose2T<T> base = BaseArcMotion(radii.left_m_per_count * left_rad,
-                                       radii.right_m_per_count * right_rad,
-                                       radii.wheelbase_m);
-  return ComposeT(InverseT(T_b_s), ComposeT(base, T_b_s));
+  const ArcIncrement<T> inc =
+      MakeArcIncrement(T(radii.left_m_per_count * left_rad),
+                       T(radii.right_m_per_count * right_rad),
+                       radii.wheelbase_m);
+  const T sin_turn = T(2.0) * inc.sin_half * inc.cos_half;
+  const T cos_turn_minus_1 = T(-2.0) * inc.sin_half * inc.sin_half;
+  // t_o + (R(dtheta) - I) l, in b0.
+  const T x = inc.chord_m * inc.cos_half + cos_turn_minus_1 * T_b_s.x_m -
+              sin_turn * T_b_s.y_m;
+  const T y = inc.chord_m * inc.sin_half + sin_turn * T_b_s.x_m +
+              cos_turn_minus_1 * T_b_s.y_m;
+  T s, c;
+  SinCos(T_b_s.yaw_rad, &s, &c);
+  return {c * x + s * y, -s * x + c * y, inc.dtheta_rad};
 }
 
 }  // namespace odocal::internal

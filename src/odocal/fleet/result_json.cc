@@ -113,11 +113,69 @@ void AddRefinementToJson(const RefinementRecord& record, Json* json) {
   AddGroundTruthAlignmentToJson(r, json);
 }
 
+// What a relative-motions refinement adds (docs/methods.md, "Relative
+// motions"): the intervals and outliers, the noise of the inliers, E_b and
+// E_d null where the motions do not observe them, the gyro bias of a
+// yaw-only sensor, and the closed-form start beside the refinement.
+void AddRelativeMotionsToJson(const RefinementResult& r, Json* json) {
+  Json& out = *json;
+  if (!r.e_b_observable) {
+    out["E_b"] = nullptr;
+    out.erase("E_b_std");
+  }
+  out["E_b_observable"] = r.e_b_observable;
+  if (!r.e_b_reason.empty()) out["E_b_reason"] = r.e_b_reason;
+  if (!r.e_d_observable) {
+    out["E_d"] = nullptr;
+    out.erase("E_d_std");
+  }
+  out["E_d_observable"] = r.e_d_observable;
+  if (!r.e_d_reason.empty()) out["E_d_reason"] = r.e_d_reason;
+  // Absolute lengths only where the scale (and for b the axle, for the
+  // diameters E_d) is observed.
+  if (!r.estimated_scale || !r.e_b_observable) out["wheelbase_m"] = nullptr;
+  if (!r.estimated_scale || !r.e_d_observable) {
+    out["wheel_diameter_left_m"] = nullptr;
+    out["wheel_diameter_right_m"] = nullptr;
+  }
+  out["num_intervals"] = r.num_intervals;
+  out["num_outliers"] = r.num_outliers;
+  if (r.usable) {
+    if (r.segment_position_std_m > 0.0) {
+      out["motion_position_std_m"] = r.segment_position_std_m;
+    }
+    out["motion_yaw_std_rad"] = r.segment_yaw_std_rad;
+  }
+  if (r.gyro_bias_estimated) {
+    out["gyro_bias_rad_s"] = r.gyro_bias_rad_s;
+    out["gyro_bias_rad_s_std"] = r.gyro_bias_rad_s_std;
+  }
+  if (r.closed_form_usable) {
+    Json closed = Json{{"E_b", r.closed_form.e_b},
+                       {"E_d", r.closed_form.e_d},
+                       {"E_s", r.closed_form.e_s}};
+    if (r.gyro_bias_estimated) {
+      closed["E_s"] = nullptr;
+      closed["gyro_bias_rad_s"] = r.closed_form_gyro_bias_rad_s;
+    } else {
+      const SensorMount& m = r.closed_form_sensor_mount;
+      closed["sensor_mount"] =
+          Json{{"x_m", m.x_m}, {"y_m", m.y_m}, {"yaw_rad", m.yaw_rad}};
+    }
+    out["closed_form"] = closed;
+  } else {
+    out["closed_form"] = nullptr;
+    out["closed_form_reason"] = r.closed_form_reason;
+  }
+}
+
 Json EstimateToJson(const MethodEstimate& estimate,
                     const CalibrationResult& result) {
   const std::optional<double> e_s = estimate.EstimatedScale();
   Json json = RatiosToJson(estimate.e_b, estimate.e_d, e_s);
-  if (estimate.refinement && result.type == ExperimentType::kTrajectories) {
+  if (estimate.refinement &&
+      (result.type == ExperimentType::kTrajectories ||
+       result.type == ExperimentType::kRelativeMotions)) {
     // Whether the data could separate E_s from E_b (docs/refinement.md).
     const RefinementResult& r = estimate.refinement->result;
     if (!e_s) json["E_s"] = nullptr;
@@ -134,7 +192,12 @@ Json EstimateToJson(const MethodEstimate& estimate,
   json["wheelbase_m"] = estimate.corrected.wheelbase_m;
   json["wheel_diameter_left_m"] = estimate.corrected.wheel_diameter_left_m;
   json["wheel_diameter_right_m"] = estimate.corrected.wheel_diameter_right_m;
-  if (estimate.refinement) AddRefinementToJson(*estimate.refinement, &json);
+  if (estimate.refinement) {
+    AddRefinementToJson(*estimate.refinement, &json);
+    if (result.type == ExperimentType::kRelativeMotions) {
+      AddRelativeMotionsToJson(estimate.refinement->result, &json);
+    }
+  }
   json["usable"] = estimate.usable;
   if (!estimate.reason.empty()) json["reason"] = estimate.reason;
   if (estimate.after) {

@@ -93,6 +93,10 @@ MethodEstimate EstimateRefined(const MethodInputs& inputs,
   estimate.e_b = record.result.e_b;
   estimate.e_d = record.result.e_d;
   estimate.corrected = record.result.corrected;
+  // Relative motions start from their own closed form (reported in the
+  // result beside the refinement).
+  if (record.result.closed_form_usable)
+    record.start = record.result.closed_form;
   estimate.refinement = std::move(record);
   return estimate;
 }
@@ -152,6 +156,13 @@ bool IsKnownMethod(const std::string& name) {
 std::vector<std::string> SupportedMethods(const Dataset& dataset) {
   ReturnErrors errors;
   if (ComputeReturnErrors(dataset, &errors, nullptr)) return KnownMethodNames();
+  if (dataset.type == ExperimentType::kRelativeMotions) {
+    // Relative motions: the refinement from its closed-form start.
+    for (const DatasetRun& run : dataset.runs) {
+      if (!run.motions.empty()) return {"refined"};
+    }
+    return {};
+  }
   if (dataset.type == ExperimentType::kTrajectories) {
     // Trajectories: the refinement is the method (ground-truth segments or
     // measured ends).

@@ -10,6 +10,10 @@ target_sources(odocal PRIVATE
   aligned_solve.cc
   ground_truth_alignment.cc
   options.cc
+  relative_motions.cc
+  relative_motions_closed_form.cc
+  relative_motions_fit.cc
+  relative_motions_verdicts.cc
   segment_predictions.cc
   segmentation.cc
   stopping_rule.cc

@@ -10,6 +10,7 @@
 #include "glog/logging.h"
 #include "odocal/refine/aligned_solve.h"
 #include "odocal/refine/ground_truth_alignment.h"
+#include "odocal/refine/relative_motions.h"
 #include "odocal/util/fail.h"
 
 namespace odocal {
@@ -195,6 +196,15 @@ bool RefineCalibration(const Dataset& dataset,
                        RefinementResult* result,
                        std::string* error) {
   if (!ValidateInput(dataset, options, start, result, error)) return false;
+  if (dataset.type == ExperimentType::kRelativeMotions) {
+    // Its own model and start (docs/methods.md, "Relative motions").
+    if (!internal::RefineRelativeMotions(
+            dataset, options, start, result, error)) {
+      return false;
+    }
+    if (options.verbosity >= 1) VLOG(1) << result->BriefReport();
+    return true;
+  }
   const GroundTruthSensor& sensor = dataset.ground_truth_sensor;
   const bool has_truth = internal::HasTrajectories(dataset);
   RefinementResult out;
