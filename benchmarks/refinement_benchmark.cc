@@ -16,12 +16,17 @@
 //                                 --jitter_seed); global:0 is the given start.
 //   BM_RefineSquare16m          : issue 8's 16 m case (E_b 0.96, E_d 0.98,
 //                                 one noise-free run per direction).
+//   BM_RelativeMotions4000      : issue 27: a relative-motions session of
+//                                 4000 intervals (RelativeMotions4000Session
+//                                 below) calibrated end to end: closed form,
+//                                 trimming, Ceres fit, verdicts, covariance.
 //   BM_PassOverOneRun, BM_JacobianPassAllRuns, BM_ScreenCompression:
 //                                 single passes (below).
 // Counters: passes = integrations of every log with the analytic Jacobian
 // per refinement (one per point Ceres evaluated), grid_points = the global
 // start's value-only passes. BM_Integrate (odometry_benchmark) times one
 // nominal pass over one run. docs/performance.md has the numbers.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -270,6 +275,55 @@ void BM_RefineSquare16m(benchmark::State& state) {
                 odocal::RefinementOptions());
 }
 BENCHMARK(BM_RefineSquare16m)->Unit(benchmark::kMicrosecond);
+
+// The data of BM_RelativeMotions4000 (what a twin must regenerate): the
+// paper's robot (D = 0.150 m, b = 0.385 m), E = (1.03, 0.985, 1.02), a
+// lidar at (-0.12 m, 0.07 m, -107 deg), one run of 4000 mixed arcs of
+// 0.8 s (speed uniform in +-0.3 m/s, yaw rate in +-0.8 rad/s), noise
+// 0.002 m per position axis and 0.003 rad in yaw, 5 % gross outliers, no
+// slip, seed 1 (SimulateRelativeMotions; `odocal simulate` writes the same
+// session from the same options).
+odocal::Dataset RelativeMotions4000Session() {
+  odocal::MotionSimulationOptions options;
+  options.nominal = odocal::PaperRobot();
+  options.errors = {1.03, 0.985, 1.02};
+  options.sensor_mount = {-0.12, 0.07, -107.0 * M_PI / 180.0};
+  options.intervals_per_run = 4000;
+  options.interval_s = 0.8;
+  options.max_speed_mps = 0.3;
+  options.max_yaw_rate_rad_s = 0.8;
+  options.motion_position_std_m = 0.002;
+  options.motion_yaw_std_rad = 0.003;
+  options.outlier_fraction = 0.05;
+  options.seed = 1;
+  odocal::Dataset dataset;
+  std::string error;
+  CHECK(odocal::SimulateRelativeMotions(options, &dataset, &error)) << error;
+  return dataset;
+}
+
+void BM_RelativeMotions4000(benchmark::State& state) {
+  const odocal::Dataset dataset = RelativeMotions4000Session();
+  odocal::RefinementResult result;
+  for (auto _ : state) {
+    std::string error;
+    CHECK(odocal::RefineCalibration(dataset,
+                                    odocal::RefinementOptions(),
+                                    odocal::ErrorParams(),
+                                    &result,
+                                    &error))
+        << error;
+    // Not DoNotOptimize(result.e_b): its "+r" constraint on a double
+    // returns garbage with GCC 12 (benchmark 1.7).
+    benchmark::ClobberMemory();
+  }
+  CHECK(result.usable) << result.reason;
+  state.counters["E_b"] = result.e_b;
+  state.counters["E_s"] = result.e_s;
+  state.counters["yaw_rad"] = result.sensor_mount.yaw_rad;
+  state.counters["outliers"] = result.num_outliers;
+}
+BENCHMARK(BM_RelativeMotions4000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
