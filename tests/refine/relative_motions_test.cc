@@ -249,6 +249,27 @@ TEST(RelativeMotions, YawOnlyRecoversEdEbOverEsAndTheBias) {
   EXPECT_GT(r.gyro_bias_rad_s_std, 0.0);
 }
 
+// A mount the dataset fixes is held where it says (not at the closed
+// form's), and E_s held by the options stays at 1: the errors are then
+// fitted around them.
+TEST(RelativeMotions, FixedMountAndHeldScaleStayWhereTheySay) {
+  MotionSimulationOptions options = Session(400, 21);
+  options.errors.e_s = 1.0;
+  Dataset dataset = Simulate(options);
+  dataset.ground_truth_sensor.mount_fixed = true;
+  dataset.ground_truth_sensor.mount = kMount;
+  RefinementOptions refine;
+  refine.scale = ScaleMode::kHold;
+  const RefinementResult r = Refine(dataset, refine);
+  ASSERT_TRUE(r.usable) << r.reason;
+  EXPECT_FALSE(r.sensor_mount_estimated);
+  EXPECT_EQ(r.sensor_mount_reason, "fixed by the dataset");
+  EXPECT_EQ(r.e_s, 1.0);
+  EXPECT_FALSE(r.estimated_scale);
+  EXPECT_NEAR(r.e_b, kTruth.e_b, 3.0 * r.e_b_std);
+  EXPECT_NEAR(r.e_d, kTruth.e_d, 3.0 * r.e_d_std);
+}
+
 // Too few intervals: 15 noisy intervals would fit six parameters (45
 // residuals) and report stds from 39 degrees of freedom with outliers among
 // them.

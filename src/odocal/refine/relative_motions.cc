@@ -252,8 +252,9 @@ bool RefineRelativeMotions(const Dataset& dataset,
   }
   fit.BuildCostFunctions();
   FitReasons reasons;
-  ImposedHolds(dataset, options, &fit, &reasons);
+  // The start first: the holds then set the values they hold at.
   StartFit(dataset, options, start, &fit, &out);
+  ImposedHolds(dataset, options, &fit, &reasons);
   fit.SetRobustNoise();
   out.initial_cost = fit.Cost();
   fit.HoldUnobserved(options, &reasons);

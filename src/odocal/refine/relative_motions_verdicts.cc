@@ -120,6 +120,8 @@ bool MotionFit::HoldUnobserved(const RefinementOptions& options,
                             : hold == kFitEd ? &reasons->e_d
                                              : &reasons->e_s;
       *reason = why + "; held at 1";
+      if (hold == kFitEs)
+        *reason += " (E_b is then b / r relative to the nominal)";
     } else if (yaw_only_) {
       params[hold] = 0.0;
       reasons->bias = why;
