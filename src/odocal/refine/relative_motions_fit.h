@@ -93,6 +93,11 @@ class MotionFit {
   // Unwhitened residuals of interval i.
   void Unwhitened(size_t i, double* residual) const;
   Eigen::MatrixXd Information() const;
+  // The mount (or the gyro bias) of the result, from the covariance 'cov'
+  // of all parameters (zero rows for the held ones).
+  void FillMount(const FitReasons& reasons,
+                 const Eigen::MatrixXd& cov,
+                 RefinementResult* out) const;
   // J^T J and J^T r of the inliers (whitened), all parameters.
   void NormalEquations(Eigen::MatrixXd* information,
                        Eigen::VectorXd* gradient) const;

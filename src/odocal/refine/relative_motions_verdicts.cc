@@ -66,6 +66,29 @@ Eigen::VectorXd StdPerBox(const Eigen::MatrixXd& information,
       .cwiseSqrt();
 }
 
+// The inverse information of the free parameters, zero rows for the held
+// ones; false when it is singular.
+bool FreeCovariance(const Eigen::MatrixXd& information,
+                    const std::vector<int>& free,
+                    Eigen::MatrixXd* cov) {
+  const int n = int(free.size());
+  *cov = Eigen::MatrixXd::Zero(information.rows(), information.cols());
+  Eigen::MatrixXd free_information(n, n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      free_information(a, b) = information(free[a], free[b]);
+    }
+  }
+  if (!InformationInvertible(free_information)) return false;
+  if (n == 0) return true;
+  const Eigen::MatrixXd inv =
+      free_information.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) (*cov)(free[a], free[b]) = inv(a, b);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool MotionFit::HoldUnobserved(const RefinementOptions& options,
@@ -132,30 +155,52 @@ bool MotionFit::HoldUnobserved(const RefinementOptions& options,
   }
 }
 
+void MotionFit::FillMount(const FitReasons& reasons,
+                          const Eigen::MatrixXd& cov,
+                          RefinementResult* out) const {
+  auto stdev = [&](int i) { return std::sqrt(std::max(0.0, cov(i, i))); };
+  if (yaw_only_) {
+    out->gyro_bias_estimated = !held[kFitBias];
+    out->gyro_bias_rad_s = params[kFitBias];
+    out->gyro_bias_rad_s_std = stdev(kFitBias);
+    out->sensor_mount_reason = reasons.mount;
+    return;
+  }
+  const int ne = out->estimated_scale ? 3 : 2;
+  if (!held[kFitMountX] && !held[kFitMountY] && !held[kFitMountYaw]) {
+    out->sensor_mount_estimated = true;
+    out->sensor_mount = {params[kFitMountX],
+                         params[kFitMountY],
+                         NormalizeAngle(params[kFitMountYaw])};
+    out->sensor_mount_std = {
+        stdev(kFitMountX), stdev(kFitMountY), stdev(kFitMountYaw)};
+    out->sensor_mount_covariance = cov.bottomRightCorner(3, 3);
+    out->sensor_mount_cross_covariance = cov.block(0, kFitMountX, ne, 3);
+    return;
+  }
+  out->sensor_mount_reason = reasons.mount;
+  if (held[kFitMountYaw] && !held[kFitMountX] && !held[kFitMountY]) {
+    // Turns alone: the lever arm is seen in the sensor's own axes.
+    const double c = std::cos(params[kFitMountYaw]);
+    const double s = std::sin(params[kFitMountYaw]);
+    const double x = params[kFitMountX], y = params[kFitMountY];
+    out->sensor_mount_reason += "; the lever arm in the sensor's axes is (" +
+                                Number(c * x + s * y) + ", " +
+                                Number(-s * x + c * y) + ") m";
+  } else if (!held[kFitMountYaw]) {
+    out->sensor_mount_reason += "; the mount yaw is " +
+                                Number(NormalizeAngle(params[kFitMountYaw])) +
+                                " +- " + Number(stdev(kFitMountYaw)) + " rad";
+  }
+}
+
 void MotionFit::FillResult(const FitReasons& reasons, RefinementResult* out) {
-  const int np = NumParams();
   std::vector<int> free;
-  for (int i = 0; i < np; ++i) {
+  for (int i = 0; i < NumParams(); ++i) {
     if (!held[i]) free.push_back(i);
   }
-  const Eigen::MatrixXd information = Information();
-  Eigen::MatrixXd free_information(free.size(), free.size());
-  for (size_t a = 0; a < free.size(); ++a) {
-    for (size_t b = 0; b < free.size(); ++b) {
-      free_information(a, b) = information(free[a], free[b]);
-    }
-  }
-  covariance_ok_ = InformationInvertible(free_information);
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(np, np);
-  if (covariance_ok_ && !free.empty()) {
-    const Eigen::MatrixXd inv = free_information.ldlt().solve(
-        Eigen::MatrixXd::Identity(free.size(), free.size()));
-    for (size_t a = 0; a < free.size(); ++a) {
-      for (size_t b = 0; b < free.size(); ++b) {
-        cov(free[a], free[b]) = inv(a, b);
-      }
-    }
-  }
+  Eigen::MatrixXd cov;
+  covariance_ok_ = FreeCovariance(Information(), free, &cov);
   auto stdev = [&](int i) { return std::sqrt(std::max(0.0, cov(i, i))); };
   out->e_b = params[kFitEb];
   out->e_d = params[kFitEd];
@@ -174,36 +219,7 @@ void MotionFit::FillResult(const FitReasons& reasons, RefinementResult* out) {
   out->covariance = cov.topLeftCorner(ne, ne);
   out->corrected =
       ApplyErrors(robot_, {out->e_b, out->e_d, out->e_s}, DiameterModel::kAvg);
-  if (yaw_only_) {
-    out->gyro_bias_estimated = !held[kFitBias];
-    out->gyro_bias_rad_s = params[kFitBias];
-    out->gyro_bias_rad_s_std = stdev(kFitBias);
-    out->sensor_mount_reason = reasons.mount;
-  } else if (!held[kFitMountX] && !held[kFitMountY] && !held[kFitMountYaw]) {
-    out->sensor_mount_estimated = true;
-    out->sensor_mount = {params[kFitMountX],
-                         params[kFitMountY],
-                         NormalizeAngle(params[kFitMountYaw])};
-    out->sensor_mount_std = {
-        stdev(kFitMountX), stdev(kFitMountY), stdev(kFitMountYaw)};
-    out->sensor_mount_covariance = cov.bottomRightCorner(3, 3);
-    out->sensor_mount_cross_covariance = cov.block(0, kFitMountX, ne, 3);
-  } else {
-    out->sensor_mount_reason = reasons.mount;
-    if (held[kFitMountYaw] && !held[kFitMountX] && !held[kFitMountY]) {
-      // Turns alone: the lever arm is seen in the sensor's own axes.
-      const double c = std::cos(params[kFitMountYaw]);
-      const double s = std::sin(params[kFitMountYaw]);
-      const double x = params[kFitMountX], y = params[kFitMountY];
-      out->sensor_mount_reason += "; the lever arm in the sensor's axes is (" +
-                                  Number(c * x + s * y) + ", " +
-                                  Number(-s * x + c * y) + ") m";
-    } else if (!held[kFitMountYaw]) {
-      out->sensor_mount_reason += "; the mount yaw is " +
-                                  Number(NormalizeAngle(params[kFitMountYaw])) +
-                                  " +- " + Number(stdev(kFitMountYaw)) + " rad";
-    }
-  }
+  FillMount(reasons, cov, out);
   out->max_correlation = 0.0;
   for (size_t a = 0; a < free.size(); ++a) {
     for (size_t b = a + 1; b < free.size(); ++b) {
