@@ -83,6 +83,26 @@ struct MotionSimulationOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Simulates 'runs' runs of intervals_per_run intervals of interval_s each
+// into a Dataset of kind kRelativeMotions (robot = nominal with
+// counts_per_rev = 2 pi; truth = errors, avg diameter model; the mount and
+// the gyro bias are not stored: the caller holds them in 'options'). Per
+// interval: a commanded speed and yaw rate (kMixed: each uniform in
+// [-max, max]; kTurnsOnly / kStraightsOnly: the one non-zero of them with a
+// magnitude uniform in [0.3, 1] of its max and a random sign), the wheel
+// rotations that command gives on the nominal robot, each rotation times
+// (1 + slip_std N) on the actual one, the sensor motion PredictSensorMotion
+// of the actual robot and mount, plus noise: x, y, yaw each with its std
+// (yaw_only: dx = dy = 0 and dyaw = true yaw + gyro_bias_rad_s dt + noise).
+// With probability outlier_fraction the measurement is replaced by a gross
+// error, a failed scan match: x, y uniform in +-max(0.1, max_speed_mps
+// interval_s) m, yaw uniform in +-max(0.1, max_yaw_rate_rad_s interval_s)
+// rad (yaw_only: the yaw alone). Random numbers come from one std::mt19937_64
+// seeded with 'seed', drawn in this order per interval: the command (two
+// uniforms for kMixed, one otherwise), the slips (left, right; only when
+// slip_std > 0), the noise (x, y, yaw; yaw only when yaw_only), then one
+// uniform for the outlier draw and, for an outlier, yaw then x, y (only when
+// outlier_fraction > 0).
 bool SimulateRelativeMotions(const MotionSimulationOptions& options,
                              Dataset* dataset,
                              std::string* error);

@@ -1,1 +1,1 @@
-target_sources(odocal PRIVATE simulation.cc)
+target_sources(odocal PRIVATE simulation.cc relative_motions.cc)
