@@ -1,4 +1,5 @@
 // odocal info: loads and validates a dataset and summarises it.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -19,12 +20,42 @@ namespace odocal::apps {
 namespace {
 
 struct RunSummary {
-  size_t samples = 0;
+  size_t samples = 0;  // Encoder samples, or intervals of relative motions.
   double duration_s = 0.0;
   double distance_m = 0.0;
+  // Relative motions: the nominal wheels' turn (sum of |dtheta|) and what
+  // the sensor measured (sum of |(dx, dy)|, 0 for yaw only; sum of |dyaw|).
+  double turn_rad = 0.0;
+  double sensor_distance_m = 0.0;
+  double sensor_turn_rad = 0.0;
 };
 
+// The intervals of a relative-motions run: duration the sum of dt_s, the
+// nominal robot's travel and turn from the wheel rotations (radius D / 2
+// per radian, CONVENTIONS §2), the sensor's from its motions.
+RunSummary SummariseMotions(const Dataset& dataset, const DatasetRun& run) {
+  RunSummary summary;
+  summary.samples = run.motions.size();
+  const double left_radius_m = 0.5 * dataset.robot.wheel_diameter_left_m;
+  const double right_radius_m = 0.5 * dataset.robot.wheel_diameter_right_m;
+  for (const RelativeMotion& motion : run.motions) {
+    const double left_m = left_radius_m * motion.left_rad;
+    const double right_m = right_radius_m * motion.right_rad;
+    summary.duration_s += motion.dt_s;
+    summary.distance_m += std::fabs(0.5 * (left_m + right_m));
+    summary.turn_rad +=
+        std::fabs((right_m - left_m) / dataset.robot.wheelbase_m);
+    summary.sensor_distance_m +=
+        std::hypot(motion.sensor_motion.x_m, motion.sensor_motion.y_m);
+    summary.sensor_turn_rad += std::fabs(motion.sensor_motion.yaw_rad);
+  }
+  return summary;
+}
+
 RunSummary Summarise(const Dataset& dataset, const DatasetRun& run) {
+  if (dataset.type == ExperimentType::kRelativeMotions) {
+    return SummariseMotions(dataset, run);
+  }
   RunSummary summary;
   summary.samples = run.encoders.size();
   if (!run.encoders.empty()) {
@@ -36,6 +67,7 @@ RunSummary Summarise(const Dataset& dataset, const DatasetRun& run) {
 
 nlohmann::json ToJson(const Dataset& dataset) {
   const bool umbmark = dataset.type == ExperimentType::kUmbmark;
+  const bool motions = dataset.type == ExperimentType::kRelativeMotions;
   nlohmann::json json;
   json["format"] = dataset.format;
   json["odocal_version"] = kVersion;
@@ -49,11 +81,24 @@ nlohmann::json ToJson(const Dataset& dataset) {
   if (dataset.counter_bits > 0) json["counter_bits"] = dataset.counter_bits;
   if (umbmark) json["side_m"] = dataset.side_m;
   json["runs_total"] = dataset.runs.size();
+  if (motions) json["motions_yaw_only"] = dataset.motions_yaw_only;
   nlohmann::json runs = nlohmann::json::array();
   for (const DatasetRun& run : dataset.runs) {
     const RunSummary summary = Summarise(dataset, run);
     nlohmann::json entry;
     entry["id"] = run.id;
+    if (motions) {
+      entry["intervals"] = summary.samples;
+      entry["duration_s"] = summary.duration_s;
+      entry["distance_m"] = summary.distance_m;
+      entry["turn_rad"] = summary.turn_rad;
+      if (!dataset.motions_yaw_only) {
+        entry["sensor_distance_m"] = summary.sensor_distance_m;
+      }
+      entry["sensor_turn_rad"] = summary.sensor_turn_rad;
+      runs.push_back(entry);
+      continue;
+    }
     if (umbmark || run.direction != Direction::kNone) {
       entry["direction"] = DirectionName(run.direction);
     }
@@ -75,6 +120,15 @@ nlohmann::json ToJson(const Dataset& dataset) {
         {"E_d", dataset.truth.e_d},
         {"E_s", dataset.truth.e_s},
         {"diameter_model", DiameterModelName(dataset.truth_model)}};
+    if (dataset.has_truth_sensor_mount) {
+      json["truth"]["sensor_mount"] = {
+          {"x_m", dataset.truth_sensor_mount.x_m},
+          {"y_m", dataset.truth_sensor_mount.y_m},
+          {"yaw_rad", dataset.truth_sensor_mount.yaw_rad}};
+    }
+    if (dataset.has_truth_gyro_bias) {
+      json["truth"]["gyro_bias_rad_s"] = dataset.truth_gyro_bias_rad_s;
+    }
   }
   return json;
 }
@@ -94,6 +148,26 @@ std::string Pad(size_t value, size_t width) {
   return Pad(std::to_string(value), width);
 }
 
+// The per-run table of a relative-motions dataset: the intervals, their
+// total time, the nominal wheel travel and turn, the sensor's.
+void PrintMotionRuns(const Dataset& dataset, std::ostream& out) {
+  out << "\n  id                 intervals  duration_s  distance_m    turn_rad"
+         "  sensor_distance_m  sensor_turn_rad\n";
+  for (const DatasetRun& run : dataset.runs) {
+    const RunSummary summary = SummariseMotions(dataset, run);
+    std::string id = run.id;
+    if (id.size() < 18) id += std::string(18 - id.size(), ' ');
+    out << "  " << id << " " << Pad(summary.samples, 9) << "  "
+        << Pad(Fixed(summary.duration_s, 3), 10) << "  "
+        << Pad(Fixed(summary.distance_m, 4), 10) << "  "
+        << Pad(Fixed(summary.turn_rad, 4), 10) << "  "
+        << Pad(dataset.motions_yaw_only ? "-"
+                                        : Fixed(summary.sensor_distance_m, 4),
+               17)
+        << "  " << Pad(Fixed(summary.sensor_turn_rad, 4), 15) << "\n";
+  }
+}
+
 void PrintSummary(const Dataset& dataset, std::ostream& out) {
   const bool umbmark = dataset.type == ExperimentType::kUmbmark;
   const RobotParams& robot = dataset.robot;
@@ -105,12 +179,23 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
   }
   out << "dataset  " << dataset.name << " (" << dataset.format << ", "
       << dataset.source_path << ")\n";
+  const bool motions = dataset.type == ExperimentType::kRelativeMotions;
   out << "type     " << ExperimentTypeName(dataset.type);
   if (umbmark) out << ", square side " << dataset.side_m << " m";
+  if (motions) {
+    out << (dataset.motions_yaw_only
+                ? ", yaw only (a gyro: no dx_m, dy_m)"
+                : ", sensor motions with position (dx_m, dy_m, dyaw_rad)");
+  }
   out << "\n";
   out << "robot    D_L " << robot.wheel_diameter_left_m << " m, D_R "
       << robot.wheel_diameter_right_m << " m, wheelbase " << robot.wheelbase_m
-      << " m, " << robot.counts_per_rev << " counts/rev";
+      << " m, ";
+  if (motions) {
+    out << "wheel rotations in rad";
+  } else {
+    out << robot.counts_per_rev << " counts/rev";
+  }
   if (dataset.counter_bits > 0) {
     out << ", " << dataset.counter_bits << "-bit counters";
   }
@@ -121,7 +206,20 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
   if (dataset.has_truth) {
     out << "truth    E_b " << dataset.truth.e_b << ", E_d " << dataset.truth.e_d
         << ", E_s " << dataset.truth.e_s << " ("
-        << DiameterModelName(dataset.truth_model) << " model)\n";
+        << DiameterModelName(dataset.truth_model) << " model)";
+    if (dataset.has_truth_sensor_mount) {
+      const Pose2& mount = dataset.truth_sensor_mount;
+      out << ", sensor mount (" << mount.x_m << " m, " << mount.y_m << " m, "
+          << mount.yaw_rad << " rad)";
+    }
+    if (dataset.has_truth_gyro_bias) {
+      out << ", gyro bias " << dataset.truth_gyro_bias_rad_s << " rad/s";
+    }
+    out << "\n";
+  }
+  if (motions) {
+    PrintMotionRuns(dataset, out);
+    return;
   }
   out << "\n  id                 dir   samples  duration_s  distance_m  end "
          "(x_m, y_m, yaw_rad)\n";
@@ -150,7 +248,9 @@ const CommandSpec& InfoSpec() {
       "info DATASET [--json=FILE]",
       "Loads and validates a dataset (an odocal dataset directory or an "
       "OptiOdom recording)\nand prints a summary: robot, experiment, and per "
-      "run the samples, duration and\nnominal odometry path length. "
+      "run the samples, duration and\nnominal odometry path length (relative "
+      "motions: the intervals, their total time,\nthe nominal wheels' travel "
+      "and turn and the sensor's). "
       "--json=- writes the JSON to stdout instead.",
       {"json", "allow_outside"},
       {}};

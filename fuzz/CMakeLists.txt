@@ -54,8 +54,10 @@ target_compile_options(odocal_fuzz_parts PRIVATE
   -fno-omit-frame-pointer -g -O1)
 target_link_libraries(odocal_fuzz_parts PUBLIC Eigen3::Eigen Ceres::ceres
                       glog::glog yaml-cpp sqlite3 zstd lz4 bz2)
+# The relative-motions fuzzer links the same library: util, core and io are
+# compiled once for it and the bag fuzzers.
 foreach(fuzzer mcap_fuzzer sqlite_fuzzer ros1_fuzzer decoder_fuzzer
-               import_config_fuzzer)
+               import_config_fuzzer motions_fuzzer)
   odocal_add_fuzzer(${fuzzer} ${fuzzer}.cc)
   target_link_libraries(${fuzzer} PRIVATE odocal_fuzz_parts)
 endforeach()

@@ -44,8 +44,9 @@ odocal_set_warnings(bag_read_throughput)
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
 find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
 set(ODOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
-# The five bag fuzzers run a shorter time each (CI's budget; docs/testing.md
-# gives their executions per second and coverage).
+# The five bag fuzzers and the relative-motions one run a shorter time each
+# (CI's budget; docs/testing.md gives their executions per second and
+# coverage).
 set(ODOCAL_BAG_FUZZ_SECONDS 8 CACHE STRING
     "Seconds each bag fuzzer runs under ctest")
 if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
@@ -67,7 +68,7 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
     set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600)
   endforeach()
   foreach(fuzzer mcap_fuzzer sqlite_fuzzer ros1_fuzzer decoder_fuzzer
-                 import_config_fuzzer)
+                 import_config_fuzzer motions_fuzzer)
     add_test(NAME fuzz.${fuzzer}
              COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh
                      ${PROJECT_BINARY_DIR}/fuzz/${fuzzer}

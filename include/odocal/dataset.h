@@ -105,6 +105,14 @@ struct Dataset {
   bool has_truth = false;
   ErrorParams truth;
   DiameterModel truth_model = DiameterModel::kAvg;
+  // Simulated relative motions (truth.sensor_mount, truth.gyro_bias_rad_s):
+  // the true mount T_b_s of the motions' sensor and, for a yaw-only sensor,
+  // its true yaw-rate bias (rad/s, the sensor's rate minus the robot's).
+  // Reported, never used.
+  bool has_truth_sensor_mount = false;
+  Pose2 truth_sensor_mount;
+  bool has_truth_gyro_bias = false;
+  double truth_gyro_bias_rad_s = 0.0;
   // Non-fatal findings of the loader (e.g. an unknown top-level key of
   // dataset.yaml), one line each; apps print them to stderr.
   std::vector<std::string> warnings;
@@ -147,7 +155,8 @@ bool LoadDataset(const std::string& path,
 bool LoadDataset(const std::string& path, Dataset* dataset, std::string* error);
 
 // Writes 'dataset' as an odocal dataset directory: dataset.yaml and one
-// <run id>.csv per run with a (non-commanded) encoder log. All files are
+// <run id>.csv per run with a (non-commanded) encoder log or, for a
+// relative-motions dataset, its motions log (docs/datasets.md). All files are
 // written to temporaries first and renamed only when all are written
 // (odocal/files.h). Creates 'dir' if needed. On failure returns false and
 // sets 'error' (when not null) to one line naming the file.

@@ -5,6 +5,7 @@ target_sources(odocal PRIVATE
   dataset_writer.cc
   manifest_parser.cc
   manifest_runs.cc
+  motion_log.cc
   optiodom_reader.cc
   run_counts.cc
   run_logs.cc

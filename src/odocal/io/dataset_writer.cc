@@ -11,6 +11,7 @@
 
 #include "odocal/dataset.h"
 #include "odocal/files.h"
+#include "odocal/io/motion_log.h"
 #include "odocal/io/truth_sensor_fields.h"
 #include "yaml-cpp/yaml.h"
 
@@ -87,7 +88,9 @@ void EmitText(const char* key, const std::string& text, YAML::Emitter* yaml) {
 void EmitRobot(const Dataset& dataset, YAML::Emitter* yaml) {
   const RobotParams& robot = dataset.robot;
   *yaml << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
-  Emit("counts_per_rev", robot.counts_per_rev, yaml);
+  // Relative motions count wheel rotation in radians: no counts_per_rev.
+  const bool radians = dataset.type == ExperimentType::kRelativeMotions;
+  if (!radians) Emit("counts_per_rev", robot.counts_per_rev, yaml);
   if (robot.wheel_diameter_left_m == robot.wheel_diameter_right_m) {
     Emit("wheel_diameter_m", robot.wheel_diameter_left_m, yaml);
   } else {
@@ -95,7 +98,7 @@ void EmitRobot(const Dataset& dataset, YAML::Emitter* yaml) {
     Emit("wheel_diameter_right_m", robot.wheel_diameter_right_m, yaml);
   }
   Emit("wheelbase_m", robot.wheelbase_m, yaml);
-  if (dataset.counter_bits > 0) {
+  if (dataset.counter_bits > 0 && !radians) {
     Emit("counter_bits", dataset.counter_bits, yaml);
   }
   if (dataset.skid_steer) Emit("skid_steer", true, yaml);
@@ -131,13 +134,23 @@ void EmitMeasurement(const Dataset& dataset, YAML::Emitter* yaml) {
 }
 
 // Emits the run entry and queues its CSV files (inside 'dir') into 'files'.
-void EmitRun(const DatasetRun& run,
+void EmitRun(const Dataset& dataset,
+             const DatasetRun& run,
              const std::string& stem,
              const std::string& dir,
              YAML::Emitter* yaml,
              std::vector<FileContent>* files) {
   *yaml << YAML::BeginMap;
   EmitText("id", run.id, yaml);
+  if (dataset.type == ExperimentType::kRelativeMotions) {
+    const std::string file = stem + ".csv";
+    EmitText("motions", file, yaml);
+    files->push_back(
+        {(std::filesystem::path(dir) / file).string(),
+         internal::MotionLogCsv(run.motions, dataset.motions_yaw_only)});
+    *yaml << YAML::EndMap;
+    return;
+  }
   if (run.direction != Direction::kNone) {
     Emit("direction", DirectionName(run.direction), yaml);
   }
@@ -170,6 +183,17 @@ void EmitTruth(const Dataset& dataset, YAML::Emitter* yaml) {
   Emit("E_d", dataset.truth.e_d, yaml);
   if (dataset.truth.e_s != 1.0) Emit("E_s", dataset.truth.e_s, yaml);
   Emit("diameter_model", DiameterModelName(dataset.truth_model), yaml);
+  if (dataset.has_truth_sensor_mount) {
+    const Pose2& mount = dataset.truth_sensor_mount;
+    *yaml << YAML::Key << "sensor_mount" << YAML::Value << YAML::BeginMap;
+    Emit("x_m", mount.x_m, yaml);
+    Emit("y_m", mount.y_m, yaml);
+    Emit("yaw_rad", mount.yaw_rad, yaml);
+    *yaml << YAML::EndMap;
+  }
+  if (dataset.has_truth_gyro_bias) {
+    Emit("gyro_bias_rad_s", dataset.truth_gyro_bias_rad_s, yaml);
+  }
   *yaml << YAML::EndMap;
 }
 
@@ -242,7 +266,8 @@ bool WriteDataset(const Dataset& dataset,
   std::set<std::string> used_stems;
   for (size_t index = 0; index < dataset.runs.size(); ++index) {
     const DatasetRun& run = dataset.runs[index];
-    EmitRun(run, FileStem(run.id, index, &used_stems), dir, &yaml, &files);
+    EmitRun(
+        dataset, run, FileStem(run.id, index, &used_stems), dir, &yaml, &files);
   }
   yaml << YAML::EndSeq;
   EmitTruth(dataset, &yaml);

@@ -9,6 +9,7 @@
 #include <map>
 #include <utility>
 
+#include "odocal/core/relative_motion_model.h"
 #include "odocal/io/csv.h"
 #include "odocal/io/manifest_parser_impl.h"
 #include "odocal/io/run_logs.h"
@@ -72,12 +73,25 @@ bool ManifestParser::ParseRobot(const YAML::Node& root) {
     return false;
   }
   RobotParams& params = dataset_->robot;
-  if (!fields_.GetNumber(robot,
-                         "robot",
-                         "counts_per_rev",
-                         true,
-                         true,
-                         &params.counts_per_rev)) {
+  // What the robot block needs depends on the experiment, which is checked
+  // after it (ParseExperiment): a log of radians needs no counts_per_rev.
+  // (A missing key is an invalid node: only IsDefined may be asked of it.)
+  const YAML::Node experiment = root["experiment"];
+  bool radians = false;
+  if (experiment.IsDefined() && experiment.IsMap()) {
+    const YAML::Node type = experiment["type"];
+    radians = type.IsDefined() && type.IsScalar() &&
+              type.Scalar() == "relative_motions";
+  }
+  if (radians) {
+    if (!ParseRelativeMotionsRobot(robot)) return false;
+  } else if (!fields_.GetNumber(robot,
+                                "robot",
+                                "counts_per_rev",
+                                true,
+                                true,
+                                &params.counts_per_rev) ||
+             !ParseCounterBits(robot)) {
     return false;
   }
   if (!ParseWheelDiameters(robot)) return false;
@@ -85,7 +99,23 @@ bool ManifestParser::ParseRobot(const YAML::Node& root) {
           robot, "robot", "wheelbase_m", true, true, &params.wheelbase_m)) {
     return false;
   }
-  return ParseCounterBits(robot) && ParseSkidSteer(robot);
+  return ParseSkidSteer(robot);
+}
+
+// A relative-motions log gives wheel rotations in radians: counts_per_rev is
+// 2 pi (core/relative_motion_model.h), and a counts_per_rev or counter_bits
+// of the file is not used (one warning each).
+bool ManifestParser::ParseRelativeMotionsRobot(const YAML::Node& robot) {
+  dataset_->robot.counts_per_rev = kRadiansPerRev;
+  for (const char* key : {"counts_per_rev", "counter_bits"}) {
+    const YAML::Node node = robot[key];
+    if (!node.IsDefined()) continue;
+    dataset_->warnings.push_back(
+        fields_.file() + ": robot." + key + ": ignored (line " +
+        std::to_string(node.Mark().line + 1) +
+        "): a relative_motions log gives wheel rotations in radians");
+  }
+  return true;
 }
 
 // robot.skid_steer: true | false (absent: false).
@@ -204,11 +234,14 @@ bool ManifestParser::ParseExperiment(const YAML::Node& root) {
     dataset_->type = ExperimentType::kUmbmark;
   } else if (type == "trajectories") {
     dataset_->type = ExperimentType::kTrajectories;
+  } else if (type == "relative_motions") {
+    dataset_->type = ExperimentType::kRelativeMotions;
   } else {
-    return fields_.Fail(
-        "experiment.type",
-        "expected umbmark or trajectories, got " + QuoteForMessage(type),
-        experiment["type"]);
+    return fields_.Fail("experiment.type",
+                        "expected umbmark, trajectories or relative_motions, "
+                        "got " +
+                            QuoteForMessage(type),
+                        experiment["type"]);
   }
   const bool umbmark = dataset_->type == ExperimentType::kUmbmark;
   if (!umbmark) {
@@ -273,8 +306,16 @@ bool ManifestParser::ParseTruth(const YAML::Node& root) {
   if (!fields_.GetMap(root, "", "truth", false, &truth, &present)) return false;
   dataset_->has_truth = present;
   if (!present) return true;
-  if (!fields_.CheckKeys(
-          truth, "truth", {"E_b", "E_d", "E_s", "diameter_model"}, false)) {
+  if (!fields_.CheckKeys(truth,
+                         "truth",
+                         {"E_b",
+                          "E_d",
+                          "E_s",
+                          "diameter_model",
+                          "sensor_mount",
+                          "gyro_bias_rad_s"},
+                         false) ||
+      !ParseTruthOfMotions(truth)) {
     return false;
   }
   if (!fields_.GetNumber(
@@ -297,6 +338,43 @@ bool ManifestParser::ParseTruth(const YAML::Node& root) {
         truth["diameter_model"]);
   }
   return true;
+}
+
+// truth.sensor_mount {x_m, y_m, yaw_rad} and truth.gyro_bias_rad_s, both
+// optional: a simulated relative-motions session's sensor.
+bool ManifestParser::ParseTruthOfMotions(const YAML::Node& truth) {
+  YAML::Node mount;
+  Pose2& T_b_s = dataset_->truth_sensor_mount;
+  if (!fields_.GetMap(truth,
+                      "truth",
+                      "sensor_mount",
+                      false,
+                      &mount,
+                      &dataset_->has_truth_sensor_mount)) {
+    return false;
+  }
+  if (dataset_->has_truth_sensor_mount &&
+      (!fields_.CheckKeys(
+           mount, "truth.sensor_mount", {"x_m", "y_m", "yaw_rad"}, false) ||
+       !fields_.GetNumber(
+           mount, "truth.sensor_mount", "x_m", true, false, &T_b_s.x_m) ||
+       !fields_.GetNumber(
+           mount, "truth.sensor_mount", "y_m", true, false, &T_b_s.y_m) ||
+       !fields_.GetNumber(mount,
+                          "truth.sensor_mount",
+                          "yaw_rad",
+                          true,
+                          false,
+                          &T_b_s.yaw_rad))) {
+    return false;
+  }
+  return fields_.GetNumber(truth,
+                           "truth",
+                           "gyro_bias_rad_s",
+                           false,
+                           false,
+                           &dataset_->truth_gyro_bias_rad_s,
+                           &dataset_->has_truth_gyro_bias);
 }
 
 bool ParseManifest(const std::string& yaml_text,

@@ -39,6 +39,7 @@ class ManifestParser {
 
  private:
   bool ParseRobot(const YAML::Node& root);
+  bool ParseRelativeMotionsRobot(const YAML::Node& robot);
   bool ParseWheelDiameters(const YAML::Node& robot);
   bool ParseCounterBits(const YAML::Node& robot);
   bool ParseSkidSteer(const YAML::Node& robot);
@@ -46,6 +47,7 @@ class ManifestParser {
   bool ParseExperiment(const YAML::Node& root);
   bool ParseMeasurement(const YAML::Node& root);
   bool ParseTruth(const YAML::Node& root);
+  bool ParseTruthOfMotions(const YAML::Node& truth);
   bool ParseRuns(const YAML::Node& root);
   bool ParseRun(const YAML::Node& node,
                 const std::string& path,
@@ -71,6 +73,10 @@ class ManifestParser {
                     const std::string& key,
                     const std::string& file,
                     DatasetRun* run);
+  bool LoadMotions(const YAML::Node& node,
+                   const std::string& key,
+                   const std::string& file,
+                   DatasetRun* run);
   bool LoadGroundTruth(const YAML::Node& node,
                        const std::string& key,
                        const std::string& file,
@@ -87,6 +93,10 @@ class ManifestParser {
   // by canonical path: a CSV named by several runs is read once.
   std::map<std::string, size_t> encoder_logs_;
   std::map<std::string, size_t> trajectories_;
+  std::map<std::string, size_t> motion_logs_;
+  // The run whose motions log was read first (relative motions): all runs
+  // must be of one sensor kind, with position or yaw-only.
+  std::string first_motions_key_;
 };
 
 }  // namespace odocal::internal

@@ -10,6 +10,7 @@
 #include "odocal/io/csv.h"
 #include "odocal/io/manifest_parser.h"
 #include "odocal/io/manifest_parser_impl.h"
+#include "odocal/io/motion_log.h"
 #include "odocal/io/run_logs.h"
 #include "odocal/io/yaml_fields.h"
 #include "odocal/odometry.h"
@@ -53,6 +54,13 @@ bool ManifestParser::ParseRun(const YAML::Node& node,
   if (!node.IsMap()) {
     return fields_.Fail(
         path, "expected a map, got " + YamlFieldReader::Describe(node), node);
+  }
+  if (dataset_->type == ExperimentType::kRelativeMotions) {
+    std::string motions;
+    return fields_.CheckKeys(node, path, {"id", "motions"}, false) &&
+           fields_.GetString(node, path, "id", true, &run->id) &&
+           fields_.GetString(node, path, "motions", true, &motions) &&
+           LoadMotions(node, path + ".motions", motions, run);
   }
   if (!fields_.CheckKeys(node,
                          path,
@@ -183,6 +191,42 @@ bool ManifestParser::LoadGroundTruth(const YAML::Node& node,
     return false;
   }
   trajectories_.emplace(run_file.canonical, dataset_->runs.size());
+  return true;
+}
+
+// A relative-motions run's intervals. Every run of a dataset is one sensor
+// kind: with position (dx_m, dy_m) or yaw-only, as the first run's log.
+bool ManifestParser::LoadMotions(const YAML::Node& node,
+                                 const std::string& key,
+                                 const std::string& file,
+                                 DatasetRun* run) {
+  RunFile run_file;
+  if (!Resolve(node, key, file, &run_file)) return false;
+  const auto cached = motion_logs_.find(run_file.canonical);
+  if (cached != motion_logs_.end()) {
+    run->motions = dataset_->runs[cached->second].motions;
+    return true;
+  }
+  bool yaw_only = false;
+  if (!ReadMotionLog(
+          run_file.path, run_file.inside, &run->motions, &yaw_only, error_)) {
+    *error_ += " (" + key + " in " + fields_.file() + ")";
+    return false;
+  }
+  if (first_motions_key_.empty()) {
+    first_motions_key_ = key;
+    dataset_->motions_yaw_only = yaw_only;
+  } else if (yaw_only != dataset_->motions_yaw_only) {
+    const auto kind = [](bool yaw) {
+      return yaw ? "yaw only (no dx_m, dy_m)" : "dx_m, dy_m and yaw";
+    };
+    return fields_.Fail(key,
+                        QuoteForMessage(file) + " measures " + kind(yaw_only) +
+                            ", " + first_motions_key_ + " " + kind(!yaw_only) +
+                            "; all runs of a dataset are one sensor kind",
+                        node["motions"]);
+  }
+  motion_logs_.emplace(run_file.canonical, dataset_->runs.size());
   return true;
 }
 

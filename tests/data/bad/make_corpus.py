@@ -110,7 +110,8 @@ odocal("robot-fractional-counter-bits",
 # --- experiment, measurement, truth ---
 odocal("experiment-unknown-type",
        manifest(experiment=EXPERIMENT.replace("umbmark", "squares")),
-       'dataset.yaml: experiment.type: expected umbmark or trajectories, got "squares"')
+       'dataset.yaml: experiment.type: expected umbmark, trajectories or '
+       'relative_motions, got "squares"')
 odocal("experiment-missing-side",
        manifest(experiment="experiment:\n  type: umbmark\n"),
        "dataset.yaml: experiment.side_m: missing")
@@ -303,6 +304,124 @@ odocal("ground-truth-nan", manifest(experiment=TRAJ_EXP, runs=TRAJ_RUN),
 odocal("ground-truth-missing-file", manifest(experiment=TRAJ_EXP, runs=TRAJ_RUN),
        "loop-01-gt.csv: cannot open file")
 
+# --- Relative motions (drive-01.csv: one interval per row) ---
+MOT_ROBOT = "robot:\n  wheel_diameter_m: 0.15\n  wheelbase_m: 0.385\n"
+MOT_EXP = "experiment:\n  type: relative_motions\n"
+MOT_RUNS = "runs:\n  - id: drive-01\n    motions: drive-01.csv\n"
+MOT_HEADER = "t_s,dt_s,left_rad,right_rad,dx_m,dy_m,dyaw_rad\n"
+MOT_ROWS = ("0,0.8,2.0,2.2,0.15,0.004,0.05\n0.8,0.8,2.1,1.9,0.15,-0.003,-0.03\n"
+            "1.6,0.8,2.0,2.0,0.15,0.0,0.0\n")
+MOT = MOT_HEADER + MOT_ROWS
+
+
+def mot_manifest(robot=MOT_ROBOT, experiment=MOT_EXP, runs=MOT_RUNS, extra=""):
+    return FORMAT + robot + experiment + runs + extra
+
+
+def motions(name, *expected, csv=MOT, yaml=None, more=None):
+    files = {"dataset.yaml": yaml if yaml is not None else mot_manifest(),
+             "drive-01.csv": csv}
+    files.update(more or {})
+    case(name, files, *expected)
+
+
+IN_MANIFEST = "(runs[0].motions in "
+motions("motions-empty-file", "drive-01.csv:1: file is empty", IN_MANIFEST,
+        csv="")
+motions("motions-header-only", "drive-01.csv:2: dt_s: no intervals",
+        csv=MOT_HEADER)
+motions("motions-nan", 'drive-01.csv:3: dx_m: expected a finite number, got "nan"',
+        csv=MOT.replace("0.8,0.8,2.1,1.9,0.15", "0.8,0.8,2.1,1.9,nan"))
+motions("motions-infinite-yaw",
+        'drive-01.csv:4: dyaw_rad: expected a finite number, got "inf"',
+        csv=MOT.replace("0.15,0.0,0.0", "0.15,0.0,inf"))
+motions("motions-non-numeric-rotation",
+        'drive-01.csv:2: left_rad: expected a number, got "2.0rad"',
+        csv=MOT.replace("0,0.8,2.0,", "0,0.8,2.0rad,"))
+motions("motions-number-out-of-range", "drive-01.csv:2: right_rad:",
+        "out of range", csv=MOT.replace("2.0,2.2,", "2.0,1e400,"))
+motions("motions-empty-field", 'drive-01.csv:3: dy_m: expected a number, got ""',
+        csv=MOT.replace("0.15,-0.003,", "0.15,,"))
+motions("motions-zero-dt", 'drive-01.csv:3: dt_s: must be > 0, got "0"',
+        csv=MOT.replace("0.8,0.8,2.1", "0.8,0,2.1"))
+motions("motions-negative-dt", 'drive-01.csv:2: dt_s: must be > 0, got "-0.8"',
+        csv=MOT.replace("0,0.8,2.0,2.2", "0,-0.8,2.0,2.2"))
+motions("motions-backwards-time",
+        "drive-01.csv:4: t_s: time does not increase (0.5 after 0.8)",
+        csv=MOT.replace("1.6,0.8", "0.5,0.8"))
+motions("motions-repeated-time",
+        "drive-01.csv:3: t_s: time does not increase (0 after 0)",
+        csv=MOT.replace("0.8,0.8,2.1", "0,0.8,2.1"))
+motions("motions-missing-dt-column", "drive-01.csv:1: dt_s: missing column",
+        'expected [t_s,]dt_s,left_rad,right_rad,dx_m,dy_m,dyaw_rad',
+        csv="t_s,left_rad,right_rad,dx_m,dy_m,dyaw_rad\n0,2.0,2.2,0.15,0,0\n")
+motions("motions-missing-yaw-column", "drive-01.csv:1: dyaw_rad: missing column",
+        csv="dt_s,left_rad,right_rad,dx_m,dy_m\n0.8,2.0,2.2,0.15,0\n")
+motions("motions-missing-wheel-column", "drive-01.csv:1: right_rad: missing column",
+        csv="dt_s,left_rad,dx_m,dy_m,dyaw_rad\n0.8,2.0,0.15,0,0\n")
+motions("motions-dx-without-dy",
+        "drive-01.csv:1: dy_m: missing column; give dx_m and dy_m",
+        csv="dt_s,left_rad,right_rad,dx_m,dyaw_rad\n0.8,2.0,2.2,0.15,0\n")
+motions("motions-dy-without-dx", "drive-01.csv:1: dx_m: missing column",
+        csv="dt_s,left_rad,right_rad,dy_m,dyaw_rad\n0.8,2.0,2.2,0.15,0\n")
+motions("motions-unknown-column",
+        'drive-01.csv:1: header: unknown column "dz_m"',
+        csv=MOT_HEADER.replace("\n", ",dz_m\n") + "0,0.8,2.0,2.2,0.15,0,0,0\n")
+motions("motions-misspelt-column",
+        'drive-01.csv:1: header: unknown column "x_m"',
+        csv="dt_s,left_rad,right_rad,x_m,y_m,dyaw_rad\n0.8,2.0,2.2,0.15,0,0\n")
+motions("motions-repeated-column",
+        'drive-01.csv:1: header: column 8 "dt_s" repeats column 2',
+        csv=MOT_HEADER.replace("\n", ",dt_s\n") + "0,0.8,2.0,2.2,0.15,0,0,0.8\n")
+motions("motions-one-column-row",
+        "drive-01.csv:3: dt_s: missing (row has 1 fields, expected 7)",
+        csv=MOT_HEADER + "0,0.8,2.0,2.2,0.15,0.004,0.05\n0.8\n")
+motions("motions-extra-field", "drive-01.csv:2: column 8: extra field",
+        csv=MOT_HEADER + "0,0.8,2.0,2.2,0.15,0.004,0.05,1\n")
+motions("motions-blank-line", "drive-01.csv:3: blank line between rows",
+        csv=MOT_HEADER + "0,0.8,2.0,2.2,0.15,0.004,0.05\n\n"
+        "0.8,0.8,2.0,2.2,0.15,0.004,0.05\n")
+motions("motions-binary", "drive-01.csv:2:", "binary data (0x00)",
+        csv=MOT_HEADER + "0,0.8,2.0\x00,2.2,0.15,0.004,0.05\n")
+motions("motions-semicolons", "drive-01.csv:1: fields are separated by semicolons",
+        csv=MOT.replace(",", ";"))
+motions("motions-missing-file", "drive-01.csv: cannot open file",
+        IN_MANIFEST, csv=None)
+motions("motions-outside", "dataset.yaml: runs[0].motions:",
+        "leads outside the dataset directory",
+        yaml=mot_manifest(runs=MOT_RUNS.replace("drive-01.csv", "../drive-01.csv")))
+motions("motions-mixed-kinds",
+        'dataset.yaml: runs[1].motions: "gyro.csv" measures yaw only (no dx_m, '
+        'dy_m), runs[0].motions dx_m, dy_m and yaw; all runs of a dataset are '
+        'one sensor kind',
+        yaml=mot_manifest(runs=MOT_RUNS + "  - id: gyro\n    motions: gyro.csv\n"),
+        more={"gyro.csv": "dt_s,left_rad,right_rad,dyaw_rad\n0.8,2.0,2.2,0.05\n"})
+motions("motions-run-without-file", "dataset.yaml: runs[0].motions: missing",
+        yaml=mot_manifest(runs="runs:\n  - id: drive-01\n"))
+motions("motions-run-with-encoders", "dataset.yaml: runs[0].encoders: unknown key",
+        yaml=mot_manifest(runs=MOT_RUNS + "    encoders: cw-01.csv\n"))
+motions("motions-run-with-end", "dataset.yaml: runs[0].end: unknown key",
+        yaml=mot_manifest(runs=MOT_RUNS + "    end: {x_m: 0, y_m: 0}\n"))
+motions("motions-in-umbmark", "dataset.yaml: runs[0].motions: unknown key",
+        yaml=manifest(runs="runs:\n" + RUN_CW + "    motions: drive-01.csv\n"))
+motions("motions-with-side",
+        "dataset.yaml: experiment.side_m: only valid for type umbmark",
+        yaml=mot_manifest(experiment=MOT_EXP + "  side_m: 1\n"))
+motions("motions-robot-missing-wheelbase", "dataset.yaml: robot.wheelbase_m: missing",
+        yaml=mot_manifest(robot="robot:\n  wheel_diameter_m: 0.15\n"))
+motions("motions-robot-missing-diameter",
+        "dataset.yaml: robot.wheel_diameter_m: missing",
+        yaml=mot_manifest(robot="robot:\n  wheelbase_m: 0.385\n"))
+motions("motions-truth-mount-missing-yaw",
+        "dataset.yaml: truth.sensor_mount.yaw_rad: missing",
+        yaml=mot_manifest(extra="truth:\n  E_b: 1\n  E_d: 1\n"
+                          "  sensor_mount: {x_m: 0.1, y_m: 0}\n"))
+motions("motions-truth-mount-not-a-map",
+        "dataset.yaml: truth.sensor_mount: expected a map",
+        yaml=mot_manifest(extra="truth: {E_b: 1, E_d: 1, sensor_mount: 0.1}\n"))
+motions("motions-truth-nan-gyro-bias", "dataset.yaml: truth.gyro_bias_rad_s:",
+        yaml=mot_manifest(extra="truth: {E_b: 1, E_d: 1, gyro_bias_rad_s: .nan}\n"))
+
 # --- OptiOdom recordings ---
 ID = "202401010000"
 
@@ -405,6 +524,8 @@ def main():
         directory = os.path.join(HERE, name)
         os.makedirs(directory)
         for file_name, text in files.items():
+            if text is None:  # The file a case leaves out.
+                continue
             if isinstance(text, tuple):  # ("symlink", target)
                 os.symlink(text[1], os.path.join(directory, file_name))
                 continue

@@ -1,0 +1,6 @@
+mformat: odocal/1
+robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385}
+experiment: {type: relative_motions}
+runs:
+  - {id: a, motions: lidar.csv}
+  - {id: b, motions: lidar.csv}

@@ -1,0 +1,8 @@
+format: odocal/1
+robot:
+  wheel_diameter_m: 0.15
+experiment:
+  type: relative_motions
+runs:
+  - id: drive-01
+    motions: drive-01.csv
