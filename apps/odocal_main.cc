@@ -24,7 +24,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"simulate",
      odocal::apps::RunSimulate,
-     "simulate UMBmark runs and write a dataset"},
+     "simulate UMBmark runs or relative motions, write a dataset"},
     {"info",
      odocal::apps::RunInfo,
      "validate a dataset and summarise its runs"},
@@ -39,7 +39,7 @@ constexpr Command kCommands[] = {
      "choose the UMBmark square side by Monte Carlo and Cramer-Rao bound"},
     {"validate",
      odocal::apps::RunValidate,
-     "final position errors of other recordings with a calibration"},
+     "a calibration on other recordings (final positions, motions)"},
     {"bag-info",
      odocal::apps::RunBagInfo,
      "the topics of a ROS bag and what they can serve as"},

@@ -37,7 +37,12 @@ const CommandSpec kSpec = {
     "--json result, applied to each dataset's nominal robot) and prints, per "
     "dataset, the mean and max final position error over its runs before "
     "(nominal) and after. The estimate's sensor_mount and clock_offset_s "
-    "align the ground truth where a DATASET does not fix its own. A DATASET "
+    "align the ground truth where a DATASET does not fix its own. On a "
+    "relative-motions DATASET it prints the RMS of predicted minus measured "
+    "sensor motion per interval (position per axis, yaw; the estimate's "
+    "sensor_mount and, for a yaw-only sensor, gyro_bias_rad_s), over all "
+    "intervals and without the gross outliers (an error beyond 5 robust "
+    "stds of its median; docs/refinement.md, \"Validation\"). A DATASET "
     "may be a ROS bag read with --config (docs/ros.md); without a DATASET, "
     "the bags the --config lists are read.",
     {"method", "config"},
@@ -79,10 +84,12 @@ bool ReadRatio(const nlohmann::json& estimate,
 }
 
 // The estimate's ground-truth alignment: its sensor_mount {x_m, y_m,
-// yaw_rad} (absent or null: the identity) and clock_offset_s (absent: 0).
+// yaw_rad} (absent or null: the identity), clock_offset_s (absent: 0) and
+// a yaw-only sensor's gyro_bias_rad_s (absent or null: 0).
 bool ReadAlignment(const nlohmann::json& estimate,
                    const std::string& prefix,
                    GroundTruthSensor* alignment,
+                   double* gyro_bias_rad_s,
                    std::string* error) {
   const auto finite = [](const nlohmann::json& value) {
     return value.is_number() && std::isfinite(value.get<double>());
@@ -103,6 +110,13 @@ bool ReadAlignment(const nlohmann::json& estimate,
       *fields[i] = it->get<double>();
     }
   }
+  const auto bias = estimate.find("gyro_bias_rad_s");
+  if (bias != estimate.end() && !bias->is_null()) {
+    if (!finite(*bias)) {
+      return Fail(prefix + "gyro_bias_rad_s: expected a finite number", error);
+    }
+    *gyro_bias_rad_s = bias->get<double>();
+  }
   const auto clock = estimate.find("clock_offset_s");
   if (clock != estimate.end()) {
     if (!finite(*clock)) {
@@ -118,6 +132,7 @@ bool ReadCalibration(const std::string& path,
                      std::string* method,
                      ErrorParams* errors,
                      GroundTruthSensor* alignment,
+                     double* gyro_bias_rad_s,
                      std::string* error) {
   // The one open of user files (odocal/files.h): a FIFO or /dev/zero is
   // refused before a byte is read, a file over 16 MiB from its size.
@@ -153,13 +168,37 @@ bool ReadCalibration(const std::string& path,
   return ReadRatio(*estimate, prefix, "E_b", false, &errors->e_b, error) &&
          ReadRatio(*estimate, prefix, "E_d", false, &errors->e_d, error) &&
          ReadRatio(*estimate, prefix, "E_s", true, &errors->e_s, error) &&
-         ReadAlignment(*estimate, prefix, alignment, error);
+         ReadAlignment(*estimate, prefix, alignment, gyro_bias_rad_s, error);
 }
 
 std::string Millimetres(double metres) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.2f", 1e3 * metres);
   return buffer;
+}
+
+// The relative-motions table: per dataset the RMS errors over all intervals
+// and over the inliers, position per axis in mm ("-" for yaw only), yaw in
+// mrad.
+void PrintMotionTable(const std::vector<MotionValidation>& validations,
+                      std::ostream& out) {
+  out << "relative motions, RMS of predicted minus measured motion per "
+         "interval (position per axis mm, yaw mrad;\ninliers: without the "
+         "gross outliers of the calibration):\n"
+      << "dataset\tintervals\toutliers\tnominal_position\tnominal_yaw\t"
+         "calibrated_position\tcalibrated_yaw\tinliers_nominal_position\t"
+         "inliers_nominal_yaw\tinliers_calibrated_position\t"
+         "inliers_calibrated_yaw\n";
+  for (const MotionValidation& v : validations) {
+    const auto cells = [&](const MotionErrorRms& rms) {
+      return (v.yaw_only ? std::string("-") : Millimetres(rms.position_m)) +
+             "\t" + Millimetres(rms.yaw_rad);
+    };
+    out << v.dataset << "\t" << v.intervals << "\t" << v.outliers << "\t"
+        << cells(v.nominal) << "\t" << cells(v.calibrated) << "\t"
+        << cells(v.nominal_inliers) << "\t" << cells(v.calibrated_inliers)
+        << "\n";
+  }
 }
 
 }  // namespace
@@ -179,30 +218,63 @@ int RunValidate(int argc, char** argv) {
     return kExitUsage;
   }
   std::string method = FLAGS_method, error;
-  ErrorParams errors;
+  MotionCalibration calibration;
+  ErrorParams& errors = calibration.errors;
   GroundTruthSensor alignment;
-  if (!ReadCalibration(positionals[0], &method, &errors, &alignment, &error)) {
+  if (!ReadCalibration(positionals[0],
+                       &method,
+                       &errors,
+                       &alignment,
+                       &calibration.gyro_bias_rad_s,
+                       &error)) {
     std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
+  calibration.sensor_mount = alignment.mount;
   InputLoader inputs;
   if (!inputs.Init(LoadOptions())) return kExitInput;
   std::vector<DatasetValidation> validations;
+  std::vector<MotionValidation> motion_validations;
   for (size_t i = 1; i < positionals.size(); ++i) {
     Dataset dataset;
-    DatasetValidation validation;
-    if (!inputs.Load(positionals[i], &dataset, nullptr, &error) ||
-        !ValidateCalibration(dataset, errors, alignment, &validation, &error)) {
+    if (!inputs.Load(positionals[i], &dataset, nullptr, &error)) {
       std::cerr << "odocal: " << PrintableText(error) << "\n";
       return kExitInput;
     }
-    validations.push_back(std::move(validation));
+    bool validated = false;
+    if (dataset.type == ExperimentType::kRelativeMotions) {
+      MotionValidation validation;
+      validated = ValidateMotions(dataset, calibration, &validation, &error);
+      motion_validations.push_back(std::move(validation));
+    } else {
+      DatasetValidation validation;
+      validated =
+          ValidateCalibration(dataset, errors, alignment, &validation, &error);
+      validations.push_back(std::move(validation));
+    }
+    if (!validated) {
+      std::cerr << "odocal: " << PrintableText(error) << "\n";
+      return kExitInput;
+    }
   }
   std::ostringstream out;
   out.precision(10);
   out << "calibration " << positionals[0] << " (" << method << "): E_b "
-      << errors.e_b << ", E_d " << errors.e_d << ", E_s " << errors.e_s
-      << "\nfinal position error, mm:\n"
+      << errors.e_b << ", E_d " << errors.e_d << ", E_s " << errors.e_s;
+  if (!motion_validations.empty()) {
+    const Pose2& mount = calibration.sensor_mount;
+    out << ", sensor mount (" << mount.x_m << " m, " << mount.y_m << " m, "
+        << mount.yaw_rad << " rad), gyro bias " << calibration.gyro_bias_rad_s
+        << " rad/s\n";
+    PrintMotionTable(motion_validations, out);
+  } else {
+    out << "\n";
+  }
+  if (validations.empty()) {
+    std::cout << out.str() << std::flush;
+    return std::cout.good() ? kExitOk : kExitInput;
+  }
+  out << "final position error, mm:\n"
       << "dataset\truns\tnominal_mean\tnominal_max\tcalibrated_mean\t"
          "calibrated_max\n";
   for (const DatasetValidation& v : validations) {

@@ -61,6 +61,67 @@ bool ValidateCalibration(const Dataset& dataset,
                          DatasetValidation* validation,
                          std::string* error);
 
+// Relative motions (Dataset::kRelativeMotions; docs/refinement.md,
+// "Validation"): per interval, the sensor motion a calibration predicts from
+// the wheel rotations (PredictSensorMotion, s = S^-1 o(E) S) against the
+// measured one, in the sensor's frame at the interval's start; for a
+// yaw-only sensor (a gyro) the predicted yaw plus gyro_bias_rad_s * dt_s.
+// Yaw errors are wrapped into [-pi, pi).
+struct MotionErrorRms {
+  // RMS per axis of the position error, sqrt(mean((e_x^2 + e_y^2) / 2)),
+  // metres (0 for a yaw-only sensor): the per-axis noise std when the
+  // calibration is the truth.
+  double position_m = 0.0;
+  double yaw_rad = 0.0;  // RMS of the yaw error.
+};
+
+// What the calibration is validated with: its E_b, E_d, E_s, the sensor's
+// mount S = T_b_s (x_m, y_m in the base frame, yaw_rad of s relative to b)
+// and, for a yaw-only sensor, its yaw-rate bias (the sensor's rate minus the
+// robot's, rad/s).
+struct MotionCalibration {
+  ErrorParams errors;
+  Pose2 sensor_mount;
+  double gyro_bias_rad_s = 0.0;
+};
+
+// A gross outlier (a scan matcher's failure) is an interval one of whose
+// errors (x, y and yaw; yaw alone for a yaw-only sensor) under the
+// calibration lies more than kMotionOutlierThreshold robust stds from that
+// error's median over the dataset; the robust std is 1.4826 times the
+// median absolute deviation, and deviations below kMotionOutlierFloor (m or
+// rad; rounding) are never outliers. For Gaussian noise 5 robust stds drop
+// about 6e-7 of the intervals per error.
+constexpr double kMotionOutlierThreshold = 5.0;
+constexpr double kMotionOutlierFloor = 1e-9;
+
+struct MotionValidation {
+  std::string dataset;  // Dataset::name.
+  bool yaw_only = false;
+  int intervals = 0;
+  Pose2 sensor_mount;  // The mount used (the dataset's when it fixes one).
+  // Over all intervals: the nominal robot (E = 1, with the calibration's
+  // mount and bias) and the calibrated one.
+  MotionErrorRms nominal;
+  MotionErrorRms calibrated;
+  // The same over the intervals that are no gross outlier under the
+  // calibration.
+  int outliers = 0;
+  MotionErrorRms nominal_inliers;
+  MotionErrorRms calibrated_inliers;
+};
+
+// Validates 'calibration' on every interval of the relative-motions
+// 'dataset'. The dataset's own mount (ground_truth_sensor.mount_fixed)
+// replaces the calibration's. Returns false and fills 'error' (when not
+// null) when the dataset is of another kind or has no intervals, or an
+// error ratio is outside [kMinCalibrationRatio, kMaxCalibrationRatio], or
+// the mount or bias is not finite.
+bool ValidateMotions(const Dataset& dataset,
+                     const MotionCalibration& calibration,
+                     MotionValidation* validation,
+                     std::string* error);
+
 }  // namespace odocal
 
 #endif  // ODOCAL_VALIDATION_H_

@@ -9,6 +9,7 @@ target_sources(odocal PRIVATE
   solve_cascade.cc
   aligned_solve.cc
   ground_truth_alignment.cc
+  motion_validation.cc
   options.cc
   segment_predictions.cc
   segmentation.cc
