@@ -130,6 +130,18 @@ if(Python3_Interpreter_FOUND)
                    --datasets ${PROJECT_SOURCE_DIR}/datasets)
   set_tests_properties(independent_cross_check PROPERTIES
                        LABELS "independent" TIMEOUT 120)
+  # The numpy twin of the relative-motions estimator against `calibrate
+  # --json` (benchmarks/python/relative_motions.py). Registered where the
+  # estimator is in the tree (src/odocal/refine/relative_motions.cc).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/odocal/refine/relative_motions.cc)
+    add_test(NAME independent.relative_motions_twin
+             COMMAND ${Python3_EXECUTABLE}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/independent/relative_motions_twin_test.py
+                     $<TARGET_FILE:odocal_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(independent.relative_motions_twin PROPERTIES
+                         LABELS "independent" TIMEOUT 120
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
 else()
   message(STATUS "python3 not found: test independent_cross_check not registered")
 endif()
