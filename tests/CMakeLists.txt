@@ -44,8 +44,9 @@ odocal_set_warnings(bag_read_throughput)
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
 find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
 set(ODOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
-# The five bag fuzzers run a shorter time each (CI's budget; docs/testing.md
-# gives their executions per second and coverage).
+# The five bag fuzzers and the relative-motions one run a shorter time each
+# (CI's budget; docs/testing.md gives their executions per second and
+# coverage).
 set(ODOCAL_BAG_FUZZ_SECONDS 8 CACHE STRING
     "Seconds each bag fuzzer runs under ctest")
 if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
@@ -68,7 +69,7 @@ if(ODOCAL_CLANGXX AND NOT ODOCAL_SANITIZE)
     set_tests_properties(fuzz.${fuzzer} PROPERTIES TIMEOUT 600 COST 100)
   endforeach()
   foreach(fuzzer mcap_fuzzer sqlite_fuzzer ros1_fuzzer decoder_fuzzer
-                 import_config_fuzzer)
+                 import_config_fuzzer motions_fuzzer)
     add_test(NAME fuzz.${fuzzer}
              COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh
                      ${PROJECT_BINARY_DIR}/fuzz/${fuzzer}
@@ -142,6 +143,18 @@ if(Python3_Interpreter_FOUND)
                    --datasets ${PROJECT_SOURCE_DIR}/datasets)
   set_tests_properties(independent_cross_check PROPERTIES
                        LABELS "independent" TIMEOUT 120)
+  # The numpy twin of the relative-motions estimator against `calibrate
+  # --json` (benchmarks/python/relative_motions.py). Registered where the
+  # estimator is in the tree (src/odocal/refine/relative_motions.cc).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/odocal/refine/relative_motions.cc)
+    add_test(NAME independent.relative_motions_twin
+             COMMAND ${Python3_EXECUTABLE}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/independent/relative_motions_twin_test.py
+                     $<TARGET_FILE:odocal_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(independent.relative_motions_twin PROPERTIES
+                         LABELS "independent" TIMEOUT 120
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
 else()
   message(STATUS "python3 not found: test independent_cross_check not registered")
 endif()
