@@ -79,6 +79,23 @@ struct TruthConfig {
   // imported dataset holds the truth on the wheels' clock (and a fixed
   // offset of 0).
   GroundTruthSensor sensor;
+  // A lidar or visual odometry (experiment type relative_motions): the
+  // poses of the sensor in its own drifting frame, of which only the
+  // motions over short intervals are trusted (docs/ros.md, "Relative
+  // motions").
+  bool drifts = false;
+};
+
+// A gyro (experiment type relative_motions): sensor_msgs/Imu whose
+// angular_velocity.z is the robot's yaw rate (rad/s, CCW positive, an
+// unknown constant bias), integrated over each interval.
+struct GyroConfig {
+  std::string topic;  // "" = no gyro.
+  StampSource stamp = StampSource::kHeader;
+  // The Imu's stamp minus the wheels' stamp of the same instant, s; not
+  // fixed: estimated at import from the yaw rates.
+  bool clock_offset_fixed = false;
+  double clock_offset_s = 0.0;
 };
 
 // How the continuous recording is cut into runs (docs/ros.md, "Runs").
@@ -96,6 +113,10 @@ struct RunRules {
   std::string ends_file;
 };
 
+// Relative motions: the length of the intervals odocal cuts the recording
+// into (consecutive, between the sensor's stamps; docs/ros.md).
+constexpr double kDefaultMotionInterval_s = 0.8;
+
 struct ImportConfig {
   std::string name;   // Dataset name; "" = the bag's file name.
   RobotParams robot;  // Nominal parameters.
@@ -109,10 +130,14 @@ struct ImportConfig {
   bool skid_steer = false;
   ExperimentType type = ExperimentType::kUmbmark;
   double side_m = 0.0;  // UMBmark square side.
+  // Relative motions: each interval runs from a sensor stamp to the first
+  // one at least interval_s later.
+  double interval_s = kDefaultMotionInterval_s;
   bool has_measurement = false;
   MeasurementNoise measurement;
   WheelConfig wheels;
-  TruthConfig truth;
+  TruthConfig truth;  // Relative motions: with drifts, the motion sensor.
+  GyroConfig gyro;    // Relative motions: the motion sensor, or none.
   RunRules runs;
   // bags: the recordings of one drive (e.g. the wheels in one, the motion
   // capture in another), their messages merged by time; relative paths are
@@ -161,6 +186,24 @@ struct ImportReport {
   std::vector<ImportedRun> runs;
   // Motions shorter than RunRules::min_distance_m, dropped.
   int dropped_motions = 0;
+  // Relative motions (one run, 'runs' its summary): the motion sensor, the
+  // clock offset applied (the sensor's stamp minus the wheels', s; when
+  // estimated, the yaw rates' correlation at the coarse peak and the R^2 of
+  // the fine fit, docs/ros.md), the
+  // streams' median sample periods, and the intervals cut and those
+  // skipped because they spanned a gap in the sensor's or the wheels'
+  // stream.
+  bool relative_motions = false;
+  std::string sensor;  // "drifting odometry" or "gyro".
+  double clock_offset_s = 0.0;
+  bool clock_offset_estimated = false;
+  double clock_correlation = 0.0;
+  double clock_fit = 0.0;
+  double sensor_period_s = 0.0;
+  double wheel_period_s = 0.0;
+  int intervals = 0;
+  int skipped_sensor_gaps = 0;
+  int skipped_wheel_gaps = 0;
   std::vector<std::string> warnings;  // Fidelity, dropped samples, ...
 };
 

@@ -1,16 +1,16 @@
-// ImportBag(s): one streaming pass over each bag (bag part),
-// the wheel and ground-truth messages decoded and reduced to readings
-// (messages.h), then the readings into a Dataset (wheel_logs.h, runs.h).
-#include <algorithm>
+// ImportBag(s): one streaming pass over each bag (bag_streams.h), the
+// wheel and sensor messages reduced to readings (messages.h), then the
+// readings into a Dataset: runs cut at rests (wheel_logs.h, runs.h), or the
+// intervals of relative motions (motions.h).
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "odocal/bag/bag_reader.h"
-#include "odocal/bag/message_decoder.h"
+#include "odocal/ros/bag_streams.h"
 #include "odocal/ros/messages.h"
+#include "odocal/ros/motions.h"
 #include "odocal/ros/runs.h"
 #include "odocal/ros/truth_checks.h"
 #include "odocal/ros/wheel_logs.h"
@@ -21,262 +21,12 @@
 namespace odocal {
 namespace {
 
+using internal::ExpectedType;
 using internal::Fail;
-
+using internal::Readings;
 using internal::StampedPose;
-using internal::WheelReading;
-
-std::string WithoutMsg(const std::string& type) {
-  const size_t at = type.find("/msg/");
-  return at == std::string::npos ? type
-                                 : type.substr(0, at) + type.substr(at + 4);
-}
-
-// The message type a source needs ("" = any).
-std::string ExpectedType(WheelSource source) {
-  switch (source) {
-    case WheelSource::kJointState:
-      return "sensor_msgs/JointState";
-    case WheelSource::kOdometry:
-      return "nav_msgs/Odometry";
-    case WheelSource::kTicks:
-    case WheelSource::kAngle:
-      return "";
-  }
-  return "";
-}
-
-std::string ExpectedType(TruthSource source) {
-  switch (source) {
-    case TruthSource::kPoseStamped:
-      return "geometry_msgs/PoseStamped";
-    case TruthSource::kTf:
-      return "tf2_msgs/TFMessage";
-    case TruthSource::kOdometry:
-      return "nav_msgs/Odometry";
-    case TruthSource::kNone:
-      return "";
-  }
-  return "";
-}
-
-// "JointState topics in this bag: /a, /b" (or "none"), for messages.
-std::string TopicsOfType(const std::vector<bag::Connection>& connections,
-                         const std::string& type) {
-  std::vector<std::string> topics;
-  for (const bag::Connection& c : connections) {
-    if ((type.empty() || WithoutMsg(c.type) == type) &&
-        std::find(topics.begin(), topics.end(), c.topic) == topics.end()) {
-      topics.push_back(c.topic);
-    }
-  }
-  std::string list;
-  for (const std::string& topic : topics) {
-    list += (list.empty() ? "" : ", ") + topic;
-  }
-  const std::string what =
-      type.empty() ? "topics" : type.substr(type.find('/') + 1) + " topics";
-  return what + " in this bag: " + (list.empty() ? "none" : list);
-}
-
-// One topic the import reads.
-struct Stream {
-  std::string key;  // "wheels" or "ground_truth" (the config section).
-  std::string topic;
-  std::string type;  // Expected ("" = any).
-  int64_t messages = 0;
-};
-
-// The decoders of the connections on 'stream.topic', checked for type.
-bool AttachDecoders(
-    const std::vector<bag::Connection>& connections,
-    const Stream& stream,
-    int role,
-    std::map<int, std::pair<int, std::unique_ptr<bag::MessageDecoder>>>* out,
-    std::string* type_found,
-    std::string* error) {
-  for (const bag::Connection& c : connections) {
-    if (c.topic != stream.topic) continue;
-    if (!stream.type.empty() && WithoutMsg(c.type) != stream.type) {
-      return Fail(error,
-                  stream.key + ".topic: " + stream.topic + " is " + c.type +
-                      ", not " + stream.type + "; " +
-                      TopicsOfType(connections, stream.type));
-    }
-    std::unique_ptr<bag::MessageDecoder> decoder;
-    if (!bag::MessageDecoder::Create(c, &decoder, error)) return false;
-    (*out)[c.id] = {role, std::move(decoder)};
-    *type_found = c.type;
-  }
-  return true;
-}
-
-struct Readings {
-  std::vector<WheelReading> wheels;
-  std::vector<StampedPose> wheel_poses;  // WheelSource::kOdometry.
-  std::vector<StampedPose> truth;
-  std::vector<std::string> tf_pairs;  // Frame pairs seen on the TF topic.
-};
-
-class MessageSink {
- public:
-  MessageSink(const ImportConfig& config, Readings* readings)
-      : config_(config), readings_(readings) {}
-
-  bool Init(std::string* error) {
-    if (config_.wheels.source != WheelSource::kTicks &&
-        config_.wheels.source != WheelSource::kAngle) {
-      return true;
-    }
-    return bag::FieldPath::Parse(config_.wheels.left_field, &left_, error) &&
-           bag::FieldPath::Parse(config_.wheels.right_field, &right_, error);
-  }
-
-  bool Wheel(const bag::Value& message, int64_t log_ns, std::string* error) {
-    WheelReading reading;
-    if (!Stamp(message, config_.wheels.stamp, log_ns, &reading.t_ns, error)) {
-      return false;
-    }
-    switch (config_.wheels.source) {
-      case WheelSource::kJointState:
-        if (!internal::JointStateAngles(message,
-                                        config_.wheels.left_joint,
-                                        config_.wheels.right_joint,
-                                        &reading.left_rad,
-                                        &reading.right_rad,
-                                        error)) {
-          return false;
-        }
-        break;
-      case WheelSource::kTicks:
-        if (!internal::TickField(message, left_, &reading.left_ticks, error) ||
-            !internal::TickField(
-                message, right_, &reading.right_ticks, error)) {
-          return false;
-        }
-        break;
-      case WheelSource::kAngle:
-        if (!internal::AngleField(message, left_, &reading.left_rad, error) ||
-            !internal::AngleField(message, right_, &reading.right_rad, error)) {
-          return false;
-        }
-        break;
-      case WheelSource::kOdometry: {
-        StampedPose pose{reading.t_ns, {}};
-        if (!internal::MessagePose(message,
-                                   TruthSource::kOdometry,
-                                   UpAxis::kZ,
-                                   &pose.T_w_b,
-                                   error)) {
-          return false;
-        }
-        readings_->wheel_poses.push_back(pose);
-        return true;
-      }
-    }
-    readings_->wheels.push_back(reading);
-    return true;
-  }
-
-  bool Truth(const bag::Value& message, int64_t log_ns, std::string* error) {
-    const TruthConfig& truth = config_.truth;
-    if (truth.source == TruthSource::kTf) {
-      const size_t before = readings_->truth.size();
-      if (!internal::TfPoses(message,
-                             truth.parent_frame,
-                             truth.child_frame,
-                             truth.up_axis,
-                             &readings_->truth,
-                             &readings_->tf_pairs,
-                             error)) {
-        return false;
-      }
-      if (truth.stamp == StampSource::kLog) {
-        for (size_t i = before; i < readings_->truth.size(); ++i) {
-          readings_->truth[i].t_ns = log_ns;
-        }
-      }
-      return true;
-    }
-    StampedPose pose;
-    if (!Stamp(message, truth.stamp, log_ns, &pose.t_ns, error) ||
-        !internal::MessagePose(message,
-                               truth.source,
-                               truth.up_axis,
-                               &pose.T_w_b,
-                               error,
-                               &pose.up_m)) {
-      return false;
-    }
-    readings_->truth.push_back(pose);
-    return true;
-  }
-
- private:
-  static bool Stamp(const bag::Value& message,
-                    StampSource source,
-                    int64_t log_ns,
-                    int64_t* t_ns,
-                    std::string* error) {
-    if (source == StampSource::kLog) {
-      *t_ns = log_ns;
-      return true;
-    }
-    if (internal::HeaderStampNs(message, t_ns, error)) return true;
-    if (error != nullptr) *error += " (stamp: log uses the recorder's time)";
-    return false;
-  }
-
-  const ImportConfig& config_;
-  Readings* const readings_;
-  bag::FieldPath left_, right_;
-};
-
-// Streams the bag into 'readings' and counts the messages per stream.
-bool ReadStreams(const std::string& path,
-                 bag::BagReader* reader,
-                 const ImportConfig& config,
-                 Stream* wheels,
-                 Stream* truth,
-                 Readings* readings,
-                 ImportReport* report,
-                 std::string* error) {
-  const auto& connections = reader->connections();
-  std::map<int, std::pair<int, std::unique_ptr<bag::MessageDecoder>>> decoders;
-  const bool has_truth = config.truth.source != TruthSource::kNone;
-  std::string truth_type;
-  if (!AttachDecoders(
-          connections, *wheels, 0, &decoders, &report->wheel_type, error) ||
-      (has_truth &&
-       !AttachDecoders(
-           connections, *truth, 1, &decoders, &truth_type, error))) {
-    return false;
-  }
-  MessageSink sink(config, readings);
-  if (!sink.Init(error)) return Fail(error, "wheels: " + *error);
-  bag::Value value;
-  std::string failure;
-  const bool read = reader->ReadMessages(
-      [&](const bag::Message& message) {
-        const auto it = decoders.find(message.connection_id);
-        if (it == decoders.end()) return true;
-        Stream* stream = it->second.first == 0 ? wheels : truth;
-        ++stream->messages;
-        if (!it->second.second->Decode(
-                message.data, message.size, &value, &failure) ||
-            !(it->second.first == 0
-                  ? sink.Wheel(value, message.log_time_ns, &failure)
-                  : sink.Truth(value, message.log_time_ns, &failure))) {
-          failure = path + ": " + stream->topic + " message " +
-                    std::to_string(stream->messages) + ": " + failure;
-          return false;
-        }
-        return true;
-      },
-      error);
-  if (!failure.empty()) return Fail(error, failure);
-  return read;
-}
+using internal::Stream;
+using internal::TopicsOfType;
 
 // Refuses too few wheel readings or no truth, naming what the bags have.
 bool CheckReadings(const std::string& path,
@@ -294,6 +44,12 @@ bool CheckReadings(const std::string& path,
                 path + ": " + std::to_string(wheels.messages) +
                     " messages on " + wheels.topic + "; " +
                     TopicsOfType(connections, wheels.type));
+  }
+  if (!config.gyro.topic.empty()) {
+    if (readings.gyro.size() >= 2) return true;
+    return Fail(error,
+                path + ": " + std::to_string(truth.messages) + " messages on " +
+                    truth.topic + "; " + TopicsOfType(connections, truth.type));
   }
   if (config.truth.source == TruthSource::kNone || !readings.truth.empty()) {
     return true;
@@ -314,6 +70,14 @@ bool CheckReadings(const std::string& path,
                        : "; " + TopicsOfType(connections, truth.type)));
 }
 
+// The stamp of the first wheel reading (the dataset's time 0).
+int64_t FirstWheelStampNs(const ImportConfig& config,
+                          const Readings& readings) {
+  return config.wheels.source == WheelSource::kOdometry
+             ? readings.wheel_poses[0].t_ns
+             : readings.wheels[0].t_ns;
+}
+
 // The readings in time order as one encoder log and the truth on its clock
 // (seconds since the first wheel reading).
 bool LogsFromReadings(const ImportConfig& config,
@@ -329,13 +93,13 @@ bool LogsFromReadings(const ImportConfig& config,
   const int dropped = by_pose ? internal::SortByStamp(&readings->wheel_poses)
                               : internal::SortByStamp(&readings->wheels);
   internal::SortByStamp(&readings->truth);
+  internal::SortByStamp(&readings->gyro);
   if (dropped > 0) {
     summary->warnings.push_back(std::to_string(dropped) + " messages on " +
                                 config.wheels.topic +
                                 " repeat a stamp; dropped");
   }
-  const int64_t t0_ns =
-      by_pose ? readings->wheel_poses[0].t_ns : readings->wheels[0].t_ns;
+  const int64_t t0_ns = FirstWheelStampNs(config, *readings);
   // A fixed clock offset (the truth's stamp minus the wheels') puts the
   // truth on the wheels' clock here, before the runs are cut at rests.
   const GroundTruthSensor& sensor = config.truth.sensor;
@@ -364,6 +128,30 @@ bool LogsFromReadings(const ImportConfig& config,
           readings->wheel_poses, config.robot, t0_ns, log, error);
   }
   return false;
+}
+
+// Relative motions: the sensor's readings (ground-truth poses with drifts,
+// or gyro rates; sorted) and the wheel log into intervals.
+bool MotionsFromReadings(const ImportConfig& config,
+                         const std::vector<EncoderSample>& log,
+                         const Stream& sensor,
+                         Readings* readings,
+                         Dataset* dataset,
+                         ImportReport* report,
+                         std::string* error) {
+  internal::MotionSensorReadings motion;
+  motion.gyro = !config.gyro.topic.empty();
+  motion.key = sensor.key;
+  motion.topic = sensor.topic;
+  motion.poses = std::move(readings->truth);
+  motion.rates = std::move(readings->gyro);
+  return internal::AssembleMotions(config,
+                                   log,
+                                   FirstWheelStampNs(config, *readings),
+                                   motion,
+                                   dataset,
+                                   report,
+                                   error);
 }
 
 // The config with its ends file resolved against the config's directory and
@@ -420,8 +208,12 @@ bool ImportBags(const std::vector<std::string>& paths,
   ImportReport summary;
   Stream wheels{
       "wheels", config.wheels.topic, ExpectedType(config.wheels.source)};
-  Stream truth{
-      "ground_truth", config.truth.topic, ExpectedType(config.truth.source)};
+  // The ground truth, or the motion sensor of relative motions.
+  Stream truth = config.gyro.topic.empty()
+                     ? Stream{"ground_truth",
+                              config.truth.topic,
+                              ExpectedType(config.truth.source)}
+                     : Stream{"gyro", config.gyro.topic, "sensor_msgs/Imu"};
   Readings readings;
   std::vector<bag::Connection> connections;  // Of every bag.
   for (const std::string& path : paths) {
@@ -431,14 +223,14 @@ bool ImportBags(const std::vector<std::string>& paths,
     if (summary.format.find(format) == std::string::npos) {
       summary.format += (summary.format.empty() ? "" : "+") + format;
     }
-    if (!ReadStreams(path,
-                     reader.get(),
-                     config,
-                     &wheels,
-                     &truth,
-                     &readings,
-                     &summary,
-                     out)) {
+    if (!internal::ReadStreams(path,
+                               reader.get(),
+                               config,
+                               &wheels,
+                               &truth,
+                               &readings,
+                               &summary,
+                               out)) {
       return false;
     }
     connections.insert(connections.end(),
@@ -456,33 +248,41 @@ bool ImportBags(const std::vector<std::string>& paths,
           config, &readings, &log, &truth_w, &truth_up_m, &summary, out)) {
     return Fail(error, label + ": " + wheels.topic + ": " + *out);
   }
-  if (!internal::AssembleDataset(resolved,
-                                 log,
-                                 truth_w,
-                                 ends.empty() ? nullptr : &ends,
-                                 dataset,
-                                 &summary,
-                                 out)) {
+  summary.truth_messages = int64_t(
+      config.gyro.topic.empty() ? readings.truth.size() : readings.gyro.size());
+  if (config.type == ExperimentType::kRelativeMotions) {
+    if (!MotionsFromReadings(
+            resolved, log, truth, &readings, dataset, &summary, out)) {
+      return Fail(error, label + ": " + *out);
+    }
+  } else if (!internal::AssembleDataset(resolved,
+                                        log,
+                                        truth_w,
+                                        ends.empty() ? nullptr : &ends,
+                                        dataset,
+                                        &summary,
+                                        out)) {
     return Fail(error, label + ": " + *out);
+  } else {
+    dataset->ground_truth_sensor = config.truth.sensor;
+    if (config.truth.sensor.clock_offset_fixed) {
+      // Applied above: the dataset's truth is on the wheels' clock.
+      dataset->ground_truth_sensor.clock_offset_s = 0.0;
+    }
+    // Ends taken from the truth: the truth must be the robot's pose.
+    if (ends.empty() && config.truth.source != TruthSource::kNone &&
+        !internal::CheckTruthAgainstWheels(
+            resolved, truth_w, truth_up_m, *dataset, summary.runs, out)) {
+      return Fail(error, label + ": " + *out);
+    }
   }
   dataset->source_path = paths[0];
   dataset->skid_steer = config.skid_steer;
-  dataset->ground_truth_sensor = config.truth.sensor;
-  if (config.truth.sensor.clock_offset_fixed) {
-    // Applied above: the dataset's truth is on the wheels' clock.
-    dataset->ground_truth_sensor.clock_offset_s = 0.0;
-  }
-  // Ends taken from the truth: the truth must be the robot's pose.
-  if (ends.empty() && config.truth.source != TruthSource::kNone &&
-      !internal::CheckTruthAgainstWheels(
-          resolved, truth_w, truth_up_m, *dataset, summary.runs, out)) {
-    return Fail(error, label + ": " + *out);
-  }
   summary.wheel_topic = wheels.topic;
   summary.wheel_messages = wheels.messages;
-  const bool has_truth = config.truth.source != TruthSource::kNone;
-  summary.truth_topic = has_truth ? truth.topic : "";
-  summary.truth_messages = int64_t(readings.truth.size());
+  const bool has_sensor =
+      config.truth.source != TruthSource::kNone || !config.gyro.topic.empty();
+  summary.truth_topic = has_sensor ? truth.topic : "";
   dataset->warnings = summary.warnings;
   if (report != nullptr) *report = std::move(summary);
   return true;

@@ -10,6 +10,7 @@
 #include "odocal/io/csv.h"
 #include "odocal/io/truth_sensor_fields.h"
 #include "odocal/io/yaml_fields.h"
+#include "odocal/ros/config_fields.h"
 #include "odocal/ros_import.h"
 #include "yaml-cpp/yaml.h"
 
@@ -38,48 +39,30 @@ class ConfigParser {
                               "measurement",
                               "wheels",
                               "ground_truth",
+                              "gyro",
                               "runs"},
                              false) &&
            reader_.GetString(root, "", "name", false, &config_->name) &&
            ParseBags(root) && ParseRobot(root) && ParseExperiment(root) &&
            ParseMeasurement(root) && ParseWheels(root) && ParseTruth(root) &&
-           ParseRuns(root);
+           internal::ParseGyro(reader_, root, config_) && ParseRuns(root);
   }
 
  private:
-  // A text out of 'choices' (the first is the default when absent) into
-  // '*index'.
   bool GetChoice(const YAML::Node& map,
                  const std::string& path,
                  const std::string& key,
                  const std::vector<std::string>& choices,
                  int* index) const {
-    std::string text = choices[0];
-    if (!reader_.GetString(map, path, key, false, &text)) return false;
-    for (size_t i = 0; i < choices.size(); ++i) {
-      if (choices[i] == text) {
-        *index = int(i);
-        return true;
-      }
-    }
-    std::string list;
-    for (const std::string& choice : choices) {
-      list += (list.empty() ? "" : " | ") + choice;
-    }
-    return reader_.Fail(
-        YamlFieldReader::Join(path, key),
-        "expected " + list + ", got " + internal::QuoteForMessage(text),
-        map[key]);
+    return internal::GetChoice(reader_, map, path, key, choices, index);
   }
 
-  // Refuses 'key' in 'map' unless 'used' ("... only with source ticks").
   bool Unused(const YAML::Node& map,
               const std::string& path,
               const std::string& key,
               bool used,
               const std::string& why) const {
-    if (used || !map[key].IsDefined()) return true;
-    return reader_.Fail(YamlFieldReader::Join(path, key), why, map[key]);
+    return internal::RefuseUnused(reader_, map, path, key, used, why);
   }
 
   // bags: [PATH, ...], each relative to the config's directory.
@@ -188,18 +171,22 @@ class ConfigParser {
     YAML::Node experiment;
     int type = 0;
     if (!reader_.GetMap(root, "", "experiment", true, &experiment) ||
-        !reader_.CheckKeys(
-            experiment, "experiment", {"type", "side_m"}, false) ||
+        !reader_.CheckKeys(experiment,
+                           "experiment",
+                           {"type", "side_m", "interval_s"},
+                           false) ||
         !GetChoice(experiment,
                    "experiment",
                    "type",
-                   {"umbmark", "trajectories"},
+                   {"umbmark", "trajectories", "relative_motions"},
                    &type)) {
       return false;
     }
-    config_->type =
-        type == 0 ? ExperimentType::kUmbmark : ExperimentType::kTrajectories;
+    config_->type = static_cast<ExperimentType>(type);
     const bool umbmark = config_->type == ExperimentType::kUmbmark;
+    if (!internal::ParseMotionInterval(reader_, experiment, config_)) {
+      return false;
+    }
     return Unused(experiment,
                   "experiment",
                   "side_m",
@@ -225,6 +212,12 @@ class ConfigParser {
       return false;
     }
     if (!config_->has_measurement) return true;
+    if (config_->type == ExperimentType::kRelativeMotions) {
+      return reader_.Fail("measurement",
+                          "not used by type relative_motions (the "
+                          "estimator estimates the motions' noise)",
+                          measurement);
+    }
     return reader_.CheckKeys(measurement,
                              "measurement",
                              {"position_std_m", "yaw_std_rad"},
@@ -342,7 +335,8 @@ class ConfigParser {
                             "up_axis",
                             "stamp",
                             "mount",
-                            "clock_offset_s"},
+                            "clock_offset_s",
+                            "drifts"},
                            false) ||
         !internal::ParseGroundTruthSensorKeys(
             reader_, map, "ground_truth", &truth.sensor) ||
@@ -352,7 +346,8 @@ class ConfigParser {
                    {"pose", "tf", "odometry"},
                    &source) ||
         !GetChoice(map, "ground_truth", "up_axis", {"z", "y"}, &up) ||
-        !GetChoice(map, "ground_truth", "stamp", {"header", "log"}, &stamp)) {
+        !GetChoice(map, "ground_truth", "stamp", {"header", "log"}, &stamp) ||
+        !internal::ParseDrifts(reader_, map, config_)) {
       return false;
     }
     truth.source = static_cast<TruthSource>(source + 1);
@@ -382,6 +377,9 @@ class ConfigParser {
     const bool umbmark = config_->type == ExperimentType::kUmbmark;
     const bool truth = config_->truth.source != TruthSource::kNone;
     if (!reader_.GetMap(root, "", "runs", false, &map, &present)) return false;
+    if (config_->type == ExperimentType::kRelativeMotions) {
+      return internal::CheckMotionSensor(reader_, root, *config_);
+    }
     if (present &&
         (!reader_.CheckKeys(
              map,

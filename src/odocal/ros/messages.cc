@@ -288,4 +288,12 @@ bool AngleField(const bag::Value& message,
   return true;
 }
 
+bool ImuYawRate(const Value& message,
+                double* yaw_rate_rad_s,
+                std::string* error) {
+  const Value* rate = nullptr;
+  return Child(message, "angular_velocity", &rate, error) &&
+         Number(*rate, "z", yaw_rate_rad_s, error);
+}
+
 }  // namespace odocal::internal

@@ -1,11 +1,13 @@
 // Reading the standard ROS messages out of decoded values (bag::Value):
 // stamps, sensor_msgs/JointState joint positions, and planar poses from
 // geometry_msgs/PoseStamped, nav_msgs/Odometry and tf2_msgs/TFMessage, and
-// integer or float wheel fields of any message by field path. ROS 2
+// integer or float wheel fields of any message by field path, and the
+// yaw rate of sensor_msgs/Imu. ROS 2
 // and ROS 1 layouts alike (builtin_interfaces/Time {sec, nanosec} or ROS 1
 // time {secs, nsecs}).
 //
 // Units & frames: stamps in int64 nanoseconds; joint positions in radians;
+// yaw rates in rad/s about the sensor's z axis (CCW positive);
 // poses T_w_b of the base b in the message's parent frame w, reduced to the
 // ground plane of the chosen up axis (ros_import.h): with z up the plane is
 // x-y; with y up (motion capture) it is x-z, planar x = x, planar y = -z
@@ -91,6 +93,18 @@ bool TickField(const bag::Value& message,
 bool AngleField(const bag::Value& message,
                 const bag::FieldPath& path,
                 double* rad,
+                std::string* error);
+
+// A gyro reading: the yaw rate of a sensor_msgs/Imu at a stamp.
+struct StampedRate {
+  int64_t t_ns = 0;
+  double yaw_rate_rad_s = 0.0;  // angular_velocity.z, CCW positive.
+};
+
+// angular_velocity.z of a sensor_msgs/Imu (rad/s); refused when missing or
+// not finite.
+bool ImuYawRate(const bag::Value& message,
+                double* yaw_rate_rad_s,
                 std::string* error);
 
 }  // namespace odocal::internal

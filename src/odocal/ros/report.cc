@@ -106,6 +106,21 @@ bool ImportConfig::IsValid(std::string* error) const {
   if (type == ExperimentType::kTrajectories && !has_truth) {
     return Fail(error, "ground_truth: missing (type trajectories needs it)");
   }
+  const bool motions = type == ExperimentType::kRelativeMotions;
+  const bool gyro_given = !gyro.topic.empty();
+  if (motions != (truth.drifts || gyro_given)) {
+    return Fail(error,
+                motions ? "relative_motions: needs ground_truth with drifts: "
+                          "true or gyro: {topic}"
+                        : "ground_truth.drifts / gyro: only with experiment "
+                          "type relative_motions");
+  }
+  if (gyro_given && has_truth) {
+    return Fail(error, "gyro: give ground_truth or gyro, not both");
+  }
+  if (motions && !(interval_s > 0.0 && interval_s <= 10.0)) {
+    return Fail(error, "experiment.interval_s: must be in (0, 10] s");
+  }
   if (type == ExperimentType::kUmbmark && !has_truth &&
       runs.ends_file.empty()) {
     return Fail(error,
@@ -114,11 +129,53 @@ bool ImportConfig::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// Relative motions: the sensor, its clock, and the one run of intervals.
+std::string FormatMotionsReport(const ImportReport& report) {
+  std::string out = Line("; %s: %s, %lld readings\n",
+                         report.sensor.c_str(),
+                         PrintableText(report.truth_topic).c_str(),
+                         static_cast<long long>(report.truth_messages));
+  out += report.clock_offset_estimated
+             ? Line(
+                   "clock offset %.4f s (estimated: yaw-rate correlation "
+                   "%.3f, fit R^2 %.4f)",
+                   report.clock_offset_s,
+                   report.clock_correlation,
+                   report.clock_fit)
+             : Line("clock offset %.4f s (fixed by the config)",
+                    report.clock_offset_s);
+  out += Line(
+      "; readings every %.4f s (sensor), %.4f s (wheels), medians\n"
+      "%d intervals (%d skipped across a gap in the sensor's stream, %d in "
+      "the wheels'):\n",
+      report.sensor_period_s,
+      report.wheel_period_s,
+      report.intervals,
+      report.skipped_sensor_gaps,
+      report.skipped_wheel_gaps);
+  out += "run\tintervals\tstart_s\tend_s\tdistance_m\tturn_deg\n";
+  for (const ImportedRun& run : report.runs) {
+    out += Line("%s\t%d\t%.2f\t%.2f\t%.3f\t%.1f\n",
+                PrintableText(run.id).c_str(),
+                run.samples,
+                run.start_s,
+                run.end_s,
+                run.distance_m,
+                run.turn_rad * 180.0 / M_PI);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string FormatImportReport(const ImportReport& report) {
   std::string out = Line("wheels: %s (%s), %lld messages",
                          PrintableText(report.wheel_topic).c_str(),
                          PrintableText(report.wheel_type).c_str(),
                          static_cast<long long>(report.wheel_messages));
+  if (report.relative_motions) return out + FormatMotionsReport(report);
   if (!report.truth_topic.empty()) {
     out += Line("; ground truth: %s, %lld poses",
                 PrintableText(report.truth_topic).c_str(),

@@ -57,6 +57,7 @@ int SortByStamp(std::vector<Reading>* readings) {
 
 template int SortByStamp<WheelReading>(std::vector<WheelReading>*);
 template int SortByStamp<StampedPose>(std::vector<StampedPose>*);
+template int SortByStamp<StampedRate>(std::vector<StampedRate>*);
 
 bool CountsFromAngles(const std::vector<WheelReading>& readings,
                       double counts_per_rev,
