@@ -28,6 +28,10 @@ target_compile_definitions(bag_test PRIVATE
   ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
   ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}"
   ODOCAL_PYTHON3="/usr/bin/python3")
+target_compile_definitions(ros_test PRIVATE
+  ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
+  ODOCAL_ROS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/ros/fixtures"
+  ODOCAL_NODE="${ODOCAL_NODE_EXECUTABLE}")
 target_compile_definitions(apps_test PRIVATE
   ODOCAL_BAG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bag/fixtures"
   ODOCAL_ROS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/ros/fixtures"

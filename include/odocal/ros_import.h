@@ -3,8 +3,10 @@
 // positions, an integer tick field or a float angle field of any message, or
 // nav_msgs/Odometry; the
 // ground truth from geometry_msgs/PoseStamped, TF or nav_msgs/Odometry; the
-// continuous recording cut into runs at rests. What `odocal import`,
-// `odocal bag-info` and `calibrate BAG --config=FILE` run (docs/ros.md).
+// continuous recording cut into runs at rests, or (relative motions) into
+// short intervals of a drifting odometry's or a gyro's (sensor_msgs/Imu)
+// motion. What `odocal import`, `odocal bag-info` and
+// `calibrate BAG --config=FILE` run (docs/ros.md).
 //
 // Units & frames: SI units. Wheel angles in radians (JointState), ticks in
 // counts; both increase when the wheel drives the robot forward (REP-103).
@@ -13,7 +15,10 @@
 // then x-z and the planar y is -z) and re-expressed in each run's frame
 // (start pose (0, 0, 0), x forward, y left, yaw CCW positive). Times are
 // int64 nanoseconds (header stamps, or the recorder's log time on request);
-// Dataset times are seconds since the first wheel sample.
+// Dataset times are seconds since the first wheel sample. Relative motions:
+// the sensor's motion over an interval in its own frame at the interval's
+// start (x forward, y left, yaw CCW), a gyro's yaw rate in rad/s about z,
+// clock offsets = the sensor's stamp minus the wheels' of the same instant.
 #ifndef ODOCAL_ROS_IMPORT_H_
 #define ODOCAL_ROS_IMPORT_H_
 
@@ -82,7 +87,9 @@ struct TruthConfig {
   // A lidar or visual odometry (experiment type relative_motions): the
   // poses of the sensor in its own drifting frame, of which only the
   // motions over short intervals are trusted (docs/ros.md, "Relative
-  // motions").
+  // motions"). 'sensor' then holds the sensor's mount: a fixed one goes to
+  // Dataset::ground_truth_sensor, which the estimator holds; the clock
+  // offset (fixed or estimated) is applied at import.
   bool drifts = false;
 };
 
@@ -252,7 +259,8 @@ struct BagTopic {
   int64_t first_stamp_ns = 0;
   int64_t last_stamp_ns = 0;
   // What it can serve as: "wheels (joint_state)", "wheels (odometry,
-  // inverted)", "ground truth (pose)", "ground truth (tf)", "" (nothing).
+  // inverted)", "ground truth (pose)", "ground truth (tf)", "gyro
+  // (relative motions)", "" (nothing).
   std::vector<std::string> roles;
 };
 

@@ -264,6 +264,47 @@ TEST(LoadImportConfig, ReadsAFixedMountAndClockOffset) {
   EXPECT_EQ(sensor.clock_offset_s, -1.38);
 }
 
+TEST(LoadImportConfig, ReadsTheRelativeMotionsKeys) {
+  const std::string head =
+      "robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385}\n"
+      "wheels: {source: joint_state, topic: /j, left_joint: l, "
+      "right_joint: r}\n";
+  ImportConfig config;
+  std::string error;
+  ASSERT_TRUE(Load(head +
+                       "experiment: {type: relative_motions}\n"
+                       "ground_truth: {source: odometry, topic: /lidar/odom, "
+                       "drifts: true, clock_offset_s: 0.7}\n",
+                   &config,
+                   &error))
+      << error;
+  EXPECT_EQ(config.type, ExperimentType::kRelativeMotions);
+  EXPECT_EQ(config.interval_s, kDefaultMotionInterval_s);
+  EXPECT_TRUE(config.truth.drifts);
+  EXPECT_EQ(config.truth.source, TruthSource::kOdometry);
+  EXPECT_EQ(config.truth.sensor.clock_offset_s, 0.7);
+  EXPECT_TRUE(config.gyro.topic.empty());
+  EXPECT_TRUE(config.IsValid(&error)) << error;
+  ASSERT_TRUE(Load(head +
+                       "experiment: {type: relative_motions, interval_s: 1.5}\n"
+                       "gyro: {topic: /imu, stamp: log}\n",
+                   &config,
+                   &error))
+      << error;
+  EXPECT_EQ(config.interval_s, 1.5);
+  EXPECT_EQ(config.gyro.topic, "/imu");
+  EXPECT_EQ(config.gyro.stamp, StampSource::kLog);
+  EXPECT_FALSE(config.gyro.clock_offset_fixed);
+  EXPECT_EQ(config.truth.source, TruthSource::kNone);
+  EXPECT_TRUE(config.IsValid(&error)) << error;
+  // IsValid holds the same rules for a config built in code.
+  config.truth.source = TruthSource::kPoseStamped;
+  config.truth.topic = "/pose";
+  config.truth.drifts = true;
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("not both"));
+}
+
 TEST(LoadImportConfig, BagsAreRelativeToTheConfig) {
   const std::string dir = ::odocal::testing::MakeTempDir("ros_config_bags");
   std::string text = kJointStateConfig;

@@ -39,6 +39,8 @@ TEST(TopicRoles, NamesWhatEachStandardTypeCanServeAs) {
   EXPECT_EQ(TopicRoles("nav_msgs/msg/Odometry").size(), 2u);
   EXPECT_EQ(TopicRoles("tf2_msgs/msg/TFMessage"),
             std::vector<std::string>{"ground truth (tf)"});
+  EXPECT_EQ(TopicRoles("sensor_msgs/msg/Imu"),
+            std::vector<std::string>{"gyro (relative motions)"});
   EXPECT_TRUE(TopicRoles("std_msgs/msg/String").empty());
 }
 

@@ -18,7 +18,7 @@ constexpr double kGrid_s = 0.02;
 constexpr double kFineStep_s = 0.001;
 constexpr double kFinalStep_s = 1e-5;
 constexpr double kRateHalfWindow_s = 0.1;
-constexpr double kMinCorrelation = 0.5;
+constexpr double kMinCorrelation = 0.8;
 // A wheels' yaw rate varying less than this (std, about 1 deg/s) shows no
 // offset: a drive straight ahead, or one steady circle.
 constexpr double kMinYawRateStd_rad_s = 0.02;
@@ -84,6 +84,8 @@ GridRates RatesOnGrid(const std::vector<double>& t_s,
   GridRates out;
   RateSampler sampler(t_s, yaw_rad);
   out.first = long(std::ceil((t_s.front() + kRateHalfWindow_s) / kGrid_s));
+  // Rounding can put the first grid point a hair outside.
+  if (!sampler.Inside(out.first * kGrid_s)) ++out.first;
   for (long k = out.first; sampler.Inside(k * kGrid_s); ++k) {
     out.rates.push_back(sampler.RateAt(k * kGrid_s));
   }
@@ -168,20 +170,31 @@ bool CheckCoarsePeak(const std::vector<double>& correlation,
   double lowest = 0.0;
   for (double c : correlation) lowest = std::min(lowest, c);
   const double peak = correlation[best];
-  if (-lowest >= kMinCorrelation && -lowest > peak) {
-    return Refuse(reason,
-                  "the sensor's yaw turns against the wheels' (correlation "
-                  "%.2f; %.2f the other way): a sensor frame upside down, or "
-                  "the wheels swapped",
-                  lowest,
-                  peak);
-  }
   if (!(peak >= kMinCorrelation)) {
+    Refuse(reason,
+           "the yaw rates of the wheels and the sensor do not correlate "
+           "within +-%.3g s (peak %.2f < 0.8",
+           max_lag * kGrid_s,
+           peak);
+    if (-lowest >= kMinCorrelation) {
+      char buffer[160];
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    "; %.2f the other way: a sensor frame upside down, or "
+                    "the wheels swapped?",
+                    lowest);
+      *reason += buffer;
+    }
+    *reason += ")";
+    return false;
+  }
+  if (-lowest > peak + kAmbiguityMargin) {
     return Refuse(reason,
-                  "the yaw rates of the wheels and the sensor do not "
-                  "correlate within +-%.3g s (peak %.2f < 0.5)",
-                  max_lag * kGrid_s,
-                  peak);
+                  "the sensor's yaw turns against the wheels' more than with "
+                  "them (correlation %.2f, %.2f the other way): a sensor "
+                  "frame upside down, or the wheels swapped?",
+                  peak,
+                  lowest);
   }
   if (best == 0 || best == long(correlation.size()) - 1) {
     return Refuse(reason,

@@ -55,9 +55,10 @@ struct ClockOffsetEstimate {
 // headings are used as read, and the regression holds exactly for any
 // wheel radii, wheelbase and rate bias. In 1 ms steps, then a
 // golden-section search to 10 us within the best step. False and 'reason' when
-// the rates cannot show it: the wheels' yaw rate hardly varies, the peak
-// correlation is below 0.5, the sensor turns against the wheels (a strong
-// negative peak), another peak at least 0.5 s away nearly as high (a periodic
+// the rates cannot show it: the wheels' yaw rate hardly varies, the coarse
+// peak's correlation is below 0.8 (named with the most negative one when that
+// reaches -0.8: a sensor upside down), the sensor turns against the wheels more
+// than with them, another peak at least 0.5 s away nearly as high (a periodic
 // drive), or the peak at the end of the search window.
 bool EstimateClockOffset(const WheelSeries& wheels,
                          const YawSeries& sensor,

@@ -133,6 +133,9 @@ namespace {
 
 // Relative motions: the sensor, its clock, and the one run of intervals.
 std::string FormatMotionsReport(const ImportReport& report) {
+  // Shown to 0.1 ms, without a sign on a rounded zero.
+  const double rounded_s = std::round(report.clock_offset_s * 1e4) * 1e-4;
+  const double offset_s = rounded_s == 0.0 ? 0.0 : rounded_s;
   std::string out = Line("; %s: %s, %lld readings\n",
                          report.sensor.c_str(),
                          PrintableText(report.truth_topic).c_str(),
@@ -141,11 +144,10 @@ std::string FormatMotionsReport(const ImportReport& report) {
              ? Line(
                    "clock offset %.4f s (estimated: yaw-rate correlation "
                    "%.3f, fit R^2 %.4f)",
-                   report.clock_offset_s,
+                   offset_s,
                    report.clock_correlation,
                    report.clock_fit)
-             : Line("clock offset %.4f s (fixed by the config)",
-                    report.clock_offset_s);
+             : Line("clock offset %.4f s (fixed by the config)", offset_s);
   out += Line(
       "; readings every %.4f s (sensor), %.4f s (wheels), medians\n"
       "%d intervals (%d skipped across a gap in the sensor's stream, %d in "
@@ -213,6 +215,7 @@ std::vector<std::string> TopicRoles(const std::string& type) {
   if (name == "tf2_msgs/TFMessage" || name == "tf/tfMessage") {
     return {"ground truth (tf)"};
   }
+  if (name == "sensor_msgs/Imu") return {"gyro (relative motions)"};
   return {};
 }
 
