@@ -6,12 +6,15 @@
 // motions_spec.py lays out the drive (its own closed-form kinematics) and
 // @mcap/core with @foxglove/rosmsg2-serialization writes the MCAP file
 // (tests/bag/fixtures/write_mcap.js).
+#include "odocal/ros/motions.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "odocal/ros_import.h"
 #include "test_util/cli.h"
@@ -179,12 +182,30 @@ void ExpectWheels(const RelativeMotion& m) {
       << m.t_s;
 }
 
+// The lidar's motion over an interval whose ends are truly 'missed_s'
+// after the imported ones: S^-1 T_w_b(t0)^-1 T_w_b(t1) S.
+void ExpectSensorMotion(const RelativeMotion& m, double missed_s) {
+  const double t0_s = m.t_s + missed_s, t1_s = t0_s + m.dt_s;
+  const Pose2 expected = Compose(
+      Compose(
+          Inverse(kMount),
+          Compose(Inverse(TrueStateAt(t0_s).T_w_b), TrueStateAt(t1_s).T_w_b)),
+      kMount);
+  EXPECT_NEAR(m.sensor_motion.x_m, expected.x_m, kMotionTolerance) << t0_s;
+  EXPECT_NEAR(m.sensor_motion.y_m, expected.y_m, kMotionTolerance) << t0_s;
+  EXPECT_NEAR(m.sensor_motion.yaw_rad, expected.yaw_rad, kMotionTolerance)
+      << t0_s;
+}
+
 TEST(ImportMotions, LidarOdometryMountedAt2RadOnItsOwnClock) {
   // Readings dropped: the lidar for 0.6 s from 19.913 s, the wheels for
   // 0.32 s from 29.98 s (gaps of 6 and 16 periods).
+  // The same sensor also as PoseStamped at 20 Hz on a clock 1.5 s behind
+  // (below).
   MotionsBag bag(
       "--mount=0.2,-0.1,2.0 --odom_start=5,-3,1 "
       "--lidar=/lidar/odom,odometry,10,0.013,0.7 "
+      "--lidar=/lidar/pose,pose,20,0.0,-1.5 "
       "--drop=/lidar/odom,20.0,20.5 --drop=/joint_states,30.0,30.3");
   for (const char* clock : {"0.7", "estimate"}) {
     SCOPED_TRACE(clock);
@@ -229,17 +250,9 @@ TEST(ImportMotions, LidarOdometryMountedAt2RadOnItsOwnClock) {
         ++breaks;  // Consecutive except across the two gaps.
       }
       // The wheels at the imported ends; the sensor's motion between its
-      // readings: S^-1 T_w_b(t0)^-1 T_w_b(t1) S.
+      // readings.
       ExpectWheels(m);
-      const Pose2 expected =
-          Compose(Compose(Inverse(kMount),
-                          Compose(Inverse(TrueStateAt(t0_s).T_w_b),
-                                  TrueStateAt(t1_s).T_w_b)),
-                  kMount);
-      EXPECT_NEAR(m.sensor_motion.x_m, expected.x_m, kMotionTolerance) << t0_s;
-      EXPECT_NEAR(m.sensor_motion.y_m, expected.y_m, kMotionTolerance) << t0_s;
-      EXPECT_NEAR(m.sensor_motion.yaw_rad, expected.yaw_rad, kMotionTolerance)
-          << t0_s;
+      ExpectSensorMotion(m, missed_s);
     }
     EXPECT_EQ(breaks, 2);
     // From the first lidar reading to the drive's end, less the gaps
@@ -273,10 +286,7 @@ TEST(ImportMotions, LidarOdometryMountedAt2RadOnItsOwnClock) {
     }
     EXPECT_GE(straight, 2);
   }
-}
-
-TEST(ImportMotions, AFixedMountReachesTheDataset) {
-  MotionsBag bag("--mount=0.2,-0.1,2.0 --lidar=/lidar/pose,pose,20,0.0,-1.5");
+  // A fixed mount goes into the dataset (for the estimator to hold).
   Dataset dataset;
   ImportReport report;
   ASSERT_TRUE(
@@ -290,17 +300,20 @@ TEST(ImportMotions, AFixedMountReachesTheDataset) {
   EXPECT_EQ(dataset.ground_truth_sensor.mount.x_m, 0.2);
   EXPECT_EQ(dataset.ground_truth_sensor.mount.y_m, -0.1);
   EXPECT_EQ(dataset.ground_truth_sensor.mount.yaw_rad, 2.0);
-  EXPECT_NEAR(report.clock_offset_s, -1.5, 1e-4);
+  EXPECT_NEAR(report.clock_offset_s, -1.5, 1e-4);  // As above.
   ASSERT_FALSE(dataset.runs.empty());
-  for (const RelativeMotion& m : dataset.runs[0].motions) ExpectWheels(m);
+  for (const RelativeMotion& m : dataset.runs[0].motions) {
+    ExpectWheels(m);
+    ExpectSensorMotion(m, report.clock_offset_s + 1.5);
+  }
 }
 
 TEST(ImportMotions, GyroWithABiasOnItsOwnClock) {
-  // 100 Hz at 5 ms past each 10 ms: every change of the wheel speeds (at a
+  // 50 Hz at 10 ms past each 20 ms: every change of the wheel speeds (at a
   // multiple of 20 ms) falls midway between two readings, where the
   // trapezoid rule integrates a step exactly.
   constexpr double kBias_rad_s = 0.01;
-  MotionsBag bag("--imu=/imu,100,0.005,0.01,-0.25");
+  MotionsBag bag("--imu=/imu,50,0.01,0.01,-0.25");
   for (const char* clock : {"-0.25", "estimate"}) {
     SCOPED_TRACE(clock);
     Dataset dataset;
@@ -320,13 +333,13 @@ TEST(ImportMotions, GyroWithABiasOnItsOwnClock) {
     for (size_t k = 0; k < motions.size(); ++k) {
       const RelativeMotion& m = motions[k];
       const double t0_s = m.t_s + missed_s;
-      EXPECT_NEAR(m.dt_s, 0.8, 1e-9);  // 80 readings.
+      EXPECT_NEAR(m.dt_s, 0.8, 1e-9);  // 40 readings.
       if (k > 0) {
         EXPECT_NEAR(motions[k - 1].t_s + motions[k - 1].dt_s, m.t_s, 1e-9);
       }
       ExpectWheels(m);
       // The true turn plus the bias over the interval (1e-9: the float64
-      // rates summed over 80 readings).
+      // rates summed over 40 readings).
       const double turn_rad = TrueStateAt(t0_s + m.dt_s).T_w_b.yaw_rad -
                               TrueStateAt(t0_s).T_w_b.yaw_rad;
       EXPECT_NEAR(m.sensor_motion.yaw_rad,
@@ -337,6 +350,54 @@ TEST(ImportMotions, GyroWithABiasOnItsOwnClock) {
       EXPECT_EQ(m.sensor_motion.y_m, 0.0);
     }
   }
+}
+
+// One steady arc: the yaw rate never changes, so the clock offset cannot
+// be estimated; refused naming the key (the same readings import with the
+// offset given). Readings made here, no bag.
+TEST(ImportMotions, AClockTheYawRatesCannotShowIsRefused) {
+  ImportConfig config;
+  config.name = "steady";
+  config.robot.wheel_diameter_left_m = config.robot.wheel_diameter_right_m =
+      0.15;
+  config.robot.wheelbase_m = 0.385;
+  config.robot.counts_per_rev = kDefaultAngleCountsPerRev;
+  config.type = ExperimentType::kRelativeMotions;
+  config.wheels.topic = "/joint_states";
+  config.truth.source = TruthSource::kOdometry;
+  config.truth.topic = "/lidar/odom";
+  config.truth.drifts = true;
+  std::vector<EncoderSample> log;
+  for (int k = 0; k <= 1000; ++k) {  // 3 and 5 rad/s for 20 s.
+    const double t_s = 0.02 * k;
+    log.push_back({t_s,
+                   std::llround(3.0 * t_s / (2 * M_PI) * 1048576.0),
+                   std::llround(5.0 * t_s / (2 * M_PI) * 1048576.0)});
+  }
+  internal::MotionSensorReadings sensor;
+  sensor.key = "ground_truth";
+  sensor.topic = "/lidar/odom";
+  const double v = 0.075 * 4.0, w = 0.075 * 2.0 / 0.385;
+  for (int k = 0; k < 200; ++k) {
+    const double t_s = 0.1 * k;
+    sensor.poses.push_back({int64_t(k) * 100'000'000,
+                            {v / w * std::sin(w * t_s),
+                             v / w * (1.0 - std::cos(w * t_s)),
+                             w * t_s}});
+  }
+  Dataset dataset;
+  ImportReport report;
+  std::string error;
+  EXPECT_FALSE(internal::AssembleMotions(
+      config, log, 0, sensor, &dataset, &report, &error));
+  EXPECT_THAT(error,
+              ::testing::StartsWith("ground_truth.clock_offset_s: estimate: "
+                                    "the wheels' yaw rate hardly varies"));
+  config.truth.sensor.clock_offset_fixed = true;
+  ASSERT_TRUE(internal::AssembleMotions(
+      config, log, 0, sensor, &dataset, &report, &error))
+      << error;
+  EXPECT_EQ(report.intervals, 24);  // [0, 0.8], ... [18.4, 19.2].
 }
 
 }  // namespace
