@@ -81,7 +81,8 @@ TEST(ImportCli, ConfigErrorsNameFileKeyAndLine) {
                              " --config=" + ShellQuote(files.config) +
                              " --out=" + ShellQuote(out)),
                    "import.yaml: ground_truth.frame: unknown key (expected "
-                   "one of: child_frame, clock_offset_s, mount, parent_frame,",
+                   "one of: child_frame, clock_offset_s, drifts, mount, "
+                   "parent_frame,",
                    out);
   ExpectInputError(
       RunOdocal("import " + ShellQuote(files.bag) + " --config=" +

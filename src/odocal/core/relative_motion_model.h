@@ -15,7 +15,6 @@
 #define ODOCAL_CORE_RELATIVE_MOTION_MODEL_H_
 
 #include "odocal/core/diff_drive_kinematics.h"
-#include "odocal/dataset.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
