@@ -32,6 +32,7 @@
 #include "glog/logging.h"
 #include "odocal/core/count_increments.h"
 #include "odocal/methods.h"
+#include "odocal/refine/passes/screen.h"
 #include "odocal/refine/segment_predictions.h"
 #include "odocal/refinement.h"
 #include "odocal/simulation.h"

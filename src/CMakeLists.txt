@@ -21,7 +21,7 @@ target_link_libraries(odocal
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE glog::glog yaml-cpp nlohmann_json::nlohmann_json)
 odocal_set_warnings(odocal)
-# The lanes of the refinement's passes (core/lanes.h): GCC's vector
+# The lanes of the refinement's passes (refine/passes/lanes.h): GCC's vector
 # extensions where the compiler is g++, portable C++ elsewhere (clang++
 # builds the sanitizer tree, scripts/build) or with this option. Defined for
 # every target that includes the library's internal headers (tests,

@@ -35,6 +35,14 @@ ALLOWED = {
 }
 PARTS = set(ALLOWED)
 
+# Folders below the rest of their part: a file under the folder includes of
+# its own part only the folder. The refinement's passes and lanes
+# (refine/passes/) are the lowest layer of refine: the terms, the residuals,
+# the Ceres callback and the solves use them, never the reverse.
+INNER = {
+    'src/odocal/refine/passes/': 'odocal/refine/passes/',
+}
+
 # The part each public header belongs to. 'umbrella' (odocal.h) includes
 # every part and is included by no part. A new public header must be added.
 PUBLIC = {
@@ -105,6 +113,13 @@ def check_file(path, owner, rel, problems):
             if part == 'umbrella':
                 problems.append(f'{where}: no part includes the umbrella header')
                 continue
+            inner = next((prefix for folder, prefix in INNER.items()
+                          if rel.startswith(folder)), None)
+            if inner and kind == 'internal' and part == owner and \
+                    not include.startswith(inner):
+                problems.append(f'{where}: {inner} may include of its part '
+                                'only itself')
+                continue
             if part != owner and part not in ALLOWED[owner]:
                 problems.append(f'{where}: part "{owner}" may not include '
                                 f'part "{part}" (allowed: '
@@ -150,6 +165,10 @@ def self_test():
         'src/odocal/design/b.cc': '#include "odocal/calibration.h"\n',  # design -> fleet
         'src/odocal/core/c.cc': '#include "odocal/dataset.h"\n',        # core -> io
         'apps/d.cc': '#include "odocal/fleet/x.h"\n',                  # apps -> internal
+        # refine/passes -> the rest of refine
+        'src/odocal/refine/passes/e.cc': '#include "odocal/refine/problem.h"\n'
+                                         '#include "odocal/refine/passes/x.h"\n'
+                                         '#include "odocal/core/y.h"\n',
         'src/odocal/fleet/ok.cc': '#include "odocal/methods.h"\n#include <vector>\n'
                                   '#include "ceres/ceres.h"\n',
         'include/odocal/types.h': '#include "odocal/files.h"\n',
@@ -162,7 +181,8 @@ def self_test():
                 f.write(text)
         problems = check(repo)
     expected = ['src/odocal/io/a.cc', 'src/odocal/design/b.cc',
-                'src/odocal/core/c.cc', 'apps/d.cc']
+                'src/odocal/core/c.cc', 'apps/d.cc',
+                'src/odocal/refine/passes/e.cc']
     found = sorted(p.split(':')[0] for p in problems)
     if found != sorted(expected):
         print('self-test failed: expected violations in', sorted(expected),

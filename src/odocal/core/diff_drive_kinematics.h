@@ -28,15 +28,20 @@ namespace odocal::internal {
 // below u^6/5040 < 2e-28, far under double precision.
 constexpr double kSincTaylorThreshold = 1e-4;
 
+// The Taylor series of sinc(u) = sin(u)/u to degree 4, u2 = u * u.
+template <typename T>
+T SincTaylor(const T& u2) {
+  return T(1.0) - u2 / T(6.0) + u2 * u2 / T(120.0);
+}
+
 // sinc(u) given sin(u): sin(u)/u, or its Taylor series for small |u|, so
-// that it is continuous with its derivative through u = 0.
+// that it is continuous with its derivative through u = 0. (The lanes of
+// the refinement's passes have their own, the same operations as a select:
+// refine/passes/lanes.h.)
 template <typename T>
 T SincFromSin(const T& u, const T& sin_u) {
   using std::abs;
-  if (abs(u) < T(kSincTaylorThreshold)) {
-    const T u2 = u * u;
-    return T(1.0) - u2 / T(6.0) + u2 * u2 / T(120.0);
-  }
+  if (abs(u) < T(kSincTaylorThreshold)) return SincTaylor(u * u);
   return sin_u / u;
 }
 
@@ -106,7 +111,7 @@ ArcState<T> MakeArcState(const Pose2T<T>& pose) {
 
 // The quantities of one exact-arc step that depend on the wheel arcs alone,
 // not on the heading: samples with equal arcs share them (one sin/cos pair
-// per distinct increment of a log, refine/indexed_passes.h).
+// per distinct increment of a log, refine/passes/indexed_passes.h).
 template <typename T>
 struct ArcIncrement {
   T ds_m;        // (d_R + d_L) / 2.
@@ -118,15 +123,26 @@ struct ArcIncrement {
   T chord_m;    // ds sinc(half): the chord of the arc.
 };
 
-template <typename T>
+// The sin/cos of a step's half-turn: SinCos (libm) unless a pass asks for
+// another (the grid screen's PolynomialSinCosOf, refine/passes/screen.h).
+struct LibmSinCos {
+  template <typename T>
+  void operator()(const T& u, T* sin_u, T* cos_u) const {
+    SinCos(u, sin_u, cos_u);
+  }
+};
+
+// The one step's increment parts, its sin/cos by 'sin_cos'.
+template <typename T, typename SinCosOf = LibmSinCos>
 ArcIncrement<T> MakeArcIncrement(const T& d_left_m,
                                  const T& d_right_m,
-                                 const T& wheelbase_m) {
+                                 const T& wheelbase_m,
+                                 const SinCosOf& sin_cos = SinCosOf()) {
   ArcIncrement<T> inc;
   inc.ds_m = T(0.5) * (d_right_m + d_left_m);
   inc.dtheta_rad = (d_right_m - d_left_m) / wheelbase_m;
   inc.half_rad = T(0.5) * inc.dtheta_rad;
-  SinCos(inc.half_rad, &inc.sin_half, &inc.cos_half);
+  sin_cos(inc.half_rad, &inc.sin_half, &inc.cos_half);
   inc.sinc_half = SincFromSin(inc.half_rad, inc.sin_half);
   inc.chord_m = inc.ds_m * inc.sinc_half;
   return inc;
@@ -213,13 +229,16 @@ WheelScales<T> WheelScalesOf(const RobotParams& robot) {
           T(robot.wheelbase_m)};
 }
 
-// The increment parts of the step of count increment 'inc' under 'scales'.
-template <typename T>
+// The increment parts of the step of count increment 'inc' under 'scales',
+// its sin/cos by 'sin_cos'.
+template <typename T, typename SinCosOf = LibmSinCos>
 ArcIncrement<T> MakeArcIncrement(const WheelScales<T>& scales,
-                                 const CountIncrement& inc) {
+                                 const CountIncrement& inc,
+                                 const SinCosOf& sin_cos = SinCosOf()) {
   return MakeArcIncrement(scales.left_m_per_count * inc.left,
                           scales.right_m_per_count * inc.right,
-                          scales.wheelbase_m);
+                          scales.wheelbase_m,
+                          sin_cos);
 }
 
 // The wheel scales of 'nominal' corrected by the error block

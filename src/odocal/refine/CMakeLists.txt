@@ -1,8 +1,9 @@
 target_sources(odocal PRIVATE
   covariance.cc
   global_start.cc
-  indexed_passes.cc
-  value_passes.cc
+  passes/indexed_passes.cc
+  passes/screen.cc
+  passes/value_passes.cc
   noise_groups.cc
   problem.cc
   refinement.cc

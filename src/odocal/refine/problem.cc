@@ -91,6 +91,7 @@ RefinementProblem::RefinementProblem(const Terms& terms,
                                      double* params)
     : predictions_(
           std::make_unique<SegmentPredictions>(terms.logs, nominal, params)),
+      screen_logs_(terms.logs, nominal),
       params_(params) {
   ceres::Problem::Options options;
   options.evaluation_callback = predictions_.get();
@@ -175,7 +176,7 @@ void RefinementProblem::ScreenCostsWithBound(
     const std::vector<const double*>& points,
     std::vector<double>* costs,
     std::vector<double>* bounds) {
-  predictions_->IntegrateScreenLogs(points, &screen_poses_, &screen_bounds_m_);
+  screen_logs_.Integrate(points, &screen_poses_, &screen_bounds_m_);
   const size_t num_logs = predictions_->num_logs();
   costs->resize(points.size());
   bounds->resize(points.size());

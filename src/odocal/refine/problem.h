@@ -16,6 +16,7 @@
 #include "Eigen/Core"
 #include "ceres/ceres.h"
 #include "odocal/dataset.h"
+#include "odocal/refine/passes/screen.h"
 #include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segment_predictions.h"
 #include "odocal/refine/terms.h"
@@ -91,6 +92,7 @@ class RefinementProblem {
 
   std::unique_ptr<SegmentPredictions> predictions_;  // Outlives problem_.
   std::vector<ScreenBlock> screen_blocks_;
+  ScreenLogs screen_logs_;  // Of the logs of predictions_.
   // The cost of the blocks over 'poses' (one per log); with 'bounds_m'
   // (each log's end position error bound) also the bound on its error in
   // *bound.

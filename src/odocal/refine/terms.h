@@ -13,7 +13,7 @@
 
 #include "odocal/dataset.h"
 #include "odocal/refine/ground_truth_alignment.h"
-#include "odocal/refine/segment_predictions.h"
+#include "odocal/refine/passes/logs.h"
 #include "odocal/refinement.h"
 #include "odocal/types.h"
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/io/run_logs.h"
 #include "odocal/util/time_span.h"
@@ -142,8 +143,7 @@ bool CountsFromOdometry(const std::vector<StampedPose>& poses,
       const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
       const double chord = std::hypot(dx, dy);
       const double u = 0.5 * dtheta;
-      const double sinc =
-          std::abs(u) < 1e-4 ? 1.0 - u * u / 6.0 : std::sin(u) / u;
+      const double sinc = Sinc(u);  // The forward template's.
       const double heading = a.yaw_rad + u;
       const double along = dx * std::cos(heading) + dy * std::sin(heading);
       const double ds = (along < 0.0 ? -chord : chord) / sinc;

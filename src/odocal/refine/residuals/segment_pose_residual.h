@@ -32,6 +32,7 @@
 #include "glog/logging.h"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/refine/passes/logs.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
@@ -137,7 +138,7 @@ class SegmentPoseResidual {
 // E_s] in .v (the callback's analytic Jacobian; a Jet holds the pair so that
 // ComputeSegmentPoseError chains it through the error).
 struct SegmentPrediction {
-  using Jet = ceres::Jet<double, kNumErrorParams>;
+  using Jet = ErrorJet;
   Pose2T<Jet> T_b0_b1;
 };
 

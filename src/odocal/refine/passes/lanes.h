@@ -13,13 +13,13 @@
 // (src/CMakeLists.txt). clang++ (the sanitizer build, scripts/build) defines
 // __GNUC__ too but lacks GCC's __builtin_shuffle: it takes the portable
 // path. Both do the same double operations in every lane, so both equal the
-// scalar passes to the bit (tests/core/lanes_test.cc,
-// tests/refine/*_passes_test.cc).
-#ifndef ODOCAL_CORE_LANES_H_
-#define ODOCAL_CORE_LANES_H_
+// scalar passes to the bit (tests/refine/passes/).
+#ifndef ODOCAL_REFINE_PASSES_LANES_H_
+#define ODOCAL_REFINE_PASSES_LANES_H_
 
 #include <cmath>
-#include <initializer_list>
+
+#include "odocal/core/diff_drive_kinematics.h"
 
 #if defined(__GNUC__) && !defined(__clang__) && !defined(ODOCAL_PORTABLE_LANES)
 #define ODOCAL_VECTOR_LANES 1
@@ -252,6 +252,12 @@ Lanes<N> Select(const LaneMask<N>& mask, const Lanes<N>& a, const Lanes<N>& b) {
 
 #endif  // ODOCAL_VECTOR_LANES
 
+// A lane times a double in every lane (the template's scale * count).
+template <int N>
+Lanes<N> operator*(const Lanes<N>& a, double b) {
+  return a * Lanes<N>(b);
+}
+
 // The template's SinCos, lane by lane (std::sin and std::cos, as for a
 // double).
 template <int N>
@@ -262,92 +268,20 @@ void SinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
   }
 }
 
-// The largest error of PolynomialSinCos: relative for the sine, absolute
-// for the cosine (tests/core/lanes_test.cc measures it against libm: below
-// 3e-16 on [-pi/4, pi/4] and 3.5e-16 on [-pi/2, pi/2]).
-constexpr double kPolynomialSinCosError = 1e-15;
-
-// The Taylor polynomials of sin and cos to degree 15 (sine) and 16
-// (cosine), whose truncation is below 5e-17 for |u| <= pi/4 (u^2 <= pi^2 /
-// 16), in every lane; u2 = u * u.
-template <int N>
-void QuarterTurnSinCos(const Lanes<N>& u,
-                       const Lanes<N>& u2,
-                       Lanes<N>* sin_u,
-                       Lanes<N>* cos_u) {
-  // (-1)^k / (2k + 1)! and (-1)^k / (2k)!, Horner in u^2.
-  Lanes<N> s(-1.0 / 1307674368000.0);
-  for (double c : {1.0 / 6227020800.0,
-                   -1.0 / 39916800.0,
-                   1.0 / 362880.0,
-                   -1.0 / 5040.0,
-                   1.0 / 120.0,
-                   -1.0 / 6.0}) {
-    s = Lanes<N>(c) + u2 * s;
-  }
-  Lanes<N> c(1.0 / 20922789888000.0);
-  for (double k : {-1.0 / 87178291200.0,
-                   1.0 / 479001600.0,
-                   -1.0 / 3628800.0,
-                   1.0 / 40320.0,
-                   -1.0 / 720.0,
-                   1.0 / 24.0}) {
-    c = Lanes<N>(k) + u2 * c;
-  }
-  *sin_u = u + u * u2 * s;
-  *cos_u = (Lanes<N>(1.0) - Lanes<N>(0.5) * u2) + u2 * u2 * c;
-}
-
-// sin and cos of every lane in one pass of vector operations: the
-// polynomials of QuarterTurnSinCos for |u| <= pi/4, and at u / 2 with the
-// double angle (sin u = 2 s c, cos u = (c - s)(c + s)) for pi/4 < |u| <=
-// pi/2 (a merged turn of the grid screen); lanes beyond that (or not
-// finite) from libm. Not equal to std::sin / std::cos to the bit: for the
-// grid screen's tables, whose bound allows for kPolynomialSinCosError.
-template <int N>
-void PolynomialSinCos(const Lanes<N>& u, Lanes<N>* sin_u, Lanes<N>* cos_u) {
-  const Lanes<N> u2 = u * u;
-  const auto quarter = LessOrEqual(u2, Lanes<N>(M_PI * M_PI / 16.0));
-  bool all_quarter = true;
-  for (int i = 0; i < N; ++i) all_quarter &= IsSet(quarter, i);
-  if (all_quarter) {
-    QuarterTurnSinCos(u, u2, sin_u, cos_u);
-    return;
-  }
-  const Lanes<N> v = Select(quarter, u, Lanes<N>(0.5) * u);
-  Lanes<N> s, c;
-  QuarterTurnSinCos(v, v * v, &s, &c);
-  const Lanes<N> doubled_sin = Lanes<N>(2.0) * s * c;
-  const Lanes<N> doubled_cos = (c - s) * (c + s);
-  *sin_u = Select(quarter, s, doubled_sin);
-  *cos_u = Select(quarter, c, doubled_cos);
-  const auto half = LessOrEqual(u2, Lanes<N>(M_PI * M_PI / 4.0));
-  for (int i = 0; i < N; ++i) {
-    if (!IsSet(half, i)) {
-      sin_u->v[i] = std::sin(u[i]);
-      cos_u->v[i] = std::cos(u[i]);
-    }
-  }
-}
-
 // SincFromSin (diff_drive_kinematics.h) of every lane, with the same
-// operations and branch (Taylor series for |u| < threshold), as vector
-// operations and a select.
+// operations (SincTaylor for |u| < kSincTaylorThreshold, else sin u / u),
+// as lane operations and a select: the template's sinc when it runs on
+// lanes.
 template <int N>
-Lanes<N> SincFromSinLanes(const Lanes<N>& u,
-                          const Lanes<N>& sin_u,
-                          double threshold) {
+Lanes<N> SincFromSin(const Lanes<N>& u, const Lanes<N>& sin_u) {
   const Lanes<N> zero;
-  const auto small =
-      LessThan(Select(LessThan(u, zero), -u, u), Lanes<N>(threshold));
-  const Lanes<N> u2 = u * u;
-  const Lanes<N> taylor =
-      Lanes<N>(1.0) - u2 / Lanes<N>(6.0) + u2 * u2 / Lanes<N>(120.0);
+  const auto small = LessThan(Select(LessThan(u, zero), -u, u),
+                              Lanes<N>(kSincTaylorThreshold));
   // A denominator of 1 where the Taylor series is taken (u may be 0 there).
   const Lanes<N> divisor = Select(small, Lanes<N>(1.0), u);
-  return Select(small, taylor, sin_u / divisor);
+  return Select(small, SincTaylor(u * u), sin_u / divisor);
 }
 
 }  // namespace odocal::internal
 
-#endif  // ODOCAL_CORE_LANES_H_
+#endif  // ODOCAL_REFINE_PASSES_LANES_H_

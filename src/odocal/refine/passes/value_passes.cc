@@ -2,9 +2,10 @@
 // logs in the lanes of one register.
 #include <vector>
 
-#include "odocal/core/lanes.h"
-#include "odocal/refine/indexed_passes.h"
-#include "odocal/refine/lane_runner.h"
+#include "odocal/refine/passes/indexed_passes.h"
+#include "odocal/refine/passes/lane_runner.h"
+#include "odocal/refine/passes/lanes.h"
+#include "odocal/refine/passes/screen.h"
 
 namespace odocal::internal {
 namespace {
@@ -25,24 +26,6 @@ WheelScales<Lanes<N>> ScalesOfPoints(const RobotParams& nominal,
     lanes.wheelbase_m.v[i] = scales.wheelbase_m;
   }
   return lanes;
-}
-
-// MakeArcIncrement(scales, inc) in every lane (the same operations), its
-// sin/cos by PolynomialSinCos: one pass of vector operations for N points.
-template <int N>
-ArcIncrement<Lanes<N>> PolynomialArcIncrement(
-    const WheelScales<Lanes<N>>& scales, const CountIncrement& inc) {
-  ArcIncrement<Lanes<N>> arc;
-  const Lanes<N> d_left = scales.left_m_per_count * Lanes<N>(inc.left);
-  const Lanes<N> d_right = scales.right_m_per_count * Lanes<N>(inc.right);
-  arc.ds_m = Lanes<N>(0.5) * (d_right + d_left);
-  arc.dtheta_rad = (d_right - d_left) / scales.wheelbase_m;
-  arc.half_rad = Lanes<N>(0.5) * arc.dtheta_rad;
-  PolynomialSinCos(arc.half_rad, &arc.sin_half, &arc.cos_half);
-  arc.sinc_half =
-      SincFromSinLanes(arc.half_rad, arc.sin_half, kSincTaylorThreshold);
-  arc.chord_m = arc.ds_m * arc.sinc_half;
-  return arc;
 }
 
 // The fields the steps read (MidHeadingOf, AdvanceArcState): those of
@@ -73,7 +56,7 @@ void IntegrateValuesOfPoints(const IndexedLogs& logs,
           ScalesOfPoints<N>(nominal, points + v * N);
       for (size_t k = 0; k < num_distinct; ++k) {
         const ArcIncrement<Lanes<N>> arc =
-            PolynomialArcIncrement(scales, logs.distinct[k]);
+            MakeArcIncrement(scales, logs.distinct[k], PolynomialSinCosOf());
         tables[k * kVectors + v] = {
             {arc.chord_m, arc.dtheta_rad, arc.cos_half, arc.sin_half}};
       }
@@ -136,7 +119,7 @@ void IntegrateValuesOfLogs(const IndexedLogs& logs,
       continue;
     }
     const ArcIncrement<Lanes<N>> arc =
-        PolynomialArcIncrement(same, logs.distinct[k]);
+        MakeArcIncrement(same, logs.distinct[k], PolynomialSinCosOf());
     table[k] = {
         arc.chord_m[0], arc.dtheta_rad[0], arc.cos_half[0], arc.sin_half[0]};
   }
@@ -195,14 +178,6 @@ __attribute__((target("avx2"), flatten)) void IntegrateValuesAtAvx2(
 #endif
 
 }  // namespace
-
-double PolynomialTrigBound(const WheelScales<double>& scales,
-                           double abs_left_counts,
-                           double abs_right_counts) {
-  return (2.0 * kArcStateResyncSteps + 4.0) * kPolynomialSinCosError * 0.5 *
-         (scales.left_m_per_count * abs_left_counts +
-          scales.right_m_per_count * abs_right_counts);
-}
 
 void IntegrateValuesAt(const IndexedLogs& logs,
                        const RobotParams& nominal,

@@ -1,12 +1,12 @@
-#include "odocal/refine/indexed_passes.h"
+#include "odocal/refine/passes/indexed_passes.h"
 
 #include <algorithm>
 #include <cstring>
 #include <memory>
 
 #include "glog/logging.h"
-#include "odocal/core/lanes.h"
-#include "odocal/refine/lane_runner.h"
+#include "odocal/refine/passes/lane_runner.h"
+#include "odocal/refine/passes/lanes.h"
 
 namespace odocal::internal {
 namespace {
@@ -185,11 +185,11 @@ void ResyncLane(JacobianLane<Lanes<N>>* lanes, int i) {
 }
 
 // The lane's pose with d/d[E_b, E_d, E_s].
-Pose2T<SegmentPrediction::Jet> LanePose(const JacobianLane<double>& lane,
-                                        const double* errors) {
+Pose2T<ErrorJet> LanePose(const JacobianLane<double>& lane,
+                          const double* errors) {
   const double e_b = errors[kWheelbaseRatio];
   const double e_s = errors[kScale];
-  using Jet = SegmentPrediction::Jet;
+  using Jet = ErrorJet;
   const auto with_derivatives =
       [&](double value, double by_e_b, double by_e_d, double homogeneity) {
         Jet jet(value);
@@ -212,7 +212,7 @@ template <int N>
 void IntegrateWithJacobianWith(const IndexedLogs& logs,
                                const JacobianIncrement* table,
                                const double* errors,
-                               Pose2T<SegmentPrediction::Jet>* poses) {
+                               Pose2T<ErrorJet>* poses) {
   RunInLanes<N, JacobianLane<Lanes<N>>>(
       logs,
       [&](const uint32_t* k, JacobianLane<Lanes<N>>* lanes) {
@@ -230,7 +230,7 @@ __attribute__((target("avx2"), flatten)) void IntegrateWithJacobianAvx2(
     const IndexedLogs& logs,
     const JacobianIncrement* table,
     const double* errors,
-    Pose2T<SegmentPrediction::Jet>* poses) {
+    Pose2T<ErrorJet>* poses) {
   IntegrateWithJacobianWith<4>(logs, table, errors, poses);
 }
 #endif
@@ -310,7 +310,7 @@ IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs) {
 void IntegrateWithJacobian(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const double* errors,
-                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses,
+                           std::vector<Pose2T<ErrorJet>>* poses,
                            LaneWidth width) {
   std::vector<JacobianIncrement> once;
   JacobianIncrement* const table = PassTable(logs.distinct.size(), &once);
@@ -325,11 +325,11 @@ void IntegrateWithJacobian(const IndexedLogs& logs,
   IntegrateWithJacobianWith<2>(logs, table, errors, poses->data());
 }
 
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
+Pose2T<ErrorJet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
     const RobotParams& nominal,
     const double* errors) {
-  std::vector<Pose2T<SegmentPrediction::Jet>> poses;
+  std::vector<Pose2T<ErrorJet>> poses;
   IntegrateWithJacobian(
       IndexLogs(
           {std::make_shared<const std::vector<CountIncrement>>(increments)}),

@@ -8,7 +8,7 @@
 // distinct increment (a table), and every sample reads them. Four logs (or,
 // for the grid screen's values, four parameter points) share one AVX2
 // register where the CPU has AVX2, two share an SSE2 register elsewhere
-// (Lanes<N>, core/lanes.h), each lane doing its own pass's double
+// (Lanes<N>, lanes.h), each lane doing its own pass's double
 // operations: both widths are equal to the bit.
 //
 // Units & frames: metres, radians, encoder counts; poses from the origin of
@@ -36,37 +36,16 @@
 // Euler's identity gives the third column without carrying it:
 //   d x / dE_s = (x - E_b d x / dE_b) / E_s,  d theta / dE_s = -E_b d theta
 //   / dE_b / E_s.
-#ifndef ODOCAL_REFINE_INDEXED_PASSES_H_
-#define ODOCAL_REFINE_INDEXED_PASSES_H_
+#ifndef ODOCAL_REFINE_PASSES_INDEXED_PASSES_H_
+#define ODOCAL_REFINE_PASSES_INDEXED_PASSES_H_
 
-#include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "odocal/core/diff_drive_kinematics.h"
-#include "odocal/refine/residuals/segment_pose_residual.h"
+#include "odocal/refine/passes/logs.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
-
-using IncrementsPtr = std::shared_ptr<const std::vector<CountIncrement>>;
-
-// Logs with their distinct count increments (over all of them) and, per
-// sample, which one it is. The quantities of a step that depend on the
-// increment alone (its sin/cos pair, sinc, and their derivatives:
-// ArcIncrement) are then made once per distinct increment and pass: the 10
-// jittered 864-sample runs of the benchmark square share ~100 distinct
-// increments; logs with none repeated have one per sample.
-struct IndexedLogs {
-  std::vector<CountIncrement> distinct;
-  // Every log's samples, one log after the other: increments[i] of log j is
-  // distinct[of_sample[begin[j] + i]], begin[j + 1] - begin[j] samples.
-  std::vector<uint32_t> of_sample;
-  std::vector<size_t> begin;  // num_logs() + 1 entries.
-  size_t num_logs() const { return begin.size() - 1; }
-};
-
-IndexedLogs IndexLogs(const std::vector<IncrementsPtr>& logs);
 
 // The register width of a pass: kWidest is four lanes (AVX2) when this CPU
 // has AVX2 and two otherwise; kTwo is two lanes (SSE2, baseline x86-64)
@@ -77,22 +56,10 @@ enum class LaneWidth { kWidest, kTwo };
 LaneWidth WidestLaneWidth();
 
 // The sin/cos of a value pass's tables: kLibm (std::sin, std::cos: equal to
-// the template to the bit) or kPolynomial (PolynomialSinCos, core/lanes.h:
+// the template to the bit) or kPolynomial (PolynomialSinCos, screen.h:
 // N points' tables in one pass of vector operations, within
 // kPolynomialSinCosError of libm; the grid screen's compressed logs).
 enum class Trigonometry { kLibm, kPolynomial };
-
-// How far kPolynomial can move a log's end position from kLibm's (metres),
-// for a log whose counts sum to abs_left_counts, abs_right_counts in
-// absolute value. Each step's (cos, sin) of its half-turn is off by at most
-// e = kPolynomialSinCosError (and its chord by 2 e relative); the heading,
-// carried by two such rotations a step, by at most 2 m e after m steps
-// since its last resync (m <= kArcStateResyncSteps); so the position by at
-// most (2 kArcStateResyncSteps + 4) e sum |chord|, and
-// sum |chord| <= (k_L abs_left_counts + k_R abs_right_counts) / 2.
-double PolynomialTrigBound(const WheelScales<double>& scales,
-                           double abs_left_counts,
-                           double abs_right_counts);
 
 // IntegrateIncrements(increments, WheelScalesFromErrors(nominal, errors))
 // of every log from the origin, the value in .a (equal to the double pass to
@@ -101,10 +68,10 @@ double PolynomialTrigBound(const WheelScales<double>& scales,
 void IntegrateWithJacobian(const IndexedLogs& logs,
                            const RobotParams& nominal,
                            const double* errors,
-                           std::vector<Pose2T<SegmentPrediction::Jet>>* poses,
+                           std::vector<Pose2T<ErrorJet>>* poses,
                            LaneWidth width = LaneWidth::kWidest);
 // The same for one log not yet indexed (indexes it first).
-Pose2T<SegmentPrediction::Jet> IntegrateWithJacobian(
+Pose2T<ErrorJet> IntegrateWithJacobian(
     const std::vector<CountIncrement>& increments,
     const RobotParams& nominal,
     const double* errors);
@@ -124,4 +91,4 @@ void IntegrateValuesAt(const IndexedLogs& logs,
 
 }  // namespace odocal::internal
 
-#endif  // ODOCAL_REFINE_INDEXED_PASSES_H_
+#endif  // ODOCAL_REFINE_PASSES_INDEXED_PASSES_H_

@@ -1,4 +1,4 @@
-#include "odocal/refine/indexed_passes.h"
+#include "odocal/refine/passes/indexed_passes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 namespace odocal::internal {
 namespace {
 
-using Jet = SegmentPrediction::Jet;
+using Jet = ErrorJet;
 using testing::JitteredLog;
 using testing::RandomLog;
 

@@ -5,7 +5,8 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "odocal/refine/indexed_passes.h"
+#include "odocal/refine/passes/indexed_passes.h"
+#include "odocal/refine/passes/screen.h"
 #include "test_util/increment_logs.h"
 
 namespace odocal::internal {

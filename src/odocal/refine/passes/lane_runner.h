@@ -5,18 +5,18 @@
 // two files of the passes (indexed_passes.cc, value_passes.cc).
 //
 // Units & frames: as indexed_passes.h.
-#ifndef ODOCAL_REFINE_LANE_RUNNER_H_
-#define ODOCAL_REFINE_LANE_RUNNER_H_
+#ifndef ODOCAL_REFINE_PASSES_LANE_RUNNER_H_
+#define ODOCAL_REFINE_PASSES_LANE_RUNNER_H_
 
 #include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "odocal/core/diff_drive_kinematics.h"
-#include "odocal/core/lanes.h"
-#include "odocal/refine/indexed_passes.h"
+#include "odocal/refine/passes/indexed_passes.h"
+#include "odocal/refine/passes/lanes.h"
 
-// Four lanes (AVX2) with the vector lanes (core/lanes.h) on x86-64; the CPU
+// Four lanes (AVX2) with the vector lanes (lanes.h) on x86-64; the CPU
 // is asked at run time (UseFourLanes). The portable lanes run two.
 #if defined(__x86_64__) && defined(ODOCAL_VECTOR_LANES)
 #define ODOCAL_FOUR_LANES 1
@@ -196,4 +196,4 @@ void RunInLanes(const IndexedLogs& logs, const Step& step, const Done& done) {
 
 }  // namespace odocal::internal
 
-#endif  // ODOCAL_REFINE_LANE_RUNNER_H_
+#endif  // ODOCAL_REFINE_PASSES_LANE_RUNNER_H_
