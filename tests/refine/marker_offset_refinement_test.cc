@@ -100,9 +100,15 @@ Dataset SimulateMarkerRecording(const std::vector<std::vector<Leg>>& runs,
         run.encoders.push_back({last.t_s + 0.1,
                                 last.left_ticks + int64_t(leg.left),
                                 last.right_ticks + int64_t(leg.right)});
+        // The right wheel's slip drawn first, as g++ evaluated the two
+        // draws when they were arguments of one call (the order of
+        // arguments is unspecified: clang++ drew the left first, another
+        // realisation of the 100 recordings).
+        const double right_slip = slip(rng);
+        const double left_slip = slip(rng);
         internal::StepExactArc(
-            scales.left_m_per_count * leg.left * (1.0 + slip(rng)),
-            scales.right_m_per_count * leg.right * (1.0 + slip(rng)),
+            scales.left_m_per_count * leg.left * (1.0 + left_slip),
+            scales.right_m_per_count * leg.right * (1.0 + right_slip),
             scales.wheelbase_m,
             &T_o_b);
         run.ground_truth.push_back({last.t_s + 0.1, marker_pose(T_o_b)});
