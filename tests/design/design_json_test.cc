@@ -83,7 +83,9 @@ TEST(DesignResultToJson, ReplacesInvalidUtf8InsteadOfThrowing) {
   DesignResult result = HandMadeResult();
   result.sides[0].methods[0].first_failure = "bad \xff byte";
   const std::string text = DesignResultToJson(result, DesignOptions());
-  EXPECT_NO_THROW(nlohmann::json::parse(text));
+  nlohmann::json parsed;  // Used: parse's result may not be discarded.
+  EXPECT_NO_THROW(parsed = nlohmann::json::parse(text));
+  EXPECT_TRUE(parsed.is_object());
 }
 
 }  // namespace
