@@ -201,6 +201,38 @@ void PrintMotionTable(const std::vector<MotionValidation>& validations,
   }
 }
 
+// Loads and validates every DATASET (positionals[1..]): relative motions
+// with ValidateMotions, the other kinds with ValidateCalibration. False
+// after printing the error.
+bool ValidateDatasets(const std::vector<std::string>& positionals,
+                      const MotionCalibration& calibration,
+                      const GroundTruthSensor& alignment,
+                      std::vector<DatasetValidation>* validations,
+                      std::vector<MotionValidation>* motion_validations) {
+  InputLoader inputs;
+  if (!inputs.Init(LoadOptions())) return false;
+  std::string error;
+  for (size_t i = 1; i < positionals.size(); ++i) {
+    Dataset dataset;
+    bool validated = inputs.Load(positionals[i], &dataset, nullptr, &error);
+    if (validated && dataset.type == ExperimentType::kRelativeMotions) {
+      MotionValidation validation;
+      validated = ValidateMotions(dataset, calibration, &validation, &error);
+      motion_validations->push_back(std::move(validation));
+    } else if (validated) {
+      DatasetValidation validation;
+      validated = ValidateCalibration(
+          dataset, calibration.errors, alignment, &validation, &error);
+      validations->push_back(std::move(validation));
+    }
+    if (!validated) {
+      std::cerr << "odocal: " << PrintableText(error) << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int RunValidate(int argc, char** argv) {
@@ -231,31 +263,14 @@ int RunValidate(int argc, char** argv) {
     return kExitInput;
   }
   calibration.sensor_mount = alignment.mount;
-  InputLoader inputs;
-  if (!inputs.Init(LoadOptions())) return kExitInput;
   std::vector<DatasetValidation> validations;
   std::vector<MotionValidation> motion_validations;
-  for (size_t i = 1; i < positionals.size(); ++i) {
-    Dataset dataset;
-    if (!inputs.Load(positionals[i], &dataset, nullptr, &error)) {
-      std::cerr << "odocal: " << PrintableText(error) << "\n";
-      return kExitInput;
-    }
-    bool validated = false;
-    if (dataset.type == ExperimentType::kRelativeMotions) {
-      MotionValidation validation;
-      validated = ValidateMotions(dataset, calibration, &validation, &error);
-      motion_validations.push_back(std::move(validation));
-    } else {
-      DatasetValidation validation;
-      validated =
-          ValidateCalibration(dataset, errors, alignment, &validation, &error);
-      validations.push_back(std::move(validation));
-    }
-    if (!validated) {
-      std::cerr << "odocal: " << PrintableText(error) << "\n";
-      return kExitInput;
-    }
+  if (!ValidateDatasets(positionals,
+                        calibration,
+                        alignment,
+                        &validations,
+                        &motion_validations)) {
+    return kExitInput;
   }
   std::ostringstream out;
   out.precision(10);
