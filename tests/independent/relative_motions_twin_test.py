@@ -4,7 +4,9 @@
 
 Two sessions of `odocal simulate --type=relative_motions`: a lidar (2000
 intervals, mount (0.12, -0.05, -1.6), 2 mm / 2 mrad noise, 5 % gross
-outliers) and a gyro (2000 intervals, bias 4 mrad/s). Both estimators fit
+outliers) and a gyro (2000 intervals, bias 4 mrad/s, 3 % outliers: one
+noise group trims at most 1 % per round, 5 % in five rounds, which leaves
+some of 5 % planted ones in and inflates the noise). Both estimators fit
 the same least squares after the same trimming rule, so they must agree far
 inside the reported std: each estimate within 0.1 of odocal's std of it,
 each std within 10 % of odocal's. (One interval trimmed by one and not the
@@ -63,6 +65,20 @@ def compare(odocal, twin_script, directory, yaw_only, failures):
                         (directory, cpp.get("reason")))
         return
     twin = json.loads(run(["/usr/bin/python3", twin_script, directory]))
+    # The same trimming rule on the same residuals: the same outliers, give
+    # or take the borderline ones (1 % of the intervals), and the same
+    # inlier noise (to 2 %, what one interval more or less changes).
+    if abs(twin["num_outliers"] - cpp["num_outliers"]) > 0.01 * twin["intervals"]:
+        failures.append("outliers: twin %d, odocal %d" %
+                        (twin["num_outliers"], cpp["num_outliers"]))
+    noises = [("yaw_std_rad", "motion_yaw_std_rad")]
+    if not yaw_only:
+        noises.append(("position_std_m", "motion_position_std_m"))
+    for twin_key, cpp_key in noises:
+        print("%-16s twin %.6g  odocal %.6g" % (cpp_key, twin[twin_key], cpp[cpp_key]))
+        if not abs(twin[twin_key] / cpp[cpp_key] - 1.0) <= 0.02:
+            failures.append("%s: twin %.6g, odocal %.6g" %
+                            (cpp_key, twin[twin_key], cpp[cpp_key]))
     for key in ("E_b", "E_d"):
         check(key, twin[key], cpp[key], cpp[key + "_std"], twin[key + "_std"],
               TRUTH[key], failures)  # The gyro session has E_s = 1.
@@ -95,7 +111,7 @@ def main():
         run([odocal, "simulate", "--type=relative_motions", "--out=" + gyro,
              "--intervals=2000", "--e_b=1.02", "--e_d=0.99", "--yaw_only",
              "--gyro_bias_rad_s=0.004", "--motion_yaw_std_rad=0.002",
-             "--outlier_fraction=0.05", "--seed=22"])
+             "--outlier_fraction=0.03", "--seed=22"])
         compare(odocal, twin_script, gyro, True, failures)
     print(run(["/usr/bin/python3", twin_script, "--self_test"]).strip())
     if failures:
