@@ -67,9 +67,9 @@ TEST(RelativeMotionsResult, GyroBiasAndNullMount) {
   MotionSimulationOptions options = Session();
   options.yaw_only = true;
   options.gyro_bias_rad_s = -0.003;
-  bool usable = false;
+  bool usable = true;
   const Json json = CalibrateToJson(options, &usable);
-  ASSERT_TRUE(usable) << json.dump(2);
+  EXPECT_FALSE(usable) << "E_d is not observed: no ros2_control file";
   const Json& r = json["estimates"]["refined"];
   EXPECT_TRUE(r["E_s"].is_null());
   EXPECT_FALSE(r["E_s_observable"].get<bool>());

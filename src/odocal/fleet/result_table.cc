@@ -51,9 +51,15 @@ void FormatHeader(const CalibrationResult& result, std::ostringstream* out) {
   if (!result.dataset_format.empty()) {
     *out << " (" << PrintableText(result.dataset_format) << ")";
   }
-  *out << ": " << result.num_cw << " CW + " << result.num_ccw << " CCW runs";
-  if (result.num_trajectories > 0) {
-    *out << ", " << result.num_trajectories << " trajectories";
+  const bool motions = result.type == ExperimentType::kRelativeMotions;
+  if (motions) {
+    *out << ": " << result.num_trajectories << " relative-motions run"
+         << (result.num_trajectories == 1 ? "" : "s");
+  } else {
+    *out << ": " << result.num_cw << " CW + " << result.num_ccw << " CCW runs";
+    if (result.num_trajectories > 0) {
+      *out << ", " << result.num_trajectories << " trajectories";
+    }
   }
   if (result.type == ExperimentType::kUmbmark) {
     *out << ", side " << FormatFloat(result.side_m) << " m";
@@ -62,8 +68,11 @@ void FormatHeader(const CalibrationResult& result, std::ostringstream* out) {
   const RobotParams& nominal = result.nominal;
   *out << "nominal: b = " << FormatFloat(nominal.wheelbase_m)
        << " m, D_L = " << FormatFloat(nominal.wheel_diameter_left_m)
-       << " m, D_R = " << FormatFloat(nominal.wheel_diameter_right_m) << " m, "
-       << FormatFloat(nominal.counts_per_rev) << " counts/rev\n";
+       << " m, D_R = " << FormatFloat(nominal.wheel_diameter_right_m) << " m";
+  // A relative-motions dataset counts radians (counts_per_rev 2 pi).
+  if (!motions)
+    *out << ", " << FormatFloat(nominal.counts_per_rev) << " counts/rev";
+  *out << "\n";
   if (result.return_errors) {
     const ReturnErrors& e = *result.return_errors;
     *out << "return errors (centre of gravity): CW x = " << Fixed(e.x_cw_m, 6)

@@ -191,6 +191,20 @@ void FillUsability(const RefinementOptions& options,
         "and no travel the model can use)";
     return;
   }
+  // E_b and E_d are what a correction of the odometry needs (the
+  // ros2_control multipliers): one of them held at 1 is a guess, not an
+  // estimate. The record keeps what was observed, with the reasons.
+  if (fit.held[kFitEb] || fit.held[kFitEd]) {
+    const std::string missing = fit.held[kFitEb] && fit.held[kFitEd]
+                                    ? "E_b and E_d"
+                                    : (fit.held[kFitEb] ? "E_b" : "E_d");
+    out->usable = false;
+    out->reason = "not determined: these motions do not observe " + missing +
+                  " (turns alone see b / r only, straights alone the scale "
+                  "and the sensor's yaw; drive arcs, or turns and "
+                  "straights both)";
+    return;
+  }
   if (!reasons.bias.empty()) {  // Yaw-only: the bias held.
     out->usable = false;
     out->reason = "singular: the gyro's rate bias is " + reasons.bias +
