@@ -267,5 +267,37 @@ TEST(MotionsCli, ValidateAppliesTheGyroBiasOfTheCalibration) {
       << bad.err;
 }
 
+// Arcs observe E_b and E_d: the table names the run (and no counts per
+// revolution: the wheels turn in radians) and the ros2_control file is
+// written. Turns on the spot observe b / r but not E_d: calibrate exits 4
+// and writes no file, where a held E_d = 1 would be a guess.
+TEST(MotionsCli, RosParametersOnlyWhereEbAndEdAreObserved) {
+  const std::string dir = MakeTempDir("motions-ros");
+  for (const std::string path : {"mixed", "turns"}) {
+    const std::string data = dir + "/" + path;
+    ASSERT_EQ(RunOdocal("simulate --type=relative_motions --out=" +
+                        ShellQuote(data) + " --path=" + path +
+                        " --intervals=300 --e_b=1.03 --e_d=0.985"
+                        " --e_s=1.02 --mount_yaw_rad=2.0 --seed=5")
+                  .exit_code,
+              0);
+    const std::string ros = dir + "/" + path + ".yaml";
+    const CliResult result = RunOdocal("calibrate " + ShellQuote(data) +
+                                       " --ros_params=" + ShellQuote(ros));
+    const bool written = std::ifstream(ros).good();
+    if (path == "mixed") {
+      EXPECT_EQ(result.exit_code, 0) << result.err;
+      EXPECT_NE(result.out.find(": 1 relative-motions run\n"),
+                std::string::npos)
+          << result.out;
+      EXPECT_EQ(result.out.find("counts/rev"), std::string::npos);
+      EXPECT_TRUE(written);
+    } else {
+      EXPECT_EQ(result.exit_code, 4) << result.out << result.err;
+      EXPECT_FALSE(written);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace odocal::testing

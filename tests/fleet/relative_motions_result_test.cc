@@ -67,9 +67,9 @@ TEST(RelativeMotionsResult, GyroBiasAndNullMount) {
   MotionSimulationOptions options = Session();
   options.yaw_only = true;
   options.gyro_bias_rad_s = -0.003;
-  bool usable = true;
+  bool usable = false;
   const Json json = CalibrateToJson(options, &usable);
-  EXPECT_FALSE(usable) << "E_d is not observed: no ros2_control file";
+  ASSERT_TRUE(usable) << json.dump(2);
   const Json& r = json["estimates"]["refined"];
   EXPECT_TRUE(r["E_s"].is_null());
   EXPECT_FALSE(r["E_s_observable"].get<bool>());
@@ -85,9 +85,9 @@ TEST(RelativeMotionsResult, GyroBiasAndNullMount) {
 TEST(RelativeMotionsResult, TurnsOnlyNullsWithReasons) {
   MotionSimulationOptions options = Session();
   options.path = MotionPath::kTurnsOnly;
-  bool usable = false;
+  bool usable = true;
   const Json json = CalibrateToJson(options, &usable);
-  ASSERT_TRUE(usable) << json.dump(2);
+  EXPECT_FALSE(usable) << "E_d is not observed: no ros2_control file";
   const Json& r = json["estimates"]["refined"];
   EXPECT_TRUE(r["E_s"].is_null());
   EXPECT_TRUE(r["E_d"].is_null());

@@ -198,8 +198,7 @@ TEST(RelativeMotions, TurnsOnlyObserveROverBAlone) {
   const RefinementResult r = Refine(Simulate(options));
   // E_d held at 1 would be a guess in the ros2_control file: not usable.
   EXPECT_FALSE(r.usable);
-  EXPECT_NE(r.reason.find("do not observe E_d"), std::string::npos)
-      << r.reason;
+  EXPECT_NE(r.reason.find("do not observe E_d"), std::string::npos) << r.reason;
   EXPECT_FALSE(r.estimated_scale);
   EXPECT_FALSE(r.e_s_observable);
   EXPECT_NE(r.e_s_reason.find("not observed"), std::string::npos);
@@ -221,8 +220,7 @@ TEST(RelativeMotions, StraightsOnlyObserveScaleAndSensorYaw) {
   options.errors.e_d = 1.0;
   const RefinementResult r = Refine(Simulate(options));
   EXPECT_FALSE(r.usable);
-  EXPECT_NE(r.reason.find("do not observe E_b"), std::string::npos)
-      << r.reason;
+  EXPECT_NE(r.reason.find("do not observe E_b"), std::string::npos) << r.reason;
   EXPECT_FALSE(r.e_b_observable);
   EXPECT_NE(r.e_b_reason.find("not observed"), std::string::npos);
   EXPECT_FALSE(r.sensor_mount_estimated);

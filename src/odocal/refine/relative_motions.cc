@@ -191,6 +191,12 @@ void FillUsability(const RefinementOptions& options,
         "and no travel the model can use)";
     return;
   }
+  if (!reasons.bias.empty()) {  // Yaw-only: the bias held.
+    out->usable = false;
+    out->reason = "singular: the gyro's rate bias is " + reasons.bias +
+                  ", and E_b, E_d without it would absorb it";
+    return;
+  }
   // E_b and E_d are what a correction of the odometry needs (the
   // ros2_control multipliers): one of them held at 1 is a guess, not an
   // estimate. The record keeps what was observed, with the reasons.
@@ -203,12 +209,6 @@ void FillUsability(const RefinementOptions& options,
                   " (turns alone see b / r only, straights alone the scale "
                   "and the sensor's yaw; drive arcs, or turns and "
                   "straights both)";
-    return;
-  }
-  if (!reasons.bias.empty()) {  // Yaw-only: the bias held.
-    out->usable = false;
-    out->reason = "singular: the gyro's rate bias is " + reasons.bias +
-                  ", and E_b, E_d without it would absorb it";
     return;
   }
   if (out->termination != ceres::CONVERGENCE) {
