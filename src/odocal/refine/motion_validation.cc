@@ -11,6 +11,7 @@
 #include "odocal/core/normalize_angle.h"
 #include "odocal/core/relative_motion_model.h"
 #include "odocal/files.h"
+#include "odocal/refine/calibration_ratios.h"
 #include "odocal/util/fail.h"
 #include "odocal/validation.h"
 
@@ -92,17 +93,7 @@ MotionErrorRms Rms(const std::vector<std::array<double, 3>>& errors,
 bool CheckCalibration(const MotionCalibration& calibration,
                       std::string* error) {
   const ErrorParams& errors = calibration.errors;
-  const std::pair<const char*, double> ratios[] = {
-      {"E_b", errors.e_b}, {"E_d", errors.e_d}, {"E_s", errors.e_s}};
-  for (const auto& [name, value] : ratios) {
-    if (!(value >= kMinCalibrationRatio && value <= kMaxCalibrationRatio)) {
-      return Fail(error,
-                  std::string("calibration: ") + name + ": " +
-                      FormatDouble(value) + " is outside [" +
-                      FormatDouble(kMinCalibrationRatio) + ", " +
-                      FormatDouble(kMaxCalibrationRatio) + "]");
-    }
-  }
+  if (!internal::CheckCalibrationRatios(errors, error)) return false;
   const Pose2& mount = calibration.sensor_mount;
   if (!std::isfinite(mount.x_m) || !std::isfinite(mount.y_m) ||
       !std::isfinite(mount.yaw_rad)) {

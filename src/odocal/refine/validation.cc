@@ -9,11 +9,32 @@
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/files.h"
 #include "odocal/odometry.h"
+#include "odocal/refine/calibration_ratios.h"
 #include "odocal/refine/ground_truth_alignment.h"
 #include "odocal/refine/terms.h"
 #include "odocal/util/fail.h"
 
 namespace odocal {
+
+namespace internal {
+
+bool CheckCalibrationRatios(const ErrorParams& errors, std::string* error) {
+  const std::pair<const char*, double> ratios[] = {
+      {"E_b", errors.e_b}, {"E_d", errors.e_d}, {"E_s", errors.e_s}};
+  for (const auto& [name, value] : ratios) {
+    if (!(value >= kMinCalibrationRatio && value <= kMaxCalibrationRatio)) {
+      return Fail(error,
+                  std::string("calibration: ") + name + ": " +
+                      FormatDouble(value) + " is outside [" +
+                      FormatDouble(kMinCalibrationRatio) + ", " +
+                      FormatDouble(kMaxCalibrationRatio) + "]");
+    }
+  }
+  return true;
+}
+
+}  // namespace internal
+
 namespace {
 
 using internal::Fail;
@@ -92,17 +113,7 @@ bool ValidateCalibration(const Dataset& dataset,
   const bool aligned =
       alignment.clock_offset_s != 0.0 || alignment.T_b_s.x_m != 0.0 ||
       alignment.T_b_s.y_m != 0.0 || alignment.T_b_s.yaw_rad != 0.0;
-  const std::pair<const char*, double> ratios[] = {
-      {"E_b", errors.e_b}, {"E_d", errors.e_d}, {"E_s", errors.e_s}};
-  for (const auto& [name, value] : ratios) {
-    if (!(value >= kMinCalibrationRatio && value <= kMaxCalibrationRatio)) {
-      return Fail(error,
-                  std::string("calibration: ") + name + ": " +
-                      FormatDouble(value) + " is outside [" +
-                      FormatDouble(kMinCalibrationRatio) + ", " +
-                      FormatDouble(kMaxCalibrationRatio) + "]");
-    }
-  }
+  if (!internal::CheckCalibrationRatios(errors, error)) return false;
   const RobotParams calibrated = ApplyErrors(dataset.robot, errors);
   DatasetValidation out;
   out.dataset = dataset.name;
