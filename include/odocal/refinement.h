@@ -253,10 +253,6 @@ struct RefinementResult {
   double clock_offset_s_std = 0.0;
   std::string clock_offset_reason;
 
-  // Goodness of fit, only when every noise group's std is known and there is
-  // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile
-  // with num_residuals - num_parameters degrees of freedom. Above it the fit
-  // leaves more error than the stated noise explains: not usable.
   // Relative motions (Dataset::kRelativeMotions): the intervals dropped as
   // gross outliers (scan-matcher failures) before the final fit, and, for a
   // yaw-only sensor (a gyro), its constant yaw-rate bias (rad/s, the
@@ -284,6 +280,10 @@ struct RefinementResult {
   SensorMount closed_form_sensor_mount;
   double closed_form_gyro_bias_rad_s = 0.0;
 
+  // Goodness of fit, only when every noise group's std is known and there is
+  // no robust loss: chi_square = 2 final_cost against its 99.9 % quantile
+  // with num_residuals - num_parameters degrees of freedom. Above it the fit
+  // leaves more error than the stated noise explains: not usable.
   bool fit_tested = false;
   double chi_square = 0.0;
   double chi_square_quantile = 0.0;  // 99.9 %.
