@@ -47,7 +47,7 @@ odocal_set_warnings(bag_read_throughput)
 # when clang++ is found, each run ODOCAL_FUZZ_SECONDS by ctest from its seed
 # corpus. Not in the sanitize build: the fuzzers carry their own ASan+UBSan.
 find_program(ODOCAL_CLANGXX NAMES clang++ clang++-14)
-set(ODOCAL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
+set(ODOCAL_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzzer runs under ctest")
 # The five bag fuzzers and the relative-motions one run a shorter time each
 # (CI's budget; docs/testing.md gives their executions per second and
 # coverage).

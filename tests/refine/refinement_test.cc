@@ -14,6 +14,7 @@
 #include "odocal/dataset.h"
 #include "odocal/odometry.h"
 #include "odocal/simulation.h"
+#include "test_util/study.h"
 
 namespace odocal {
 namespace {
@@ -669,6 +670,9 @@ TEST(RefineCalibrationOptiOdom,
 
 TEST(RefineCalibrationOptiOdom,
      CalibrationFromCircularAndFreeBeatsNominalOnEverySquare) {
+  // A held-out study over every square recording (77 s under clang's
+  // ASan): its numbers are the plain build's to check (study.h).
+  ODOCAL_SKIP_STUDY_IF_SANITIZED();
   // Calibrated on both circular recordings and the free one; evaluated on the
   // three square recordings (measured 26.8, 32.0, 53.8 mm vs nominal 33.3,
   // 33.5, 113.9 mm). It does not beat UMBmark fitted to square runs:
@@ -789,6 +793,10 @@ TEST(RefineCalibrationScale, HoldModeHoldsTheScaleOnTrajectories) {
 }
 
 TEST(RefineCalibrationOptiOdom, EveryCircularAndFreeRecordingIsCalibrated) {
+  // A study over the circular and free recordings (42 s under clang's
+  // ASan); CircularRecordingsBeatNominalAndThePublishedFit runs the real
+  // recordings there (study.h).
+  ODOCAL_SKIP_STUDY_IF_SANITIZED();
   // None refused: the free recording has one run, cut into rest-free
   // windows (docs/refinement.md, "Rest-free drives"), enough to estimate
   // position and yaw slip apart; with one segment it could not (its ratio is
