@@ -86,6 +86,29 @@ TEST(ParseNumbers, AreStrict) {
   }
 }
 
+// std::from_chars on the whole of 'text', the reference of the parsers
+// below; a leading '+' (which from_chars refuses) is skipped, "+-" is not.
+template <typename T>
+struct FromCharsReference {
+  bool ok = false;            // The whole text is one number.
+  bool out_of_range = false;  // The whole text is a number out of range.
+  T value = T();
+};
+
+template <typename T>
+FromCharsReference<T> ReferenceParse(const std::string& text) {
+  const char* begin =
+      text.data() +
+      (text.rfind("+", 0) == 0 && text.rfind("+-", 0) != 0 ? 1 : 0);
+  const char* end = text.data() + text.size();
+  FromCharsReference<T> out;
+  const auto result = std::from_chars(begin, end, out.value);
+  out.ok = result.ec == std::errc() && result.ptr == end;
+  out.out_of_range =
+      result.ec == std::errc::result_out_of_range && result.ptr == end;
+  return out;
+}
+
 // ParseInt64 reads short counts digit by digit (issue 29): it agrees with
 // std::from_chars (the reference) on every length of digits up to 20, with
 // and without a sign, leading zeros, the int64 limits and non-digits.
@@ -126,25 +149,15 @@ TEST(ParseInt64, AgreesWithFromCharsOnEveryLengthAndSign) {
     }
   }
   for (const std::string& text : texts) {
-    int64_t expected = 0;
-    const char* begin =
-        text.data() +
-        (text.rfind("+", 0) == 0 && text.rfind("+-", 0) != 0 ? 1 : 0);
-    const auto reference =
-        std::from_chars(begin, text.data() + text.size(), expected);
-    const bool expected_ok = reference.ec == std::errc() &&
-                             reference.ptr == text.data() + text.size();
+    const FromCharsReference<int64_t> reference = ReferenceParse<int64_t>(text);
     int64_t got = 0;
     bool out_of_range = false;
-    EXPECT_EQ(internal::ParseInt64(text, &got, &out_of_range), expected_ok)
+    EXPECT_EQ(internal::ParseInt64(text, &got, &out_of_range), reference.ok)
         << text;
-    if (expected_ok) {
-      EXPECT_EQ(got, expected) << text;
+    if (reference.ok) {
+      EXPECT_EQ(got, reference.value) << text;
     }
-    EXPECT_EQ(out_of_range,
-              reference.ec == std::errc::result_out_of_range &&
-                  reference.ptr == text.data() + text.size())
-        << text;
+    EXPECT_EQ(out_of_range, reference.out_of_range) << text;
   }
 }
 
@@ -319,17 +332,11 @@ TEST(ParseDouble, AgreesWithFromCharsOnShortAndLongDecimals) {
     }
   }
   for (const std::string& text : texts) {
-    double expected = 0.0;
-    const char* begin =
-        text.data() +
-        (text.rfind("+", 0) == 0 && text.rfind("+-", 0) != 0 ? 1 : 0);
-    const auto reference =
-        std::from_chars(begin, text.data() + text.size(), expected);
-    const bool expected_ok = reference.ec == std::errc() &&
-                             reference.ptr == text.data() + text.size();
+    const FromCharsReference<double> reference = ReferenceParse<double>(text);
+    const double expected = reference.value;
     double got = 0.0;
-    EXPECT_EQ(internal::ParseDouble(text, &got), expected_ok) << text;
-    if (expected_ok) {
+    EXPECT_EQ(internal::ParseDouble(text, &got), reference.ok) << text;
+    if (reference.ok) {
       // The same double, sign of zero included.
       EXPECT_EQ(std::signbit(got), std::signbit(expected)) << text;
       if (std::isnan(expected)) {
