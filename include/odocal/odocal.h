@@ -36,19 +36,19 @@
 #ifndef ODOCAL_ODOCAL_H_
 #define ODOCAL_ODOCAL_H_
 
-#include "odocal/batch.h"         // CalibrateMany: many datasets, in order.
-#include "odocal/calibration.h"   // Calibrate, ResultToJson, RosParamsYaml.
-#include "odocal/closed_form.h"   // UMBmark and coupled closed forms.
-#include "odocal/dataset.h"       // Dataset, LoadDataset, WriteDataset.
-#include "odocal/files.h"         // Atomic file writing, FormatDouble.
-#include "odocal/input.h"         // LoadInput: a dataset or a bag, detected.
-#include "odocal/methods.h"       // The methods and Estimate().
-#include "odocal/odometry.h"      // Dead reckoning from encoder counts.
-#include "odocal/refinement.h"    // Ceres refinement of E_b, E_d (, E_s).
+#include "odocal/batch.h"        // CalibrateMany: many datasets, in order.
+#include "odocal/calibration.h"  // Calibrate, ResultToJson, RosParamsYaml.
+#include "odocal/closed_form.h"  // UMBmark and coupled closed forms.
+#include "odocal/dataset.h"      // Dataset, LoadDataset, WriteDataset.
+#include "odocal/files.h"        // Atomic file writing, FormatDouble.
+#include "odocal/input.h"        // LoadInput: a dataset or a bag, detected.
+#include "odocal/methods.h"      // The methods and Estimate().
+#include "odocal/odometry.h"     // Dead reckoning from encoder counts.
+#include "odocal/refinement.h"   // Ceres refinement of E_b, E_d (, E_s).
 #include "odocal/refinement_options.h"  // Its options by name, as text.
-#include "odocal/report.h"        // The SVG calibration report.
-#include "odocal/ros_import.h"    // ROS bags into a Dataset.
-#include "odocal/simulation.h"    // Simulated UMBmark runs.
+#include "odocal/report.h"              // The SVG calibration report.
+#include "odocal/ros_import.h"          // ROS bags into a Dataset.
+#include "odocal/simulation.h"          // Simulated UMBmark runs.
 #include "odocal/track_design.h"  // Test-track design (Monte Carlo, CRLB).
 #include "odocal/types.h"         // RobotParams, ErrorParams, Pose2, ...
 #include "odocal/validation.h"    // Held-out final position errors.
