@@ -101,7 +101,8 @@ TEST(ScreenGrid, FindsTheMinimaOfTheExactPassAtEveryPoint) {
       Terms terms;
       ASSERT_TRUE(
           BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
-      RefinementState state(dataset, options, terms, ErrorParams());
+      RefinementState state(
+          dataset, options, terms, SolveMode(), ErrorParams());
       std::string reason;
       ASSERT_TRUE(state.Rebuild(&reason)) << reason;
       const GridScreening grid = ScreenGrid(&state, {});
@@ -128,7 +129,7 @@ TEST(ScreenGrid, LeavesOutThePointsNearAKnownMinimum) {
   RefinementOptions options;
   Terms terms;
   ASSERT_TRUE(BuildTerms(dataset, options.segmentation, {}, &terms, nullptr));
-  RefinementState state(dataset, options, terms, ErrorParams());
+  RefinementState state(dataset, options, terms, SolveMode(), ErrorParams());
   std::string reason;
   ASSERT_TRUE(state.Rebuild(&reason)) << reason;
   const GridScreening all = ScreenGrid(&state, {});

@@ -30,8 +30,13 @@ TEST(RefinementProblem, RawResidualsAreTheWhitenedOnesTimesTheirStd) {
   Weights weights = InitialWeights(dataset, terms);
   weights.end_position_std_m = 0.5;
   double params[kNumErrorParams] = {0.99, 1.0, 1.0};
-  RefinementProblem problem(
-      terms, weights, LossSpec(), dataset.robot, ParameterBox(), params);
+  RefinementProblem problem(terms,
+                            SolveMode(),
+                            weights,
+                            LossSpec(),
+                            dataset.robot,
+                            ParameterBox(),
+                            params);
   std::vector<double> raw, whitened;
   ASSERT_TRUE(problem.EvaluateRawResiduals(&raw));
   double cost = 0.0;
@@ -54,6 +59,7 @@ TEST(RefinementProblem, JacobianMatchesCentralDifferencesOfTheCost) {
   ASSERT_TRUE(BuildTerms(dataset, SegmentationOptions(), {}, &terms, nullptr));
   double params[kNumErrorParams] = {0.99, 1.0, 1.0};
   RefinementProblem problem(terms,
+                            SolveMode(),
                             InitialWeights(dataset, terms),
                             LossSpec(),
                             dataset.robot,
@@ -91,6 +97,7 @@ TEST(RefinementProblem, ScreenCostEqualsTheCeresCostWithAndWithoutLoss) {
   for (const LossSpec& loss : {LossSpec(), huber}) {
     double params[kNumErrorParams] = {1.0, 1.0, 1.0};
     RefinementProblem problem(terms,
+                              SolveMode(),
                               InitialWeights(dataset, terms),
                               loss,
                               dataset.robot,
@@ -116,6 +123,7 @@ TEST(RefinementProblem, JacobianFailsWhereTheHeadingsOverflow) {
   ParameterBox box;
   box.e_b_min = 1e-300;
   RefinementProblem problem(terms,
+                            SolveMode(),
                             InitialWeights(dataset, terms),
                             LossSpec(),
                             dataset.robot,
@@ -135,6 +143,7 @@ TEST(SolveFrom, StopsWithinTheDocumentedDistanceOfCeresOwnOptimum) {
   const double start[kNumErrorParams] = {1.0, 1.0, 1.0};
   double params[kNumErrorParams];
   RefinementProblem problem(terms,
+                            SolveMode(),
                             InitialWeights(dataset, terms),
                             LossSpec(),
                             dataset.robot,

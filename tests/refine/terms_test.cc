@@ -37,7 +37,7 @@ TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
   EXPECT_EQ(terms.num_cw, 3);
   EXPECT_EQ(terms.num_ccw, 3);
   EXPECT_LE(terms.logs.size(), 2u);
-  EXPECT_FALSE(terms.estimate_scale);
+  EXPECT_TRUE(terms.segments.empty());
   EXPECT_EQ(NumResiduals(terms), int(RowGroups(terms).size()));
   EXPECT_EQ(StructuralDeficiency(dataset, terms), "");
 }

@@ -90,9 +90,12 @@ bool SolveThrough(const Dataset& dataset,
   if (!BuildTerms(dataset, options.segmentation, alignment, &terms, error)) {
     return false;
   }
-  terms.mount_box = options.mount_box;
-  terms.estimate_sensor_mount = estimate_mount && !terms.segments.empty();
-  SolveWithScaleRule(dataset, options, start, &terms, out);
+  SolveWithScaleRule(dataset,
+                     options,
+                     start,
+                     terms,
+                     estimate_mount && !terms.segments.empty(),
+                     out);
   return true;
 }
 

@@ -83,7 +83,17 @@ double Median(std::vector<double> values) {
 
 }  // namespace
 
+int NumErrorParameters(const SolveMode& mode) {
+  return mode.estimate_scale ? 3 : 2;
+}
+
+int NumEstimatedParameters(const SolveMode& mode) {
+  return NumErrorParameters(mode) +
+         (mode.estimate_sensor_mount ? kNumMarkerOffsetParams : 0);
+}
+
 RefinementProblem::RefinementProblem(const Terms& terms,
+                                     const SolveMode& mode,
                                      const Weights& weights,
                                      const LossSpec& loss,
                                      const RobotParams& nominal,
@@ -152,12 +162,12 @@ RefinementProblem::RefinementProblem(const Terms& terms,
         weights.segment_position_std_m,
         weights.segment_yaw_std_rad,
         loss.segment_scale,
-        terms.estimate_sensor_mount);
+        mode.estimate_sensor_mount);
   }
-  SetBounds(box, terms.estimate_scale, params, problem_.get());
-  has_marker_offset_ = terms.estimate_sensor_mount && !terms.segments.empty();
+  SetBounds(box, mode.estimate_scale, params, problem_.get());
+  has_marker_offset_ = mode.estimate_sensor_mount && !terms.segments.empty();
   if (has_marker_offset_) {
-    SetMarkerOffsetBounds(terms.mount_box, marker_offset_, problem_.get());
+    SetMarkerOffsetBounds(mode.mount_box, marker_offset_, problem_.get());
   }
 }
 
@@ -254,6 +264,7 @@ bool RefinementProblem::EvaluateJacobian(Eigen::MatrixXd* jacobian) {
 bool ResolveLoss(const RefinementOptions& options,
                  const Dataset& dataset,
                  const Terms& terms,
+                 const SolveMode& mode,
                  const Weights& weights,
                  const double* start,
                  LossSpec* loss,
@@ -273,7 +284,7 @@ bool ResolveLoss(const RefinementOptions& options,
       double params[kNumErrorParams];
       std::copy(start, start + kNumErrorParams, params);
       RefinementProblem problem(
-          terms, weights, LossSpec(), dataset.robot, options.box, params);
+          terms, mode, weights, LossSpec(), dataset.robot, options.box, params);
       std::vector<double> raw;
       if (!problem.EvaluateRawResiduals(&raw)) {
         if (reason != nullptr) {
@@ -355,14 +366,16 @@ Minimum SolveFrom(const double* start,
 RefinementState::RefinementState(const Dataset& dataset,
                                  const RefinementOptions& options,
                                  const Terms& terms,
+                                 const SolveMode& mode,
                                  const ErrorParams& start)
     : dataset(dataset),
       options(options),
       terms(terms),
+      mode(mode),
       solver(SolverOptions(options)),
       given{Clamp(start.e_b, options.box.e_b_min, options.box.e_b_max),
             Clamp(start.e_d, options.box.e_d_min, options.box.e_d_max),
-            terms.estimate_scale
+            mode.estimate_scale
                 ? Clamp(start.e_s, options.box.e_s_min, options.box.e_s_max)
                 : start.e_s},
       weights(InitialWeights(dataset, terms)) {
@@ -374,13 +387,14 @@ int RefinementState::NumPasses() const {
 }
 
 bool RefinementState::Rebuild(std::string* reason) {
-  if (!ResolveLoss(options, dataset, terms, weights, given, &loss, reason)) {
+  if (!ResolveLoss(
+          options, dataset, terms, mode, weights, given, &loss, reason)) {
     return false;
   }
   if (problem) replaced_passes += problem->num_passes();
   problem.reset();
   problem = std::make_unique<RefinementProblem>(
-      terms, weights, loss, dataset.robot, options.box, params);
+      terms, mode, weights, loss, dataset.robot, options.box, params);
   ++num_builds;
   return true;
 }

@@ -32,14 +32,33 @@ struct LossSpec {
   double segment_scale = 1.0;
 };
 
+// What one solve estimates besides E_b and E_d, decided by the cascade
+// (refinement.cc): estimate_sensor_mount by the mount rule (SolveAligned),
+// estimate_scale by the E_s rule (SolveWithScaleRule).
+struct SolveMode {
+  bool estimate_scale = false;  // E_s free in the box, else held.
+  // The segments are compared through the marker offset block T_b_m
+  // (residuals/marker_offset_residual.h), bounded by mount_box; never with
+  // end terms alone.
+  bool estimate_sensor_mount = false;
+  SensorMountBox mount_box;  // RefinementOptions::mount_box.
+};
+
+// Estimated error parameters (E_b, E_d[, E_s]): 2 or 3.
+int NumErrorParameters(const SolveMode& mode);
+// All estimated parameters: the error parameters and, with
+// estimate_sensor_mount, the 3 of the marker offset.
+int NumEstimatedParameters(const SolveMode& mode);
+
 class RefinementProblem {
  public:
   // 'params' is the parameter block the solves move (not owned; it must
-  // outlive this object). E_s is held constant unless terms.estimate_scale.
-  // With terms.estimate_sensor_mount every segment term also takes the
+  // outlive this object). E_s is held constant unless mode.estimate_scale.
+  // With mode.estimate_sensor_mount every segment term also takes the
   // marker offset block marker_offset() (MarkerOffsetSegmentCostFunction),
-  // bounded by terms.mount_box.
+  // bounded by mode.mount_box.
   RefinementProblem(const Terms& terms,
+                    const SolveMode& mode,
                     const Weights& weights,
                     const LossSpec& loss,
                     const RobotParams& nominal,
@@ -50,7 +69,7 @@ class RefinementProblem {
   double* params() { return params_; }
   // The marker offset block T_b_m (residuals/marker_offset_residual.h
   // layout), owned here; in the problem only with
-  // Terms::estimate_sensor_mount, else it stays 0.
+  // SolveMode::estimate_sensor_mount and segments, else it stays 0.
   double* marker_offset() { return marker_offset_; }
   bool has_marker_offset() const { return has_marker_offset_; }
 
@@ -118,6 +137,7 @@ class RefinementProblem {
 bool ResolveLoss(const RefinementOptions& options,
                  const Dataset& dataset,
                  const Terms& terms,
+                 const SolveMode& mode,
                  const Weights& weights,
                  const double* start,
                  LossSpec* loss,
@@ -131,6 +151,7 @@ struct RefinementState {
   RefinementState(const Dataset& dataset,
                   const RefinementOptions& options,
                   const Terms& terms,
+                  const SolveMode& mode,
                   const ErrorParams& start);
 
   // Resolves the loss at the current weights and rebuilds the problem; false
@@ -140,6 +161,7 @@ struct RefinementState {
   const Dataset& dataset;
   const RefinementOptions& options;
   const Terms& terms;
+  const SolveMode mode;
   const ceres::Solver::Options solver;
   double given[kNumErrorParams];   // The start, clamped into the box.
   double params[kNumErrorParams];  // The block the problem moves.

@@ -10,7 +10,6 @@
 #include "odocal/refine/covariance.h"
 #include "odocal/refine/global_start.h"
 #include "odocal/refine/noise_groups.h"
-#include "odocal/refine/problem.h"
 
 namespace odocal::internal {
 namespace {
@@ -34,7 +33,7 @@ constexpr const char* kSquareScaleReason =
 RefinementResult InitialResult(const RefinementState& state,
                                int num_parameters) {
   RefinementResult out;
-  out.estimated_scale = state.terms.estimate_scale;
+  out.estimated_scale = state.mode.estimate_scale;
   out.e_b = state.given[kWheelbaseRatio];
   out.e_d = state.given[kDiameterRatio];
   out.e_s = state.given[kScale];
@@ -154,11 +153,12 @@ std::string ScaleNotObservable(const RefinementResult& fit,
 void SolveTerms(const Dataset& dataset,
                 const RefinementOptions& options,
                 const Terms& terms,
+                const SolveMode& mode,
                 const ErrorParams& start,
                 RefinementResult* out) {
-  RefinementState state(dataset, options, terms, start);
-  const int num_parameters = NumErrorParameters(terms);
-  const int num_estimated = NumEstimatedParameters(terms);
+  RefinementState state(dataset, options, terms, mode, start);
+  const int num_parameters = NumErrorParameters(mode);
+  const int num_estimated = NumEstimatedParameters(mode);
   *out = InitialResult(state, num_parameters);
   const std::string deficiency = StructuralDeficiency(dataset, terms);
   if (!deficiency.empty()) {
@@ -198,7 +198,7 @@ void SolveTerms(const Dataset& dataset,
   FillSolution(state, best, num_estimated, out);
   out->reason = UsabilityReason(best,
                                 options.box,
-                                terms.estimate_scale,
+                                mode.estimate_scale,
                                 out->noise_estimated,
                                 out->num_residuals - num_estimated,
                                 NoRedundancyReason(state.weights, redundancy));
@@ -213,23 +213,26 @@ void SolveTerms(const Dataset& dataset,
 void SolveWithScaleRule(const Dataset& dataset,
                         const RefinementOptions& options,
                         const ErrorParams& start,
-                        Terms* terms,
+                        const Terms& terms,
+                        bool estimate_sensor_mount,
                         RefinementResult* out) {
-  if (!terms->estimate_scale) {
-    SolveTerms(dataset, options, *terms, start, out);
+  const SolveMode held{
+      /*estimate_scale=*/false, estimate_sensor_mount, options.mount_box};
+  if (terms.segments.empty()) {
+    SolveTerms(dataset, options, terms, held, start, out);
     out->e_s_reason = kSquareScaleReason;
   } else if (options.scale == ScaleMode::kHold) {
-    terms->estimate_scale = false;
-    SolveTerms(dataset, options, *terms, start, out);
+    SolveTerms(dataset, options, terms, held, start, out);
     out->e_s_reason = "held at 1 (ScaleMode::kHold)";
   } else {
-    SolveTerms(dataset, options, *terms, start, out);
+    SolveMode free = held;
+    free.estimate_scale = true;
+    SolveTerms(dataset, options, terms, free, start, out);
     const std::string why = ScaleNotObservable(*out, options);
     if (why.empty()) {
       out->e_s_observable = true;
     } else {
-      terms->estimate_scale = false;
-      SolveTerms(dataset, options, *terms, start, out);
+      SolveTerms(dataset, options, terms, held, start, out);
       out->e_s_reason = why;
     }
   }

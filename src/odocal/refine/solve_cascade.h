@@ -8,27 +8,33 @@
 #define ODOCAL_REFINE_SOLVE_CASCADE_H_
 
 #include "odocal/dataset.h"
+#include "odocal/refine/problem.h"
 #include "odocal/refine/terms.h"
 #include "odocal/refinement.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
 
-// Solves 'terms' (E_s free or held by terms.estimate_scale, the mount
-// correction by terms.estimate_sensor_mount) into 'out'; while the
-// correction is estimated, out->sensor_mount and its stds hold it.
+// Solves 'terms' with what 'mode' frees (E_s, the mount correction) into
+// 'out'; while the correction is estimated, out->sensor_mount and its stds
+// hold it.
 void SolveTerms(const Dataset& dataset,
                 const RefinementOptions& options,
                 const Terms& terms,
+                const SolveMode& mode,
                 const ErrorParams& start,
                 RefinementResult* out);
 
-// E_s by options.scale (docs/refinement.md): estimated, or held at 1 when
-// the data do not separate it; 'terms' holds the final choice.
+// The E_s rule (docs/refinement.md): E_s estimated where 'terms' has
+// segments, options.scale allows it and the data separate it, else held at
+// 1. The mount correction is estimated by the mount rule's decision
+// 'estimate_sensor_mount', in options.mount_box. The rule's decision is
+// out->estimated_scale, with out->e_s_observable and out->e_s_reason.
 void SolveWithScaleRule(const Dataset& dataset,
                         const RefinementOptions& options,
                         const ErrorParams& start,
-                        Terms* terms,
+                        const Terms& terms,
+                        bool estimate_sensor_mount,
                         RefinementResult* out);
 
 }  // namespace odocal::internal

@@ -10,7 +10,6 @@
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/core/odometry_arcs.h"
-#include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segmentation.h"
 #include "odocal/util/fail.h"
 
@@ -189,7 +188,6 @@ bool BuildTerms(const Dataset& dataset,
                     ? "no run with a ground-truth trajectory or a measured end"
                     : "no run with a measured end pose");
   }
-  terms->estimate_scale = !terms->segments.empty();
   const bool rest_to_rest = !std::isfinite(segmentation.max_distance_m) &&
                             !std::isfinite(segmentation.max_turn_rad);
   if (rest_to_rest && !terms->segments.empty() &&
@@ -230,15 +228,6 @@ std::string StructuralDeficiency(const Dataset& dataset, const Terms& terms) {
     }
   }
   return "";
-}
-
-int NumErrorParameters(const Terms& terms) {
-  return terms.estimate_scale ? 3 : 2;
-}
-
-int NumEstimatedParameters(const Terms& terms) {
-  return NumErrorParameters(terms) +
-         (terms.estimate_sensor_mount ? kNumMarkerOffsetParams : 0);
 }
 
 int NumResiduals(const Terms& terms) {

@@ -38,15 +38,12 @@ struct SegmentTerm {
   bool continues_previous = false;
 };
 
+// What the residuals measure. What a solve estimates from them is its
+// SolveMode (problem.h), decided by the cascade (refinement.cc).
 struct Terms {
   std::vector<IncrementsPtr> logs;  // Unique (compressed) count sequences.
   std::vector<EndTerm> end_terms;
   std::vector<SegmentTerm> segments;
-  bool estimate_scale = false;
-  // The segments are compared through the marker offset block T_b_m
-  // (residuals/marker_offset_residual.h); never with end terms alone.
-  bool estimate_sensor_mount = false;
-  SensorMountBox mount_box;  // Its bounds (RefinementOptions::mount_box).
   int num_cw = 0;
   int num_ccw = 0;
   double total_turn_rad = 0.0;    // Ground truth, over all segments.
@@ -72,12 +69,6 @@ bool BuildTerms(const Dataset& dataset,
 // Why the problem cannot determine its parameters, before solving ("" if it
 // can).
 std::string StructuralDeficiency(const Dataset& dataset, const Terms& terms);
-
-// Estimated error parameters (E_b, E_d[, E_s]): 2 or 3.
-int NumErrorParameters(const Terms& terms);
-// All estimated parameters: the error parameters and, with
-// estimate_sensor_mount, the 3 of the marker offset.
-int NumEstimatedParameters(const Terms& terms);
 
 // Residual rows: end terms x, y[, yaw], then segments x, y, yaw.
 int NumResiduals(const Terms& terms);
