@@ -1,3 +1,37 @@
+// RefineCalibration and its solve cascade (docs/refinement.md, "The solve
+// cascade"). Each level decides one thing and calls the level below it once
+// or more; the file of each is on the right (src/odocal/refine/).
+//
+//  RefineCalibration                                              refinement.cc
+//  |  relative_motions datasets: their own model and start
+//  |  (RefineRelativeMotions), not this cascade             relative_motions.cc
+//  `- 1 clock offset: the dataset's; else the yaw rates' coarse
+//     peak (CoarseClockOffset) refined on the         ground_truth_alignment.cc
+//     segments' profile likelihood (RefineClockOffset),
+//     held at 0 where not significant                          aligned_solve.cc
+//     `- 2 mount rule: the dataset's; else the closed form
+//        (ClosedFormMount) refined in the NLS, kept where separable
+//        and significant, else held (SolveAligned)             aligned_solve.cc
+//        the terms at that offset and mount: BuildTerms                terms.cc
+//        `- 3 E_s rule: free where the segments separate it from
+//           E_b, else held at 1 (SolveWithScaleRule)           solve_cascade.cc
+//           `- one solve and its diagnostics (SolveTerms)      solve_cascade.cc
+//              4 noise groups: solve from the start, re-estimate
+//                the unknown stds, re-solve
+//                (SolveWithNoiseGroups)                         noise_groups.cc
+//              5 starts (--start=global): the grid screen's
+//                minima at those weights (ScreenGrid,
+//                SolveFromGridMinima)                           global_start.cc
+//              each solve: SolveFrom                                 problem.cc
+//                with the StoppingRule                         stopping_rule.cc
+//              then covariance, weak direction, runner-up
+//                (EstimateCovariance, FindRunnerUp)               covariance.cc
+//
+// What the residuals measure travels down as internal::Terms (terms.h), what
+// a solve estimates as internal::SolveMode (problem.h): the mount rule
+// decides estimate_sensor_mount, the E_s rule estimate_scale. This file also
+// holds RefinementOptions::IsValid and RefinementResult::BriefReport.
+
 #include "odocal/refinement.h"
 
 #include <algorithm>
@@ -196,12 +230,7 @@ std::string RefinementResult::BriefReport() const {
   return out.str();
 }
 
-// The cascade (docs/refinement.md): the clock offset of the ground truth
-// (fixed, or the yaw rates' cross-correlation refined on the profile
-// likelihood) around the mount rule (fixed, or a closed form refined in the
-// NLS; internal::SolveAligned) around the E_s rule (estimated where the data
-// separate it; internal::SolveWithScaleRule) around one solve with its noise
-// groups and starts (internal::SolveTerms).
+// The solve cascade: drawn at the top of this file.
 bool RefineCalibration(const Dataset& dataset,
                        const RefinementOptions& options,
                        const ErrorParams& start,
