@@ -20,8 +20,8 @@ namespace odocal {
 struct BatchOptions {
   // How every dataset is calibrated.
   CalibrationOptions calibration;
-  // Worker threads; 0: one per hardware thread. With 1 everything runs on
-  // the calling thread.
+  // Worker threads, the calling thread among them; 0: one per hardware
+  // thread. With 1 everything runs on the calling thread.
   int jobs = 1;
   // At most this many finished results wait for an earlier, slower one
   // (memory stays bounded whatever the number of datasets); 0: 2 x jobs.

@@ -213,7 +213,7 @@ std::vector<std::vector<MethodStats>> RunMonteCarlo(
   const auto compute = [&](size_t i) {
     return RunTrial(options, methods, sides[i / trials], int(i % trials));
   };
-  const auto consume = [&](size_t i, TrialOutcome outcome) {
+  const auto consume = [&](size_t i, const TrialOutcome& outcome) {
     if (i % trials == 0) {
       side_sums.assign(methods.size(), MethodStatsAccumulator(options.errors));
     }

@@ -178,7 +178,7 @@ bool CalibrateMany(const std::vector<std::string>& paths,
           item.index = i;
           return item;
         },
-        [&](size_t, BatchItem item) {
+        [&](size_t, const BatchItem& item) {  // Freed where computed.
           if (options.cancel != nullptr && options.cancel->load() != 0) {
             throw StoppedByCaller();
           }
