@@ -312,11 +312,9 @@ int RunBatch(int argc, char** argv) {
   const size_t n = command.datasets.size();
   const std::vector<std::string> todo(command.datasets.begin() + kept.size(),
                                       command.datasets.end());
-  // Each input's identity as it is before it is read (--resume, later).
-  std::vector<std::string> input_fingerprints;
-  for (const std::string& input : todo) {
-    input_fingerprints.push_back(InputFingerprint(input));
-  }
+  // Each input's identity as it is before it is read (--resume, later),
+  // taken by the worker that reads it.
+  command.options.before_load = InputFingerprint;
   const bool progress = ShowProgress();
   if (FLAGS_resume) {
     std::cerr << "odocal batch: resume: kept " << kept.size() << " of " << n
@@ -347,9 +345,8 @@ int RunBatch(int argc, char** argv) {
                     << n << "] " << PrintableText(item.input) << ": "
                     << ProgressMessage(item) << "\n";
         }
-        const std::string line = WithResumeKey(item.json_line,
-                                               options_fingerprint,
-                                               input_fingerprints[item.index]);
+        const std::string line = WithResumeKey(
+            item.json_line, options_fingerprint, item.before_load);
         return writer.Append(line + "\n", &write_error) &&
                (!writer.streams() || std::fflush(stdout) == 0);
       },

@@ -37,6 +37,11 @@ struct BatchOptions {
   std::function<bool(
       const std::string& path, Dataset* dataset, std::string* error)>
       loader;
+  // When set, called with each input path on the thread that loads it,
+  // just before it is loaded; the value goes to BatchItem::before_load
+  // (`odocal batch`: the input's fingerprint for --resume, taken before the
+  // input is read, on the workers rather than one thread before the batch).
+  std::function<std::string(const std::string& path)> before_load;
 
   bool IsValid(std::string* error) const;
   // The number of worker threads 'jobs' gives for 'num_datasets' datasets.
@@ -59,6 +64,9 @@ struct BatchItem {
   // compact form with "input": input after "odocal_version" when ok, else
   // {"dataset": input, "error": error}.
   std::string json_line;
+  // BatchOptions::before_load(input) when it is set (even when the dataset
+  // then fails to load), else empty.
+  std::string before_load;
 };
 
 // Loads and calibrates every dataset of 'paths' with 'options.jobs' threads

@@ -1,7 +1,10 @@
 #include "odocal/batch.h"
 
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fleet/simulated_dataset.h"
@@ -132,6 +135,54 @@ TEST(CalibrateMany, ABadDatasetInTheMiddleGivesAnErrorItemAndTheOthersGoOn) {
         << items[1].error;
     EXPECT_EQ(items[3].error.rfind("estimation failed: ", 0), 0u)
         << items[3].error;
+  }
+}
+
+TEST(CalibrateMany,
+     BeforeLoadRunsOnTheLoadingThreadBeforeTheLoaderEvenOnFailure) {
+  std::vector<std::string> paths = WriteDatasets("fleet-batch-before-load");
+  paths.insert(paths.begin() + 2, paths[0] + "-does-not-exist");
+  for (int jobs : {1, 2}) {
+    SCOPED_TRACE("jobs " + std::to_string(jobs));
+    std::mutex mutex;
+    // Per path: the thread before_load ran on, and whether the loader then
+    // ran on that thread after it.
+    std::map<std::string, std::thread::id> hooked_on;
+    std::map<std::string, bool> loaded_after;
+    BatchOptions options;
+    options.jobs = jobs;
+    options.before_load = [&](const std::string& path) {
+      std::lock_guard<std::mutex> lock(mutex);
+      hooked_on[path] = std::this_thread::get_id();
+      return "tag:" + path;
+    };
+    options.loader =
+        [&](const std::string& path, Dataset* dataset, std::string* error) {
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            const auto it = hooked_on.find(path);
+            loaded_after[path] = it != hooked_on.end() &&
+                                 it->second == std::this_thread::get_id();
+          }
+          return LoadDataset(path, dataset, error);
+        };
+    std::vector<BatchItem> items;
+    std::string error;
+    ASSERT_TRUE(CalibrateMany(
+        paths,
+        options,
+        [&](const BatchItem& item) {
+          items.push_back(item);
+          return true;
+        },
+        &error))
+        << error;
+    ASSERT_EQ(items.size(), paths.size());
+    for (size_t i = 0; i < items.size(); ++i) {
+      EXPECT_EQ(items[i].ok, i != 2) << paths[i];
+      EXPECT_EQ(items[i].before_load, "tag:" + paths[i]);
+      EXPECT_TRUE(loaded_after[paths[i]]) << paths[i];
+    }
   }
 }
 

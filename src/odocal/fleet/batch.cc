@@ -113,21 +113,27 @@ BatchItem LoadAndCalibrate(const std::string& path,
   return item;
 }
 
-// CalibrateOne with the batch's loader.
+// CalibrateOne with the batch's loader and before_load hook (whose value
+// the item keeps whether the dataset loads or not).
 BatchItem CalibrateGuarded(const std::string& path,
                            const CalibrationOptions& options,
                            const LoadOptions& load,
-                           const decltype(BatchOptions::loader)& loader) {
+                           const decltype(BatchOptions::loader)& loader,
+                           const decltype(BatchOptions::before_load)& hook) {
   BatchItem item;
   item.input = path;
+  std::string before_load;
   try {
-    return LoadAndCalibrate(path, options, load, loader);
+    if (hook) before_load = hook(path);
+    item = LoadAndCalibrate(path, options, load, loader);
   } catch (const std::exception& e) {
-    return ErrorItem(std::move(item),
-                     std::string("internal error: ") + e.what());
+    item =
+        ErrorItem(std::move(item), std::string("internal error: ") + e.what());
   } catch (...) {
-    return ErrorItem(std::move(item), "internal error: unknown exception");
+    item = ErrorItem(std::move(item), "internal error: unknown exception");
   }
+  item.before_load = std::move(before_load);
+  return item;
 }
 
 }  // namespace
@@ -151,7 +157,7 @@ int BatchOptions::NumWorkers(size_t num_datasets) const {
 BatchItem CalibrateOne(const std::string& path,
                        const CalibrationOptions& options,
                        const LoadOptions& load) {
-  return CalibrateGuarded(path, options, load, nullptr);
+  return CalibrateGuarded(path, options, load, nullptr, nullptr);
 }
 
 bool CalibrateMany(const std::vector<std::string>& paths,
@@ -173,8 +179,11 @@ bool CalibrateMany(const std::vector<std::string>& paths,
           if (options.cancel != nullptr && options.cancel->load() != 0) {
             return BatchItem();  // Not delivered: the consumer stops.
           }
-          BatchItem item = CalibrateGuarded(
-              paths[i], options.calibration, options.load, options.loader);
+          BatchItem item = CalibrateGuarded(paths[i],
+                                            options.calibration,
+                                            options.load,
+                                            options.loader,
+                                            options.before_load);
           item.index = i;
           return item;
         },
