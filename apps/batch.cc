@@ -248,7 +248,10 @@ bool ParseBatchCommand(int argc,
     return false;
   }
   if (!manifest_path.empty() &&
-      !CheckOutputPaths({{"jsonl", command->jsonl_path}}, datasets, &error)) {
+      !CheckOutputPaths({{"jsonl", command->jsonl_path}},
+                        datasets,
+                        &error,
+                        command->options.NumWorkers(datasets.size()))) {
     return usage_error(error);
   }
   if (shard_count > 1) SelectShard(shard_index, shard_count, &datasets);

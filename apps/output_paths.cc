@@ -8,9 +8,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <system_error>
+#include <thread>
+#include <utility>
 
 #include "odocal/files.h"
 
@@ -203,6 +206,38 @@ class OutputMatcher {
   const fs::path output_canonical_;
 };
 
+// The number of parts CheckOutputPaths splits 'n' inputs into: one per
+// thread, at least kMinInputsPerPart inputs each (a thread costs about as
+// much as listing a few small directories).
+size_t PartCount(size_t n, int threads) {
+  constexpr size_t kMinInputsPerPart = 64;
+  return std::max<size_t>(1,
+                          std::min<size_t>(threads > 1 ? size_t(threads) : 1,
+                                           n / kMinInputsPerPart));
+}
+
+// Calls work(part, begin, end) for 'parts' contiguous ranges of [0, n), the
+// first on this thread and the others on threads of their own; returns when
+// all are done, rethrowing the first part's exception, if any, here.
+template <typename Work>
+void InParts(size_t n, size_t parts, const Work& work) {
+  std::vector<std::exception_ptr> failures(parts);
+  const auto run = [&](size_t part) {
+    try {
+      work(part, n * part / parts, n * (part + 1) / parts);
+    } catch (...) {
+      failures[part] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> others;
+  for (size_t part = 1; part < parts; ++part) others.emplace_back(run, part);
+  run(0);
+  for (std::thread& thread : others) thread.join();
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+}
+
 }  // namespace
 
 bool SamePath(const std::string& a, const std::string& b) {
@@ -219,9 +254,21 @@ bool SamePath(const std::string& a, const std::string& b) {
 
 bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
-                      std::string* error) {
-  std::vector<InputFile> input_files;
-  for (const std::string& input : inputs) ExpandInput(input, &input_files);
+                      std::string* error,
+                      int threads) {
+  const size_t parts = PartCount(inputs.size(), threads);
+  std::vector<std::vector<InputFile>> part_files(parts);
+  InParts(inputs.size(), parts, [&](size_t part, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      ExpandInput(inputs[k], &part_files[part]);
+    }
+  });
+  std::vector<InputFile> input_files = std::move(part_files[0]);
+  for (size_t part = 1; part < parts; ++part) {
+    for (InputFile& file : part_files[part]) {
+      input_files.push_back(std::move(file));
+    }
+  }
   for (size_t i = 0; i < outputs.size(); ++i) {
     const OutputPath& output = outputs[i];
     if (output.path.empty()) continue;
@@ -235,12 +282,23 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
     }
     if (output.path == "-") continue;
     const OutputMatcher matcher(output.path);
-    for (const InputFile& input : input_files) {
-      if (matcher.Matches(input)) {
-        *error =
-            "--" + output.flag + " would overwrite the input " + input.path;
-        return false;
+    // Per part, the first of its files that matches (end: none).
+    const size_t n = input_files.size();
+    std::vector<size_t> first_match(parts, n);
+    InParts(n, parts, [&](size_t part, size_t begin, size_t end) {
+      for (size_t k = begin; k < end; ++k) {
+        if (matcher.Matches(input_files[k])) {
+          first_match[part] = k;
+          return;
+        }
       }
+    });
+    const size_t match =
+        *std::min_element(first_match.begin(), first_match.end());
+    if (match < n) {
+      *error = "--" + output.flag + " would overwrite the input " +
+               input_files[match].path;
+      return false;
     }
   }
   return true;

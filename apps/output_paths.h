@@ -23,10 +23,15 @@ bool SamePath(const std::string& a, const std::string& b);
 // Returns false with 'error' ("--json and --report both write to X", "--json
 // would overwrite the input X") when two requested outputs share a path or
 // an output is one of 'inputs'. A dataset directory among 'inputs' also
-// protects its dataset.yaml and the .csv files under it.
+// protects its dataset.yaml and the .csv files under it. With 'threads' >
+// 1 the inputs are listed and compared in that many contiguous parts on as
+// many threads (the calling one among them; batch --jobs: a fleet has
+// thousands of input files, a stat or two each); the result and the message
+// (the first input in order that matches) are the same.
 bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
-                      std::string* error);
+                      std::string* error,
+                      int threads = 1);
 
 // Returns false with 'error' when 'out' cannot take a dataset directory
 // (simulate --out, import --out): "-" or a stream path (a dataset is a

@@ -153,6 +153,50 @@ TEST(OutputPaths, BatchRefusesAnInputReachedThroughLinksOrDotDot) {
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
+TEST(OutputPaths,
+     BatchChecksAManifestOfManyInputsInPartsAndNamesTheFirstMatch) {
+  // 200 dataset directories (the check runs before any is read, so they
+  // need not load): with --jobs=2 the inputs are checked in two parts of
+  // 100. The output is a run file of directory 150 (the second part); in
+  // the second manifest it is also reached at position 40 through a
+  // linked directory, and that earlier input is the one named.
+  const std::string dir = MakeTempDir("batch-many-inputs");
+  std::vector<std::string> inputs;
+  for (int k = 0; k < 200; ++k) {
+    const std::string robot = dir + "/robot-" + std::to_string(k);
+    std::filesystem::create_directory(robot);
+    std::ofstream(robot + "/dataset.yaml") << "name: robot\n";
+    std::ofstream(robot + "/cw-01.csv") << "t_s,left_ticks,right_ticks\n";
+    inputs.push_back(robot);
+  }
+  const std::string output = inputs[150] + "/cw-01.csv";
+  std::filesystem::create_directory_symlink(inputs[150], dir + "/alias");
+  std::vector<std::string> with_alias = inputs;
+  with_alias[40] = dir + "/alias";
+  struct Case {
+    std::vector<std::string> manifest;
+    std::string named;  // The input the message names.
+  };
+  for (const Case& c : std::vector<Case>{
+           {inputs, output}, {with_alias, dir + "/alias/cw-01.csv"}}) {
+    std::ofstream manifest(dir + "/manifest.txt");
+    for (const std::string& input : c.manifest) manifest << input << "\n";
+    manifest.close();
+    const std::string before = ReadFile(output);
+    for (int jobs : {1, 2}) {
+      const CliResult result =
+          RunOdocal("batch --jobs=" + std::to_string(jobs) +
+                    " --jsonl=" + ShellQuote(output) +
+                    " --manifest=" + ShellQuote(dir + "/manifest.txt") + kFast);
+      EXPECT_EQ(result.exit_code, 2) << result.err;
+      EXPECT_NE(result.err.find("would overwrite the input " + c.named + "\n"),
+                std::string::npos)
+          << "jobs " << jobs << ": " << result.err;
+      EXPECT_EQ(ReadFile(output), before);
+    }
+  }
+}
+
 TEST(OutputPaths, OutputsAreAllOrNothingWhenTheLastRenameFails) {
   const std::string dir = MakeTempDir("rename");
   std::ofstream(dir + "/out.json") << "previous\n";
