@@ -1,9 +1,7 @@
 // odocal validate CALIBRATION.json DATASET...: how well a calibration
 // predicts recordings it was not fitted to (docs/refinement.md,
 // "Validation").
-#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -14,7 +12,7 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "gflags/gflags.h"
-#include "nlohmann/json.hpp"
+#include "odocal/calibration.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
 #include "odocal/validation.h"
@@ -26,9 +24,6 @@ DEFINE_string(method,
 
 namespace odocal::apps {
 namespace {
-
-// The most bytes a calibration JSON may have (a result is a few kB).
-constexpr uint64_t kMaxCalibrationBytes = uint64_t{16} << 20;
 
 const CommandSpec kSpec = {
     "validate CALIBRATION.json DATASET... [flags]",
@@ -47,129 +42,6 @@ const CommandSpec kSpec = {
     "the bags the --config lists are read.",
     {"method", "config"},
     {}};
-
-bool Fail(const std::string& message, std::string* error) {
-  *error = message;
-  return false;
-}
-
-// A number in [kMinCalibrationRatio, kMaxCalibrationRatio] at json[key], or
-// false with the key named.
-bool ReadRatio(const nlohmann::json& estimate,
-               const std::string& prefix,
-               const char* key,
-               bool null_is_one,
-               double* value,
-               std::string* error) {
-  const auto it = estimate.find(key);
-  if (null_is_one && (it == estimate.end() || it->is_null())) {
-    *value = 1.0;
-    return true;
-  }
-  const std::string range = "[" + FormatDouble(kMinCalibrationRatio) + ", " +
-                            FormatDouble(kMaxCalibrationRatio) + "]";
-  if (it == estimate.end() || !it->is_number()) {
-    return Fail(prefix + key + ": expected a number in " + range, error);
-  }
-  const double number = it->get<double>();
-  if (!(number >= kMinCalibrationRatio && number <= kMaxCalibrationRatio)) {
-    return Fail(prefix + key + ": " + FormatDouble(number) + " is outside " +
-                    range +
-                    " (a ratio of actual to nominal; no real robot is that "
-                    "far off)",
-                error);
-  }
-  *value = number;
-  return true;
-}
-
-// The estimate's ground-truth alignment: its sensor_mount {x_m, y_m,
-// yaw_rad} (absent or null: the identity), clock_offset_s (absent: 0) and
-// a yaw-only sensor's gyro_bias_rad_s (absent or null: 0).
-bool ReadAlignment(const nlohmann::json& estimate,
-                   const std::string& prefix,
-                   GroundTruthSensor* alignment,
-                   double* gyro_bias_rad_s,
-                   std::string* error) {
-  const auto finite = [](const nlohmann::json& value) {
-    return value.is_number() && std::isfinite(value.get<double>());
-  };
-  const auto mount = estimate.find("sensor_mount");
-  if (mount != estimate.end() && !mount->is_null()) {
-    double* fields[3] = {&alignment->mount.x_m,
-                         &alignment->mount.y_m,
-                         &alignment->mount.yaw_rad};
-    const char* names[3] = {"x_m", "y_m", "yaw_rad"};
-    for (int i = 0; i < 3; ++i) {
-      const auto it = mount->is_object() ? mount->find(names[i]) : mount->end();
-      if (it == mount->end() || !finite(*it)) {
-        return Fail(
-            prefix + "sensor_mount." + names[i] + ": expected a finite number",
-            error);
-      }
-      *fields[i] = it->get<double>();
-    }
-  }
-  const auto bias = estimate.find("gyro_bias_rad_s");
-  if (bias != estimate.end() && !bias->is_null()) {
-    if (!finite(*bias)) {
-      return Fail(prefix + "gyro_bias_rad_s: expected a finite number", error);
-    }
-    *gyro_bias_rad_s = bias->get<double>();
-  }
-  const auto clock = estimate.find("clock_offset_s");
-  if (clock != estimate.end()) {
-    if (!finite(*clock)) {
-      return Fail(prefix + "clock_offset_s: expected a finite number", error);
-    }
-    alignment->clock_offset_s = clock->get<double>();
-  }
-  return true;
-}
-
-// Reads the chosen estimate of an odocal-result/1 file.
-bool ReadCalibration(const std::string& path,
-                     std::string* method,
-                     ErrorParams* errors,
-                     GroundTruthSensor* alignment,
-                     double* gyro_bias_rad_s,
-                     std::string* error) {
-  // The one open of user files (odocal/files.h): a FIFO or /dev/zero is
-  // refused before a byte is read, a file over 16 MiB from its size.
-  std::string text;
-  std::string read_error;
-  if (!ReadInputFile(path, kMaxCalibrationBytes, &text, &read_error)) {
-    return Fail(read_error, error);
-  }
-  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) {
-    return Fail(path + ": not a JSON object", error);
-  }
-  if (json.value("format", "") != "odocal-result/1") {
-    return Fail(path +
-                    ": format: expected \"odocal-result/1\" (the output "
-                    "of calibrate --json)",
-                error);
-  }
-  const auto estimates = json.find("estimates");
-  if (estimates == json.end() || !estimates->is_object()) {
-    return Fail(path + ": estimates: missing", error);
-  }
-  if (method->empty()) {
-    const auto ros = json.find("ros_method");
-    *method = ros != json.end() && ros->is_string() ? ros->get<std::string>()
-                                                    : "refined";
-  }
-  const auto estimate = estimates->find(*method);
-  if (estimate == estimates->end() || !estimate->is_object()) {
-    return Fail(path + ": estimates." + *method + ": missing", error);
-  }
-  const std::string prefix = path + ": estimates." + *method + ".";
-  return ReadRatio(*estimate, prefix, "E_b", false, &errors->e_b, error) &&
-         ReadRatio(*estimate, prefix, "E_d", false, &errors->e_d, error) &&
-         ReadRatio(*estimate, prefix, "E_s", true, &errors->e_s, error) &&
-         ReadAlignment(*estimate, prefix, alignment, gyro_bias_rad_s, error);
-}
 
 std::string Millimetres(double metres) {
   char buffer[32];
@@ -249,20 +121,19 @@ int RunValidate(int argc, char** argv) {
                     "expected CALIBRATION.json and at least one DATASET");
     return kExitUsage;
   }
-  std::string method = FLAGS_method, error;
-  MotionCalibration calibration;
-  ErrorParams& errors = calibration.errors;
-  GroundTruthSensor alignment;
-  if (!ReadCalibration(positionals[0],
-                       &method,
-                       &errors,
-                       &alignment,
-                       &calibration.gyro_bias_rad_s,
-                       &error)) {
+  // The reader beside the writer (odocal/calibration.h).
+  ResultEstimate estimate;
+  std::string error;
+  if (!ReadResultEstimate(positionals[0], FLAGS_method, &estimate, &error)) {
     std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
-  calibration.sensor_mount = alignment.mount;
+  const std::string& method = estimate.method;
+  const MotionCalibration& calibration = estimate.calibration;
+  const ErrorParams& errors = calibration.errors;
+  GroundTruthSensor alignment;
+  alignment.mount = calibration.sensor_mount;
+  alignment.clock_offset_s = estimate.clock_offset_s;
   std::vector<DatasetValidation> validations;
   std::vector<MotionValidation> motion_validations;
   if (!ValidateDatasets(positionals,

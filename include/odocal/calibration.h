@@ -11,6 +11,7 @@
 #ifndef ODOCAL_CALIBRATION_H_
 #define ODOCAL_CALIBRATION_H_
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 #include "odocal/methods.h"
 #include "odocal/refinement.h"
 #include "odocal/types.h"
+#include "odocal/validation.h"
 
 namespace odocal {
 
@@ -123,6 +125,36 @@ bool Calibrate(const Dataset& dataset,
 // after correction. No trailing newline. 'indent' as nlohmann::json::dump:
 // 2 (the default) pretty-prints, -1 gives one line (what batch writes).
 std::string ResultToJson(const CalibrationResult& result, int indent = 2);
+
+// The most bytes a result file may have (a result is a few kB).
+constexpr uint64_t kMaxResultJsonBytes = uint64_t{16} << 20;
+
+// One estimate of a result file (ResultToJson's format, "odocal-result/1"),
+// as `odocal validate` applies it to other recordings.
+struct ResultEstimate {
+  // The estimate read: the one asked for, else the file's ros_method, else
+  // "refined".
+  std::string method;
+  // E_b, E_d, E_s (E_s absent or null: 1); the sensor mount S = T_b_s
+  // (sensor_mount {x_m, y_m, yaw_rad}; absent or null: the identity); a
+  // yaw-only sensor's gyro_bias_rad_s (absent or null: 0).
+  MotionCalibration calibration;
+  // The truth's clock offset, seconds (clock_offset_s; absent: 0).
+  double clock_offset_s = 0.0;
+};
+
+// Reads the estimate 'method' (empty: the file's ros_method, else
+// "refined") of the result file 'path' (at most kMaxResultJsonBytes) into
+// 'estimate' (must not be null). False with 'error' (may be null; one line
+// "<path>: <key>: <what is wrong>") for a file that does not open or is no
+// JSON object, a format other than "odocal-result/1", a missing estimate,
+// an E_b, E_d or E_s that is no number in [kMinCalibrationRatio,
+// kMaxCalibrationRatio] (validation.h), or a mount, bias or clock offset
+// that is not a finite number.
+bool ReadResultEstimate(const std::string& path,
+                        const std::string& method,
+                        ResultEstimate* estimate,
+                        std::string* error);
 
 // What the ros2_control parameter file names besides the numbers.
 struct RosParamsOptions {

@@ -1,3 +1,4 @@
+#include <fstream>
 #include <string>
 
 #include "Eigen/Core"
@@ -5,13 +6,24 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "odocal/calibration.h"
+#include "test_util/cli.h"
 
 namespace odocal {
 namespace {
 
 using testing::ClosedFormMethods;
 using testing::DefaultMethods;
+using testing::MakeTempDir;
 using testing::SimulateSquare;
+
+// Writes 'text' to 'dir'/'name' and returns its path.
+std::string WriteJson(const std::string& dir,
+                      const std::string& name,
+                      const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
 
 TEST(ResultToJson, FollowsTheContractSchema) {
   const Dataset dataset = SimulateSquare(2.0, 0.99, 1.01);
@@ -112,6 +124,163 @@ TEST(ResultToJson, InvalidUtf8InNamesBecomesReplacementCharacters) {
   const nlohmann::json json = nlohmann::json::parse(text);
   EXPECT_EQ(json["dataset"], "a\xef\xbf\xbd\x1b");
   EXPECT_EQ(json["run_return_errors"][0]["id"], "r\xef\xbf\xbd(");
+}
+
+// ReadResultEstimate on files written by hand: the values are the literals
+// of the text, whatever odocal's writer does.
+TEST(ReadResultEstimate, ReadsAHandWrittenResult) {
+  const std::string dir = MakeTempDir("result-read");
+  // A relative-motions estimate: mount, gyro bias, clock offset; keys in
+  // another order than ResultToJson's, unknown keys ignored.
+  const std::string path = WriteJson(dir, "motions.json", R"({
+    "estimates": {
+      "umbmark": {"E_d": 0.998, "E_b": 1.02},
+      "refined": {"usable": true, "E_s": 1.0015, "E_d": 1.0021,
+                  "E_b": 0.9874, "clock_offset_s": -0.035,
+                  "gyro_bias_rad_s": 0.0012,
+                  "sensor_mount": {"yaw_rad": -1.5, "x_m": 0.12,
+                                   "y_m": -0.04, "x_m_std": 0.001}}},
+    "ros_method": "refined",
+    "format": "odocal-result/1"})");
+  ResultEstimate estimate;
+  std::string error;
+  ASSERT_TRUE(ReadResultEstimate(path, "", &estimate, &error)) << error;
+  EXPECT_EQ(estimate.method, "refined");  // The file's ros_method.
+  EXPECT_EQ(estimate.calibration.errors.e_b, 0.9874);
+  EXPECT_EQ(estimate.calibration.errors.e_d, 1.0021);
+  EXPECT_EQ(estimate.calibration.errors.e_s, 1.0015);
+  EXPECT_EQ(estimate.calibration.sensor_mount.x_m, 0.12);
+  EXPECT_EQ(estimate.calibration.sensor_mount.y_m, -0.04);
+  EXPECT_EQ(estimate.calibration.sensor_mount.yaw_rad, -1.5);
+  EXPECT_EQ(estimate.calibration.gyro_bias_rad_s, 0.0012);
+  EXPECT_EQ(estimate.clock_offset_s, -0.035);
+  // Another estimate of the same file: no mount, bias or offset (identity,
+  // 0, 0) and no E_s (1).
+  ASSERT_TRUE(ReadResultEstimate(path, "umbmark", &estimate, &error)) << error;
+  EXPECT_EQ(estimate.method, "umbmark");
+  EXPECT_EQ(estimate.calibration.errors.e_b, 1.02);
+  EXPECT_EQ(estimate.calibration.errors.e_d, 0.998);
+  EXPECT_EQ(estimate.calibration.errors.e_s, 1.0);
+  EXPECT_EQ(estimate.calibration.sensor_mount.x_m, 0.0);
+  EXPECT_EQ(estimate.calibration.sensor_mount.yaw_rad, 0.0);
+  EXPECT_EQ(estimate.calibration.gyro_bias_rad_s, 0.0);
+  EXPECT_EQ(estimate.clock_offset_s, 0.0);
+  // Without ros_method the default is "refined"; null E_s, mount and bias
+  // are the defaults too.
+  const std::string bare = WriteJson(dir, "bare.json", R"({
+    "format": "odocal-result/1", "estimates": {"refined": {"E_b": 1.25,
+    "E_d": 0.75, "E_s": null, "sensor_mount": null,
+    "gyro_bias_rad_s": null}}})");
+  ASSERT_TRUE(ReadResultEstimate(bare, "", &estimate, &error)) << error;
+  EXPECT_EQ(estimate.method, "refined");
+  EXPECT_EQ(estimate.calibration.errors.e_b, 1.25);
+  EXPECT_EQ(estimate.calibration.errors.e_d, 0.75);
+  EXPECT_EQ(estimate.calibration.errors.e_s, 1.0);
+  EXPECT_EQ(estimate.calibration.sensor_mount.y_m, 0.0);
+}
+
+// What ResultToJson writes reads back bit for bit, the alignment keys
+// included (an estimate as the refinement fills it on relative motions).
+TEST(ReadResultEstimate, ReadsBackWhatResultToJsonWrites) {
+  CalibrationResult result;
+  std::string error;
+  ASSERT_TRUE(Calibrate(
+      SimulateSquare(2.0, 0.99, 1.01), CalibrationOptions(), &result, &error));
+  const std::string dir = MakeTempDir("result-round-trip");
+  const std::string square =
+      WriteJson(dir, "square.json", ResultToJson(result));
+  for (const char* method : {"", "umbmark", "refined"}) {
+    SCOPED_TRACE(method);
+    ResultEstimate estimate;
+    ASSERT_TRUE(ReadResultEstimate(square, method, &estimate, &error)) << error;
+    const MethodEstimate* record = result.Find(estimate.method);
+    ASSERT_NE(record, nullptr);
+    EXPECT_EQ(estimate.method, *method ? method : result.ros_method);
+    EXPECT_EQ(estimate.calibration.errors.e_b, record->e_b);
+    EXPECT_EQ(estimate.calibration.errors.e_d, record->e_d);
+    EXPECT_EQ(estimate.calibration.errors.e_s,
+              record->EstimatedScale().value_or(1.0));
+  }
+  MethodEstimate* found = nullptr;
+  for (MethodEstimate& estimate : result.estimates) {
+    if (estimate.method == "refined") found = &estimate;
+  }
+  ASSERT_NE(found, nullptr);
+  MethodEstimate& refined = *found;
+  ASSERT_TRUE(refined.refinement.has_value());
+  RefinementResult& r = refined.refinement->result;
+  result.type = ExperimentType::kRelativeMotions;
+  r.e_b_observable = r.e_d_observable = true;
+  r.sensor_mount_estimated = true;
+  r.sensor_mount = Pose2{0.3, -0.1, 0.7};
+  r.clock_offset_estimated = true;
+  r.clock_offset_s = 0.021;
+  r.gyro_bias_estimated = true;
+  r.gyro_bias_rad_s = -0.004;
+  const std::string motions =
+      WriteJson(dir, "motions.json", ResultToJson(result));
+  ResultEstimate estimate;
+  ASSERT_TRUE(ReadResultEstimate(motions, "refined", &estimate, &error))
+      << error;
+  EXPECT_EQ(estimate.calibration.errors.e_b, refined.e_b);
+  EXPECT_EQ(estimate.calibration.sensor_mount.x_m, 0.3);
+  EXPECT_EQ(estimate.calibration.sensor_mount.y_m, -0.1);
+  EXPECT_EQ(estimate.calibration.sensor_mount.yaw_rad, 0.7);
+  EXPECT_EQ(estimate.clock_offset_s, 0.021);
+  EXPECT_EQ(estimate.calibration.gyro_bias_rad_s, -0.004);
+}
+
+// Each malformed file: false, one line naming the file and the key.
+TEST(ReadResultEstimate, RefusesMalformedFilesNamingTheKey) {
+  const std::string dir = MakeTempDir("result-bad");
+  const struct {
+    const char* text;
+    const char* message;  // After "<path>: ".
+  } cases[] = {
+      {"[1, 2]", "not a JSON object"},
+      {R"({"format": "odocal-result/2", "estimates": {}})",
+       "format: expected \"odocal-result/1\" (the output of calibrate "
+       "--json)"},
+      {R"({"format": "odocal-result/1", "estimates": []})",
+       "estimates: missing"},
+      {R"({"format": "odocal-result/1", "ros_method": "umbmark",
+          "estimates": {"refined": {"E_b": 1, "E_d": 1}}})",
+       "estimates.umbmark: missing"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_d": 1}}})",
+       "estimates.refined.E_b: expected a number in [0.2, 5]"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 5.5}}})",
+       "estimates.refined.E_d: 5.5 is outside [0.2, 5] (a ratio of actual "
+       "to nominal; no real robot is that far off)"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "sensor_mount": {"x_m": 0, "y_m": "0",
+          "yaw_rad": 0}}}})",
+       "estimates.refined.sensor_mount.y_m: expected a finite number"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "sensor_mount": [0, 0, 0]}}})",
+       "estimates.refined.sensor_mount.x_m: expected a finite number"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "gyro_bias_rad_s": true}}})",
+       "estimates.refined.gyro_bias_rad_s: expected a finite number"},
+      {R"({"format": "odocal-result/1", "estimates": {"refined":
+          {"E_b": 1, "E_d": 1, "clock_offset_s": null}}})",
+       "estimates.refined.clock_offset_s: expected a finite number"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    const std::string path =
+        WriteJson(dir, "c" + std::to_string(k++) + ".json", c.text);
+    ResultEstimate estimate;
+    std::string error;
+    EXPECT_FALSE(ReadResultEstimate(path, "", &estimate, &error)) << c.text;
+    EXPECT_EQ(error, path + ": " + c.message);
+    EXPECT_FALSE(ReadResultEstimate(path, "", &estimate, nullptr));
+  }
+  ResultEstimate estimate;
+  std::string error;
+  EXPECT_FALSE(ReadResultEstimate(dir + "/none.json", "", &estimate, &error));
+  EXPECT_NE(error.find(dir + "/none.json"), std::string::npos) << error;
 }
 
 }  // namespace

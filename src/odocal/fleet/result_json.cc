@@ -1,13 +1,19 @@
-// ResultToJson: the result object of CONTRACT (format "odocal-result/1").
+// ResultToJson: the result object of CONTRACT (format "odocal-result/1"),
+// and ReadResultEstimate, its reader for one estimate.
 //
 // Numbers are written as nlohmann::json writes doubles (shortest round
 // trip; inf and nan become null, since JSON has neither).
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
 
+#include "glog/logging.h"
 #include "nlohmann/json.hpp"
 #include "odocal/calibration.h"
+#include "odocal/files.h"
+#include "odocal/util/fail.h"
+#include "odocal/validation.h"
 #include "odocal/version.h"
 
 namespace odocal {
@@ -276,6 +282,134 @@ std::string ResultToJson(const CalibrationResult& result, int indent) {
   // Invalid UTF-8 in names or ids is replaced, not thrown on (no exception
   // crosses the API).
   return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
+// ReadResultEstimate: the reader of what ResultToJson writes, for one
+// estimate (what `odocal validate` applies).
+namespace {
+
+using internal::Fail;
+
+// A number in [kMinCalibrationRatio, kMaxCalibrationRatio] at
+// estimate[key], or false with the key named.
+bool ReadRatio(const nlohmann::json& estimate,
+               const std::string& prefix,
+               const char* key,
+               bool null_is_one,
+               double* value,
+               std::string* error) {
+  const auto it = estimate.find(key);
+  if (null_is_one && (it == estimate.end() || it->is_null())) {
+    *value = 1.0;
+    return true;
+  }
+  const std::string range = "[" + FormatDouble(kMinCalibrationRatio) + ", " +
+                            FormatDouble(kMaxCalibrationRatio) + "]";
+  if (it == estimate.end() || !it->is_number()) {
+    return Fail(error, prefix + key + ": expected a number in " + range);
+  }
+  const double number = it->get<double>();
+  if (!(number >= kMinCalibrationRatio && number <= kMaxCalibrationRatio)) {
+    return Fail(error,
+                prefix + key + ": " + FormatDouble(number) + " is outside " +
+                    range +
+                    " (a ratio of actual to nominal; no real robot is that "
+                    "far off)");
+  }
+  *value = number;
+  return true;
+}
+
+bool IsFinite(const nlohmann::json& value) {
+  return value.is_number() && std::isfinite(value.get<double>());
+}
+
+// The estimate's ground-truth alignment: its sensor_mount {x_m, y_m,
+// yaw_rad} (absent or null: the identity), clock_offset_s (absent: 0) and
+// a yaw-only sensor's gyro_bias_rad_s (absent or null: 0).
+bool ReadAlignment(const nlohmann::json& estimate,
+                   const std::string& prefix,
+                   ResultEstimate* out,
+                   std::string* error) {
+  const auto mount = estimate.find("sensor_mount");
+  if (mount != estimate.end() && !mount->is_null()) {
+    Pose2& sensor_mount = out->calibration.sensor_mount;
+    double* fields[3] = {
+        &sensor_mount.x_m, &sensor_mount.y_m, &sensor_mount.yaw_rad};
+    const char* names[3] = {"x_m", "y_m", "yaw_rad"};
+    for (int i = 0; i < 3; ++i) {
+      const auto it = mount->is_object() ? mount->find(names[i]) : mount->end();
+      if (it == mount->end() || !IsFinite(*it)) {
+        return Fail(
+            error,
+            prefix + "sensor_mount." + names[i] + ": expected a finite number");
+      }
+      *fields[i] = it->get<double>();
+    }
+  }
+  const auto bias = estimate.find("gyro_bias_rad_s");
+  if (bias != estimate.end() && !bias->is_null()) {
+    if (!IsFinite(*bias)) {
+      return Fail(error, prefix + "gyro_bias_rad_s: expected a finite number");
+    }
+    out->calibration.gyro_bias_rad_s = bias->get<double>();
+  }
+  const auto clock = estimate.find("clock_offset_s");
+  if (clock != estimate.end()) {
+    if (!IsFinite(*clock)) {
+      return Fail(error, prefix + "clock_offset_s: expected a finite number");
+    }
+    out->clock_offset_s = clock->get<double>();
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ReadResultEstimate(const std::string& path,
+                        const std::string& method,
+                        ResultEstimate* estimate,
+                        std::string* error) {
+  CHECK(estimate != nullptr) << "ReadResultEstimate: null estimate";
+  *estimate = ResultEstimate();
+  // The one open of user files (odocal/files.h): a FIFO or /dev/zero is
+  // refused before a byte is read, a file over 16 MiB from its size.
+  std::string text;
+  std::string read_error;
+  if (!ReadInputFile(path, kMaxResultJsonBytes, &text, &read_error)) {
+    return Fail(error, read_error);
+  }
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    return Fail(error, path + ": not a JSON object");
+  }
+  if (json.value("format", "") != "odocal-result/1") {
+    return Fail(error,
+                path +
+                    ": format: expected \"odocal-result/1\" (the output "
+                    "of calibrate --json)");
+  }
+  const auto estimates = json.find("estimates");
+  if (estimates == json.end() || !estimates->is_object()) {
+    return Fail(error, path + ": estimates: missing");
+  }
+  estimate->method = method;
+  if (estimate->method.empty()) {
+    const auto ros = json.find("ros_method");
+    estimate->method = ros != json.end() && ros->is_string()
+                           ? ros->get<std::string>()
+                           : "refined";
+  }
+  const auto chosen = estimates->find(estimate->method);
+  if (chosen == estimates->end() || !chosen->is_object()) {
+    return Fail(error, path + ": estimates." + estimate->method + ": missing");
+  }
+  const std::string prefix = path + ": estimates." + estimate->method + ".";
+  ErrorParams& errors = estimate->calibration.errors;
+  return ReadRatio(*chosen, prefix, "E_b", false, &errors.e_b, error) &&
+         ReadRatio(*chosen, prefix, "E_d", false, &errors.e_d, error) &&
+         ReadRatio(*chosen, prefix, "E_s", true, &errors.e_s, error) &&
+         ReadAlignment(*chosen, prefix, estimate, error);
 }
 
 }  // namespace odocal
