@@ -286,7 +286,7 @@ bool WriteKeptLines(const std::vector<std::string>& kept,
                     size_t* failed,
                     std::string* error) {
   for (const std::string& line : kept) {
-    if (IsErrorLine(line)) ++*failed;
+    if (IsBatchErrorLine(line)) ++*failed;
     if (!writer->Append(line + "\n", error)) return false;
   }
   return true;
@@ -315,7 +315,7 @@ int RunBatch(int argc, char** argv) {
   // Each input's identity as it is before it is read (--resume, later).
   std::vector<std::string> input_fingerprints;
   for (const std::string& input : todo) {
-    input_fingerprints.push_back(InputFingerprint(input));
+    input_fingerprints.push_back(ResumeInputFingerprint(input));
   }
   const bool progress = ShowProgress();
   if (FLAGS_resume) {

@@ -79,6 +79,48 @@ BatchItem CalibrateOne(const std::string& path,
                        const CalibrationOptions& options,
                        const LoadOptions& load = LoadOptions());
 
+// --resume (docs/fleet.md): every line `odocal batch` writes ends with
+// "resume": {"options": F, "input": I}. F fingerprints what the line depends
+// on besides its input, I the input as it was read; a line of a previous
+// output is kept only when both match what this run would write and it is
+// a complete line of this format. A fingerprint is 16 hex digits (FNV-1a,
+// 64 bits, each field followed by a 0xff byte): an identity, not a defence
+// against forgery.
+
+// The fingerprint of the options: "odocal " + kVersion, then each of
+// 'settings' ("name=value" of every option the lines depend on, in a fixed
+// order, as the front end gives them).
+std::string ResumeOptionsFingerprint(const std::vector<std::string>& settings);
+
+// The fingerprint of an input: for a file its size and modification time
+// (ns); for a directory the same of every regular file under it (to depth
+// 3), with their relative names, in name order. "" when it is missing.
+std::string ResumeInputFingerprint(const std::string& path);
+
+// 'line' (a JSON object, BatchItem::json_line) with
+// ,"resume":{"options":OPTIONS,"input":INPUT} before its closing brace.
+std::string WithResumeKey(const std::string& line,
+                          const std::string& options,
+                          const std::string& input);
+
+// Reads the previous output 'path' (absent: nothing kept) and keeps in
+// 'kept' (must not be null) its leading lines that are complete (end with a
+// newline) and that a fresh run would write for the input at their
+// position in 'inputs': the "resume" fingerprints equal 'options' and
+// ResumeInputFingerprint of that input, and the line is a whole result
+// (format odocal-result/1 of this version, "input" the path, every
+// estimate usable) or a whole error line ("input", "dataset", "error").
+// Stops at the first line that is not. Returns false with 'error' (may be
+// null) only when the file exists but cannot be read.
+bool ReadResumableLines(const std::string& path,
+                        const std::vector<std::string>& inputs,
+                        const std::string& options,
+                        std::vector<std::string>* kept,
+                        std::string* error);
+
+// True for an error line ({"input": ..., "dataset": ..., "error": ...}).
+bool IsBatchErrorLine(const std::string& line);
+
 }  // namespace odocal
 
 #endif  // ODOCAL_BATCH_H_

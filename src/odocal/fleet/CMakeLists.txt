@@ -1,5 +1,6 @@
 target_sources(odocal PRIVATE
   batch.cc
+  batch_resume.cc
   calibrate.cc
   report.cc
   report_legend.cc
