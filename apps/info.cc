@@ -1,10 +1,12 @@
-// odocal info: loads and validates a dataset and summarises it.
+// odocal info: loads and validates an input (LoadInput: a dataset, an
+// OptiOdom recording or a bag) and prints the library's summary of it.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "apps/bag_input.h"
 #include "apps/command_flags.h"
 #include "apps/commands.h"
 #include "apps/common_flags.h"
@@ -13,59 +15,13 @@
 #include "nlohmann/json.hpp"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
-#include "odocal/odometry.h"
+#include "odocal/ros_import.h"
 #include "odocal/version.h"
 
 namespace odocal::apps {
 namespace {
 
-struct RunSummary {
-  size_t samples = 0;  // Encoder samples, or intervals of relative motions.
-  double duration_s = 0.0;
-  double distance_m = 0.0;
-  // Relative motions: the nominal wheels' turn (sum of |dtheta|) and what
-  // the sensor measured (sum of |(dx, dy)|, 0 for yaw only; sum of |dyaw|).
-  double turn_rad = 0.0;
-  double sensor_distance_m = 0.0;
-  double sensor_turn_rad = 0.0;
-};
-
-// The intervals of a relative-motions run: duration the sum of dt_s, the
-// nominal robot's travel and turn from the wheel rotations (radius D / 2
-// per radian, CONVENTIONS §2), the sensor's from its motions.
-RunSummary SummariseMotions(const Dataset& dataset, const DatasetRun& run) {
-  RunSummary summary;
-  summary.samples = run.motions.size();
-  const double left_radius_m = 0.5 * dataset.robot.wheel_diameter_left_m;
-  const double right_radius_m = 0.5 * dataset.robot.wheel_diameter_right_m;
-  for (const RelativeMotion& motion : run.motions) {
-    const double left_m = left_radius_m * motion.left_rad;
-    const double right_m = right_radius_m * motion.right_rad;
-    summary.duration_s += motion.dt_s;
-    summary.distance_m += std::fabs(0.5 * (left_m + right_m));
-    summary.turn_rad +=
-        std::fabs((right_m - left_m) / dataset.robot.wheelbase_m);
-    summary.sensor_distance_m +=
-        std::hypot(motion.sensor_motion.x_m, motion.sensor_motion.y_m);
-    summary.sensor_turn_rad += std::fabs(motion.sensor_motion.yaw_rad);
-  }
-  return summary;
-}
-
-RunSummary Summarise(const Dataset& dataset, const DatasetRun& run) {
-  if (dataset.type == ExperimentType::kRelativeMotions) {
-    return SummariseMotions(dataset, run);
-  }
-  RunSummary summary;
-  summary.samples = run.encoders.size();
-  if (!run.encoders.empty()) {
-    summary.duration_s = run.encoders.back().t_s - run.encoders.front().t_s;
-  }
-  summary.distance_m = OdometryPathLengthM(dataset.robot, run.encoders);
-  return summary;
-}
-
-nlohmann::json ToJson(const Dataset& dataset) {
+nlohmann::json ToJson(const Dataset& dataset, const DatasetSummary& summaries) {
   const bool umbmark = dataset.type == ExperimentType::kUmbmark;
   const bool motions = dataset.type == ExperimentType::kRelativeMotions;
   nlohmann::json json;
@@ -83,8 +39,9 @@ nlohmann::json ToJson(const Dataset& dataset) {
   json["runs_total"] = dataset.runs.size();
   if (motions) json["motions_yaw_only"] = dataset.motions_yaw_only;
   nlohmann::json runs = nlohmann::json::array();
-  for (const DatasetRun& run : dataset.runs) {
-    const RunSummary summary = Summarise(dataset, run);
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    const DatasetRun& run = dataset.runs[i];
+    const RunSummary& summary = summaries.runs[i];
     nlohmann::json entry;
     entry["id"] = run.id;
     if (motions) {
@@ -150,11 +107,14 @@ std::string Pad(size_t value, size_t width) {
 
 // The per-run table of a relative-motions dataset: the intervals, their
 // total time, the nominal wheel travel and turn, the sensor's.
-void PrintMotionRuns(const Dataset& dataset, std::ostream& out) {
+void PrintMotionRuns(const Dataset& dataset,
+                     const DatasetSummary& summaries,
+                     std::ostream& out) {
   out << "\n  id                 intervals  duration_s  distance_m    turn_rad"
          "  sensor_distance_m  sensor_turn_rad\n";
-  for (const DatasetRun& run : dataset.runs) {
-    const RunSummary summary = SummariseMotions(dataset, run);
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    const DatasetRun& run = dataset.runs[i];
+    const RunSummary& summary = summaries.runs[i];
     std::string id = run.id;
     if (id.size() < 18) id += std::string(18 - id.size(), ' ');
     out << "  " << id << " " << Pad(summary.samples, 9) << "  "
@@ -168,15 +128,11 @@ void PrintMotionRuns(const Dataset& dataset, std::ostream& out) {
   }
 }
 
-void PrintSummary(const Dataset& dataset, std::ostream& out) {
+void PrintSummary(const Dataset& dataset,
+                  const DatasetSummary& summaries,
+                  std::ostream& out) {
   const bool umbmark = dataset.type == ExperimentType::kUmbmark;
   const RobotParams& robot = dataset.robot;
-  int cw = 0;
-  int ccw = 0;
-  for (const DatasetRun& run : dataset.runs) {
-    cw += run.direction == Direction::kCw ? 1 : 0;
-    ccw += run.direction == Direction::kCcw ? 1 : 0;
-  }
   out << "dataset  " << dataset.name << " (" << dataset.format << ", "
       << dataset.source_path << ")\n";
   const bool motions = dataset.type == ExperimentType::kRelativeMotions;
@@ -201,7 +157,9 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
   }
   out << "\n";
   out << "runs     " << dataset.runs.size();
-  if (umbmark) out << " (" << cw << " cw, " << ccw << " ccw)";
+  if (umbmark) {
+    out << " (" << summaries.num_cw << " cw, " << summaries.num_ccw << " ccw)";
+  }
   out << "\n";
   if (dataset.has_truth) {
     out << "truth    E_b " << dataset.truth.e_b << ", E_d " << dataset.truth.e_d
@@ -218,13 +176,14 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
     out << "\n";
   }
   if (motions) {
-    PrintMotionRuns(dataset, out);
+    PrintMotionRuns(dataset, summaries, out);
     return;
   }
   out << "\n  id                 dir   samples  duration_s  distance_m  end "
          "(x_m, y_m, yaw_rad)\n";
-  for (const DatasetRun& run : dataset.runs) {
-    const RunSummary summary = Summarise(dataset, run);
+  for (size_t i = 0; i < dataset.runs.size(); ++i) {
+    const DatasetRun& run = dataset.runs[i];
+    const RunSummary& summary = summaries.runs[i];
     std::string id = run.id;
     if (id.size() < 18) id += std::string(18 - id.size(), ' ');
     std::string direction =
@@ -245,57 +204,95 @@ void PrintSummary(const Dataset& dataset, std::ostream& out) {
 
 const CommandSpec& InfoSpec() {
   static const CommandSpec spec{
-      "info DATASET [--json=FILE]",
+      "info DATASET|BAG [--json=FILE] [--config=FILE]",
       "Loads and validates a dataset (an odocal dataset directory or an "
       "OptiOdom recording)\nand prints a summary: robot, experiment, and per "
       "run the samples, duration and\nnominal odometry path length (relative "
       "motions: the intervals, their total time,\nthe nominal wheels' travel "
       "and turn and the sensor's). "
-      "--json=- writes the JSON to stdout instead.",
-      {"json", "allow_outside"},
+      "--json=- writes the JSON to stdout instead.\nA ROS bag is read with "
+      "--config (docs/ros.md) as calibrate reads it; its runs are\nprinted "
+      "on stderr first. Without an argument, the bags the --config lists\n"
+      "(bags: [...]) are read.",
+      {"json", "allow_outside", "config"},
       {}};
   return spec;
+}
+
+// Parses the flags into the input and the JSON path; false with
+// 'exit_code' set when the command must stop (--help or a usage error).
+bool ParseInfoCommand(int argc,
+                      char** argv,
+                      std::string* input,
+                      int* exit_code) {
+  const CommandSpec& spec = InfoSpec();
+  std::vector<std::string> positionals;
+  *exit_code = kExitOk;
+  if (!ParseCommandLine(spec, argc, argv, &positionals, exit_code)) {
+    return false;
+  }
+  *exit_code = kExitUsage;
+  if (positionals.empty() && FLAGS_config.empty()) {
+    PrintUsageError(spec, "DATASET is required");
+    return false;
+  }
+  if (positionals.size() > 1) {
+    PrintUsageError(spec, "unexpected argument '" + positionals[1] + "'");
+    return false;
+  }
+  // Without a positional the config's bags are the input (InputLoader).
+  *input = positionals.empty() ? FLAGS_config : positionals[0];
+  if (FlagWasSet("json") && FLAGS_json.empty()) {
+    PrintUsageError(spec, "--json: needs a file name");
+    return false;
+  }
+  std::vector<std::string> inputs = {*input};
+  if (!FLAGS_config.empty()) inputs.push_back(FLAGS_config);
+  std::string error;
+  if (!CheckOutputPaths({{"json", FLAGS_json}}, inputs, &error)) {
+    PrintUsageError(spec, error);
+    return false;
+  }
+  *exit_code = kExitOk;
+  return true;
 }
 
 }  // namespace
 
 int RunInfo(int argc, char** argv) {
-  const CommandSpec& spec = InfoSpec();
-  std::string dataset_path;
+  std::string input;
   int exit_code = kExitOk;
-  if (!ParseOneArgument(
-          spec, argc, argv, "DATASET", &dataset_path, &exit_code)) {
-    return exit_code;
-  }
-  const std::string& json_path = FLAGS_json;
-  std::string error;
-  if (FlagWasSet("json") && json_path.empty()) {
-    PrintUsageError(spec, "--json: needs a file name");
-    return kExitUsage;
-  }
-  if (!CheckOutputPaths({{"json", json_path}}, {dataset_path}, &error)) {
-    PrintUsageError(spec, error);
-    return kExitUsage;
-  }
+  if (!ParseInfoCommand(argc, argv, &input, &exit_code)) return exit_code;
+  // The one detector and loader of every command (odocal/input.h).
+  InputLoader inputs;
+  if (!inputs.Init(LoadOptionsFromFlags())) return kExitInput;
   Dataset dataset;
-  if (!LoadDataset(dataset_path, LoadOptionsFromFlags(), &dataset, &error)) {
+  ImportReport segmentation;
+  std::string error;
+  if (!inputs.Load(input, &dataset, &segmentation, &error)) {
     std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
+  }
+  if (!segmentation.runs.empty()) {
+    std::cerr << FormatImportReport(segmentation);
   }
   for (const std::string& warning : dataset.warnings) {
     std::cerr << "odocal: warning: " << PrintableText(warning) << "\n";
   }
+  const DatasetSummary summary = SummariseDataset(dataset);
+  const std::string& json_path = FLAGS_json;
   if (!json_path.empty() &&
       !WriteFileAtomically(
           json_path,
-          ToJson(dataset).dump(
-              2, ' ', false, nlohmann::json::error_handler_t::replace) +
+          ToJson(dataset, summary)
+                  .dump(
+                      2, ' ', false, nlohmann::json::error_handler_t::replace) +
               "\n",
           &error)) {
     std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }
-  if (json_path != "-") PrintSummary(dataset, std::cout);
+  if (json_path != "-") PrintSummary(dataset, summary, std::cout);
   return kExitOk;
 }
 

@@ -131,6 +131,35 @@ const std::vector<EncoderSample>* RunCounts(const Dataset& dataset,
                                             std::vector<EncoderSample>* storage,
                                             std::string* error);
 
+// What `odocal info` reports of each run, computed from its logs.
+struct RunSummary {
+  // Encoder samples, or the intervals of a relative-motions run.
+  size_t samples = 0;
+  // The log's last stamp minus its first (relative motions: the sum of the
+  // intervals' dt_s), seconds.
+  double duration_s = 0.0;
+  // The nominal robot's path length, metres: OdometryPathLengthM (odometry.h)
+  // of the encoder log; for relative motions the sum over the intervals of
+  // |D_L theta_L + D_R theta_R| / 4 (the wheel rotations in rad).
+  double distance_m = 0.0;
+  // Relative motions only (0 otherwise): the nominal robot's turn, the sum
+  // of |D_R theta_R - D_L theta_L| / (2 b); what the sensor measured, the
+  // sum of |(dx_m, dy_m)| (0 for yaw only) and of |dyaw_rad|.
+  double turn_rad = 0.0;
+  double sensor_distance_m = 0.0;
+  double sensor_turn_rad = 0.0;
+};
+
+struct DatasetSummary {
+  int num_cw = 0;                // Runs with direction cw.
+  int num_ccw = 0;               // ... and ccw.
+  std::vector<RunSummary> runs;  // One per Dataset::runs, in its order.
+};
+
+// The summary of 'dataset' with its nominal robot (no check: a dataset as
+// LoadDataset returns it).
+DatasetSummary SummariseDataset(const Dataset& dataset);
+
 struct LoadOptions {
   // The run files that dataset.yaml names must resolve inside the dataset
   // directory (no absolute path, ".." or symbolic link leading out of it);

@@ -114,6 +114,16 @@ void RunCase(const Case& c) {
   ExpectTruth(RunOdocal("calibrate " + bag + " --methods=refined --json=-"),
               c,
               "calibrate BAG --config");
+  // info reads the bag as calibrate does: the summary of the imported
+  // dataset, but for the first line (the source path).
+  const CliResult bag_info = RunOdocal("info " + bag);
+  const CliResult dataset_info = RunOdocal("info " + ShellQuote(imported));
+  ASSERT_EQ(bag_info.exit_code, 0) << bag_info.err;
+  ASSERT_EQ(dataset_info.exit_code, 0) << dataset_info.err;
+  EXPECT_THAT(bag_info.out, HasSubstr("runs     4 (2 cw, 2 ccw)\n"));
+  EXPECT_EQ(bag_info.out.substr(bag_info.out.find('\n')),
+            dataset_info.out.substr(dataset_info.out.find('\n')));
+  EXPECT_THAT(bag_info.err, HasSubstr("run-04\tccw\t"));  // The runs found.
 }
 
 TEST(ImportBagCli, McapEachCompressionRecoversTheTruth) {

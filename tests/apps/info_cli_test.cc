@@ -38,6 +38,47 @@ TEST(InfoCli, MissingDatasetArgumentOrUnknownFlagIsAUsageError) {
       2);
 }
 
+// info detects its input as calibrate does (LoadInput): a bag without
+// --config gets that reason, an old ROS 1 bag the reason bag-info gives, a
+// config given for a dataset is refused; none of them "not a dataset".
+TEST(InfoCli, ABagGetsTheReasonCalibrateGives) {
+  const std::string dir = MakeTempDir("info-bags");
+  const std::string old_bag = dir + "/old";
+  std::ofstream(old_bag, std::ios::binary) << "#ROSBAG V1.2\n\x01\x02\x03";
+  const std::string bag = dir + "/recording";
+  std::ofstream(bag, std::ios::binary) << "#ROSBAG V2.0\n\x01\x02\x03";
+  const std::string config = dir + "/import.yaml";
+  std::ofstream(config)
+      << "robot: {wheel_diameter_m: 0.15, wheelbase_m: 0.385, "
+         "counts_per_rev: 10000}\nexperiment: {type: umbmark, side_m: 2}\n"
+         "wheels: {source: joint_state, topic: /joint_states, "
+         "left_joint: l, right_joint: r}\n"
+         "ground_truth: {source: pose, topic: /mocap}\n";
+  const std::string dataset =
+      ShellQuote(ODOCAL_DATASETS_DIR "/optiodom/free/020120212354");
+  const struct {
+    std::string args;
+    std::string reason;
+  } cases[] = {
+      {ShellQuote(old_bag),
+       old_bag + ": a ROS 1 bag of a version other than 2.0"},
+      {ShellQuote(bag), bag + ": a ROS bag; give --config=FILE"},
+      {dataset + " --config=" + ShellQuote(config),
+       "--config applies to bags only"},
+  };
+  for (const auto& c : cases) {
+    const CliResult info = RunOdocal("info " + c.args);
+    const CliResult calibrate = RunOdocal("calibrate " + c.args);
+    EXPECT_EQ(info.exit_code, 3) << c.args << "\n" << info.err;
+    EXPECT_EQ(calibrate.exit_code, 3) << c.args << "\n" << calibrate.err;
+    EXPECT_NE(info.err.find(c.reason), std::string::npos) << info.err;
+    EXPECT_NE(calibrate.err.find(c.reason), std::string::npos)
+        << calibrate.err;
+    EXPECT_EQ(info.err.find("not a dataset"), std::string::npos) << info.err;
+    EXPECT_EQ(info.out, "");
+  }
+}
+
 // A simulated 2 m square at 0.2 m/s, 0.1 s: per run 1 + 4 * (100 + 16)
 // samples (a side lasts ceil(2 / 0.02) = 100 samples, a quarter turn
 // ceil(pi/4 * 0.385 / 0.02) = 16), 46.4 s, and a path of 8 m plus what the

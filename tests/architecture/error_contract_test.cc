@@ -285,6 +285,26 @@ TEST(ErrorContractDeathTest, NullOutputsStopTheProgram) {
                "RosParamsYaml: null yaml");
   EXPECT_DEATH(RenderCalibrationReportSvg(dataset, result, nullptr, nullptr),
                "RenderCalibrationReportSvg: null svg");
+  EXPECT_DEATH(ReadResultEstimate("none.json", "", nullptr, nullptr),
+               "ReadResultEstimate: null estimate");
+  EXPECT_DEATH(ReadResumableLines("none.jsonl", {}, "", nullptr, nullptr),
+               "ReadResumableLines: null kept");
+}
+
+// The readers of odocal's own outputs refuse what is not one, with a null
+// error too.
+TEST(ErrorContractTest, OutputReadersRefuseMissingFilesWithANullError) {
+  ResultEstimate estimate;
+  EXPECT_FALSE(
+      ReadResultEstimate("/nonexistent/result.json", "", &estimate, nullptr));
+  EXPECT_FALSE(ReadResultEstimate("/dev/null", "", &estimate, nullptr));
+  std::vector<std::string> kept;
+  // A missing previous output is no error: nothing is kept.
+  EXPECT_TRUE(
+      ReadResumableLines("/nonexistent/out.jsonl", {"a"}, "", &kept, nullptr));
+  EXPECT_TRUE(kept.empty());
+  // An empty dataset summarises to nothing.
+  EXPECT_TRUE(SummariseDataset(Dataset()).runs.empty());
 }
 
 TEST(ErrorContractTest, ReportAcceptsANullError) {

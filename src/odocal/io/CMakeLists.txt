@@ -3,6 +3,7 @@ target_sources(odocal PRIVATE
   csv_number.cc
   csv_scan.cc
   dataset_loader.cc
+  dataset_summary.cc
   dataset_writer.cc
   manifest_parser.cc
   manifest_runs.cc
