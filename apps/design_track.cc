@@ -17,6 +17,7 @@
 #include "gflags/gflags.h"
 #include "odocal/dataset.h"
 #include "odocal/files.h"
+#include "odocal/input.h"
 #include "odocal/methods.h"
 #include "odocal/track_design.h"
 
@@ -169,9 +170,13 @@ int TakeRobotFromDataset(DesignOptions* options) {
       return kExitUsage;
     }
   }
+  // The one detector and loader (odocal/input.h): a bag gets its reason.
+  InputOptions input;
+  input.config_hint =
+      "import it first ('odocal import BAG --config=FILE --out=DIR')";
   Dataset dataset;
   std::string error;
-  if (!LoadDataset(FLAGS_robot, &dataset, &error)) {
+  if (!LoadInput(FLAGS_robot, input, &dataset, nullptr, &error)) {
     std::cerr << "odocal: " << PrintableText(error) << "\n";
     return kExitInput;
   }

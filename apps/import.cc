@@ -1,6 +1,5 @@
 // odocal import BAG --config=FILE --out=DIR: a ROS bag to an odocal dataset
 // (docs/ros.md). --dry_run prints the runs found and writes nothing.
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -84,11 +83,8 @@ int RunImport(int argc, char** argv) {
   RemoveTemporariesOnStopSignals();
   InputLoader inputs;
   if (!inputs.Init(LoadOptions())) return kExitInput;
-  std::string ends_file = inputs.config().runs.ends_file;
-  if (!ends_file.empty() && std::filesystem::path(ends_file).is_relative()) {
-    ends_file = (std::filesystem::path(FLAGS_config).parent_path() / ends_file)
-                    .string();
-  }
+  // The ends file as the import resolves it: --out must not hold it.
+  const std::string ends_file = ImportEndsFilePath(inputs.config());
   std::string out_error;
   if (!FLAGS_out.empty() &&
       !CheckDatasetOutput(FLAGS_out, {ends_file}, &out_error)) {

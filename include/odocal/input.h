@@ -46,6 +46,10 @@ struct InputOptions {
   // How the front end asks for a config, in the message for a bag without
   // one: "give --config=FILE" (the CLI), "pass config=FILE" (Python).
   std::string config_hint = "give --config=FILE";
+  // How the front end names bags, in the message for the config's own file
+  // when the config lists none: "give a BAG argument" (the CLI), "give
+  // paths" (Python).
+  std::string bags_hint = "give a BAG argument";
 };
 
 // Loads the input 'path' into 'dataset' (must not be null) and, for a bag,

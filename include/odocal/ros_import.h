@@ -162,6 +162,12 @@ struct ImportConfig {
 // encoder's and below a float32 angle's own rounding beyond 50 rad.
 constexpr double kDefaultAngleCountsPerRev = 1048576.0;
 
+// The file of measured ends the import reads (runs.ends_file): a relative
+// path resolved against the directory of the config's file (config.path;
+// as given when the config was not read from a file); "" when there is
+// none.
+std::string ImportEndsFilePath(const ImportConfig& config);
+
 // Reads and validates an import config (YAML, docs/ros.md). Errors are one
 // line "<file>: <key>: <what> (line N)"; unknown keys are errors.
 bool LoadImportConfig(const std::string& path,

@@ -145,14 +145,16 @@ Dataset ImportBagOrRaise(const py::object& paths, const py::object& config) {
   {
     py::gil_scoped_release release;
     ok = LoadImportConfig(config_path, &import_config, &error);
-    if (ok && bags.empty()) bags = import_config.bags;
     if (ok && bags.empty()) {
-      error = config_path +
-              ": bags: missing: give paths or list the recordings in the "
-              "config (bags: [PATH, ...])";
-      ok = false;
+      // The config's own bags (bags: [...]), as the library's loader reads
+      // a config's file (odocal/input.h).
+      InputOptions options;
+      options.config = &import_config;
+      options.bags_hint = "give paths";
+      ok = LoadInput(import_config.path, options, &dataset, nullptr, &error);
+    } else if (ok) {
+      ok = ImportBags(bags, import_config, &dataset, nullptr, &error);
     }
-    ok = ok && ImportBags(bags, import_config, &dataset, nullptr, &error);
   }
   if (!ok) RaiseInput(error);
   return dataset;

@@ -114,7 +114,8 @@ def test_import_bag_errors_are_input_errors(two_recordings, tmp_path):
         odocal.import_bag(None, bad)
     nobags = tmp_path / "nobags.yaml"
     nobags.write_text(CONFIG.replace("bags: [robot_bag, mocap.mcap]\n", ""))
-    with pytest.raises(odocal.InputError, match="bags: missing"):
+    with pytest.raises(odocal.InputError,
+                       match="bags: missing: give paths or list"):
         odocal.import_bag(None, nobags)
     with pytest.raises(odocal.InputError):
         odocal.import_bag(tmp_path / "missing.mcap", d / "import.yaml")

@@ -354,5 +354,23 @@ TEST(LoadImportConfig, YamlSyntaxErrorNamesTheLine) {
   EXPECT_THAT(error, HasSubstr("YAML syntax error"));
 }
 
+// runs.ends_file relative to the config's directory, as docs/ros.md says.
+TEST(ImportEndsFilePath, ResolvesARelativePathAgainstTheConfigsDirectory) {
+  ImportConfig config;
+  config.path = "robots/jackal/import.yaml";
+  EXPECT_EQ(ImportEndsFilePath(config), "");  // No ends file.
+  config.runs.ends_file = "ends.csv";
+  EXPECT_EQ(ImportEndsFilePath(config), "robots/jackal/ends.csv");
+  config.runs.ends_file = "../ends/7.csv";
+  EXPECT_EQ(ImportEndsFilePath(config), "robots/jackal/../ends/7.csv");
+  config.runs.ends_file = "/data/ends.csv";
+  EXPECT_EQ(ImportEndsFilePath(config), "/data/ends.csv");
+  config.path = "import.yaml";  // In the working directory.
+  config.runs.ends_file = "ends.csv";
+  EXPECT_EQ(ImportEndsFilePath(config), "ends.csv");
+  config.path = "";  // Built in memory: as given.
+  EXPECT_EQ(ImportEndsFilePath(config), "ends.csv");
+}
+
 }  // namespace
 }  // namespace odocal

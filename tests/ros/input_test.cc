@@ -95,7 +95,12 @@ TEST(LoadInput, ABagNeedsAConfigAndAConfigNeedsABag) {
   EXPECT_THAT(error, HasSubstr("--config applies to bags only"));
   // The config's own path stands for its bags: none listed.
   EXPECT_FALSE(LoadInput(config.path, options, &dataset, nullptr, &error));
-  EXPECT_THAT(error, HasSubstr("import.yaml: bags: missing"));
+  EXPECT_THAT(error,
+              HasSubstr("import.yaml: bags: missing: give a BAG argument or "
+                        "list the recordings in the config"));
+  options.bags_hint = "give paths";  // Python's import_bag.
+  EXPECT_FALSE(LoadInput(config.path, options, &dataset, nullptr, &error));
+  EXPECT_THAT(error, HasSubstr("import.yaml: bags: missing: give paths or"));
   // A dataset without a config goes to LoadDataset, which names what is
   // missing.
   EXPECT_FALSE(LoadInput(dir, InputOptions(), &dataset, nullptr, nullptr));

@@ -166,15 +166,20 @@ bool ResolveConfig(const std::string& path,
     resolved->name = std::filesystem::path(path).filename().string();
   }
   if (config.runs.ends_file.empty()) return true;
-  std::filesystem::path ends_path(config.runs.ends_file);
-  if (ends_path.is_relative() && !config.path.empty()) {
-    ends_path = std::filesystem::path(config.path).parent_path() / ends_path;
-  }
-  resolved->runs.ends_file = ends_path.string();
+  resolved->runs.ends_file = ImportEndsFilePath(config);
   return internal::ReadMeasuredEnds(resolved->runs.ends_file, ends, error);
 }
 
 }  // namespace
+
+std::string ImportEndsFilePath(const ImportConfig& config) {
+  if (config.runs.ends_file.empty()) return "";
+  std::filesystem::path ends_path(config.runs.ends_file);
+  if (ends_path.is_relative() && !config.path.empty()) {
+    ends_path = std::filesystem::path(config.path).parent_path() / ends_path;
+  }
+  return ends_path.string();
+}
 
 bool ImportBag(const std::string& path,
                const ImportConfig& config,

@@ -87,10 +87,9 @@ bool LoadConfigBags(const InputOptions& options,
   const ImportConfig& config = *options.config;
   if (config.bags.empty()) {
     return Fail(error,
-                config.path +
-                    ": bags: missing: give a BAG argument or list the "
-                    "recordings in the config (bags: [PATH, ...], "
-                    "docs/ros.md)");
+                config.path + ": bags: missing: " + options.bags_hint +
+                    " or list the recordings in the config (bags: [PATH, "
+                    "...], docs/ros.md)");
   }
   return ImportBags(config.bags, config, dataset, report, error);
 }
