@@ -289,7 +289,7 @@ bool WriteKeptLines(const std::vector<std::string>& kept,
                     size_t* failed,
                     std::string* error) {
   for (const std::string& line : kept) {
-    if (IsErrorLine(line)) ++*failed;
+    if (IsBatchErrorLine(line)) ++*failed;
     if (!writer->Append(line + "\n", error)) return false;
   }
   return true;
@@ -317,7 +317,7 @@ int RunBatch(int argc, char** argv) {
                                       command.datasets.end());
   // Each input's identity as it is before it is read (--resume, later),
   // taken by the worker that reads it.
-  command.options.before_load = InputFingerprint;
+  command.options.before_load = ResumeInputFingerprint;
   const bool progress = ShowProgress();
   if (FLAGS_resume) {
     std::cerr << "odocal batch: resume: kept " << kept.size() << " of " << n
