@@ -46,7 +46,7 @@ double MaxFinalPositionError(const odocal::Dataset& dataset,
   double worst = 0.0;
   for (const auto& run : dataset.runs) {
     const odocal::Pose2 end = odocal::IntegrateOdometry(robot, run.encoders);
-    const odocal::Pose2& truth = run.ground_truth.back().T_o_b;
+    const odocal::Pose2& truth = run.ground_truth.back().T_w_b;
     worst =
         std::max(worst, std::hypot(end.x_m - truth.x_m, end.y_m - truth.y_m));
   }

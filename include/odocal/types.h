@@ -34,10 +34,16 @@ struct EncoderSample {
   int64_t right_ticks = 0;
 };
 
-// One row of a ground-truth trajectory: the base pose in the run frame.
+// One row of a ground-truth trajectory: the pose T_w_b that the ground truth
+// measured, in its own fixed frame w (not the odometry's frame o). An
+// OptiOdom recording's w is its motion-capture frame, whose origin is the
+// robot's start; an imported ROS run re-expresses the truth in its pose at
+// the run's start. Segments compare only the truth's motions between
+// samples. Where GroundTruthSensor (dataset.h) mounts the truth's sensor s
+// off the base, the pose is that of s, T_w_s.
 struct TrajectorySample {
   double t_s = 0.0;
-  Pose2 T_o_b;
+  Pose2 T_w_b;
 };
 
 // The physical range of a robot's wheel diameters and wheelbase: a

@@ -175,9 +175,9 @@ py::array_t<double> GroundTruthArray(const DatasetRun& run) {
   for (size_t i = 0; i < run.ground_truth.size(); ++i) {
     const TrajectorySample& s = run.ground_truth[i];
     rows(i, 0) = s.t_s;
-    rows(i, 1) = s.T_o_b.x_m;
-    rows(i, 2) = s.T_o_b.y_m;
-    rows(i, 3) = s.T_o_b.yaw_rad;
+    rows(i, 1) = s.T_w_b.x_m;
+    rows(i, 2) = s.T_w_b.y_m;
+    rows(i, 3) = s.T_w_b.yaw_rad;
   }
   return out;
 }

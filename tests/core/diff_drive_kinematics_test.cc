@@ -32,6 +32,58 @@ TEST(StepExactArc, OppositeArcsTurnInPlaceRightWheelForwardIsLeftTurn) {
   EXPECT_NEAR(pose.yaw_rad, 0.5, kExactTolerance_rad);
 }
 
+// The inverse kinematics: wheel arcs of a body motion (ds, dtheta), b = 0.4.
+TEST(WheelArcsOf, HandDerivedArcs) {
+  // ds = 1 m with a 0.5 rad turn: each wheel is dtheta b / 2 = 0.1 m off.
+  const WheelArcs<double> arcs = WheelArcsOf(1.0, 0.5, 0.4);
+  EXPECT_NEAR(arcs.left_m, 0.9, kExactTolerance_m);
+  EXPECT_NEAR(arcs.right_m, 1.1, kExactTolerance_m);
+  // A pure left turn of pi/2: the wheels roll -+ a quarter of the circle of
+  // diameter b, pi b / 4.
+  const WheelArcs<double> turn = WheelArcsOf(0.0, M_PI / 2, 0.4);
+  EXPECT_NEAR(turn.left_m, -0.1 * M_PI, kExactTolerance_m);
+  EXPECT_NEAR(turn.right_m, 0.1 * M_PI, kExactTolerance_m);
+}
+
+TEST(WheelArcsOf, ForwardOfInverseIsTheMotion) {
+  struct Motion {
+    double ds_m, dtheta_rad, wheelbase_m;
+  };
+  const Motion cases[] = {
+      {2.0, 0.0, 0.385},     // Straight.
+      {-0.7, 0.0, 0.5},      // Straight back.
+      {0.0, M_PI / 2, 0.4},  // Pure left turn.
+      {0.0, -3.0, 0.385},    // Pure right turn.
+      {1.5, 0.3, 0.385},     // Left arc.
+      {0.2, -2.5, 0.25},     // Tight right arc.
+      {-0.4, 1.1, 0.6},      // Backwards while turning left.
+  };
+  for (const Motion& m : cases) {
+    const WheelArcs<double> arcs =
+        WheelArcsOf(m.ds_m, m.dtheta_rad, m.wheelbase_m);
+    const ArcIncrement<double> inc =
+        MakeArcIncrement(arcs.left_m, arcs.right_m, m.wheelbase_m);
+    EXPECT_NEAR(inc.ds_m, m.ds_m, kExactTolerance_m);
+    EXPECT_NEAR(inc.dtheta_rad, m.dtheta_rad, kExactTolerance_rad);
+  }
+}
+
+// pi D / cpr and 2 pi / cpr, by hand: a 0.2 m wheel at 1000 counts rolls
+// 0.2 pi / 1000 m per count; 4096 counts per turn are 2 pi / 4096 rad each.
+TEST(MetresPerCount, HandDerived) {
+  // A few ulp of values near 1e-3 (one ulp there is 2e-19).
+  constexpr double kRoundingTol = 1e-18;
+  EXPECT_NEAR(MetresPerCount(0.2, 1000.0), 6.283185307179586e-4, kRoundingTol);
+  EXPECT_NEAR(RadiansPerCount(4096.0), 1.5339807878856412e-3, kRoundingTol);
+  RobotParams robot;
+  robot.wheel_diameter_left_m = 0.15;
+  robot.wheel_diameter_right_m = 0.16;
+  robot.counts_per_rev = 2000.0;
+  const WheelScales<double> scales = WheelScalesOf<double>(robot);
+  EXPECT_NEAR(scales.left_m_per_count, 0.15 * M_PI / 2000.0, kRoundingTol);
+  EXPECT_NEAR(scales.right_m_per_count, 0.16 * M_PI / 2000.0, kRoundingTol);
+}
+
 TEST(IntegrateIncrements, ConstantRatioFollowsTheAnalyticCircle) {
   // d_R / d_L constant: a circle of radius R = (b/2)(d_R + d_L)/(d_R - d_L)
   // centred at (0, R). After turning theta the pose is

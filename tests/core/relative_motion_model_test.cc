@@ -1,6 +1,6 @@
 // PredictSensorMotion (written out with two sin/cos pairs) against the
-// conjugation it stands for, S^-1 * o * S, composed from ComposeT and
-// InverseT, and against a hand-derived spin on the spot.
+// conjugation it stands for, S^-1 * o * S, composed from Compose and
+// Inverse (core/pose2.h), and against a hand-derived spin on the spot.
 #include "odocal/core/relative_motion_model.h"
 
 #include <cmath>
@@ -25,7 +25,7 @@ TEST(PredictSensorMotion, EqualsTheConjugateOfTheBaseArc) {
                           radii.right_m_per_count * right,
                           radii.wheelbase_m);
         const Pose2T<double> expected =
-            ComposeT(InverseT(mount), ComposeT(base, mount));
+            Compose(Inverse(mount), Compose(base, mount));
         const Pose2T<double> s = PredictSensorMotion(radii, left, right, mount);
         EXPECT_NEAR(s.x_m, expected.x_m, kRoundingTol);
         EXPECT_NEAR(s.y_m, expected.y_m, kRoundingTol);

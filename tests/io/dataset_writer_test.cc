@@ -65,10 +65,10 @@ void ExpectSameDataset(const Dataset& expected, const Dataset& actual) {
     ASSERT_EQ(got.ground_truth.size(), want.ground_truth.size());
     for (size_t k = 0; k < want.ground_truth.size(); ++k) {
       ASSERT_EQ(got.ground_truth[k].t_s, want.ground_truth[k].t_s);
-      ASSERT_EQ(got.ground_truth[k].T_o_b.x_m, want.ground_truth[k].T_o_b.x_m);
-      ASSERT_EQ(got.ground_truth[k].T_o_b.y_m, want.ground_truth[k].T_o_b.y_m);
-      ASSERT_EQ(got.ground_truth[k].T_o_b.yaw_rad,
-                want.ground_truth[k].T_o_b.yaw_rad);
+      ASSERT_EQ(got.ground_truth[k].T_w_b.x_m, want.ground_truth[k].T_w_b.x_m);
+      ASSERT_EQ(got.ground_truth[k].T_w_b.y_m, want.ground_truth[k].T_w_b.y_m);
+      ASSERT_EQ(got.ground_truth[k].T_w_b.yaw_rad,
+                want.ground_truth[k].T_w_b.yaw_rad);
     }
     EXPECT_EQ(got.has_end, want.has_end);
     EXPECT_EQ(got.has_end_yaw, want.has_end_yaw);

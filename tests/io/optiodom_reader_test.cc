@@ -88,7 +88,7 @@ TEST(LoadOptiOdom, ReadsRightBeforeLeftAndMakesIncrementsCumulative) {
     EXPECT_EQ(cw.encoders[k].t_s, times_s[k]) << k;
   }
   ASSERT_EQ(cw.ground_truth.size(), 5u);
-  EXPECT_EQ(cw.ground_truth[2].T_o_b.y_m, -1.0);
+  EXPECT_EQ(cw.ground_truth[2].T_w_b.y_m, -1.0);
   EXPECT_TRUE(cw.has_end);
   EXPECT_TRUE(cw.has_end_yaw);
   EXPECT_EQ(cw.end.x_m, 0.01);

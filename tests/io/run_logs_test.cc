@@ -78,9 +78,9 @@ TEST(ReadTrajectoryLog, ReadsPosesAndRefusesTimeThatDoesNotIncrease) {
       << error;
   ASSERT_EQ(trajectory.size(), 2u);
   EXPECT_EQ(trajectory[1].t_s, 0.5);
-  EXPECT_EQ(trajectory[1].T_o_b.x_m, 1.25);
-  EXPECT_EQ(trajectory[1].T_o_b.y_m, -2.0);
-  EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.1);
+  EXPECT_EQ(trajectory[1].T_w_b.x_m, 1.25);
+  EXPECT_EQ(trajectory[1].T_w_b.y_m, -2.0);
+  EXPECT_EQ(trajectory[1].T_w_b.yaw_rad, 0.1);
 
   WriteText(dir + "/back.csv", "t_s,x_m,y_m,yaw_rad\n0,0,0,0\n0,1,0,0\n");
   EXPECT_FALSE(internal::ReadTrajectoryLog(
@@ -175,9 +175,9 @@ TEST(ReadTrajectoryLog, MatchesColumnsByName) {
       << error;
   ASSERT_EQ(trajectory.size(), 2u);
   EXPECT_EQ(trajectory[1].t_s, 0.5);
-  EXPECT_EQ(trajectory[1].T_o_b.x_m, 1.0);
-  EXPECT_EQ(trajectory[1].T_o_b.y_m, 2.0);
-  EXPECT_EQ(trajectory[1].T_o_b.yaw_rad, 0.3);
+  EXPECT_EQ(trajectory[1].T_w_b.x_m, 1.0);
+  EXPECT_EQ(trajectory[1].T_w_b.y_m, 2.0);
+  EXPECT_EQ(trajectory[1].T_w_b.yaw_rad, 0.3);
 }
 
 // The size is checked before reading: a sparse file of 256 MiB + 1 byte (no

@@ -323,7 +323,7 @@ TEST(CheckPlausibility, TrajectoryRunsWithoutMotionOrWithTwoSamples) {
   EXPECT_THAT(CheckPlausibility(still).fatal,
               ElementsAre(HasSubstr("while its ground truth moves")));
   // Neither moves: a run that adds nothing.
-  for (TrajectorySample& sample : run.ground_truth) sample.T_o_b = Pose2();
+  for (TrajectorySample& sample : run.ground_truth) sample.T_w_b = Pose2();
   const PlausibilityFindings findings = CheckPlausibility(still);
   EXPECT_THAT(findings.fatal, IsEmpty());
   EXPECT_THAT(findings.warnings,

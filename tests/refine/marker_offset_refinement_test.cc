@@ -307,7 +307,7 @@ TEST(RefineMarkerOffset, UmbmarkSquaresHaveNoSegmentsToApplyItTo) {
   dataset.type = ExperimentType::kUmbmark;
   for (DatasetRun& run : dataset.runs) {
     run.has_end = true;
-    run.end = run.ground_truth.back().T_o_b;
+    run.end = run.ground_truth.back().T_w_b;
     run.direction = run.id.back() % 2 ? Direction::kCw : Direction::kCcw;
   }
   // End poses are measured in the run frame: no mount to estimate or report.

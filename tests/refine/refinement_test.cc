@@ -632,7 +632,7 @@ double MaxFinalPositionError(const Dataset& dataset, const RobotParams& robot) {
   double worst = 0.0;
   for (const DatasetRun& run : dataset.runs) {
     const Pose2 end = IntegrateOdometry(robot, run.encoders);
-    const Pose2& truth = run.ground_truth.back().T_o_b;
+    const Pose2& truth = run.ground_truth.back().T_w_b;
     worst =
         std::max(worst, std::hypot(end.x_m - truth.x_m, end.y_m - truth.y_m));
   }

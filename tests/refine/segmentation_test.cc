@@ -23,11 +23,11 @@ std::vector<TrajectorySample> Legs(
     for (int k = 0; k < moving; ++k) {
       const TrajectorySample& last = gt.back();
       gt.push_back({last.t_s + kDt_s,
-                    {last.T_o_b.x_m + kSpeed_m_per_s * kDt_s, 0.0, 0.0}});
+                    {last.T_w_b.x_m + kSpeed_m_per_s * kDt_s, 0.0, 0.0}});
     }
     const double rest_start_s = gt.back().t_s;
     for (int k = 0; k < int(std::lround(stop_s / kDt_s)); ++k) {
-      gt.push_back({gt.back().t_s + kDt_s, gt.back().T_o_b});
+      gt.push_back({gt.back().t_s + kDt_s, gt.back().T_w_b});
     }
     rest->push_back({rest_start_s, gt.back().t_s});
   }
@@ -36,7 +36,7 @@ std::vector<TrajectorySample> Legs(
 
 double Distance_m(const std::vector<TrajectorySample>& gt,
                   std::pair<size_t, size_t> segment) {
-  return gt[segment.second].T_o_b.x_m - gt[segment.first].T_o_b.x_m;
+  return gt[segment.second].T_w_b.x_m - gt[segment.first].T_w_b.x_m;
 }
 
 TEST(SegmentBounds, DefaultIsOneSegmentPerRunFromFirstToLastSample) {
@@ -87,8 +87,8 @@ TEST(SegmentBounds, WithoutRestNearbyEndsAtTheSlowestSample) {
   // One 6 m leg whose speed dips to 0.1 m/s around x = 3.1 m: a 3 m limit
   // ends the segment at the dip (within the 0.75 m look-ahead), not at 3 m.
   std::vector<TrajectorySample> gt = {{0.0, {0.0, 0.0, 0.0}}};
-  while (gt.back().T_o_b.x_m < 6.0) {
-    const double x_m = gt.back().T_o_b.x_m;
+  while (gt.back().T_w_b.x_m < 6.0) {
+    const double x_m = gt.back().T_w_b.x_m;
     const double speed = std::abs(x_m - 3.1) < 0.05 ? 0.1 : kSpeed_m_per_s;
     gt.push_back({gt.back().t_s + kDt_s, {x_m + speed * kDt_s, 0.0, 0.0}});
   }
@@ -96,7 +96,7 @@ TEST(SegmentBounds, WithoutRestNearbyEndsAtTheSlowestSample) {
   options.max_distance_m = 3.0;
   const auto bounds = SegmentBounds(gt, options);
   ASSERT_EQ(bounds.size(), 2u);
-  EXPECT_NEAR(gt[bounds[0].second].T_o_b.x_m, 3.1, 0.06);
+  EXPECT_NEAR(gt[bounds[0].second].T_w_b.x_m, 3.1, 0.06);
 }
 
 TEST(GroundTruthSpeeds, MeasuresTheSpeedOverTheWindow) {

@@ -11,19 +11,6 @@ namespace {
 
 constexpr double kExactTolerance = 1e-12;
 
-TEST(RelativePose, ExpressesTheMotionInTheStartFrame) {
-  // b0 at (1, 2) heading +y; b1 at (1, 3) heading -x: one metre forward,
-  // then a left turn of pi/2.
-  const Pose2 motion = RelativePose({1.0, 2.0, M_PI / 2}, {1.0, 3.0, M_PI});
-  EXPECT_NEAR(motion.x_m, 1.0, kExactTolerance);
-  EXPECT_NEAR(motion.y_m, 0.0, kExactTolerance);
-  EXPECT_NEAR(motion.yaw_rad, M_PI / 2, kExactTolerance);
-  // Wrapping: from yaw 3 to yaw -3 is a turn of 2 pi - 6.
-  EXPECT_NEAR(RelativePose({0, 0, 3.0}, {0, 0, -3.0}).yaw_rad,
-              2 * M_PI - 6.0,
-              kExactTolerance);
-}
-
 TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
   SimulationOptions options;
   options.nominal = PaperRobot();

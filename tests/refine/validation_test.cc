@@ -72,7 +72,7 @@ TEST(ValidateCalibration, ComparesNominalAndCalibratedFinalPositions) {
 TEST(ValidateCalibration, UsesTheMeasuredEndOfRunsWithoutGroundTruth) {
   Dataset dataset = Straights();
   DatasetRun& run = dataset.runs[0];
-  run.end = run.ground_truth.back().T_o_b;
+  run.end = run.ground_truth.back().T_w_b;
   run.has_end = true;
   run.ground_truth.clear();
   dataset.runs.resize(1);

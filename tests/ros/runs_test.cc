@@ -226,15 +226,15 @@ TEST(AssembleDataset, TrajectoriesCarryTheTruthInTheRunFrame) {
   ASSERT_GE(second.ground_truth.size(), 2u);
   // The run frame: the truth starts at the origin and ends at the run's
   // true end relative to its start (the simulator's end of that run).
-  EXPECT_NEAR(second.ground_truth.front().T_o_b.x_m, 0.0, 1e-12);
+  EXPECT_NEAR(second.ground_truth.front().T_w_b.x_m, 0.0, 1e-12);
   EXPECT_NEAR(
-      second.ground_truth.back().T_o_b.x_m, session.runs[1].end.x_m, 1e-9);
+      second.ground_truth.back().T_w_b.x_m, session.runs[1].end.x_m, 1e-9);
   EXPECT_NEAR(
-      second.ground_truth.back().T_o_b.y_m, session.runs[1].end.y_m, 1e-9);
+      second.ground_truth.back().T_w_b.y_m, session.runs[1].end.y_m, 1e-9);
   // A CCW square turns about +2 pi (the true robot over-turns: E_b < 1):
   // the yaw is unwrapped along the path, not wrapped back near 0.
-  EXPECT_GT(second.ground_truth.back().T_o_b.yaw_rad, 1.9 * M_PI);
-  EXPECT_LT(second.ground_truth.back().T_o_b.yaw_rad, 2.2 * M_PI);
+  EXPECT_GT(second.ground_truth.back().T_w_b.yaw_rad, 1.9 * M_PI);
+  EXPECT_LT(second.ground_truth.back().T_w_b.yaw_rad, 2.2 * M_PI);
 }
 
 TEST(AssembleDataset, RefusesARecordingWithoutMotion) {

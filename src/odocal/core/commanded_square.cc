@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "glog/logging.h"
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/odometry.h"
 #include "odocal/util/fail.h"
 
@@ -23,11 +24,12 @@ std::vector<Segment> SquareSegments(double side_m,
                                     double wheelbase_m,
                                     Direction direction) {
   const double turn_rad = direction == Direction::kCcw ? M_PI / 2 : -M_PI / 2;
-  const double half_turn_arc_m = 0.5 * turn_rad * wheelbase_m;
+  const internal::WheelArcs<double> turn =
+      internal::WheelArcsOf(0.0, turn_rad, wheelbase_m);
   std::vector<Segment> segments;
   for (int side = 0; side < 4; ++side) {
     segments.push_back({side_m, side_m});
-    segments.push_back({-half_turn_arc_m, half_turn_arc_m});
+    segments.push_back({turn.left_m, turn.right_m});
   }
   return segments;
 }
@@ -77,10 +79,8 @@ bool CommandedSquareCounts(const RobotParams& controller,
                     std::to_string(kMaxCommandedSquareSamples) +
                     " samples (side_m / (speed_mps * dt_s) is too large)");
   }
-  const double counts_per_m_left =
-      controller.counts_per_rev / (M_PI * controller.wheel_diameter_left_m);
-  const double counts_per_m_right =
-      controller.counts_per_rev / (M_PI * controller.wheel_diameter_right_m);
+  const internal::WheelScales<double> scales =
+      internal::WheelScalesOf<double>(controller);
 
   std::vector<EncoderSample> log = {EncoderSample{}};
   log.reserve(static_cast<size_t>(total_samples));
@@ -90,8 +90,8 @@ bool CommandedSquareCounts(const RobotParams& controller,
   int64_t prev_right = 0;
   int64_t sample = 0;
   for (const Segment& segment : segments) {
-    target_left += segment.arc_left_m * counts_per_m_left;
-    target_right += segment.arc_right_m * counts_per_m_right;
+    target_left += segment.arc_left_m / scales.left_m_per_count;
+    target_right += segment.arc_right_m / scales.right_m_per_count;
     const int64_t end_left = std::llround(target_left);
     const int64_t end_right = std::llround(target_right);
     const int64_t num_samples =

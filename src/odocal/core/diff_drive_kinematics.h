@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "ceres/jet.h"
+#include "odocal/core/pose2.h"
 #include "odocal/types.h"
 
 namespace odocal::internal {
@@ -51,13 +52,6 @@ T Sinc(const T& u) {
   using std::sin;
   return SincFromSin(u, sin(u));
 }
-
-template <typename T>
-struct Pose2T {
-  T x_m = T(0.0);
-  T y_m = T(0.0);
-  T yaw_rad = T(0.0);
-};
 
 // sin and cos of u. For a Jet, the scalar sin and cos are computed once and
 // shared by value and derivative (ceres' sin(Jet) and cos(Jet) would each
@@ -148,6 +142,24 @@ ArcIncrement<T> MakeArcIncrement(const T& d_left_m,
   return inc;
 }
 
+// The inverse of the step's first half: the wheel arcs that give the body
+// motion (ds, dtheta) = ((d_R + d_L) / 2, (d_R - d_L) / b) of MakeArcIncrement,
+//   d_L = ds - dtheta b / 2,   d_R = ds + dtheta b / 2.
+// Read as rates, a speed and a yaw rate give the wheels' speeds.
+template <typename T>
+struct WheelArcs {
+  T left_m;
+  T right_m;
+};
+
+template <typename T>
+WheelArcs<T> WheelArcsOf(const T& ds_m,
+                         const T& dtheta_rad,
+                         const T& wheelbase_m) {
+  const T half_turn_m = dtheta_rad * (T(0.5) * wheelbase_m);
+  return {ds_m - half_turn_m, ds_m + half_turn_m};
+}
+
 // The mid heading theta + half of a step from 'state': what AdvanceArcState
 // applies, and what an analytic Jacobian of the step needs.
 template <typename T>
@@ -222,10 +234,22 @@ struct WheelScales {
   T wheelbase_m;
 };
 
+// Metres of arc per encoder count of a wheel of diameter 'wheel_diameter_m'
+// at 'counts_per_rev' counts per revolution: pi D / cpr. The one place a
+// count becomes a distance (and a distance a count: divide by it).
+inline double MetresPerCount(double wheel_diameter_m, double counts_per_rev) {
+  return M_PI * wheel_diameter_m / counts_per_rev;
+}
+
+// Radians of wheel rotation per encoder count: 2 pi / cpr.
+inline double RadiansPerCount(double counts_per_rev) {
+  return 2.0 * M_PI / counts_per_rev;
+}
+
 template <typename T>
 WheelScales<T> WheelScalesOf(const RobotParams& robot) {
-  return {T(M_PI * robot.wheel_diameter_left_m / robot.counts_per_rev),
-          T(M_PI * robot.wheel_diameter_right_m / robot.counts_per_rev),
+  return {T(MetresPerCount(robot.wheel_diameter_left_m, robot.counts_per_rev)),
+          T(MetresPerCount(robot.wheel_diameter_right_m, robot.counts_per_rev)),
           T(robot.wheelbase_m)};
 }
 
@@ -251,7 +275,7 @@ WheelScales<T> WheelScalesFromErrors(const RobotParams& nominal,
                                      const T& e_d,
                                      const T& e_s) {
   const T m_per_count_mean =
-      T(M_PI * nominal.MeanDiameterM() / nominal.counts_per_rev) * e_s;
+      T(MetresPerCount(nominal.MeanDiameterM(), nominal.counts_per_rev)) * e_s;
   const T two_over = T(2.0) / (e_d + T(1.0));
   return {m_per_count_mean * two_over,
           m_per_count_mean * two_over * e_d,

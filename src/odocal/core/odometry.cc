@@ -5,19 +5,16 @@
 #include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/odometry_arcs.h"
+#include "odocal/core/pose2.h"
 
 namespace odocal {
 namespace {
 
 // The wheel arcs of the sample from 'previous' to 'current', in metres.
-struct WheelArcs {
-  double left_m;
-  double right_m;
-};
-
-WheelArcs ArcsBetween(const internal::WheelScales<double>& scales,
-                      const EncoderSample& previous,
-                      const EncoderSample& current) {
+internal::WheelArcs<double> ArcsBetween(
+    const internal::WheelScales<double>& scales,
+    const EncoderSample& previous,
+    const EncoderSample& current) {
   return {scales.left_m_per_count *
               double(current.left_ticks - previous.left_ticks),
           scales.right_m_per_count *
@@ -31,12 +28,9 @@ void StepSample(const internal::WheelScales<double>& scales,
                 const EncoderSample& previous,
                 const EncoderSample& current,
                 internal::ArcState<double>* state) {
-  const WheelArcs arcs = ArcsBetween(scales, previous, current);
+  const internal::WheelArcs<double> arcs =
+      ArcsBetween(scales, previous, current);
   internal::StepArcState(arcs.left_m, arcs.right_m, scales.wheelbase_m, state);
-}
-
-Pose2 ToPose2(const internal::Pose2T<double>& pose) {
-  return {pose.x_m, pose.y_m, pose.yaw_rad};
 }
 
 }  // namespace
@@ -77,7 +71,7 @@ Pose2 IntegrateOdometry(const RobotParams& robot,
       log, [&](const internal::CountIncrement& arc) {
         internal::StepArcState(internal::MakeArcIncrement(scales, arc), &state);
       });
-  return ToPose2(state.pose);
+  return internal::ToPose2(state.pose);
 }
 
 std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
@@ -88,7 +82,7 @@ std::vector<Pose2> OdometryTrajectory(const RobotParams& robot,
   internal::ArcState<double> state;
   for (size_t i = 0; i < log.size(); ++i) {
     if (i > 0) StepSample(scales, log[i - 1], log[i], &state);
-    poses.push_back(ToPose2(state.pose));
+    poses.push_back(internal::ToPose2(state.pose));
   }
   return poses;
 }
@@ -98,7 +92,8 @@ double OdometryPathLengthM(const RobotParams& robot,
   const auto scales = internal::WheelScalesOf<double>(robot);
   double length_m = 0.0;
   for (size_t i = 1; i < log.size(); ++i) {
-    const WheelArcs arcs = ArcsBetween(scales, log[i - 1], log[i]);
+    const internal::WheelArcs<double> arcs =
+        ArcsBetween(scales, log[i - 1], log[i]);
     length_m += std::abs(0.5 * (arcs.left_m + arcs.right_m));
   }
   return length_m;

@@ -24,26 +24,6 @@ namespace odocal::internal {
 // wheel radii in metres per radian.
 constexpr double kRadiansPerRev = 2.0 * M_PI;
 
-// T_a_b * T_b_c, the heading not normalised.
-template <typename T>
-Pose2T<T> ComposeT(const Pose2T<T>& T_a_b, const Pose2T<T>& T_b_c) {
-  T s, c;
-  SinCos(T_a_b.yaw_rad, &s, &c);
-  return {T_a_b.x_m + c * T_b_c.x_m - s * T_b_c.y_m,
-          T_a_b.y_m + s * T_b_c.x_m + c * T_b_c.y_m,
-          T_a_b.yaw_rad + T_b_c.yaw_rad};
-}
-
-// T_a_b^-1, the heading not normalised.
-template <typename T>
-Pose2T<T> InverseT(const Pose2T<T>& T_a_b) {
-  T s, c;
-  SinCos(T_a_b.yaw_rad, &s, &c);
-  return {-c * T_a_b.x_m - s * T_a_b.y_m,
-          s * T_a_b.x_m - c * T_a_b.y_m,
-          -T_a_b.yaw_rad};
-}
-
 // The base's motion T_b0_b1 over wheel arcs (d_L, d_R) in metres: the exact
 // arc (chord ds sinc(h) along the mid heading h = dtheta / 2).
 template <typename T>

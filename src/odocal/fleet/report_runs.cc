@@ -122,7 +122,7 @@ RunPlot MakeRunPlot(const DatasetRun& run,
   }
   std::vector<Pose2> truth_poses;
   for (const TrajectorySample& sample : run.ground_truth) {
-    truth_poses.push_back(sample.T_o_b);
+    truth_poses.push_back(sample.T_w_b);
   }
   plot.truth = Downsample(truth_poses);
   if (run.has_end && Finite(run.end)) {

@@ -32,9 +32,9 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
   std::ostringstream csv;
   csv << "t_s,x_m,y_m,yaw_rad\n";
   for (const TrajectorySample& sample : trajectory) {
-    csv << FormatDouble(sample.t_s) << ',' << FormatDouble(sample.T_o_b.x_m)
-        << ',' << FormatDouble(sample.T_o_b.y_m) << ','
-        << FormatDouble(sample.T_o_b.yaw_rad) << '\n';
+    csv << FormatDouble(sample.t_s) << ',' << FormatDouble(sample.T_w_b.x_m)
+        << ',' << FormatDouble(sample.T_w_b.y_m) << ','
+        << FormatDouble(sample.T_w_b.yaw_rad) << '\n';
   }
   return csv.str();
 }

@@ -9,6 +9,7 @@
 #include <map>
 #include <vector>
 
+#include "odocal/core/pose2.h"
 #include "odocal/files.h"
 #include "odocal/io/csv.h"
 
@@ -231,10 +232,10 @@ bool ReadRun(const std::string& path, DatasetRun* run, std::string* error) {
     int64_t right_increment = 0;
     int64_t left_increment = 0;
     if (!CsvFiniteDouble(table, row, 0, "t_s", &pose.t_s, error) ||
-        !CsvFiniteDouble(table, row, 1, "x_gt_m", &pose.T_o_b.x_m, error) ||
-        !CsvFiniteDouble(table, row, 2, "y_gt_m", &pose.T_o_b.y_m, error) ||
+        !CsvFiniteDouble(table, row, 1, "x_gt_m", &pose.T_w_b.x_m, error) ||
+        !CsvFiniteDouble(table, row, 2, "y_gt_m", &pose.T_w_b.y_m, error) ||
         !CsvFiniteDouble(
-            table, row, 3, "yaw_gt_rad", &pose.T_o_b.yaw_rad, error) ||
+            table, row, 3, "yaw_gt_rad", &pose.T_w_b.yaw_rad, error) ||
         !CsvInt64(
             table, row, 4, "right_counts_per_cycle", &right_increment, error) ||
         !CsvInt64(
@@ -266,8 +267,8 @@ bool ReadRun(const std::string& path, DatasetRun* run, std::string* error) {
 double SignedAreaTimesTwo(const std::vector<TrajectorySample>& path) {
   double area = 0.0;
   for (size_t i = 0; i < path.size(); ++i) {
-    const Pose2& a = path[i].T_o_b;
-    const Pose2& b = path[(i + 1) % path.size()].T_o_b;
+    const Pose2& a = path[i].T_w_b;
+    const Pose2& b = path[(i + 1) % path.size()].T_w_b;
     area += a.x_m * b.y_m - b.x_m * a.y_m;
   }
   return area;
@@ -353,15 +354,9 @@ bool SetSquareRun(const std::string& path,
   run->has_end_yaw = true;
   // The end in the run frame (the first ground-truth pose; OptiOdom
   // recordings start at the origin, so this is the last pose itself).
-  const Pose2& T_w_b0 = run->ground_truth.front().T_o_b;
-  const Pose2& T_w_b1 = run->ground_truth.back().T_o_b;
-  const double dx_m = T_w_b1.x_m - T_w_b0.x_m;
-  const double dy_m = T_w_b1.y_m - T_w_b0.y_m;
-  const double cos_yaw = std::cos(T_w_b0.yaw_rad);
-  const double sin_yaw = std::sin(T_w_b0.yaw_rad);
-  run->end = {cos_yaw * dx_m + sin_yaw * dy_m,
-              -sin_yaw * dx_m + cos_yaw * dy_m,
-              T_w_b1.yaw_rad - T_w_b0.yaw_rad};
+  // The yaw is not normalised: a square's end turns by about 0 either way.
+  run->end = ToPose2(Between(ToPose2T(run->ground_truth.front().T_w_b),
+                             ToPose2T(run->ground_truth.back().T_w_b)));
   const double area = SignedAreaTimesTwo(run->ground_truth);
   if ((run->direction == Direction::kCw) != (area < 0.0)) {
     *error = path + ": x_gt_m/y_gt_m: the ground truth goes round " +

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/files.h"
 #include "odocal/io/csv.h"
 #include "odocal/io/csv_number.h"
@@ -119,7 +120,7 @@ bool ReadWheelCount(const CsvTable& table,
   if (!CsvFieldFiniteDouble(table, line, text, name, &angle_rad, error)) {
     return false;
   }
-  const double ticks = std::round(angle_rad / (2.0 * M_PI) * counts_per_rev);
+  const double ticks = std::round(angle_rad / RadiansPerCount(counts_per_rev));
   // 2^63 and beyond do not fit in int64.
   if (!(std::fabs(ticks) < 9.2e18)) {
     *error = CsvLocation(table, line) + name +
@@ -366,9 +367,9 @@ class TrajectoryLogReader : public CsvVisitor {
              std::string* error) override {
     TrajectorySample sample;
     double* values[] = {&sample.t_s,
-                        &sample.T_o_b.x_m,
-                        &sample.T_o_b.y_m,
-                        &sample.T_o_b.yaw_rad};
+                        &sample.T_w_b.x_m,
+                        &sample.T_w_b.y_m,
+                        &sample.T_w_b.yaw_rad};
     for (size_t i = 0; i < TrajectoryColumns().size(); ++i) {
       if (!CsvFieldFiniteDouble(table,
                                 line,

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/odometry.h"
 
@@ -30,7 +31,7 @@ std::string RunLabel(const DatasetRun& run) { return "run " + run.id; }
 
 // Metres of wheel arc per count.
 double MetresPerTick(const RobotParams& robot, double diameter_m) {
-  return kPi * diameter_m / robot.counts_per_rev;
+  return MetresPerCount(diameter_m, robot.counts_per_rev);
 }
 
 double Median(std::vector<double> values) {
@@ -181,11 +182,11 @@ void CheckRawRange(const Dataset& dataset,
 // How far the ground truth gets from its first pose.
 bool GroundTruthMoves(const DatasetRun& run) {
   if (run.ground_truth.empty()) return false;
-  const Pose2& first = run.ground_truth.front().T_o_b;
+  const Pose2& first = run.ground_truth.front().T_w_b;
   for (const TrajectorySample& sample : run.ground_truth) {
-    if (std::hypot(sample.T_o_b.x_m - first.x_m, sample.T_o_b.y_m - first.y_m) >
+    if (std::hypot(sample.T_w_b.x_m - first.x_m, sample.T_w_b.y_m - first.y_m) >
             kStillGroundTruth_m ||
-        std::abs(NormalizeAngle(sample.T_o_b.yaw_rad - first.yaw_rad)) >
+        std::abs(NormalizeAngle(sample.T_w_b.yaw_rad - first.yaw_rad)) >
             kStillGroundTruth_rad) {
       return true;
     }
@@ -398,8 +399,8 @@ double TurnCosine(const RobotParams& robot,
   double unwrapped_rad = 0.0;
   for (size_t i = 0; i < run.ground_truth.size(); ++i) {
     if (i > 0) {
-      unwrapped_rad += NormalizeAngle(run.ground_truth[i].T_o_b.yaw_rad -
-                                      run.ground_truth[i - 1].T_o_b.yaw_rad);
+      unwrapped_rad += NormalizeAngle(run.ground_truth[i].T_w_b.yaw_rad -
+                                      run.ground_truth[i - 1].T_w_b.yaw_rad);
     }
     gt_t.push_back(run.ground_truth[i].t_s);
     gt_yaw.push_back(unwrapped_rad);

@@ -8,6 +8,7 @@
 #include "Eigen/Dense"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/core/pose2.h"
 #include "odocal/refine/residuals/marker_offset_residual.h"
 
 namespace odocal::internal {
@@ -75,10 +76,10 @@ void ForEachWindow(const std::vector<TrajectorySample>& gt, Visit visit) {
   size_t first = 0;
   double travelled_m = 0.0, turned_rad = 0.0;
   for (size_t i = 1; i < gt.size(); ++i) {
-    travelled_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                              gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+    travelled_m += std::hypot(gt[i].T_w_b.x_m - gt[i - 1].T_w_b.x_m,
+                              gt[i].T_w_b.y_m - gt[i - 1].T_w_b.y_m);
     turned_rad +=
-        std::abs(NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+        std::abs(NormalizeAngle(gt[i].T_w_b.yaw_rad - gt[i - 1].T_w_b.yaw_rad));
     if (travelled_m < kMountWindow_m && turned_rad < kMountWindow_rad) {
       continue;
     }
@@ -93,7 +94,10 @@ bool UsableRun(const Dataset& dataset, const DatasetRun& run) {
          run.ground_truth.size() >= 2 && run.encoders.size() >= 2;
 }
 
-// Pose2 relative motion T_a_b0^-1 T_a_b1.
+// T_a_b0^-1 * T_a_b1 as ComposePoses(InversePose(T_a_b0), T_a_b1), as the
+// closed-form starts have always computed it: the inverse first, each yaw
+// normalised. (RelativePose, core/pose2.h, takes the difference of the
+// translations first and rounds differently.)
 Pose2 Between(const Pose2& T_a_b0, const Pose2& T_a_b1) {
   return ComposePoses(InversePose(T_a_b0), T_a_b1);
 }
@@ -136,24 +140,17 @@ YawRates GridRates(const std::vector<double>& times_s,
 }  // namespace
 
 Pose2 ComposePoses(const Pose2& T_a_b, const Pose2& T_b_c) {
-  const double c = std::cos(T_a_b.yaw_rad), s = std::sin(T_a_b.yaw_rad);
-  return {T_a_b.x_m + c * T_b_c.x_m - s * T_b_c.y_m,
-          T_a_b.y_m + s * T_b_c.x_m + c * T_b_c.y_m,
-          NormalizeAngle(T_a_b.yaw_rad + T_b_c.yaw_rad)};
+  return ToPose2(NormalizeYaw(Compose(ToPose2T(T_a_b), ToPose2T(T_b_c))));
 }
 
 Pose2 InversePose(const Pose2& T_a_b) {
-  const double c = std::cos(T_a_b.yaw_rad), s = std::sin(T_a_b.yaw_rad);
-  return {-c * T_a_b.x_m - s * T_a_b.y_m,
-          s * T_a_b.x_m - c * T_a_b.y_m,
-          NormalizeAngle(-T_a_b.yaw_rad)};
+  return ToPose2(NormalizeYaw(Inverse(ToPose2T(T_a_b))));
 }
 
 Pose2 BaseMotionFromSensorMotion(const Pose2& T_b_s, const Pose2& T_s0_s1) {
   const double block[kNumMarkerOffsetParams] = {
       T_b_s.x_m, T_b_s.y_m, T_b_s.yaw_rad};
-  const Pose2T<double> base = BaseMotionFromMarkerMotion(T_s0_s1, block);
-  return {base.x_m, base.y_m, base.yaw_rad};
+  return ToPose2(BaseMotionFromMarkerMotion(T_s0_s1, block));
 }
 
 bool ClosedFormMount(const Dataset& dataset,
@@ -180,7 +177,7 @@ bool ClosedFormMount(const Dataset& dataset,
           wheel_times_s[last] > run.encoders.back().t_s) {
         return;
       }
-      const Pose2 m = Between(gt[first].T_o_b, gt[last].T_o_b);
+      const Pose2 m = Between(gt[first].T_w_b, gt[last].T_w_b);
       const Pose2 o = Between(odometry[first], odometry[last]);
       const double c = std::cos(m.yaw_rad), s = std::sin(m.yaw_rad);
       Eigen::Matrix<double, 2, 4> a;
@@ -227,7 +224,7 @@ double SidewaysFraction(const Dataset& dataset,
     const auto& gt = run.ground_truth;
     ForEachWindow(gt, [&](size_t first, size_t last) {
       const Pose2 base = BaseMotionFromSensorMotion(
-          alignment.T_b_s, Between(gt[first].T_o_b, gt[last].T_o_b));
+          alignment.T_b_s, Between(gt[first].T_w_b, gt[last].T_w_b));
       const double half = 0.5 * base.yaw_rad;
       sideways_m +=
           std::abs(base.y_m * std::cos(half) - base.x_m * std::sin(half));
@@ -250,12 +247,12 @@ bool CoarseClockOffset(const Dataset& dataset,
   for (const DatasetRun& run : dataset.runs) {
     if (!UsableRun(dataset, run)) continue;
     std::vector<double> truth_t_s, truth_yaw_rad, wheel_t_s, wheel_yaw_rad;
-    double unwrapped = run.ground_truth.front().T_o_b.yaw_rad;
+    double unwrapped = run.ground_truth.front().T_w_b.yaw_rad;
     for (size_t i = 0; i < run.ground_truth.size(); ++i) {
       const TrajectorySample& sample = run.ground_truth[i];
       if (i > 0) {
-        unwrapped += NormalizeAngle(sample.T_o_b.yaw_rad -
-                                    run.ground_truth[i - 1].T_o_b.yaw_rad);
+        unwrapped += NormalizeAngle(sample.T_w_b.yaw_rad -
+                                    run.ground_truth[i - 1].T_w_b.yaw_rad);
       }
       truth_t_s.push_back(sample.t_s);
       truth_yaw_rad.push_back(unwrapped);

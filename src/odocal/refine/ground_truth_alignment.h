@@ -27,9 +27,9 @@ struct GroundTruthAlignment {
   double clock_offset_s = 0.0;  // Truth stamp minus wheel stamp.
 };
 
-// T_a_b * T_b_c.
+// T_a_b * T_b_c and T_a_b^-1 of public poses, the yaw normalised into
+// [-pi, pi) (Compose and Inverse of core/pose2.h).
 Pose2 ComposePoses(const Pose2& T_a_b, const Pose2& T_b_c);
-// T_a_b^-1.
 Pose2 InversePose(const Pose2& T_a_b);
 // The base motion T_b0_b1 = T_b_s * T_s0_s1 * T_b_s^-1.
 Pose2 BaseMotionFromSensorMotion(const Pose2& T_b_s, const Pose2& T_s0_s1);

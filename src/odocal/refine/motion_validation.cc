@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "odocal/core/normalize_angle.h"
+#include "odocal/core/pose2.h"
 #include "odocal/core/relative_motion_model.h"
 #include "odocal/files.h"
 #include "odocal/refine/calibration_ratios.h"
@@ -28,7 +29,7 @@ std::vector<std::array<double, 3>> MotionErrors(const Dataset& dataset,
                                                 double gyro_bias_rad_s) {
   const internal::WheelScales<double> radii = internal::WheelScalesFromErrors(
       dataset.robot, errors.e_b, errors.e_d, errors.e_s);
-  const internal::Pose2T<double> T_b_s{mount.x_m, mount.y_m, mount.yaw_rad};
+  const internal::Pose2T<double> T_b_s = internal::ToPose2T(mount);
   const bool yaw_only = dataset.motions_yaw_only;
   std::vector<std::array<double, 3>> out;
   for (const DatasetRun& run : dataset.runs) {

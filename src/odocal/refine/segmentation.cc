@@ -16,8 +16,8 @@ constexpr double kLookAheadFraction = 0.25;
 constexpr double kMinTailFraction = 0.5;
 
 double Step_m(const std::vector<TrajectorySample>& gt, size_t i) {
-  return std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                    gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+  return std::hypot(gt[i].T_w_b.x_m - gt[i - 1].T_w_b.x_m,
+                    gt[i].T_w_b.y_m - gt[i - 1].T_w_b.y_m);
 }
 
 // Index of the sample to end a segment at, given that the limit is reached
@@ -67,8 +67,8 @@ std::vector<double> GroundTruthSpeeds(const std::vector<TrajectorySample>& gt) {
     }
     const double dt_s = gt[hi].t_s - gt[lo].t_s;
     if (hi > lo && dt_s > 0.0) {
-      speeds[i] = std::hypot(gt[hi].T_o_b.x_m - gt[lo].T_o_b.x_m,
-                             gt[hi].T_o_b.y_m - gt[lo].T_o_b.y_m) /
+      speeds[i] = std::hypot(gt[hi].T_w_b.x_m - gt[lo].T_w_b.x_m,
+                             gt[hi].T_w_b.y_m - gt[lo].T_w_b.y_m) /
                   dt_s;
     }
   }
@@ -102,7 +102,7 @@ std::vector<std::pair<size_t, size_t>> SegmentBounds(
   for (size_t i = 1; i < last; ++i) {
     distance_m += Step_m(gt, i);
     turn_rad +=
-        std::abs(NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+        std::abs(NormalizeAngle(gt[i].T_w_b.yaw_rad - gt[i - 1].T_w_b.yaw_rad));
     if (distance_m < limit_m && turn_rad < segmentation.max_turn_rad) continue;
     const size_t end =
         LowSpeedSample(travelled_m, speeds, start, i, look_ahead_m);

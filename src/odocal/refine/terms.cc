@@ -10,6 +10,7 @@
 #include "odocal/core/count_increments.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/core/odometry_arcs.h"
+#include "odocal/core/pose2.h"
 #include "odocal/refine/residuals/marker_offset_residual.h"
 #include "odocal/refine/segmentation.h"
 #include "odocal/util/fail.h"
@@ -97,14 +98,14 @@ void AddSegments(const DatasetRun& run,
     if (increments.empty()) continue;
     double distance_m = 0.0, turn_rad = 0.0;
     for (size_t i = first + 1; i <= last; ++i) {
-      distance_m += std::hypot(gt[i].T_o_b.x_m - gt[i - 1].T_o_b.x_m,
-                               gt[i].T_o_b.y_m - gt[i - 1].T_o_b.y_m);
+      distance_m += std::hypot(gt[i].T_w_b.x_m - gt[i - 1].T_w_b.x_m,
+                               gt[i].T_w_b.y_m - gt[i - 1].T_w_b.y_m);
       turn_rad += std::abs(
-          NormalizeAngle(gt[i].T_o_b.yaw_rad - gt[i - 1].T_o_b.yaw_rad));
+          NormalizeAngle(gt[i].T_w_b.yaw_rad - gt[i - 1].T_w_b.yaw_rad));
     }
     SegmentTerm segment;
     segment.measured_T_b0_b1 = BaseMotionFromSensorMotion(
-        alignment.T_b_s, RelativePose(gt[first].T_o_b, gt[last].T_o_b));
+        alignment.T_b_s, RelativePose(gt[first].T_w_b, gt[last].T_w_b));
     terms->logs.push_back(std::make_shared<const std::vector<CountIncrement>>(
         std::move(increments)));
     segment.log = int(terms->logs.size()) - 1;
@@ -133,16 +134,6 @@ int EndTermLog(
 }
 
 }  // namespace
-
-Pose2 RelativePose(const Pose2& T_a_b0, const Pose2& T_a_b1) {
-  const double c = std::cos(T_a_b0.yaw_rad);
-  const double s = std::sin(T_a_b0.yaw_rad);
-  const double dx_m = T_a_b1.x_m - T_a_b0.x_m;
-  const double dy_m = T_a_b1.y_m - T_a_b0.y_m;
-  return {c * dx_m + s * dy_m,
-          -s * dx_m + c * dy_m,
-          NormalizeAngle(T_a_b1.yaw_rad - T_a_b0.yaw_rad)};
-}
 
 bool BuildTerms(const Dataset& dataset,
                 const SegmentationOptions& segmentation,

@@ -53,9 +53,6 @@ struct Terms {
   double total_distance_m = 0.0;  // Ground truth, over all segments.
 };
 
-// T_a_b0^-1 * T_a_b1: the motion from b0 to b1 expressed in b0.
-Pose2 RelativePose(const Pose2& T_a_b0, const Pose2& T_a_b1);
-
 // The end terms of the runs with a measured end and the segment terms of the
 // trajectories with ground truth, the latter through 'alignment': a segment
 // measures the base motion BaseMotionFromSensorMotion(alignment.T_b_s, the

@@ -7,6 +7,7 @@
 
 #include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/core/pose2.h"
 #include "odocal/files.h"
 #include "odocal/odometry.h"
 #include "odocal/refine/calibration_ratios.h"
@@ -66,7 +67,7 @@ bool AlignedFinalError_m(const RobotParams& robot,
   }
   if (first >= last) return false;
   const Pose2 measured = internal::BaseMotionFromSensorMotion(
-      alignment.T_b_s, internal::RelativePose(gt[first].T_o_b, gt[last].T_o_b));
+      alignment.T_b_s, internal::RelativePose(gt[first].T_w_b, gt[last].T_w_b));
   const internal::Pose2T<double> odometry = internal::IntegrateIncrements(
       internal::IncrementsBetween(
           counts, gt[first].t_s - offset_s, gt[last].t_s - offset_s),
@@ -140,7 +141,7 @@ bool ValidateCalibration(const Dataset& dataset,
       }
     } else {
       const Pose2& measured =
-          has_trajectory ? run.ground_truth.back().T_o_b : run.end;
+          has_trajectory ? run.ground_truth.back().T_w_b : run.end;
       validated.nominal_error_m =
           FinalError_m(dataset.robot, *counts, measured);
       validated.calibrated_error_m =

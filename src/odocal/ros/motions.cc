@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "odocal/core/normalize_angle.h"
+#include "odocal/core/pose2.h"
 #include "odocal/core/relative_motion_model.h"
 #include "odocal/ros/clock_offset.h"
 #include "odocal/util/fail.h"
@@ -81,7 +82,7 @@ double MedianPeriod(const std::vector<double>& t_s) {
 class WheelAngles {
  public:
   WheelAngles(const std::vector<EncoderSample>& log, const RobotParams& robot)
-      : log_(log), rad_per_count_(2.0 * M_PI / robot.counts_per_rev) {}
+      : log_(log), rad_per_count_(RadiansPerCount(robot.counts_per_rev)) {}
 
   // Left and right angle at t_s (moving forward through the log).
   std::pair<double, double> At(double t_s) {
@@ -119,7 +120,7 @@ class WheelAngles {
 // The wheel angles and the nominal robot's heading at the log's times.
 WheelSeries MakeWheelSeries(const std::vector<EncoderSample>& log,
                             const RobotParams& robot) {
-  const double rad_per_count = 2.0 * M_PI / robot.counts_per_rev;
+  const double rad_per_count = RadiansPerCount(robot.counts_per_rev);
   const double r_left_m = 0.5 * robot.wheel_diameter_left_m;
   const double r_right_m = 0.5 * robot.wheel_diameter_right_m;
   WheelSeries out;
@@ -204,11 +205,10 @@ bool FindClockOffset(const ImportConfig& config,
 Pose2 SensorMotion(const SensorSeries& series, size_t i, size_t j) {
   const double yaw_rad = series.yaw.yaw_rad[j] - series.yaw.yaw_rad[i];
   if (series.poses.empty()) return {0.0, 0.0, yaw_rad};
-  const Pose2& a = series.poses[i];
-  const Pose2& b = series.poses[j];
-  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
-  const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
-  return {c * dx + s * dy, -s * dx + c * dy, yaw_rad};
+  Pose2 motion =
+      ToPose2(Between(ToPose2T(series.poses[i]), ToPose2T(series.poses[j])));
+  motion.yaw_rad = yaw_rad;  // The unwrapped series', not the poses' own.
+  return motion;
 }
 
 struct CutIntervals {

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "odocal/core/normalize_angle.h"
+#include "odocal/core/diff_drive_kinematics.h"
+#include "odocal/core/pose2.h"
 #include "odocal/io/csv.h"
 #include "odocal/odometry.h"
 #include "odocal/util/fail.h"
@@ -22,15 +23,6 @@ std::string Format(const char* format, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), format, value);
   return buffer;
-}
-
-// T_a_b^-1 * T_a_c = T_b_c.
-Pose2 Between(const Pose2& T_a_b, const Pose2& T_a_c) {
-  const double dx = T_a_c.x_m - T_a_b.x_m, dy = T_a_c.y_m - T_a_b.y_m;
-  const double c = std::cos(T_a_b.yaw_rad), s = std::sin(T_a_b.yaw_rad);
-  return {c * dx + s * dy,
-          -s * dx + c * dy,
-          NormalizeAngle(T_a_c.yaw_rad - T_a_b.yaw_rad)};
 }
 
 // 'yaw_rad' plus the multiple of 2 pi that brings it nearest to 'near_rad'.
@@ -78,7 +70,7 @@ bool TruthInRun(const std::vector<TrajectorySample>& truth_w,
   double previous_yaw = 0.0;
   for (const TrajectorySample& sample : truth_w) {
     if (sample.t_s < start_s || sample.t_s > end_s) continue;
-    Pose2 T_b0_b = Between(T_w_b0, sample.T_o_b);
+    Pose2 T_b0_b = RelativePose(T_w_b0, sample.T_w_b);
     T_b0_b.yaw_rad = UnwrapNear(T_b0_b.yaw_rad, previous_yaw);
     previous_yaw = T_b0_b.yaw_rad;
     truth_run->push_back({sample.t_s, T_b0_b});
@@ -128,11 +120,11 @@ bool CompleteRun(const ImportConfig& config,
     if (stop == nullptr) return false;
     if (umbmark) {
       run->has_end = run->has_end_yaw = true;
-      run->end = Between(start->T_o_b, stop->T_o_b);
+      run->end = RelativePose(start->T_w_b, stop->T_w_b);
       run->end.yaw_rad = UnwrapNear(run->end.yaw_rad, row->turn_rad);
       row->end_from = "ground truth";
     } else if (!TruthInRun(truth_w,
-                           start->T_o_b,
+                           start->T_w_b,
                            row->start_s,
                            row->end_s,
                            &run->ground_truth)) {
@@ -149,10 +141,9 @@ bool CompleteRun(const ImportConfig& config,
 std::vector<Motion> FindMotions(const std::vector<EncoderSample>& log,
                                 const RobotParams& robot,
                                 const RunRules& rules) {
-  const double still_left = rules.still_m * robot.counts_per_rev /
-                            (M_PI * robot.wheel_diameter_left_m);
-  const double still_right = rules.still_m * robot.counts_per_rev /
-                             (M_PI * robot.wheel_diameter_right_m);
+  const WheelScales<double> scales = WheelScalesOf<double>(robot);
+  const double still_left = rules.still_m / scales.left_m_per_count;
+  const double still_right = rules.still_m / scales.right_m_per_count;
   std::vector<Motion> motions;
   size_t start = 0;
   for (size_t i = 0; i < log.size();) {

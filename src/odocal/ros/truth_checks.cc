@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/odometry.h"
 #include "odocal/util/fail.h"
@@ -55,10 +56,10 @@ bool CheckStream(const ImportConfig& config,
   double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY,
          max_y = -INFINITY, min_up = INFINITY, max_up = -INFINITY;
   for (size_t i = begin; i < end; ++i) {
-    const Pose2& p = truth[i].T_o_b;
+    const Pose2& p = truth[i].T_w_b;
     const bool at_origin = p.x_m == 0.0 && p.y_m == 0.0 && up_m[i] == 0.0;
     if (at_origin && seen_elsewhere) {
-      const Pose2& q = truth[i - 1].T_o_b;
+      const Pose2& q = truth[i - 1].T_w_b;
       return Fail(error,
                   label + ": the pose at " + At(truth[i].t_s) +
                       " is exactly (0, 0, 0) after (" + Format("%.3f", q.x_m) +
@@ -70,7 +71,7 @@ bool CheckStream(const ImportConfig& config,
     }
     seen_elsewhere = seen_elsewhere || !at_origin;
     if (i > begin) {
-      const Pose2& q = truth[i - 1].T_o_b;
+      const Pose2& q = truth[i - 1].T_w_b;
       const double step_m = std::hypot(p.x_m - q.x_m, p.y_m - q.y_m);
       const double dt_s = truth[i].t_s - truth[i - 1].t_s;
       if (step_m > kMaxTruthSpeed_mps * dt_s + kTruthJumpSlack_m) {
@@ -107,10 +108,9 @@ bool CheckStream(const ImportConfig& config,
 // The wheels' signed distance (nominal robot) at each sample of 'log'.
 std::vector<double> WheelDistances(const RobotParams& robot,
                                    const std::vector<EncoderSample>& log) {
-  const double left_m =
-      M_PI * robot.wheel_diameter_left_m / robot.counts_per_rev;
-  const double right_m =
-      M_PI * robot.wheel_diameter_right_m / robot.counts_per_rev;
+  const WheelScales<double> scales = WheelScalesOf<double>(robot);
+  const double left_m = scales.left_m_per_count;
+  const double right_m = scales.right_m_per_count;
   std::vector<double> s(log.size(), 0.0);
   for (size_t i = 0; i < log.size(); ++i) {
     s[i] = 0.5 * (double(log[i].left_ticks - log[0].left_ticks) * left_m +
@@ -147,8 +147,8 @@ double ForwardCosine(const std::vector<TrajectorySample>& truth,
   const double span_s = truth[end - 1].t_s - t0_s;
   if (!(span_s > 0.0)) return NAN;
   for (size_t i = begin + 1; i < end; ++i) {
-    const Pose2& p = truth[i].T_o_b;
-    const Pose2& q = truth[i - 1].T_o_b;
+    const Pose2& p = truth[i].T_w_b;
+    const Pose2& q = truth[i - 1].T_w_b;
     const double yaw = q.yaw_rad + 0.5 * NormalizeAngle(p.yaw_rad - q.yaw_rad);
     const int k =
         std::min(kForwardWindows - 1,
@@ -187,13 +187,13 @@ bool CheckRun(const ImportConfig& config,
   for (const Pose2& pose : odometry) {
     odometry_m = std::max(odometry_m, std::hypot(pose.x_m, pose.y_m));
   }
-  const Pose2& first = truth[begin].T_o_b;
+  const Pose2& first = truth[begin].T_w_b;
   for (size_t i = begin; i < end; ++i) {
-    const Pose2& p = truth[i].T_o_b;
+    const Pose2& p = truth[i].T_w_b;
     truth_m =
         std::max(truth_m, std::hypot(p.x_m - first.x_m, p.y_m - first.y_m));
     if (i > begin) {
-      truth_turn_rad += NormalizeAngle(p.yaw_rad - truth[i - 1].T_o_b.yaw_rad);
+      truth_turn_rad += NormalizeAngle(p.yaw_rad - truth[i - 1].T_w_b.yaw_rad);
     }
   }
   if (odometry_m >= kMinExcursion_m) {

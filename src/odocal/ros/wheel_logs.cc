@@ -67,13 +67,13 @@ bool CountsFromAngles(const std::vector<WheelReading>& readings,
                       std::string* error) {
   log->clear();
   log->reserve(readings.size());
-  const double counts_per_rad = counts_per_rev / (2.0 * M_PI);
+  const double rad_per_count = RadiansPerCount(counts_per_rev);
   for (size_t i = 0; i < readings.size(); ++i) {
     EncoderSample sample;
     sample.t_s = SecondsSince(readings[i].t_ns, t0_ns);
     if (!RoundCounts(
-            (readings[i].left_rad - readings[0].left_rad) * counts_per_rad,
-            (readings[i].right_rad - readings[0].right_rad) * counts_per_rad,
+            (readings[i].left_rad - readings[0].left_rad) / rad_per_count,
+            (readings[i].right_rad - readings[0].right_rad) / rad_per_count,
             i,
             &sample,
             error)) {
@@ -130,11 +130,7 @@ bool CountsFromOdometry(const std::vector<StampedPose>& poses,
                         std::string* error) {
   log->clear();
   log->reserve(poses.size());
-  const double half_b = 0.5 * robot.wheelbase_m;
-  const double left_counts_per_m =
-      robot.counts_per_rev / (M_PI * robot.wheel_diameter_left_m);
-  const double right_counts_per_m =
-      robot.counts_per_rev / (M_PI * robot.wheel_diameter_right_m);
+  const WheelScales<double> scales = WheelScalesOf<double>(robot);
   double left = 0.0, right = 0.0;
   for (size_t i = 0; i < poses.size(); ++i) {
     if (i > 0) {
@@ -148,8 +144,10 @@ bool CountsFromOdometry(const std::vector<StampedPose>& poses,
       const double heading = a.yaw_rad + u;
       const double along = dx * std::cos(heading) + dy * std::sin(heading);
       const double ds = (along < 0.0 ? -chord : chord) / sinc;
-      left += (ds - dtheta * half_b) * left_counts_per_m;
-      right += (ds + dtheta * half_b) * right_counts_per_m;
+      const WheelArcs<double> arcs =
+          WheelArcsOf(ds, dtheta, scales.wheelbase_m);
+      left += arcs.left_m / scales.left_m_per_count;
+      right += arcs.right_m / scales.right_m_per_count;
     }
     EncoderSample sample;
     sample.t_s = SecondsSince(poses[i].t_ns, t0_ns);

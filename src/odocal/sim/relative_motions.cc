@@ -147,15 +147,14 @@ bool SimulateRelativeMotions(const MotionSimulationOptions& options,
     for (int k = 0; k < options.intervals_per_run; ++k) {
       const Command command = DrawCommand(options, &rng);
       const double dt_s = options.interval_s;
-      const double half_turn_m =
-          0.5 * command.yaw_rate_rad_s * robot.wheelbase_m;
+      // The wheels' speeds (m/s) of the commanded speed and yaw rate.
+      const internal::WheelArcs<double> wheel_mps = internal::WheelArcsOf(
+          command.speed_mps, command.yaw_rate_rad_s, robot.wheelbase_m);
       RelativeMotion motion;
       motion.t_s = dt_s * double(k);
       motion.dt_s = dt_s;
-      motion.left_rad =
-          (command.speed_mps - half_turn_m) * dt_s / nominal_left_m;
-      motion.right_rad =
-          (command.speed_mps + half_turn_m) * dt_s / nominal_right_m;
+      motion.left_rad = wheel_mps.left_m * dt_s / nominal_left_m;
+      motion.right_rad = wheel_mps.right_m * dt_s / nominal_right_m;
       double true_left_rad = motion.left_rad;
       double true_right_rad = motion.right_rad;
       if (options.slip_std > 0.0) {

@@ -307,7 +307,8 @@ TEST(SegmentPoseResidual, IsZeroOnAGroundTruthSegmentAtTheTrueParameters) {
   // the segment [30, 80] is measured between two of its poses.
   const auto poses =
       OdometryTrajectory(ApplyErrors(nominal, truth), Cumulative(increments));
-  // T_b0_b1 = T_o_b0^-1 T_o_b1, written out here (terms.h has RelativePose).
+  // T_b0_b1 = T_o_b0^-1 T_o_b1, written out here (core/pose2.h has
+  // RelativePose).
   const Pose2& b0 = poses[30];
   const Pose2& b1 = poses[80];
   const double c = std::cos(b0.yaw_rad), s = std::sin(b0.yaw_rad);

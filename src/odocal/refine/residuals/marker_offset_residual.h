@@ -1,8 +1,8 @@
 // The ground-truth marker offset of the refinement (docs/refinement.md,
-// "Marker offset"): motion capture reports the pose T_o_m of a marker frame
-// m rigidly attached to the base b, T_o_m = T_o_b * T_b_m, with T_b_m
+// "Marker offset"): motion capture reports the pose T_w_m of a marker frame
+// m rigidly attached to the base b, T_w_m = T_w_b * T_b_m, with T_b_m
 // constant. A segment's measured base motion is the conjugate of the
-// measured marker motion M = T_m0_m1 = T_o_m0^-1 * T_o_m1:
+// measured marker motion M = T_m0_m1 = T_w_m0^-1 * T_w_m1:
 //
 //   T_b0_b1 = T_b_m * M * T_b_m^-1
 //   t_b0_b1 = R(delta) * t_M + (I - R(yaw_M)) * l,   yaw_b0_b1 = yaw_M
