@@ -127,6 +127,126 @@ void RefuseSideways(const Dataset& dataset,
   out->reason = buffer;
 }
 
+// Where the mount starts and whether the solve frees it: none for end poses
+// (measured in the run frame), the dataset's fixed mount, the identity where
+// the options do not estimate it, else the closed form (the identity where
+// the closed form fails). 'reason' says which; true where the solve frees it.
+bool ChooseMountStart(const Dataset& dataset,
+                      const RefinementOptions& options,
+                      double clock_offset_s,
+                      Pose2* T_b_s,
+                      std::string* reason) {
+  const GroundTruthSensor& sensor = dataset.ground_truth_sensor;
+  if (!HasTrajectories(dataset)) {
+    // End poses are measured in the run frame: no mount.
+    return false;
+  }
+  if (sensor.mount_fixed) {
+    *T_b_s = sensor.mount;
+    *reason = "fixed by the dataset (" + MountText(sensor.mount) + ")";
+    return false;
+  }
+  if (!options.estimate_sensor_mount) {
+    *reason = "not estimated (estimate_sensor_mount = false): the identity";
+    return false;
+  }
+  MountStart mount;
+  if (!ClosedFormMount(dataset, clock_offset_s, &mount, reason)) {
+    *reason += "; held at the identity";
+    return false;
+  }
+  *T_b_s = mount.T_b_s;
+  return true;
+}
+
+// Why the freed mount of 'fit' is not kept, "" where it is: the mount and the
+// errors not separable, or, for a closed form within the box of the
+// identity, no significant likelihood ratio against the solve at the
+// identity ('at_identity', left empty where that solve was not needed).
+bool WhyMountNotKept(const Dataset& dataset,
+                     const RefinementOptions& options,
+                     const ErrorParams& start,
+                     double clock_offset_s,
+                     bool near_identity,
+                     const RefinementResult& fit,
+                     RefinementResult* at_identity,
+                     std::string* why,
+                     std::string* error) {
+  const int num_errors = fit.estimated_scale ? 3 : 2;
+  *why = MarkerOffsetNotSeparable(
+      fit, num_errors, options.mount_box, options.weak_correlation);
+  if (!why->empty() || !near_identity) return true;
+  // Estimated only where the data reject the identity.
+  if (!SolveThrough(dataset,
+                    options,
+                    start,
+                    {Pose2(), clock_offset_s},
+                    false,
+                    at_identity,
+                    error)) {
+    return false;
+  }
+  const double ratio = ProfileObjective(*at_identity) - ProfileObjective(fit);
+  if (!(ratio >= kMountLikelihoodRatio)) {
+    char buffer[200];
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "the mount is not significant: likelihood ratio %.3g "
+                  "against the identity < %.3g (chi-square, 3 degrees of "
+                  "freedom, 99 %%)",
+                  ratio,
+                  kMountLikelihoodRatio);
+    *why = buffer;
+  }
+  return true;
+}
+
+// The mount not kept: held at the identity where the closed form is within
+// the box of it (as good as the data can tell), else at the closed form and
+// 'out' unusable; 'out' is the solve through the held mount ('at_identity'
+// where it was solved already). 'reason' says why and where it is held.
+bool HoldMount(const Dataset& dataset,
+               const RefinementOptions& options,
+               const ErrorParams& start,
+               const std::string& why,
+               bool near_identity,
+               RefinementResult* at_identity,
+               GroundTruthAlignment* alignment,
+               RefinementResult* out,
+               std::string* reason,
+               std::string* error) {
+  const Pose2 closed_form = alignment->T_b_s;
+  if (near_identity) alignment->T_b_s = Pose2();
+  if (at_identity->num_residuals > 0) {
+    *out = std::move(*at_identity);
+  } else if (!SolveThrough(
+                 dataset, options, start, *alignment, false, out, error)) {
+    return false;
+  }
+  *reason = why + " (closed form: " + MountText(closed_form) + "); held at " +
+            (near_identity ? "the identity" : "the closed form");
+  if (!near_identity && out->usable) {
+    out->usable = false;
+    out->reason = "the ground truth's sensor mount is needed (closed form: " +
+                  MountText(closed_form) +
+                  ") but these drives do not determine it: " + why;
+  }
+  return true;
+}
+
+// The result of a mount that was not estimated: the mount it was held at,
+// no std or covariance, and why.
+void ReportHeldMount(const Pose2& T_b_s,
+                     const std::string& reason,
+                     RefinementResult* out) {
+  out->sensor_mount_estimated = false;
+  out->sensor_mount = T_b_s;
+  out->sensor_mount_std = Pose2{};
+  out->sensor_mount_covariance.resize(0, 0);
+  out->sensor_mount_cross_covariance.resize(0, 0);
+  out->sensor_mount_reason = reason;
+}
+
 }  // namespace
 
 bool HasTrajectories(const Dataset& dataset) {
@@ -137,6 +257,9 @@ bool HasTrajectories(const Dataset& dataset) {
   return false;
 }
 
+// The mount rule: solve through the chosen start; a freed mount is kept only
+// where the data separate it from the errors and, near the identity, reject
+// the identity; else it is held (HoldMount).
 bool SolveAligned(const Dataset& dataset,
                   const RefinementOptions& options,
                   const ErrorParams& start,
@@ -145,59 +268,26 @@ bool SolveAligned(const Dataset& dataset,
                   std::string* error) {
   GroundTruthAlignment alignment;
   alignment.clock_offset_s = clock_offset_s;
-  const GroundTruthSensor& sensor = dataset.ground_truth_sensor;
   std::string reason;
-  bool estimate = false;
-  if (!HasTrajectories(dataset)) {
-    // End poses are measured in the run frame: no mount.
-  } else if (sensor.mount_fixed) {
-    alignment.T_b_s = sensor.mount;
-    reason = "fixed by the dataset (" + MountText(sensor.mount) + ")";
-  } else if (!options.estimate_sensor_mount) {
-    reason = "not estimated (estimate_sensor_mount = false): the identity";
-  } else {
-    MountStart mount;
-    if (ClosedFormMount(dataset, clock_offset_s, &mount, &reason)) {
-      alignment.T_b_s = mount.T_b_s;
-      estimate = true;
-    } else {
-      reason += "; held at the identity";
-    }
-  }
+  const bool estimate = ChooseMountStart(
+      dataset, options, clock_offset_s, &alignment.T_b_s, &reason);
   if (!SolveThrough(dataset, options, start, alignment, estimate, out, error)) {
     return false;
   }
   if (estimate) {
-    const Pose2 closed_form = alignment.T_b_s;
-    const bool near_identity = WithinBox(closed_form, options.mount_box);
-    const int num_errors = out->estimated_scale ? 3 : 2;
-    std::string why = MarkerOffsetNotSeparable(
-        *out, num_errors, options.mount_box, options.weak_correlation);
+    const bool near_identity = WithinBox(alignment.T_b_s, options.mount_box);
     RefinementResult at_identity;
-    if (why.empty() && near_identity) {
-      // Estimated only where the data reject the identity.
-      if (!SolveThrough(dataset,
-                        options,
-                        start,
-                        {Pose2(), clock_offset_s},
-                        false,
-                        &at_identity,
-                        error)) {
-        return false;
-      }
-      const double ratio =
-          ProfileObjective(at_identity) - ProfileObjective(*out);
-      if (!(ratio >= kMountLikelihoodRatio)) {
-        char buffer[200];
-        std::snprintf(buffer,
-                      sizeof(buffer),
-                      "the mount is not significant: likelihood ratio %.3g "
-                      "against the identity < %.3g (chi-square, 3 degrees of "
-                      "freedom, 99 %%)",
-                      ratio,
-                      kMountLikelihoodRatio);
-        why = buffer;
-      }
+    std::string why;
+    if (!WhyMountNotKept(dataset,
+                         options,
+                         start,
+                         clock_offset_s,
+                         near_identity,
+                         *out,
+                         &at_identity,
+                         &why,
+                         error)) {
+      return false;
     }
     if (why.empty()) {
       out->sensor_mount_estimated = true;
@@ -206,31 +296,21 @@ bool SolveAligned(const Dataset& dataset,
       RefuseSideways(dataset, alignment, out);
       return true;
     }
-    // Held: at the identity where the closed form is within the box of it
-    // (as good as the data can tell), else at the closed form, unusable.
-    if (near_identity) alignment.T_b_s = Pose2();
-    if (at_identity.num_residuals > 0) {
-      *out = std::move(at_identity);
-    } else if (!SolveThrough(
-                   dataset, options, start, alignment, false, out, error)) {
+    if (!HoldMount(dataset,
+                   options,
+                   start,
+                   why,
+                   near_identity,
+                   &at_identity,
+                   &alignment,
+                   out,
+                   &reason,
+                   error)) {
       return false;
-    }
-    reason = why + " (closed form: " + MountText(closed_form) + "); held at " +
-             (near_identity ? "the identity" : "the closed form");
-    if (!near_identity && out->usable) {
-      out->usable = false;
-      out->reason = "the ground truth's sensor mount is needed (closed form: " +
-                    MountText(closed_form) +
-                    ") but these drives do not determine it: " + why;
     }
   }
   RefuseSideways(dataset, alignment, out);
-  out->sensor_mount_estimated = false;
-  out->sensor_mount = alignment.T_b_s;
-  out->sensor_mount_std = Pose2{};
-  out->sensor_mount_covariance.resize(0, 0);
-  out->sensor_mount_cross_covariance.resize(0, 0);
-  out->sensor_mount_reason = reason;
+  ReportHeldMount(alignment.T_b_s, reason, out);
   return true;
 }
 

@@ -174,6 +174,95 @@ bool ResolveConfig(const std::string& path,
   return internal::ReadMeasuredEnds(resolved->runs.ends_file, ends, error);
 }
 
+// Every bag's messages of the two streams into 'readings', in the order of
+// 'paths'; the formats met are named in 'summary', and the connections of
+// every bag are kept for CheckReadings, whose refusals name the topics the
+// bags have.
+bool ReadBags(const std::vector<std::string>& paths,
+              const ImportConfig& config,
+              Stream* wheels,
+              Stream* truth,
+              Readings* readings,
+              std::vector<bag::Connection>* connections,
+              ImportReport* summary,
+              std::string* error) {
+  for (const std::string& path : paths) {
+    std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, error);
+    if (reader == nullptr) return false;
+    const std::string format = bag::BagFormatName(reader->format());
+    if (summary->format.find(format) == std::string::npos) {
+      summary->format += (summary->format.empty() ? "" : "+") + format;
+    }
+    if (!internal::ReadStreams(path,
+                               reader.get(),
+                               config,
+                               wheels,
+                               truth,
+                               readings,
+                               summary,
+                               error)) {
+      return false;
+    }
+    connections->insert(connections->end(),
+                        reader->connections().begin(),
+                        reader->connections().end());
+  }
+  return true;
+}
+
+// A UMBmark or trajectories dataset: the log cut into runs at rests (ends
+// measured or taken from the truth), the truth's sensor as the config gives
+// it, and, where the ends come from the truth, the truth checked to be the
+// robot's pose. 'config' is as given, 'resolved' as ResolveConfig made it.
+bool RunsFromLogs(const ImportConfig& config,
+                  const ImportConfig& resolved,
+                  const std::vector<EncoderSample>& log,
+                  const std::vector<TrajectorySample>& truth_w,
+                  const std::vector<double>& truth_up_m,
+                  const std::vector<internal::MeasuredEnd>& ends,
+                  Dataset* dataset,
+                  ImportReport* summary,
+                  std::string* error) {
+  if (!internal::AssembleDataset(resolved,
+                                 log,
+                                 truth_w,
+                                 ends.empty() ? nullptr : &ends,
+                                 dataset,
+                                 summary,
+                                 error)) {
+    return false;
+  }
+  dataset->ground_truth_sensor = config.truth.sensor;
+  if (config.truth.sensor.clock_offset_fixed) {
+    // Applied by LogsFromReadings: the dataset's truth is on the wheels'
+    // clock.
+    dataset->ground_truth_sensor.clock_offset_s = 0.0;
+  }
+  // Ends taken from the truth: the truth must be the robot's pose.
+  return !ends.empty() || config.truth.source == TruthSource::kNone ||
+         internal::CheckTruthAgainstWheels(
+             resolved, truth_w, truth_up_m, *dataset, summary->runs, error);
+}
+
+// What the dataset and the report keep of the import: the first bag as the
+// source, the config's skid steer, the topics read (the sensor's only where
+// the config has one) and the warnings.
+void RecordImport(const std::string& source_path,
+                  const ImportConfig& config,
+                  const Stream& wheels,
+                  const Stream& truth,
+                  ImportReport* summary,
+                  Dataset* dataset) {
+  dataset->source_path = source_path;
+  dataset->skid_steer = config.skid_steer;
+  summary->wheel_topic = wheels.topic;
+  summary->wheel_messages = wheels.messages;
+  const bool has_sensor =
+      config.truth.source != TruthSource::kNone || !config.gyro.topic.empty();
+  summary->truth_topic = has_sensor ? truth.topic : "";
+  dataset->warnings = summary->warnings;
+}
+
 }  // namespace
 
 bool ImportBag(const std::string& path,
@@ -184,6 +273,8 @@ bool ImportBag(const std::string& path,
   return ImportBags({path}, config, dataset, report, error);
 }
 
+// Check the request, read every bag, turn the readings into logs, cut them
+// into runs or motions, and report what was read.
 bool ImportBags(const std::vector<std::string>& paths,
                 const ImportConfig& config,
                 Dataset* dataset,
@@ -216,26 +307,15 @@ bool ImportBags(const std::vector<std::string>& paths,
                      : Stream{"gyro", config.gyro.topic, "sensor_msgs/Imu"};
   Readings readings;
   std::vector<bag::Connection> connections;  // Of every bag.
-  for (const std::string& path : paths) {
-    std::unique_ptr<bag::BagReader> reader = bag::OpenBag(path, out);
-    if (reader == nullptr) return false;
-    const std::string format = bag::BagFormatName(reader->format());
-    if (summary.format.find(format) == std::string::npos) {
-      summary.format += (summary.format.empty() ? "" : "+") + format;
-    }
-    if (!internal::ReadStreams(path,
-                               reader.get(),
-                               config,
-                               &wheels,
-                               &truth,
-                               &readings,
-                               &summary,
-                               out)) {
-      return false;
-    }
-    connections.insert(connections.end(),
-                       reader->connections().begin(),
-                       reader->connections().end());
+  if (!ReadBags(paths,
+                config,
+                &wheels,
+                &truth,
+                &readings,
+                &connections,
+                &summary,
+                out)) {
+    return false;
   }
   std::vector<EncoderSample> log;
   std::vector<TrajectorySample> truth_w;
@@ -250,40 +330,21 @@ bool ImportBags(const std::vector<std::string>& paths,
   }
   summary.truth_messages = int64_t(
       config.gyro.topic.empty() ? readings.truth.size() : readings.gyro.size());
-  if (config.type == ExperimentType::kRelativeMotions) {
-    if (!MotionsFromReadings(
-            resolved, log, truth, &readings, dataset, &summary, out)) {
-      return Fail(error, label + ": " + *out);
-    }
-  } else if (!internal::AssembleDataset(resolved,
-                                        log,
-                                        truth_w,
-                                        ends.empty() ? nullptr : &ends,
-                                        dataset,
-                                        &summary,
-                                        out)) {
-    return Fail(error, label + ": " + *out);
-  } else {
-    dataset->ground_truth_sensor = config.truth.sensor;
-    if (config.truth.sensor.clock_offset_fixed) {
-      // Applied above: the dataset's truth is on the wheels' clock.
-      dataset->ground_truth_sensor.clock_offset_s = 0.0;
-    }
-    // Ends taken from the truth: the truth must be the robot's pose.
-    if (ends.empty() && config.truth.source != TruthSource::kNone &&
-        !internal::CheckTruthAgainstWheels(
-            resolved, truth_w, truth_up_m, *dataset, summary.runs, out)) {
-      return Fail(error, label + ": " + *out);
-    }
-  }
-  dataset->source_path = paths[0];
-  dataset->skid_steer = config.skid_steer;
-  summary.wheel_topic = wheels.topic;
-  summary.wheel_messages = wheels.messages;
-  const bool has_sensor =
-      config.truth.source != TruthSource::kNone || !config.gyro.topic.empty();
-  summary.truth_topic = has_sensor ? truth.topic : "";
-  dataset->warnings = summary.warnings;
+  const bool assembled =
+      config.type == ExperimentType::kRelativeMotions
+          ? MotionsFromReadings(
+                resolved, log, truth, &readings, dataset, &summary, out)
+          : RunsFromLogs(config,
+                         resolved,
+                         log,
+                         truth_w,
+                         truth_up_m,
+                         ends,
+                         dataset,
+                         &summary,
+                         out);
+  if (!assembled) return Fail(error, label + ": " + *out);
+  RecordImport(paths[0], config, wheels, truth, &summary, dataset);
   if (report != nullptr) *report = std::move(summary);
   return true;
 }
