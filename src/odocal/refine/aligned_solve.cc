@@ -163,6 +163,7 @@ bool ChooseMountStart(const Dataset& dataset,
 // errors not separable, or, for a closed form within the box of the
 // identity, no significant likelihood ratio against the solve at the
 // identity ('at_identity', left empty where that solve was not needed).
+// False only where that solve fails ('error').
 bool WhyMountNotKept(const Dataset& dataset,
                      const RefinementOptions& options,
                      const ErrorParams& start,

@@ -9,6 +9,7 @@
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
 #include "odocal/refine/residuals/marker_offset_residual.h"
+#include "odocal/util/lagged_sums.h"
 
 namespace odocal::internal {
 namespace {
@@ -98,16 +99,11 @@ Pose2 Between(const Pose2& T_a_b0, const Pose2& T_a_b1) {
   return ComposePoses(InversePose(T_a_b0), T_a_b1);
 }
 
-// Samples of the unwrapped heading of a run's truth and of its nominal
-// odometry on a common grid t = k * kClockGrid_s, as yaw rates.
-struct YawRates {
-  long first_k = 0;  // Grid index of rates[0].
-  std::vector<double> rates;
-};
-
-YawRates GridRates(const std::vector<double>& times_s,
-                   const std::vector<double>& yaws_rad) {
-  YawRates out;
+// Samples of the unwrapped heading of a run's truth or of its nominal
+// odometry on the grid t = k * kClockGrid_s, as yaw rates.
+GridSeries GridRates(const std::vector<double>& times_s,
+                     const std::vector<double>& yaws_rad) {
+  GridSeries out;
   if (times_s.size() < 2) return out;
   out.first_k = long(std::ceil(times_s.front() / kClockGrid_s));
   const long last_k = long(std::floor(times_s.back() / kClockGrid_s));
@@ -123,13 +119,13 @@ YawRates GridRates(const std::vector<double>& times_s,
   const size_t w = kRateHalfWindow;
   out.first_k += long(w);
   for (size_t k = w; k + w < yaw.size(); ++k) {
-    out.rates.push_back((yaw[k + w] - yaw[k - w]) / (2.0 * w * kClockGrid_s));
+    out.values.push_back((yaw[k + w] - yaw[k - w]) / (2.0 * w * kClockGrid_s));
   }
   // Centred: a constant turn rate (a circle) shows no shift.
   double mean = 0.0;
-  for (double r : out.rates) mean += r;
-  if (!out.rates.empty()) mean /= double(out.rates.size());
-  for (double& r : out.rates) r -= mean;
+  for (double r : out.values) mean += r;
+  if (!out.values.empty()) mean /= double(out.values.size());
+  for (double& r : out.values) r -= mean;
   return out;
 }
 
@@ -266,20 +262,15 @@ bool CoarseClockOffset(const Dataset& dataset,
     for (const Pose2& pose : NominalPosesAt(run.encoders, scales, wheel_t_s)) {
       wheel_yaw_rad.push_back(pose.yaw_rad);
     }
-    const YawRates truth = GridRates(truth_t_s, truth_yaw_rad);
-    const YawRates wheel = GridRates(wheel_t_s, wheel_yaw_rad);
-    for (long lag = -max_lag; lag <= max_lag; ++lag) {
-      double p = 0.0, w2 = 0.0, t2 = 0.0;
-      for (size_t k = 0; k < wheel.rates.size(); ++k) {
-        const long j = wheel.first_k + long(k) + lag - truth.first_k;
-        if (j < 0 || j >= long(truth.rates.size())) continue;
-        p += wheel.rates[k] * truth.rates[j];
-        w2 += wheel.rates[k] * wheel.rates[k];
-        t2 += truth.rates[j] * truth.rates[j];
-      }
-      products[lag + max_lag] += p;
-      wheel_squares[lag + max_lag] += w2;
-      truth_squares[lag + max_lag] += t2;
+    const GridSeries truth = GridRates(truth_t_s, truth_yaw_rad);
+    const GridSeries wheel = GridRates(wheel_t_s, wheel_yaw_rad);
+    // One offset for every run: the runs' overlaps pooled, each run's rates
+    // centred over its own span (GridRates).
+    const std::vector<PairSums> sums = LaggedPairSums(wheel, truth, max_lag);
+    for (size_t i = 0; i < sums.size(); ++i) {
+      products[i] += sums[i].ab;
+      wheel_squares[i] += sums[i].aa;
+      truth_squares[i] += sums[i].bb;
     }
   }
   std::vector<double> correlation(products.size(), 0.0);

@@ -57,7 +57,9 @@ bool ClosedFormMount(const Dataset& dataset,
 // yaw rate is the same for the base and any rigidly mounted sensor), on a
 // grid of kClockGrid_s, refined by a parabola through the peak. False and
 // 'reason' when the yaw rates do not vary enough to show it (a drive without
-// turns, or a peak below kMinClockCorrelation).
+// turns, or a peak below kMinClockCorrelation). The lagged sums are shared
+// with ros's EstimateClockOffset (util/lagged_sums.h); the normalisation and
+// the peak rules are not, for the reasons docs/architecture.md gives.
 struct ClockStart {
   double clock_offset_s = 0.0;
   double peak_correlation = 0.0;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "Eigen/Dense"
+#include "odocal/util/lagged_sums.h"
 
 namespace odocal::internal {
 namespace {
@@ -73,43 +74,19 @@ class RateSampler {
   Interpolator before_, after_;
 };
 
-// The rates of a series on the grid t = k * kGrid_s, from grid index first.
-struct GridRates {
-  long first = 0;
-  std::vector<double> rates;
-};
-
-GridRates RatesOnGrid(const std::vector<double>& t_s,
-                      const std::vector<double>& yaw_rad) {
-  GridRates out;
+// The rates of a series on the grid t = k * kGrid_s.
+GridSeries RatesOnGrid(const std::vector<double>& t_s,
+                       const std::vector<double>& yaw_rad) {
+  GridSeries out;
   RateSampler sampler(t_s, yaw_rad);
-  out.first = long(std::ceil((t_s.front() + kRateHalfWindow_s) / kGrid_s));
+  out.first_k = long(std::ceil((t_s.front() + kRateHalfWindow_s) / kGrid_s));
   // Rounding can put the first grid point a hair outside.
-  if (!sampler.Inside(out.first * kGrid_s)) ++out.first;
-  for (long k = out.first; sampler.Inside(k * kGrid_s); ++k) {
-    out.rates.push_back(sampler.RateAt(k * kGrid_s));
+  if (!sampler.Inside(out.first_k * kGrid_s)) ++out.first_k;
+  for (long k = out.first_k; sampler.Inside(k * kGrid_s); ++k) {
+    out.values.push_back(sampler.RateAt(k * kGrid_s));
   }
   return out;
 }
-
-// Pearson's correlation from running sums.
-struct PairSums {
-  int n = 0;
-  double x = 0, y = 0, xx = 0, yy = 0, xy = 0;
-  void Add(double a, double b) {
-    ++n;
-    x += a;
-    y += b;
-    xx += a * a;
-    yy += b * b;
-    xy += a * b;
-  }
-  double Correlation(int min_n) const {
-    if (n < min_n) return 0.0;
-    const double vx = xx - x * x / n, vy = yy - y * y / n;
-    return vx > 0.0 && vy > 0.0 ? (xy - x * y / n) / std::sqrt(vx * vy) : 0.0;
-  }
-};
 
 // How well the sensor's mean yaw rate over windows between its own
 // readings (from each reading to the first one 2 kRateHalfWindow_s later)
@@ -241,9 +218,9 @@ bool EstimateClockOffset(const WheelSeries& wheels,
     *reason = "too few samples to compare the yaw rates";
     return false;
   }
-  const GridRates wheel = RatesOnGrid(wheels.t_s, wheels.nominal_yaw_rad);
-  const GridRates seen = RatesOnGrid(sensor.t_s, sensor.yaw_rad);
-  const double spread = StdOf(wheel.rates);
+  const GridSeries wheel = RatesOnGrid(wheels.t_s, wheels.nominal_yaw_rad);
+  const GridSeries seen = RatesOnGrid(sensor.t_s, sensor.yaw_rad);
+  const double spread = StdOf(wheel.values);
   if (!(spread >= kMinYawRateStd_rad_s)) {
     return Refuse(reason,
                   "the wheels' yaw rate hardly varies (std %.3g rad/s < "
@@ -252,18 +229,14 @@ bool EstimateClockOffset(const WheelSeries& wheels,
                   kMinYawRateStd_rad_s);
   }
   const long max_lag = long(std::floor(max_abs_s / kGrid_s));
-  std::vector<double> correlation(2 * max_lag + 1, 0.0);
+  // Pearson's correlation per lag, each over its own overlap: one
+  // recording, whose sensor may carry a rate bias.
+  const std::vector<PairSums> sums = LaggedPairSums(wheel, seen, max_lag);
+  std::vector<double> correlation(sums.size(), 0.0);
   long best = 0;
-  for (long lag = -max_lag; lag <= max_lag; ++lag) {
-    PairSums sums;
-    for (size_t k = 0; k < wheel.rates.size(); ++k) {
-      const long j = wheel.first + long(k) + lag - seen.first;
-      if (j >= 0 && j < long(seen.rates.size())) {
-        sums.Add(wheel.rates[k], seen.rates[j]);
-      }
-    }
-    correlation[lag + max_lag] = sums.Correlation(kMinOverlap);
-    if (correlation[lag + max_lag] > correlation[best]) best = lag + max_lag;
+  for (long i = 0; i < long(sums.size()); ++i) {
+    correlation[i] = sums[i].Correlation(kMinOverlap);
+    if (correlation[i] > correlation[best]) best = i;
   }
   if (!CheckCoarsePeak(correlation, best, max_lag, reason)) return false;
   estimate->correlation = correlation[best];

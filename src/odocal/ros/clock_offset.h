@@ -3,7 +3,9 @@
 // the yaw rate is the same for the base and any rigidly mounted sensor, so
 // the offset is where the two rates correlate best. Found before the
 // recording is cut into intervals, which need the sensor on the wheels'
-// clock.
+// clock. The lagged sums are shared with refine's CoarseClockOffset
+// (util/lagged_sums.h); the normalisation and the peak rules are not, for
+// the reasons docs/architecture.md gives.
 //
 // Units & frames: times in seconds (each series on its own clock, both
 // counted from the same origin), headings in radians (unwrapped, CCW
