@@ -57,12 +57,9 @@ std::string CalibrateAlone(const std::string& path) {
   return line.insert(end, ",\"input\":\"" + path + "\"");
 }
 
+// Every item CalibrateMany delivers, in delivery order.
 std::vector<BatchItem> RunBatch(const std::vector<std::string>& paths,
-                                int jobs,
-                                size_t window = 0) {
-  BatchOptions options;
-  options.jobs = jobs;
-  options.window = window;
+                                const BatchOptions& options) {
   std::vector<BatchItem> items;
   std::string error;
   EXPECT_TRUE(CalibrateMany(
@@ -75,6 +72,15 @@ std::vector<BatchItem> RunBatch(const std::vector<std::string>& paths,
       &error))
       << error;
   return items;
+}
+
+std::vector<BatchItem> RunBatch(const std::vector<std::string>& paths,
+                                int jobs,
+                                size_t window = 0) {
+  BatchOptions options;
+  options.jobs = jobs;
+  options.window = window;
+  return RunBatch(paths, options);
 }
 
 TEST(CalibrateMany, DeliversEachDatasetsCalibrationInInputOrderForAnyJobs) {
@@ -166,17 +172,7 @@ TEST(CalibrateMany,
           }
           return LoadDataset(path, dataset, error);
         };
-    std::vector<BatchItem> items;
-    std::string error;
-    ASSERT_TRUE(CalibrateMany(
-        paths,
-        options,
-        [&](const BatchItem& item) {
-          items.push_back(item);
-          return true;
-        },
-        &error))
-        << error;
+    const std::vector<BatchItem> items = RunBatch(paths, options);
     ASSERT_EQ(items.size(), paths.size());
     for (size_t i = 0; i < items.size(); ++i) {
       EXPECT_EQ(items[i].ok, i != 2) << paths[i];
