@@ -9,8 +9,6 @@
 namespace odocal::internal {
 namespace {
 
-constexpr double kExactTolerance = 1e-12;
-
 TEST(BuildTerms, OneEndTermPerRunAndIdenticalLogsShared) {
   SimulationOptions options;
   options.nominal = PaperRobot();
