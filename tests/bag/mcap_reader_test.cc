@@ -161,6 +161,33 @@ TEST_F(McapFixture, RefusesAChunkWhoseRecordsRunPastItsEnd) {
   EXPECT_THAT(error, HasSubstr(path.string()));
 }
 
+// A record header that starts less than its 9 bytes before the end of the
+// data section (found by mcap_fuzzer): the bound on its length,
+// data_end - offset - 9, wrapped around and let a length beyond the file
+// through, and skipping it never ended. The DataEnd record just before the
+// summary is cut to 8 bytes, an unknown opcode and 7 bytes of 0xFF, so the
+// length's last byte is the summary's first; the Footer's summary start
+// moves with it.
+TEST_F(McapFixture, RefusesARecordHeaderCutByTheEndOfTheDataSection) {
+  const auto path = Write("--compression=none");
+  std::vector<uint8_t> bytes = ReadBytes(path);
+  const size_t footer = bytes.size() - 8 - (9 + 20);
+  const size_t summary = U64At(bytes, footer + 9);
+  ASSERT_GT(summary, 13u);
+  const size_t data_end = summary - 13;  // Opcode, length, the CRC (u32).
+  ASSERT_EQ(bytes[data_end], 0x0F) << "no DataEnd record before the summary";
+  Bytes cut(bytes.begin(), bytes.begin() + data_end);
+  cut.push_back(0x91);
+  cut.insert(cut.end(), 7, 0xFF);
+  cut.insert(cut.end(), bytes.begin() + summary, bytes.end());
+  SetU64At(&cut, footer - 5 + 9, summary - 5);
+  const uint64_t summary_offsets = U64At(cut, footer - 5 + 17);
+  if (summary_offsets != 0)
+    SetU64At(&cut, footer - 5 + 17, summary_offsets - 5);
+  WriteBytes(path, cut);
+  EXPECT_THAT(testing::ReadError(path), HasSubstr("truncated record"));
+}
+
 TEST_F(McapFixture, RefusesAChunkWithAWrongCrc) {
   const auto path = Write("--compression=none");
   std::vector<uint8_t> bytes = ReadBytes(path);

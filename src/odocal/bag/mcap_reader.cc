@@ -37,6 +37,15 @@ constexpr uint64_t kMessagePrefixBytes = 2 + 4 + 8 + 8;
 // Records that are read only for the data section CRC are read in blocks.
 constexpr uint64_t kSkipBlockBytes = uint64_t{1} << 20;
 
+// Whether a record of 'length' content bytes at 'offset' (its header
+// included) ends at or before 'end'. A header that starts less than its own
+// size before 'end' does not fit either (end - offset - kRecordHeaderBytes
+// would wrap around and let any length through).
+bool RecordFits(uint64_t offset, uint64_t length, uint64_t end) {
+  return offset <= end && end - offset >= kRecordHeaderBytes &&
+         length <= end - offset - kRecordHeaderBytes;
+}
+
 bool ParseCodec(std::string_view name, Codec* codec) {
   if (name.empty()) {
     *codec = Codec::kNone;
@@ -126,7 +135,7 @@ bool McapReader::ReadSummary(bool* has_channels, std::string* error) {
     ByteCursor cursor(header.data(), header.size());
     if (!file_.ReadAt(offset, kRecordHeaderBytes, header.data()) ||
         !cursor.ReadU8(&opcode) || !cursor.ReadU64(&length) ||
-        length > footer_offset - offset - kRecordHeaderBytes) {
+        !RecordFits(offset, length, footer_offset)) {
       return Fail(error, Where(offset) + "truncated summary record");
     }
     if (opcode == kOpSchema || opcode == kOpChannel) {
@@ -204,7 +213,7 @@ bool McapReader::ScanDataSection(const RecordVisitor& visitor,
     ByteCursor cursor(header.data(), header.size());
     if (!file_.ReadAt(offset, kRecordHeaderBytes, header.data()) ||
         !cursor.ReadU8(&opcode) || !cursor.ReadU64(&length) ||
-        length > data_end_ - offset - kRecordHeaderBytes) {
+        !RecordFits(offset, length, data_end_)) {
       return Fail(error,
                   Where(offset) + "truncated record (opcode " +
                       std::to_string(opcode) + ", " + std::to_string(length) +
@@ -255,9 +264,11 @@ bool McapReader::ScanDataSection(const RecordVisitor& visitor,
       // Other records (indexes, attachments, metadata): only their CRC.
       std::vector<uint8_t> block;
       for (uint64_t done = 0; done < length; done += block.size()) {
-        file_.ReadAt(content_offset + done,
-                     std::min(kSkipBlockBytes, length - done),
-                     &block);
+        if (!file_.ReadAt(content_offset + done,
+                          std::min(kSkipBlockBytes, length - done),
+                          &block)) {
+          return Fail(error, Where(offset) + "read error");
+        }
         crc = Crc32(crc, block.data(), block.size());
       }
     }
