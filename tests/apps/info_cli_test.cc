@@ -72,8 +72,7 @@ TEST(InfoCli, ABagGetsTheReasonCalibrateGives) {
     EXPECT_EQ(info.exit_code, 3) << c.args << "\n" << info.err;
     EXPECT_EQ(calibrate.exit_code, 3) << c.args << "\n" << calibrate.err;
     EXPECT_NE(info.err.find(c.reason), std::string::npos) << info.err;
-    EXPECT_NE(calibrate.err.find(c.reason), std::string::npos)
-        << calibrate.err;
+    EXPECT_NE(calibrate.err.find(c.reason), std::string::npos) << calibrate.err;
     EXPECT_EQ(info.err.find("not a dataset"), std::string::npos) << info.err;
     EXPECT_EQ(info.out, "");
   }
