@@ -350,7 +350,8 @@ int RunBatch(int argc, char** argv) {
         }
         const std::string line = WithResumeKey(
             item.json_line, options_fingerprint, item.before_load);
-        return writer.Append(line + "\n", &write_error) &&
+        return writer.Append(line, &write_error) &&
+               writer.Append("\n", &write_error) &&
                (!writer.streams() || std::fflush(stdout) == 0);
       },
       &error);

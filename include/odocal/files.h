@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,9 @@ class AtomicFileWriter {
   std::string path_;
   std::string tmp_path_;
   std::FILE* file_ = nullptr;
+  // The stdio buffer of a temporary file: large, so that a batch's
+  // JSON Lines go out in a few writes, not one per 4 KiB.
+  std::unique_ptr<char[]> buffer_;
   bool streams_ = false;
   bool finished_ = false;
 };

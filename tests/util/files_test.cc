@@ -104,6 +104,29 @@ TEST(AtomicFileWriter, StreamsAppendsAndRenamesOnlyAtCommit) {
   EXPECT_EQ(ReadFile(path), "{}\n[]\n");
 }
 
+// The writer buffers 256 KiB: content of several buffers, appended in
+// pieces that straddle the buffer's edges, and reused for a second file,
+// reads back byte for byte.
+TEST(AtomicFileWriter, ContentLargerThanItsBufferReadsBackWhole) {
+  const std::string dir = MakeTempDir("writer-large");
+  std::mt19937 random(29);
+  std::string expected;
+  AtomicFileWriter writer;
+  std::string error;
+  for (const char* name : {"/a.jsonl", "/b.jsonl"}) {
+    expected.clear();
+    ASSERT_TRUE(writer.Open(dir + name, &error)) << error;
+    while (expected.size() < (size_t{1} << 20)) {  // 4 buffers.
+      std::string piece(1 + random() % 9000, ' ');
+      for (char& c : piece) c = static_cast<char>('a' + random() % 26);
+      ASSERT_TRUE(writer.Append(piece, &error)) << error;
+      expected += piece;
+    }
+    ASSERT_TRUE(writer.Commit(&error)) << error;
+    EXPECT_EQ(ReadFile(dir + name), expected) << name;
+  }
+}
+
 TEST(AtomicFileWriter, NewFilesGetTheUmaskNotMode0600) {
   const std::string path = MakeTempDir("writer-mode") + "/out.txt";
   const mode_t previous = ::umask(022);

@@ -104,6 +104,11 @@ bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
     ::close(fd);
     return Fail(error);
   }
+  // glibc's default buffer is the file system's block (4 KiB): a write per
+  // 4 KiB, 2000 for the 8 MB of a 1500-dataset batch.
+  constexpr size_t kBufferBytes = size_t{1} << 18;
+  if (buffer_ == nullptr) buffer_.reset(new char[kBufferBytes]);
+  std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferBytes);
   return true;
 }
 
