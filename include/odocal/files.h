@@ -88,7 +88,12 @@ bool WriteFilesAtomically(const std::vector<FileContent>& files,
 // readable)", "<path>: cannot open file: not a regular file (a FIFO)",
 // "<path>: file too large (N bytes; the limit is 16 MiB)".
 struct InputFile {
-  int fd = -1;              // Blocking again, close-on-exec; the caller's.
+  // Close-on-exec; the caller's. Opened O_NONBLOCK, which stays set: it
+  // does not change a read, pread, mmap or fdopen of a regular file or a
+  // directory (it applies to FIFOs, sockets and devices, refused here). A
+  // caller that hands 'fd' to code that could meet another kind of file
+  // must clear it.
+  int fd = -1;
   uint64_t size_bytes = 0;  // From fstat.
   bool is_directory = false;
 };

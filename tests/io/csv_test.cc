@@ -1,9 +1,12 @@
 // Tests of the strict CSV reader (io/csv.h) and its number parsers.
 #include "odocal/io/csv.h"
 
+#include <sys/stat.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -11,6 +14,7 @@
 
 #include "gtest/gtest.h"
 #include "odocal/io/csv_number.h"
+#include "test_util/cli.h"
 
 namespace odocal {
 namespace {
@@ -18,6 +22,40 @@ namespace {
 using internal::CsvOptions;
 using internal::CsvTable;
 using internal::ParseCsv;
+
+// ReadBoundedFile reads a file in one read when fstat's size is right; a
+// file with more than its size (one that grew while read, or a /proc file,
+// whose stat says 0 bytes: proc(5)) is read on to its end and refused past
+// the limit: "file too large (more than ...)".
+TEST(ReadBoundedFile, ReadsPastTheStatSizeToTheEndAndRefusesPastTheLimit) {
+  const std::string dir = testing::MakeTempDir("bounded");
+  const std::string text = std::string(70000, 'a') + "end\n";
+  std::ofstream(dir + "/text", std::ios::binary) << text;
+  std::ofstream(dir + "/empty", std::ios::binary);
+  std::string content = "stale";
+  std::string error;
+  ASSERT_TRUE(
+      internal::ReadBoundedFile(dir + "/text", 1 << 20, &content, &error))
+      << error;
+  EXPECT_EQ(content, text);
+  ASSERT_TRUE(
+      internal::ReadBoundedFile(dir + "/empty", 1 << 20, &content, &error))
+      << error;
+  EXPECT_EQ(content, "");
+  const std::string proc = "/proc/self/status";
+  struct stat info;
+  if (::stat(proc.c_str(), &info) != 0 || info.st_size != 0) {
+    GTEST_SKIP() << "no /proc whose files stat as 0 bytes";
+  }
+  ASSERT_TRUE(internal::ReadBoundedFile(proc, 1 << 20, &content, &error))
+      << error;
+  // proc(5): status starts with the Name: line and has a Pid: line.
+  EXPECT_EQ(content.rfind("Name:\t", 0), 0u) << content;
+  EXPECT_NE(content.find("\nPid:\t"), std::string::npos) << content;
+  EXPECT_EQ(content.back(), '\n');
+  EXPECT_FALSE(internal::ReadBoundedFile(proc, 100, &content, &error));
+  EXPECT_EQ(error, proc + ": file too large (more than 100 bytes)");
+}
 
 TEST(ParseCsv, AcceptsCrlfTrailingBlankLinesAndSpacesAroundFields) {
   CsvTable table;

@@ -72,7 +72,9 @@ TEST(OpenInputFile, RefusesAMissingFileAndOneLargerThanTheLimit) {
             big + ": file too large (101 bytes; the limit is 100 bytes)");
 }
 
-TEST(ReadInputFile, ReadsARegularFileWholeAndBlocking) {
+// The descriptor stays O_NONBLOCK (files.h): on a regular file that changes
+// no read, which returns the whole file as a blocking one would.
+TEST(ReadInputFile, ReadsARegularFileWholeThoughNonBlocking) {
   const std::string path = MakeTempDir("input-file") + "/text";
   const std::string text = std::string(200000, 'a') + "end\n";
   std::ofstream(path, std::ios::binary) << text;
@@ -83,7 +85,12 @@ TEST(ReadInputFile, ReadsARegularFileWholeAndBlocking) {
   InputFile file;
   ASSERT_TRUE(OpenInputFile(path, 1 << 20, false, &file, &error)) << error;
   EXPECT_EQ(file.size_bytes, text.size());
-  EXPECT_EQ(fcntl(file.fd, F_GETFL) & O_NONBLOCK, 0);
+  EXPECT_NE(fcntl(file.fd, F_GETFL) & O_NONBLOCK, 0);
+  std::string read_back(text.size() + 1, '\0');
+  EXPECT_EQ(read(file.fd, read_back.data(), read_back.size()),
+            static_cast<ssize_t>(text.size()));
+  read_back.resize(text.size());
+  EXPECT_EQ(read_back, text);
   close(file.fd);
 }
 

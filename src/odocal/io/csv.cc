@@ -94,6 +94,45 @@ bool ParseCsv(std::string_view content,
 
 std::string SizeInWords(uint64_t bytes) { return FormatByteSize(bytes); }
 
+// One read of size + 1 bytes meets the end of a
+// file that did not change: a read of a regular file returns less than asked
+// only at its end (or when a signal interrupts it), so a short read that
+// brings the content to 'size' is the end, without a read that returns 0.
+// Otherwise (the file grew, shrank, or reports no size, as /proc files do)
+// reads on until one returns 0, in blocks of 64 KiB, at most one past the
+// limit.
+bool ReadOpenDescriptor(const std::string& path,
+                        int fd,
+                        uint64_t max_bytes,
+                        uint64_t size,
+                        std::string* content,
+                        std::string* error) {
+  content->clear();
+  size_t request = static_cast<size_t>(std::min(size, max_bytes)) + 1;
+  for (;;) {
+    const size_t old_size = content->size();
+    content->resize(old_size + request);
+    const ssize_t got = ::read(fd, content->data() + old_size, request);
+    content->resize(old_size + static_cast<size_t>(std::max<ssize_t>(got, 0)));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      *error = path + ": cannot read file";
+      return false;
+    }
+    if (content->size() > max_bytes) {
+      *error =
+          path + ": file too large (more than " + SizeInWords(max_bytes) + ")";
+      return false;
+    }
+    if (got == 0) return true;
+    const bool short_read = static_cast<size_t>(got) < request;
+    if (short_read && content->size() == size) return true;
+    request = content->size() < size
+                  ? static_cast<size_t>(size - content->size()) + 1
+                  : size_t{1} << 16;
+  }
+}
+
 bool OpenBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::FILE** file,
@@ -114,7 +153,8 @@ bool OpenBoundedFile(const std::string& path,
     return false;
   }
   // Every read of odocal asks for large blocks: without a stdio buffer they
-  // go straight to the caller's memory (no copy, no fstat to size a buffer).
+  // go straight to the caller's memory (no copy, no fstat to size a buffer),
+  // and ReadOpenFile may read the descriptor itself.
   std::setvbuf(*file, nullptr, _IONBF, 0);
   return true;
 }
@@ -125,41 +165,26 @@ bool ReadOpenFile(const std::string& path,
                   uint64_t size,
                   std::string* content,
                   std::string* error) {
-  content->clear();
-  // The expected size and one byte more, so that a file that did not change
-  // is read in one request (which also meets its end); then blocks of 64
-  // KiB, at most one past the limit, in case the file grew.
-  size_t request = static_cast<size_t>(std::min(size, max_bytes)) + 1;
-  for (;;) {
-    const size_t old_size = content->size();
-    content->resize(old_size + request);
-    const size_t got = std::fread(content->data() + old_size, 1, request, file);
-    content->resize(old_size + got);
-    if (content->size() > max_bytes) {
-      *error =
-          path + ": file too large (more than " + SizeInWords(max_bytes) + ")";
-      return false;
-    }
-    if (got < request) break;  // The end, or an error.
-    request = size_t{1} << 16;
-  }
-  if (std::ferror(file)) {
-    *error = path + ": cannot read file";
-    return false;
-  }
-  return true;
+  // Unbuffered (OpenBoundedFile): the descriptor is where the stream is, and
+  // read(2) on it stops at the end without the second read that fread
+  // makes to see it.
+  return ReadOpenDescriptor(
+      path, ::fileno(file), max_bytes, size, content, error);
 }
 
 bool ReadBoundedFile(const std::string& path,
                      uint64_t max_bytes,
                      std::string* content,
                      std::string* error) {
-  std::FILE* file = nullptr;
-  uint64_t size = 0;
-  if (!OpenBoundedFile(path, max_bytes, &file, &size, error)) return false;
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
-                                                               &std::fclose);
-  return ReadOpenFile(path, file, max_bytes, size, content, error);
+  InputFile input;
+  if (!OpenInputFile(
+          path, max_bytes, /*directory_allowed=*/false, &input, error)) {
+    return false;
+  }
+  const bool read = ReadOpenDescriptor(
+      path, input.fd, max_bytes, input.size_bytes, content, error);
+  ::close(input.fd);
+  return read;
 }
 
 bool ReadCsvFile(const std::string& path,

@@ -91,15 +91,26 @@ bool OpenBoundedFile(const std::string& path,
                      uint64_t* size,
                      std::string* error);
 
-// Reads the rest of 'file' (opened from 'path', about 'size' bytes) into
-// '*content': "file too large (more than ...)" past 'max_bytes' (the file
-// grew), "cannot read file" on a read error.
+// Reads the rest of 'file' (opened from 'path' by OpenBoundedFile, about
+// 'size' bytes) into '*content': "file too large (more than ...)" past
+// 'max_bytes' (the file grew), "cannot read file" on a read error. Reads the
+// descriptor itself: 'file' must be unbuffered, as OpenBoundedFile makes it.
 bool ReadOpenFile(const std::string& path,
                   std::FILE* file,
                   uint64_t max_bytes,
                   uint64_t size,
                   std::string* content,
                   std::string* error);
+
+// Reads the regular file open on 'fd' (OpenInputFile of 'path', whose
+// fstat gave 'size' bytes) from its position to its end into '*content',
+// with the errors of ReadOpenFile. The caller closes 'fd'.
+bool ReadOpenDescriptor(const std::string& path,
+                        int fd,
+                        uint64_t max_bytes,
+                        uint64_t size,
+                        std::string* content,
+                        std::string* error);
 
 // "1 GiB", "1 MiB" or "N bytes".
 std::string SizeInWords(uint64_t bytes);

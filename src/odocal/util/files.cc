@@ -298,12 +298,10 @@ bool OpenInputFile(const std::string& path,
   } else if (static_cast<uint64_t>(info.st_size) > max_bytes) {
     problem = path + ": file too large (" + std::to_string(info.st_size) +
               " bytes; the limit is " + FormatByteSize(max_bytes) + ")";
-  } else {
-    const int flags = ::fcntl(fd, F_GETFL);
-    if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
-      problem = path + ": cannot open file: " + std::strerror(errno);
-    }
   }
+  // O_NONBLOCK stays set: it has no effect on reading a regular file or a
+  // directory (POSIX: it applies to FIFOs, sockets and devices, which are
+  // refused above), so clearing it would cost two fcntl calls per file.
   if (!problem.empty()) {
     ::close(fd);
     if (error != nullptr) *error = problem;
