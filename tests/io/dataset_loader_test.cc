@@ -1,6 +1,7 @@
 // Tests of LoadDataset: what a path may name, and the corpus of broken
 // datasets in tests/data/bad (one directory per bad-input class), each
 // refused with one line naming the file and what is wrong.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -214,6 +215,47 @@ TEST(LoadDataset, RefusesAPlainNameThatLinksOutAndReadsThroughALinkedDir) {
   std::filesystem::create_directory_symlink("data", root + "/linked");
   ASSERT_TRUE(LoadDataset(root + "/linked", &dataset, &error)) << error;
   EXPECT_EQ(dataset.runs[0].encoders[1].right_ticks, 6);
+}
+
+// What stands where a dataset's files go and is no regular file is refused
+// from the open descriptor's fstat, at once (a FIFO without a writer would
+// block a read forever; this test would hang, not fail, without that:
+// ctest's timeout catches it): a FIFO as a run's CSV and as dataset.yaml, a
+// directory as dataset.yaml; and a dataset.yaml that is a dangling link is
+// there (named, not "missing"), though it cannot be opened.
+TEST(LoadDataset, RefusesAFifoOrADirectoryAsItsFilesWithoutBlocking) {
+  const std::string root = MakeTempDir("special-files");
+  WriteTwoRunDataset(root + "/fifo-log", "cw.csv", "ccw.csv");
+  testing::WriteText(root + "/fifo-log/ccw.csv",
+                     "t_s,left_ticks,right_ticks\n0,0,0\n1,5,6\n");
+  ASSERT_EQ(::mkfifo((root + "/fifo-log/cw.csv").c_str(), 0600), 0);
+  std::filesystem::create_directories(root + "/fifo-manifest");
+  ASSERT_EQ(::mkfifo((root + "/fifo-manifest/dataset.yaml").c_str(), 0600), 0);
+  std::filesystem::create_directories(root + "/dir-manifest/dataset.yaml");
+  std::filesystem::create_directories(root + "/dangling");
+  std::filesystem::create_symlink("nowhere.yaml",
+                                  root + "/dangling/dataset.yaml");
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(LoadDataset(root + "/fifo-log", &dataset, &error));
+  EXPECT_EQ(error,
+            root +
+                "/fifo-log/cw.csv: cannot open file: not a regular file (a "
+                "FIFO) (runs[0].encoders in " +
+                root + "/fifo-log/dataset.yaml)");
+  EXPECT_FALSE(LoadDataset(root + "/fifo-manifest", &dataset, &error));
+  EXPECT_EQ(error,
+            root +
+                "/fifo-manifest/dataset.yaml: cannot open file: not a regular "
+                "file (a FIFO)");
+  EXPECT_FALSE(LoadDataset(root + "/dir-manifest/", &dataset, &error));
+  EXPECT_EQ(error,
+            root +
+                "/dir-manifest/dataset.yaml: cannot open file: not a regular "
+                "file (a directory)");
+  EXPECT_FALSE(LoadDataset(root + "/dangling", &dataset, &error));
+  EXPECT_EQ(error,
+            root + "/dangling/dataset.yaml: cannot open file: no such file");
 }
 
 // Refused from its size (a sparse 2 GiB file: no disk space, and no 2 GiB

@@ -5,6 +5,9 @@
 // load gets.
 #include "odocal/input.h"
 
+#include <sys/stat.h>
+
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -106,6 +109,49 @@ TEST(LoadInput, ABagNeedsAConfigAndAConfigNeedsABag) {
   EXPECT_FALSE(LoadInput(dir, InputOptions(), &dataset, nullptr, nullptr));
   EXPECT_FALSE(LoadInput(dir, InputOptions(), &dataset, nullptr, &error));
   EXPECT_THAT(error, HasSubstr("dataset.yaml: missing"));
+}
+
+// A dataset directory goes from the detection straight to the dataset
+// reader, with LoadDataset's refusals, each at once (a FIFO is not read):
+// dataset.yaml a FIFO or a directory, named without the path's trailing
+// slash; and one that is whole loads.
+TEST(LoadInput, ADatasetDirectoryGetsTheDatasetReadersRefusals) {
+  const std::string root = ::odocal::testing::MakeTempDir("input_dataset");
+  std::filesystem::create_directories(root + "/fifo");
+  ASSERT_EQ(::mkfifo((root + "/fifo/dataset.yaml").c_str(), 0600), 0);
+  std::filesystem::create_directories(root + "/dir/dataset.yaml");
+  Dataset dataset;
+  std::string error;
+  EXPECT_FALSE(
+      LoadInput(root + "/fifo/", InputOptions(), &dataset, nullptr, &error));
+  EXPECT_EQ(error,
+            root +
+                "/fifo/dataset.yaml: cannot open file: not a regular file (a "
+                "FIFO)");
+  EXPECT_FALSE(
+      LoadInput(root + "/dir", InputOptions(), &dataset, nullptr, &error));
+  EXPECT_EQ(error,
+            root +
+                "/dir/dataset.yaml: cannot open file: not a regular file (a "
+                "directory)");
+  const std::string whole = root + "/whole";
+  std::filesystem::create_directories(whole);
+  std::ofstream(whole + "/dataset.yaml")
+      << "format: odocal/1\n"
+         "robot: {counts_per_rev: 100, wheel_diameter_m: 0.1, "
+         "wheelbase_m: 0.3}\n"
+         "experiment: {type: umbmark, side_m: 1.0}\n"
+         "runs:\n"
+         "  - {id: cw, direction: cw, encoders: cw.csv, end: {x_m: 0, y_m: "
+         "0}}\n"
+         "  - {id: ccw, direction: ccw, encoders: cw.csv, end: {x_m: 0, y_m: "
+         "0}}\n";
+  std::ofstream(whole + "/cw.csv") << "t_s,left_ticks,right_ticks\n0,0,0\n"
+                                      "1,5,6\n";
+  ASSERT_TRUE(LoadInput(whole, InputOptions(), &dataset, nullptr, &error))
+      << error;
+  ASSERT_EQ(dataset.runs.size(), 2u);
+  EXPECT_EQ(dataset.runs[1].encoders[1].right_ticks, 6);
 }
 
 }  // namespace

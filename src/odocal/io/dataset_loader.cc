@@ -1,11 +1,15 @@
 // LoadDataset: finds what a path holds and hands it to its reader: an odocal
 // dataset (dataset.yaml, io/manifest_parser.h) or, detected automatically, an
 // OptiOdom recording directory (io/optiodom_reader.h).
+#include <unistd.h>
+
 #include <filesystem>
+#include <string>
 #include <system_error>
 
 #include "glog/logging.h"
 #include "odocal/dataset.h"
+#include "odocal/files.h"
 #include "odocal/io/csv.h"
 #include "odocal/io/manifest_parser.h"
 #include "odocal/io/optiodom_reader.h"
@@ -33,17 +37,20 @@ bool FindDatasetDirectory(const std::string& path,
     *error = "(empty path): not a dataset directory";
     return false;
   }
+  // One stat answers both questions of the path (file? directory?).
   std::error_code ignored;
+  fs::file_status status = fs::status(*dir, ignored);
   const std::string name = fs::path(*dir).filename().string();
-  if (fs::is_regular_file(*dir, ignored) &&
+  if (fs::is_regular_file(status) &&
       (name == "dataset.yaml" || EndsWith(name, "_metadata.csv"))) {
     *dir = fs::path(*dir).parent_path().string();
     if (dir->empty()) *dir = ".";
+    status = fs::status(*dir, ignored);
   }
-  if (!fs::is_directory(*dir, ignored)) {
+  if (!fs::is_directory(status)) {
     *error = *dir + ": " +
-             (fs::is_regular_file(*dir, ignored) ? "not a dataset directory"
-                                                 : "no such directory");
+             (fs::is_regular_file(status) ? "not a dataset directory"
+                                          : "no such directory");
     return false;
   }
   return true;
@@ -68,6 +75,59 @@ bool LoadWithoutManifest(const std::string& dir,
 }  // namespace
 }  // namespace internal
 
+bool internal::LoadManifestIfItOpens(const std::string& path,
+                                     const LoadOptions& options,
+                                     Dataset* dataset,
+                                     bool* loaded,
+                                     std::string* error,
+                                     std::string* open_error) {
+  std::string dir = path;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  const std::string manifest =
+      (std::filesystem::path(dir) / "dataset.yaml").string();
+  InputFile file;
+  if (!OpenInputFile(manifest,
+                     kMaxManifestBytes,
+                     /*directory_allowed=*/false,
+                     &file,
+                     open_error)) {
+    return false;
+  }
+  std::string text;
+  const bool read = ReadOpenDescriptor(
+      manifest, file.fd, kMaxManifestBytes, file.size_bytes, &text, error);
+  ::close(file.fd);
+  *loaded = read && ParseManifest(text, dir, manifest, options, dataset, error);
+  return true;
+}
+
+bool internal::LoadDatasetDirectory(const std::string& path,
+                                    const LoadOptions& options,
+                                    Dataset* dataset,
+                                    std::string* error) {
+  // Opened first: a dataset.yaml that is there but unreadable is reported
+  // as such, not as missing; only when the open fails does an lstat tell a
+  // missing one (no dataset.yaml: OptiOdom or the error naming it) from one
+  // that is there (a dangling link included).
+  bool loaded = false;
+  std::string open_error;
+  if (LoadManifestIfItOpens(
+          path, options, dataset, &loaded, error, &open_error)) {
+    return loaded;
+  }
+  std::string dir = path;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  const std::string manifest =
+      (std::filesystem::path(dir) / "dataset.yaml").string();
+  std::error_code ignored;
+  if (!std::filesystem::exists(
+          std::filesystem::symlink_status(manifest, ignored))) {
+    return LoadWithoutManifest(dir, manifest, dataset, error);
+  }
+  *error = open_error;
+  return false;
+}
+
 bool LoadDataset(const std::string& path,
                  const LoadOptions& options,
                  Dataset* dataset,
@@ -77,21 +137,7 @@ bool LoadDataset(const std::string& path,
   if (error == nullptr) error = &ignored_error;
   std::string dir;
   if (!internal::FindDatasetDirectory(path, &dir, error)) return false;
-  const std::string manifest =
-      (std::filesystem::path(dir) / "dataset.yaml").string();
-  std::error_code ignored;
-  // A dataset.yaml that is there but unreadable is reported as such by
-  // ReadBoundedFile, not as missing.
-  if (!std::filesystem::exists(
-          std::filesystem::symlink_status(manifest, ignored))) {
-    return internal::LoadWithoutManifest(dir, manifest, dataset, error);
-  }
-  std::string text;
-  if (!internal::ReadBoundedFile(
-          manifest, internal::kMaxManifestBytes, &text, error)) {
-    return false;
-  }
-  return internal::ParseManifest(text, dir, manifest, options, dataset, error);
+  return internal::LoadDatasetDirectory(dir, options, dataset, error);
 }
 
 bool LoadDataset(const std::string& path,

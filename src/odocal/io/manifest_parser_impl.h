@@ -29,7 +29,7 @@ class ManifestParser {
                  Dataset* dataset,
                  std::string* error)
       : dir_(std::move(dir)),
-        canonical_dir_(Canonical(dir_)),
+        canonical_dir_(CanonicalOfExisting(dir_)),
         options_(options),
         fields_(std::move(manifest_name), error, &dataset->warnings),
         dataset_(dataset),

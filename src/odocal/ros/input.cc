@@ -12,6 +12,7 @@
 #include "glog/logging.h"
 #include "odocal/bag/bag_reader.h"
 #include "odocal/files.h"
+#include "odocal/io/manifest_parser.h"
 #include "odocal/io/optiodom_reader.h"
 #include "odocal/util/fail.h"
 
@@ -167,11 +168,34 @@ bool LoadInput(const std::string& path,
   if (options.config != nullptr && path == options.config->path) {
     return LoadConfigBags(options, dataset, report, error);
   }
+  std::string ignored_error;
+  if (error == nullptr) error = &ignored_error;
+  // A dataset directory (the common input) is told by its dataset.yaml
+  // opening: no stat of the path or of dataset.yaml first. Anything else
+  // (no dataset.yaml, one that does not open, a file) goes to the detector.
+  if (options.config == nullptr && !path.empty()) {
+    bool loaded = false;
+    std::string open_error;
+    if (internal::LoadManifestIfItOpens(
+            path, options.load, dataset, &loaded, error, &open_error)) {
+      return loaded;
+    }
+  }
+  // DetectInputFormat, keeping what its stat of the path found: a
+  // directory holding dataset.yaml goes to the dataset reader without
+  // LoadDataset's own stat of it.
   std::string problem;
-  const InputFormat format = DetectInputFormat(path, &problem);
+  std::error_code ec;
+  const bool directory = fs::is_directory(path, ec);
+  const InputFormat format =
+      directory ? DetectDirectory(path) : DetectFile(path, &problem);
   if (!problem.empty()) return Fail(error, problem);
   if (IsBagFormat(format)) {
     return LoadBag(path, options, dataset, report, error);
+  }
+  if (directory && format == InputFormat::kDataset &&
+      options.config == nullptr) {
+    return internal::LoadDatasetDirectory(path, options.load, dataset, error);
   }
   return LoadDatasetInput(path, options, dataset, error);
 }

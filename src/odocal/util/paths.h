@@ -23,6 +23,17 @@ inline std::filesystem::path Canonical(const std::filesystem::path& path) {
   return canonical;
 }
 
+// Canonical(path) for a path expected to exist (a directory being read):
+// std::filesystem::canonical, which is what weakly_canonical returns for a
+// path that exists, without the stat weakly_canonical makes first to see
+// whether it does; Canonical when it fails (the path is not there).
+inline std::filesystem::path CanonicalOfExisting(
+    const std::filesystem::path& path) {
+  std::error_code error;
+  std::filesystem::path canonical = std::filesystem::canonical(path, error);
+  return error ? Canonical(path) : canonical;
+}
+
 // Whether 'path' lies inside 'dir' (both canonical), 'dir' itself excluded.
 inline bool IsInside(const std::filesystem::path& path,
                      const std::filesystem::path& dir) {
