@@ -1,6 +1,7 @@
 // The --resume rule of the library (batch_resume.cc) on lines written by
 // hand, and on the lines the batch engine writes.
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -69,6 +70,48 @@ TEST(ResumeFingerprints, AreFnv1aOfTheDocumentedFields) {
   EXPECT_EQ(ResumeInputFingerprint(dir + "/missing"), "");
   std::ofstream(file, std::ios::app) << "6";  // Another size.
   EXPECT_NE(ResumeInputFingerprint(file), ReferenceFnv({"5 " + mtime_ns}));
+}
+
+// "size mtime_ns" of 'path' (stat: a link followed).
+std::string Identity(const std::string& path) {
+  struct stat info;
+  EXPECT_EQ(::stat(path.c_str(), &info), 0) << path;
+  return std::to_string(info.st_size) + " " +
+         std::to_string(int64_t(info.st_mtim.tv_sec) * 1000000000 +
+                        info.st_mtim.tv_nsec);
+}
+
+// A directory's fingerprint as batch.h documents it: every regular file to
+// depth 3 (the entries of a directory at depth 3 count for nothing), under
+// its relative name, in name order; a link to a file counts as that file, a
+// link to a directory is not followed, a FIFO and a directory are no files.
+TEST(ResumeFingerprints, TakeTheRegularFilesToDepthThreeInNameOrder) {
+  const std::string dir = MakeTempDir("resume-tree");
+  mkdir((dir + "/b").c_str(), 0700);
+  mkdir((dir + "/b/c").c_str(), 0700);
+  mkdir((dir + "/b/c/d").c_str(), 0700);
+  std::ofstream(dir + "/z.csv") << "1";
+  std::ofstream(dir + "/b/y.csv") << "22";
+  std::ofstream(dir + "/b/c/x.csv") << "333";
+  std::ofstream(dir + "/b/c/d/deep.csv") << "4444";  // Depth 3: not counted.
+  ASSERT_EQ(symlink("z.csv", (dir + "/a-link").c_str()), 0);
+  ASSERT_EQ(symlink("b", (dir + "/b-link").c_str()), 0);  // Not followed.
+  ASSERT_EQ(mkfifo((dir + "/fifo").c_str(), 0600), 0);
+  EXPECT_EQ(ResumeInputFingerprint(dir),
+            ReferenceFnv({"directory",
+                          "a-link " + Identity(dir + "/z.csv"),
+                          "b/c/x.csv " + Identity(dir + "/b/c/x.csv"),
+                          "b/y.csv " + Identity(dir + "/b/y.csv"),
+                          "z.csv " + Identity(dir + "/z.csv")}));
+  // The same through a trailing slash and through a link to the directory.
+  EXPECT_EQ(ResumeInputFingerprint(dir + "/"), ResumeInputFingerprint(dir));
+  EXPECT_EQ(ResumeInputFingerprint(dir + "/b-link"),
+            ReferenceFnv({"directory",
+                          "c/d/deep.csv " + Identity(dir + "/b/c/d/deep.csv"),
+                          "c/x.csv " + Identity(dir + "/b/c/x.csv"),
+                          "y.csv " + Identity(dir + "/b/y.csv")}));
+  // A FIFO is no input file: "" at once, not a read that blocks.
+  EXPECT_EQ(ResumeInputFingerprint(dir + "/fifo"), "");
 }
 
 TEST(WithResumeKey, GoesBeforeTheClosingBrace) {

@@ -1,6 +1,8 @@
 // --resume of `odocal batch`: the fingerprints a batch line ends with, and
 // the reader that decides which lines of a previous output a fresh run with
 // the same options would write (beside the line writer, batch.cc).
+#include <dirent.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -8,11 +10,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -23,8 +23,6 @@
 
 namespace odocal {
 namespace {
-
-namespace fs = std::filesystem;
 
 // FNV-1a, 64 bits: a fingerprint, not a defence against forgery.
 class Fnv {
@@ -43,13 +41,59 @@ class Fnv {
   uint64_t hash_ = 14695981039346656037ULL;
 };
 
-// "size mtime_ns" of a regular file, or "" when it is none.
-std::string FileIdentity(const std::string& path) {
-  struct stat info;
-  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return "";
+// "size mtime_ns" of 'info', or "" when it is no regular file.
+std::string FileIdentity(const struct stat& info) {
+  if (!S_ISREG(info.st_mode)) return "";
   return std::to_string(info.st_size) + " " +
          std::to_string(int64_t(info.st_mtim.tv_sec) * 1000000000 +
                         info.st_mtim.tv_nsec);
+}
+
+// Adds "<relative name> <identity>" of every regular file in the open
+// directory 'dir' (whose entries are named 'prefix' + name) to 'entries',
+// and of the directories in it (real ones, not links to one) to depth 3,
+// depth first in directory order. The entries at depth 3 count for nothing,
+// but their directory is read: what std::filesystem's
+// recursive_directory_iterator did when the fingerprint was made with it,
+// including that a directory that cannot be opened or read ends the walk
+// (returns false; what was added stays). One stat per entry, relative to
+// the directory (no walk of the path from the root), none for a directory.
+bool AddDirectoryEntries(DIR* dir,
+                         const std::string& path,
+                         const std::string& prefix,
+                         int depth,
+                         std::vector<std::string>* entries) {
+  for (;;) {
+    errno = 0;
+    const struct dirent* entry = ::readdir(dir);
+    if (entry == nullptr) return errno == 0;
+    const std::string name = entry->d_name;
+    if (name == "." || name == "..") continue;
+    if (depth >= 3) continue;
+    bool is_directory = entry->d_type == DT_DIR;
+    struct stat info;
+    if (entry->d_type == DT_UNKNOWN) {
+      is_directory =
+          ::fstatat(::dirfd(dir), entry->d_name, &info, AT_SYMLINK_NOFOLLOW) ==
+              0 &&
+          S_ISDIR(info.st_mode);
+    }
+    if (!is_directory) {
+      if (::fstatat(::dirfd(dir), entry->d_name, &info, 0) == 0) {
+        const std::string identity = FileIdentity(info);
+        if (!identity.empty())
+          entries->push_back(prefix + name + " " + identity);
+      }
+      continue;
+    }
+    const std::string child_path = path + "/" + name;
+    DIR* const child = ::opendir(child_path.c_str());
+    if (child == nullptr) return false;
+    const bool read = AddDirectoryEntries(
+        child, child_path, prefix + name + "/", depth + 1, entries);
+    ::closedir(child);
+    if (!read) return false;
+  }
 }
 
 bool IsString(const nlohmann::json& json, const char* key) {
@@ -116,26 +160,25 @@ std::string ResumeOptionsFingerprint(const std::vector<std::string>& settings) {
 }
 
 std::string ResumeInputFingerprint(const std::string& path) {
-  std::error_code code;
-  if (!fs::is_directory(path, code)) {
-    const std::string identity = FileIdentity(path);
-    if (identity.empty()) return "";
+  // The directory is opened first: for a dataset (the common input) that
+  // is the one look at the path; a file is told by the open failing.
+  DIR* const dir = ::opendir(path.c_str());
+  if (dir == nullptr) {
+    struct stat info;
+    if (::stat(path.c_str(), &info) != 0) return "";
     Fnv fnv;
+    if (S_ISDIR(info.st_mode)) {
+      fnv.Add("directory");  // Unreadable: no entries.
+      return fnv.Hex();
+    }
+    const std::string identity = FileIdentity(info);
+    if (identity.empty()) return "";
     fnv.Add(identity);
     return fnv.Hex();
   }
   std::vector<std::string> entries;
-  fs::recursive_directory_iterator it(path, code), end;
-  for (; !code && it != end; it.increment(code)) {
-    if (it.depth() >= 3) {
-      it.disable_recursion_pending();
-      continue;
-    }
-    const std::string identity = FileIdentity(it->path().string());
-    if (identity.empty()) continue;
-    entries.push_back(it->path().lexically_relative(path).string() + " " +
-                      identity);
-  }
+  AddDirectoryEntries(dir, path, "", 0, &entries);
+  ::closedir(dir);
   std::sort(entries.begin(), entries.end());  // Independent of dir order.
   Fnv fnv;
   fnv.Add("directory");
