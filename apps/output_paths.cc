@@ -1,5 +1,6 @@
 #include "apps/output_paths.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <string_view>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -36,40 +38,116 @@ struct InputFile {
   fs::path canonical;
 };
 
+// An entry of a listed directory: its path (the directory's / its name),
+// and whether it is no symbolic link (from the listing's file type; an
+// lstat only where the file system gives none).
+struct ListedFile {
+  fs::path path;
+  bool plain = false;
+};
+
+// The type (DT_DIR, DT_LNK, ...) of the entry 'entry' of the open directory
+// 'dir', from the listing or, when it gives none, an lstat; DT_UNKNOWN when
+// that fails.
+unsigned char EntryType(DIR* dir, const struct dirent& entry) {
+  if (entry.d_type != DT_UNKNOWN) return entry.d_type;
+  struct stat info;
+  if (::fstatat(::dirfd(dir), entry.d_name, &info, AT_SYMLINK_NOFOLLOW) != 0) {
+    return DT_UNKNOWN;
+  }
+  return S_ISDIR(info.st_mode)   ? DT_DIR
+         : S_ISLNK(info.st_mode) ? DT_LNK
+                                 : DT_REG;
+}
+
+// Lists the open directory 'dir' (named 'dir_path', at 'depth' below the
+// input) and the directories in it (real ones, not links to one), depth
+// first in directory order, as std::filesystem's
+// recursive_directory_iterator did here before: entries to depth 2 go to
+// 'files', deeper ones are skipped (their directory is read), and a
+// directory that cannot be opened or read ends the listing (returns false;
+// what was listed stays). At depth 0, '*manifest' becomes dataset.yaml's
+// entry, if any.
+bool ListDirectory(DIR* dir,
+                   const fs::path& dir_path,
+                   int depth,
+                   std::vector<ListedFile>* files,
+                   ListedFile* manifest) {
+  for (;;) {
+    errno = 0;
+    const struct dirent* entry = ::readdir(dir);
+    if (entry == nullptr) return errno == 0;
+    const std::string_view name = entry->d_name;
+    if (name == "." || name == ".." || depth > 2) continue;
+    const unsigned char type = EntryType(dir, *entry);
+    // Plain: known to be no symbolic link.
+    ListedFile file{dir_path / entry->d_name,
+                    type != DT_LNK && type != DT_UNKNOWN};
+    if (depth == 0 && name == "dataset.yaml") *manifest = file;
+    if (type == DT_DIR) {
+      files->push_back(file);
+      DIR* const child = ::opendir(file.path.c_str());
+      if (child == nullptr) return false;
+      const bool listed =
+          ListDirectory(child, file.path, depth + 1, files, manifest);
+      ::closedir(child);
+      if (!listed) return false;
+    } else {
+      files->push_back(std::move(file));
+    }
+  }
+}
+
 // The files a dataset input stands for: the path itself and, for a
 // directory, its dataset.yaml and every .csv file under it (at most a few
 // levels: run logs sit beside dataset.yaml or in a subdirectory). The
 // directory is resolved once; a file under it that is no symbolic link
-// resolves to that / its relative path (the iterator does not follow
+// resolves to that / its relative path (the listing does not follow
 // directory links), which saves a walk over every component per file: a
 // fleet of 1500 datasets has 12 000 such files (docs/performance.md).
-void ExpandInput(const std::string& input, std::vector<InputFile>* files) {
+// The directory is opened first (a file is told by the open failing), and
+// whether dataset.yaml is a link comes from its listing. Without 'resolve'
+// no path is resolved (the canonical paths stay empty): every output exists,
+// so OutputMatcher compares the inputs by their inode, and resolves the
+// path of one only where its stat fails.
+void ExpandInput(const std::string& input,
+                 bool resolve,
+                 std::vector<InputFile>* files) {
   files->push_back({input, fs::path()});
   std::error_code code;
-  if (!fs::is_directory(input, code)) return;
-  const fs::path dir_canonical = CanonicalOrEmpty(input);
+  DIR* const dir = ::opendir(input.c_str());
+  if (dir == nullptr && !fs::is_directory(input, code)) return;
+  fs::path dir_canonical;
+  if (resolve) {
+    // A directory: weakly_canonical is canonical for a path that exists.
+    dir_canonical = fs::canonical(fs::absolute(input), code);
+    if (code) dir_canonical.clear();
+  }
   files->back().canonical = dir_canonical;
   const fs::path manifest = fs::path(input) / "dataset.yaml";
-  const fs::file_status manifest_status = fs::symlink_status(manifest, code);
-  const bool manifest_plain =
-      manifest_status.type() == fs::file_type::not_found ||
-      (!code && manifest_status.type() != fs::file_type::symlink);
+  std::vector<ListedFile> listed;
+  ListedFile manifest_entry;
+  const bool complete =
+      dir != nullptr &&
+      ListDirectory(dir, fs::path(input), 0, &listed, &manifest_entry);
+  if (dir != nullptr) ::closedir(dir);
+  bool manifest_plain = true;  // Also when it is missing.
+  if (!manifest_entry.path.empty()) {
+    manifest_plain = manifest_entry.plain;
+  } else if (!complete && !dir_canonical.empty()) {
+    const fs::file_status status = fs::symlink_status(manifest, code);
+    manifest_plain = status.type() == fs::file_type::not_found ||
+                     (!code && status.type() != fs::file_type::symlink);
+  }
   files->push_back({manifest.string(),
                     manifest_plain && !dir_canonical.empty()
                         ? dir_canonical / "dataset.yaml"
                         : fs::path()});
-  fs::recursive_directory_iterator it(input, code), end;
-  for (; !code && it != end; it.increment(code)) {
-    if (it.depth() > 2) {
-      it.disable_recursion_pending();
-      continue;
-    }
-    if (it->path().extension() != ".csv") continue;
-    std::error_code link_code;
-    const bool plain = !it->is_symlink(link_code) && !link_code;
-    files->push_back({it->path().string(),
-                      plain && !dir_canonical.empty()
-                          ? dir_canonical / it->path().lexically_relative(input)
+  for (const ListedFile& file : listed) {
+    if (file.path.extension() != ".csv") continue;
+    files->push_back({file.path.string(),
+                      file.plain && !dir_canonical.empty()
+                          ? dir_canonical / file.path.lexically_relative(input)
                           : fs::path()});
   }
 }
@@ -256,11 +334,19 @@ bool CheckOutputPaths(const std::vector<OutputPath>& outputs,
                       const std::vector<std::string>& inputs,
                       std::string* error,
                       int threads) {
+  // The inputs' canonical paths are compared only with an output that does
+  // not exist (OutputMatcher); when every output exists they are not made.
+  bool resolve = false;
+  for (const OutputPath& output : outputs) {
+    struct stat info;
+    resolve = resolve || (!output.path.empty() && output.path != "-" &&
+                          ::stat(output.path.c_str(), &info) != 0);
+  }
   const size_t parts = PartCount(inputs.size(), threads);
   std::vector<std::vector<InputFile>> part_files(parts);
   InParts(inputs.size(), parts, [&](size_t part, size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
-      ExpandInput(inputs[k], &part_files[part]);
+      ExpandInput(inputs[k], resolve, &part_files[part]);
     }
   });
   std::vector<InputFile> input_files = std::move(part_files[0]);
