@@ -29,7 +29,6 @@ class ManifestParser {
                  Dataset* dataset,
                  std::string* error)
       : dir_(std::move(dir)),
-        canonical_dir_(CanonicalOfExisting(dir_)),
         options_(options),
         fields_(std::move(manifest_name), error, &dataset->warnings),
         dataset_(dataset),
@@ -68,7 +67,10 @@ class ManifestParser {
   bool Resolve(const YAML::Node& node,
                const std::string& key,
                const std::string& file,
-               RunFile* run_file) const;
+               RunFile* run_file);
+  // Makes canonical_dir_ (once) and gives the run files read so far, keyed
+  // by their plain name, their canonical key.
+  void ResolveDirectory();
   bool LoadEncoders(const YAML::Node& node,
                     const std::string& key,
                     const std::string& file,
@@ -83,7 +85,12 @@ class ManifestParser {
                        DatasetRun* run);
 
   const std::string dir_;
-  const fs::path canonical_dir_;  // Canonical(dir_), made once.
+  // Canonical(dir_), made when a run file's name is not plain (util/
+  // paths.h, IsPlainNameInDir): until then the run files are plain names
+  // in dir_, keyed "\0<name>" in the maps below (no canonical path starts
+  // with NUL), which ResolveDirectory turns into Canonical(dir_) / <name>.
+  fs::path canonical_dir_;
+  bool directory_resolved_ = false;
   const LoadOptions options_;
   const YamlFieldReader fields_;
   Dataset* dataset_;

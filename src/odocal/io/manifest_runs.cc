@@ -124,10 +124,40 @@ bool ManifestParser::LoadRunLogs(const YAML::Node& node,
 
 // Resolves 'file' (the value of 'key'): relative to the dataset directory,
 // and refused outside it unless LoadOptions::allow_outside.
+void ManifestParser::ResolveDirectory() {
+  if (directory_resolved_) return;
+  directory_resolved_ = true;
+  canonical_dir_ = CanonicalOfExisting(dir_);
+  for (std::map<std::string, size_t>* logs :
+       {&encoder_logs_, &trajectories_, &motion_logs_}) {
+    std::map<std::string, size_t> keyed;
+    for (const auto& [key, index] : *logs) {
+      keyed.emplace(key.empty() || key[0] != '\0'
+                        ? key
+                        : (canonical_dir_ / key.substr(1)).string(),
+                    index);
+    }
+    logs->swap(keyed);
+  }
+}
+
 bool ManifestParser::Resolve(const YAML::Node& node,
                              const std::string& key,
                              const std::string& file,
-                             RunFile* run_file) const {
+                             RunFile* run_file) {
+  // A plain name that is no link (the common case) is inside dir_ without
+  // resolving dir_: no stat and readlink per component of its path.
+  const fs::path named(file);
+  const fs::path full = fs::path(dir_) / named;
+  if (IsPlainNameInDir(full, named)) {
+    *run_file = RunFile();
+    run_file->path = full.string();
+    run_file->canonical = directory_resolved_
+                              ? (canonical_dir_ / named).string()
+                              : std::string(1, '\0') + file;
+    return true;
+  }
+  ResolveDirectory();
   *run_file = ResolveNamedFile(dir_, canonical_dir_, file);
   if (run_file->inside || options_.allow_outside) return true;
   const std::string& how = run_file->escape;

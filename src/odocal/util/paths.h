@@ -51,26 +51,34 @@ struct NamedFile {
   std::string escape;
 };
 
+// Whether 'named' is a plain file name (one component, not "." or "..")
+// and full = dir / named is no symbolic link (or does not exist), found
+// with one lstat: then Canonical(full) is Canonical(dir) / named, which
+// lies inside dir.
+inline bool IsPlainNameInDir(const std::filesystem::path& full,
+                             const std::filesystem::path& named) {
+  namespace fs = std::filesystem;
+  if (named.has_parent_path() || named.has_root_path() ||
+      !named.has_filename() || named == "." || named == "..") {
+    return false;
+  }
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(full, error);
+  return status.type() == fs::file_type::not_found ||
+         (!error && status.type() != fs::file_type::symlink);
+}
+
 // Canonical(full) for full = dir / named, with 'canonical_dir' =
-// Canonical(dir) made once per directory: a plain file name (one component,
-// not "." or "..") that is no symbolic link (or does not exist) resolves to
-// canonical_dir / named, found with one lstat instead of a stat and a
-// readlink per component of 'full'; anything else goes to Canonical(full).
+// Canonical(dir) made once per directory: a plain file name that is no
+// symbolic link (IsPlainNameInDir) resolves to canonical_dir / named, found
+// with one lstat instead of a stat and a readlink per component of 'full';
+// anything else goes to Canonical(full).
 inline std::filesystem::path CanonicalInDir(
     const std::filesystem::path& canonical_dir,
     const std::filesystem::path& full,
     const std::filesystem::path& named) {
-  namespace fs = std::filesystem;
-  if (!named.has_parent_path() && !named.has_root_path() &&
-      named.has_filename() && named != "." && named != "..") {
-    std::error_code error;
-    const fs::file_status status = fs::symlink_status(full, error);
-    if (status.type() == fs::file_type::not_found ||
-        (!error && status.type() != fs::file_type::symlink)) {
-      return canonical_dir / named;
-    }
-  }
-  return Canonical(full);
+  return IsPlainNameInDir(full, named) ? canonical_dir / named
+                                       : Canonical(full);
 }
 
 // 'name' resolved in 'dir', whose Canonical(dir) is 'canonical_dir' (made
