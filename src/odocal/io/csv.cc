@@ -113,8 +113,9 @@ bool ReadOpenDescriptor(const std::string& path,
     const size_t old_size = content->size();
     content->resize(old_size + request);
     const ssize_t got = ::read(fd, content->data() + old_size, request);
+    const int read_errno = errno;  // Before resize, which may allocate.
     content->resize(old_size + static_cast<size_t>(std::max<ssize_t>(got, 0)));
-    if (got < 0 && errno == EINTR) continue;
+    if (got < 0 && read_errno == EINTR) continue;
     if (got < 0) {
       *error = path + ": cannot read file";
       return false;
