@@ -127,8 +127,19 @@ class Scanner {
     // A window without a control byte (most files) is split at its commas
     // with memchr; one with any (CR LF ends, binary data) byte by byte.
     clean_ = !HasControlByte(window);
+    // In a clean window the complete lines end at its last "\n" (found once
+    // per window): a run of them may go to the visitor at once.
+    size_t lines_end = 0;
+    if (clean_ && takes_lines_) {
+      lines_end = window.size();
+      while (lines_end > 0 && window[lines_end - 1] != '\n') --lines_end;
+    }
     size_t start = 0;
     while (start < window.size() && level_ != Level::kText) {
+      if (start < lines_end && takes_lines_ && OffersLines()) {
+        start += FeedLines(window.substr(start, lines_end - start));
+        if (start == window.size()) break;
+      }
       const void* found =
           std::memchr(window.data() + start, '\n', window.size() - start);
       if (found == nullptr && !at_eof) break;
@@ -222,9 +233,27 @@ class Scanner {
     return where + "binary data (" + byte + "), expected a text CSV";
   }
 
+  // Whether a non-empty line goes to the visitor's OnLine first.
+  bool OffersLines() const {
+    return started_ && level_ == Level::kNone && first_blank_line_ == 0;
+  }
+
+  // Hands the leading complete lines of 'lines' (each ended by "\n") to
+  // the visitor's OnLines; returns the bytes it took.
+  size_t FeedLines(std::string_view lines) {
+    int num_lines = 0;
+    const size_t taken =
+        visitor_->OnLines(table_, line_number_ + 1, lines, &num_lines);
+    if (taken == CsvVisitor::kNoLines) {
+      takes_lines_ = false;
+      return 0;
+    }
+    line_number_ += num_lines;
+    return taken;
+  }
+
   void HandleLine(std::string_view line) {
-    if (started_ && level_ == Level::kNone && first_blank_line_ == 0 &&
-        !line.empty()) {
+    if (OffersLines() && !line.empty()) {
       std::string message;
       switch (visitor_->OnLine(table_, line_number_, line, &message)) {
         case CsvVisitor::LineOutcome::kAccepted:
@@ -331,6 +360,7 @@ class Scanner {
   std::vector<std::string_view> fields_;
   int line_number_ = 0;
   bool clean_ = false;        // The window being fed holds no control byte.
+  bool takes_lines_ = true;   // The visitor has not answered kNoLines.
   int first_blank_line_ = 0;  // 0: no blank line waiting.
   bool started_ = false;      // The first non-blank line was handled.
   Level level_ = Level::kNone;

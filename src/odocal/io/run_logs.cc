@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/files.h"
@@ -20,8 +21,7 @@ class RowTimes {
  public:
   void Add(const CsvTable& table, int line, double t_s) {
     if (rows_ > 0 && !(t_s > last_t_s_) && error_.empty()) {
-      error_ = CsvLocation(table, line) + "t_s: time does not increase (" +
-               FormatDouble(t_s) + " after " + FormatDouble(last_t_s_) + ")";
+      KeepError(table, line, t_s);
     }
     last_t_s_ = t_s;
     ++rows_;
@@ -39,6 +39,14 @@ class RowTimes {
   }
 
  private:
+  // Out of line: Add is inlined into the row loops.
+  __attribute__((noinline)) void KeepError(const CsvTable& table,
+                                           int line,
+                                           double t_s) {
+    error_ = CsvLocation(table, line) + "t_s: time does not increase (" +
+             FormatDouble(t_s) + " after " + FormatDouble(last_t_s_) + ")";
+  }
+
   size_t rows_ = 0;
   double last_t_s_ = 0.0;
   std::string error_;  // The first time that does not increase.
@@ -133,17 +141,40 @@ bool ReadWheelCount(const CsvTable& table,
   return true;
 }
 
+// UnwrapCounterDelta (io/run_logs.h), inline for AppendCounts.
+inline int64_t UnwrapDelta(int64_t previous,
+                           int64_t current,
+                           int counter_bits) {
+  const uint64_t raw =
+      static_cast<uint64_t>(current) - static_cast<uint64_t>(previous);
+  if (counter_bits >= 64) return static_cast<int64_t>(raw);
+  const uint64_t mask = (uint64_t{1} << counter_bits) - 1;
+  const int64_t half = int64_t{1} << (counter_bits - 1);
+  const int64_t delta = static_cast<int64_t>(raw & mask);  // [0, 2^bits).
+  return delta >= half ? (delta - half) - half : delta;
+}
+
+// "<file>:<line>: left_ticks/right_ticks: <what>", out of line: AppendCounts
+// is inlined into the row loops.
+__attribute__((noinline)) bool CountError(const CsvTable& table,
+                                          int line,
+                                          const char* what,
+                                          std::string* error) {
+  *error = CsvLocation(table, line) + "left_ticks/right_ticks: " + what;
+  return false;
+}
+
 // Appends the cumulative sample of raw counts (left, right) to '*log'.
-bool AppendCounts(const CsvTable& table,
-                  int line,
-                  int counter_bits,
-                  int64_t left,
-                  int64_t right,
-                  int64_t* raw_left,
-                  int64_t* raw_right,
-                  EncoderSample sample,
-                  std::vector<EncoderSample>* log,
-                  std::string* error) {
+inline bool AppendCounts(const CsvTable& table,
+                         int line,
+                         int counter_bits,
+                         int64_t left,
+                         int64_t right,
+                         int64_t* raw_left,
+                         int64_t* raw_right,
+                         EncoderSample sample,
+                         std::vector<EncoderSample>* log,
+                         std::string* error) {
   if (log->empty()) {
     sample.left_ticks = left;
     sample.right_ticks = right;
@@ -152,21 +183,18 @@ bool AppendCounts(const CsvTable& table,
     int64_t delta_left = 0;
     int64_t delta_right = 0;
     if (counter_bits > 0) {
-      delta_left = UnwrapCounterDelta(*raw_left, left, counter_bits);
-      delta_right = UnwrapCounterDelta(*raw_right, right, counter_bits);
+      delta_left = UnwrapDelta(*raw_left, left, counter_bits);
+      delta_right = UnwrapDelta(*raw_right, right, counter_bits);
     } else if (__builtin_sub_overflow(left, *raw_left, &delta_left) ||
                __builtin_sub_overflow(right, *raw_right, &delta_right)) {
-      *error = CsvLocation(table, line) +
-               "left_ticks/right_ticks: count jumps beyond the int64 range";
-      return false;
+      return CountError(
+          table, line, "count jumps beyond the int64 range", error);
     }
     if (__builtin_add_overflow(
             last.left_ticks, delta_left, &sample.left_ticks) ||
         __builtin_add_overflow(
             last.right_ticks, delta_right, &sample.right_ticks)) {
-      *error = CsvLocation(table, line) +
-               "left_ticks/right_ticks: unwrapped count overflows int64";
-      return false;
+      return CountError(table, line, "unwrapped count overflows int64", error);
     }
   }
   *raw_left = left;
@@ -180,13 +208,7 @@ bool AppendCounts(const CsvTable& table,
 int64_t UnwrapCounterDelta(int64_t previous,
                            int64_t current,
                            int counter_bits) {
-  const uint64_t raw =
-      static_cast<uint64_t>(current) - static_cast<uint64_t>(previous);
-  if (counter_bits >= 64) return static_cast<int64_t>(raw);
-  const uint64_t mask = (uint64_t{1} << counter_bits) - 1;
-  const int64_t half = int64_t{1} << (counter_bits - 1);
-  const int64_t delta = static_cast<int64_t>(raw & mask);  // [0, 2^bits).
-  return delta >= half ? (delta - half) - half : delta;
+  return UnwrapDelta(previous, current, counter_bits);
 }
 
 namespace {
@@ -234,20 +256,8 @@ class EncoderLogReader : public CsvVisitor {
     if (!three_count_columns_) return LineOutcome::kNotHandled;
     EncoderSample sample;
     int64_t counts[3] = {0, 0, 0};  // By column; the t_s one is unused.
-    const char* p = text.data();
-    const char* const end = p + text.size();
-    for (int column = 0; column < 3; ++column) {
-      if (column > 0) {
-        if (p == end) return LineOutcome::kNotHandled;  // Too few fields.
-        ++p;                                            // The ','.
-      }
-      p = column == columns_.t_s ? ParseDoubleField(p, end, &sample.t_s)
-                                 : ParseInt64Field(p, end, &counts[column]);
-      // No number (blanks, a control byte, text): OnRow gives the error.
-      if (p == nullptr) return LineOutcome::kNotHandled;
-    }
-    if (p != end || !std::isfinite(sample.t_s)) {
-      return LineOutcome::kNotHandled;  // More fields, or nan/inf.
+    if (!ParseLine(text, &sample.t_s, counts)) {
+      return LineOutcome::kNotHandled;
     }
     return AcceptRow(table,
                      line,
@@ -257,6 +267,47 @@ class EncoderLogReader : public CsvVisitor {
                      error)
                ? LineOutcome::kAccepted
                : LineOutcome::kRefused;
+  }
+
+  // OnLine over a run of lines, in one loop: a line of the short forms
+  // (csv_number.h) is read in place up to its "\n", any other one by
+  // ParseLine. Stops before a line OnLine would not accept.
+  size_t OnLines(const CsvTable& table,
+                 int first_line,
+                 std::string_view lines,
+                 int* num_lines) override {
+    if (!three_count_columns_) return kNoLines;
+    const char* p = lines.data();
+    const char* const end = p + lines.size();  // end[-1] is the last "\n".
+    int taken = 0;
+    std::string refused;  // Not kept: OnLine gives the error again.
+    while (p != end) {
+      EncoderSample sample;
+      int64_t counts[3] = {0, 0, 0};
+      const char* next = ScanShortLine(p, end, &sample.t_s, counts);
+      if (next == nullptr) {
+        const char* const line_end =
+            static_cast<const char*>(std::memchr(p, '\n', end - p));
+        if (line_end == p ||
+            !ParseLine(
+                std::string_view(p, line_end - p), &sample.t_s, counts)) {
+          break;
+        }
+        next = line_end + 1;
+      }
+      if (!AcceptRow(table,
+                     first_line + taken,
+                     counts[columns_.left],
+                     counts[columns_.right],
+                     sample,
+                     &refused)) {
+        break;
+      }
+      p = next;
+      ++taken;
+    }
+    *num_lines = taken;
+    return static_cast<size_t>(p - lines.data());
   }
 
   bool OnRow(const CsvTable& table,
@@ -317,6 +368,49 @@ class EncoderLogReader : public CsvVisitor {
     }
     times_.Add(table, line, sample.t_s);
     return true;
+  }
+
+  // Reads the three fields of the row 'text' (no line end) into 't_s' and
+  // 'counts' (by column; the t_s one unused); false for anything else
+  // (blanks, a control byte, text, nan or inf, too few or many fields).
+  bool ParseLine(std::string_view text, double* t_s, int64_t* counts) const {
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    for (int column = 0; column < 3; ++column) {
+      if (column > 0) {
+        if (p == end) return false;  // Too few fields.
+        ++p;                         // The ','.
+      }
+      p = column == columns_.t_s ? ParseDoubleField(p, end, t_s)
+                                 : ParseInt64Field(p, end, &counts[column]);
+      if (p == nullptr) return false;  // No number.
+    }
+    return p == end && std::isfinite(*t_s);  // No more fields, no nan/inf.
+  }
+
+  // The line at 'p' when its three fields are of the short forms that
+  // ScanShortDecimal and ScanShortCount read exactly, each ended by ',' and
+  // the last by "\n" (before 'end'): what ParseLine gives for the line.
+  // Returns the byte after the "\n", or null (the line may still be a row).
+  const char* ScanShortLine(const char* p,
+                            const char* end,
+                            double* t_s,
+                            int64_t* counts) const {
+    for (int column = 0; column < 3; ++column) {
+      const char separator = column < 2 ? ',' : '\n';
+      if (column == columns_.t_s) {
+        const ShortDecimal decimal = ScanShortDecimal(p, end);
+        if (!decimal.exact || *decimal.stop != separator) return nullptr;
+        *t_s = decimal.value;
+        p = decimal.stop + 1;
+      } else {
+        const ShortCount count = ScanShortCount(p, end);
+        if (!count.exact || *count.stop != separator) return nullptr;
+        counts[column] = count.value;
+        p = count.stop + 1;
+      }
+    }
+    return p;
   }
 
   const RunLogOptions& options_;
