@@ -390,7 +390,8 @@ class EncoderLogReader : public CsvVisitor {
 
   // The line at 'p' when its three fields are of the short forms that
   // ScanShortDecimal and ScanShortCount read exactly, each ended by ',' and
-  // the last by "\n" (before 'end'): what ParseLine gives for the line.
+  // the last by "\n" (before 'end', so they need not look at it): what
+  // ParseLine gives for the line.
   // Returns the byte after the "\n", or null (the line may still be a row).
   const char* ScanShortLine(const char* p,
                             const char* end,
@@ -399,12 +400,12 @@ class EncoderLogReader : public CsvVisitor {
     for (int column = 0; column < 3; ++column) {
       const char separator = column < 2 ? ',' : '\n';
       if (column == columns_.t_s) {
-        const ShortDecimal decimal = ScanShortDecimal(p, end);
+        const ShortDecimal decimal = ScanShortDecimal<false>(p, end);
         if (!decimal.exact || *decimal.stop != separator) return nullptr;
         *t_s = decimal.value;
         p = decimal.stop + 1;
       } else {
-        const ShortCount count = ScanShortCount(p, end);
+        const ShortCount count = ScanShortCount<false>(p, end);
         if (!count.exact || *count.stop != separator) return nullptr;
         counts[column] = count.value;
         p = count.stop + 1;
