@@ -2,9 +2,13 @@
 // encoder and trajectory readers on small hand-written files.
 #include "odocal/io/run_logs.h"
 
+#include <array>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -239,6 +243,214 @@ TEST(ReadEncoderLog, ReadsPlainAndUnusualRowsAlike) {
         << row;
     EXPECT_EQ(error, dir + "/b.csv:" + message) << row;
   }
+}
+
+// What ReadEncoderLog gives for one file: the outcome, the error, and the
+// samples' bits.
+struct EncoderRead {
+  bool ok = false;
+  std::string error;
+  std::vector<std::array<uint64_t, 3>> samples;
+};
+
+EncoderRead ReadEncoderBits(const std::string& path,
+                            const internal::RunLogOptions& options) {
+  EncoderRead read;
+  std::vector<EncoderSample> log;
+  read.ok = internal::ReadEncoderLog(path, options, &log, nullptr, &read.error);
+  for (const EncoderSample& sample : log) {
+    std::array<uint64_t, 3> bits{};
+    std::memcpy(&bits[0], &sample.t_s, sizeof(double));
+    bits[1] = static_cast<uint64_t>(sample.left_ticks);
+    bits[2] = static_cast<uint64_t>(sample.right_ticks);
+    read.samples.push_back(bits);
+  }
+  return read;
+}
+
+// 'text' with every "\n" written as "\r\n".
+std::string WithCrLf(const std::string& text) {
+  std::string crlf;
+  for (const char c : text) {
+    if (c == '\n') crlf += '\r';
+    crlf += c;
+  }
+  return crlf;
+}
+
+// 'text' with a blank after the first field of every line but the header.
+std::string WithBlanks(const std::string& text) {
+  std::string blanked;
+  bool header = true;
+  bool first_comma = true;
+  for (const char c : text) {
+    if (c == ',' && first_comma && !header) {
+      blanked += ' ';
+      first_comma = false;
+    }
+    if (c == '\n') {
+      header = false;
+      first_comma = true;
+    }
+    blanked += c;
+  }
+  return blanked;
+}
+
+// The rows of a clean window go to EncoderLogReader::OnLines as runs, any
+// other line through OnLine (a CR LF file has no clean window) or OnRow (a
+// blank around a field): a log of 'rows' rows of 10 Hz times ("%.17g",
+// 0.30000000000000004) and random counts, with 'odd' lines put in before
+// row 'at', read as written, with CR LF ends and with a blank in every row,
+// gives the same samples to the bit or the same error, whose text contains
+// 'expected' (hand-written, "" for none).
+void ExpectSameReadOnEveryPath(const std::string& dir,
+                               int rows,
+                               int at,
+                               const std::string& odd,
+                               const internal::RunLogOptions& options,
+                               const std::string& expected,
+                               bool final_newline = true) {
+  std::mt19937_64 random(static_cast<uint64_t>(rows + at));
+  std::string text = "t_s,left_ticks,right_ticks\n";
+  double t_s = 0.0;
+  int64_t left = 1000;
+  for (int row = 0; row < rows; ++row) {
+    if (row == at) text += odd;
+    char time[32];
+    std::snprintf(time, sizeof(time), "%.17g", t_s);
+    text += std::string(time) + "," + std::to_string(left) + "," +
+            std::to_string(static_cast<int64_t>(random() % 2000000) - 1000000) +
+            "\n";
+    t_s += 0.1;
+    left += static_cast<int64_t>(random() % 900);
+    if (options.counter_bits == 16) left %= 65536;
+  }
+  if (at >= rows) text += odd;
+  if (!final_newline) text.pop_back();
+  const std::string path = dir + "/log.csv";
+  WriteText(path, text);
+  const EncoderRead plain = ReadEncoderBits(path, options);
+  WriteText(path, WithCrLf(text));
+  const EncoderRead crlf = ReadEncoderBits(path, options);
+  WriteText(path, WithBlanks(text));
+  const EncoderRead blanks = ReadEncoderBits(path, options);
+  SCOPED_TRACE("odd lines \"" + odd + "\" before row " + std::to_string(at));
+  EXPECT_EQ(plain.ok, expected.empty());
+  EXPECT_NE(plain.error.find(expected), std::string::npos) << plain.error;
+  for (const EncoderRead* other : {&crlf, &blanks}) {
+    EXPECT_EQ(other->ok, plain.ok);
+    EXPECT_EQ(other->error, plain.error);
+    EXPECT_TRUE(other->samples == plain.samples);
+  }
+  if (expected.empty()) {
+    EXPECT_GE(plain.samples.size(), static_cast<size_t>(rows));
+  }
+}
+
+TEST(ReadEncoderLog, RunsOfRowsReadAsOneRowAtATime) {
+  const std::string dir = MakeTempDir("row-runs");
+  const internal::RunLogOptions plain;
+  internal::RunLogOptions wrapping;
+  wrapping.counter_bits = 16;
+  internal::RunLogOptions wide;
+  wide.counter_bits = 64;
+  constexpr int kRows = 300;
+  // At the start (the first row is line 2), in the middle, at the end.
+  for (const int at : {0, 150, kRows}) {
+    const std::string line = std::to_string(at + 2) + ": ";
+    ExpectSameReadOnEveryPath(dir, kRows, at, "", plain, "");
+    ExpectSameReadOnEveryPath(dir, kRows, at, "", wrapping, "");
+    // Other forms of numbers that are read (from_chars, OnRow).
+    ExpectSameReadOnEveryPath(
+        dir,
+        kRows,
+        at,
+        "1e9,+5,-1000000000000000000\n",
+        plain,
+        at == kRows ? "" : "t_s: time does not increase (");
+    ExpectSameReadOnEveryPath(
+        dir,
+        kRows,
+        at,
+        "-0.5, 7 ,1\n",
+        plain,
+        at == 0 ? "" : line + "t_s: time does not increase (-0.5 after ");
+    ExpectSameReadOnEveryPath(
+        dir,
+        kRows,
+        at,
+        "0.5,1,x\n",
+        plain,
+        line + "right_ticks: expected an integer, got \"x\"");
+    ExpectSameReadOnEveryPath(dir,
+                              kRows,
+                              at,
+                              "0.5,1\n",
+                              plain,
+                              line + "right_ticks: missing (row has 2");
+    ExpectSameReadOnEveryPath(
+        dir, kRows, at, "0.5,1,2,3\n", plain, line + "column 4: extra field");
+    ExpectSameReadOnEveryPath(dir,
+                              kRows,
+                              at,
+                              "nan,1,2\n",
+                              plain,
+                              line + "t_s: expected a finite number");
+    ExpectSameReadOnEveryPath(dir,
+                              kRows,
+                              at,
+                              "0.5,1,9223372036854775808\n",
+                              plain,
+                              line + "right_ticks: expected an integer");
+    ExpectSameReadOnEveryPath(dir,
+                              kRows,
+                              at,
+                              "\n",
+                              plain,
+                              at == kRows ? "" : "blank line between rows");
+    ExpectSameReadOnEveryPath(
+        dir,
+        kRows,
+        at,
+        "1e6,-9223372036854775807,0\n1e7,9223372036854775807,0\n",
+        plain,
+        // From a left count of 1000 or more the first odd line jumps too.
+        std::to_string(at == 0 ? 3 : at + 2) +
+            ": left_ticks/right_ticks: count jumps beyond the int64 range");
+    ExpectSameReadOnEveryPath(
+        dir,
+        kRows,
+        at,
+        "1e6,9223372036854775807,0\n1e7,-9223372036854775808,0\n",
+        wide,
+        std::to_string(at + 3) +
+            ": left_ticks/right_ticks: unwrapped count overflows int64");
+  }
+  ExpectSameReadOnEveryPath(dir, kRows, kRows, "\n\n", plain, "");
+  ExpectSameReadOnEveryPath(dir,
+                            kRows,
+                            kRows,
+                            "",
+                            plain,
+                            "",
+                            /*final_newline=*/false);
+  ExpectSameReadOnEveryPath(dir,
+                            kRows,
+                            kRows,
+                            "99,1,x\n",
+                            plain,
+                            "302: right_ticks: expected an integer",
+                            /*final_newline=*/false);
+  // 60 000 rows, about 1.6 MB: the runs end at the 1 MiB block boundary,
+  // where the rest of a line is read with the next block.
+  ExpectSameReadOnEveryPath(dir,
+                            60000,
+                            59000,
+                            "0.5,1,x\n",
+                            plain,
+                            "59002: right_ticks: expected an integer");
+  ExpectSameReadOnEveryPath(dir, 60000, 0, "", wrapping, "");
 }
 
 }  // namespace
