@@ -23,15 +23,17 @@ uint64_t Bits(double value) {
   return bits;
 }
 
-// Checks that ScanShortDecimal, bounded and reading up to a "\n", reads all
-// of 'text' and gives from_chars' double; returns false (and fails) when not.
+// Checks that ScanShortDecimal, bounded by the text's end and reading up to
+// a "\n" in a longer buffer, reads all of 'text' and gives from_chars'
+// double; returns false (and fails) when not.
 bool ReadsAsFromChars(const std::string& text) {
   const char* const end = text.data() + text.size();
   const internal::ShortDecimal bounded =
       internal::ScanShortDecimal(text.data(), end);
-  const std::string line = text + "\n";
+  // Then digits, which the reading must not take for the text's.
+  const std::string line = text + "\n12345678,1";
   const internal::ShortDecimal unbounded =
-      internal::ScanShortDecimal<false>(line.data(), nullptr);
+      internal::ScanShortDecimal<false>(line.data(), line.data() + line.size());
   double expected = 0.0;
   const std::from_chars_result reference =
       std::from_chars(text.data(), end, expected);
