@@ -124,19 +124,24 @@ class Scanner {
   // one without its "\n"); returns the bytes handled. After a text error it
   // handles nothing more.
   size_t Feed(std::string_view window, bool at_eof) {
-    // A window without a control byte (most files) is split at its commas
-    // with memchr; one with any (CR LF ends, binary data) byte by byte.
-    clean_ = !HasControlByte(window);
-    // In a clean window the complete lines end at its last "\n" (found once
-    // per window): a run of them may go to the visitor at once.
+    // The complete lines end at the window's last "\n" (found once per
+    // window): a run of them may go to the visitor at once.
     size_t lines_end = 0;
-    if (clean_ && takes_lines_) {
+    if (takes_lines_) {
       lines_end = window.size();
       while (lines_end > 0 && window[lines_end - 1] != '\n') --lines_end;
     }
+    // Whether the rest of the window holds a control byte is looked at once
+    // a second line of it goes the usual way (the first, often the header,
+    // is looked at alone): the lines that go to the visitor at once are
+    // never looked at twice.
+    int usual_lines = 0;
+    // Not after a CR LF line end: the visitor takes no such line, and the
+    // other lines of the window most likely end so too.
+    bool offer_runs = true;
     size_t start = 0;
     while (start < window.size() && level_ != Level::kText) {
-      if (start < lines_end && takes_lines_ && OffersLines()) {
+      if (start < lines_end && offer_runs && takes_lines_ && OffersLines()) {
         start += FeedLines(window.substr(start, lines_end - start));
         if (start == window.size()) break;
       }
@@ -150,8 +155,17 @@ class Scanner {
       // CR LF: the CR belongs to the line end.
       if (found != nullptr && !line.empty() && line.back() == '\r') {
         line.remove_suffix(1);
+        offer_runs = false;
       }
       ++line_number_;
+      // A line without a control byte (most files) is split at its commas
+      // with memchr; one with any (CR LF ends, binary data) byte by byte.
+      if (usual_lines == 0) {
+        clean_ = !HasControlByte(line);
+      } else if (usual_lines == 1) {
+        clean_ = !HasControlByte(window.substr(start));
+      }
+      ++usual_lines;
       HandleLine(line);
       start = found == nullptr ? window.size() : end + 1;
     }
@@ -359,7 +373,7 @@ class Scanner {
   std::vector<std::string> names_;  // Column names for ragged-row messages.
   std::vector<std::string_view> fields_;
   int line_number_ = 0;
-  bool clean_ = false;        // The window being fed holds no control byte.
+  bool clean_ = false;        // The line being handled has no control byte.
   bool takes_lines_ = true;   // The visitor has not answered kNoLines.
   int first_blank_line_ = 0;  // 0: no blank line waiting.
   bool started_ = false;      // The first non-blank line was handled.

@@ -61,14 +61,14 @@ class CsvVisitor {
   // offered again.
   static constexpr size_t kNoLines = static_cast<size_t>(-1);
   // An optional faster path over OnLine: offered, under OnLine's conditions,
-  // the complete lines of a window without any control byte (so no CR):
-  // 'lines' ends with a "\n", its first line is line 'first_line'. A visitor
-  // takes a run of leading lines, each one a line for which OnLine would
-  // return kAccepted (never an empty one), with OnLine's effect; it stops
-  // before the first line for which OnLine would return anything else,
-  // which then goes to OnLine and the usual way. Returns the bytes of the
-  // lines taken (their "\n" included) and sets '*num_lines' to their
-  // number, or kNoLines (the default).
+  // the complete lines of a window: 'lines' ends with a "\n", its first line
+  // is line 'first_line'. A visitor takes a run of leading lines, each one
+  // without a control byte (so no CR before its "\n") and a line for which
+  // OnLine would return kAccepted (never an empty one), with OnLine's
+  // effect; it stops before any other line, which then goes to OnLine and
+  // the usual way. Returns the bytes of the lines taken (their "\n"
+  // included) and sets '*num_lines' to their number, or kNoLines (the
+  // default).
   virtual size_t OnLines(const CsvTable& /*table*/,
                          int /*first_line*/,
                          std::string_view /*lines*/,
