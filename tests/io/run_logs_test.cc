@@ -297,13 +297,43 @@ std::string WithBlanks(const std::string& text) {
   return blanked;
 }
 
-// The rows of a clean window go to EncoderLogReader::OnLines as runs, any
-// other line through OnLine (a CR LF file has no clean window) or OnRow (a
-// blank around a field): a log of 'rows' rows of 10 Hz times ("%.17g",
+// 'text' with the fields of every line of three rotated 'by' places to the
+// right ("a,b,c" by 1: "c,a,b").
+std::string Rotated(const std::string& text, int by) {
+  std::string rotated;
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    const size_t first = line.find(',');
+    const size_t second =
+        first == std::string::npos ? first : line.find(',', first + 1);
+    if (second == std::string::npos ||
+        line.find(',', second + 1) != std::string::npos) {
+      rotated += line;
+    } else {
+      std::string fields[3] = {line.substr(0, first),
+                               line.substr(first + 1, second - first - 1),
+                               line.substr(second + 1)};
+      for (int i = 0; i < 3; ++i) {
+        rotated += (i > 0 ? "," : "") + fields[(i + 3 - by) % 3];
+      }
+    }
+    if (end < text.size()) rotated += '\n';
+    start = end + 1;
+  }
+  return rotated;
+}
+
+// The rows of a window go to EncoderLogReader::OnLines as runs, any other
+// line through OnLine (a CR LF file has no runs) or OnRow (a blank around a
+// field): a log of 'rows' rows of 10 Hz times ("%.17g",
 // 0.30000000000000004) and random counts, with 'odd' lines put in before
 // row 'at', read as written, with CR LF ends and with a blank in every row,
 // gives the same samples to the bit or the same error, whose text contains
-// 'expected' (hand-written, "" for none).
+// 'expected' (hand-written, "" for none); when it reads, so does the log
+// with t_s in the second or the last column.
 void ExpectSameReadOnEveryPath(const std::string& dir,
                                int rows,
                                int at,
@@ -342,6 +372,13 @@ void ExpectSameReadOnEveryPath(const std::string& dir,
     EXPECT_EQ(other->ok, plain.ok);
     EXPECT_EQ(other->error, plain.error);
     EXPECT_TRUE(other->samples == plain.samples);
+  }
+  for (const int by : {1, 2}) {
+    if (!plain.ok) break;
+    WriteText(path, Rotated(text, by));
+    const EncoderRead rotated = ReadEncoderBits(path, options);
+    EXPECT_TRUE(rotated.ok) << rotated.error;
+    EXPECT_TRUE(rotated.samples == plain.samples) << by;
   }
   if (expected.empty()) {
     EXPECT_GE(plain.samples.size(), static_cast<size_t>(rows));

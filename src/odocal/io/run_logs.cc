@@ -277,37 +277,14 @@ class EncoderLogReader : public CsvVisitor {
                  std::string_view lines,
                  int* num_lines) override {
     if (!three_count_columns_) return kNoLines;
-    const char* p = lines.data();
-    const char* const end = p + lines.size();  // end[-1] is the last "\n".
-    int taken = 0;
-    std::string refused;  // Not kept: OnLine gives the error again.
-    while (p != end) {
-      EncoderSample sample;
-      int64_t counts[3] = {0, 0, 0};
-      const char* next = ScanShortLine(p, end, &sample.t_s, counts);
-      if (next == nullptr) {
-        const char* const line_end =
-            static_cast<const char*>(std::memchr(p, '\n', end - p));
-        if (line_end == p ||
-            !ParseLine(
-                std::string_view(p, line_end - p), &sample.t_s, counts)) {
-          break;
-        }
-        next = line_end + 1;
-      }
-      if (!AcceptRow(table,
-                     first_line + taken,
-                     counts[columns_.left],
-                     counts[columns_.right],
-                     sample,
-                     &refused)) {
-        break;
-      }
-      p = next;
-      ++taken;
+    switch (columns_.t_s) {  // The loop for the column of t_s.
+      case 0:
+        return TakeLines<0>(table, first_line, lines, num_lines);
+      case 1:
+        return TakeLines<1>(table, first_line, lines, num_lines);
+      default:
+        return TakeLines<2>(table, first_line, lines, num_lines);
     }
-    *num_lines = taken;
-    return static_cast<size_t>(p - lines.data());
   }
 
   bool OnRow(const CsvTable& table,
@@ -370,6 +347,46 @@ class EncoderLogReader : public CsvVisitor {
     return true;
   }
 
+  // OnLines with t_s in column 'kTimeColumn'.
+  template <int kTimeColumn>
+  size_t TakeLines(const CsvTable& table,
+                   int first_line,
+                   std::string_view lines,
+                   int* num_lines) {
+    const char* p = lines.data();
+    const char* const end = p + lines.size();  // end[-1] is the last "\n".
+    int taken = 0;
+    std::string refused;  // Not kept: OnLine gives the error again.
+    while (p != end) {
+      EncoderSample sample;
+      int64_t counts[3] = {0, 0, 0};
+      const char* next =
+          ScanShortLine<kTimeColumn>(p, end, &sample.t_s, counts);
+      if (next == nullptr) {
+        const char* const line_end =
+            static_cast<const char*>(std::memchr(p, '\n', end - p));
+        if (line_end == p ||
+            !ParseLine(
+                std::string_view(p, line_end - p), &sample.t_s, counts)) {
+          break;
+        }
+        next = line_end + 1;
+      }
+      if (!AcceptRow(table,
+                     first_line + taken,
+                     counts[columns_.left],
+                     counts[columns_.right],
+                     sample,
+                     &refused)) {
+        break;
+      }
+      p = next;
+      ++taken;
+    }
+    *num_lines = taken;
+    return static_cast<size_t>(p - lines.data());
+  }
+
   // Reads the three fields of the row 'text' (no line end) into 't_s' and
   // 'counts' (by column; the t_s one unused); false for anything else
   // (blanks, a control byte, text, nan or inf, too few or many fields).
@@ -393,13 +410,14 @@ class EncoderLogReader : public CsvVisitor {
   // the last by "\n" (before 'end', so they need not look at it): what
   // ParseLine gives for the line.
   // Returns the byte after the "\n", or null (the line may still be a row).
+  template <int kTimeColumn>
   const char* ScanShortLine(const char* p,
                             const char* end,
                             double* t_s,
                             int64_t* counts) const {
     for (int column = 0; column < 3; ++column) {
       const char separator = column < 2 ? ',' : '\n';
-      if (column == columns_.t_s) {
+      if (column == kTimeColumn) {
         const ShortDecimal decimal = ScanShortDecimal<false>(p, end);
         if (!decimal.exact || *decimal.stop != separator) return nullptr;
         *t_s = decimal.value;
