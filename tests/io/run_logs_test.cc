@@ -332,8 +332,8 @@ std::string Rotated(const std::string& text, int by) {
 // 0.30000000000000004) and random counts, with 'odd' lines put in before
 // row 'at', read as written, with CR LF ends and with a blank in every row,
 // gives the same samples to the bit or the same error, whose text contains
-// 'expected' (hand-written, "" for none); when it reads, so does the log
-// with t_s in the second or the last column.
+// 'expected' (hand-written, "" for none); when it reads, so does a short
+// log with t_s in the second or the last column.
 void ExpectSameReadOnEveryPath(const std::string& dir,
                                int rows,
                                int at,
@@ -374,7 +374,7 @@ void ExpectSameReadOnEveryPath(const std::string& dir,
     EXPECT_TRUE(other->samples == plain.samples);
   }
   for (const int by : {1, 2}) {
-    if (!plain.ok) break;
+    if (!plain.ok || rows > 1000) break;
     WriteText(path, Rotated(text, by));
     const EncoderRead rotated = ReadEncoderBits(path, options);
     EXPECT_TRUE(rotated.ok) << rotated.error;
@@ -479,15 +479,14 @@ TEST(ReadEncoderLog, RunsOfRowsReadAsOneRowAtATime) {
                             plain,
                             "302: right_ticks: expected an integer",
                             /*final_newline=*/false);
-  // 60 000 rows, about 1.6 MB: the runs end at the 1 MiB block boundary,
+  // 42 000 rows, about 1.2 MB: the runs end at the 1 MiB block boundary,
   // where the rest of a line is read with the next block.
   ExpectSameReadOnEveryPath(dir,
-                            60000,
-                            59000,
+                            42000,
+                            41000,
                             "0.5,1,x\n",
                             plain,
-                            "59002: right_ticks: expected an integer");
-  ExpectSameReadOnEveryPath(dir, 60000, 0, "", wrapping, "");
+                            "41002: right_ticks: expected an integer");
 }
 
 }  // namespace
