@@ -124,11 +124,27 @@ class Scanner {
   // one without its "\n"); returns the bytes handled. After a text error it
   // handles nothing more.
   size_t Feed(std::string_view window, bool at_eof) {
-    // A window without a control byte (most files) is split at its commas
-    // with memchr; one with any (CR LF ends, binary data) byte by byte.
-    clean_ = !HasControlByte(window);
+    // The complete lines end at the window's last "\n" (found once per
+    // window): a run of them may go to the visitor at once.
+    size_t lines_end = 0;
+    if (takes_lines_) {
+      lines_end = window.size();
+      while (lines_end > 0 && window[lines_end - 1] != '\n') --lines_end;
+    }
+    // Whether the rest of the window holds a control byte is looked at once
+    // a second line of it goes the usual way (the first, often the header,
+    // is looked at alone): the lines that go to the visitor at once are
+    // never looked at twice.
+    int usual_lines = 0;
+    // Not after a CR LF line end: the visitor takes no such line, and the
+    // other lines of the window most likely end so too.
+    bool offer_runs = true;
     size_t start = 0;
     while (start < window.size() && level_ != Level::kText) {
+      if (start < lines_end && offer_runs && takes_lines_ && OffersLines()) {
+        start += FeedLines(window.substr(start, lines_end - start));
+        if (start == window.size()) break;
+      }
       const void* found =
           std::memchr(window.data() + start, '\n', window.size() - start);
       if (found == nullptr && !at_eof) break;
@@ -139,8 +155,17 @@ class Scanner {
       // CR LF: the CR belongs to the line end.
       if (found != nullptr && !line.empty() && line.back() == '\r') {
         line.remove_suffix(1);
+        offer_runs = false;
       }
       ++line_number_;
+      // A line without a control byte (most files) is split at its commas
+      // with memchr; one with any (CR LF ends, binary data) byte by byte.
+      if (usual_lines == 0) {
+        clean_ = !HasControlByte(line);
+      } else if (usual_lines == 1) {
+        clean_ = !HasControlByte(window.substr(start));
+      }
+      ++usual_lines;
       HandleLine(line);
       start = found == nullptr ? window.size() : end + 1;
     }
@@ -222,9 +247,27 @@ class Scanner {
     return where + "binary data (" + byte + "), expected a text CSV";
   }
 
+  // Whether a non-empty line goes to the visitor's OnLine first.
+  bool OffersLines() const {
+    return started_ && level_ == Level::kNone && first_blank_line_ == 0;
+  }
+
+  // Hands the leading complete lines of 'lines' (each ended by "\n") to
+  // the visitor's OnLines; returns the bytes it took.
+  size_t FeedLines(std::string_view lines) {
+    int num_lines = 0;
+    const size_t taken =
+        visitor_->OnLines(table_, line_number_ + 1, lines, &num_lines);
+    if (taken == CsvVisitor::kNoLines) {
+      takes_lines_ = false;
+      return 0;
+    }
+    line_number_ += num_lines;
+    return taken;
+  }
+
   void HandleLine(std::string_view line) {
-    if (started_ && level_ == Level::kNone && first_blank_line_ == 0 &&
-        !line.empty()) {
+    if (OffersLines() && !line.empty()) {
       std::string message;
       switch (visitor_->OnLine(table_, line_number_, line, &message)) {
         case CsvVisitor::LineOutcome::kAccepted:
@@ -330,7 +373,8 @@ class Scanner {
   std::vector<std::string> names_;  // Column names for ragged-row messages.
   std::vector<std::string_view> fields_;
   int line_number_ = 0;
-  bool clean_ = false;        // The window being fed holds no control byte.
+  bool clean_ = false;        // The line being handled has no control byte.
+  bool takes_lines_ = true;   // The visitor has not answered kNoLines.
   int first_blank_line_ = 0;  // 0: no blank line waiting.
   bool started_ = false;      // The first non-blank line was handled.
   Level level_ = Level::kNone;
