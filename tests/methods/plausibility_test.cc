@@ -191,6 +191,96 @@ TEST(CheckPlausibility, StepFarBeyondTheMedianSpeedWarns) {
   EXPECT_THAT(findings.warnings[0], HasSubstr("x the log's median 0.2 m/s"));
 }
 
+TEST(CheckPlausibility, TimeThatDoesNotIncreaseIsFatal) {
+  // A dataset built in memory (the readers refuse such a log on load).
+  Dataset dataset = NoisySquare(2.0);
+  std::vector<EncoderSample>& log = dataset.runs[0].encoders;
+  log[7].t_s = log[6].t_s;
+  EXPECT_THAT(CheckPlausibility(dataset).fatal,
+              ElementsAre("run cw-01: sample 7: t_s does not increase; fix "
+                          "the log"));
+}
+
+TEST(CheckPlausibility, CorruptRowIsFatalWithEveryStepCounted) {
+  // One row 10^6 counts (47 m) ahead on the right wheel: the step there
+  // and the one back are both far beyond 5 m/s x 0.1 s (10 613 counts),
+  // and no power of two explains 10^6 within that: 2^20 = 1 048 576 is
+  // 48 576 off.
+  Dataset dataset = NoisySquare(2.0);
+  dataset.runs[4].encoders[30].right_ticks += 1'000'000;
+  const PlausibilityFindings findings = CheckPlausibility(dataset);
+  ASSERT_THAT(findings.fatal, SizeIs(1));
+  EXPECT_THAT(findings.fatal[0],
+              HasSubstr("run ccw-02: sample 30 (t = 3 s): the right wheel "
+                        "steps 1e+06 counts (47.1 m) in 0.1 s"));
+  EXPECT_THAT(findings.fatal[0],
+              HasSubstr("; a counter wrap (set robot.counter_bits) or a "
+                        "corrupt row (2 such steps)"));
+}
+
+TEST(CheckPlausibility, LongSampleIsAllowedItsOwnPeriod) {
+  // Two rows dropped: sample 50 lasts 0.3 s (the median period is 0.1 s).
+  // 5 m/s over 0.3 s is 31 833 counts of pi 0.15 / 10^4 m (10 613 over
+  // 0.1 s), so a step of 20 000 counts on both wheels (3.1 m/s) is only
+  // the median-speed warning, and one of 36 000 (5.7 m/s) is fatal.
+  for (const int64_t step_ticks : {20'000, 36'000}) {
+    Dataset dataset = NoisySquare(2.0);
+    std::vector<EncoderSample>& log = dataset.runs[0].encoders;
+    log.erase(log.begin() + 50, log.begin() + 52);
+    const int64_t extra_left =
+        step_ticks - (log[50].left_ticks - log[49].left_ticks);
+    const int64_t extra_right =
+        step_ticks - (log[50].right_ticks - log[49].right_ticks);
+    for (size_t i = 50; i < log.size(); ++i) {
+      log[i].left_ticks += extra_left;
+      log[i].right_ticks += extra_right;
+    }
+    const PlausibilityFindings findings = CheckPlausibility(dataset);
+    if (step_ticks == 20'000) {
+      EXPECT_THAT(findings.fatal, IsEmpty());
+      EXPECT_THAT(findings.warnings,
+                  ElementsAre(HasSubstr("run cw-01: sample 50 ")));
+    } else {
+      ASSERT_THAT(findings.fatal, SizeIs(1));
+      EXPECT_THAT(findings.fatal[0],
+                  HasSubstr("run cw-01: sample 50 (t = 5.2 s): the left "
+                            "wheel steps 3.6e+04 counts (1.7 m) in 0.3 s, "
+                            "faster than 5 m/s"));
+      EXPECT_THAT(findings.fatal[0], HasSubstr(" (2 such steps)"));
+    }
+  }
+}
+
+TEST(CheckPlausibility, SlowLogWarnsOnlyBeyondTenTimesItsMedianPlusSlack) {
+  // A trajectory run creeping one count per wheel per 0.1 s sample but for
+  // one sample: the warning's bound is 10 x the median speed (1 count per
+  // sample) plus the slack of 2 counts per median period, 12 counts per
+  // sample. 11 counts stay within it, 13 do not.
+  for (const int64_t jump_ticks : {11, 13}) {
+    Dataset dataset;
+    dataset.type = ExperimentType::kTrajectories;
+    dataset.robot = PaperRobot();
+    DatasetRun run;
+    run.id = "slow";
+    int64_t ticks = 0;
+    for (int i = 0; i <= 100; ++i) {
+      if (i > 0) ticks += i == 50 ? jump_ticks : 1;
+      run.encoders.push_back({0.1 * i, ticks, ticks});
+    }
+    dataset.runs.push_back(run);
+    const PlausibilityFindings findings = CheckPlausibility(dataset);
+    EXPECT_THAT(findings.fatal, IsEmpty());
+    if (jump_ticks == 11) {
+      EXPECT_THAT(findings.warnings, IsEmpty());
+    } else {
+      EXPECT_THAT(findings.warnings,
+                  ElementsAre(HasSubstr("run slow: sample 50 (t = 5 s): a "
+                                        "wheel moves at 0.00613 m/s, 13 x "
+                                        "the log's median 0.000471 m/s")));
+    }
+  }
+}
+
 // ---- Directions -------------------------------------------------------------
 
 TEST(CheckPlausibility, FlippedLabelIsFatalForThatRun) {
@@ -288,6 +378,44 @@ TEST(CheckPlausibility, AbortedRunIsFatal) {
   EXPECT_THAT(findings.fatal[0], HasSubstr("or the run is no square"));
 }
 
+TEST(CheckPlausibility, TurningOutsideTheWheelbaseBoxWarnsPerRun) {
+  // A nominal wheelbase 1.4 x too short: the encoders turn 1.4 x 2 pi,
+  // inside [0.5, 2] but outside the E_b box [0.8, 1.25].
+  Dataset dataset = NoisySquare(2.0);
+  dataset.robot.wheelbase_m /= 1.4;
+  const PlausibilityFindings findings = CheckPlausibility(dataset);
+  EXPECT_THAT(findings.fatal, IsEmpty());
+  ASSERT_THAT(findings.warnings, SizeIs(6));
+  EXPECT_THAT(findings.warnings[0],
+              HasSubstr("run cw-01 (cw): its encoders turn -"));
+  for (const std::string& warning : findings.warnings) {
+    EXPECT_THAT(warning,
+                HasSubstr(" x the 2 pi of a square, outside the E_b box "
+                          "[0.8, 1.25]: check robot.wheelbase_m"));
+  }
+}
+
+TEST(CheckPlausibility, OneRunFarTooLongIsFatalForThatRun) {
+  // cw-01 drives 250 samples of 424 counts (0.02 m) straight on and as
+  // many back at its end: its heading is unchanged, its path 8 m +
+  // 2 x 250 x 424 x 4.71e-5 m = 18 m, 2.25 x 4 x 2 m.
+  Dataset dataset = NoisySquare(2.0);
+  std::vector<EncoderSample>& log = dataset.runs[0].encoders;
+  for (int i = 0; i < 500; ++i) {
+    EncoderSample next = log.back();
+    next.t_s += 0.1;
+    next.left_ticks += i < 250 ? 424 : -424;
+    next.right_ticks += i < 250 ? 424 : -424;
+    log.push_back(next);
+  }
+  const PlausibilityFindings findings = CheckPlausibility(dataset);
+  ASSERT_THAT(findings.fatal, SizeIs(1));
+  EXPECT_THAT(findings.fatal[0],
+              HasSubstr("run cw-01: its encoders drive 18 m, 2.25 x the "
+                        "square's 4 x side_m = 8 m: an aborted run or the "
+                        "wrong file"));
+}
+
 // ---- Motion and samples -----------------------------------------------------
 
 TEST(CheckPlausibility, FrozenAndTruncatedRunsAreFatal) {
@@ -329,6 +457,23 @@ TEST(CheckPlausibility, TrajectoryRunsWithoutMotionOrWithTwoSamples) {
   EXPECT_THAT(findings.warnings,
               ElementsAre(HasSubstr("(nor its ground truth): the run adds "
                                     "nothing")));
+
+  Dataset one_wheel = TrajectoriesWithGroundTruth();
+  for (EncoderSample& sample : one_wheel.runs[1].encoders) {
+    sample.left_ticks = 3;
+  }
+  const PlausibilityFindings pivot = CheckPlausibility(one_wheel);
+  EXPECT_THAT(pivot.warnings,
+              ::testing::Contains(
+                  "run cw-02: the left encoder does not move while the other "
+                  "counts: a dead encoder, unless the robot pivoted on that "
+                  "wheel"));
+
+  Dataset one_sample = TrajectoriesWithGroundTruth();
+  one_sample.runs[0].encoders.resize(1);
+  EXPECT_THAT(CheckPlausibility(one_sample).fatal,
+              ElementsAre("run cw-01: its encoder log has 1 sample; a run "
+                          "needs at least 2"));
 
   Dataset two_samples = TrajectoriesWithGroundTruth();
   std::vector<EncoderSample>& log = two_samples.runs[0].encoders;

@@ -1,1 +1,1 @@
-target_sources(odocal PRIVATE methods.cc plausibility.cc)
+target_sources(odocal PRIVATE methods.cc plausibility.cc plausibility_steps.cc)

@@ -10,18 +10,12 @@
 
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/normalize_angle.h"
+#include "odocal/methods/plausibility_steps.h"
 #include "odocal/odometry.h"
 
 namespace odocal::internal {
-namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-// Ground truth that stays within these of its first pose did not move.
-constexpr double kStillGroundTruth_m = 0.05;
-constexpr double kStillGroundTruth_rad = 0.1;
-
-// Three significant digits, for messages.
-std::string Num(double value) {
+std::string FindingNumber(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.3g", value);
   return text;
@@ -29,15 +23,16 @@ std::string Num(double value) {
 
 std::string RunLabel(const DatasetRun& run) { return "run " + run.id; }
 
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Ground truth that stays within these of its first pose did not move.
+constexpr double kStillGroundTruth_m = 0.05;
+constexpr double kStillGroundTruth_rad = 0.1;
+
 // Metres of wheel arc per count.
 double MetresPerTick(const RobotParams& robot, double diameter_m) {
   return MetresPerCount(diameter_m, robot.counts_per_rev);
-}
-
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 // A recorded log (not counts generated from the commanded square).
@@ -48,110 +43,6 @@ bool HasLog(const DatasetRun& run) {
 bool IsSquareRun(const Dataset& dataset, const DatasetRun& run) {
   return dataset.type == ExperimentType::kUmbmark &&
          run.direction != Direction::kNone;
-}
-
-// The width of a counter whose wrap explains a step of 'step_ticks' within
-// 'slack_ticks' (the most the wheel can really have moved), or 0.
-int WrapBits(double step_ticks, double slack_ticks) {
-  for (int bits = 8; bits <= 63; ++bits) {
-    if (std::abs(std::abs(step_ticks) - std::ldexp(1.0, bits)) <= slack_ticks) {
-      return bits;
-    }
-  }
-  return 0;
-}
-
-// Why a step is too large and what to do about it.
-std::string StepCause(int counter_bits, double step_ticks, double slack) {
-  if (counter_bits > 0) {
-    return "with robot.counter_bits: " + std::to_string(counter_bits) +
-           " the unwrapped step is still too large: the counter is wider "
-           "than that (raw values beyond counter_bits) or the row is "
-           "corrupt; fix robot.counter_bits";
-  }
-  const int bits = WrapBits(step_ticks, slack);
-  if (bits > 0) {
-    return "a " + std::to_string(bits) +
-           "-bit counter wrap; set robot.counter_bits: " + std::to_string(bits);
-  }
-  return "a counter wrap (set robot.counter_bits) or a corrupt row";
-}
-
-// Steps beyond kMaxWheelSpeed_mps (fatal) and far beyond the log's median
-// speed (warning); the first sample's raw value against counter_bits.
-void CheckEncoderSteps(const Dataset& dataset,
-                       const DatasetRun& run,
-                       PlausibilityFindings* findings) {
-  const std::vector<EncoderSample>& log = run.encoders;
-  const RobotParams& robot = dataset.robot;
-  const double per_tick_m[2] = {
-      MetresPerTick(robot, robot.wheel_diameter_left_m),
-      MetresPerTick(robot, robot.wheel_diameter_right_m)};
-  std::vector<double> dts;
-  for (size_t i = 1; i < log.size(); ++i) {
-    const double dt_s = log[i].t_s - log[i - 1].t_s;
-    if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
-      findings->fatal.push_back(RunLabel(run) + ": sample " +
-                                std::to_string(i) +
-                                ": t_s does not increase; fix the log");
-      return;
-    }
-    dts.push_back(dt_s);
-  }
-  if (dts.empty()) return;
-  const double median_dt_s = Median(dts);
-  std::vector<double> speeds_mps(dts.size());
-  std::vector<double> moving_mps;
-  std::string fatal;
-  int num_fatal = 0;
-  for (size_t i = 1; i < log.size(); ++i) {
-    // Jittered timestamps: a sample is allowed at least the median period.
-    const double dt_s = std::max(dts[i - 1], median_dt_s);
-    const double steps[2] = {
-        double(log[i].left_ticks) - double(log[i - 1].left_ticks),
-        double(log[i].right_ticks) - double(log[i - 1].right_ticks)};
-    double step_m = 0.0;
-    for (int wheel = 0; wheel < 2; ++wheel) {
-      const double arc_m = std::abs(steps[wheel]) * per_tick_m[wheel];
-      step_m = std::max(step_m, arc_m);
-      const double allowed_ticks =
-          kMaxWheelSpeed_mps * dt_s / per_tick_m[wheel] + kStepSlack_ticks;
-      if (std::abs(steps[wheel]) > allowed_ticks && num_fatal++ == 0) {
-        fatal = RunLabel(run) + ": sample " + std::to_string(i) +
-                " (t = " + Num(log[i].t_s) + " s): the " +
-                (wheel == 0 ? "left" : "right") + " wheel steps " +
-                Num(steps[wheel]) + " counts (" + Num(arc_m) + " m) in " +
-                Num(dts[i - 1]) + " s, faster than " + Num(kMaxWheelSpeed_mps) +
-                " m/s; " +
-                StepCause(dataset.counter_bits, steps[wheel], allowed_ticks);
-      }
-    }
-    speeds_mps[i - 1] = step_m / dt_s;
-    if (step_m > 0.0) moving_mps.push_back(speeds_mps[i - 1]);
-  }
-  if (num_fatal > 0) {
-    findings->fatal.push_back(
-        fatal + (num_fatal > 1
-                     ? " (" + std::to_string(num_fatal) + " such steps)"
-                     : std::string()));
-    return;
-  }
-  if (moving_mps.empty()) return;
-  const double median_mps = Median(moving_mps);
-  const double slack_mps =
-      kStepSlack_ticks * std::max(per_tick_m[0], per_tick_m[1]) / median_dt_s;
-  for (size_t i = 0; i < speeds_mps.size(); ++i) {
-    if (speeds_mps[i] > kStepOverMedianFactor * median_mps + slack_mps) {
-      findings->warnings.push_back(
-          RunLabel(run) + ": sample " + std::to_string(i + 1) +
-          " (t = " + Num(log[i + 1].t_s) + " s): a wheel moves at " +
-          Num(speeds_mps[i]) + " m/s, " + Num(speeds_mps[i] / median_mps) +
-          " x the log's median " + Num(median_mps) +
-          " m/s: a small counter wrap (set robot.counter_bits) or a "
-          "dropped row, unless the robot really sped up");
-      break;
-    }
-  }
 }
 
 // The first raw count against the range of robot.counter_bits (the later
@@ -194,14 +85,23 @@ bool GroundTruthMoves(const DatasetRun& run) {
   return false;
 }
 
-int64_t CountRange(const std::vector<EncoderSample>& log, bool left) {
-  const auto [low, high] = std::minmax_element(
-      log.begin(), log.end(), [left](const auto& a, const auto& b) {
-        return left ? a.left_ticks < b.left_ticks
-                    : a.right_ticks < b.right_ticks;
-      });
-  return left ? high->left_ticks - low->left_ticks
-              : high->right_ticks - low->right_ticks;
+// The count range (largest minus smallest count) of each wheel of 'log'
+// (not empty), in one pass.
+struct CountRanges {
+  int64_t left;
+  int64_t right;
+};
+
+CountRanges CountRangesOf(const std::vector<EncoderSample>& log) {
+  int64_t left_low = log[0].left_ticks, left_high = left_low;
+  int64_t right_low = log[0].right_ticks, right_high = right_low;
+  for (const EncoderSample& sample : log) {
+    left_low = std::min(left_low, sample.left_ticks);
+    left_high = std::max(left_high, sample.left_ticks);
+    right_low = std::min(right_low, sample.right_ticks);
+    right_high = std::max(right_high, sample.right_ticks);
+  }
+  return {left_high - left_low, right_high - right_low};
 }
 
 // Too few samples and frozen wheels. Returns false when the run is not
@@ -211,11 +111,13 @@ bool CheckSamplesAndMotion(const Dataset& dataset,
                            PlausibilityFindings* findings) {
   const bool square = IsSquareRun(dataset, run);
   const size_t n = run.encoders.size();
-  const std::string samples =
-      std::to_string(n) + " sample" + (n == 1 ? "" : "s");
+  // Spelled out only for a finding.
+  const auto samples = [n] {
+    return std::to_string(n) + " sample" + (n == 1 ? "" : "s");
+  };
   if (square && n < size_t(kMinSquareSamples)) {
     findings->fatal.push_back(
-        RunLabel(run) + ": its encoder log has " + samples +
+        RunLabel(run) + ": its encoder log has " + samples() +
         "; a square (4 straights, 4 turns) needs at least " +
         std::to_string(kMinSquareSamples) +
         ": a truncated log or the wrong file");
@@ -223,7 +125,7 @@ bool CheckSamplesAndMotion(const Dataset& dataset,
   }
   if (!square && n < 2) {
     findings->fatal.push_back(RunLabel(run) + ": its encoder log has " +
-                              samples + "; a run needs at least 2");
+                              samples() + "; a run needs at least 2");
     return false;
   }
   if (!square && n == 2) {
@@ -232,11 +134,12 @@ bool CheckSamplesAndMotion(const Dataset& dataset,
         ": its encoder log has 2 samples, so the run is one arc; log the "
         "encoders at a higher rate");
   }
-  const bool left_frozen = CountRange(run.encoders, true) <= kFrozen_ticks;
-  const bool right_frozen = CountRange(run.encoders, false) <= kFrozen_ticks;
+  const CountRanges ranges = CountRangesOf(run.encoders);
+  const bool left_frozen = ranges.left <= kFrozen_ticks;
+  const bool right_frozen = ranges.right <= kFrozen_ticks;
   if (left_frozen && right_frozen) {
     const std::string what =
-        RunLabel(run) + ": neither encoder moves over " + samples;
+        RunLabel(run) + ": neither encoder moves over " + samples();
     if (square || GroundTruthMoves(run)) {
       findings->fatal.push_back(
           what + (square ? "" : " while its ground truth moves") +
@@ -294,13 +197,15 @@ void CheckSquares(const Dataset& dataset,
     const double turn_rad =
         EncoderHeadingChangeRad(dataset.robot, run->encoders);
     const double turn_ratio = std::abs(turn_rad) / (2.0 * kPi);
-    const std::string turns = RunLabel(*run) + " (" +
-                              DirectionName(run->direction) +
-                              "): its encoders turn " + Num(turn_rad) + " rad";
+    // The findings' texts, spelled out only for a finding.
+    const auto turns = [&] {
+      return RunLabel(*run) + " (" + DirectionName(run->direction) +
+             "): its encoders turn " + FindingNumber(turn_rad) + " rad";
+    };
     if (turn_ratio < kSquareTurnRatioFatalMin ||
         turn_ratio > kSquareTurnRatioFatalMax) {
       findings->fatal.push_back(
-          turns + ", " + Num(turn_ratio) +
+          turns() + ", " + FindingNumber(turn_ratio) +
           " x the 2 pi of a square: check robot.wheelbase_m, the wheel "
           "diameters and counts_per_rev, or the run is no square");
       continue;
@@ -308,28 +213,29 @@ void CheckSquares(const Dataset& dataset,
     if (turn_ratio < kSquareTurnRatioWarnMin ||
         turn_ratio > kSquareTurnRatioWarnMax) {
       findings->warnings.push_back(
-          turns + ", " + Num(turn_ratio) +
+          turns() + ", " + FindingNumber(turn_ratio) +
           " x the 2 pi of a square, outside the E_b box [0.8, 1.25]: check "
           "robot.wheelbase_m");
     }
     ++labelled;
     const bool ccw_turn = turn_rad > 0.0;
     if (ccw_turn != (run->direction == Direction::kCcw)) {
-      contradicting.push_back(turns + " (" + (ccw_turn ? "ccw" : "cw") + ")");
+      contradicting.push_back(turns() + " (" + (ccw_turn ? "ccw" : "cw") + ")");
     }
     if (!has_side) continue;
     ++measured;
     const double path_m = OdometryPathLengthM(dataset.robot, run->encoders);
     const double ratio = path_m / (4.0 * dataset.side_m);
-    const std::string drives =
-        RunLabel(*run) + ": its encoders drive " + Num(path_m) + " m, " +
-        Num(ratio) +
-        " x the square's 4 x side_m = " + Num(4.0 * dataset.side_m) + " m";
+    const auto drives = [&] {
+      return RunLabel(*run) + ": its encoders drive " + FindingNumber(path_m) +
+             " m, " + FindingNumber(ratio) + " x the square's 4 x side_m = " +
+             FindingNumber(4.0 * dataset.side_m) + " m";
+    };
     if (ratio < kSquarePathRatioFatalMin || ratio > kSquarePathRatioFatalMax) {
-      short_paths.push_back(drives);
+      short_paths.push_back(drives());
     } else if (ratio < kSquarePathRatioWarnMin ||
                ratio > kSquarePathRatioWarnMax) {
-      odd_paths.push_back(drives + ", outside the E_s box [0.8, 1.25]" + fix);
+      odd_paths.push_back(drives() + ", outside the E_s box [0.8, 1.25]" + fix);
     }
   }
   std::vector<std::string> per_run;
@@ -439,10 +345,13 @@ void CheckGroundTruth(const Dataset& dataset,
     const double t1_s = std::min(gt.back().t_s, log.back().t_s);
     const double coverage = std::max(0.0, t1_s - t0_s) / gt_span_s;
     const std::string covers =
-        RunLabel(*run) + ": its encoder log (t = " + Num(log.front().t_s) +
-        ".." + Num(log.back().t_s) + " s) covers " + Num(100.0 * coverage) +
-        " % of its ground truth's time span (t = " + Num(gt.front().t_s) +
-        ".." + Num(gt.back().t_s) + " s)";
+        RunLabel(*run) +
+        ": its encoder log (t = " + FindingNumber(log.front().t_s) + ".." +
+        FindingNumber(log.back().t_s) + " s) covers " +
+        FindingNumber(100.0 * coverage) +
+        " % of its ground truth's time span (t = " +
+        FindingNumber(gt.front().t_s) + ".." + FindingNumber(gt.back().t_s) +
+        " s)";
     if (coverage < kMinGroundTruthCoverage) {
       findings->fatal.push_back(
           covers + ": the two are on different clocks; give both t_s on one");
@@ -460,7 +369,7 @@ void CheckGroundTruth(const Dataset& dataset,
                          ": its encoders turn against its "
                          "ground truth (cosine of the "
                          "heading increments " +
-                         Num(cosine) + ")");
+                         FindingNumber(cosine) + ")");
     }
   }
   std::vector<std::string> per_run;
