@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "odocal/core/count_increments.h"
 #include "odocal/core/diff_drive_kinematics.h"
 #include "odocal/core/odometry_arcs.h"
 
@@ -152,6 +153,44 @@ TEST(IntegrateOdometryArcs, EqualsIntegrateOdometryOnRandomLogs) {
     EXPECT_EQ(stored.y_m, direct.y_m) << trial;
     EXPECT_EQ(stored.yaw_rad, direct.yaw_rad) << trial;
   }
+}
+
+// Hand-derived cases of the merge test on both sides of 2^30 (int64
+// products below it, 128-bit ones beyond).
+TEST(SameDirectionCounts, ParallelAndSameWayExactlyOnBothSidesOfThirtyBits) {
+  using internal::SameDirectionCounts;
+  EXPECT_TRUE(SameDirectionCounts(3, 6, 1, 2));
+  EXPECT_FALSE(SameDirectionCounts(3, 6, -1, -2));  // Opposite ways.
+  EXPECT_FALSE(SameDirectionCounts(3, 6, 1, 3));    // Not parallel.
+  EXPECT_TRUE(SameDirectionCounts(5, 0, 7, 0));     // Both on one axis.
+  constexpr int64_t kBelow = (int64_t{1} << 30) - 1;
+  EXPECT_TRUE(SameDirectionCounts(kBelow, kBelow, 1, 1));
+  EXPECT_TRUE(SameDirectionCounts(-kBelow - 1, kBelow + 1, -1, 1));
+  constexpr int64_t k2e40 = int64_t{1} << 40;
+  EXPECT_TRUE(SameDirectionCounts(k2e40, 2 * k2e40, 1, 2));
+  EXPECT_FALSE(SameDirectionCounts(k2e40, 2 * k2e40, -1, -2));
+  // 2^32 x 2^32 = 2^64 wraps to 0 = 0 x 5 in 64 bits: not parallel.
+  constexpr int64_t k2e32 = int64_t{1} << 32;
+  EXPECT_FALSE(SameDirectionCounts(k2e32, 0, 5, k2e32));
+}
+
+// Straight samples of 2^29 counts: the pending arc passes 2^30 after two
+// and 2^31 after four, and stays one arc of the summed counts.
+TEST(OdometryArcs, MergesParallelSamplesBeyondThirtyBits) {
+  constexpr int64_t kStep = int64_t{1} << 29;
+  std::vector<EncoderSample> log = {{0.0, 0, 0}};
+  for (int i = 1; i <= 4; ++i) {
+    log.push_back({0.1 * i, i * kStep, i * 3 * kStep});
+  }
+  log.push_back({0.5, 4 * kStep, 12 * kStep});  // Standing still.
+  log.push_back({0.6, 3 * kStep, 9 * kStep});   // Backwards: a new arc.
+  const std::vector<internal::CountIncrement> arcs =
+      internal::OdometryArcs(log);
+  ASSERT_EQ(arcs.size(), 2u);
+  EXPECT_EQ(arcs[0].left, 4.0 * double(kStep));
+  EXPECT_EQ(arcs[0].right, 12.0 * double(kStep));
+  EXPECT_EQ(arcs[1].left, -double(kStep));
+  EXPECT_EQ(arcs[1].right, -3.0 * double(kStep));
 }
 
 }  // namespace

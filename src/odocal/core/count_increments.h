@@ -84,13 +84,36 @@ inline std::vector<CountIncrement> MergeProportionalIncrements(
   return increments;
 }
 
+// Whether the count vectors (left, right) and (dl, dr), neither zero, are
+// parallel and point the same way: l dr == r dl and l dl + r dr > 0, exact
+// in integers. Products unequal in their low 64 bits (wrapped) are unequal
+// (a jittered log's samples are almost never parallel); below 2^30 in
+// magnitude every product and the dot product are exact in int64, beyond
+// it in 128 bits.
+inline bool SameDirectionCounts(int64_t left,
+                                int64_t right,
+                                int64_t dl,
+                                int64_t dr) {
+  if (uint64_t(left) * uint64_t(dr) != uint64_t(right) * uint64_t(dl)) {
+    return false;
+  }
+  constexpr uint64_t kSmall = uint64_t{1}
+                              << 30;  // |x| < 2^30: x + 2^30 < 2^31.
+  if (((uint64_t(left) + kSmall) | (uint64_t(right) + kSmall) |
+       (uint64_t(dl) + kSmall) | (uint64_t(dr) + kSmall)) < 2 * kSmall) {
+    return left * dl + right * dr > 0;  // |each product| <= 2^60.
+  }
+  return __int128{left} * dr == __int128{right} * dl &&
+         __int128{left} * dl + __int128{right} * dr > 0;
+}
+
 // Calls 'step(increment)' for the increments of 'log' with every maximal run
 // of same-curvature increments summed, as MergeProportionalIncrements does,
 // in one pass over the samples and without storing them: the integrated pose
 // is that of the per-sample increments (see the file comment). Zero
-// increments disappear. The test is exact in integers: l_a r_b == r_a l_b in
-// 128 bits and a positive dot product; a difference or a sum beyond int64
-// is stepped on its own (as a double).
+// increments disappear. The test is exact in integers: l_a r_b == r_a l_b
+// and a positive dot product (SameDirectionCounts); a difference or a sum
+// beyond int64 is stepped on its own (as a double).
 template <typename Step>
 void ForEachMergedIncrement(const std::vector<EncoderSample>& log, Step step) {
   int64_t left = 0;  // The pending arc, in counts.
@@ -99,27 +122,27 @@ void ForEachMergedIncrement(const std::vector<EncoderSample>& log, Step step) {
     if (left != 0 || right != 0)
       step(CountIncrement{double(left), double(right)});
   };
-  for (size_t i = 1; i < log.size(); ++i) {
+  // Read once: 'step' may store (a vector's push_back) where the compiler
+  // cannot rule out the log's own size.
+  const EncoderSample* const samples = log.data();
+  const size_t num_samples = log.size();
+  for (size_t i = 1; i < num_samples; ++i) {
+    const EncoderSample& previous = samples[i - 1];
+    const EncoderSample& current = samples[i];
     int64_t dl = 0;
     int64_t dr = 0;
-    if (__builtin_sub_overflow(log[i].left_ticks, log[i - 1].left_ticks, &dl) ||
+    if (__builtin_sub_overflow(current.left_ticks, previous.left_ticks, &dl) ||
         __builtin_sub_overflow(
-            log[i].right_ticks, log[i - 1].right_ticks, &dr)) {
+            current.right_ticks, previous.right_ticks, &dr)) {
       flush();
       left = right = 0;
       step(CountIncrement{
-          double(log[i].left_ticks) - double(log[i - 1].left_ticks),
-          double(log[i].right_ticks) - double(log[i - 1].right_ticks)});
+          double(current.left_ticks) - double(previous.left_ticks),
+          double(current.right_ticks) - double(previous.right_ticks)});
       continue;
     }
-    // Products unequal in their low 64 bits (wrapped) are unequal: the
-    // 128-bit test only where those agree (a jittered log's samples are
-    // almost never parallel).
-    const bool parallel =
-        (left == 0 && right == 0) || (dl == 0 && dr == 0) ||
-        (uint64_t(left) * uint64_t(dr) == uint64_t(right) * uint64_t(dl) &&
-         __int128{left} * dr == __int128{right} * dl &&
-         __int128{left} * dl + __int128{right} * dr > 0);
+    const bool parallel = (left == 0 && right == 0) || (dl == 0 && dr == 0) ||
+                          SameDirectionCounts(left, right, dl, dr);
     int64_t sum_left = 0;
     int64_t sum_right = 0;
     if (parallel && !__builtin_add_overflow(left, dl, &sum_left) &&
