@@ -168,6 +168,7 @@ bool ComputeReturnErrors(const Dataset& dataset,
     return Fail(error, "odometry robot: " + robot_error);
   }
   ReturnErrors out;
+  out.runs.reserve(dataset.runs.size());
   double sum_x_cw = 0.0, sum_y_cw = 0.0, sum_x_ccw = 0.0, sum_y_ccw = 0.0;
   for (size_t i = 0; i < dataset.runs.size(); ++i) {
     const DatasetRun& run = dataset.runs[i];

@@ -6,12 +6,22 @@
 #include "odocal/files.h"
 
 namespace odocal {
+namespace {
+
+// The range RobotFieldProblem accepts: counts_per_rev's, or a length's.
+bool RobotFieldInRange(bool counts, double value) {
+  const double low = counts ? kMinCountsPerRev : kMinRobotLength_m;
+  const double high = counts ? kMaxCountsPerRev : kMaxRobotLength_m;
+  return std::isfinite(value) && value >= low && value <= high;
+}
+
+}  // namespace
 
 std::string RobotFieldProblem(const std::string& field, double value) {
   const bool counts = field == "counts_per_rev";
   const double low = counts ? kMinCountsPerRev : kMinRobotLength_m;
   const double high = counts ? kMaxCountsPerRev : kMaxRobotLength_m;
-  if (std::isfinite(value) && value >= low && value <= high) return "";
+  if (RobotFieldInRange(counts, value)) return "";
   if (!std::isfinite(value) || value <= 0.0) {
     return "must be a positive finite number, got " + FormatDouble(value);
   }
@@ -32,11 +42,14 @@ bool RobotParams::IsValid(std::string* error) const {
   const struct {
     const char* name;
     double value;
-  } fields[] = {{"wheel_diameter_left_m", wheel_diameter_left_m},
-                {"wheel_diameter_right_m", wheel_diameter_right_m},
-                {"wheelbase_m", wheelbase_m},
-                {"counts_per_rev", counts_per_rev}};
+    bool counts;
+  } fields[] = {{"wheel_diameter_left_m", wheel_diameter_left_m, false},
+                {"wheel_diameter_right_m", wheel_diameter_right_m, false},
+                {"wheelbase_m", wheelbase_m, false},
+                {"counts_per_rev", counts_per_rev, true}};
   for (const auto& field : fields) {
+    // A valid field needs no message (nor its name as a std::string).
+    if (RobotFieldInRange(field.counts, field.value)) continue;
     const std::string problem = RobotFieldProblem(field.name, field.value);
     if (!problem.empty()) {
       if (error != nullptr) *error = std::string(field.name) + ": " + problem;

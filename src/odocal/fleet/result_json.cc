@@ -20,6 +20,20 @@ namespace odocal {
 
 using Json = nlohmann::ordered_json;
 
+namespace {
+
+// An empty object with room for 'num_keys' keys: an ordered_json object is
+// a vector of its (const key, value) pairs, which grows by doubling and
+// copies every key at each growth otherwise. The bytes written are the
+// same.
+Json ObjectWithRoom(size_t num_keys) {
+  Json json = Json::object();
+  json.get_ref<Json::object_t&>().reserve(num_keys);
+  return json;
+}
+
+}  // namespace
+
 // nlohmann::json adapters (found by argument-dependent lookup, hence in
 // namespace odocal and named as nlohmann requires) for the blocks that
 // appear more than once. Objects are filled key by key and moved into
@@ -27,20 +41,20 @@ using Json = nlohmann::ordered_json;
 // copies it (callgrind, a batch of the fleet datasets: 3 810 -> 3 146
 // allocations per dataset in all).
 void to_json(Json& json, const CentreOfGravity& centre) {
-  json = Json::object();
+  json = ObjectWithRoom(2);
   json["x_m"] = centre.x_m;
   json["y_m"] = centre.y_m;
 }
 
 void to_json(Json& json, const SystematicErrorMeasure& measure) {
-  json = Json::object();
+  json = ObjectWithRoom(3);
   json["cw"] = measure.cw;
   json["ccw"] = measure.ccw;
   json["e_max_syst_m"] = measure.e_max_syst_m;
 }
 
 void to_json(Json& json, const RobotParams& robot) {
-  json = Json::object();
+  json = ObjectWithRoom(4);
   json["wheel_diameter_left_m"] = robot.wheel_diameter_left_m;
   json["wheel_diameter_right_m"] = robot.wheel_diameter_right_m;
   json["wheelbase_m"] = robot.wheelbase_m;
@@ -51,7 +65,7 @@ namespace {
 
 // {"E_b", "E_d"[, "E_s"]}: an estimate, a start, a truth or their difference.
 Json RatiosToJson(double e_b, double e_d, std::optional<double> e_s) {
-  Json json = Json::object();
+  Json json = ObjectWithRoom(3);
   json["E_b"] = e_b;
   json["E_d"] = e_d;
   if (e_s) json["E_s"] = *e_s;
@@ -190,6 +204,9 @@ Json EstimateToJson(const MethodEstimate& estimate,
                     const CalibrationResult& result) {
   const std::optional<double> e_s = estimate.EstimatedScale();
   Json json = RatiosToJson(estimate.e_b, estimate.e_d, e_s);
+  // The keys of a UMBmark estimate, refined or closed-form (at most 23; the
+  // other experiments' may grow the vector as before).
+  json.get_ref<Json::object_t&>().reserve(24);
   if (estimate.refinement &&
       (result.type == ExperimentType::kTrajectories ||
        result.type == ExperimentType::kRelativeMotions)) {
@@ -232,12 +249,13 @@ Json EstimateToJson(const MethodEstimate& estimate,
 
 void AddReturnErrorsToJson(const ReturnErrors& errors, Json* json) {
   Json& return_errors = (*json)["return_errors"];
-  return_errors = Json::object();
+  return_errors = ObjectWithRoom(2);
   return_errors["cw"] = CentreOfGravity{errors.x_cw_m, errors.y_cw_m};
   return_errors["ccw"] = CentreOfGravity{errors.x_ccw_m, errors.y_ccw_m};
   Json per_run = Json::array();
+  per_run.get_ref<Json::array_t&>().reserve(errors.runs.size());
   for (const RunReturnError& run : errors.runs) {
-    Json entry = Json::object();
+    Json entry = ObjectWithRoom(4);
     entry["id"] = run.id;
     entry["direction"] = DirectionName(run.direction);
     entry["x_m"] = run.x_m;
@@ -250,7 +268,7 @@ void AddReturnErrorsToJson(const ReturnErrors& errors, Json* json) {
 }  // namespace
 
 std::string ResultToJson(const CalibrationResult& result, int indent) {
-  Json json = Json::object();
+  Json json = ObjectWithRoom(16);
   json["format"] = "odocal-result/1";
   json["odocal_version"] = kVersion;
   json["dataset"] = result.dataset_name;
@@ -258,7 +276,7 @@ std::string ResultToJson(const CalibrationResult& result, int indent) {
   json["experiment"] = ExperimentTypeName(result.type);
   if (result.type == ExperimentType::kUmbmark) json["side_m"] = result.side_m;
   Json& runs = json["runs"];
-  runs = Json::object();
+  runs = ObjectWithRoom(3);
   runs["cw"] = result.num_cw;
   runs["ccw"] = result.num_ccw;
   runs["trajectories"] = result.num_trajectories;
@@ -266,7 +284,7 @@ std::string ResultToJson(const CalibrationResult& result, int indent) {
   if (result.before) {
     json["e_max_syst_before_m"] = result.before->e_max_syst_m;
   }
-  Json estimates = Json::object();
+  Json estimates = ObjectWithRoom(result.estimates.size());
   for (const MethodEstimate& estimate : result.estimates) {
     estimates[estimate.method] = EstimateToJson(estimate, result);
   }
