@@ -57,6 +57,20 @@ TEST(YamlFieldReader, RefusesUnknownKeysOrWarnsAboutThem) {
   EXPECT_TRUE(fields.CheckKeys(root, "", {"known"}, true));
   EXPECT_EQ(warnings,
             std::vector<std::string>{"f.yaml: extra: unknown key, ignored"});
+  // The keys are listed sorted, whatever the order they were given in.
+  EXPECT_FALSE(fields.CheckKeys(root, "", {"zeta", "known", "alpha"}, false));
+  EXPECT_EQ(error,
+            "f.yaml: extra: unknown key (expected one of: alpha, known, zeta) "
+            "(line 2)");
+}
+
+TEST(YamlFieldReader, RefusesADuplicateKeyAtItsSecondLine) {
+  const YAML::Node root = YAML::Load("a: 1\nb: 2\na: 3\n");
+  std::string error;
+  std::vector<std::string> warnings;
+  const YamlFieldReader fields("f.yaml", &error, &warnings);
+  EXPECT_FALSE(fields.CheckKeys(root, "", {"a", "b"}, false));
+  EXPECT_EQ(error, "f.yaml: a: duplicate key (line 3)");
 }
 
 }  // namespace

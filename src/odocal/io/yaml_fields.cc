@@ -1,6 +1,7 @@
 // Typed YAML field reads; see io/yaml_fields.h.
 #include "odocal/io/yaml_fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -38,23 +39,28 @@ std::string YamlFieldReader::Describe(const YAML::Node& node) {
 
 bool YamlFieldReader::CheckKeys(const YAML::Node& map,
                                 const std::string& path,
-                                const std::set<std::string>& allowed,
+                                std::initializer_list<std::string_view> allowed,
                                 bool warn_unknown) const {
-  std::set<std::string> seen;
+  // A dataset.yaml has some 15 maps of a few keys each: the keys seen are
+  // compared one by one (they live in 'map'), without a set per map.
+  std::vector<std::string_view> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (!it->first.IsScalar()) {
       return Fail(path.empty() ? "(top level)" : path,
                   "keys must be plain names",
                   it->first);
     }
-    const std::string key = it->first.Scalar();
-    if (!seen.insert(key).second) {
+    const std::string& key = it->first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       return Fail(Join(path, key), "duplicate key", it->first);
     }
-    if (allowed.count(key) == 0) {
+    seen.push_back(key);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::vector<std::string_view> sorted(allowed);
+      std::sort(sorted.begin(), sorted.end());
       std::string known;
-      for (const std::string& name : allowed) {
-        known += (known.empty() ? "" : ", ") + name;
+      for (const std::string_view name : sorted) {
+        known += (known.empty() ? "" : ", ") + std::string(name);
       }
       if (!warn_unknown) {
         return Fail(Join(path, key),

@@ -4,8 +4,9 @@
 #ifndef ODOCAL_IO_YAML_FIELDS_H_
 #define ODOCAL_IO_YAML_FIELDS_H_
 
-#include <set>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "yaml-cpp/yaml.h"
@@ -33,10 +34,11 @@ class YamlFieldReader {
   static std::string Describe(const YAML::Node& node);
 
   // Checks that 'map' is a map with scalar, unique keys out of 'allowed'.
-  // Unknown keys are errors, or warnings when 'warn_unknown'.
+  // Unknown keys are errors, or warnings when 'warn_unknown'; their message
+  // lists 'allowed' in sorted order.
   bool CheckKeys(const YAML::Node& map,
                  const std::string& path,
-                 const std::set<std::string>& allowed,
+                 std::initializer_list<std::string_view> allowed,
                  bool warn_unknown) const;
 
   // The field 'key' of 'map' (at 'path'). '*present' (if not null) is false
