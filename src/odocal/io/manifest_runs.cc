@@ -122,8 +122,6 @@ bool ManifestParser::LoadRunLogs(const YAML::Node& node,
          LoadGroundTruth(node, path + ".ground_truth", ground_truth, run);
 }
 
-// Resolves 'file' (the value of 'key'): relative to the dataset directory,
-// and refused outside it unless LoadOptions::allow_outside.
 void ManifestParser::ResolveDirectory() {
   if (directory_resolved_) return;
   directory_resolved_ = true;
@@ -141,6 +139,8 @@ void ManifestParser::ResolveDirectory() {
   }
 }
 
+// Resolves 'file' (the value of 'key'): relative to the dataset directory,
+// and refused outside it unless LoadOptions::allow_outside.
 bool ManifestParser::Resolve(const YAML::Node& node,
                              const std::string& key,
                              const std::string& file,
