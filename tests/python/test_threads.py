@@ -14,9 +14,11 @@ from conftest import bundled_datasets
 
 def long_solve():
     """A dataset whose refinement takes well over 0.1 s: 10 squares of 4 m at
-    1 kHz (80 000 samples a run), every count jittered by -1, 0 or +1 so that
-    no two samples merge into one arc, with the simulated ends."""
-    simulated = odocal.simulate(side_m=4.0, dt_s=0.001, endpoint_std_m=0.01,
+    2.5 kHz (200 000 samples a run; at 1 kHz the refinement took 0.09 s on
+    this machine once loading and refining got faster), every count jittered
+    by -1, 0 or +1 so that no two samples merge into one arc, with the
+    simulated ends."""
+    simulated = odocal.simulate(side_m=4.0, dt_s=0.0004, endpoint_std_m=0.01,
                                 seed=3)
     rng = np.random.default_rng(3)
     runs = []
