@@ -94,6 +94,8 @@ bool ParseCsv(std::string_view content,
 
 std::string SizeInWords(uint64_t bytes) { return FormatByteSize(bytes); }
 
+namespace {
+
 // One read of size + 1 bytes meets the end of a
 // file that did not change: a read of a regular file returns less than asked
 // only at its end (or when a signal interrupts it), so a short read that
@@ -101,12 +103,13 @@ std::string SizeInWords(uint64_t bytes) { return FormatByteSize(bytes); }
 // Otherwise (the file grew, shrank, or reports no size, as /proc files do)
 // reads on until one returns 0, in blocks of 64 KiB, at most one past the
 // limit.
-bool ReadOpenDescriptor(const std::string& path,
-                        int fd,
-                        uint64_t max_bytes,
-                        uint64_t size,
-                        std::string* content,
-                        std::string* error) {
+// The reading of ReadAndClose, on 'fd' of fstat size 'size'.
+bool ReadToEnd(const std::string& path,
+               int fd,
+               uint64_t max_bytes,
+               uint64_t size,
+               std::string* content,
+               std::string* error) {
   content->clear();
   size_t request = static_cast<size_t>(std::min(size, max_bytes)) + 1;
   for (;;) {
@@ -134,43 +137,17 @@ bool ReadOpenDescriptor(const std::string& path,
   }
 }
 
-bool OpenBoundedFile(const std::string& path,
-                     uint64_t max_bytes,
-                     std::FILE** file,
-                     uint64_t* size,
-                     std::string* error) {
-  // The refusals (missing, not a regular file, unreadable, too large) are
-  // util's, shared by every reader of user files.
-  InputFile input;
-  if (!OpenInputFile(
-          path, max_bytes, /*directory_allowed=*/false, &input, error)) {
-    return false;
-  }
-  *size = input.size_bytes;
-  *file = ::fdopen(input.fd, "rb");
-  if (*file == nullptr) {
-    *error = path + ": cannot open file: " + std::strerror(errno);
-    ::close(input.fd);
-    return false;
-  }
-  // Every read of odocal asks for large blocks: without a stdio buffer they
-  // go straight to the caller's memory (no copy, no fstat to size a buffer),
-  // and ReadOpenFile may read the descriptor itself.
-  std::setvbuf(*file, nullptr, _IONBF, 0);
-  return true;
-}
+}  // namespace
 
-bool ReadOpenFile(const std::string& path,
-                  std::FILE* file,
+bool ReadAndClose(const std::string& path,
+                  const InputFile& file,
                   uint64_t max_bytes,
-                  uint64_t size,
                   std::string* content,
                   std::string* error) {
-  // Unbuffered (OpenBoundedFile): the descriptor is where the stream is, and
-  // read(2) on it stops at the end without the second read that fread
-  // makes to see it.
-  return ReadOpenDescriptor(
-      path, ::fileno(file), max_bytes, size, content, error);
+  const bool read =
+      ReadToEnd(path, file.fd, max_bytes, file.size_bytes, content, error);
+  ::close(file.fd);
+  return read;
 }
 
 bool ReadBoundedFile(const std::string& path,
@@ -178,14 +155,9 @@ bool ReadBoundedFile(const std::string& path,
                      std::string* content,
                      std::string* error) {
   InputFile input;
-  if (!OpenInputFile(
-          path, max_bytes, /*directory_allowed=*/false, &input, error)) {
-    return false;
-  }
-  const bool read = ReadOpenDescriptor(
-      path, input.fd, max_bytes, input.size_bytes, content, error);
-  ::close(input.fd);
-  return read;
+  return OpenInputFile(
+             path, max_bytes, /*directory_allowed=*/false, &input, error) &&
+         ReadAndClose(path, input, max_bytes, content, error);
 }
 
 bool ReadCsvFile(const std::string& path,

@@ -15,10 +15,11 @@
 #define ODOCAL_IO_CSV_H_
 
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "odocal/files.h"
 
 namespace odocal::internal {
 
@@ -81,36 +82,15 @@ bool ReadBoundedFile(const std::string& path,
                      std::string* content,
                      std::string* error);
 
-// Opens the regular file at 'path' for reading with the refusals of
-// ReadBoundedFile (missing, not regular, unreadable, larger than 'max_bytes'
-// from its size, which goes to '*size'); '*file' is then the caller's to
-// fclose.
-bool OpenBoundedFile(const std::string& path,
-                     uint64_t max_bytes,
-                     std::FILE** file,
-                     uint64_t* size,
-                     std::string* error);
-
-// Reads the rest of 'file' (opened from 'path' by OpenBoundedFile, about
-// 'size' bytes) into '*content': "file too large (more than ...)" past
-// 'max_bytes' (the file grew), "cannot read file" on a read error. Reads the
-// descriptor itself: 'file' must be unbuffered, as OpenBoundedFile makes it.
-bool ReadOpenFile(const std::string& path,
-                  std::FILE* file,
+// Reads the regular file open as 'file' (OpenInputFile of 'path', whose
+// fstat gave file.size_bytes) from its position to its end into
+// '*content', then closes it: "<path>: file too large (more than ...)" past
+// 'max_bytes' (the file grew), "<path>: cannot read file" on a read error.
+bool ReadAndClose(const std::string& path,
+                  const InputFile& file,
                   uint64_t max_bytes,
-                  uint64_t size,
                   std::string* content,
                   std::string* error);
-
-// Reads the regular file open on 'fd' (OpenInputFile of 'path', whose
-// fstat gave 'size' bytes) from its position to its end into '*content',
-// with the errors of ReadOpenFile. The caller closes 'fd'.
-bool ReadOpenDescriptor(const std::string& path,
-                        int fd,
-                        uint64_t max_bytes,
-                        uint64_t size,
-                        std::string* content,
-                        std::string* error);
 
 // "1 GiB", "1 MiB" or "N bytes".
 std::string SizeInWords(uint64_t bytes);

@@ -1,7 +1,10 @@
 #include "odocal/io/csv_scan.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -479,20 +482,34 @@ bool ScanCsvFile(const std::string& path,
                  const CsvOptions& options,
                  CsvVisitor* visitor,
                  std::string* error) {
-  std::FILE* file = nullptr;
-  uint64_t size = 0;
-  if (!OpenBoundedFile(path, options.max_bytes, &file, &size, error)) {
+  // The refusals (missing, not a regular file, unreadable, too large) are
+  // util's, shared by every reader of user files.
+  InputFile input;
+  if (!OpenInputFile(path,
+                     options.max_bytes,
+                     /*directory_allowed=*/false,
+                     &input,
+                     error)) {
+    return false;
+  }
+  // A file of less than a block is read in one go and scanned in memory:
+  // one read, no line count from the disk.
+  if (input.size_bytes < kBlockBytes) {
+    std::string content;
+    return ReadAndClose(path, input, options.max_bytes, &content, error) &&
+           ScanCsv(content, path, options, visitor, error);
+  }
+  std::FILE* const file = ::fdopen(input.fd, "rb");
+  if (file == nullptr) {
+    *error = path + ": cannot open file: " + std::strerror(errno);
+    ::close(input.fd);
     return false;
   }
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file,
                                                                &std::fclose);
-  // A file of less than a block is read in one go and scanned in memory:
-  // one read, no line count from the disk.
-  if (size < kBlockBytes) {
-    std::string content;
-    return ReadOpenFile(path, file, options.max_bytes, size, &content, error) &&
-           ScanCsv(content, path, options, visitor, error);
-  }
+  // Every read asks for large blocks: without a stdio buffer they go
+  // straight to the block (no copy).
+  std::setvbuf(file, nullptr, _IONBF, 0);
   const size_t max_rows = options.count_rows ? CountLines(file) + 1 : 0;
   Scanner scanner(path, options, visitor, max_rows);
   uint64_t total_bytes = 0;

@@ -94,10 +94,8 @@ bool internal::LoadManifestIfItOpens(const std::string& path,
     return false;
   }
   std::string text;
-  const bool read = ReadOpenDescriptor(
-      manifest, file.fd, kMaxManifestBytes, file.size_bytes, &text, error);
-  ::close(file.fd);
-  *loaded = read && ParseManifest(text, dir, manifest, options, dataset, error);
+  *loaded = ReadAndClose(manifest, file, kMaxManifestBytes, &text, error) &&
+            ParseManifest(text, dir, manifest, options, dataset, error);
   return true;
 }
 
